@@ -1,0 +1,24 @@
+//! Prints the static and linearised results of the seven reference cushions.
+//! `cargo run --release --example reference_cushions`
+use cushion::contact::{statics::solve_static, ContactSystem, LinearModel};
+use cushion::io::design_file::reference_designs;
+use cushion::materials::MaterialLibrary;
+use cushion::occupant::Occupant;
+
+fn main() {
+    let occ = Occupant::reference();
+    let lib = MaterialLibrary::embedded();
+    for d in reference_designs() {
+        let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
+        let st = solve_static(&sys).unwrap();
+        let r = st.report(&sys, 0.8);
+        let lin = LinearModel::new(&sys, &st);
+        let (fr, pk) = lin.contact_resonance(0.25, 20.0, 0.25);
+        println!(
+            "{:20} sink {:6.2} mm  PMR {:.3} CV {:.3} contact {:2} peak {:6.2} N  res {:.2} Hz  peak dyn {:6.2} N/(m/s2) iters {}",
+            d.name, r.sink_mm, r.pmr, r.cv, r.contact_columns, r.peak_n, fr, pk, st.iterations
+        );
+        println!("   forces {:?}", r.column_forces_n.iter().map(|f| (f * 100.0).round() / 100.0).collect::<Vec<_>>());
+        println!("   strain upper {:?} lower {:?} flags {:?}", r.max_strain_upper, r.max_strain_lower, r.flags.labels());
+    }
+}

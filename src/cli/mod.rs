@@ -1,0 +1,63 @@
+//! The `cushion` command line: raw clap arguments per subcommand, validated
+//! into typed configurations, then handed to the library. One file per
+//! subcommand; [`common`] holds the shared loaders.
+
+pub mod common;
+pub mod apparent_mass;
+pub mod comfort;
+pub mod fit;
+pub mod materials;
+pub mod search;
+pub mod simulate;
+pub mod smooth;
+pub mod spectrum;
+pub mod weighting;
+
+use clap::{Parser, Subcommand};
+
+/// Seated-body / seat-cushion vibration model (Rosen & Arcan 2003) and cushion design search.
+#[derive(Debug, Parser)]
+#[command(name = "cushion", version, about, long_about = None)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Apparent mass of the seated body for Table 1 condition sets (global dynamics).
+    ApparentMass(apparent_mass::Args),
+    /// Fit apparent-mass parameters K, C to measured data.
+    Fit(fit::Args),
+    /// List the material library and plot its stress–strain curves.
+    Materials(materials::Args),
+    /// Simulate the pelvis/tissue/cushion contact: static, linearised, nonlinear.
+    Simulate(simulate::Args),
+    /// Search cushion designs and export the ranked layouts (the main job).
+    Search(search::Args),
+    /// Smooth a design's thickness profile with the QP stage.
+    Smooth(smooth::Args),
+    /// Whole-body vibration comfort: SEAT, weighted r.m.s. and VDV of a design.
+    Comfort(comfort::Args),
+    /// ISO 2631-1 frequency weightings Wk, Wd, Wc.
+    Weighting(weighting::Args),
+    /// ISO 7096 seat-test input spectra EM1–EM9.
+    Spectrum(spectrum::Args),
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::ApparentMass(a) => apparent_mass::run(a),
+        Command::Fit(a) => fit::run(a),
+        Command::Materials(a) => materials::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Search(a) => search::run(a),
+        Command::Smooth(a) => smooth::run(a),
+        Command::Comfort(a) => comfort::run(a),
+        Command::Weighting(a) => weighting::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
+    }
+}

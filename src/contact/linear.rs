@@ -1,0 +1,247 @@
+//! Linearised response about the static equilibrium (MODEL.md §2.4).
+//!
+//! Every element active at rest (δ > 0 and force > 0) becomes its tangent
+//! spring and dashpot, `z = k + jωc`; inactive ones are dropped. For a unit
+//! seat acceleration the seat displacement is `X_s = −1/ω²`.
+//!
+//! The structure is exploited rather than solving the full system: each
+//! column is a chain hanging between the pelvis and the seat, so its pieces are
+//! condensed out exactly (a tridiagonal solve of size ≤ 2), giving the column
+//! force as `F̂_i = α_i X̂2 + β_i X̂_s`. The upper body condenses to
+//! `X̂1 = z_b X̂2 / (z_b − ω² M_Is1)`, and the pelvis equation
+//!
+//! ```text
+//! (−ω² M_Is2 − Σ α_i − z_b (X̂1/X̂2 − 1)) X̂2 = Σ β_i X̂_s
+//! ```
+//!
+//! closes the system. Cost: O(columns) complex operations per frequency.
+
+use super::statics::StaticSolution;
+use super::system::{ContactSystem, MAX_LAYERS};
+use super::elements::{foam_force, tissue_force};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+#[derive(Debug, Clone, Copy)]
+struct LinColumn {
+    n: usize,
+    mass: [f64; MAX_LAYERS],
+    /// Springs top to bottom: z[0] tissue, z[j+1] piece j. (k, c); zero when inactive.
+    k: [f64; MAX_LAYERS + 1],
+    c: [f64; MAX_LAYERS + 1],
+}
+
+/// The linearised system about a static equilibrium.
+#[derive(Debug, Clone)]
+pub struct LinearModel {
+    m1: f64,
+    m2: f64,
+    kb: f64,
+    cb: f64,
+    columns: Vec<LinColumn>,
+}
+
+/// Complex response at one frequency to a unit seat acceleration (1 m/s²).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyPoint {
+    /// Frequency [Hz].
+    pub f_hz: f64,
+    /// Dynamic contact force per column `F̂_i` [N per m/s²].
+    pub column_force: Vec<Complex64>,
+    /// Pelvis (M_Is2) acceleration over seat acceleration [-].
+    pub pelvis_accel: Complex64,
+    /// Upper body (M_Is1) acceleration over seat acceleration [-].
+    pub upper_accel: Complex64,
+}
+
+impl FrequencyPoint {
+    /// Total dynamic contact force `Σ F̂_i` [N per m/s²]: the apparent mass on the cushion [kg].
+    pub fn total_force(&self) -> Complex64 {
+        self.column_force.iter().sum()
+    }
+}
+
+/// A linearised sweep (MODEL.md §2.4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinearSweep {
+    /// Frequencies [Hz].
+    pub frequencies_hz: Vec<f64>,
+    /// `|F̂_i(f)|` [N per m/s²], one row of 13 per frequency.
+    pub column_amplitude_n_per_ms2: Vec<Vec<f64>>,
+    /// Contact resonance located to 0.01 Hz [Hz].
+    pub resonance_hz: f64,
+    /// `max_i |F̂_i|` at the resonance [N per m/s²].
+    pub peak_amplitude_n_per_ms2: f64,
+}
+
+/// Resolution of the contact resonance search [Hz].
+pub const RESONANCE_RESOLUTION_HZ: f64 = 0.01;
+
+impl LinearModel {
+    /// Linearises `sys` about the static solution `st`.
+    pub fn new(sys: &ContactSystem, st: &StaticSolution) -> LinearModel {
+        let columns = sys
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(i, col)| {
+                let mut lc = LinColumn { n: col.n_pieces, mass: [0.0; MAX_LAYERS], k: [0.0; 3], c: [0.0; 3] };
+                let t = tissue_force(col, st.tissue_compression_m[i], 0.0);
+                if st.column_forces_n[i] > 0.0 && t.force_n > 0.0 {
+                    lc.k[0] = t.stiffness_n_per_m;
+                    lc.c[0] = t.damping_ns_per_m;
+                }
+                for (j, p) in col.pieces().iter().enumerate() {
+                    lc.mass[j] = p.mass_kg;
+                    let e = foam_force(sys, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
+                    lc.k[j + 1] = e.stiffness_n_per_m;
+                    lc.c[j + 1] = e.damping_ns_per_m;
+                }
+                lc
+            })
+            .collect();
+        LinearModel { m1: sys.m_is1_kg, m2: sys.m_is2_kg, kb: sys.k_b_n_per_m, cb: sys.c_b_ns_per_m, columns }
+    }
+
+    /// Number of columns.
+    pub fn n_columns(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Column condensation: `F̂ = α X̂2 + β X̂_s`.
+    #[inline]
+    fn alpha_beta(col: &LinColumn, w: f64) -> (Complex64, Complex64) {
+        let z = |j: usize| Complex64::new(col.k[j], w * col.c[j]);
+        let z0 = z(0);
+        match col.n {
+            0 => (-z0, z0),
+            1 => {
+                let z1 = z(1);
+                let d = z0 + z1 - w * w * col.mass[0];
+                // X_top = (z0 X2 + z1 Xs)/d
+                (z0 * (z0 / d - 1.0), z0 * z1 / d)
+            }
+            _ => {
+                let (z1, z2) = (z(1), z(2));
+                let a11 = z0 + z1 - w * w * col.mass[0];
+                let a22 = z1 + z2 - w * w * col.mass[1];
+                let det = a11 * a22 - z1 * z1;
+                // [a11 −z1; −z1 a22] X = [z0 X2; z2 Xs]  ⇒  X_top = (a22 z0 X2 + z1 z2 Xs)/det
+                (z0 * (a22 * z0 / det - 1.0), z0 * z1 * z2 / det)
+            }
+        }
+    }
+
+    /// Pelvis displacement, upper/pelvis ratio and the per-column (α, β) at ω, unit seat acceleration.
+    #[inline]
+    fn solve(&self, w: f64, ab: &mut [(Complex64, Complex64)]) -> (Complex64, Complex64, Complex64) {
+        let xs = Complex64::new(-1.0 / (w * w), 0.0);
+        let mut sa = Complex64::new(0.0, 0.0);
+        let mut sb = Complex64::new(0.0, 0.0);
+        for (c, slot) in self.columns.iter().zip(ab.iter_mut()) {
+            *slot = Self::alpha_beta(c, w);
+            sa += slot.0;
+            sb += slot.1;
+        }
+        let zb = Complex64::new(self.kb, w * self.cb);
+        let r = zb / (zb - w * w * self.m1);
+        let lhs = -w * w * self.m2 - sa - zb * (r - 1.0);
+        let x2 = sb * xs / lhs;
+        (x2, r, xs)
+    }
+
+    /// Full complex response at `f_hz` to a unit seat acceleration.
+    pub fn response(&self, f_hz: f64) -> FrequencyPoint {
+        let w = 2.0 * PI * f_hz;
+        let mut ab = vec![(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); self.columns.len()];
+        let (x2, r, xs) = self.solve(w, &mut ab);
+        FrequencyPoint {
+            f_hz,
+            column_force: ab.iter().map(|(a, b)| a * x2 + b * xs).collect(),
+            pelvis_accel: -w * w * x2,
+            upper_accel: -w * w * r * x2,
+        }
+    }
+
+    /// Writes `|F̂_i(f)|` into `out` and returns the largest [N per m/s²]. Allocation-free.
+    pub fn amplitudes_into(&self, f_hz: f64, out: &mut [f64]) -> f64 {
+        let w = 2.0 * PI * f_hz;
+        let mut buf = [(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); 64];
+        let n = self.columns.len();
+        let (x2, _, xs) = if n <= 64 {
+            self.solve(w, &mut buf[..n])
+        } else {
+            let mut v = vec![buf[0]; n];
+            let s = self.solve(w, &mut v);
+            buf[..64].copy_from_slice(&v[..64]);
+            s
+        };
+        let mut mx = 0.0f64;
+        for i in 0..n.min(64) {
+            let a = (buf[i].0 * x2 + buf[i].1 * xs).norm();
+            out[i] = a;
+            mx = mx.max(a);
+        }
+        mx
+    }
+
+    /// Largest column amplitude at `f_hz` [N per m/s²].
+    pub fn peak_amplitude(&self, f_hz: f64) -> f64 {
+        let mut out = [0.0; 64];
+        self.amplitudes_into(f_hz, &mut out)
+    }
+
+    /// The contact resonance: the frequency in `[f_min, f_max]` maximising
+    /// `max_i |F̂_i(f)|`, found on the `f_step` grid and refined on a 0.01 Hz
+    /// grid within one coarse step either side. Returns `(f [Hz], peak [N per m/s²])`.
+    pub fn contact_resonance(&self, f_min: f64, f_max: f64, f_step: f64) -> (f64, f64) {
+        let grid = frequency_grid(f_min, f_max, f_step);
+        let (mut fb, mut pb) = (grid[0], f64::NEG_INFINITY);
+        for &f in &grid {
+            let p = self.peak_amplitude(f);
+            if p > pb {
+                fb = f;
+                pb = p;
+            }
+        }
+        let lo = (fb - f_step).max(f_min);
+        let hi = (fb + f_step).min(f_max);
+        let n = ((hi - lo) / RESONANCE_RESOLUTION_HZ).round() as usize;
+        for k in 0..=n {
+            let f = lo + k as f64 * RESONANCE_RESOLUTION_HZ;
+            let p = self.peak_amplitude(f);
+            if p > pb {
+                fb = f;
+                pb = p;
+            }
+        }
+        ((fb / RESONANCE_RESOLUTION_HZ).round() * RESONANCE_RESOLUTION_HZ, pb)
+    }
+
+    /// Sweep over `[f_min, f_max]` by `f_step` with the located resonance.
+    pub fn sweep(&self, f_min: f64, f_max: f64, f_step: f64) -> LinearSweep {
+        let freqs = frequency_grid(f_min, f_max, f_step);
+        let n = self.columns.len();
+        let rows = freqs
+            .iter()
+            .map(|&f| {
+                let mut v = vec![0.0; n];
+                if n <= 64 {
+                    self.amplitudes_into(f, &mut v);
+                } else {
+                    v = self.response(f).column_force.iter().map(|c| c.norm()).collect();
+                }
+                v
+            })
+            .collect();
+        let (fr, pk) = self.contact_resonance(f_min, f_max, f_step);
+        LinearSweep { frequencies_hz: freqs, column_amplitude_n_per_ms2: rows, resonance_hz: fr, peak_amplitude_n_per_ms2: pk }
+    }
+}
+
+/// `f_min, f_min + step, …` up to `f_max` (inclusive within 1e-9).
+pub fn frequency_grid(f_min: f64, f_max: f64, f_step: f64) -> Vec<f64> {
+    let n = ((f_max - f_min) / f_step + 1e-9).floor() as usize;
+    (0..=n).map(|k| f_min + k as f64 * f_step).collect()
+}

@@ -1,0 +1,34 @@
+//! The local dynamics: the half pelvis over the loaded strip pressing soft
+//! tissue into a cushion of Voigt columns (MODEL.md §2.3, paper §2.2).
+//!
+//! Absolute vertical coordinates, positive up, zero in the unloaded
+//! just-touching geometry:
+//!
+//! ```text
+//! M_Is1 ẍ1    = −K_b(x1 − x2) − C_b(ẋ1 − ẋ2) − M_Is1 g
+//! M_Is2 ẍ2    = Σ F_T,i + K_b(x1 − x2) + C_b(ẋ1 − ẋ2) − M_Is2 g
+//! m_U,i ẍ_U,i = N_U,i − F_T,i − m_U,i g
+//! m_L,i ẍ_L,i = N_L,i − N_U,i − m_L,i g
+//! δ_T,i = x_U,i − x2 − D_i,  δ_U,i = x_L,i − x_U,i,  δ_L,i = x_s − x_L,i
+//! ```
+//!
+//! Every element only pushes: its force is `max(0, elastic + viscous)` while
+//! `δ > 0`, else 0. The seat moves with `ẍ_s = a sin ωt`.
+//!
+//! - [`system`]: the assembled [`ContactSystem`] of one occupant on one design;
+//! - [`elements`]: element force laws with their tangents;
+//! - [`statics`]: static equilibrium and its report (sink, forces, PMR, CV);
+//! - [`linear`]: the linearised frequency response and contact resonance;
+//! - [`nonlinear`]: time integration to a steady cycle and harmonic sweeps.
+
+pub mod elements;
+pub mod linear;
+pub mod nonlinear;
+pub mod statics;
+pub mod system;
+pub mod uniformity;
+
+pub use linear::{LinearModel, LinearSweep};
+pub use statics::{StaticFlags, StaticReport, StaticSolution};
+pub use system::{Column, ContactError, ContactSystem, Piece};
+pub use uniformity::Uniformity;

@@ -1,0 +1,43 @@
+//! # cushion
+//!
+//! A model of a seated person on a seat cushion in a vibration environment,
+//! after Rosen & Arcan (2003), *Modeling the Human Body/Seat System in a
+//! Vibration Environment*, J. Biomech. Eng. 125:223, and a search engine over
+//! cushion designs. `MODEL.md` (shipped in `docs/model.md`) fixes every equation.
+//!
+//! ## Global dynamics (paper §2.1)
+//! Apparent mass per axis, `M(s) = F/A = m2 + Σ_k m_k (K_k + s C_k)/(m_k s² + C_k s + K_k) [+ (K_g + s C_g)/s²]`,
+//! for the 25 condition sets of Table 1, with parameter fitting: [`body`].
+//!
+//! ## Local dynamics (paper §2.2)
+//! The half pelvis `M_Is2` with the upper body `M_Is1` on `(K_Isb, C_Isb)`
+//! presses 13 soft-tissue columns (eqs. 2–3) into a cushion of up to two layers
+//! of Voigt columns (eqs. 4–5):
+//! - [`occupant`]: the occupant and the tissue law;
+//! - [`materials`]: foam stress–strain laws and the material library;
+//! - [`cushion`]: designs (layers, per-column materials and thicknesses);
+//! - [`contact`]: static equilibrium, linearised response, nonlinear sweeps.
+//!
+//! ## The product
+//! - [`search`]: the design search (enumeration, stochastic search, ranking, Pareto front);
+//! - [`smooth`]: the QP thickness stage (clarabel);
+//! - [`comfort`]: ISO 2631-1 weightings, seat-test spectra, SEAT and VDV;
+//! - [`report`]: JSON/CSV exports and SVG plots;
+//! - [`io`]: reading occupant, material and design files;
+//! - [`cli`]: the `cushion` command line.
+//!
+//! Units are SI inside the code (m, kg, s, N, Pa); files and reports say
+//! their unit in the field name (`sink_mm`, `pressure_kpa`).
+#![warn(missing_docs)]
+
+pub mod body;
+pub mod cli;
+pub mod comfort;
+pub mod contact;
+pub mod cushion;
+pub mod io;
+pub mod materials;
+pub mod occupant;
+pub mod report;
+pub mod search;
+pub mod smooth;
