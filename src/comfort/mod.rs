@@ -1,1 +1,3 @@
-//! Work in progress.
+//! Whole-body vibration comfort (ISO 2631-1, ISO 7096). Work in progress.
+
+pub mod objective;

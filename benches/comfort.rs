@@ -1,0 +1,9 @@
+//! Criterion benchmarks (placeholder until this area's benchmarks land).
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn placeholder(c: &mut Criterion) {
+    c.bench_function("placeholder", |b| b.iter(|| std::hint::black_box(1 + 1)));
+}
+
+criterion_group!(benches, placeholder);
+criterion_main!(benches);
