@@ -1,1 +1,80 @@
-//! Work in progress.
+//! Global dynamics: the apparent mass of the seated body (paper §2.1, Table 1;
+//! MODEL.md §1).
+//!
+//! Per axis (X, Y, Z, independent), with seat acceleration `A(s)` and seat
+//! force `F(s)`, `s = jω`:
+//!
+//! ```text
+//! M(s) = F/A = m2 + Σ_k m_k (K_k + s C_k) / (m_k s² + C_k s + K_k)  [+ (K_g + s C_g)/s²]
+//! ```
+//!
+//! - `m2` [kg] moves rigidly with the seat (lower body);
+//! - the moving masses (m1 on `(K_b, C_b)` and, where Table 1 gives one, m3 on
+//!   `(K_f, C_f)`) hang on the seat in parallel ([`MovingMass`]);
+//! - stationary-footrest rows give `K_f, C_f` but no m3: the legs tie m2 to the
+//!   fixed floor and the last term applies with `(K_g, C_g) = (K_f, C_f)`
+//!   ([`GroundLink`]); a row with `K_f = C_f = 0` has no such term;
+//! - the static mass is `m1 + m2 (+ m3)` [kg].
+//!
+//! The module holds:
+//! - [`params`]: the 25 condition sets of Table 1 ([`ConditionSet`],
+//!   [`ConditionSets`], embedded from `table1.toml`), [`conditions()`];
+//! - [`param_file`]: reading a user parameter file that extends or replaces them;
+//! - [`model`]: [`BodyModel`] and [`apparent_mass()`];
+//! - [`curve`]: frequency grids, modulus/phase curves, peaks and troughs;
+//! - [`fit`]: fitting `K, C` (masses fixed) to measured data, [`fit()`];
+//! - [`data_file`]: reading measured apparent-mass data from CSV.
+
+pub mod curve;
+pub mod data_file;
+pub mod fit;
+pub mod model;
+pub mod param_file;
+pub mod params;
+
+pub use curve::{curve, peaks, troughs, CurvePoint, FrequencyGrid, Peak, Trough};
+pub use fit::{fit, FitPoint, FitResult, FitSpec, FitStatus, MeasuredData};
+pub use model::{apparent_mass, BodyModel, GroundLink, MovingMass};
+pub use params::{conditions, reference_z, Axis, Condition, ConditionSet, ConditionSets};
+
+/// A problem with the global-dynamics inputs (not with a file: those are
+/// [`crate::io::InputError`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BodyError {
+    /// No condition set has this id.
+    #[error("unknown condition '{id}' (known: {known})")]
+    UnknownCondition {
+        /// The requested id.
+        id: String,
+        /// Comma-separated known ids.
+        known: String,
+    },
+    /// The condition exists but Table 1 (or the user file) gives no row for this axis.
+    #[error("condition '{id}' has no {axis} axis (available: {available})")]
+    AxisNotAvailable {
+        /// The requested id.
+        id: String,
+        /// The requested axis.
+        axis: Axis,
+        /// Comma-separated available axes.
+        available: String,
+    },
+    /// A parameter (frequency grid, mass, fit option) is unusable.
+    #[error("{field}: {reason}")]
+    InvalidParameter {
+        /// The parameter.
+        field: String,
+        /// Why it is unusable.
+        reason: String,
+    },
+    /// Measured data cannot be fitted.
+    #[error("unusable data: {reason}")]
+    UnusableData {
+        /// Why.
+        reason: String,
+    },
+}
+
+pub(crate) fn invalid(field: &str, reason: impl Into<String>) -> BodyError {
+    BodyError::InvalidParameter { field: field.to_string(), reason: reason.into() }
+}

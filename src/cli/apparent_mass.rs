@@ -1,10 +1,171 @@
-//! Subcommand (work in progress).
+//! `cushion apparent-mass`: the apparent-mass curve, static mass and peaks of
+//! Table 1 condition sets (global dynamics, paper §2.1), as JSON or CSV, with
+//! an optional SVG plot of several conditions together (paper Fig. 4).
 
-/// Arguments.
+use crate::body::param_file::load_condition_sets;
+use crate::body::{curve, peaks, Axis, ConditionSet, ConditionSets, CurvePoint, FrequencyGrid, Peak};
+use crate::report::svg::{line_chart, Series};
+use anyhow::Context;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// JSON: one object per condition (an array for several).
+    Json,
+    /// CSV: `condition,axis,f_hz,modulus_kg,phase_deg,normalized`, one row per point.
+    Csv,
+}
+
+/// Arguments of `cushion apparent-mass`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Condition id (see --list); repeat to compute and plot several together.
+    #[arg(long = "condition", value_name = "ID", required_unless_present = "list")]
+    pub condition: Vec<String>,
+    /// Vibration axis: x (fore-and-aft), y (side-to-side) or z (vertical).
+    #[arg(long, default_value = "z", value_name = "x|y|z")]
+    pub axis: String,
+    /// Lowest frequency [Hz].
+    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ")]
+    pub f_min: f64,
+    /// Highest frequency [Hz].
+    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ")]
+    pub f_max: f64,
+    /// Frequency step [Hz].
+    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ")]
+    pub f_step: f64,
+    /// Output format (default json).
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    /// Also draw the modulus curves to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// List the condition ids with their axes (text, or JSON with --format json) and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// A parameter file (TOML, the format of the embedded table1.toml) that
+    /// extends the defaults, or replaces them with `replace_defaults = true`.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+}
 
-/// Runs the subcommand.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not implemented yet")
+/// The validated configuration.
+#[derive(Debug)]
+struct Config {
+    sets: Vec<ConditionSet>,
+    grid: FrequencyGrid,
+    format: Format,
+    plot: Option<PathBuf>,
+}
+
+/// One condition's result, in the JSON shape of the issue.
+#[derive(Debug, Serialize)]
+pub struct CurveReport {
+    /// Condition id.
+    pub condition: String,
+    /// Axis, `x`, `y` or `z`.
+    pub axis: Axis,
+    /// m1 + m2 (+ m3) [kg].
+    pub static_mass_kg: f64,
+    /// The curve.
+    pub points: Vec<CurvePoint>,
+    /// Local maxima of |M|.
+    pub peaks: Vec<Peak>,
+}
+
+/// Computes the report of one condition set on `grid`.
+pub fn report(set: &ConditionSet, grid: &FrequencyGrid) -> CurveReport {
+    let model = set.model();
+    CurveReport { condition: set.id.clone(), axis: set.axis, static_mass_kg: model.static_mass_kg(), points: curve(&model, grid), peaks: peaks(&model, grid) }
+}
+
+/// Writes `text` to stdout; a closed pipe (`| head`) ends the output quietly.
+pub(crate) fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(anyhow::anyhow!("cannot write to stdout: {e}")),
+        _ => Ok(()),
+    }
+}
+
+fn list(sets: &ConditionSets, json: bool) -> anyhow::Result<()> {
+    use std::fmt::Write as _;
+    if json {
+        let rows: Vec<_> = sets.iter().collect();
+        return emit(&format!("{}\n", serde_json::to_string_pretty(&rows)?));
+    }
+    let mut o = String::new();
+    let _ = writeln!(o, "{:<24} {:<18} {:<20} axes", "id", "condition", "setting");
+    for id in sets.ids() {
+        let axes = sets.axes(id);
+        let first = sets.iter().find(|s| s.id == id).expect("id from the same collection");
+        let names: Vec<&str> = axes.iter().map(|a| a.name()).collect();
+        let flagged: Vec<&str> = sets.iter().filter(|s| s.id == id && s.flag.is_some()).map(|s| s.axis.name()).collect();
+        let flag = if flagged.is_empty() { String::new() } else { format!("   (flagged: {})", flagged.join(", ")) };
+        let _ = writeln!(o, "{:<24} {:<18} {:<20} {}{}", id, first.condition.name(), first.setting, names.join(","), flag);
+    }
+    emit(&o)
+}
+
+/// Runs `cushion apparent-mass`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let sets = load_condition_sets(args.params.as_deref())?;
+    if args.list {
+        return list(&sets, args.format == Some(Format::Json));
+    }
+    let axis: Axis = args.axis.parse()?;
+    let grid = FrequencyGrid::new(args.f_min, args.f_max, args.f_step)?;
+    let mut chosen = Vec::with_capacity(args.condition.len());
+    for id in &args.condition {
+        chosen.push(sets.get(id, axis)?.clone());
+    }
+    let cfg = Config { sets: chosen, grid, format: args.format.unwrap_or(Format::Json), plot: args.plot };
+
+    for s in &cfg.sets {
+        if let Some(flag) = &s.flag {
+            eprintln!("warning: {} ({}): {flag}", s.id, s.axis);
+        }
+    }
+    let reports: Vec<CurveReport> = cfg.sets.iter().map(|s| report(s, &cfg.grid)).collect();
+    match cfg.format {
+        Format::Json => {
+            let text = if reports.len() == 1 { serde_json::to_string_pretty(&reports[0])? } else { serde_json::to_string_pretty(&reports)? };
+            emit(&format!("{text}\n"))?;
+        }
+        Format::Csv => {
+            let mut w = csv::Writer::from_writer(Vec::new());
+            w.write_record(["condition", "axis", "f_hz", "modulus_kg", "phase_deg", "normalized"])?;
+            for r in &reports {
+                for p in &r.points {
+                    w.write_record([
+                        r.condition.clone(),
+                        r.axis.to_string(),
+                        format!("{}", p.f_hz),
+                        format!("{}", p.modulus_kg),
+                        format!("{}", p.phase_deg),
+                        format!("{}", p.modulus_kg / r.static_mass_kg),
+                    ])?;
+                }
+            }
+            let bytes = w.into_inner().context("cannot format CSV")?;
+            emit(&String::from_utf8(bytes).context("CSV is UTF-8")?)?;
+        }
+    }
+    if let Some(path) = &cfg.plot {
+        let series: Vec<Series> = reports
+            .iter()
+            .map(|r| Series { label: format!("{} ({})", r.condition, r.axis), points: r.points.iter().map(|p| (p.f_hz, p.modulus_kg)).collect(), markers: false })
+            .collect();
+        let axes: Vec<String> = {
+            let mut a: Vec<String> = reports.iter().map(|r| r.axis.name().to_uppercase()).collect();
+            a.dedup();
+            a
+        };
+        line_chart(path, &format!("Apparent mass, {} axis", axes.join("/")), "frequency [Hz]", "|M| [kg]", &series)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
 }

@@ -1,10 +1,185 @@
-//! Subcommand (work in progress).
+//! `cushion comfort DESIGN [--spectrum EM1..EM9|FILE] [--time-history FILE]
+//! [--method linear|nonlinear] [--duration S] [--seed N] [--json FILE] [--plot DIR]
+//! [--occupant FILE] [--materials DIR]`: the whole-body vibration comfort of
+//! a design (SEAT, weighted r.m.s., VDV, crest factor, transmissibility peak).
+//!
+//! DESIGN is a design file or a reference design name. The seat-surface
+//! acceleration is that of the pelvis `M_Is2`. See `comfort::assess` for the
+//! four routes (linear/nonlinear × PSD/record).
 
-/// Arguments.
+#[path = "comfort_files.rs"]
+pub mod files;
+#[path = "comfort_plots.rs"]
+pub mod plots;
+
+use super::common::{design, library, occupant, write_file};
+use crate::comfort::assess::{assess, ComfortAssessment, ComfortInput, ComfortOptions, Method};
+use crate::comfort::spectra::{InputSpectrum, Iso7096Class};
+use crate::comfort::weighting::Weighting;
+use crate::contact::statics::solve_static;
+use crate::contact::ContactSystem;
+use anyhow::Context;
+use std::path::{Path, PathBuf};
+
+/// Response method on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Linearised about static equilibrium (frequency domain for PSD inputs).
+    Linear,
+    /// Nonlinear time integration driven by a record.
+    Nonlinear,
+}
+
+/// Arguments of `cushion comfort` (raw).
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Design file (TOML) or reference design name (stiff, shaped-3mat, …).
+    pub design: String,
+    /// Input spectrum: an ISO 7096 class EM1 … EM9, or a PSD CSV file (f_hz, psd_m2s4_per_hz).
+    #[arg(long, value_name = "EM1..EM9|FILE", conflicts_with = "time_history")]
+    pub spectrum: Option<String>,
+    /// Measured floor acceleration CSV file (t_s, accel_ms2), uniformly sampled.
+    #[arg(long, value_name = "FILE")]
+    pub time_history: Option<PathBuf>,
+    /// Response method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Linear)]
+    pub method: MethodArg,
+    /// Length of the record synthesised from a PSD [s].
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    pub duration: f64,
+    /// Seed of the synthesised record.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Sample rate of the synthesised record [Hz] (must exceed 200 Hz).
+    #[arg(long, value_name = "HZ", default_value_t = crate::comfort::synth::DEFAULT_SAMPLE_RATE_HZ)]
+    pub sample_rate: f64,
+    /// Start of the time-domain analysis window [s].
+    #[arg(long, value_name = "S", default_value_t = 2.0)]
+    pub settle: f64,
+    /// Frequency weighting (Wk for the vertical seat axis).
+    #[arg(long, default_value = "Wk")]
+    pub weighting: String,
+    /// Write the JSON report to this file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Write transmissibility.svg and psd.svg into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Write the floor record used (synthesised or read) as CSV (t_s, accel_ms2).
+    #[arg(long, value_name = "FILE")]
+    pub write_record: Option<PathBuf>,
+    /// Occupant file (TOML) instead of the embedded reference.
+    #[arg(long, value_name = "FILE")]
+    pub occupant: Option<PathBuf>,
+    /// Directory of material files instead of the embedded library.
+    #[arg(long, value_name = "DIR")]
+    pub materials: Option<PathBuf>,
+}
 
-/// Runs the subcommand.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not implemented yet")
+/// The validated configuration.
+#[derive(Debug)]
+pub struct Config {
+    /// Input.
+    pub input: ComfortInput,
+    /// Input label for the report.
+    pub label: String,
+    /// Options.
+    pub options: ComfortOptions,
+}
+
+/// Validates the raw arguments (reads the input file if any).
+pub fn configure(args: &Args) -> anyhow::Result<Config> {
+    let method = match args.method {
+        MethodArg::Linear => Method::Linear,
+        MethodArg::Nonlinear => Method::Nonlinear,
+    };
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        anyhow::bail!("--duration: {} s must be positive and finite", args.duration);
+    }
+    if !(args.sample_rate.is_finite() && args.sample_rate > 2.0 * crate::comfort::weighting::F2_HZ) {
+        anyhow::bail!("--sample-rate: {} Hz must exceed 200 Hz (twice the weighting's band limit f2)", args.sample_rate);
+    }
+    if !(args.settle.is_finite() && args.settle >= 0.0 && args.settle < args.duration) {
+        anyhow::bail!("--settle: {} s must be ≥ 0 and shorter than --duration ({} s)", args.settle, args.duration);
+    }
+    let options = ComfortOptions {
+        method,
+        weighting: Weighting::parse(&args.weighting).context("--weighting")?,
+        duration_s: args.duration,
+        seed: args.seed,
+        dt_s: 1.0 / args.sample_rate,
+        settle_s: args.settle,
+        ..Default::default()
+    };
+    let (input, label) = match (&args.spectrum, &args.time_history) {
+        (Some(s), None) => match Iso7096Class::parse(s) {
+            Ok(c) => (ComfortInput::Spectrum(InputSpectrum::Class(c)), c.name().to_string()),
+            Err(_) if Path::new(s).is_file() => {
+                (ComfortInput::Spectrum(InputSpectrum::Table(files::load_psd(Path::new(s))?)), s.clone())
+            }
+            Err(_) => anyhow::bail!("--spectrum: '{s}' is neither an ISO 7096 class (EM1 … EM9) nor a readable PSD file"),
+        },
+        (None, Some(p)) => (ComfortInput::Record(files::load_time_history(p)?), p.display().to_string()),
+        (None, None) => anyhow::bail!("give the input: --spectrum EM1..EM9|FILE or --time-history FILE"),
+        (Some(_), Some(_)) => anyhow::bail!("give either --spectrum or --time-history, not both"),
+    };
+    Ok(Config { input, label, options })
+}
+
+fn summary(design: &str, a: &ComfortAssessment) -> String {
+    let opt = |v: Option<f64>, unit: &str| v.map(|v| format!("{v:.4} {unit}")).unwrap_or_else(|| "–".into());
+    let mut s = format!(
+        "comfort of {design}: input {} ({} method, {} domain, {})\n",
+        a.spectrum, a.method, a.domain, a.weighting
+    );
+    s += &format!("  input r.m.s.            {:.4} m/s²\n", a.input_rms_ms2);
+    s += &format!("  input weighted r.m.s.   {:.4} m/s²\n", a.input_weighted_rms_ms2);
+    s += &format!("  seat weighted r.m.s.    {:.4} m/s²\n", a.seat_weighted_rms_ms2);
+    s += &format!("  SEAT                    {:.2} %\n", a.seat_percent);
+    if let (Some(f), Some(t)) = (a.seat_percent_frequency_domain, a.seat_percent_time_domain) {
+        s += &format!("  SEAT freq. / time dom.  {f:.2} % / {t:.2} %\n");
+    }
+    s += &format!("  VDV (seat)              {}\n", opt(a.vdv_ms175, "m/s^1.75"));
+    s += &format!("  crest factor (seat)     {}\n", opt(a.crest_factor, ""));
+    s += &format!("  transmissibility peak   {:.4} at {:.2} Hz\n", a.transmissibility_peak, a.transmissibility_peak_hz);
+    if a.tissue_bottoming_out == Some(true) {
+        s += "  warning: tissue bottoming out during the run (compression ratio ≥ 0.95)\n";
+    }
+    s
+}
+
+/// Runs `cushion comfort`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let cfg = configure(&args)?;
+    let lib = library(args.materials.as_ref())?;
+    let occ = occupant(args.occupant.as_ref())?;
+    let d = design(&args.design, &lib)?;
+    let sys = ContactSystem::new(&occ, &d, &lib).with_context(|| format!("design {}", d.name))?;
+    let st = solve_static(&sys).with_context(|| format!("design {}: static equilibrium", d.name))?;
+    if let Some(p) = &args.write_record {
+        let rec = match &cfg.input {
+            ComfortInput::Record(r) => r.clone(),
+            ComfortInput::Spectrum(s) => crate::comfort::synth::synthesize(
+                s,
+                cfg.options.duration_s,
+                cfg.options.dt_s,
+                crate::comfort::BAND_HZ,
+                cfg.options.seed,
+            )?,
+        };
+        write_file(p, &files::time_history_csv(&rec))?;
+    }
+    let a = assess(&sys, &st, &cfg.input, &cfg.label, &cfg.options).with_context(|| format!("design {}", d.name))?;
+    super::weighting::emit(&summary(&d.name, &a))?;
+    if let Some(p) = &args.json {
+        let mut v = serde_json::to_value(&a)?;
+        v["design"] = serde_json::Value::String(d.name.clone());
+        write_file(p, &serde_json::to_string_pretty(&v)?)?;
+    }
+    if let Some(dir) = &args.plot {
+        for f in plots::comfort_plots(dir, &a)? {
+            eprintln!("wrote {}", f.display());
+        }
+    }
+    Ok(())
 }

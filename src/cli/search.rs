@@ -1,10 +1,264 @@
-//! Subcommand (work in progress).
+//! `cushion search [SPEC.toml] [--materials DIR] [--top K] [--seed N]
+//! [--threads N] [--out DIR] [--resume DIR]`: the design search.
+//!
+//! Raw flags → a validated spec (file, field and reason in every error) →
+//! [`crate::search::run_search`] on a rayon pool of `--threads` threads,
+//! with an indicatif progress bar, Ctrl-C handling and atomic checkpoints in
+//! the out directory; then the exports, plots and a terminal summary.
 
-/// Arguments.
+use crate::cli::common;
+use crate::search::checkpoint::{self, CHECKPOINT_FILE};
+use crate::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
+use crate::search::spec::{parse_spec, SearchSpec, DEFAULT_SPEC_TOML};
+use crate::search::{run_search, Control, SearchObserver};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// Arguments of `cushion search`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Search spec (TOML); default: the embedded designs/search-default.toml.
+    pub spec: Option<PathBuf>,
+    /// Material library directory (overrides the spec's materials_dir).
+    #[arg(long)]
+    pub materials: Option<PathBuf>,
+    /// Top designs written as design files, drawn and swept nonlinearly (overrides top_k).
+    #[arg(long)]
+    pub top: Option<usize>,
+    /// Seed of the random streams (overrides seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output directory (default out/search).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Resume the interrupted search whose out directory is DIR.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "materials", "top", "seed", "out"])]
+    pub resume: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
 
-/// Runs the subcommand.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not implemented yet")
+/// The validated configuration.
+struct Config {
+    spec: SearchSpec,
+    out: PathBuf,
+    resume: Option<SearchState>,
+    threads: Option<usize>,
+    quiet: bool,
+}
+
+fn configure(a: Args) -> anyhow::Result<Config> {
+    if let Some(dir) = &a.resume {
+        let st = checkpoint::load(&dir.join(CHECKPOINT_FILE))?;
+        return Ok(Config { spec: st.spec.clone(), out: dir.clone(), resume: Some(st), threads: a.threads, quiet: a.quiet });
+    }
+    let (text, file) = match &a.spec {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?,
+            p.display().to_string(),
+        ),
+        None => (DEFAULT_SPEC_TOML.to_string(), "designs/search-default.toml (embedded)".to_string()),
+    };
+    let mut spec = parse_spec(&text, &file)?;
+    if let Some(m) = &a.materials {
+        spec.materials_dir = Some(m.display().to_string());
+    }
+    if let Some(k) = a.top {
+        if k == 0 {
+            anyhow::bail!("--top: must be at least 1");
+        }
+        spec.top_k = k;
+        spec.ranking_size = spec.ranking_size.max(k);
+    }
+    if let Some(s) = a.seed {
+        spec.seed = s;
+    }
+    if a.threads == Some(0) {
+        anyhow::bail!("--threads: must be at least 1");
+    }
+    let lib = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
+    spec.validate(&file, &lib)?;
+    Ok(Config { spec, out: a.out.unwrap_or_else(|| PathBuf::from("out/search")), resume: None, threads: a.threads, quiet: a.quiet })
+}
+
+struct CliObserver {
+    bar: Option<ProgressBar>,
+    stage_clock: Option<(Stage, std::time::Instant)>,
+    quiet: bool,
+    stop: Arc<AtomicBool>,
+    path: PathBuf,
+}
+
+impl SearchObserver for CliObserver {
+    fn stage_started(&mut self, stage: Stage, total: u64) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+        }
+        if let Some((s, t)) = self.stage_clock.take() {
+            self.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
+        }
+        self.stage_clock = Some((stage, std::time::Instant::now()));
+        let target = if self.quiet { ProgressDrawTarget::hidden() } else { ProgressDrawTarget::stderr() };
+        let b = ProgressBar::with_draw_target(Some(total), target);
+        b.set_style(
+            ProgressStyle::with_template("{prefix:>10} [{bar:32}] {pos}/{len} {per_sec} ETA {eta} {msg}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        b.set_prefix(stage.as_str());
+        self.bar = Some(b);
+    }
+    fn progress(&mut self, p: &Progress) -> Control {
+        if let Some(b) = &self.bar {
+            b.set_position(p.done);
+            b.set_message(format!("{} evaluations", p.evaluations));
+        }
+        if self.stop.load(Ordering::SeqCst) {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+    fn checkpoint(&mut self, state: &SearchState) -> Result<(), String> {
+        checkpoint::save(&self.path, state).map_err(|e| e.to_string())
+    }
+    fn note(&mut self, text: &str) {
+        match &self.bar {
+            Some(b) if !self.quiet => b.println(text),
+            _ if !self.quiet => eprintln!("{text}"),
+            _ => {}
+        }
+    }
+}
+
+/// Runs `cushion search`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let cfg = configure(args)?;
+    let lib = common::library(cfg.spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
+    let occ = common::occupant(cfg.spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(t) = cfg.threads {
+            b = b.num_threads(t);
+        }
+        b.build().context("cannot start the worker threads")?
+    };
+    std::fs::create_dir_all(&cfg.out).with_context(|| format!("{}: cannot create directory", cfg.out.display()))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let s = stop.clone();
+        let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
+    }
+    let started = std::time::Instant::now();
+    let (outcome, setup) = pool.install(|| -> anyhow::Result<_> {
+        let setup = SearchSetup::new(cfg.spec.clone(), lib.clone(), occ.clone())?;
+        let mut state = cfg.resume.clone().unwrap_or_else(|| setup.initial_state());
+        if !cfg.quiet {
+            eprintln!(
+                "search '{}': {} families ({} enumerated: {} designs; {} annealed), {} designs pruned by height, seed {}, {} threads{}",
+                setup.spec.name,
+                setup.families.len(),
+                setup.enumerated.len(),
+                setup.enumerable_designs(),
+                setup.stochastic_only.len(),
+                setup.pruned_by_height,
+                setup.spec.seed,
+                rayon::current_num_threads(),
+                if cfg.resume.is_some() { format!(", resuming at stage {}", state.stage.as_str()) } else { String::new() }
+            );
+        }
+        let mut obs = CliObserver { bar: None, stage_clock: None, quiet: cfg.quiet, stop: stop.clone(), path: cfg.out.join(CHECKPOINT_FILE) };
+        let out = run_search(&setup, &mut state, &mut obs)?;
+        if let Some(b) = obs.bar.take() {
+            b.finish_and_clear();
+        }
+        if let Some((s, t)) = obs.stage_clock.take() {
+            obs.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
+        }
+        Ok((out, setup))
+    })?;
+    match outcome {
+        RunOutcome::Interrupted => {
+            anyhow::bail!(
+                "interrupted; the work done is checkpointed in {}. Continue with: cushion search --resume {}",
+                cfg.out.join(CHECKPOINT_FILE).display(),
+                cfg.out.display()
+            )
+        }
+        RunOutcome::Finished(result) => {
+            let k = setup.spec.top_k;
+            let mut files = crate::search::export::write_search_exports(&cfg.out, &result, &occ, &lib, k)?;
+            files.extend(crate::search::plots::write_search_plots(&cfg.out, &result, &occ, &lib, k)?);
+            print_summary(&result, &setup, &cfg.out, started.elapsed().as_secs_f64());
+            Ok(())
+        }
+    }
+}
+
+fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64) {
+    let s = &r.summary;
+    let lib = &setup.evaluator.library;
+    println!("search '{}' finished in {seconds:.1} s", r.name);
+    println!(
+        "  screened {} designs by enumeration ({} families) and {} by annealing ({} chains); {} re-solved exactly, {} linearised, {} swept nonlinearly",
+        s.screened, s.families_enumerated, s.anneal_evaluations, s.anneal_chains, s.exact_evaluations, s.linear_evaluations, s.nonlinear_attempted
+    );
+    let mut v: Vec<String> = s.screen_violations.iter().map(|(k, n)| format!("{k}: {n}")).collect();
+    if s.pruned_by_height > 0 {
+        v.push(format!("height_above_limit (pruned by family): {}", s.pruned_by_height));
+    }
+    println!(
+        "  constraint violations (screen fidelity, {} infeasible designs): {}",
+        s.screen_infeasible,
+        if v.is_empty() { "none".into() } else { v.join(", ") }
+    );
+    if s.nonlinear_failed > 0 {
+        println!("  nonlinear sweep failed for {} of {} top designs: linear fidelity kept (see notes in ranking.json)", s.nonlinear_failed, s.nonlinear_attempted);
+    }
+    let names = lib.names();
+    if let Some(best) = r.ranking.first() {
+        let e = &best.evaluation;
+        let o = &e.objectives;
+        println!("best design: {} (found by {:?}), score {:.4} at {} fidelity", best.family, e.origin, e.score, e.fidelity.as_str());
+        println!(
+            "  static PMR {:.3}, CV {:.3}, sink {:.1} mm, resonance {}, peak dynamic force {}",
+            o.static_pmr,
+            o.static_cv,
+            o.sink_mm,
+            o.resonance_hz.map_or("-".into(), |f| format!("{f:.2} Hz")),
+            o.peak_force_n_per_ms2.map_or("-".into(), |p| format!("{p:.2} N per m/s²"))
+        );
+        let up: Vec<&str> = e.candidate.upper_materials.iter().map(|&m| names[m as usize].as_str()).collect();
+        println!("  upper layer, columns 1..{}: {}", up.len(), up.join(" "));
+        if let Some(sh) = r.references.iter().find(|(n, _)| n == "shaped-3mat") {
+            println!(
+                "  vs the paper's best (shaped-3mat): PMR {:.3} vs {:.3}, score {:.4} vs {:.4}",
+                o.static_pmr, sh.1.objectives.static_pmr, e.score, sh.1.score
+            );
+        }
+        println!(
+            "  stiff seat: resonance {:.2} Hz, peak {:.2} N per m/s², PMR {:.2}",
+            s.stiff.resonance_hz, s.stiff.peak_force_n_per_ms2, s.stiff.static_pmr
+        );
+    } else {
+        println!("no feasible design found: every candidate violated a constraint");
+    }
+    for rec in &r.smooth {
+        match (&rec.error, rec.stop) {
+            (Some(e), _) => println!("  QP stage failed: {e}"),
+            (None, Some(stop)) => println!(
+                "  QP stage: PMR {:.3} → {:.3}, CV {:.3} → {:.3}, {} of {} steps accepted ({stop:?})",
+                rec.pmr_before, rec.pmr_after, rec.cv_before, rec.cv_after, rec.accepted_steps, rec.iterations
+            ),
+            _ => {}
+        }
+    }
+    println!("wrote {}/ranking.json, ranking.csv, pareto.json, designs/, plots/, {CHECKPOINT_FILE}", out.display());
 }

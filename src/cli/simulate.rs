@@ -1,10 +1,413 @@
-//! Subcommand (work in progress).
+//! `cushion simulate DESIGN... [--occupant FILE] [--materials DIR] [--static]
+//! [--linear] [--nonlinear] [--amplitude A] [--f-min F --f-max F --f-step F]
+//! [--densification E] [--json FILE] [--csv FILE] [--plot DIR]`
+//!
+//! Runs the contact model (MODEL.md §2.3–2.4) for one or several designs
+//! (files or reference design names): the static equilibrium, the
+//! linearised frequency response and the nonlinear harmonic sweep. With no
+//! mode flag it runs static + linear. The raw [`Args`] are validated into a
+//! [`Config`] first; then every design is solved and reported.
 
-/// Arguments.
+use super::common::{design, library, occupant, write_file};
+use crate::contact::linear::frequency_grid;
+use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
+use crate::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
+use crate::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, StaticSolution};
+use crate::cushion::Design;
+use crate::occupant::Occupant;
+use crate::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
+use crate::report::contact_plots::{force_distribution, frequency_map, layout_drawing};
+use crate::report::svg::{line_chart, Series};
+use anyhow::Context;
+use std::path::{Path, PathBuf};
+
+/// Most frequencies a sweep may have (guards against a mistyped step).
+pub const MAX_FREQUENCIES: usize = 100_000;
+
+/// Raw arguments of `cushion simulate`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Design files (`designs/*.toml`) or reference design names (`stiff`, `shaped-3mat`, …).
+    /// Several designs share the plots (e.g. `stiff flat-3mat shaped-3mat`).
+    #[arg(required = true, value_name = "DESIGN")]
+    pub designs: Vec<String>,
+    /// Occupant file (default: the embedded reference occupant of MODEL.md §2.1).
+    #[arg(long, value_name = "FILE")]
+    pub occupant: Option<PathBuf>,
+    /// Directory of material files (default: the embedded library).
+    #[arg(long, value_name = "DIR")]
+    pub materials: Option<PathBuf>,
+    /// Report the static equilibrium.
+    #[arg(long = "static")]
+    pub static_mode: bool,
+    /// Report the linearised frequency response.
+    #[arg(long)]
+    pub linear: bool,
+    /// Run and report the nonlinear harmonic sweep.
+    #[arg(long)]
+    pub nonlinear: bool,
+    /// Seat acceleration amplitude `a` of the nonlinear sweep [m/s²].
+    #[arg(long, default_value_t = 1.0, value_name = "M/S2")]
+    pub amplitude: f64,
+    /// Lowest sweep frequency [Hz].
+    #[arg(long, default_value_t = 0.25, value_name = "HZ")]
+    pub f_min: f64,
+    /// Highest sweep frequency [Hz].
+    #[arg(long, default_value_t = 20.0, value_name = "HZ")]
+    pub f_max: f64,
+    /// Sweep frequency step [Hz].
+    #[arg(long, default_value_t = 0.25, value_name = "HZ")]
+    pub f_step: f64,
+    /// Foam strain above which a column is flagged as densified.
+    #[arg(long, default_value_t = DEFAULT_DENSIFICATION_STRAIN, value_name = "STRAIN")]
+    pub densification: f64,
+    /// Write the JSON report here (`-` for stdout; the summary then goes to stderr).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Write the per-column CSV table here.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write SVG plots into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+}
 
-/// Runs the subcommand.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not implemented yet")
+/// Which solutions to report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Modes {
+    /// Static equilibrium.
+    pub static_eq: bool,
+    /// Linearised response.
+    pub linear: bool,
+    /// Nonlinear sweep.
+    pub nonlinear: bool,
+}
+
+/// The validated configuration of a run (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Modes to report (static + linear when none was asked).
+    pub modes: Modes,
+    /// Seat acceleration amplitude [m/s²].
+    pub amplitude_ms2: f64,
+    /// Sweep start [Hz].
+    pub f_min_hz: f64,
+    /// Sweep end [Hz].
+    pub f_max_hz: f64,
+    /// Sweep step [Hz].
+    pub f_step_hz: f64,
+    /// Densification strain limit for the flags.
+    pub densification_strain: f64,
+}
+
+impl Config {
+    /// Validates the raw arguments: positive finite amplitude and step,
+    /// `0 < f_min ≤ f_max`, at most [`MAX_FREQUENCIES`] frequencies and a
+    /// densification limit in (0, 1).
+    pub fn from_args(a: &Args) -> anyhow::Result<Config> {
+        let pos = |name: &str, v: f64| -> anyhow::Result<f64> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                anyhow::bail!("--{name}: {v} must be a positive finite number")
+            }
+        };
+        let amplitude_ms2 = pos("amplitude", a.amplitude)?;
+        let f_min_hz = pos("f-min", a.f_min)?;
+        let f_max_hz = pos("f-max", a.f_max)?;
+        let f_step_hz = pos("f-step", a.f_step)?;
+        if f_max_hz < f_min_hz {
+            anyhow::bail!("--f-max: {f_max_hz} Hz is below --f-min {f_min_hz} Hz");
+        }
+        if (f_max_hz - f_min_hz) / f_step_hz > MAX_FREQUENCIES as f64 {
+            anyhow::bail!("--f-step: {f_step_hz} Hz gives more than {MAX_FREQUENCIES} frequencies");
+        }
+        if !(a.densification > 0.0 && a.densification < 1.0) {
+            anyhow::bail!("--densification: {} must lie strictly between 0 and 1", a.densification);
+        }
+        let any = a.static_mode || a.linear || a.nonlinear;
+        let modes = if any {
+            Modes { static_eq: a.static_mode, linear: a.linear, nonlinear: a.nonlinear }
+        } else {
+            Modes { static_eq: true, linear: true, nonlinear: false }
+        };
+        Ok(Config { modes, amplitude_ms2, f_min_hz, f_max_hz, f_step_hz, densification_strain: a.densification })
+    }
+}
+
+/// Everything computed for one design.
+#[derive(Debug, Clone)]
+pub struct DesignRun {
+    /// The design.
+    pub design: Design,
+    /// Its assembled contact system.
+    pub system: ContactSystem,
+    /// Static solution (always computed: the other modes start from it).
+    pub statics: StaticSolution,
+    /// Static report.
+    pub report: StaticReport,
+    /// Linearised sweep, when asked for.
+    pub linear: Option<LinearSweep>,
+    /// Nonlinear sweep, when asked for.
+    pub nonlinear: Option<NonlinearSweep>,
+}
+
+/// Solves one design under `cfg`; `source` names it in errors.
+pub fn run_design(occ: &Occupant, d: Design, lib: &crate::materials::MaterialLibrary, cfg: &Config, source: &str) -> anyhow::Result<DesignRun> {
+    let system = ContactSystem::new(occ, &d, lib).with_context(|| format!("{source}: design '{}'", d.name))?;
+    let statics = solve_static(&system).with_context(|| format!("{source}: design '{}'", d.name))?;
+    let report = statics.report(&system, cfg.densification_strain);
+    let linear = cfg
+        .modes
+        .linear
+        .then(|| LinearModel::new(&system, &statics).sweep(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz));
+    let nonlinear = if cfg.modes.nonlinear {
+        let freqs = frequency_grid(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz);
+        eprintln!("{}: nonlinear sweep over {} frequencies at a = {} m/s²…", d.name, freqs.len(), cfg.amplitude_ms2);
+        let opts = HarmonicOptions { amplitude_ms2: cfg.amplitude_ms2, ..HarmonicOptions::default() };
+        Some(
+            nonlinear_sweep(&system, &statics, &freqs, &opts)
+                .with_context(|| format!("{source}: design '{}': nonlinear sweep", d.name))?,
+        )
+    } else {
+        None
+    };
+    Ok(DesignRun { design: d, system, statics, report, linear, nonlinear })
+}
+
+impl DesignRun {
+    /// The JSON report of this run (only the sections `modes` asks for).
+    pub fn to_json(&self, modes: Modes) -> SimulationJson {
+        SimulationJson {
+            design: self.design.name.clone(),
+            static_: modes.static_eq.then(|| (&self.report).into()),
+            linear: self.linear.as_ref().map(|l| l.into()),
+            nonlinear: self.nonlinear.as_ref().map(|n| n.into()),
+        }
+    }
+
+    /// A few lines for the terminal.
+    pub fn summary(&self, modes: Modes) -> String {
+        let r = &self.report;
+        let mut s = format!("{}", self.design.name);
+        if !self.design.description.is_empty() {
+            s.push_str(&format!(" — {}", self.design.description));
+        }
+        s.push('\n');
+        if modes.static_eq {
+            let strain = |v: Option<f64>| v.map(|e| format!("{e:.3}")).unwrap_or_else(|| "-".into());
+            s.push_str(&format!(
+                "  static: sink {:.2} mm, peak {:.2} N ({:.1} kPa, {:.0} mmHg), PMR {:.3}, CV {:.3}, {} columns in contact, max strain upper {} lower {}\n",
+                r.sink_mm,
+                r.peak_n,
+                r.peak_n / self.system.area_m2 / 1e3,
+                r.peak_n / self.system.area_m2 / crate::contact::statics::PA_PER_MMHG,
+                r.pmr,
+                r.cv,
+                r.contact_columns,
+                strain(r.max_strain_upper),
+                strain(r.max_strain_lower)
+            ));
+            let f: Vec<String> = r.column_forces_n.iter().map(|f| format!("{f:.2}")).collect();
+            s.push_str(&format!("  column forces [N]: {}\n", f.join(" ")));
+            let flags = r.flags.labels();
+            s.push_str(&format!("  flags: {}\n", if flags.is_empty() { "none".to_string() } else { flags.join(", ") }));
+        }
+        if let Some(l) = &self.linear {
+            s.push_str(&format!(
+                "  linear: contact resonance {:.2} Hz, peak column amplitude {:.2} N per m/s²\n",
+                l.resonance_hz, l.peak_amplitude_n_per_ms2
+            ));
+        }
+        if let Some(n) = &self.nonlinear {
+            let unsteady = n.points.iter().filter(|p| !p.steady).count();
+            let bottom = n.points.iter().filter(|p| p.tissue_bottoming_out).count();
+            s.push_str(&format!(
+                "  nonlinear: resonance {:.2} Hz, peak first-harmonic force {:.2} N ({} of {} frequencies not steady, tissue bottoming out at {})\n",
+                n.resonance_hz,
+                n.peak_first_harmonic_n,
+                unsteady,
+                n.points.len(),
+                bottom
+            ));
+        }
+        s
+    }
+}
+
+/// A file-name-safe form of a design name.
+fn file_stem(name: &str) -> String {
+    let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+    if s.is_empty() {
+        "design".into()
+    } else {
+        s
+    }
+}
+
+/// Writes the plots of `runs` into `dir`; returns the files written.
+pub fn write_plots(dir: &Path, occ: &Occupant, runs: &[DesignRun]) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    let mut out = Vec::new();
+    let mut stems: Vec<String> = Vec::new();
+    for run in runs {
+        let mut stem = file_stem(&run.design.name);
+        let mut k = 2;
+        while stems.contains(&stem) {
+            stem = format!("{}-{k}", file_stem(&run.design.name));
+            k += 1;
+        }
+        stems.push(stem.clone());
+        let name = &run.design.name;
+        let p = dir.join(format!("{stem}-layout.svg"));
+        layout_drawing(&p, &format!("{name}: cross-section and static contact forces"), occ, &run.design, Some(&run.report.column_forces_n))?;
+        out.push(p);
+        if let Some(l) = &run.linear {
+            let p = dir.join(format!("{stem}-linear-map.svg"));
+            frequency_map(
+                &p,
+                &format!("{name}: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)", l.resonance_hz),
+                occ,
+                &l.frequencies_hz,
+                &l.column_amplitude_n_per_ms2,
+                "|F̂ᵢ| [N per m/s²]",
+            )?;
+            out.push(p);
+        }
+        if let Some(n) = &run.nonlinear {
+            let p = dir.join(format!("{stem}-nonlinear-map.svg"));
+            frequency_map(
+                &p,
+                &format!("{name}: nonlinear max contact force (resonance {:.2} Hz)", n.resonance_hz),
+                occ,
+                &n.frequencies_hz,
+                &n.column_max_n,
+                "max force [N]",
+            )?;
+            out.push(p);
+        }
+    }
+    let p = dir.join("force-distribution.svg");
+    let series: Vec<(String, Vec<f64>)> = runs.iter().map(|r| (r.design.name.clone(), r.report.column_forces_n.clone())).collect();
+    force_distribution(&p, "Static contact force distribution (cf. paper Fig. 5)", occ, &series)?;
+    out.push(p);
+    let lin: Vec<Series> = runs
+        .iter()
+        .filter_map(|r| {
+            r.linear.as_ref().map(|l| Series {
+                label: format!("{} ({:.2} Hz)", r.design.name, l.resonance_hz),
+                points: l
+                    .frequencies_hz
+                    .iter()
+                    .zip(&l.column_amplitude_n_per_ms2)
+                    .map(|(&f, row)| (f, row.iter().cloned().fold(0.0, f64::max)))
+                    .collect(),
+                markers: false,
+            })
+        })
+        .collect();
+    if !lin.is_empty() {
+        let p = dir.join("linear-peak.svg");
+        line_chart(&p, "Largest linearised column force per unit seat acceleration", "frequency [Hz]", "max over columns |F̂ᵢ| [N per m/s²]", &lin)?;
+        out.push(p);
+    }
+    let nl: Vec<Series> = runs
+        .iter()
+        .filter_map(|r| {
+            r.nonlinear.as_ref().map(|n| Series {
+                label: format!("{} ({:.2} Hz)", r.design.name, n.resonance_hz),
+                points: n
+                    .frequencies_hz
+                    .iter()
+                    .zip(&n.column_first_harmonic_n)
+                    .map(|(&f, row)| (f, row.iter().cloned().fold(0.0, f64::max)))
+                    .collect(),
+                markers: false,
+            })
+        })
+        .collect();
+    if !nl.is_empty() {
+        let p = dir.join("nonlinear-peak.svg");
+        line_chart(&p, "Largest nonlinear first-harmonic column force", "frequency [Hz]", "max over columns first harmonic [N]", &nl)?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// Runs `cushion simulate`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let cfg = Config::from_args(&args)?;
+    let lib = library(args.materials.as_ref())?;
+    let occ = occupant(args.occupant.as_ref())?;
+    let mut runs = Vec::with_capacity(args.designs.len());
+    for arg in &args.designs {
+        let d = design(arg, &lib)?;
+        runs.push(run_design(&occ, d, &lib, &cfg, arg)?);
+    }
+    let json_to_stdout = args.json.as_deref() == Some(Path::new("-"));
+    let summary: String = runs.iter().map(|r| r.summary(cfg.modes)).collect();
+    if json_to_stdout {
+        eprint!("{summary}");
+    } else {
+        print!("{summary}");
+    }
+    if let Some(p) = &args.json {
+        let reports: Vec<SimulationJson> = runs.iter().map(|r| r.to_json(cfg.modes)).collect();
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(&reports[0])?
+        } else {
+            serde_json::to_string_pretty(&reports)?
+        };
+        if json_to_stdout {
+            println!("{text}");
+        } else {
+            write_file(p, &(text + "\n"))?;
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    if let Some(p) = &args.csv {
+        let rows: Vec<_> = runs
+            .iter()
+            .flat_map(|r| column_rows(&occ, &r.system, &r.statics, &r.report, r.linear.as_ref(), r.nonlinear.as_ref()))
+            .collect();
+        write_file(p, &rows_to_csv(&rows).with_context(|| format!("{}: cannot format CSV", p.display()))?)?;
+        eprintln!("wrote {}", p.display());
+    }
+    if let Some(dir) = &args.plot {
+        let files = write_plots(dir, &occ, &runs)?;
+        eprintln!("wrote {} plots into {}", files.len(), dir.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct T {
+        #[command(flatten)]
+        a: Args,
+    }
+
+    fn cfg(argv: &[&str]) -> anyhow::Result<Config> {
+        let mut v = vec!["t"];
+        v.extend_from_slice(argv);
+        Config::from_args(&T::try_parse_from(v).unwrap().a)
+    }
+
+    #[test]
+    fn default_modes_and_validation() {
+        let c = cfg(&["stiff"]).unwrap();
+        assert_eq!(c.modes, Modes { static_eq: true, linear: true, nonlinear: false });
+        assert_eq!((c.f_min_hz, c.f_max_hz, c.f_step_hz, c.amplitude_ms2), (0.25, 20.0, 0.25, 1.0));
+        let c = cfg(&["stiff", "--nonlinear"]).unwrap();
+        assert_eq!(c.modes, Modes { static_eq: false, linear: false, nonlinear: true });
+        for bad in [&["stiff", "--f-step", "0"][..], &["stiff", "--f-max", "0.1"], &["stiff", "--amplitude", "nan"], &["stiff", "--densification", "1.2"]] {
+            let e = cfg(bad).unwrap_err().to_string();
+            assert!(e.contains("--"), "{e}");
+        }
+        assert_eq!(file_stem("a b/c"), "a_b_c");
+    }
 }

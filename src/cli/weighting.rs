@@ -1,10 +1,103 @@
-//! Subcommand (work in progress).
+//! `cushion weighting Wk|Wd|Wc [--f 0.5,1,2] [--format text|json|csv]`:
+//! prints the ISO 2631-1 weighting `W(j2πf)` (magnitude and phase) at the
+//! given frequencies (default: the one-third-octave bands 0.5–80 Hz).
 
-/// Arguments.
+use crate::comfort::weighting::Weighting;
+use serde::Serialize;
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// A human-readable table.
+    Text,
+    /// `{"weighting","points":[{"f_hz","magnitude","phase_deg"}]}`.
+    Json,
+    /// `f_hz,magnitude,phase_deg` rows.
+    Csv,
+}
+
+/// Arguments of `cushion weighting`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The weighting: Wk (vertical, seat), Wd (horizontal), Wc (backrest x).
+    pub weighting: String,
+    /// Frequencies [Hz], comma-separated.
+    #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',')]
+    pub f: Vec<f64>,
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
 
-/// Runs the subcommand.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("this subcommand is not implemented yet")
+/// One point of the output.
+#[derive(Debug, Serialize)]
+pub struct Point {
+    /// Frequency [Hz].
+    pub f_hz: f64,
+    /// `|W|` [-].
+    pub magnitude: f64,
+    /// `arg W` [degrees].
+    pub phase_deg: f64,
+}
+
+/// The JSON output.
+#[derive(Debug, Serialize)]
+pub struct Output {
+    /// Weighting name.
+    pub weighting: String,
+    /// Points in the order given.
+    pub points: Vec<Point>,
+}
+
+/// The one-third-octave band centres `10^(x/10)` from 0.5 to 80 Hz [Hz].
+pub fn third_octave_bands() -> Vec<f64> {
+    (-3..=19).map(|x| 10f64.powf(x as f64 / 10.0)).collect()
+}
+
+/// Evaluates `w` at `f` (validated positive and finite).
+pub fn evaluate(w: Weighting, f: &[f64]) -> anyhow::Result<Output> {
+    let mut points = Vec::with_capacity(f.len());
+    for &f_hz in f {
+        if !(f_hz.is_finite() && f_hz > 0.0) {
+            anyhow::bail!("--f: frequency {f_hz} Hz must be positive and finite");
+        }
+        let r = w.response(f_hz);
+        points.push(Point { f_hz, magnitude: r.norm(), phase_deg: r.arg().to_degrees() });
+    }
+    Ok(Output { weighting: w.name().to_string(), points })
+}
+
+/// Writes `text` to stdout; a closed pipe (`… | head`) is not an error.
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(anyhow::anyhow!("stdout: {e}")),
+        _ => Ok(()),
+    }
+}
+
+/// Runs `cushion weighting`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let w = Weighting::parse(&args.weighting)?;
+    let f = if args.f.is_empty() { third_octave_bands() } else { args.f };
+    let out = evaluate(w, &f)?;
+    let text = match args.format {
+        Format::Json => serde_json::to_string_pretty(&out)? + "\n",
+        Format::Csv => {
+            let mut s = String::from("f_hz,magnitude,phase_deg\n");
+            for p in &out.points {
+                s += &format!("{},{},{}\n", p.f_hz, p.magnitude, p.phase_deg);
+            }
+            s
+        }
+        Format::Text => {
+            let mut s = format!("{} (ISO 2631-1)\n{:>10} {:>10} {:>10}\n", out.weighting, "f [Hz]", "|W|", "phase [°]");
+            for p in &out.points {
+                s += &format!("{:>10.4} {:>10.4} {:>10.2}\n", p.f_hz, p.magnitude, p.phase_deg);
+            }
+            s
+        }
+    };
+    emit(&text)
 }

@@ -19,13 +19,19 @@
 //! - [`elements`]: element force laws with their tangents;
 //! - [`statics`]: static equilibrium and its report (sink, forces, PMR, CV);
 //! - [`linear`]: the linearised frequency response and contact resonance;
-//! - [`nonlinear`]: time integration to a steady cycle and harmonic sweeps.
+//! - [`nonlinear`]: time integration to a steady cycle and harmonic sweeps;
+//! - [`integrator`]: the TR-BDF2 stepper with condensed Newton and contact-closing location;
+//! - [`harmonic`]: the harmonic driver (cycle statistics, steady-state test);
+//! - [`time_history`]: the sampled-input driver.
 
 pub mod elements;
+pub mod harmonic;
+pub mod integrator;
 pub mod linear;
 pub mod nonlinear;
 pub mod statics;
 pub mod system;
+pub mod time_history;
 pub mod uniformity;
 
 pub use linear::{LinearModel, LinearSweep};

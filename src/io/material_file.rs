@@ -16,6 +16,7 @@
 //! ```
 
 use super::{field_err, parse_toml, positive, read_text, InputError};
+use crate::materials::tabulated::TableProblem;
 use crate::materials::{AnalyticLaw, Material, MaterialLibrary, StressStrainLaw, TabulatedLaw};
 use serde::Deserialize;
 use std::path::Path;
@@ -25,6 +26,11 @@ pub const EMBEDDED_MATERIALS: &[(&str, &str)] = &[
     ("MAT1.toml", include_str!("../../materials/MAT1.toml")),
     ("MAT2.toml", include_str!("../../materials/MAT2.toml")),
     ("MAT3.toml", include_str!("../../materials/MAT3.toml")),
+    ("PU-SOFT.toml", include_str!("../../materials/PU-SOFT.toml")),
+    ("PU-FIRM.toml", include_str!("../../materials/PU-FIRM.toml")),
+    ("HR-TABULATED.toml", include_str!("../../materials/HR-TABULATED.toml")),
+    ("VISCO-MEMORY.toml", include_str!("../../materials/VISCO-MEMORY.toml")),
+    ("GEL-PAD.toml", include_str!("../../materials/GEL-PAD.toml")),
 ];
 
 #[derive(Deserialize)]
@@ -65,20 +71,63 @@ pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
             StressStrainLaw::Analytic(a)
         }
         RawLaw::Tabulated { strain, stress_kpa } => {
+            check_table(file, &strain, &stress_kpa)?;
             let pa: Vec<f64> = stress_kpa.iter().map(|s| s * 1e3).collect();
-            let t = TabulatedLaw::new(&strain, &pa)
-                .map_err(|p| field_err(file, "law.strain/law.stress_kpa", p.to_string()))?;
+            let t = TabulatedLaw::new(&strain, &pa).map_err(|p| {
+                let field = match p {
+                    TableProblem::StrainNotIncreasing(i) | TableProblem::NegativeStrain(i) => format!("law.strain[{}]", i + 1),
+                    TableProblem::NegativeStress(i) | TableProblem::StressDecreasing(i) => format!("law.stress_kpa[{}]", i + 1),
+                    TableProblem::NotFinite(i) => format!("law[{}]", i + 1),
+                    TableProblem::FlatEnd => "law.stress_kpa".to_string(),
+                    TableProblem::TooFewPoints | TableProblem::LengthMismatch => "law.strain".to_string(),
+                };
+                field_err(file, &field, p.to_string())
+            })?;
             StressStrainLaw::Tabulated(t)
         }
     };
     if let Err(e) = law.check_monotone() {
+        let h = 1e-3;
+        let (s0, s1) = (law.stress(e - h) / 1e3, law.stress(e) / 1e3);
+        let hint = match law {
+            StressStrainLaw::Analytic(_) => {
+                "; the densification term B (ε/(1−ε))^n must outweigh the fall of the plateau term (raise b_kpa or n, or lower m)"
+            }
+            StressStrainLaw::Tabulated(_) => "",
+        };
         return Err(field_err(
             file,
             "law",
-            format!("stress must increase strictly with strain; it does not at strain {e:.3}"),
+            format!(
+                "stress must increase strictly with strain on 0 < ε ≤ 0.95; it does not at strain {e:.3} \
+                 (σ({:.3}) = {s0:.4} kPa, σ({e:.3}) = {s1:.4} kPa){hint}",
+                e - h
+            ),
         ));
     }
     Ok(Material { name: r.name, description: r.description, density_kg_m3: density, viscosity_pa_s: viscosity, law })
+}
+
+/// Checks a table's lists before interpolation, naming the list and the
+/// point (1-based) of the first problem: equal lengths, at least two points,
+/// finite numbers.
+fn check_table(file: &str, strain: &[f64], stress_kpa: &[f64]) -> Result<(), InputError> {
+    if strain.len() != stress_kpa.len() {
+        return Err(field_err(
+            file,
+            "law.stress_kpa",
+            format!("has {} values but law.strain has {}", stress_kpa.len(), strain.len()),
+        ));
+    }
+    if strain.len() < 2 {
+        return Err(field_err(file, "law.strain", "needs at least two (strain, stress) points"));
+    }
+    for (name, list) in [("law.strain", strain), ("law.stress_kpa", stress_kpa)] {
+        if let Some(i) = list.iter().position(|v| !v.is_finite()) {
+            return Err(field_err(file, &format!("{name}[{}]", i + 1), format!("{} is not a finite number", list[i])));
+        }
+    }
+    Ok(())
 }
 
 /// Loads one material file.
@@ -154,5 +203,51 @@ mod tests {
         assert!(e.to_string().contains("y.toml") && e.to_string().contains("density_kg_m3"), "{e}");
         let e = parse_material(&format!("{base}strain = [0.1, 0.2]\nstress_kpa = [1, 2]\n").replace("50", "-5"), "z.toml").unwrap_err();
         assert!(e.to_string().contains("density_kg_m3") && e.to_string().contains("positive"), "{e}");
+    }
+
+    #[test]
+    fn table_errors_name_the_list_and_point() {
+        let base = "name = \"X\"\ndensity_kg_m3 = 50\nviscosity_pa_s = 2000\n[law]\nkind = \"tabulated\"\n";
+        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, nan, 3]\n"), "x.toml").unwrap_err();
+        assert!(e.to_string().contains("'law.stress_kpa[2]'") && e.to_string().contains("finite"), "{e}");
+        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3]\n"), "x.toml").unwrap_err();
+        assert!(e.to_string().contains("has 2 values but law.strain has 3"), "{e}");
+        let e = parse_material(&format!("{base}strain = [0.1, 0.3, 0.2]\nstress_kpa = [1, 2, 3]\n"), "x.toml").unwrap_err();
+        assert!(e.to_string().contains("'law.strain[3]'"), "{e}");
+        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3, 2]\n"), "x.toml").unwrap_err();
+        assert!(e.to_string().contains("'law.stress_kpa[3]'"), "{e}");
+        // An analytic law whose plateau falls faster than densification rises.
+        let e = parse_material(
+            "name='Y'\ndensity_kg_m3=50\nviscosity_pa_s=2000\n[law]\nkind='analytic'\na_m_kpa=40\ne_kpa=320\nm=6\nb_kpa=0.001\nn=2.5\n",
+            "y.toml",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("y.toml") && e.to_string().contains("'law'") && e.to_string().contains("raise b_kpa"), "{e}");
+    }
+
+    #[test]
+    fn library_materials_have_the_stated_character() {
+        let lib = embedded_library();
+        assert_eq!(lib.len(), EMBEDDED_MATERIALS.len());
+        assert_eq!(lib.len(), 8, "keep the embedded library small: the design search enumerates it");
+        for m in lib.materials() {
+            assert!(m.law.check_monotone().is_ok(), "{}", m.name);
+            assert!(!m.description.is_empty(), "{}", m.name);
+        }
+        let s = |n: &str, e: f64| lib.get(n).unwrap().law.stress(e);
+        for k in 1..=95 {
+            let e = k as f64 / 100.0;
+            assert!(s("PU-SOFT", e) < s("MAT2", e), "PU-SOFT softer than the softest reference foam at {e}");
+            assert!(s("PU-FIRM", e) > s("MAT1", e), "PU-FIRM firmer than the firmest reference foam at {e}");
+        }
+        // Tabulated curves pass through their points (kPa → Pa).
+        assert!((s("HR-TABULATED", 0.5) - 23.6e3).abs() < 1e-6);
+        assert!((s("GEL-PAD", 0.8) - 165e3).abs() < 1e-6);
+        assert!(matches!(lib.get("HR-TABULATED").unwrap().law, StressStrainLaw::Tabulated(_)));
+        let reference_eta = lib.get("MAT3").unwrap().viscosity_pa_s;
+        let visco = lib.get("VISCO-MEMORY").unwrap();
+        assert!(visco.viscosity_pa_s >= 4.0 * reference_eta && visco.density_kg_m3 >= 70.0);
+        let gel = lib.get("GEL-PAD").unwrap();
+        assert!(gel.viscosity_pa_s >= 10.0 * reference_eta && gel.density_kg_m3 >= 900.0);
     }
 }

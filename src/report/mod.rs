@@ -1,5 +1,14 @@
 //! Reports: JSON/CSV exports and SVG plots. Plots use plotters' SVG backend
 //! with the embedded DejaVu Sans font (Bitstream Vera licence, see
 //! `src/report/font/LICENSE-DejaVu.txt`).
+//!
+//! - [`svg`]: shared plotting helpers (font, palette, line chart);
+//! - [`contact_json`]: the `simulate` JSON report and per-column CSV;
+//! - [`contact_plots`]: force distribution (paper Fig. 5), frequency map
+//!   (Fig. 6) and the cushion cross-section drawing;
+//! - [`material_plots`]: the library's stress–strain curves.
 
+pub mod contact_json;
+pub mod contact_plots;
+pub mod material_plots;
 pub mod svg;

@@ -1,0 +1,118 @@
+//! Measured apparent-mass data from CSV: a header row naming the columns
+//! `frequency_hz`, `modulus_kg` and optionally `phase_deg` (other columns are
+//! ignored; `#` starts a comment line). Frequencies must be ≥ 0 and strictly
+//! increasing, moduli ≥ 0, every cell a finite number.
+
+use super::fit::MeasuredData;
+use crate::io::{read_text, InputError};
+use std::path::Path;
+
+fn parse_err(file: &str, reason: impl Into<String>) -> InputError {
+    InputError::Parse { file: file.to_string(), reason: reason.into() }
+}
+
+/// Parses measured data from CSV `text`; `file` names it in errors, which
+/// give the line and column of the bad cell and the reason.
+pub fn parse_measured_csv(text: &str, file: &str) -> Result<MeasuredData, InputError> {
+    let expected = "expected a header row 'frequency_hz,modulus_kg[,phase_deg]'";
+    let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
+    let headers = rdr.headers().map_err(|e| parse_err(file, format!("cannot read the header row: {e}")))?.clone();
+    if headers.iter().all(|h| h.is_empty()) {
+        return Err(parse_err(file, format!("the file is empty: {expected}")));
+    }
+    let col = |name: &str| headers.iter().position(|h| h.eq_ignore_ascii_case(name));
+    let fc = col("frequency_hz").ok_or_else(|| parse_err(file, format!("line 1: no column 'frequency_hz' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
+    let mc = col("modulus_kg").ok_or_else(|| parse_err(file, format!("line 1: no column 'modulus_kg' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
+    let pc = col("phase_deg");
+
+    let mut f_hz = Vec::new();
+    let mut modulus_kg = Vec::new();
+    let mut phase_deg = pc.map(|_| Vec::new());
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map(|p| format!("line {}: ", p.line())).unwrap_or_default();
+            parse_err(file, format!("{line}{}", csv_reason(&e)))
+        })?;
+        let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        let cell = |c: usize, name: &str| -> Result<f64, InputError> {
+            let s = rec.get(c).unwrap_or("");
+            if s.is_empty() {
+                return Err(parse_err(file, format!("line {line}, column '{name}': empty cell")));
+            }
+            let v: f64 = s.parse().map_err(|_| parse_err(file, format!("line {line}, column '{name}': '{s}' is not a number")))?;
+            if !v.is_finite() {
+                return Err(parse_err(file, format!("line {line}, column '{name}': '{s}' is not a finite number")));
+            }
+            Ok(v)
+        };
+        let f = cell(fc, "frequency_hz")?;
+        if f < 0.0 {
+            return Err(parse_err(file, format!("line {line}, column 'frequency_hz': {f} Hz is negative")));
+        }
+        if let Some(&prev) = f_hz.last() {
+            if f <= prev {
+                return Err(parse_err(file, format!("line {line}, column 'frequency_hz': {f} Hz does not increase (previous row {prev} Hz)")));
+            }
+        }
+        let m = cell(mc, "modulus_kg")?;
+        if m < 0.0 {
+            return Err(parse_err(file, format!("line {line}, column 'modulus_kg': {m} kg is negative (a modulus is ≥ 0)")));
+        }
+        if let (Some(c), Some(ph)) = (pc, phase_deg.as_mut()) {
+            ph.push(cell(c, "phase_deg")?);
+        }
+        f_hz.push(f);
+        modulus_kg.push(m);
+    }
+    if f_hz.is_empty() {
+        return Err(parse_err(file, "no data rows after the header"));
+    }
+    MeasuredData::new(f_hz, modulus_kg, phase_deg).map_err(|e| parse_err(file, e.to_string()))
+}
+
+fn csv_reason(e: &csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => format!("{len} cells, but the header has {expected_len}"),
+        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_string(),
+        _ => e.to_string(),
+    }
+}
+
+/// Loads measured data from a CSV file.
+pub fn load_measured_csv(path: &Path) -> Result<MeasuredData, InputError> {
+    parse_measured_csv(&read_text(path)?, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_modulus_and_optional_phase() {
+        let d = parse_measured_csv("frequency_hz,modulus_kg\n0.5,50\n1.0,52.5\n", "d.csv").unwrap();
+        assert_eq!(d.f_hz, vec![0.5, 1.0]);
+        assert_eq!(d.modulus_kg, vec![50.0, 52.5]);
+        assert!(d.phase_deg.is_none());
+        let d = parse_measured_csv("# comment\nfrequency_hz, modulus_kg, phase_deg\n0.5, 50, -1\n1.0, 52.5, -3\n", "d.csv").unwrap();
+        assert_eq!(d.phase_deg, Some(vec![-1.0, -3.0]));
+    }
+
+    #[test]
+    fn bad_files_name_line_column_reason() {
+        for (text, needle) in [
+            ("", "empty"),
+            ("frequency_hz,modulus_kg\n", "no data rows"),
+            ("freq,modulus_kg\n1,2\n", "no column 'frequency_hz'"),
+            ("frequency_hz,modulus_kg\n1,2\n2,abc\n", "line 3, column 'modulus_kg': 'abc' is not a number"),
+            ("frequency_hz,modulus_kg\n1,2\n2,NaN\n", "line 3, column 'modulus_kg': 'NaN' is not a finite"),
+            ("frequency_hz,modulus_kg\n-1,2\n", "line 2, column 'frequency_hz': -1 Hz is negative"),
+            ("frequency_hz,modulus_kg\n1,2\n1,3\n", "line 3, column 'frequency_hz': 1 Hz does not increase"),
+            ("frequency_hz,modulus_kg\n1,-2\n", "is negative"),
+            ("frequency_hz,modulus_kg\n1,2,3\n", "line 2: 3 cells"),
+            ("frequency_hz,modulus_kg,phase_deg\n1,2,\n", "line 2, column 'phase_deg': empty"),
+        ] {
+            let e = parse_measured_csv(text, "d.csv").unwrap_err().to_string();
+            assert!(e.starts_with("d.csv:") && e.contains(needle), "{needle}: {e}");
+        }
+    }
+}

@@ -1,0 +1,256 @@
+//! Search exports: `ranking.json`, `ranking.csv`, `pareto.json` and one
+//! design file per top design (`designs/rank-NN.toml`, readable by
+//! `cushion simulate`). Thicknesses in the CSV are the actual per-column
+//! thicknesses `TC_l,i` [mm] (the shaped rule applied); design files hold the
+//! base thicknesses with the geometry rule, as every design file does.
+
+use crate::io::design_file::design_to_toml;
+use crate::materials::MaterialLibrary;
+use crate::occupant::Occupant;
+use crate::search::driver::{RankedDesign, SearchResult};
+use crate::search::evaluate::Evaluation;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// An export failure, with the file.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {reason}")]
+pub struct ExportError {
+    /// The file.
+    pub file: String,
+    /// Why.
+    pub reason: String,
+}
+
+fn ioerr(p: &Path, e: impl std::fmt::Display) -> ExportError {
+    ExportError { file: p.display().to_string(), reason: e.to_string() }
+}
+
+fn write(p: &Path, text: &str) -> Result<(), ExportError> {
+    if let Some(d) = p.parent() {
+        std::fs::create_dir_all(d).map_err(|e| ioerr(d, e))?;
+    }
+    std::fs::write(p, text).map_err(|e| ioerr(p, e))
+}
+
+/// A design's layers in report form.
+#[derive(Debug, Clone, Serialize)]
+pub struct LayoutRow {
+    /// `flat` or `shaped`.
+    pub geometry: String,
+    /// Upper-layer material per column.
+    pub upper_materials: Vec<String>,
+    /// Actual upper-layer thickness per column [mm].
+    pub upper_thickness_mm: Vec<f64>,
+    /// Lower-layer material (None: one layer).
+    pub lower_material: Option<String>,
+    /// Lower-layer thickness [mm].
+    pub lower_thickness_mm: Option<f64>,
+}
+
+/// One row of `ranking.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RankingRow<'a> {
+    /// Rank (1 = best).
+    pub rank: usize,
+    /// Score (lower is better) at `fidelity`.
+    pub score: f64,
+    /// Fidelity of the score.
+    pub fidelity: &'static str,
+    /// Family label.
+    pub family: &'a str,
+    /// How the design was found.
+    pub origin: &'a crate::search::evaluate::Origin,
+    /// Objectives.
+    pub objectives: &'a crate::search::objectives::Objectives,
+    /// Layout.
+    pub layout: LayoutRow,
+    /// Static contact forces [N].
+    pub column_forces_n: &'a [f64],
+    /// Dynamic amplitudes at the resonance [N per m/s²].
+    pub dynamic_amplitudes_n_per_ms2: &'a Option<Vec<f64>>,
+    /// Remarks.
+    pub notes: &'a [String],
+    /// Design file (top designs only), relative to the out directory.
+    pub design_file: Option<String>,
+}
+
+/// The layout of an evaluation.
+pub fn layout(e: &Evaluation, occ: &Occupant, lib: &MaterialLibrary) -> LayoutRow {
+    let names = lib.names();
+    let c = &e.candidate;
+    let shaped = c.shaped;
+    LayoutRow {
+        geometry: if shaped { "shaped".into() } else { "flat".into() },
+        upper_materials: c.upper_materials.iter().map(|&m| names[m as usize].clone()).collect(),
+        upper_thickness_mm: c
+            .upper_thickness_um
+            .iter()
+            .enumerate()
+            .map(|(i, &t)| {
+                let v = t as f64 * 1e-3 + if shaped { occ.columns[i].clearance_m * 1e3 } else { 0.0 };
+                (v * 1e6).round() / 1e6
+            })
+            .collect(),
+        lower_material: c.lower.map(|(m, _)| names[m as usize].clone()),
+        lower_thickness_mm: c.lower.map(|(_, t)| t as f64 * 1e-3),
+    }
+}
+
+/// Design file name of rank `r`.
+pub fn design_file_name(r: usize) -> String {
+    format!("designs/rank-{r:02}.toml")
+}
+
+/// Writes every export into `dir`; returns the files written.
+pub fn write_search_exports(
+    dir: &Path,
+    result: &SearchResult,
+    occ: &Occupant,
+    lib: &MaterialLibrary,
+    top_k: usize,
+) -> Result<Vec<PathBuf>, ExportError> {
+    let mut files = Vec::new();
+    // Design files of the top designs.
+    for r in result.ranking.iter().take(top_k) {
+        let name = format!("{}-rank-{:02}", result.name, r.rank);
+        let desc = format!(
+            "search '{}' rank {}: {} ({:?}), score {:.4} ({}), static PMR {:.3}",
+            result.name,
+            r.rank,
+            r.family,
+            r.evaluation.origin,
+            r.evaluation.score,
+            r.evaluation.fidelity.as_str(),
+            r.evaluation.objectives.static_pmr
+        );
+        let d = r.evaluation.candidate.to_design(&name, &desc, lib);
+        let p = dir.join(design_file_name(r.rank));
+        write(&p, &design_to_toml(&d))?;
+        files.push(p);
+    }
+    let rows: Vec<RankingRow> = result.ranking.iter().map(|r| row(r, occ, lib, top_k)).collect();
+    let refs: Vec<serde_json::Value> = result
+        .references
+        .iter()
+        .map(|(n, e)| {
+            serde_json::json!({
+                "name": n,
+                "score": e.score,
+                "fidelity": e.fidelity.as_str(),
+                "feasible": e.feasible(),
+                "violations": e.violations.iter().map(|v| v.as_str()).collect::<Vec<_>>(),
+                "objectives": e.objectives,
+            })
+        })
+        .collect();
+    let json = serde_json::json!({
+        "name": result.name,
+        "score_definition": "S = w_pmr (PMR-1) + w_cv CV + w_sink sink/100mm + w_dyn (PMR_dyn-1) + w_res f_res/f_res,stiff + w_peak P/P_stiff + w_seat SEAT/100; lower is better",
+        "summary": result.summary,
+        "ranking": rows,
+        "references": refs,
+        "smooth": result.smooth,
+    });
+    let p = dir.join("ranking.json");
+    write(&p, &serde_json::to_string_pretty(&json).map_err(|e| ioerr(&p, e))?)?;
+    files.push(p);
+    let p = dir.join("ranking.csv");
+    write(&p, &ranking_csv(&result.ranking, occ, lib).map_err(|e| ioerr(&p, e))?)?;
+    files.push(p);
+    let p = dir.join("pareto.json");
+    let pareto: Vec<serde_json::Value> = result
+        .pareto
+        .iter()
+        .map(|e| {
+            let names = lib.names();
+            serde_json::json!({
+                "static_pmr": e.static_pmr,
+                "resonance_hz": e.resonance_hz,
+                "peak_force_n_per_ms2": e.peak_force_n_per_ms2,
+                "rank": e.rank,
+                "family": e.family,
+                "upper_materials": e.candidate.upper_materials.iter().map(|&m| names[m as usize].clone()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let text = serde_json::to_string_pretty(&serde_json::json!({
+        "objectives": ["static_pmr", "resonance_hz", "peak_force_n_per_ms2"],
+        "sense": "all minimised; linear fidelity for every point",
+        "front": pareto,
+    }))
+    .map_err(|e| ioerr(&p, e))?;
+    write(&p, &text)?;
+    files.push(p);
+    Ok(files)
+}
+
+fn row<'a>(r: &'a RankedDesign, occ: &Occupant, lib: &MaterialLibrary, top_k: usize) -> RankingRow<'a> {
+    let e = &r.evaluation;
+    RankingRow {
+        rank: r.rank,
+        score: e.score,
+        fidelity: e.fidelity.as_str(),
+        family: &r.family,
+        origin: &e.origin,
+        objectives: &e.objectives,
+        layout: layout(e, occ, lib),
+        column_forces_n: &e.column_forces_n,
+        dynamic_amplitudes_n_per_ms2: &e.dynamic_amplitudes_n_per_ms2,
+        notes: &e.notes,
+        design_file: (r.rank <= top_k).then(|| design_file_name(r.rank)),
+    }
+}
+
+/// The ranking as CSV text (units in the column names).
+pub fn ranking_csv(ranking: &[RankedDesign], occ: &Occupant, lib: &MaterialLibrary) -> Result<String, csv::Error> {
+    let n = occ.n_columns();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut head: Vec<String> = [
+        "rank", "score", "fidelity", "family", "origin", "geometry", "layers", "static_pmr", "static_cv", "sink_mm",
+        "dynamic_pmr", "resonance_hz", "peak_force_n_per_ms2", "resonance_ratio", "peak_force_ratio", "seat_percent",
+        "max_strain_upper", "max_strain_lower", "max_height_mm", "lower_material", "lower_thickness_mm",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    head.extend((1..=n).map(|i| format!("upper_material_c{i}")));
+    head.extend((1..=n).map(|i| format!("upper_thickness_mm_c{i}")));
+    head.extend((1..=n).map(|i| format!("force_n_c{i}")));
+    w.write_record(&head)?;
+    let f = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
+    for r in ranking {
+        let e = &r.evaluation;
+        let o = &e.objectives;
+        let l = layout(e, occ, lib);
+        let mut rec = vec![
+            r.rank.to_string(),
+            format!("{:.6}", e.score),
+            e.fidelity.as_str().to_string(),
+            r.family.clone(),
+            format!("{:?}", e.origin).to_lowercase(),
+            l.geometry.clone(),
+            e.candidate.n_layers().to_string(),
+            format!("{:.6}", o.static_pmr),
+            format!("{:.6}", o.static_cv),
+            format!("{:.4}", o.sink_mm),
+            f(o.dynamic_pmr),
+            f(o.resonance_hz),
+            f(o.peak_force_n_per_ms2),
+            f(o.resonance_ratio),
+            f(o.peak_force_ratio),
+            f(o.seat_percent),
+            format!("{:.6}", o.max_strain_upper),
+            f(o.max_strain_lower),
+            format!("{:.3}", o.max_height_mm),
+            l.lower_material.clone().unwrap_or_default(),
+            l.lower_thickness_mm.map_or(String::new(), |t| format!("{t}")),
+        ];
+        rec.extend(l.upper_materials.iter().cloned());
+        rec.extend(l.upper_thickness_mm.iter().map(|t| format!("{t}")));
+        rec.extend(e.column_forces_n.iter().map(|x| format!("{x:.4}")));
+        w.write_record(&rec)?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}

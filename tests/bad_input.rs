@@ -1,0 +1,268 @@
+//! Bad input, through the library API and through the `cushion` binary: every
+//! case gives a clear error naming the file, the field and the reason (exit
+//! code ≠ 0, no panic), or — for a load the cushion cannot carry — a flagged,
+//! finite result.
+
+use assert_cmd::Command;
+use cushion::contact::statics::solve_static;
+use cushion::contact::{ContactError, ContactSystem, LinearModel};
+use cushion::cushion::{Design, Geometry};
+use cushion::io::design_file::parse_design;
+use cushion::io::material_file::{load_library_dir, parse_material};
+use cushion::io::occupant_file::{parse_occupant, REFERENCE_OCCUPANT_TOML};
+use cushion::materials::MaterialLibrary;
+use cushion::occupant::Occupant;
+use std::path::Path;
+
+const MATERIAL_HEAD: &str = "name = \"X\"\ndensity_kg_m3 = 50\nviscosity_pa_s = 2000\n[law]\n";
+
+/// A tabulated foam far too soft for the occupant: 0.03 kPa at 90 % strain
+/// against the ≈ 20 kPa the half strip presses.
+const TOO_SOFT: &str = "name = \"TOO-SOFT\"\ndensity_kg_m3 = 30\nviscosity_pa_s = 1000\n[law]\nkind = \"tabulated\"\n\
+                        strain = [0.1, 0.5, 0.9]\nstress_kpa = [0.01, 0.02, 0.03]\n";
+
+fn err_text<T, E: std::fmt::Display>(r: Result<T, E>) -> String {
+    match r {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn assert_mentions(msg: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(msg.contains(p), "message {msg:?} does not mention {p:?}");
+    }
+}
+
+// ---------------------------------------------------------------- library API
+
+#[test]
+fn unknown_material_in_a_design() {
+    let lib = MaterialLibrary::embedded();
+    let text = "name = 'x'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 40\nmaterial = 'MAT1'\n[[layer]]\nthickness_mm = 40\n\
+                materials = ['MAT3','MAT3','MAT3','MAT3','MAT3','MAT3','MAT3','FOAM9','MAT3','MAT3','MAT3','MAT3','MAT3']\n";
+    let msg = err_text(parse_design(text, "my.toml", Some(&lib)));
+    assert_mentions(&msg, &["my.toml", "layer[2].materials", "column 8", "unknown material 'FOAM9'", "MAT1"]);
+    // A design built in code reaches the same check when the system is assembled.
+    let d = Design::uniform("x", Geometry::Flat, &[("NOPE", 0.04)], 13);
+    match ContactSystem::new(&Occupant::reference(), &d, &lib) {
+        Err(ContactError::UnknownMaterial { layer: 1, column: 1, name, .. }) => assert_eq!(name, "NOPE"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn malformed_toml_and_missing_fields() {
+    let msg = err_text(parse_material("name = \"X\"\ndensity_kg_m3 = \n", "m.toml"));
+    assert_mentions(&msg, &["m.toml", "line 2"]);
+    let msg = err_text(parse_material("name = \"X\"\nviscosity_pa_s = 2000\n[law]\nkind = \"analytic\"\na_m_kpa = 1\ne_kpa = 2\nm = 2\nb_kpa = 1\nn = 2\n", "m.toml"));
+    assert_mentions(&msg, &["m.toml", "density_kg_m3"]);
+    let msg = err_text(parse_material(&format!("{MATERIAL_HEAD}kind = \"analytic\"\na_m_kpa = 1\ne_kpa = 2\nm = 2\nn = 2\n"), "m.toml"));
+    assert_mentions(&msg, &["m.toml", "b_kpa"]);
+    let msg = err_text(parse_material(&format!("{MATERIAL_HEAD}kind = \"spline\"\n"), "m.toml"));
+    assert_mentions(&msg, &["m.toml", "spline"]);
+    let msg = err_text(parse_design("name = 'x'\n[[layer]]\nthickness_mm = 40\nmaterial = 'MAT1'\n", "d.toml", None));
+    assert_mentions(&msg, &["d.toml", "geometry"]);
+    let msg = err_text(parse_design("name = 'x'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 40\nmaterial = 'MAT1'\ncolour = 'red'\n", "d.toml", None));
+    assert_mentions(&msg, &["d.toml", "colour"]);
+    let msg = err_text(parse_occupant(&REFERENCE_OCCUPANT_TOML.replace("mass_ratio = 7.6", ""), "o.toml"));
+    assert_mentions(&msg, &["o.toml", "mass_ratio"]);
+}
+
+#[test]
+fn bad_stress_strain_curves() {
+    let tab = |strain: &str, stress: &str| parse_material(&format!("{MATERIAL_HEAD}kind = \"tabulated\"\nstrain = {strain}\nstress_kpa = {stress}\n"), "c.toml");
+    assert_mentions(&err_text(tab("[0.1, 0.2, 0.3]", "[1, nan, 3]")), &["c.toml", "law.stress_kpa[2]", "not a finite number"]);
+    assert_mentions(&err_text(tab("[0.1, inf, 0.3]", "[1, 2, 3]")), &["c.toml", "law.strain[2]", "not a finite number"]);
+    assert_mentions(&err_text(tab("[0.1, 0.2, 0.3]", "[1, 3, 2]")), &["c.toml", "law.stress_kpa[3]", "decreases"]);
+    assert_mentions(&err_text(tab("[0.1, 0.2, 0.3]", "[-1, 2, 3]")), &["c.toml", "law.stress_kpa[1]", "negative"]);
+    assert_mentions(&err_text(tab("[0.1, 0.3, 0.2]", "[1, 2, 3]")), &["c.toml", "law.strain[3]", "strictly increasing"]);
+    assert_mentions(&err_text(tab("[0.1, 0.2, 0.3]", "[1, 2, 2]")), &["c.toml", "flat"]);
+    assert_mentions(&err_text(tab("[0.1]", "[1]")), &["c.toml", "at least two"]);
+    // Analytic laws: a negative modulus, and a plateau that falls faster than
+    // densification rises (stress decreasing between ε ≈ 0.14 and 0.95).
+    let ana = |body: &str| parse_material(&format!("{MATERIAL_HEAD}kind = \"analytic\"\n{body}"), "a.toml");
+    assert_mentions(&err_text(ana("a_m_kpa = 40\ne_kpa = -320\nm = 2\nb_kpa = 6\nn = 2.5\n")), &["a.toml", "law.e_kpa", "positive"]);
+    assert_mentions(&err_text(ana("a_m_kpa = 40\ne_kpa = 320\nm = 6\nb_kpa = 0.001\nn = 2.5\n")), &["a.toml", "'law'", "increase strictly"]);
+    assert_mentions(&err_text(ana("a_m_kpa = nan\ne_kpa = 320\nm = 2\nb_kpa = 6\nn = 2.5\n")), &["a.toml", "law.a_m_kpa", "finite"]);
+}
+
+#[test]
+fn impossible_geometry() {
+    let layer = |th: &str| format!("name = 'g'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = {th}\nmaterial = 'MAT1'\n");
+    assert_mentions(&err_text(parse_design(&layer("0"), "g.toml", None)), &["g.toml", "layer[1].thickness_mm", "positive"]);
+    assert_mentions(&err_text(parse_design(&layer("-5"), "g.toml", None)), &["g.toml", "positive"]);
+    assert_mentions(&err_text(parse_design(&layer("[40, 40, 40]"), "g.toml", None)), &["g.toml", "layer[1].thickness_mm", "13"]);
+    let three = format!("{}{}", layer("40"), "[[layer]]\nthickness_mm = 40\nmaterial = 'MAT1'\n[[layer]]\nthickness_mm = 40\nmaterial = 'MAT1'\n");
+    assert_mentions(&err_text(parse_design(&three, "g.toml", None)), &["g.toml", "at most 2 layers"]);
+    let twelve = "name = 'g'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 40\nmaterials = ['MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1','MAT1']\n";
+    assert_mentions(&err_text(parse_design(twelve, "g.toml", None)), &["g.toml", "layer[1].materials", "13", "12"]);
+    // Designs built in code are checked when assembled.
+    let occ = Occupant::reference();
+    let lib = MaterialLibrary::embedded();
+    let mut d = Design::uniform("z", Geometry::Flat, &[("MAT1", 0.04)], 13);
+    d.layers[0].thickness_m[3] = 0.0;
+    assert_mentions(&err_text(ContactSystem::new(&occ, &d, &lib)), &["layer 1, column 4", "positive"]);
+    let d = Design::uniform("w", Geometry::Flat, &[("MAT1", 0.04)], 12);
+    assert_mentions(&err_text(ContactSystem::new(&occ, &d, &lib)), &["12 columns", "13"]);
+}
+
+#[test]
+fn bad_occupant_values() {
+    let with = |from: &str, to: &str| {
+        assert!(REFERENCE_OCCUPANT_TOML.contains(from), "{from}");
+        parse_occupant(&REFERENCE_OCCUPANT_TOML.replacen(from, to, 1), "occ.toml")
+    };
+    assert_mentions(&err_text(with("seated_mass_kg = 51.6", "seated_mass_kg = -51.6")), &["occ.toml", "seated_mass_kg", "positive"]);
+    assert_mentions(&err_text(with("strip_fraction = 0.6", "strip_fraction = 1.5")), &["occ.toml", "strip_fraction", "exceed 1"]);
+    assert_mentions(&err_text(with("upper_body_zeta = 0.475", "upper_body_zeta = nan")), &["occ.toml", "upper_body_zeta", "finite"]);
+    assert_mentions(&err_text(with("thickness_mm = [40,", "thickness_mm = [0,")), &["occ.toml", "thickness_mm[1]", "positive"]);
+    assert_mentions(&err_text(with("clearance_mm = [14,", "clearance_mm = [-14,")), &["occ.toml", "clearance_mm[1]", "negative"]);
+    assert_mentions(&err_text(with("f0_n         = [10, ", "f0_n         = [")), &["occ.toml", "f0_n", "12 values"]);
+    assert_mentions(&err_text(with("column_pitch_mm = 12.0", "column_pitch_mm = 0")), &["occ.toml", "column_pitch_mm"]);
+}
+
+/// A load the cushion cannot carry: a flagged, finite result, never NaN or an error.
+#[test]
+fn too_soft_foam_is_flagged_not_nan() {
+    let mut lib = MaterialLibrary::embedded();
+    lib.insert(parse_material(TOO_SOFT, "too-soft.toml").unwrap());
+    let occ = Occupant::reference();
+    let d = Design::uniform("soft", Geometry::Flat, &[("TOO-SOFT", 0.04), ("TOO-SOFT", 0.04)], 13);
+    let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
+    let st = solve_static(&sys).unwrap();
+    let rep = st.report(&sys, 0.8);
+    assert_eq!(rep.flags.foam_fully_compressed.len(), 26, "{:?}", rep.flags);
+    assert!(rep.max_strain_upper.unwrap() > 1.0);
+    assert!(((rep.total_force_n - rep.weight_n) / rep.weight_n).abs() < 1e-9);
+    let lin = LinearModel::new(&sys, &st).sweep(0.25, 20.0, 0.25);
+    let all = rep
+        .column_forces_n
+        .iter()
+        .chain(&rep.pressures_kpa)
+        .chain(&rep.tissue_compression)
+        .chain(std::iter::once(&rep.sink_mm))
+        .chain(lin.column_amplitude_n_per_ms2.iter().flatten())
+        .chain(std::iter::once(&lin.resonance_hz));
+    for v in all {
+        assert!(v.is_finite(), "non-finite value in a flagged result");
+    }
+}
+
+/// A heavy occupant on the stiff seat bottoms the tissue out: flagged, finite.
+#[test]
+fn heavy_occupant_bottoms_out_the_tissue() {
+    let occ = parse_occupant(&REFERENCE_OCCUPANT_TOML.replace("seated_mass_kg = 51.6", "seated_mass_kg = 500"), "heavy.toml").unwrap();
+    let sys = ContactSystem::new(&occ, &Design::stiff(), &MaterialLibrary::embedded()).unwrap();
+    let st = solve_static(&sys).unwrap();
+    let rep = st.report(&sys, 0.8);
+    assert!(rep.flags.tissue_bottoming_out.contains(&6) && rep.flags.tissue_bottoming_out.contains(&7), "{:?}", rep.flags);
+    assert!(rep.column_forces_n.iter().all(|f| f.is_finite()));
+    // Absurd loads still end in a finite flagged result or a convergence error, never a panic or NaN.
+    let huge = parse_occupant(&REFERENCE_OCCUPANT_TOML.replace("seated_mass_kg = 51.6", "seated_mass_kg = 1e12"), "huge.toml").unwrap();
+    for name in ["stiff", "shaped-3mat"] {
+        let d = cushion::io::design_file::reference_design(name).unwrap();
+        let sys = ContactSystem::new(&huge, &d, &MaterialLibrary::embedded()).unwrap();
+        match solve_static(&sys) {
+            Ok(st) => {
+                let rep = st.report(&sys, 0.8);
+                assert!(rep.column_forces_n.iter().all(|f| f.is_finite()) && rep.sink_mm.is_finite());
+                assert!(!rep.flags.is_clear());
+            }
+            Err(e) => assert!(matches!(e, ContactError::StaticNotConverged { .. }), "{e}"),
+        }
+    }
+}
+
+#[test]
+fn library_directory_errors_name_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_mentions(&err_text(load_library_dir(dir.path())), &["no *.toml material files"]);
+    std::fs::write(dir.path().join("A.toml"), TOO_SOFT).unwrap();
+    std::fs::write(dir.path().join("B.toml"), TOO_SOFT).unwrap();
+    assert_mentions(&err_text(load_library_dir(dir.path())), &["B.toml", "name", "defined twice"]);
+}
+
+// ---------------------------------------------------------------- command line
+
+fn cushion_cmd(dir: &Path) -> Command {
+    let mut c = Command::cargo_bin("cushion").unwrap();
+    c.current_dir(dir);
+    c
+}
+
+/// Runs the binary expecting failure; returns stderr after checking it names every part.
+fn fails(dir: &Path, args: &[&str], parts: &[&str]) -> String {
+    let out = cushion_cmd(dir).args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(err.starts_with("error: "), "{err}");
+    assert_mentions(&err, parts);
+    err
+}
+
+#[test]
+fn cli_reports_bad_files_with_file_field_and_reason() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let w = |name: &str, text: &str| std::fs::write(d.join(name), text).unwrap();
+    w("unknown.toml", "name = 'u'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 40\nmaterial = 'FOAM9'\n");
+    fails(d, &["simulate", "unknown.toml"], &["unknown.toml", "layer[1].materials", "unknown material 'FOAM9'"]);
+    w("malformed.toml", "name = 'm'\ngeometry = 'flat'\n[[layer]\nthickness_mm = 40\n");
+    fails(d, &["simulate", "malformed.toml"], &["malformed.toml", "line 3"]);
+    w("zero.toml", "name = 'z'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 0\nmaterial = 'MAT1'\n");
+    fails(d, &["simulate", "zero.toml", "--static"], &["zero.toml", "layer[1].thickness_mm", "positive"]);
+    w("cols.toml", "name = 'c'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = [40, 40]\nmaterial = 'MAT1'\n");
+    fails(d, &["simulate", "cols.toml"], &["cols.toml", "layer[1].thickness_mm", "13"]);
+    fails(d, &["simulate", "no-such-design"], &["no-such-design", "not a reference design name", "shaped-3mat"]);
+
+    std::fs::create_dir(d.join("nanlib")).unwrap();
+    w("nanlib/N.toml", &format!("{MATERIAL_HEAD}kind = \"tabulated\"\nstrain = [0.1, 0.5, 0.9]\nstress_kpa = [1, nan, 3]\n"));
+    fails(d, &["materials", "--materials", "nanlib"], &["N.toml", "law.stress_kpa[2]", "finite"]);
+    fails(d, &["simulate", "stiff", "--materials", "nanlib"], &["N.toml", "law.stress_kpa[2]"]);
+    std::fs::create_dir(d.join("declib")).unwrap();
+    w("declib/D.toml", &format!("{MATERIAL_HEAD}kind = \"tabulated\"\nstrain = [0.1, 0.5, 0.9]\nstress_kpa = [1, 3, 2]\n"));
+    fails(d, &["materials", "--materials", "declib"], &["D.toml", "law.stress_kpa[3]", "decreases"]);
+    fails(d, &["materials", "--materials", "missing-dir"], &["missing-dir", "cannot read"]);
+    // A reference design needs MAT1–MAT3: a library without them is named in the error.
+    std::fs::create_dir(d.join("softlib")).unwrap();
+    w("softlib/S.toml", TOO_SOFT);
+    fails(d, &["simulate", "shaped-3mat", "--materials", "softlib"], &["shaped-3mat", "unknown material 'MAT1'", "TOO-SOFT"]);
+
+    w("nomass.toml", &REFERENCE_OCCUPANT_TOML.replace("seated_mass_kg = 51.6", ""));
+    fails(d, &["simulate", "stiff", "--occupant", "nomass.toml"], &["nomass.toml", "seated_mass_kg"]);
+    w("badocc.toml", &REFERENCE_OCCUPANT_TOML.replace("strip_fraction = 0.6", "strip_fraction = 2"));
+    fails(d, &["simulate", "stiff", "--occupant", "badocc.toml"], &["badocc.toml", "strip_fraction", "exceed 1"]);
+    fails(d, &["simulate", "stiff", "--occupant", "absent.toml"], &["absent.toml", "cannot read"]);
+
+    fails(d, &["simulate", "stiff", "--f-step", "0"], &["--f-step", "positive"]);
+    fails(d, &["simulate", "stiff", "--f-min", "5", "--f-max", "2"], &["--f-max", "below"]);
+    fails(d, &["simulate", "stiff", "--amplitude", "-1"], &["--amplitude"]);
+    fails(d, &["simulate", "stiff", "--densification", "1.5"], &["--densification"]);
+}
+
+/// Through the binary: a cushion that cannot carry the load exits 0 with the
+/// flags in the JSON and finite numbers everywhere.
+#[test]
+fn cli_flags_a_cushion_that_cannot_carry_the_load() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    std::fs::create_dir(d.join("lib")).unwrap();
+    std::fs::write(d.join("lib/S.toml"), TOO_SOFT).unwrap();
+    std::fs::write(d.join("soft.toml"), "name = 'soft'\ngeometry = 'flat'\n[[layer]]\nthickness_mm = 40\nmaterial = 'TOO-SOFT'\n").unwrap();
+    let out = cushion_cmd(d).args(["simulate", "soft.toml", "--materials", "lib", "--json", "out.json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("foam_fully_compressed"), "{stdout}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("out.json")).unwrap()).unwrap();
+    let flags: Vec<&str> = v["static"]["flags"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
+    assert_eq!(flags.len(), 13);
+    assert!(flags.iter().all(|f| f.starts_with("foam_fully_compressed:layer1:column")));
+    // serde_json writes a non-finite float as null: there must be none.
+    let text = std::fs::read_to_string(d.join("out.json")).unwrap();
+    assert!(!text.contains("null") || text.matches("null").count() == 1, "only max_strain_lower may be null");
+    assert!(v["static"]["max_strain_lower"].is_null());
+    assert!(v["static"]["max_strain_upper"].as_f64().unwrap() > 1.0);
+}
