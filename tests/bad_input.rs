@@ -239,7 +239,7 @@ fn cli_reports_bad_files_with_file_field_and_reason() {
 
     fails(d, &["simulate", "stiff", "--f-step", "0"], &["--f-step", "positive"]);
     fails(d, &["simulate", "stiff", "--f-min", "5", "--f-max", "2"], &["--f-max", "below"]);
-    fails(d, &["simulate", "stiff", "--amplitude", "-1"], &["--amplitude"]);
+    fails(d, &["simulate", "stiff", "--amplitude=-1"], &["--amplitude"]);
     fails(d, &["simulate", "stiff", "--densification", "1.5"], &["--densification"]);
 }
 
@@ -262,7 +262,7 @@ fn cli_flags_a_cushion_that_cannot_carry_the_load() {
     assert!(flags.iter().all(|f| f.starts_with("foam_fully_compressed:layer1:column")));
     // serde_json writes a non-finite float as null: there must be none.
     let text = std::fs::read_to_string(d.join("out.json")).unwrap();
-    assert!(!text.contains("null") || text.matches("null").count() == 1, "only max_strain_lower may be null");
+    assert_eq!(text.matches("null").count(), 1, "only max_strain_lower (no second layer) may be null");
     assert!(v["static"]["max_strain_lower"].is_null());
     assert!(v["static"]["max_strain_upper"].as_f64().unwrap() > 1.0);
 }

@@ -345,10 +345,10 @@ fn relative_std_errors(truth: &BodyModel, grid: &FrequencyGrid, sigma: f64) -> V
     let fs: Vec<f64> = grid.frequencies_hz().collect();
     let mut jac = nalgebra::DMatrix::<f64>::zeros(fs.len(), p0.len());
     for j in 0..p0.len() {
-        let h = 1e-5;
+        let h: f64 = 1e-5;
         let (mut up, mut dn) = (p0.clone(), p0.clone());
-        up[j] *= (h as f64).exp();
-        dn[j] *= (-h as f64).exp();
+        up[j] *= h.exp();
+        dn[j] *= (-h).exp();
         let (mu, md) = (set(&up), set(&dn));
         for (i, &f) in fs.iter().enumerate() {
             jac[(i, j)] = (mu.modulus_kg(f) - md.modulus_kg(f)) / (2.0 * h);

@@ -227,7 +227,8 @@ fn composite_cushion_lowers_and_moves_resonance() {
 /// Paper: ≈ 1.5 at resonance, below 1 above 8 Hz. Asserted on the ischial
 /// columns 6 and 7 that carry 89 % of the load: together in [1.3, 2.0] at
 /// resonance (model: 1.79; column 6 alone 2.09, column 7 1.33), and every
-/// column carrying ≥ 5 % of the peak static force below 1 from 8.25 Hz on.
+/// column carrying ≥ 5 % of the peak static force (columns 5–8) below 1 from
+/// 8.25 Hz on (model at 8.25 Hz: 0.70, 0.79, 0.51, 0.92).
 #[test]
 fn stiff_seat_local_dynamic_ratio() {
     let (sys, st) = setup("stiff");
@@ -237,7 +238,7 @@ fn stiff_seat_local_dynamic_ratio() {
     let ratio67 = (res.column_first_harmonic_n[5] + res.column_first_harmonic_n[6]) / a / ((f[5] + f[6]) / GRAVITY);
     assert!((1.3..=2.0).contains(&ratio67), "ischial ratio {ratio67}");
     let heavy: Vec<usize> = (0..13).filter(|&i| f[i] >= 0.05 * peak(f)).collect();
-    assert_eq!(heavy, vec![4, 5, 6]);
+    assert_eq!(heavy, vec![4, 5, 6, 7], "columns 5-8 carry at least 5 % of the peak");
     for fr in [8.25, 10.0, 16.0] {
         let r = harmonic_response(&sys, &st, fr, &opts(a)).unwrap();
         for &i in &heavy {
@@ -316,4 +317,36 @@ fn bad_input_and_extreme_runs() {
             Err(e) => assert!(e.to_string().contains("Hz"), "{e}"),
         }
     }
+}
+
+#[test]
+#[ignore]
+fn zz_scratch() {
+    for (name, f) in [("stiff", 4.25), ("stiff", 12.0), ("shaped-3mat", 2.0), ("shaped-3mat", 8.0)] {
+        let (sys, st) = setup(name);
+        let base = HarmonicOptions { steady_rtol: 1e-6, ..opts(1.0) };
+        let fine = HarmonicOptions { steps_per_period: 256, max_step_s: 1e-3, ..base.clone() };
+        let r1 = harmonic_response(&sys, &st, f, &base).unwrap();
+        let r2 = harmonic_response(&sys, &st, f, &fine).unwrap();
+        let scale = peak(&r2.column_first_harmonic_n);
+        let mut e = 0.0f64;
+        for i in 0..13 { e = e.max((r1.column_max_n[i]-r2.column_max_n[i]).abs()).max((r1.column_min_n[i]-r2.column_min_n[i]).abs()).max((r1.column_first_harmonic_n[i]-r2.column_first_harmonic_n[i]).abs()); }
+        println!("{name} {f}: halving change {:.2e}", e / scale);
+    }
+    for name in ["stiff", "shaped-3mat"] {
+        let (sys, st) = setup(name);
+        for a in [5.0, 30.0] {
+        let t = std::time::Instant::now();
+        let r = run_harmonic(&sys, &st, 2.0, &HarmonicOptions { max_periods: 30, ..opts(a) });
+        match r { Ok((r, d)) => println!("{name} a={a}: steady {} periods {} bottom {} maxF {:.1} minF {:.2} {:?} {:?}", r.steady, r.periods, r.tissue_bottoming_out, peak(&r.column_max_n), r.column_min_n.iter().cloned().fold(f64::MAX, f64::min), d.counters, t.elapsed()),
+          Err(e) => println!("{name}: err {e}") }
+        }
+    }
+}
+#[test]
+#[ignore]
+fn zz_fail() {
+    let (sys, st) = setup("shaped-3mat");
+    let r = run_harmonic(&sys, &st, 2.0, &HarmonicOptions { max_periods: 30, ..opts(5.0) });
+    println!("{:?}", r.err());
 }

@@ -43,6 +43,15 @@ impl MeasuredData {
     /// Validated data: equal lengths, at least 2 points, all finite,
     /// `f ≥ 0` strictly increasing, `|M| ≥ 0`.
     pub fn new(f_hz: Vec<f64>, modulus_kg: Vec<f64>, phase_deg: Option<Vec<f64>>) -> Result<Self, BodyError> {
+        let d = MeasuredData { f_hz, modulus_kg, phase_deg };
+        d.validate()?;
+        Ok(d)
+    }
+
+    /// Checks the rules of [`MeasuredData::new`] (the fields are public, so
+    /// [`fit`] checks again).
+    pub fn validate(&self) -> Result<(), BodyError> {
+        let (f_hz, modulus_kg, phase_deg) = (&self.f_hz, &self.modulus_kg, &self.phase_deg);
         let n = f_hz.len();
         let unusable = |reason: String| BodyError::UnusableData { reason };
         if modulus_kg.len() != n || phase_deg.as_ref().is_some_and(|p| p.len() != n) {
@@ -62,13 +71,13 @@ impl MeasuredData {
             if !m.is_finite() || m < 0.0 {
                 return Err(unusable(format!("row {}: modulus {m} kg is not a finite non-negative number", i + 1)));
             }
-            if let Some(p) = &phase_deg {
+            if let Some(p) = phase_deg {
                 if !p[i].is_finite() {
                     return Err(unusable(format!("row {}: phase {} is not finite", i + 1, p[i])));
                 }
             }
         }
-        Ok(MeasuredData { f_hz, modulus_kg, phase_deg })
+        Ok(())
     }
 
     /// Synthetic data: `model`'s modulus (and phase) on `grid`.
@@ -398,7 +407,7 @@ fn initial_guesses(spec: &FitSpec, f: &[f64], y: &[f64]) -> Vec<Vec<f64>> {
 /// moduli zero. A start that fails numerically is skipped; the result is the
 /// start with the lowest cost, its [`FitStatus`] telling how it ended.
 pub fn fit(data: &MeasuredData, spec: &FitSpec) -> Result<FitResult, BodyError> {
-    let _ = MeasuredData::new(data.f_hz.clone(), data.modulus_kg.clone(), data.phase_deg.clone())?;
+    data.validate()?;
     if !(spec.rigid_mass_kg.is_finite() && spec.rigid_mass_kg > 0.0) {
         return Err(invalid("masses", format!("m2 = {} kg must be a positive number", spec.rigid_mass_kg)));
     }

@@ -153,8 +153,8 @@ pub struct ConditionSets {
 }
 
 impl ConditionSets {
-    /// Wraps `sets`; the caller guarantees (id, axis) are unique
-    /// (a later duplicate replaces an earlier one).
+    /// Wraps `sets`; of rows with the same (id, axis) the later one replaces
+    /// the earlier one in its place.
     pub fn new(sets: Vec<ConditionSet>) -> Self {
         let mut out = ConditionSets::default();
         out.merge(ConditionSets { sets });

@@ -28,13 +28,13 @@ pub struct Args {
     #[arg(long, default_value = "z", value_name = "x|y|z")]
     pub axis: String,
     /// Lowest frequency [Hz].
-    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ")]
+    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_min: f64,
     /// Highest frequency [Hz].
-    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ")]
+    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
     pub f_max: f64,
     /// Frequency step [Hz].
-    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ")]
+    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_step: f64,
     /// Output format (default json).
     #[arg(long, value_enum)]

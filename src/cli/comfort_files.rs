@@ -18,8 +18,11 @@ use std::path::Path;
 /// Relative tolerance on the sample spacing of a time history.
 pub const SPACING_TOLERANCE: f64 = 1e-3;
 
-/// Reads a two-column CSV of numbers; returns the header names and `(line, a, b)` rows.
-fn read_two_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<(u64, f64, f64)>)> {
+/// One data row: `(line, first value, second value)`.
+type Row = (u64, f64, f64);
+
+/// Reads a two-column CSV of numbers; returns the header names and the rows.
+fn read_two_columns(path: &Path) -> anyhow::Result<(Vec<String>, Vec<Row>)> {
     let file = path.display().to_string();
     let mut rdr = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
@@ -82,7 +85,7 @@ pub fn load_time_history(path: &Path) -> anyhow::Result<TimeHistory> {
         bail!("{file}: needs at least 16 samples, found {}", rows.len());
     }
     let dt = (rows[rows.len() - 1].1 - rows[0].1) / (rows.len() - 1) as f64;
-    if !(dt > 0.0) {
+    if dt.is_nan() || dt <= 0.0 {
         bail!("{file}: field '{}': times must increase", h[0]);
     }
     for (k, w) in rows.windows(2).enumerate() {

@@ -38,7 +38,7 @@ pub struct Args {
     /// Fixed masses m1,m2[,m3] in kg (m2 rigid with the seat). Default from
     /// Table 1: z 45.6,6.0 (with --moving 2: 45.6,6.0,11.5); x/y 45.6,6.0
     /// (with --moving 2: 22.8,6.0,22.8).
-    #[arg(long, value_delimiter = ',', value_name = "M1,M2[,M3]")]
+    #[arg(long, value_delimiter = ',', value_name = "M1,M2[,M3]", allow_negative_numbers = true)]
     pub masses: Option<Vec<f64>>,
     /// Fit modulus and phase together (needs a phase_deg column).
     #[arg(long)]
@@ -50,13 +50,13 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Lowest fit frequency [Hz].
-    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ")]
+    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_min: f64,
     /// Highest fit frequency [Hz].
-    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ")]
+    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
     pub f_max: f64,
     /// Fit frequency step [Hz].
-    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ")]
+    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_step: f64,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]

@@ -245,8 +245,9 @@ fn file_stem(name: &str) -> String {
     }
 }
 
-/// Writes the plots of `runs` into `dir`; returns the files written.
-pub fn write_plots(dir: &Path, occ: &Occupant, runs: &[DesignRun]) -> anyhow::Result<Vec<PathBuf>> {
+/// Writes the plots of `runs` into `dir` (`amplitude_ms2`: the nonlinear
+/// sweep's seat amplitude, for the titles); returns the files written.
+pub fn write_plots(dir: &Path, occ: &Occupant, runs: &[DesignRun], amplitude_ms2: f64) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
     let mut out = Vec::new();
     let mut stems: Vec<String> = Vec::new();
@@ -283,6 +284,16 @@ pub fn write_plots(dir: &Path, occ: &Occupant, runs: &[DesignRun]) -> anyhow::Re
                 &n.frequencies_hz,
                 &n.column_max_n,
                 "max force [N]",
+            )?;
+            out.push(p);
+            let p = dir.join(format!("{stem}-nonlinear-harmonic-map.svg"));
+            frequency_map(
+                &p,
+                &format!("{name}: nonlinear first-harmonic contact force at a = {} m/s²", amplitude_ms2),
+                occ,
+                &n.frequencies_hz,
+                &n.column_first_harmonic_n,
+                "first harmonic [N]",
             )?;
             out.push(p);
         }
@@ -374,7 +385,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("wrote {}", p.display());
     }
     if let Some(dir) = &args.plot {
-        let files = write_plots(dir, &occ, &runs)?;
+        let files = write_plots(dir, &occ, &runs, cfg.amplitude_ms2)?;
         eprintln!("wrote {} plots into {}", files.len(), dir.display());
     }
     Ok(())

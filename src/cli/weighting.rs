@@ -22,7 +22,7 @@ pub struct Args {
     /// The weighting: Wk (vertical, seat), Wd (horizontal), Wc (backrest x).
     pub weighting: String,
     /// Frequencies [Hz], comma-separated.
-    #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',')]
+    #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',', allow_negative_numbers = true)]
     pub f: Vec<f64>,
     /// Output format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]

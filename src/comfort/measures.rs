@@ -97,7 +97,7 @@ impl WeightedInput {
     /// An input with no weighted power is an error.
     pub fn seat_percent(&self, h: impl Fn(f64) -> Complex64) -> Result<f64, ComfortError> {
         let a_in = self.input_weighted_rms_ms2();
-        if !(a_in > 0.0) {
+        if a_in.is_nan() || a_in <= 0.0 {
             return Err(ComfortError::BadPsd("the input has no weighted power in the analysis band".into()));
         }
         Ok(100.0 * self.output_weighted_rms_ms2(h) / a_in)
@@ -193,7 +193,7 @@ pub fn time_domain_measures(
     let ws = filt.filter(seat_ms2);
     let a_in = rms(&wi[k0..]);
     let a_seat = rms(&ws[k0..]);
-    if !(a_in > 0.0) {
+    if a_in.is_nan() || a_in <= 0.0 {
         return Err(ComfortError::BadSampling("the floor record has no weighted motion in the analysis window".into()));
     }
     Ok(TimeDomainMeasures {

@@ -47,13 +47,18 @@
 //! # Contact switches
 //!
 //! An element that closes (`δ` crossing 0 upward) starts pushing with its
-//! dashpot force `c δ̇ > 0` at once: the right-hand side jumps. A step across
-//! such a jump would be first-order accurate, so every closing is located (by
-//! secant iteration on the step length, to `|δ| ≤` [`EVENT_LANDING_M`]) and the
-//! step is split there; the next step starts from the right limit of the
-//! forces. Openings (the force `elastic + viscous` falling to zero) are
-//! continuous in the force and need no location. A stage whose Newton
-//! iteration fails is retried with half the step, down to [`MIN_STEP_S`].
+//! dashpot force `c δ̇ > 0` at once: the right-hand side jumps. An implicit
+//! stage across the jump may have no solution at all, and a step across it
+//! is only first-order accurate. So the elements open at the start of a step
+//! are held open for the whole step (each stage then solves the smooth
+//! pre-closing equations); if one of them ends the step closed, the closing
+//! is located by Newton/regula-falsi iteration on the step length, using
+//! `dδ_end/dh ≈ δ̇_end`, to `|δ| ≤` [`EVENT_LANDING_M`], the step is cut there,
+//! and the next step starts from the right limit of the forces (the closed
+//! element pushing with `c δ̇`). Openings (the force `elastic + viscous`
+//! falling to zero before `δ` does) are continuous in the force and need no
+//! location. A stage whose Newton iteration fails is retried with half the
+//! step, down to [`MIN_STEP_S`]; below that the run stops with an error.
 
 use super::elements::{foam_force, tissue_force, ElementForce};
 use super::system::{ContactSystem, MAX_LAYERS};
@@ -260,9 +265,10 @@ pub struct Stepper<'a> {
     cw: Vec<[f64; MAX_LAYERS]>,
     s_g: Snapshot,
     s_1: Snapshot,
-    /// Element `(column, element)` held open while a closing is located: the
-    /// landing step integrates the smooth pre-closing equations.
-    frozen: Option<(usize, usize)>,
+    /// Elements open at the start of the step being taken: they are held open
+    /// for the whole step (the smooth pre-closing equations), so each stage's
+    /// residual is continuous; a closing is then located and the step split.
+    frozen: Vec<[bool; NE]>,
     /// Work counters.
     pub counters: StepCounters,
 }
@@ -301,7 +307,7 @@ impl<'a> Stepper<'a> {
             cw: vec![[0.0; MAX_LAYERS]; n_cols],
             s_g: Snapshot::zeros(n_dof, n_cols),
             s_1: Snapshot::zeros(n_dof, n_cols),
-            frozen: None,
+            frozen: vec![[false; NE]; n_cols],
             counters: StepCounters::default(),
         }
     }
@@ -333,7 +339,8 @@ impl<'a> Stepper<'a> {
     /// into `fnet`, contact forces into `col_force`. With `right_limit`, an
     /// element at `|δ| ≤ EVENT_LANDING_M` that is closing (`δ̇ > 0`) is taken
     /// as just closed. Returns the largest tissue compression ratio.
-    fn eval(&mut self, y: &[f64], v: &[f64], right_limit: bool, col_force: &mut [f64]) -> f64 {
+    /// With `freeze`, the elements marked in `frozen` exert no force.
+    fn eval(&mut self, y: &[f64], v: &[f64], right_limit: bool, freeze: bool, col_force: &mut [f64]) -> f64 {
         let sys = self.sys;
         for x in self.fnet.iter_mut() {
             *x = 0.0;
@@ -347,7 +354,7 @@ impl<'a> Stepper<'a> {
                 if right_limit && d <= 0.0 && d > -EVENT_LANDING_M && rate > 0.0 {
                     d = f64::MIN_POSITIVE;
                 }
-                let ef = if self.frozen == Some((i, e)) {
+                let ef = if freeze && self.frozen[i][e] {
                     ElementForce::default()
                 } else if e == 0 {
                     max_ratio = max_ratio.max(d / col.tissue.thickness_m);
@@ -381,7 +388,7 @@ impl<'a> Stepper<'a> {
     pub fn refresh(&mut self, snap: &mut Snapshot, input: &impl SeatInput, right_limit: bool) {
         let as_t = input.accel_ms2(snap.t_s);
         snap.seat_accel_ms2 = as_t;
-        snap.max_tissue_ratio = self.eval(&snap.y_m, &snap.v_ms, right_limit, &mut snap.column_force_n);
+        snap.max_tissue_ratio = self.eval(&snap.y_m, &snap.v_ms, right_limit, false, &mut snap.column_force_n);
         for k in 0..self.n_dof {
             snap.a_ms2[k] = self.fnet[k] / self.mass[k] - GRAVITY - as_t;
         }
@@ -481,7 +488,7 @@ impl<'a> Stepper<'a> {
             let ratio = {
                 // Split borrows: eval needs &mut self and the snapshot's slices.
                 let (y, v) = (std::mem::take(&mut out.y_m), std::mem::take(&mut out.v_ms));
-                let r = self.eval(&y, &v, false, &mut out.column_force_n);
+                let r = self.eval(&y, &v, false, true, &mut out.column_force_n);
                 out.y_m = y;
                 out.v_ms = v;
                 r
@@ -492,6 +499,11 @@ impl<'a> Stepper<'a> {
             }
             self.condensed_solve(inv_dh);
             let step = max_abs(&self.dy);
+            if dh < 1e-9 && std::env::var("DBG").is_ok() {
+                let imax = (0..self.n_dof).max_by(|&a, &b| self.dy[a].abs().total_cmp(&self.dy[b].abs())).unwrap();
+                eprintln!("it {it} dh {dh:.2e} step {step:.3e} at dof {imax} res {:.3e} y {:.6e}", self.res[imax], out.y_m[imax]);
+                for i in 0..self.sys.n_columns() { for e in 0..=self.sys.columns[i].n_pieces { let (d, r) = self.delta(&out.y_m, &out.v_ms, i, e); if d.abs() < 1e-4 || self.frozen[i][e] { eprintln!("   col {i} el {e} d {d:.3e} rate {r:.3e} F {:.3e} k {:.3e} frozen {}", self.fe[i][e], self.ke[i][e], self.frozen[i][e]); } } }
+            }
             if !step.is_finite() {
                 return false;
             }
@@ -522,6 +534,11 @@ impl<'a> Stepper<'a> {
     fn try_step(&mut self, s0: &Snapshot, h: f64, input: &impl SeatInput) -> bool {
         let dh = D * h;
         let n = self.n_dof;
+        for (i, col) in self.sys.columns.iter().enumerate() {
+            for e in 0..=col.n_pieces {
+                self.frozen[i][e] = self.delta(&s0.y_m, &s0.v_ms, i, e).0 < -EVENT_LANDING_M;
+            }
+        }
         // Stage 1: trapezoid to t + γh.
         let mut sg = std::mem::replace(&mut self.s_g, Snapshot::zeros(0, 0));
         sg.t_s = s0.t_s + GAMMA * h;
@@ -671,10 +688,7 @@ impl<'a> Stepper<'a> {
         let mut hc = (theta * h).clamp(1e-6 * h, h);
         for _ in 0..12 {
             self.counters.event_retries += 1;
-            self.frozen = Some((i, e));
-            let ok = hc >= MIN_STEP_S && self.try_step(s0, hc, input);
-            self.frozen = None;
-            if !ok {
+            if hc < MIN_STEP_S || !self.try_step(s0, hc, input) {
                 return false;
             }
             let (d, rate) = self.delta(&self.s_1.y_m, &self.s_1.v_ms, i, e);

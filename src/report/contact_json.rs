@@ -206,7 +206,8 @@ pub fn column_rows(
             ColumnRow {
                 design: sys.name.clone(),
                 column: i + 1,
-                centre_mm: occupant.column_centre_m(i) * 1e3,
+                // Rounded to 1 nm so that 18.000000000000004 prints as 18.
+                centre_mm: (occupant.column_centre_m(i) * 1e9).round() / 1e6,
                 force_n: f,
                 pressure_kpa: report.pressures_kpa[i],
                 pressure_mmhg: report.pressures_mmhg[i],
@@ -277,7 +278,7 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 14);
         assert!(lines[0].starts_with("design,column,centre_mm,force_n,pressure_kpa,pressure_mmhg,tissue_compression"));
-        assert!(lines[1].starts_with("flat-2mat,1,6.0,"));
+        assert!(lines[1].starts_with("flat-2mat,1,6.0,") && lines[2].starts_with("flat-2mat,2,18.0,"), "{}", lines[2]);
         // The pressure column is the force over A = 12 mm × 48 mm.
         assert!((rows[5].pressure_kpa - rows[5].force_n / 576e-6 / 1e3).abs() < 1e-9);
         assert!(rows[0].nonlinear_max_n.is_none() && rows[0].strain_lower.is_some());

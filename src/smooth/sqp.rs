@@ -335,7 +335,7 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
             }
         }
     }
-    let design_out = pb.design_at(&cur.point.thickness_mm);
+    let design_out = if steps.iter().any(|s| s.accepted) { pb.design_at(&cur.point.thickness_mm) } else { design.clone() };
     Ok(SmoothResult { design: design_out, initial, final_point: cur.point, steps, stop, lower_bound_mm: lo, upper_bound_mm: hi })
 }
 
