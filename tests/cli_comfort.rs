@@ -197,7 +197,7 @@ fn bad_comfort_inputs_name_the_file_the_field_and_the_reason() {
     }
     std::fs::write(&th, &s).unwrap();
     let e = run_err(&["comfort", "stiff", "--time-history", th.to_str().unwrap()]);
-    assert!(e.contains("200 Hz"), "{e}");
+    assert!(e.contains("th.csv") && e.contains("200 Hz"), "{e}");
     let e = run_err(&["comfort", "stiff", "--spectrum", "EM6", "--duration", "-3"]);
     assert!(e.contains("--duration"), "{e}");
     let e = run_err(&["comfort", "stiff", "--spectrum", "EM6", "--sample-rate", "150"]);

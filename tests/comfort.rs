@@ -267,7 +267,7 @@ fn stiff_strip_with_rigid_tissue_is_0_3_of_the_z_reference_apparent_mass() {
         let f = 0.25 * k as f64;
         let m = cushion_apparent_mass(&lin, f);
         let z = 0.3 * z_reference_apparent_mass(f);
-        assert!((m - z).norm() / z.norm() < 3e-3, "{f} Hz: |M| {} vs 0.3 |M_Z| {}", m.norm(), z.norm());
+        assert!((m - z).norm() / z.norm() < 1.5e-3, "{f} Hz: |M| {} vs 0.3 |M_Z| {}", m.norm(), z.norm());
     }
 }
 
@@ -312,6 +312,7 @@ fn linear_time_domain_seat_agrees_with_the_frequency_domain() {
         let a = assess(&sys, &st, &ComfortInput::Spectrum(spec.clone()), c.name(), &opts).unwrap();
         let (f, t) = (a.seat_percent_frequency_domain.unwrap(), a.seat_percent_time_domain.unwrap());
         let sd = 0.5 * seat_sampling_sd(&spec, &lin, (60.0 / opts.dt_s).round() as usize, opts.dt_s);
+        eprintln!("{} on shaped-3mat: time {t:.3} % vs frequency {f:.3} % (σ {sd:.4})", c.name());
         // 4 σ of sampling, plus 0.5 % for the digital filter and the 2 s settling window.
         assert!((t / f).ln().abs() < 4.0 * sd + 5e-3, "{}: time {t} vs frequency {f} (σ {sd})", c.name());
         assert!(a.vdv_ms175.unwrap() > 0.0 && a.crest_factor.unwrap() > 2.0);
@@ -336,6 +337,7 @@ fn nonlinear_time_domain_seat_agrees_with_the_frequency_domain_at_small_amplitud
     let lin_opts = ComfortOptions { method: Method::Linear, ..opts.clone() };
     let b = assess(&sys, &st, &ComfortInput::Spectrum(spec), "EM6×0.02", &lin_opts).unwrap();
     let tl = b.seat_percent_time_domain.unwrap();
+    eprintln!("small-amplitude EM6 on shaped-3mat: nonlinear {t:.3} %, linear same record {tl:.3} %, frequency domain {f:.3} % (σ {sd:.4})");
     assert!((t / tl - 1.0).abs() < 0.01, "nonlinear {t} vs linear {tl} on the same record");
     assert_eq!(a.tissue_bottoming_out, Some(false));
 }

@@ -9,12 +9,12 @@ use serde::Serialize;
 pub const MAX_GRID_POINTS: usize = 1_000_000;
 
 /// An evenly spaced frequency grid `f_i = f_min + i·Δf`, `i = 0 … n−1`,
-/// with `f_{n−1} ≤ f_max` [Hz].
+/// with `f_{n−1} ≤ f_max` \[Hz\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FrequencyGrid {
-    /// First frequency `f_min` [Hz] (> 0).
+    /// First frequency `f_min` \[Hz\] (> 0).
     pub f_min_hz: f64,
-    /// Step `Δf` [Hz] (> 0).
+    /// Step `Δf` \[Hz\] (> 0).
     pub f_step_hz: f64,
     /// Number of points `n` (≥ 1).
     pub len: usize,
@@ -22,7 +22,7 @@ pub struct FrequencyGrid {
 
 impl FrequencyGrid {
     /// The grid from `f_min` to `f_max` (inclusive, within 1e-9 of a step)
-    /// in steps of `f_step` [Hz]. Needs `0 < f_min ≤ f_max`, `f_step > 0`
+    /// in steps of `f_step` \[Hz\]. Needs `0 < f_min ≤ f_max`, `f_step > 0`
     /// and at most [`MAX_GRID_POINTS`] points.
     pub fn new(f_min_hz: f64, f_max_hz: f64, f_step_hz: f64) -> Result<Self, BodyError> {
         for (name, v) in [("f-min", f_min_hz), ("f-max", f_max_hz), ("f-step", f_step_hz)] {
@@ -48,18 +48,18 @@ impl FrequencyGrid {
         FrequencyGrid { f_min_hz: 0.25, f_step_hz: 0.25, len: 80 }
     }
 
-    /// Frequency `f_i = f_min + i·Δf` [Hz].
+    /// Frequency `f_i = f_min + i·Δf` \[Hz\].
     #[inline]
     pub fn frequency_hz(&self, i: usize) -> f64 {
         self.f_min_hz + i as f64 * self.f_step_hz
     }
 
-    /// All frequencies [Hz], in increasing order.
+    /// All frequencies \[Hz\], in increasing order.
     pub fn frequencies_hz(&self) -> impl Iterator<Item = f64> + '_ {
         (0..self.len).map(|i| self.frequency_hz(i))
     }
 
-    /// The last frequency [Hz].
+    /// The last frequency \[Hz\].
     pub fn f_max_hz(&self) -> f64 {
         self.frequency_hz(self.len - 1)
     }
@@ -68,31 +68,31 @@ impl FrequencyGrid {
 /// One point of an apparent-mass curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CurvePoint {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
-    /// `|M(j2πf)|` [kg].
+    /// `|M(j2πf)|` \[kg\].
     pub modulus_kg: f64,
-    /// `arg M(j2πf)` [degrees].
+    /// `arg M(j2πf)` \[degrees\].
     pub phase_deg: f64,
 }
 
 /// A local maximum of `|M|` over frequency (a resonance).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
-    /// Frequency of the maximum [Hz].
+    /// Frequency of the maximum \[Hz\].
     pub f_hz: f64,
-    /// `|M|` there [kg].
+    /// `|M|` there \[kg\].
     pub modulus_kg: f64,
-    /// `|M| / static mass` [-] (the paper's normalised modulus).
+    /// `|M| / static mass` \[-\] (the paper's normalised modulus).
     pub normalized: f64,
 }
 
 /// A local minimum of `|M|` over frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Trough {
-    /// Frequency of the minimum [Hz].
+    /// Frequency of the minimum \[Hz\].
     pub f_hz: f64,
-    /// `|M|` there [kg].
+    /// `|M|` there \[kg\].
     pub modulus_kg: f64,
 }
 

@@ -6,10 +6,10 @@
 //! - Parameters are bounded positive through a log parametrisation,
 //!   `K = e^θ`, `C = e^φ`, solved by Levenberg–Marquardt
 //!   (`levenberg-marquardt` on nalgebra) from several starts.
-//! - Cost: `RMS_i (|M_model(f_i)| − |M_measured(f_i)|)` [kg] over the fit grid
+//! - Cost: `RMS_i (|M_model(f_i)| − |M_measured(f_i)|)` \[kg\] over the fit grid
 //!   (default 0.25–20 Hz in 0.25 Hz steps), the data linearly interpolated
 //!   onto it. With `with_phase` the residual is the complex difference
-//!   `M_model − M_measured` (real and imaginary parts, [kg]), so modulus and
+//!   `M_model − M_measured` (real and imaginary parts, \[kg\]), so modulus and
 //!   phase are fitted together.
 //! - Initial values from the damped resonance: each measured peak `(f_p, |M|_p)`
 //!   gives `q = |M|_p / static mass`, `ζ = 1/(2√(q² − 1))`,
@@ -27,15 +27,15 @@ use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 use std::f64::consts::PI;
 
-/// Measured apparent mass: frequencies [Hz] (≥ 0, strictly increasing),
-/// moduli [kg] (≥ 0) and optionally phases [degrees].
+/// Measured apparent mass: frequencies \[Hz\] (≥ 0, strictly increasing),
+/// moduli \[kg\] (≥ 0) and optionally phases \[degrees\].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MeasuredData {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub f_hz: Vec<f64>,
-    /// `|M|` [kg].
+    /// `|M|` \[kg\].
     pub modulus_kg: Vec<f64>,
-    /// `arg M` [degrees], if measured.
+    /// `arg M` \[degrees\], if measured.
     pub phase_deg: Option<Vec<f64>>,
 }
 
@@ -109,7 +109,7 @@ impl MeasuredData {
         Some(ys[j - 1] + t * (ys[j] - ys[j - 1]))
     }
 
-    /// The phase unwrapped (no jump over 180° between neighbours) [degrees].
+    /// The phase unwrapped (no jump over 180° between neighbours) \[degrees\].
     fn unwrapped_phase(&self) -> Option<Vec<f64>> {
         let p = self.phase_deg.as_ref()?;
         let mut out: Vec<f64> = Vec::with_capacity(p.len());
@@ -128,9 +128,9 @@ impl MeasuredData {
 /// What to fit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FitSpec {
-    /// `m2` [kg], fixed.
+    /// `m2` \[kg\], fixed.
     pub rigid_mass_kg: f64,
-    /// The moving masses [kg], fixed (1 or 2: m1, and m3).
+    /// The moving masses \[kg\], fixed (1 or 2: m1, and m3).
     pub moving_masses_kg: Vec<f64>,
     /// Fit a stationary-footrest ground term `(K_g + sC_g)/s²` too.
     pub ground: bool,
@@ -171,17 +171,17 @@ pub enum FitStatus {
 /// One row of the fit-quality table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FitPoint {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
-    /// Measured `|M|`, interpolated [kg].
+    /// Measured `|M|`, interpolated \[kg\].
     pub measured_modulus_kg: f64,
-    /// Fitted model `|M|` [kg].
+    /// Fitted model `|M|` \[kg\].
     pub model_modulus_kg: f64,
-    /// `model − measured` [kg].
+    /// `model − measured` \[kg\].
     pub error_kg: f64,
-    /// Measured phase, interpolated [degrees], if measured.
+    /// Measured phase, interpolated \[degrees\], if measured.
     pub measured_phase_deg: Option<f64>,
-    /// Model phase [degrees].
+    /// Model phase \[degrees\].
     pub model_phase_deg: f64,
 }
 
@@ -192,11 +192,11 @@ pub struct FitResult {
     pub model: BodyModel,
     /// The data-based initial values.
     pub initial: BodyModel,
-    /// `RMS(|M_model| − |M_measured|)` over the fit points [kg] (the paper's cost).
+    /// `RMS(|M_model| − |M_measured|)` over the fit points \[kg\] (the paper's cost).
     pub rms_modulus_kg: f64,
-    /// `max |(|M_model| − |M_measured|)|` [kg].
+    /// `max |(|M_model| − |M_measured|)|` \[kg\].
     pub max_abs_error_kg: f64,
-    /// With `with_phase`: `RMS |M_model − M_measured|` (complex) [kg].
+    /// With `with_phase`: `RMS |M_model − M_measured|` (complex) \[kg\].
     pub rms_complex_kg: Option<f64>,
     /// The best start's termination.
     pub status: FitStatus,
@@ -208,7 +208,7 @@ pub struct FitResult {
     pub points: Vec<FitPoint>,
 }
 
-/// Ln-bounds of any fitted `K` [N/m] or `C` [N s/m]: e^−40 … e^40.
+/// Ln-bounds of any fitted `K` \[N/m\] or `C` \[N s/m\]: e^−40 … e^40.
 const THETA_LIMIT: f64 = 40.0;
 
 struct Problem<'a> {
@@ -333,7 +333,7 @@ fn zeta_from_peak(q: f64) -> f64 {
     }
 }
 
-/// `(K, C)` of mass `m` whose damped resonance is at `f_p` [Hz] with damping ratio `ζ`.
+/// `(K, C)` of mass `m` whose damped resonance is at `f_p` \[Hz\] with damping ratio `ζ`.
 fn kc_from_resonance(m: f64, f_p: f64, zeta: f64) -> (f64, f64) {
     let f_n = f_p / (1.0 - zeta * zeta).sqrt();
     let k = m * (2.0 * PI * f_n).powi(2);

@@ -8,21 +8,21 @@
 //! M(s) = F/A = m2 + Σ_k m_k (K_k + s C_k) / (m_k s² + C_k s + K_k)  [+ (K_g + s C_g)/s²]
 //! ```
 //!
-//! - `m2` [kg] moves rigidly with the seat (lower body);
+//! - `m2` \[kg\] moves rigidly with the seat (lower body);
 //! - the moving masses (m1 on `(K_b, C_b)` and, where Table 1 gives one, m3 on
 //!   `(K_f, C_f)`) hang on the seat in parallel ([`MovingMass`]);
 //! - stationary-footrest rows give `K_f, C_f` but no m3: the legs tie m2 to the
 //!   fixed floor and the last term applies with `(K_g, C_g) = (K_f, C_f)`
 //!   ([`GroundLink`]); a row with `K_f = C_f = 0` has no such term;
-//! - the static mass is `m1 + m2 (+ m3)` [kg].
+//! - the static mass is `m1 + m2 (+ m3)` \[kg\].
 //!
 //! The module holds:
 //! - [`params`]: the 25 condition sets of Table 1 ([`ConditionSet`],
 //!   [`ConditionSets`], embedded from `table1.toml`), [`conditions()`];
 //! - [`param_file`]: reading a user parameter file that extends or replaces them;
 //! - [`model`]: [`BodyModel`] and [`apparent_mass()`];
-//! - [`curve`]: frequency grids, modulus/phase curves, peaks and troughs;
-//! - [`fit`]: fitting `K, C` (masses fixed) to measured data, [`fit()`];
+//! - [`curve`](mod@curve): frequency grids, modulus/phase curves, peaks and troughs;
+//! - [`fit`](mod@fit): fitting `K, C` (masses fixed) to measured data, [`fit()`];
 //! - [`data_file`]: reading measured apparent-mass data from CSV.
 
 pub mod curve;

@@ -9,36 +9,36 @@ use std::f64::consts::PI;
 /// parallel with dashpot `C`): m1 on `(K_b, C_b)` or m3 on `(K_f, C_f)`.
 ///
 /// Its contribution to the apparent mass is
-/// `m (K + s C) / (m s² + C s + K)` [kg].
+/// `m (K + s C) / (m s² + C s + K)` \[kg\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MovingMass {
-    /// Mass `m` [kg].
+    /// Mass `m` \[kg\].
     pub mass_kg: f64,
-    /// Stiffness `K` [N/m].
+    /// Stiffness `K` \[N/m\].
     pub stiffness_n_per_m: f64,
-    /// Damping `C` [N s/m].
+    /// Damping `C` \[N s/m\].
     pub damping_ns_per_m: f64,
 }
 
 impl MovingMass {
-    /// `m (K + s C) / (m s² + C s + K)` [kg] at the complex frequency `s` [rad/s].
+    /// `m (K + s C) / (m s² + C s + K)` \[kg\] at the complex frequency `s` \[rad/s\].
     #[inline]
     pub fn apparent_mass(&self, s: Complex64) -> Complex64 {
         let (m, k, c) = (self.mass_kg, self.stiffness_n_per_m, self.damping_ns_per_m);
         m * (k + s * c) / (m * s * s + c * s + k)
     }
 
-    /// Undamped natural frequency `f_n = √(K/m) / 2π` [Hz].
+    /// Undamped natural frequency `f_n = √(K/m) / 2π` \[Hz\].
     pub fn natural_frequency_hz(&self) -> f64 {
         (self.stiffness_n_per_m / self.mass_kg).sqrt() / (2.0 * PI)
     }
 
-    /// Damping ratio `ζ = C / (2 √(K m))` [-] (infinite when `K = 0`).
+    /// Damping ratio `ζ = C / (2 √(K m))` \[-\] (infinite when `K = 0`).
     pub fn damping_ratio(&self) -> f64 {
         self.damping_ns_per_m / (2.0 * (self.stiffness_n_per_m * self.mass_kg).sqrt())
     }
 
-    /// Damped natural frequency `f_d = f_n √(1 − ζ²)` [Hz], or `None` when the
+    /// Damped natural frequency `f_d = f_n √(1 − ζ²)` \[Hz\], or `None` when the
     /// link is critically damped or overdamped (`ζ ≥ 1`: no oscillatory mode).
     pub fn damped_frequency_hz(&self) -> Option<f64> {
         let z = self.damping_ratio();
@@ -48,17 +48,17 @@ impl MovingMass {
 
 /// The legs' link from m2 to a stationary footrest: spring `K_g` and dashpot
 /// `C_g` to the fixed floor. Seen from the seat it adds `(K_g + s C_g) / s²`
-/// [kg] to the apparent mass (MODEL.md §1; `(K_g, C_g) = (K_f, C_f)`).
+/// \[kg\] to the apparent mass (MODEL.md §1; `(K_g, C_g) = (K_f, C_f)`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GroundLink {
-    /// Stiffness `K_g` [N/m].
+    /// Stiffness `K_g` \[N/m\].
     pub stiffness_n_per_m: f64,
-    /// Damping `C_g` [N s/m].
+    /// Damping `C_g` \[N s/m\].
     pub damping_ns_per_m: f64,
 }
 
 impl GroundLink {
-    /// `(K_g + s C_g) / s²` [kg] at `s` [rad/s] (`s ≠ 0`).
+    /// `(K_g + s C_g) / s²` \[kg\] at `s` \[rad/s\] (`s ≠ 0`).
     #[inline]
     pub fn apparent_mass(&self, s: Complex64) -> Complex64 {
         (self.stiffness_n_per_m + s * self.damping_ns_per_m) / (s * s)
@@ -66,10 +66,10 @@ impl GroundLink {
 }
 
 /// One axis of the global model:
-/// `M(s) = m2 + Σ_k m_k (K_k + s C_k)/(m_k s² + C_k s + K_k) [+ (K_g + s C_g)/s²]` [kg].
+/// `M(s) = m2 + Σ_k m_k (K_k + s C_k)/(m_k s² + C_k s + K_k) [+ (K_g + s C_g)/s²]` \[kg\].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BodyModel {
-    /// `m2` [kg], moving rigidly with the seat.
+    /// `m2` \[kg\], moving rigidly with the seat.
     pub rigid_mass_kg: f64,
     /// The moving masses in parallel (m1, and m3 where given).
     pub moving: Vec<MovingMass>,
@@ -78,7 +78,7 @@ pub struct BodyModel {
 }
 
 impl BodyModel {
-    /// `M(s)` [kg] at the complex frequency `s` [rad/s].
+    /// `M(s)` \[kg\] at the complex frequency `s` \[rad/s\].
     #[inline]
     pub fn apparent_mass_at(&self, s: Complex64) -> Complex64 {
         let mut m = Complex64::new(self.rigid_mass_kg, 0.0);
@@ -91,30 +91,30 @@ impl BodyModel {
         m
     }
 
-    /// `M(j 2π f)` [kg] at the frequency `f_hz` [Hz] (`f > 0`).
+    /// `M(j 2π f)` \[kg\] at the frequency `f_hz` \[Hz\] (`f > 0`).
     #[inline]
     pub fn apparent_mass(&self, f_hz: f64) -> Complex64 {
         self.apparent_mass_at(Complex64::new(0.0, 2.0 * PI * f_hz))
     }
 
-    /// The modulus `|M(j 2π f)|` [kg].
+    /// The modulus `|M(j 2π f)|` \[kg\].
     pub fn modulus_kg(&self, f_hz: f64) -> f64 {
         self.apparent_mass(f_hz).norm()
     }
 
-    /// The phase `arg M(j 2π f)` [degrees], in (−180, 180].
+    /// The phase `arg M(j 2π f)` \[degrees\], in (−180, 180].
     pub fn phase_deg(&self, f_hz: f64) -> f64 {
         self.apparent_mass(f_hz).arg().to_degrees()
     }
 
-    /// The static mass on the seat, `m2 + Σ_k m_k` = m1 + m2 (+ m3) [kg]
+    /// The static mass on the seat, `m2 + Σ_k m_k` = m1 + m2 (+ m3) \[kg\]
     /// (the ground link carries no mass).
     pub fn static_mass_kg(&self) -> f64 {
         self.rigid_mass_kg + self.moving.iter().map(|m| m.mass_kg).sum::<f64>()
     }
 }
 
-/// `M(j 2π f)` [kg] of `model` at `f_hz` [Hz]; see [`BodyModel::apparent_mass`].
+/// `M(j 2π f)` \[kg\] of `model` at `f_hz` \[Hz\]; see [`BodyModel::apparent_mass`].
 pub fn apparent_mass(model: &BodyModel, f_hz: f64) -> Complex64 {
     model.apparent_mass(f_hz)
 }

@@ -1,5 +1,5 @@
 //! The condition sets of Table 1: one row per (condition id, axis) with its
-//! masses [kg], stiffnesses [N/m] and damping coefficients [N s/m].
+//! masses \[kg\], stiffnesses \[N/m\] and damping coefficients \[N s/m\].
 
 use super::model::{BodyModel, GroundLink, MovingMass};
 use super::param_file;
@@ -107,19 +107,19 @@ pub struct ConditionSet {
     pub condition: Condition,
     /// Table 1's "Parameter" column (e.g. `1 m/s²`, `8 cm`, `Erect`).
     pub setting: String,
-    /// Upper-body mass m1 [kg].
+    /// Upper-body mass m1 \[kg\].
     pub m1_kg: f64,
-    /// Lower-body mass m2 [kg], rigid with the seat.
+    /// Lower-body mass m2 \[kg\], rigid with the seat.
     pub m2_kg: f64,
-    /// Feet mass m3 [kg], where it moves relative to the seat.
+    /// Feet mass m3 \[kg\], where it moves relative to the seat.
     pub m3_kg: Option<f64>,
-    /// `K_b` [N/m].
+    /// `K_b` \[N/m\].
     pub kb_n_per_m: f64,
-    /// `C_b` [N s/m].
+    /// `C_b` \[N s/m\].
     pub cb_ns_per_m: f64,
-    /// `K_f` [N/m].
+    /// `K_f` \[N/m\].
     pub kf_n_per_m: Option<f64>,
-    /// `C_f` [N s/m].
+    /// `C_f` \[N s/m\].
     pub cf_ns_per_m: Option<f64>,
     /// A warning about the row as printed (e.g. a suspicious value).
     pub flag: Option<String>,
@@ -140,7 +140,7 @@ impl ConditionSet {
         BodyModel { rigid_mass_kg: self.m2_kg, moving, ground }
     }
 
-    /// The static mass m1 + m2 (+ m3) [kg].
+    /// The static mass m1 + m2 (+ m3) \[kg\].
     pub fn static_mass_kg(&self) -> f64 {
         self.m1_kg + self.m2_kg + self.m3_kg.unwrap_or(0.0)
     }

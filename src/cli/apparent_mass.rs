@@ -27,13 +27,13 @@ pub struct Args {
     /// Vibration axis: x (fore-and-aft), y (side-to-side) or z (vertical).
     #[arg(long, default_value = "z", value_name = "x|y|z")]
     pub axis: String,
-    /// Lowest frequency [Hz].
+    /// Lowest frequency \[Hz\].
     #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_min: f64,
-    /// Highest frequency [Hz].
+    /// Highest frequency \[Hz\].
     #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
     pub f_max: f64,
-    /// Frequency step [Hz].
+    /// Frequency step \[Hz\].
     #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_step: f64,
     /// Output format (default json).
@@ -67,7 +67,7 @@ pub struct CurveReport {
     pub condition: String,
     /// Axis, `x`, `y` or `z`.
     pub axis: Axis,
-    /// m1 + m2 (+ m3) [kg].
+    /// m1 + m2 (+ m3) \[kg\].
     pub static_mass_kg: f64,
     /// The curve.
     pub points: Vec<CurvePoint>,

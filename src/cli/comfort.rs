@@ -119,7 +119,17 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
             }
             Err(_) => anyhow::bail!("--spectrum: '{s}' is neither an ISO 7096 class (EM1 … EM9) nor a readable PSD file"),
         },
-        (None, Some(p)) => (ComfortInput::Record(files::load_time_history(p)?), p.display().to_string()),
+        (None, Some(p)) => {
+            let r = files::load_time_history(p)?;
+            let fs = 1.0 / r.dt_s;
+            if fs <= 2.0 * crate::comfort::weighting::F2_HZ {
+                anyhow::bail!(
+                    "{}: field 't_s': sample rate {fs:.3} Hz is too low for the digital weighting: it must exceed 200 Hz (twice f2)",
+                    p.display()
+                );
+            }
+            (ComfortInput::Record(r), p.display().to_string())
+        }
         (None, None) => anyhow::bail!("give the input: --spectrum EM1..EM9|FILE or --time-history FILE"),
         (Some(_), Some(_)) => anyhow::bail!("give either --spectrum or --time-history, not both"),
     };

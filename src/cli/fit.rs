@@ -35,7 +35,7 @@ pub struct Args {
     /// Also fit a stationary-footrest ground term (K_g + s C_g)/s².
     #[arg(long)]
     pub ground: bool,
-    /// Fixed masses m1,m2[,m3] in kg (m2 rigid with the seat). Default from
+    /// Fixed masses `m1,m2[,m3]` in kg (m2 rigid with the seat). Default from
     /// Table 1: z 45.6,6.0 (with --moving 2: 45.6,6.0,11.5); x/y 45.6,6.0
     /// (with --moving 2: 22.8,6.0,22.8).
     #[arg(long, value_delimiter = ',', value_name = "M1,M2[,M3]", allow_negative_numbers = true)]
@@ -49,13 +49,13 @@ pub struct Args {
     /// Seed of the multi-start perturbations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Lowest fit frequency [Hz].
+    /// Lowest fit frequency \[Hz\].
     #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_min: f64,
-    /// Highest fit frequency [Hz].
+    /// Highest fit frequency \[Hz\].
     #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
     pub f_max: f64,
-    /// Fit frequency step [Hz].
+    /// Fit frequency step \[Hz\].
     #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
     pub f_step: f64,
     /// Output format.
@@ -84,7 +84,7 @@ struct Config {
     id: String,
 }
 
-/// Default masses `[m1, m2(, m3)]` [kg] per axis and number of moving masses (Table 1).
+/// Default masses `[m1, m2(, m3)]` \[kg\] per axis and number of moving masses (Table 1).
 pub fn default_masses(axis: Axis, moving: usize) -> Vec<f64> {
     match (axis, moving) {
         (Axis::Z, 1) | (Axis::X | Axis::Y, 1) => vec![45.6, 6.0],
@@ -276,6 +276,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             };
             emit(&format!("{}\n", serde_json::to_string_pretty(&rep)?))?;
         }
+    }
+    let rel = r.rms_modulus_kg / r.model.static_mass_kg();
+    if rel > 0.1 {
+        eprintln!("warning: poor fit: RMS modulus error is {:.0} % of the static mass; check the masses, --moving and --ground", 100.0 * rel);
     }
     if let FitStatus::Stopped(why) = &r.status {
         eprintln!("warning: the best start stopped without meeting the convergence test: {why}");

@@ -189,7 +189,7 @@ impl DesignRun {
     /// A few lines for the terminal.
     pub fn summary(&self, modes: Modes) -> String {
         let r = &self.report;
-        let mut s = format!("{}", self.design.name);
+        let mut s = self.design.name.clone();
         if !self.design.description.is_empty() {
             s.push_str(&format!(" — {}", self.design.description));
         }

@@ -60,5 +60,11 @@ pub enum ComfortError {
     BadParameter(String),
     /// The nonlinear contact simulation failed.
     #[error("nonlinear simulation: {0}")]
-    Contact(#[from] crate::contact::ContactError),
+    Contact(crate::contact::ContactError),
+}
+
+impl From<crate::contact::ContactError> for ComfortError {
+    fn from(e: crate::contact::ContactError) -> Self {
+        ComfortError::Contact(e)
+    }
 }

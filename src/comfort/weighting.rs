@@ -283,7 +283,7 @@ mod tests {
     #[test]
     fn prewarped_stage_matches_analogue_at_corner() {
         // The pre-warped low-pass at f2 = 100 Hz, sampled at 400 Hz, has exactly the analogue
-        // gain 1/(√2 Q) ... = 1 at its corner for Q = 1/√2: |H(j ω2)| = Q = 0.7071.
+        // gain at its corner: |H(j ω2)| = ω2² / (ω2²/Q) = Q = 1/√2.
         let dt = 1.0 / 400.0;
         let st = AnalogBiquad::low_pass(2.0 * PI * F2_HZ, Q_BAND);
         let d = st.prewarped(dt).bilinear(dt);

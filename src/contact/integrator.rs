@@ -82,9 +82,10 @@ pub const NEWTON_MAX_ITER: usize = 30;
 pub const MIN_STEP_S: f64 = 1e-10;
 /// A closing element is located to `|δ| ≤ EVENT_LANDING_M` [m].
 pub const EVENT_LANDING_M: f64 = 1e-10;
-/// Most located events within one grid interval before location is abandoned
-/// for the rest of that interval (a chattering guard).
-const MAX_EVENTS_PER_INTERVAL: usize = 64;
+/// Most trial steps spent locating one closing.
+const LOCATE_MAX_ITER: usize = 40;
+/// Most located closings within one grid interval (a chattering guard).
+const MAX_EVENTS_PER_INTERVAL: usize = 10_000;
 /// Most substeps within one grid interval (a hang guard).
 const MAX_SUBSTEPS_PER_INTERVAL: usize = 100_000;
 
@@ -148,6 +149,16 @@ pub enum IntegrationFailure {
         /// Last step tried [s].
         step_s: f64,
     },
+    /// A contact closing could not be located even in a step of [`MIN_STEP_S`].
+    EventNotLocated {
+        /// Time at the start of the step [s].
+        t_s: f64,
+    },
+    /// More than the allowed number of contact closings in one grid interval (chattering).
+    TooManyEvents {
+        /// Time reached [s].
+        t_s: f64,
+    },
     /// Too many substeps inside one grid interval.
     TooManySubsteps {
         /// Time reached [s].
@@ -162,6 +173,12 @@ impl std::fmt::Display for IntegrationFailure {
                 f,
                 "Newton iteration of the TR-BDF2 stage did not converge at t = {t_s:.6} s, even with the step halved to {step_s:.3e} s"
             ),
+            IntegrationFailure::EventNotLocated { t_s } => {
+                write!(f, "a contact closing could not be located at t = {t_s:.6} s, even in a step of {MIN_STEP_S:.1e} s")
+            }
+            IntegrationFailure::TooManyEvents { t_s } => {
+                write!(f, "more than {MAX_EVENTS_PER_INTERVAL} contact closings in one grid interval at t = {t_s:.6} s (chattering)")
+            }
             IntegrationFailure::TooManySubsteps { t_s } => {
                 write!(f, "more than {MAX_SUBSTEPS_PER_INTERVAL} substeps in one grid interval at t = {t_s:.6} s")
             }
@@ -243,6 +260,8 @@ pub struct StepCounters {
     pub events: usize,
     /// Extra steps spent locating events.
     pub event_retries: usize,
+    /// Steps halved because a closing could not be located in them.
+    pub location_failures: usize,
 }
 
 /// The TR-BDF2 stepper with all its workspace (allocated once).
@@ -501,8 +520,8 @@ impl<'a> Stepper<'a> {
             let step = max_abs(&self.dy);
             if dh < 1e-9 && std::env::var("DBG").is_ok() {
                 let imax = (0..self.n_dof).max_by(|&a, &b| self.dy[a].abs().total_cmp(&self.dy[b].abs())).unwrap();
-                eprintln!("it {it} dh {dh:.2e} step {step:.3e} at dof {imax} res {:.3e} y {:.6e}", self.res[imax], out.y_m[imax]);
-                for i in 0..self.sys.n_columns() { for e in 0..=self.sys.columns[i].n_pieces { let (d, r) = self.delta(&out.y_m, &out.v_ms, i, e); if d.abs() < 1e-4 || self.frozen[i][e] { eprintln!("   col {i} el {e} d {d:.3e} rate {r:.3e} F {:.3e} k {:.3e} frozen {}", self.fe[i][e], self.ke[i][e], self.frozen[i][e]); } } }
+                eprintln!("it {it} t {} dh {dh:.2e} step {step:.3e} at dof {imax} res {:.3e} y {:.6e} v {:.4e}", out.t_s, self.res[imax], out.y_m[imax], out.v_ms[imax]);
+                for i in 0..self.sys.n_columns() { for e in 0..=self.sys.columns[i].n_pieces { let (d, r) = self.delta(&out.y_m, &out.v_ms, i, e); if (self.offset[i] <= imax && imax < self.offset[i] + 2) || imax < 2 && e == 0 { eprintln!("   col {i} el {e} d {d:.4e} rate {r:.4e} F {:.4e} k {:.3e} c {:.3e} frozen {}", self.fe[i][e], self.ke[i][e], self.ce[i][e], self.frozen[i][e]); } } }
             }
             if !step.is_finite() {
                 return false;
@@ -634,16 +653,23 @@ impl<'a> Stepper<'a> {
                 continue;
             }
             let mut landed = false;
-            if events < MAX_EVENTS_PER_INTERVAL {
-                if let Some((theta, i, e)) = self.first_closing(cur) {
+            if let Some((theta, i, e)) = self.first_closing(cur) {
+                if events >= MAX_EVENTS_PER_INTERVAL {
+                    return Err(IntegrationFailure::TooManyEvents { t_s: cur.t_s });
+                }
+                {
                     if self.locate(cur, h, theta, i, e, input) {
                         landed = true;
                         events += 1;
                         self.counters.events += 1;
-                    } else if !self.try_step(cur, h, input) {
-                        // Location failed: the full step is accepted unlocated.
-                        self.counters.newton_failures += 1;
+                    } else {
+                        // Location failed: retry with half the step, so the
+                        // closing falls in a shorter one.
+                        self.counters.location_failures += 1;
                         h_try = 0.5 * h;
+                        if h_try < MIN_STEP_S {
+                            return Err(IntegrationFailure::EventNotLocated { t_s: cur.t_s });
+                        }
                         continue;
                     }
                 }
@@ -686,7 +712,9 @@ impl<'a> Stepper<'a> {
         let (d_full, _) = self.delta(&self.s_1.y_m, &self.s_1.v_ms, i, e);
         let (mut hi, mut d_hi) = if d_g > 0.0 { (GAMMA * h, d_g) } else { (h, d_full) };
         let mut hc = (theta * h).clamp(1e-6 * h, h);
-        for _ in 0..12 {
+        let mut prev: Option<(f64, f64)> = None;
+        let mut width_before = [hi - lo; 2];
+        for it in 0..LOCATE_MAX_ITER {
             self.counters.event_retries += 1;
             if hc < MIN_STEP_S || !self.try_step(s0, hc, input) {
                 return false;
@@ -702,17 +730,26 @@ impl<'a> Stepper<'a> {
                 hi = hc;
                 d_hi = d;
             }
-            // Newton on the landing time (dδ_end/dh ≈ δ̇_end), kept inside the
-            // bracket; else regula falsi; else bisection.
+            // Secant through the last two tries, else Newton on the landing
+            // time (dδ_end/dh ≈ δ̇_end), else regula falsi, kept strictly
+            // inside the bracket; bisection when the bracket stops halving.
             let w = hi - lo;
-            let inside = |x: f64| x > lo + 1e-3 * w && x < hi - 1e-3 * w;
-            let mut next = if rate > 0.0 { hc - d / rate } else { f64::NAN };
+            let inside = |x: f64| x > lo && x < hi;
+            let mut next = match prev {
+                Some((hp, dp)) if dp != d => hc - d * (hc - hp) / (d - dp),
+                _ => f64::NAN,
+            };
+            if !inside(next) && rate > 0.0 {
+                next = hc - d / rate;
+            }
             if !inside(next) {
                 next = lo + w * (-d_lo) / (d_hi - d_lo);
             }
-            if !inside(next) {
+            if !inside(next) || (it >= 2 && w > 0.5 * width_before[0]) {
                 next = 0.5 * (lo + hi);
             }
+            width_before = [width_before[1], w];
+            prev = Some((hc, d));
             hc = next;
         }
         false

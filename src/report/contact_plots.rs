@@ -139,7 +139,7 @@ pub fn tick_label(v: &f64) -> String {
 
 /// A round number ≥ `v` (1, 2, 2.5, 5 × 10^k) for axis limits.
 fn nice_ceiling(v: f64) -> f64 {
-    if !(v > 0.0) || !v.is_finite() {
+    if v.is_nan() || v <= 0.0 || !v.is_finite() {
         return 1.0;
     }
     let p = 10f64.powf(v.log10().floor());
@@ -312,7 +312,16 @@ pub fn layout_drawing(
     let px_per_mm = plot_w / (2.0 * half_w);
     let section_h = ((y1 - y0) * px_per_mm) as u32 + 110;
     let bars_h = if forces_n.is_some() { 230 } else { 0 };
-    let legend_h = 46;
+    let mut names: Vec<String> = Vec::new();
+    for layer in &design.layers {
+        for m in &layer.materials {
+            if !names.contains(m) {
+                names.push(m.clone());
+            }
+        }
+    }
+    let legend_rows = legend_layout(&legend_labels(&names), plot_w as i32 + 30).last().map(|e| e.1 + 1).unwrap_or(1);
+    let legend_h = 22 + 26 * legend_rows as u32;
     let width = plot_w as u32 + 100;
     let root = SVGBackend::new(path, (width, section_h + bars_h + legend_h)).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
@@ -345,14 +354,6 @@ pub fn layout_drawing(
         .draw_series(std::iter::once(Rectangle::new([(-half_w, -plate), (half_w, 0.0)], PLATE_FILL.filled())))
         .map_err(err(path))?;
     // Cushion columns, bottom layer first; mirrored.
-    let mut names: Vec<String> = Vec::new();
-    for layer in &design.layers {
-        for m in &layer.materials {
-            if !names.contains(m) {
-                names.push(m.clone());
-            }
-        }
-    }
     let colour_of = |m: &str| material_colour(m, names.iter().position(|x| x == m).unwrap_or(0));
     let n_layers = design.layers.len();
     let mut base = vec![0.0; n];
@@ -381,7 +382,8 @@ pub fn layout_drawing(
                     (start..i).map(|k| base[k] - thick_mm[l][k]).fold(f64::NEG_INFINITY, f64::max)
                 };
                 let hi = (start..i).map(|k| base[k]).fold(f64::INFINITY, f64::min);
-                if run >= 22.0 && hi - lo > 7.0 {
+                let text_px = mats[start].chars().count() as f64 * 7.2 + 6.0;
+                if run * px_per_mm >= text_px && hi - lo > 7.0 {
                     let xm = 0.5 * (start as f64 + i as f64) * pitch;
                     let label = mats[start].clone();
                     let dark = is_dark(colour_of(&label));
@@ -509,6 +511,29 @@ fn format_force(f: f64) -> String {
     }
 }
 
+/// Legend labels: the materials, then the tissue, the pelvis and the plate.
+fn legend_labels(names: &[String]) -> Vec<String> {
+    let mut v: Vec<String> = names.to_vec();
+    v.extend(["soft tissue (unloaded)", "pelvis", "seat plate"].iter().map(|s| s.to_string()));
+    v
+}
+
+/// Legend entry positions `(x [px], row)`, wrapping at `width` px.
+fn legend_layout(labels: &[String], width: i32) -> Vec<(i32, usize)> {
+    let mut out = Vec::with_capacity(labels.len());
+    let (mut x, mut row) = (70, 0);
+    for l in labels {
+        let w = 24 + (l.chars().count() as i32) * 7 + 26;
+        if x + w > width && x > 70 {
+            x = 70;
+            row += 1;
+        }
+        out.push((x, row));
+        x += w;
+    }
+    out
+}
+
 fn draw_legend(
     area: &DrawingArea<SVGBackend, Shift>,
     path: &Path,
@@ -516,18 +541,16 @@ fn draw_legend(
     colour_of: &dyn Fn(&str) -> RGBColor,
 ) -> Result<(), PlotError> {
     let font = TextStyle::from((FONT_FAMILY, 13).into_font()).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    let mut x = 70;
-    let y = 20;
-    let mut entries: Vec<(String, RGBColor)> = names.iter().map(|m| (m.clone(), colour_of(m))).collect();
-    entries.push(("soft tissue (unloaded)".into(), TISSUE_FILL));
-    entries.push(("pelvis".into(), BONE_FILL));
-    entries.push(("seat plate".into(), PLATE_FILL));
-    for (label, c) in entries {
+    let labels = legend_labels(names);
+    let width = area.dim_in_pixel().0 as i32 - 20;
+    let fixed = [TISSUE_FILL, BONE_FILL, PLATE_FILL];
+    for (k, (label, (x, row))) in labels.iter().zip(legend_layout(&labels, width)).enumerate() {
+        let c = if k < names.len() { colour_of(label) } else { fixed[k - names.len()] };
+        let y = 20 + 26 * row as i32;
         area.draw(&Rectangle::new([(x, y - 8), (x + 18, y + 8)], c.filled())).map_err(err(path))?;
         area.draw(&Rectangle::new([(x, y - 8), (x + 18, y + 8)], RGBColor(120, 120, 120).stroke_width(1)))
             .map_err(err(path))?;
         area.draw(&Text::new(label.clone(), (x + 24, y), font.clone())).map_err(err(path))?;
-        x += 24 + (label.chars().count() as i32) * 7 + 26;
     }
     Ok(())
 }

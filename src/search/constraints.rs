@@ -57,6 +57,8 @@ pub struct StaticMeasures {
 }
 
 /// Writes the violated constraints into `out` (cleared first); returns whether any.
+/// A NaN measure violates its constraint (hence the negated comparisons).
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn check(spec: &ConstraintSpec, m: &StaticMeasures, out: &mut Vec<Violation>) -> bool {
     out.clear();
     if !(m.max_foam_strain <= spec.max_foam_strain) {
