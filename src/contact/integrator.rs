@@ -675,6 +675,13 @@ impl<'a> Stepper<'a> {
                 }
             }
             self.counters.steps += 1;
+            if std::env::var("DBG3").is_ok() && cur.v_ms.iter().all(|y| y.abs() < 5.0) && self.s_1.v_ms.iter().any(|y| y.abs() >= 5.0) {
+                eprintln!("BLOWUP t {} h {h} landed {landed}", cur.t_s);
+                for (nm, sn) in [("s0", &*cur), ("sg", &self.s_g), ("s1", &self.s_1)] {
+                    eprintln!(" {nm} t {} y2 {:.5e} v2 {:.4e} col13 y {:?} v {:?} a {:?} F {:?}", sn.t_s, sn.y_m[1], sn.v_ms[1], &sn.y_m[self.n_dof-2..], &sn.v_ms[self.n_dof-2..], &sn.a_ms2[self.n_dof-2..], sn.column_force_n[12]);
+                }
+                for e in 0..3 { eprintln!("  el {e} frozen {} d0 {:?} d1 {:?}", self.frozen[12][e], self.delta(&cur.y_m, &cur.v_ms, 12, e), self.delta(&self.s_1.y_m, &self.s_1.v_ms, 12, e)); }
+            }
             visit(cur, &self.s_g, &self.s_1);
             cur.copy_from(&self.s_1);
             if landed {

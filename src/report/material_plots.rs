@@ -111,7 +111,7 @@ pub fn material_curves(
     let note = TextStyle::from((FONT_FAMILY, 12).into_font()).color(&grey).pos(Pos::new(HPos::Right, VPos::Top));
     lin.draw_series(std::iter::once(Text::new(
         format!("densification limit ε = {densification_strain}"),
-        (densification_strain - 0.015, LINEAR_PANEL_MAX_KPA * 0.985),
+        (densification_strain - 0.03, LINEAR_PANEL_MAX_KPA * 0.985),
         note,
     )))
     .map_err(e)?;
