@@ -7,10 +7,8 @@
 //! acceleration is that of the pelvis `M_Is2`. See `comfort::assess` for the
 //! four routes (linear/nonlinear × PSD/record).
 
-#[path = "comfort_files.rs"]
-pub mod files;
-#[path = "comfort_plots.rs"]
-pub mod plots;
+use super::comfort_files as files;
+use super::comfort_plots as plots;
 
 use super::common::{design, library, occupant, write_file};
 use crate::comfort::assess::{assess, ComfortAssessment, ComfortInput, ComfortOptions, Method};

@@ -5,6 +5,8 @@
 pub mod common;
 pub mod apparent_mass;
 pub mod comfort;
+pub mod comfort_files;
+pub mod comfort_plots;
 pub mod fit;
 pub mod materials;
 pub mod search;

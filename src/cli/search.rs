@@ -194,8 +194,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         RunOutcome::Finished(result) => {
             let k = setup.spec.top_k;
-            let mut files = crate::search::export::write_search_exports(&cfg.out, &result, &occ, &lib, k)?;
-            files.extend(crate::search::plots::write_search_plots(&cfg.out, &result, &occ, &lib, k)?);
+            let mut files = crate::report::search_export::write_search_exports(&cfg.out, &result, &occ, &lib, k)?;
+            files.extend(crate::report::search_plots::write_search_plots(&cfg.out, &result, &occ, &lib, k)?);
             print_summary(&result, &setup, &cfg.out, started.elapsed().as_secs_f64());
             Ok(())
         }

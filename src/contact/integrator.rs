@@ -66,13 +66,8 @@ use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
 use std::f64::consts::SQRT_2;
 
-/// TR-BDF2 stage fraction `γ = 2 − √2`.
-pub const GAMMA: f64 = 2.0 - SQRT_2;
-/// Implicit coefficient of both stages, `d = γ/2 = 1 − 1/√2`.
-const D: f64 = 1.0 - 1.0 / SQRT_2;
-/// BDF2 stage: `Y = C_G y_γ − C_N y_n` (and the same for velocities).
-const C_G: f64 = 1.0 / (GAMMA * (2.0 - GAMMA));
-const C_N: f64 = (1.0 - GAMMA) * (1.0 - GAMMA) / (GAMMA * (2.0 - GAMMA));
+/// SDIRK2 coefficient and first stage node, `γ = 1 − 1/√2`.
+pub const GAMMA: f64 = 1.0 - 1.0 / SQRT_2;
 
 /// Newton convergence: largest position correction [m].
 pub const NEWTON_TOL_M: f64 = 1e-11;
@@ -171,7 +166,7 @@ impl std::fmt::Display for IntegrationFailure {
         match self {
             IntegrationFailure::NewtonFailed { t_s, step_s } => write!(
                 f,
-                "Newton iteration of the TR-BDF2 stage did not converge at t = {t_s:.6} s, even with the step halved to {step_s:.3e} s"
+                "Newton iteration of the SDIRK2 stage did not converge at t = {t_s:.6} s, even with the step halved to {step_s:.3e} s"
             ),
             IntegrationFailure::EventNotLocated { t_s } => {
                 write!(f, "a contact closing could not be located at t = {t_s:.6} s, even in a step of {MIN_STEP_S:.1e} s")
@@ -548,37 +543,36 @@ impl<'a> Stepper<'a> {
         false
     }
 
-    /// One TR-BDF2 step of length `h` from `s0` into `self.s_1` (stage in
-    /// `self.s_g`). Returns false if a stage failed.
+    /// One SDIRK2 step of length `h` from `s0` into `self.s_1` (first stage
+    /// in `self.s_g`). Returns false if a stage failed.
     fn try_step(&mut self, s0: &Snapshot, h: f64, input: &impl SeatInput) -> bool {
-        let dh = D * h;
+        let dh = GAMMA * h;
         let n = self.n_dof;
         for (i, col) in self.sys.columns.iter().enumerate() {
             for e in 0..=col.n_pieces {
                 self.frozen[i][e] = self.delta(&s0.y_m, &s0.v_ms, i, e).0 < -EVENT_LANDING_M;
             }
         }
-        // Stage 1: trapezoid to t + γh.
+        // Stage 1 at t + γh: y1 = y_n + γh v1, v1 = v_n + γh a1.
         let mut sg = std::mem::replace(&mut self.s_g, Snapshot::zeros(0, 0));
-        sg.t_s = s0.t_s + GAMMA * h;
-        let hg = GAMMA * h;
+        sg.t_s = s0.t_s + dh;
         for k in 0..n {
-            self.yb[k] = s0.y_m[k] + dh * s0.v_ms[k];
-            self.vb[k] = s0.v_ms[k] + dh * s0.a_ms2[k];
-            sg.y_m[k] = s0.y_m[k] + hg * s0.v_ms[k] + 0.5 * hg * hg * s0.a_ms2[k];
+            self.yb[k] = s0.y_m[k];
+            self.vb[k] = s0.v_ms[k];
+            sg.y_m[k] = s0.y_m[k] + dh * s0.v_ms[k] + 0.5 * dh * dh * s0.a_ms2[k];
         }
         let ok = self.stage(dh, input, &mut sg);
         if !ok {
             self.s_g = sg;
             return false;
         }
-        // Stage 2: BDF2 to t + h.
+        // Stage 2 at t + h: y = y_n + (1−γ)h v1 + γh v, v = v_n + (1−γ)h a1 + γh a.
         let mut s1 = std::mem::replace(&mut self.s_1, Snapshot::zeros(0, 0));
         s1.t_s = s0.t_s + h;
         let h2 = (1.0 - GAMMA) * h;
         for k in 0..n {
-            self.yb[k] = C_G * sg.y_m[k] - C_N * s0.y_m[k];
-            self.vb[k] = C_G * sg.v_ms[k] - C_N * s0.v_ms[k];
+            self.yb[k] = s0.y_m[k] + h2 * sg.v_ms[k];
+            self.vb[k] = s0.v_ms[k] + h2 * sg.a_ms2[k];
             s1.y_m[k] = sg.y_m[k] + h2 * sg.v_ms[k] + 0.5 * h2 * h2 * sg.a_ms2[k];
         }
         let ok = self.stage(dh, input, &mut s1);

@@ -6,9 +6,13 @@
 //! - [`contact_json`]: the `simulate` JSON report and per-column CSV;
 //! - [`contact_plots`]: force distribution (paper Fig. 5), frequency map
 //!   (Fig. 6) and the cushion cross-section drawing;
-//! - [`material_plots`]: the library's stress–strain curves.
+//! - [`material_plots`]: the library's stress–strain curves;
+//! - [`search_export`]: ranked layouts as JSON, CSV and design files;
+//! - [`search_plots`]: the Pareto front and the top layouts.
 
 pub mod contact_json;
 pub mod contact_plots;
 pub mod material_plots;
+pub mod search_export;
+pub mod search_plots;
 pub mod svg;

@@ -30,12 +30,6 @@ pub mod screen;
 pub mod space;
 pub mod spec;
 
-/// Search exports (JSON, CSV, design files); lives in `src/report/`.
-#[path = "../report/search_export.rs"]
-pub mod export;
-/// Search plots (Pareto front, layout drawings); lives in `src/report/`.
-#[path = "../report/search_plots.rs"]
-pub mod plots;
 
 pub use driver::{run_search, Control, NoObserver, Progress, RunOutcome, SearchObserver, SearchResult, SearchSetup, SearchState, Stage};
 pub use spec::{default_spec, parse_spec, SearchSpec};
