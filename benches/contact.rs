@@ -1,9 +1,59 @@
-//! Criterion benchmarks (placeholder until this area's benchmarks land).
+//! Contact simulator benchmarks (issue 3, item 10). Targets on the 2-core
+//! machine: static equilibrium of a two-layer design ≤ 20 µs; linearised
+//! 80-frequency sweep ≤ 200 µs; full nonlinear 80-frequency sweep of a
+//! two-layer design ≤ 2 s wall. Run: `cargo bench --bench contact`.
 use criterion::{criterion_group, criterion_main, Criterion};
+use cushion::contact::linear::frequency_grid;
+use cushion::contact::nonlinear::{harmonic_response, nonlinear_sweep, HarmonicOptions, HarmonicStart};
+use cushion::contact::statics::solve_static;
+use cushion::contact::{ContactSystem, LinearModel};
+use cushion::io::design_file::reference_design;
+use cushion::materials::MaterialLibrary;
+use cushion::occupant::Occupant;
+use std::hint::black_box;
+use std::time::Duration;
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("placeholder", |b| b.iter(|| std::hint::black_box(1 + 1)));
+fn system(name: &str) -> ContactSystem {
+    let occ = Occupant::reference();
+    let lib = MaterialLibrary::embedded();
+    ContactSystem::new(&occ, &reference_design(name).unwrap(), &lib).unwrap()
 }
 
-criterion_group!(benches, placeholder);
+fn statics(c: &mut Criterion) {
+    for name in ["shaped-3mat", "stiff"] {
+        let sys = system(name);
+        c.bench_function(&format!("static/{name}"), |b| b.iter(|| solve_static(black_box(&sys)).unwrap()));
+    }
+}
+
+fn linear(c: &mut Criterion) {
+    let sys = system("shaped-3mat");
+    let st = solve_static(&sys).unwrap();
+    c.bench_function("linear_sweep_80/shaped-3mat", |b| {
+        b.iter(|| LinearModel::new(black_box(&sys), black_box(&st)).sweep(0.25, 20.0, 0.25))
+    });
+}
+
+fn nonlinear(c: &mut Criterion) {
+    let mut g = c.benchmark_group("nonlinear");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    let freqs = frequency_grid(0.25, 20.0, 0.25);
+    for name in ["shaped-3mat", "stiff"] {
+        let sys = system(name);
+        let st = solve_static(&sys).unwrap();
+        for (label, start) in [("static_rest", HarmonicStart::StaticRest), ("linear_start", HarmonicStart::LinearSteadyState)] {
+            let o = HarmonicOptions { start, ..Default::default() };
+            g.bench_function(format!("sweep_80/{name}/{label}"), |b| {
+                b.iter(|| nonlinear_sweep(black_box(&sys), black_box(&st), &freqs, &o).unwrap())
+            });
+        }
+        let o = HarmonicOptions::default();
+        g.bench_function(format!("harmonic_2hz/{name}"), |b| {
+            b.iter(|| harmonic_response(black_box(&sys), black_box(&st), 2.0, &o).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, statics, linear, nonlinear);
 criterion_main!(benches);

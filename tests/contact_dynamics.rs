@@ -1,5 +1,5 @@
 //! Nonlinear contact dynamics (MODEL.md §2.3–2.4, paper §3.2 and Fig. 6):
-//! the TR-BDF2 harmonic and sampled-input drivers checked against analytic
+//! the SDIRK2 harmonic and sampled-input drivers checked against analytic
 //! and independent oracles.
 //!
 //! Oracles:
@@ -106,8 +106,8 @@ fn check_small_amplitude(name: &str, freqs: &[f64]) {
         assert!(r.steady, "{name} {f} Hz not steady");
         let mut amp = vec![0.0; sys.n_columns()];
         let lp = lin.amplitudes_into(f, &mut amp) * a;
-        for i in 0..sys.n_columns() {
-            let (h, l) = (r.column_first_harmonic_n[i], amp[i] * a);
+        for (i, l1) in amp.iter().enumerate() {
+            let (h, l) = (r.column_first_harmonic_n[i], l1 * a);
             assert!((h - l).abs() <= 0.01 * lp, "{name} {f} Hz column {}: nonlinear {h} vs linear {l}", i + 1);
             if st.column_forces_n[i] >= 0.05 * f_peak {
                 assert!((h - l).abs() <= 0.01 * l, "{name} {f} Hz column {}: nonlinear {h} vs linear {l}", i + 1);
@@ -149,7 +149,7 @@ fn mean_total_force_equals_weight() {
 
 /// Halving the time step (128 → 256 grid intervals per period, 2 → 1 ms
 /// largest step) changes every column's max, min and first harmonic by less
-/// than 1e-3 of the peak first harmonic (measured: ≤ 2.5e-4; TR-BDF2 is
+/// than 1e-3 of the peak first harmonic (measured: ≤ 1.7e-4; the scheme is
 /// second order, so the 128-interval error is about 4/3 of that change).
 #[test]
 fn halving_the_step_changes_results_little() {
@@ -220,7 +220,7 @@ fn composite_cushion_lowers_and_moves_resonance() {
     assert!(comp.points.iter().all(|p| p.steady));
     assert!((1.75..=2.25).contains(&comp.resonance_hz), "composite resonance {}", comp.resonance_hz);
     let ratio = stiff.peak_first_harmonic_n / comp.peak_first_harmonic_n;
-    assert!(ratio >= 2.5 && ratio <= 8.0, "peak ratio {ratio}");
+    assert!((2.5..=8.0).contains(&ratio), "peak ratio {ratio}");
 }
 
 /// MODEL.md §2.4 local dynamic ratio `(H_i/a)/(F_i/g)` on the stiff seat.
@@ -319,34 +319,3 @@ fn bad_input_and_extreme_runs() {
     }
 }
 
-#[test]
-#[ignore]
-fn zz_scratch() {
-    for (name, f) in [("stiff", 4.25), ("stiff", 12.0), ("shaped-3mat", 2.0), ("shaped-3mat", 8.0)] {
-        let (sys, st) = setup(name);
-        let base = HarmonicOptions { steady_rtol: 1e-6, ..opts(1.0) };
-        let fine = HarmonicOptions { steps_per_period: 256, max_step_s: 1e-3, ..base.clone() };
-        let r1 = harmonic_response(&sys, &st, f, &base).unwrap();
-        let r2 = harmonic_response(&sys, &st, f, &fine).unwrap();
-        let scale = peak(&r2.column_first_harmonic_n);
-        let mut e = 0.0f64;
-        for i in 0..13 { e = e.max((r1.column_max_n[i]-r2.column_max_n[i]).abs()).max((r1.column_min_n[i]-r2.column_min_n[i]).abs()).max((r1.column_first_harmonic_n[i]-r2.column_first_harmonic_n[i]).abs()); }
-        println!("{name} {f}: halving change {:.2e}", e / scale);
-    }
-    for name in ["stiff", "shaped-3mat"] {
-        let (sys, st) = setup(name);
-        for a in [5.0, 30.0] {
-        let t = std::time::Instant::now();
-        let r = run_harmonic(&sys, &st, 2.0, &HarmonicOptions { max_periods: 30, ..opts(a) });
-        match r { Ok((r, d)) => println!("{name} a={a}: steady {} periods {} bottom {} maxF {:.1} minF {:.2} {:?} {:?}", r.steady, r.periods, r.tissue_bottoming_out, peak(&r.column_max_n), r.column_min_n.iter().cloned().fold(f64::MAX, f64::min), d.counters, t.elapsed()),
-          Err(e) => println!("{name}: err {e}") }
-        }
-    }
-}
-#[test]
-#[ignore]
-fn zz_fail() {
-    let (sys, st) = setup("shaped-3mat");
-    let r = run_harmonic(&sys, &st, 2.0, &HarmonicOptions { max_periods: 30, ..opts(5.0) });
-    println!("{:?}", r.err());
-}

@@ -221,15 +221,14 @@ fn check(f_hz: f64, opts: &HarmonicOptions) -> Result<(), DynamicsError> {
 }
 
 /// Static state as a DOF vector `[x1, x2, pieces…]` (seat at 0, so relative = absolute at t = 0).
-fn static_positions(sys: &ContactSystem, st: &StaticSolution, stepper: &Stepper) -> Vec<f64> {
+pub(crate) fn static_positions(sys: &ContactSystem, st: &StaticSolution, stepper: &Stepper) -> Vec<f64> {
     let mut y = vec![0.0; stepper.n_dof()];
     y[0] = st.x1_m;
     y[1] = st.x2_m;
     for (i, col) in sys.columns.iter().enumerate() {
         let o = stepper.offset(i);
-        for j in 0..col.n_pieces {
-            y[o + j] = st.piece_position_m[i][j];
-        }
+        let n = col.n_pieces;
+        y[o..o + n].copy_from_slice(&st.piece_position_m[i][..n]);
     }
     y
 }

@@ -1,4 +1,4 @@
-//! The TR-BDF2 integrator of the contact equations of motion (MODEL.md §2.3).
+//! The SDIRK2 integrator of the contact equations of motion (MODEL.md §2.3).
 //!
 //! # Coordinates
 //!
@@ -22,21 +22,25 @@
 //!
 //! # Scheme
 //!
-//! TR-BDF2 with `γ = 2 − √2` (Bank et al. 1985; Hosea & Shampine 1996): a
-//! trapezoidal stage to `t + γh`, then a BDF2 stage to `t + h`,
+//! The two-stage, L-stable, stiffly accurate SDIRK of order 2 (Alexander
+//! 1977), `γ = 1 − 1/√2`:
 //!
 //! ```text
-//! y_γ = y_n + (γh/2)(f_n + f_γ)
-//! y_{n+1} = [y_γ − (1−γ)² y_n] / (γ(2−γ)) + ((1−γ)/(2−γ)) h f_{n+1}
+//! Y1      = y_n + γh f(t_n + γh, Y1)
+//! y_{n+1} = y_n + (1−γ)h f(t_n + γh, Y1) + γh f(t_n + h, y_{n+1})
 //! ```
 //!
-//! L-stable and second order; both implicit stages have the same coefficient
-//! `d h`, `d = γ/2 = 1 − 1/√2`. For the second-order system each stage reads
-//! `y = Y + dh·v`, `v = V + dh·a` with known `Y, V`, so it is solved for the
-//! positions alone by Newton on
+//! Both stages are implicit and the start-of-step force `f(t_n)` is never
+//! used. That matters here: with unilateral contacts the force at `t_n` may
+//! vanish within the step, and a scheme that uses it explicitly (the
+//! trapezoidal stage of TR-BDF2, or Newmark/HHT with `a_n`) injects it
+//! anyway; TR-BDF2 was tried first and bounced a 1.5 g cushion piece off the
+//! seat at three times its impact speed. For the second-order system each
+//! stage reads `y = Y + γh·v`, `v = V + γh·a` with known `Y, V`, so it is
+//! solved for the positions alone by Newton on
 //!
 //! ```text
-//! J = M/(dh)² + Σ_e (k_e + c_e/(dh)) B_e B_eᵀ + (K_b + C_b/(dh)) B_b B_bᵀ
+//! J = M/(γh)² + Σ_e (k_e + c_e/(γh)) B_e B_eᵀ + (K_b + C_b/(γh)) B_b B_bᵀ
 //! ```
 //!
 //! (symmetric positive definite). Every column is a chain hanging off the
@@ -60,7 +64,8 @@
 //! location. A stage whose Newton iteration fails is retried with half the
 //! step, down to [`MIN_STEP_S`]; below that the run stops with an error.
 
-use super::elements::{foam_force, tissue_force, ElementForce};
+use super::elements::{tissue_force, ElementForce};
+use super::fast_law::FastLaw;
 use super::system::{ContactSystem, MAX_LAYERS};
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
@@ -259,13 +264,15 @@ pub struct StepCounters {
     pub location_failures: usize,
 }
 
-/// The TR-BDF2 stepper with all its workspace (allocated once).
+/// The SDIRK2 stepper with all its workspace (allocated once).
 pub struct Stepper<'a> {
     sys: &'a ContactSystem,
     /// First DOF index of each column's pieces.
     offset: Vec<usize>,
     /// Mass of each DOF [kg].
     mass: Vec<f64>,
+    /// The materials' laws, specialised for speed (same formula as the library's).
+    laws: Vec<FastLaw>,
     n_dof: usize,
     // Workspace.
     yb: Vec<f64>,
@@ -285,6 +292,20 @@ pub struct Stepper<'a> {
     frozen: Vec<[bool; NE]>,
     /// Work counters.
     pub counters: StepCounters,
+}
+
+/// The push-only rule of [`super::elements`]: `max(0, elastic + c δ̇)` while `δ > 0`.
+#[inline(always)]
+fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> ElementForce {
+    if delta <= 0.0 {
+        return ElementForce::default();
+    }
+    let f = elastic + c * rate;
+    if f <= 0.0 {
+        ElementForce::default()
+    } else {
+        ElementForce { force_n: f, stiffness_n_per_m: k, damping_ns_per_m: c }
+    }
 }
 
 #[inline]
@@ -309,6 +330,7 @@ impl<'a> Stepper<'a> {
             sys,
             offset,
             mass,
+            laws: sys.materials.iter().map(|m| FastLaw::new(&m.law)).collect(),
             n_dof,
             yb: vec![0.0; n_dof],
             vb: vec![0.0; n_dof],
@@ -374,7 +396,9 @@ impl<'a> Stepper<'a> {
                     max_ratio = max_ratio.max(d / col.tissue.thickness_m);
                     tissue_force(col, d, rate)
                 } else {
-                    foam_force(sys, &col.pieces[e - 1], d, rate)
+                    let p = &col.pieces[e - 1];
+                    let (sg, dsg) = self.laws[p.material].stress_and_tangent(d / p.thickness_m);
+                    push_only(d, sys.area_m2 * sg, sys.area_m2 * dsg / p.thickness_m, p.damping_ns_per_m, rate)
                 };
                 self.fe[i][e] = ef.force_n;
                 self.ke[i][e] = ef.stiffness_n_per_m;
@@ -513,11 +537,6 @@ impl<'a> Stepper<'a> {
             }
             self.condensed_solve(inv_dh);
             let step = max_abs(&self.dy);
-            if dh < 1e-9 && std::env::var("DBG").is_ok() {
-                let imax = (0..self.n_dof).max_by(|&a, &b| self.dy[a].abs().total_cmp(&self.dy[b].abs())).unwrap();
-                eprintln!("it {it} t {} dh {dh:.2e} step {step:.3e} at dof {imax} res {:.3e} y {:.6e} v {:.4e}", out.t_s, self.res[imax], out.y_m[imax], out.v_ms[imax]);
-                for i in 0..self.sys.n_columns() { for e in 0..=self.sys.columns[i].n_pieces { let (d, r) = self.delta(&out.y_m, &out.v_ms, i, e); if (self.offset[i] <= imax && imax < self.offset[i] + 2) || imax < 2 && e == 0 { eprintln!("   col {i} el {e} d {d:.4e} rate {r:.4e} F {:.4e} k {:.3e} c {:.3e} frozen {}", self.fe[i][e], self.ke[i][e], self.ce[i][e], self.frozen[i][e]); } } }
-            }
             if !step.is_finite() {
                 return false;
             }
@@ -669,13 +688,6 @@ impl<'a> Stepper<'a> {
                 }
             }
             self.counters.steps += 1;
-            if std::env::var("DBG3").is_ok() && cur.v_ms.iter().all(|y| y.abs() < 5.0) && self.s_1.v_ms.iter().any(|y| y.abs() >= 5.0) {
-                eprintln!("BLOWUP t {} h {h} landed {landed}", cur.t_s);
-                for (nm, sn) in [("s0", &*cur), ("sg", &self.s_g), ("s1", &self.s_1)] {
-                    eprintln!(" {nm} t {} y2 {:.5e} v2 {:.4e} col13 y {:?} v {:?} a {:?} F {:?}", sn.t_s, sn.y_m[1], sn.v_ms[1], &sn.y_m[self.n_dof-2..], &sn.v_ms[self.n_dof-2..], &sn.a_ms2[self.n_dof-2..], sn.column_force_n[12]);
-                }
-                for e in 0..3 { eprintln!("  el {e} frozen {} d0 {:?} d1 {:?}", self.frozen[12][e], self.delta(&cur.y_m, &cur.v_ms, 12, e), self.delta(&self.s_1.y_m, &self.s_1.v_ms, 12, e)); }
-            }
             visit(cur, &self.s_g, &self.s_1);
             cur.copy_from(&self.s_1);
             if landed {
@@ -760,3 +772,53 @@ impl<'a> Stepper<'a> {
 /// Tissue compression ratio at which the law is continued linearly
 /// (MODEL.md §2.1): reaching it flags tissue bottoming out.
 pub const BOTTOMING_RATIO: f64 = TISSUE_LINEAR_FROM;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::statics::solve_static;
+    use crate::io::design_file::reference_design;
+    use crate::materials::MaterialLibrary;
+    use crate::occupant::Occupant;
+
+    #[test]
+    fn sampled_input_is_linear_between_samples_and_held_after() {
+        let s = [0.0, 2.0, -1.0];
+        let u = SampledInput { samples_ms2: &s, dt_s: 0.5 };
+        assert_eq!(u.accel_ms2(0.0), 0.0);
+        assert!((u.accel_ms2(0.25) - 1.0).abs() < 1e-15);
+        assert!((u.accel_ms2(0.75) - 0.5).abs() < 1e-15);
+        assert_eq!(u.accel_ms2(3.0), -1.0);
+        assert_eq!(SampledInput { samples_ms2: &[], dt_s: 1.0 }.accel_ms2(1.0), 0.0);
+    }
+
+    /// From the static state under a constant seat acceleration `a0`, the
+    /// motion settles to the static state under gravity `g + a0`: the total
+    /// contact force tends to `(M_Is1 + M_Is2)(g + a0)`.
+    #[test]
+    fn constant_seat_acceleration_raises_the_load_by_the_inertia() {
+        let occ = Occupant::reference();
+        let lib = MaterialLibrary::embedded();
+        let d = reference_design("shaped-2mat").unwrap();
+        let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
+        let st = solve_static(&sys).unwrap();
+        let a0 = 2.0;
+        let samples = [a0; 2];
+        let input = SampledInput { samples_ms2: &samples, dt_s: 10.0 };
+        let mut stepper = Stepper::new(&sys);
+        let mut y = vec![st.x1_m, st.x2_m];
+        for p in &st.piece_position_m {
+            y.extend_from_slice(&p[..sys.n_layers]);
+        }
+        let v = vec![0.0; y.len()];
+        let mut cur = stepper.snapshot(0.0, &y, &v, &input);
+        for k in 1..=2000 {
+            stepper.advance(&mut cur, k as f64 * 2e-3, &input, &mut |_, _, _| {}).unwrap();
+        }
+        let expect = (sys.m_is1_kg + sys.m_is2_kg) * (GRAVITY + a0);
+        // The cushion pieces' own inertia is carried below the contact, so the
+        // contact force is the body's alone.
+        assert!((cur.total_force_n() - expect).abs() < 1e-6 * expect, "{} vs {expect}", cur.total_force_n());
+        assert!(stepper.counters.newton_failures == 0 && stepper.counters.steps >= 2000);
+    }
+}

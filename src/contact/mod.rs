@@ -20,16 +20,19 @@
 //! - [`statics`]: static equilibrium and its report (sink, forces, PMR, CV);
 //! - [`linear`]: the linearised frequency response and contact resonance;
 //! - [`nonlinear`]: time integration to a steady cycle and harmonic sweeps;
-//! - [`integrator`]: the TR-BDF2 stepper with condensed Newton and contact-closing location;
+//! - [`integrator`]: the SDIRK2 stepper with condensed Newton and contact-closing location;
+//! - [`fast_law`]: the analytic foam law with its powers specialised, for hot loops;
 //! - [`harmonic`]: the harmonic driver (cycle statistics, steady-state test);
 //! - [`time_history`]: the sampled-input driver.
 
 pub mod elements;
+pub mod fast_law;
 pub mod harmonic;
 pub mod integrator;
 pub mod linear;
 pub mod nonlinear;
 pub mod statics;
+mod statics_newton;
 pub mod system;
 pub mod time_history;
 pub mod uniformity;

@@ -11,7 +11,7 @@
 //!   with the largest max-over-columns first harmonic.
 //! - [`time_history`]: a sampled seat acceleration from rest.
 //!
-//! The integrator (TR-BDF2, condensed Newton, located contact closings) is
+//! The integrator (L-stable SDIRK2, condensed Newton, located contact closings) is
 //! in [`super::integrator`], the cycle statistics and steady-state test in
 //! [`super::harmonic`]; `docs/integrator.md` gives the reasons and the accuracy.
 

@@ -210,8 +210,19 @@ fn force_at_drop(sys: &ContactSystem, i: usize, loads: &[f64; MAX_LAYERS], d0: f
     (f, 1.0 / ddi)
 }
 
-/// Solves the static equilibrium of `sys`.
+/// Solves the static equilibrium of `sys`: the coupled Newton iteration of
+/// `statics_newton` first, the bracketed nested solve when it does not converge.
 pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError> {
+    solve_static_with(sys, true)
+}
+
+/// Solves the static equilibrium with the bracketed nested method only
+/// (slower, cannot diverge): the reference the fast path is tested against.
+pub fn solve_static_bracketed(sys: &ContactSystem) -> Result<StaticSolution, ContactError> {
+    solve_static_with(sys, false)
+}
+
+fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, ContactError> {
     let n = sys.n_columns();
     let weight = sys.weight_n();
     let mut loads = Vec::with_capacity(n);
@@ -226,6 +237,17 @@ pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError>
         d0.push(d);
     }
     let mut lo = d0.iter().cloned().fold(f64::INFINITY, f64::min);
+    if let Some(c) = if !fast {
+        None
+    } else {
+        let self_strain: Vec<[f64; MAX_LAYERS]> = warm.iter().map(|w| w.strain).collect();
+        super::statics_newton::coupled_newton(sys, &loads, &d0, &self_strain, lo + 0.01)
+    } {
+        for i in 0..n {
+            warm[i] = Warm { force: c.forces_n[i], strain: c.strain[i] };
+        }
+        return Ok(finish(sys, c.drop_m, c.forces_n, &loads, &warm, c.iterations));
+    }
     let mut hi = f64::INFINITY;
     let mut d = lo + 0.01;
     let mut forces = vec![0.0; n];
@@ -263,6 +285,19 @@ pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError>
     if !(residual.abs() <= 1e-7 * weight) {
         return Err(ContactError::StaticNotConverged { iterations, residual_n: residual });
     }
+    Ok(finish(sys, d, forces, &loads, &warm, iterations))
+}
+
+/// Positions and strains of every piece once the drop `d` and the forces are known.
+fn finish(
+    sys: &ContactSystem,
+    d: f64,
+    forces: Vec<f64>,
+    loads: &[[f64; MAX_LAYERS]],
+    warm: &[Warm],
+    iterations: usize,
+) -> StaticSolution {
+    let n = sys.n_columns();
     let x2 = -d;
     let mut tissue_compression = Vec::with_capacity(n);
     let mut piece_position = Vec::with_capacity(n);
@@ -286,7 +321,7 @@ pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError>
         piece_strain.push(strain);
     }
     let x1 = x2 - sys.m_is1_kg * GRAVITY / sys.k_b_n_per_m;
-    Ok(StaticSolution {
+    StaticSolution {
         x1_m: x1,
         x2_m: x2,
         column_forces_n: forces,
@@ -294,7 +329,7 @@ pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError>
         piece_position_m: piece_position,
         piece_strain,
         iterations,
-    })
+    }
 }
 
 impl StaticSolution {

@@ -9,7 +9,7 @@
 //! rest, and enter only through the relative coordinates. Each sample
 //! interval is cut into `⌈dt/max_step⌉` equal substeps.
 
-use super::harmonic::DynamicsError;
+use super::harmonic::{static_positions, DynamicsError};
 use super::integrator::{SampledInput, Stepper, BOTTOMING_RATIO};
 use super::nonlinear::TimeHistoryResult;
 use super::statics::StaticSolution;
@@ -62,15 +62,7 @@ pub fn run_time_history(
     let sub = sub as usize;
     let input = SampledInput { samples_ms2: accel_ms2, dt_s };
     let mut stepper = Stepper::new(sys);
-    let mut y = vec![0.0; stepper.n_dof()];
-    y[0] = st.x1_m;
-    y[1] = st.x2_m;
-    for (i, col) in sys.columns.iter().enumerate() {
-        let o = stepper.offset(i);
-        for j in 0..col.n_pieces {
-            y[o + j] = st.piece_position_m[i][j];
-        }
-    }
+    let y = static_positions(sys, st, &stepper);
     let v = vec![0.0; y.len()];
     let mut cur = stepper.snapshot(0.0, &y, &v, &input);
     let n = accel_ms2.len();

@@ -33,8 +33,10 @@ impl AnalyticLaw {
     fn raw(&self, e: f64) -> (f64, f64) {
         let k = self.e_pa / self.a_m_pa;
         let om = 1.0 - e;
-        let g = e * om.powf(self.m);
-        let dg = om.powf(self.m) - self.m * e * om.powf(self.m - 1.0);
+        let pm1 = om.powf(self.m - 1.0);
+        let pm = pm1 * om;
+        let g = e * pm;
+        let dg = pm - self.m * e * pm1;
         let ex = (-k * g).exp();
         let s1 = self.a_m_pa * (1.0 - ex);
         let ds1 = self.e_pa * ex * dg;
