@@ -95,7 +95,9 @@ fn zero_input_stays_in_static_equilibrium() {
 
 /// Small amplitude: nonlinear first harmonics → linearised `a |F̂_i|`.
 /// Tolerance: 1 % of the largest column amplitude for every column, and 1 %
-/// relative for each column carrying ≥ 5 % of the peak static force.
+/// relative for each column carrying ≥ 5 % of the peak static force
+/// (measured at a = 0.02 m/s²: ≤ 2e-4 of the peak; at a = 1 m/s² the
+/// nonlinear deviation is 2 % (stiff) to 5.5 % (shaped-3mat) of the peak).
 fn check_small_amplitude(name: &str, freqs: &[f64]) {
     let (sys, st) = setup(name);
     let lin = LinearModel::new(&sys, &st);

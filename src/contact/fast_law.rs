@@ -17,6 +17,8 @@
 
 use crate::materials::law::{AnalyticLaw, ANALYTIC_LINEAR_FROM};
 use crate::materials::StressStrainLaw;
+use crate::occupant::tissue::TISSUE_LINEAR_FROM;
+use crate::occupant::TissueLaw;
 
 /// A power `x^p` specialised for the common exponents.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,10 +148,102 @@ impl FastLaw {
     }
 }
 
+/// The tissue law (paper eq. 2, MODEL.md §2.1) with the constants of its
+/// linear continuation precomputed, so that the force and its inverse cost
+/// one power each:
+///
+/// ```text
+/// F(δ) = F0 [(1 − s)^(−r) − 1],  k = F0 r (1 − s)^(−r) / ((1 − s) T⁰),   s = δ/T⁰ < 0.95
+/// δ(F) = T⁰ (1 − q),  q = (1 + F/F0)^(−1/r),  k = F0 r (1 + F/F0) / (q T⁰)
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastTissue {
+    t0: f64,
+    f0: f64,
+    r: f64,
+    /// `(·)^(1/r)`, specialised (`r = 0.4` gives `x² √x`).
+    pow_inv_r: Power,
+    /// Force [N] and tangent [N/m] at `s = 0.95`, where the law turns linear.
+    f_lin: f64,
+    k_lin: f64,
+    /// Tangent at `δ = 1e-12 m` [N/m]: the slope used at zero force.
+    k_zero: f64,
+}
+
+impl FastTissue {
+    /// Prepares `law`.
+    pub fn new(law: &TissueLaw) -> FastTissue {
+        let (t0, f0, r) = (law.thickness_m, law.f0_n, law.exponent_r);
+        let base = 1.0 - TISSUE_LINEAR_FROM;
+        let p = base.powf(-r);
+        FastTissue {
+            t0,
+            f0,
+            r,
+            pow_inv_r: Power::of(1.0 / r),
+            f_lin: f0 * (p - 1.0),
+            k_lin: f0 * r * p / base / t0,
+            k_zero: law.force_and_tangent(1e-12).1,
+        }
+    }
+
+    /// Elastic force `F_k(δ)` [N] and tangent [N/m]; `(0, 0)` for `δ ≤ 0`.
+    #[inline]
+    pub fn force_and_tangent(&self, delta_m: f64) -> (f64, f64) {
+        if delta_m <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let s = delta_m / self.t0;
+        if s < TISSUE_LINEAR_FROM {
+            let base = 1.0 - s;
+            let p = base.powf(-self.r);
+            (self.f0 * (p - 1.0), self.f0 * self.r * p / base / self.t0)
+        } else {
+            (self.f_lin + self.k_lin * (delta_m - TISSUE_LINEAR_FROM * self.t0), self.k_lin)
+        }
+    }
+
+    /// Compression `δ(F)` [m] and the tangent there [N/m]; at `F ≤ 0`,
+    /// `(0, k(1e-12 m))`.
+    #[inline]
+    pub fn compression_and_tangent(&self, force_n: f64) -> (f64, f64) {
+        if force_n <= 0.0 {
+            (0.0, self.k_zero)
+        } else if force_n < self.f_lin {
+            let p = 1.0 + force_n / self.f0;
+            let q = 1.0 / self.pow_inv_r.eval(p);
+            (self.t0 * (1.0 - q), self.f0 * self.r * p / q / self.t0)
+        } else {
+            (TISSUE_LINEAR_FROM * self.t0 + (force_n - self.f_lin) / self.k_lin, self.k_lin)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::materials::MaterialLibrary;
+
+    #[test]
+    fn tissue_agrees_with_the_occupant_law() {
+        let occ = crate::occupant::Occupant::reference();
+        for i in 0..occ.n_columns() {
+            let law = occ.tissue_law(i);
+            let fast = FastTissue::new(&law);
+            for k in 0..=1000 {
+                let d = (k as f64 / 1000.0) * 1.1 * law.thickness_m - 0.01 * law.thickness_m;
+                let (f, kt) = law.force_and_tangent(d);
+                let (ff, fk) = fast.force_and_tangent(d);
+                assert!((f - ff).abs() <= 1e-12 * f.max(1.0) && (kt - fk).abs() <= 1e-12 * kt.max(1.0), "column {i} δ = {d}");
+                if f > 0.0 {
+                    let (dd, kk) = fast.compression_and_tangent(f);
+                    assert!((dd - law.compression_at(f)).abs() <= 1e-12 * law.thickness_m, "column {i} F = {f}");
+                    assert!((kk - law.force_and_tangent(dd).1).abs() <= 1e-9 * kk, "column {i} F = {f}");
+                }
+            }
+            assert_eq!(fast.compression_and_tangent(0.0), (0.0, law.force_and_tangent(1e-12).1));
+        }
+    }
 
     #[test]
     fn agrees_with_the_library_law() {
@@ -176,6 +270,37 @@ mod tests {
             let (s, ds) = lib.stress_and_tangent(e);
             let (fs, fds) = fast.stress_and_tangent(e);
             assert!((s - fs).abs() <= 1e-12 * s && (ds - fds).abs() <= 1e-12 * ds.abs(), "ε = {e}");
+        }
+    }
+
+    /// The static solver runs on these fast laws: its solution must satisfy
+    /// the library's own laws (the element forces of `contact::elements`) to
+    /// 1e-10 relative, for every reference design.
+    #[test]
+    fn static_solution_satisfies_the_library_laws() {
+        use crate::contact::elements::{foam_elastic, tissue_force};
+        use crate::contact::statics::solve_static;
+        use crate::contact::ContactSystem;
+        use crate::occupant::GRAVITY;
+        let occ = crate::occupant::Occupant::reference();
+        let lib = MaterialLibrary::embedded();
+        for d in crate::io::design_file::reference_designs() {
+            let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
+            let st = solve_static(&sys).unwrap();
+            let w = sys.weight_n();
+            let total: f64 = st.column_forces_n.iter().sum();
+            assert!((total - w).abs() <= 1e-10 * w, "{}: total {total}", d.name);
+            for (i, col) in sys.columns.iter().enumerate() {
+                let f = st.column_forces_n[i];
+                let ft = tissue_force(col, st.tissue_compression_m[i], 0.0).force_n;
+                assert!((ft - f).abs() <= 1e-10 * w, "{} column {}: tissue {ft} vs {f}", d.name, i + 1);
+                let mut load = f;
+                for (j, p) in col.pieces().iter().enumerate() {
+                    load += p.mass_kg * GRAVITY;
+                    let (fe, _) = foam_elastic(&sys, p, st.piece_strain[i][j] * p.thickness_m);
+                    assert!((fe - load).abs() <= 1e-10 * w, "{} column {} piece {}: {fe} vs {load}", d.name, i + 1, j + 1);
+                }
+            }
         }
     }
 }

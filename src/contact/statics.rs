@@ -13,7 +13,7 @@
 //! by safeguarded Newton with `dF_i/dd = 1 / (1/k_T + Σ_j 1/k_j)`. Both levels
 //! are monotone, so a bracket always exists and the solve cannot diverge.
 
-use super::elements::foam_elastic;
+use super::fast_law::{FastLaw, FastTissue};
 use super::system::{ContactError, ContactSystem, MAX_LAYERS};
 use super::uniformity::{Uniformity, CONTACT_THRESHOLD_N};
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
@@ -127,19 +127,47 @@ fn piece_loads(sys: &ContactSystem, i: usize) -> [f64; MAX_LAYERS] {
     w
 }
 
-/// Foam strain carrying `stress` [Pa], Newton from `guess` inside a growing bracket.
+/// The element laws prepared once per solve: foam laws with their powers
+/// specialised and tissue laws with their constants precomputed
+/// ([`super::fast_law`], same formulas as the library's).
+pub(crate) struct Prepared {
+    /// Per material of the system.
+    pub laws: Vec<FastLaw>,
+    /// Per column.
+    pub tissue: Vec<FastTissue>,
+}
+
+impl Prepared {
+    pub(crate) fn new(sys: &ContactSystem) -> Self {
+        Prepared {
+            laws: sys.materials.iter().map(|m| FastLaw::new(&m.law)).collect(),
+            tissue: sys.columns.iter().map(|c| FastTissue::new(&c.tissue)).collect(),
+        }
+    }
+}
+
+/// Foam strain carrying `stress` [Pa], Newton from `guess` inside a growing
+/// bracket, and the tangent `dσ/dε` [Pa] there.
 #[inline]
-fn strain_near(law: &crate::materials::StressStrainLaw, stress: f64, guess: f64) -> f64 {
+fn strain_near(law: &FastLaw, stress: f64, guess: f64) -> (f64, f64) {
     if stress <= 0.0 {
-        return 0.0;
+        return (0.0, law.stress_and_tangent(0.0).1);
     }
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
-    let mut e = if guess > 0.0 { guess } else { 0.05 };
+    let mut e = if guess > 0.0 {
+        guess
+    } else {
+        // Cold start from the initial modulus: σ ≈ E ε at small strain.
+        let e_lin = stress / law.stress_and_tangent(1e-9).1;
+        if e_lin.is_finite() && e_lin > 0.0 { e_lin.min(0.5) } else { 0.05 }
+    };
+    let mut ds_e = 0.0;
     for _ in 0..200 {
         let (s, ds) = law.stress_and_tangent(e);
+        ds_e = ds;
         let r = s - stress;
         if r.abs() <= 1e-13 * stress {
-            return e;
+            return (e, ds);
         }
         if r > 0.0 {
             hi = e;
@@ -151,35 +179,47 @@ fn strain_near(law: &crate::materials::StressStrainLaw, stress: f64, guess: f64)
             next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * e.max(1e-3) };
         }
         if (next - e).abs() <= 1e-15 * (1.0 + e) {
-            return next;
+            return (next, law.stress_and_tangent(next).1);
         }
         e = next;
     }
-    e
+    (e, ds_e)
 }
 
 /// Drop `d(F)` [m] and `dd/dF` [m/N] of column `i` for contact force `force` [N],
 /// updating the warm foam strains.
 #[inline]
-fn drop_for_force(sys: &ContactSystem, i: usize, loads: &[f64; MAX_LAYERS], force: f64, warm: &mut Warm) -> (f64, f64) {
+fn drop_for_force(
+    sys: &ContactSystem,
+    prep: &Prepared,
+    i: usize,
+    loads: &[f64; MAX_LAYERS],
+    force: f64,
+    warm: &mut Warm,
+) -> (f64, f64) {
     let col = &sys.columns[i];
-    let tissue_delta = col.tissue.compression_at(force);
-    let (_, kt) = col.tissue.force_and_tangent(tissue_delta.max(1e-300));
+    let (tissue_delta, kt) = prep.tissue[i].compression_and_tangent(force);
     let mut d = col.clearance_m + tissue_delta;
-    let mut dd = if force > 0.0 { 1.0 / kt } else { 1.0 / col.tissue.force_and_tangent(1e-12).1 };
+    let mut dd = 1.0 / kt;
     for (j, p) in col.pieces().iter().enumerate() {
-        let law = &sys.materials[p.material].law;
-        let e = strain_near(law, (force + loads[j]) / sys.area_m2, warm.strain[j]);
+        let (e, ds) = strain_near(&prep.laws[p.material], (force + loads[j]) / sys.area_m2, warm.strain[j]);
         warm.strain[j] = e;
         d += p.thickness_m * e;
-        let (_, k) = foam_elastic(sys, p, p.thickness_m * e);
-        dd += 1.0 / k;
+        dd += p.thickness_m / (sys.area_m2 * ds);
     }
     (d, dd)
 }
 
 /// Contact force of column `i` at drop `d` and `dF/dd`.
-fn force_at_drop(sys: &ContactSystem, i: usize, loads: &[f64; MAX_LAYERS], d0: f64, d: f64, warm: &mut Warm) -> (f64, f64) {
+fn force_at_drop(
+    sys: &ContactSystem,
+    prep: &Prepared,
+    i: usize,
+    loads: &[f64; MAX_LAYERS],
+    d0: f64,
+    d: f64,
+    warm: &mut Warm,
+) -> (f64, f64) {
     if d <= d0 {
         warm.force = 0.0;
         return (0.0, 0.0);
@@ -187,7 +227,7 @@ fn force_at_drop(sys: &ContactSystem, i: usize, loads: &[f64; MAX_LAYERS], d0: f
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
     let mut f = if warm.force > 0.0 { warm.force } else { 1.0 };
     for _ in 0..200 {
-        let (di, ddi) = drop_for_force(sys, i, loads, f, warm);
+        let (di, ddi) = drop_for_force(sys, prep, i, loads, f, warm);
         let r = di - d;
         if r > 0.0 {
             hi = f;
@@ -205,7 +245,7 @@ fn force_at_drop(sys: &ContactSystem, i: usize, loads: &[f64; MAX_LAYERS], d0: f
         }
         f = next;
     }
-    let (_, ddi) = drop_for_force(sys, i, loads, f, warm);
+    let (_, ddi) = drop_for_force(sys, prep, i, loads, f, warm);
     warm.force = f;
     (f, 1.0 / ddi)
 }
@@ -225,13 +265,14 @@ pub fn solve_static_bracketed(sys: &ContactSystem) -> Result<StaticSolution, Con
 fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, ContactError> {
     let n = sys.n_columns();
     let weight = sys.weight_n();
+    let prep = Prepared::new(sys);
     let mut loads = Vec::with_capacity(n);
     let mut d0 = Vec::with_capacity(n);
     let mut warm = vec![Warm { force: 0.0, strain: [0.0; MAX_LAYERS] }; n];
     for i in 0..n {
         let w = piece_loads(sys, i);
         let mut tmp = warm[i];
-        let (d, _) = drop_for_force(sys, i, &w, 0.0, &mut tmp);
+        let (d, _) = drop_for_force(sys, &prep, i, &w, 0.0, &mut tmp);
         warm[i].strain = tmp.strain;
         loads.push(w);
         d0.push(d);
@@ -241,12 +282,12 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
         None
     } else {
         let self_strain: Vec<[f64; MAX_LAYERS]> = warm.iter().map(|w| w.strain).collect();
-        super::statics_newton::coupled_newton(sys, &loads, &d0, &self_strain, lo + 0.01)
+        super::statics_newton::coupled_newton(sys, &prep, &loads, &d0, &self_strain, lo + 0.01)
     } {
         for i in 0..n {
             warm[i] = Warm { force: c.forces_n[i], strain: c.strain[i] };
         }
-        return Ok(finish(sys, c.drop_m, c.forces_n, &loads, &warm, c.iterations));
+        return Ok(finish(sys, &prep, c.drop_m, c.forces_n, &loads, &warm, c.iterations));
     }
     let mut hi = f64::INFINITY;
     let mut d = lo + 0.01;
@@ -259,7 +300,7 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
         let mut total = 0.0;
         let mut slope = 0.0;
         for i in 0..n {
-            let (f, k) = force_at_drop(sys, i, &loads[i], d0[i], d, &mut warm[i]);
+            let (f, k) = force_at_drop(sys, &prep, i, &loads[i], d0[i], d, &mut warm[i]);
             forces[i] = f;
             total += f;
             slope += k;
@@ -285,12 +326,13 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
     if !(residual.abs() <= 1e-7 * weight) {
         return Err(ContactError::StaticNotConverged { iterations, residual_n: residual });
     }
-    Ok(finish(sys, d, forces, &loads, &warm, iterations))
+    Ok(finish(sys, &prep, d, forces, &loads, &warm, iterations))
 }
 
 /// Positions and strains of every piece once the drop `d` and the forces are known.
 fn finish(
     sys: &ContactSystem,
+    prep: &Prepared,
     d: f64,
     forces: Vec<f64>,
     loads: &[[f64; MAX_LAYERS]],
@@ -310,8 +352,7 @@ fn finish(
         let mut below = 0.0; // position of what is under piece j (seat at 0)
         for j in (0..np).rev() {
             let p = &col.pieces[j];
-            let law = &sys.materials[p.material].law;
-            strain[j] = strain_near(law, (forces[i] + loads[i][j]) / sys.area_m2, warm[i].strain[j]);
+            strain[j] = strain_near(&prep.laws[p.material], (forces[i] + loads[i][j]) / sys.area_m2, warm[i].strain[j]).0;
             pos[j] = below - p.thickness_m * strain[j];
             below = pos[j];
         }

@@ -19,6 +19,7 @@
 //! The iteration is not globally safeguarded: when it does not converge in
 //! [`MAX_ITERATIONS`] the caller falls back to the bracketed nested solve.
 
+use super::statics::Prepared;
 use super::system::{ContactSystem, MAX_LAYERS};
 
 /// Iteration cap before falling back to the bracketed solver.
@@ -37,6 +38,7 @@ pub(crate) struct Coupled {
 /// `self_strain` the strains under the cushion's own weight.
 pub(crate) fn coupled_newton(
     sys: &ContactSystem,
+    prep: &Prepared,
     loads: &[[f64; MAX_LAYERS]],
     d0: &[f64],
     self_strain: &[[f64; MAX_LAYERS]],
@@ -68,16 +70,15 @@ pub(crate) fn coupled_newton(
             let col = &sys.columns[i];
             if f[i] <= 0.0 {
                 // Newly in contact: let the tissue take the whole extra drop.
-                let (ft, _) = col.tissue.force_and_tangent(d - d0[i]);
+                let (ft, _) = prep.tissue[i].force_and_tangent(d - d0[i]);
                 f[i] = ft.max(1e-9);
             }
-            let td = col.tissue.compression_at(f[i]);
-            let (_, kt) = col.tissue.force_and_tangent(td);
+            let (td, kt) = prep.tissue[i].compression_and_tangent(f[i]);
             let mut r = col.clearance_m + td - d;
             let mut c = 1.0 / kt;
             let mut e = 0.0;
             for (j, p) in col.pieces().iter().enumerate() {
-                let (s, ds) = sys.materials[p.material].law.stress_and_tangent(eps[i][j]);
+                let (s, ds) = prep.laws[p.material].stress_and_tangent(eps[i][j]);
                 let rj = (f[i] + loads[i][j]) / a - s;
                 rho[i][j] = rj;
                 slope[i][j] = ds;
