@@ -76,11 +76,10 @@ impl Default for HarmonicOptions {
 }
 
 impl From<DynamicsError> for ContactError {
-    /// Until `ContactError` has a dynamics variant, a failed or refused
-    /// nonlinear run is reported through [`ContactError::Occupant`] with the
-    /// full reason (the frequency, the time and the step reached).
+    /// A failed or refused nonlinear run, with the full reason (the
+    /// frequency, the time and the step reached).
     fn from(e: DynamicsError) -> Self {
-        ContactError::Occupant(e.to_string())
+        ContactError::Dynamics(e.to_string())
     }
 }
 

@@ -30,6 +30,9 @@ pub enum ContactError {
     /// The occupant's parameters are unusable.
     #[error("occupant: {0}")]
     Occupant(String),
+    /// A nonlinear (time-integration) run failed or was refused.
+    #[error("nonlinear dynamics: {0}")]
+    Dynamics(String),
     /// The static solver did not converge.
     #[error("static equilibrium did not converge after {iterations} iterations (force residual {residual_n:.3e} N)")]
     StaticNotConverged {
