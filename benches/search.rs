@@ -4,7 +4,7 @@
 //!   exhaustive per-column assignment of MAT1–MAT3 over the 13 upper columns
 //!   (shaped, lower layer MAT3): a 65,536-design sample of the 3^13 =
 //!   1,594,323 designs, screened in parallel on every core. The full space
-//!   takes (median per sample) × 1,594,323 / 65,536; see docs/performance-search.md.
+//!   takes (median per sample) × 1,594,323 / 65,536; see docs/performance.md.
 //! - `screen/.../one-thread`: the same per design on one thread.
 //! - `exact-static/shaped-3mat`: one exact static solve, what every survivor costs.
 //! - `smooth/shaped-3mat`: the QP thickness stage on the paper's best cushion.

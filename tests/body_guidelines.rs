@@ -2,7 +2,7 @@
 //! each test computes the apparent mass of Table 1's rows as printed and
 //! checks it against what the paper states. Where Table 1 does not reproduce
 //! a statement, the test asserts what the model gives and
-//! docs/validation-body.md records the disagreement.
+//! docs/validation.md records the disagreement.
 
 use cushion::body::{
     conditions, curve, fit, peaks, troughs, Axis, BodyError, BodyModel, ConditionSets, FitSpec, FitStatus, FrequencyGrid, MeasuredData, Peak,
@@ -50,7 +50,7 @@ fn y_reference_has_two_underdamped_modes_but_one_modulus_peak() {
     // and m3 (ζ = 0.99): two oscillatory modes, but m3's is so damped that |M|
     // has one local maximum (0.64 Hz) and only a shoulder near 1.8 Hz, where
     // the slope of |M| has a local minimum in magnitude. Recorded as a partial
-    // match in docs/validation-body.md.
+    // match in docs/validation.md.
     let c = conditions();
     let m = model(&c, "reference", Axis::Y);
     assert_eq!(m.moving.len(), 2);

@@ -11,7 +11,7 @@
 //! - self-convergence: halving the step changes little, and two different
 //!   initial states reach the same steady cycle;
 //! - the paper's statements (Fig. 6, §3.2), with the model's values reported
-//!   honestly in `docs/validation-dynamics.md`.
+//!   honestly in `docs/validation.md`.
 //!
 //! Runtime: coarse frequency lists, a few seconds in the test profile.
 

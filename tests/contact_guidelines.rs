@@ -51,7 +51,7 @@ fn stiff_seat_matches_model_md_check_values() {
     assert_eq!(s.rep.contact_columns, 10);
     let (fr, _) = s.lin.contact_resonance(F_MIN, F_MAX, F_STEP);
     // MODEL.md's independent value 4.23 Hz; the paper reports 4.25–4.5 Hz
-    // (docs/validation-contact.md discusses the 0.02 Hz difference).
+    // (docs/validation.md discusses the 0.02 Hz difference).
     assert!((fr - 4.23).abs() <= 0.01 + 1e-9, "contact resonance {fr}");
     assert!(s.rep.flags.is_clear(), "{:?}", s.rep.flags);
 }
