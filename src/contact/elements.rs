@@ -20,8 +20,10 @@ pub struct ElementForce {
     pub damping_ns_per_m: f64,
 }
 
-#[inline]
-fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> ElementForce {
+/// The push-only rule: `max(0, elastic + c δ̇)` while `δ > 0`, else 0, with
+/// the tangents `k`, `c` of the active element.
+#[inline(always)]
+pub(crate) fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> ElementForce {
     if delta <= 0.0 {
         return ElementForce::default();
     }

@@ -64,7 +64,7 @@
 //! location. A stage whose Newton iteration fails is retried with half the
 //! step, down to [`MIN_STEP_S`]; below that the run stops with an error.
 
-use super::elements::{tissue_force, ElementForce};
+use super::elements::{push_only, tissue_force, ElementForce};
 use super::fast_law::FastLaw;
 use super::system::{ContactSystem, MAX_LAYERS};
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
@@ -292,20 +292,6 @@ pub struct Stepper<'a> {
     frozen: Vec<[bool; NE]>,
     /// Work counters.
     pub counters: StepCounters,
-}
-
-/// The push-only rule of [`super::elements`]: `max(0, elastic + c δ̇)` while `δ > 0`.
-#[inline(always)]
-fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> ElementForce {
-    if delta <= 0.0 {
-        return ElementForce::default();
-    }
-    let f = elastic + c * rate;
-    if f <= 0.0 {
-        ElementForce::default()
-    } else {
-        ElementForce { force_n: f, stiffness_n_per_m: k, damping_ns_per_m: c }
-    }
 }
 
 #[inline]
