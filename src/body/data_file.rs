@@ -1,6 +1,6 @@
 //! Measured apparent-mass data from CSV: a header row naming the columns
-//! `frequency_hz`, `modulus_kg` and optionally `phase_deg` (other columns are
-//! ignored; `#` starts a comment line). Frequencies must be ≥ 0 and strictly
+//! `frequency_hz` (or `f_hz`, as `cushion apparent-mass --format csv` writes
+//! it), `modulus_kg` and optionally `phase_deg` (other columns are ignored; `#` starts a comment line). Frequencies must be ≥ 0 and strictly
 //! increasing, moduli ≥ 0, every cell a finite number.
 
 use super::fit::MeasuredData;
@@ -21,7 +21,7 @@ pub fn parse_measured_csv(text: &str, file: &str) -> Result<MeasuredData, InputE
         return Err(parse_err(file, format!("the file is empty: {expected}")));
     }
     let col = |name: &str| headers.iter().position(|h| h.eq_ignore_ascii_case(name));
-    let fc = col("frequency_hz").ok_or_else(|| parse_err(file, format!("line 1: no column 'frequency_hz' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
+    let fc = col("frequency_hz").or_else(|| col("f_hz")).ok_or_else(|| parse_err(file, format!("line 1: no column 'frequency_hz' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
     let mc = col("modulus_kg").ok_or_else(|| parse_err(file, format!("line 1: no column 'modulus_kg' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
     let pc = col("phase_deg");
 
@@ -93,6 +93,9 @@ mod tests {
         assert_eq!(d.f_hz, vec![0.5, 1.0]);
         assert_eq!(d.modulus_kg, vec![50.0, 52.5]);
         assert!(d.phase_deg.is_none());
+        let am = parse_measured_csv("condition,axis,f_hz,modulus_kg,phase_deg,normalized\nreference,z,0.25,51.7,-0.01,1.0\nreference,z,0.5,52.1,-0.05,1.01\n", "am.csv").unwrap();
+        assert_eq!(am.f_hz, vec![0.25, 0.5]);
+        assert_eq!(am.modulus_kg, vec![51.7, 52.1]);
         let d = parse_measured_csv("# comment\nfrequency_hz, modulus_kg, phase_deg\n0.5, 50, -1\n1.0, 52.5, -3\n", "d.csv").unwrap();
         assert_eq!(d.phase_deg, Some(vec![-1.0, -3.0]));
     }
