@@ -16,7 +16,7 @@ use super::objectives::{peak_to_mean, Fidelity, Objectives, StiffReference};
 use super::space::Candidate;
 use super::spec::{ConstraintSpec, FidelitySpec, ObjectiveWeights};
 use crate::contact::linear::frequency_grid;
-use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions};
+use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, HarmonicStart};
 use crate::contact::statics::solve_static;
 use crate::contact::{ContactError, ContactSystem, LinearModel, StaticSolution};
 use crate::cushion::Design;
@@ -266,7 +266,7 @@ impl Evaluator {
     pub fn stiff_nonlinear(&self) -> Result<(f64, f64), ContactError> {
         let sys = ContactSystem::new(&self.occupant, &Design::stiff(), &self.library)?;
         let st = solve_static(&sys)?;
-        let opts = HarmonicOptions::default();
+        let opts = search_harmonic_options();
         let sw = nonlinear_sweep(&sys, &st, &self.nonlinear_grid(), &opts)?;
         Ok((sw.resonance_hz, sw.peak_first_harmonic_n / opts.amplitude_ms2))
     }
@@ -278,7 +278,7 @@ impl Evaluator {
         let run = || -> Result<(f64, f64, Vec<f64>, bool), ContactError> {
             let sys = self.system(&ev.candidate)?;
             let st = solve_static(&sys)?;
-            let opts = HarmonicOptions::default();
+            let opts = search_harmonic_options();
             let sw = nonlinear_sweep(&sys, &st, &self.nonlinear_grid(), &opts)?;
             let k = sw.frequencies_hz.iter().position(|&f| f == sw.resonance_hz).unwrap_or(0);
             let amps: Vec<f64> = sw.column_first_harmonic_n[k].iter().map(|a| a / opts.amplitude_ms2).collect();
@@ -310,4 +310,12 @@ impl Evaluator {
     pub fn material_index(&self, name: &str) -> Option<u16> {
         self.library.names().iter().position(|n| n == name).map(|p| p as u16)
     }
+}
+
+/// Harmonic options of the search's nonlinear stage: MODEL.md's defaults,
+/// started from the linearised steady motion, which reaches the same steady
+/// cycle as the static-rest start (tested in `tests/contact_dynamics.rs`,
+/// `steady_cycle_is_independent_of_the_start`) about 2.6× faster.
+fn search_harmonic_options() -> HarmonicOptions {
+    HarmonicOptions { start: HarmonicStart::LinearSteadyState, ..Default::default() }
 }

@@ -190,7 +190,7 @@ pub struct FidelitySpec {
     pub nonlinear_f_min_hz: f64,
     /// Last frequency [Hz].
     pub nonlinear_f_max_hz: f64,
-    /// Step [Hz] (coarser than MODEL.md's 0.25 Hz default to keep the stage short).
+    /// Step [Hz] (default MODEL.md's 0.25 Hz).
     pub nonlinear_f_step_hz: f64,
 }
 
@@ -202,9 +202,9 @@ impl Default for FidelitySpec {
             linear_f_min_hz: 0.25,
             linear_f_max_hz: 20.0,
             linear_f_step_hz: 0.25,
-            nonlinear_f_min_hz: 0.5,
-            nonlinear_f_max_hz: 10.0,
-            nonlinear_f_step_hz: 0.5,
+            nonlinear_f_min_hz: 0.25,
+            nonlinear_f_max_hz: 20.0,
+            nonlinear_f_step_hz: 0.25,
         }
     }
 }
