@@ -42,16 +42,16 @@ pub struct Args {
     /// Response method.
     #[arg(long, value_enum, default_value_t = MethodArg::Linear)]
     pub method: MethodArg,
-    /// Length of the record synthesised from a PSD [s].
+    /// Length of the record synthesised from a PSD \[s\].
     #[arg(long, value_name = "S", default_value_t = 60.0, allow_negative_numbers = true)]
     pub duration: f64,
     /// Seed of the synthesised record.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
-    /// Sample rate of the synthesised record [Hz] (must exceed 200 Hz).
+    /// Sample rate of the synthesised record \[Hz\] (must exceed 200 Hz).
     #[arg(long, value_name = "HZ", default_value_t = crate::comfort::synth::DEFAULT_SAMPLE_RATE_HZ, allow_negative_numbers = true)]
     pub sample_rate: f64,
-    /// Start of the time-domain analysis window [s].
+    /// Start of the time-domain analysis window \[s\].
     #[arg(long, value_name = "S", default_value_t = 2.0, allow_negative_numbers = true)]
     pub settle: f64,
     /// Frequency weighting (Wk for the vertical seat axis).

@@ -46,16 +46,16 @@ pub struct Args {
     /// Run and report the nonlinear harmonic sweep.
     #[arg(long)]
     pub nonlinear: bool,
-    /// Seat acceleration amplitude `a` of the nonlinear sweep [m/s²].
+    /// Seat acceleration amplitude `a` of the nonlinear sweep \[m/s²\].
     #[arg(long, default_value_t = 1.0, value_name = "M/S2")]
     pub amplitude: f64,
-    /// Lowest sweep frequency [Hz].
+    /// Lowest sweep frequency \[Hz\].
     #[arg(long, default_value_t = 0.25, value_name = "HZ")]
     pub f_min: f64,
-    /// Highest sweep frequency [Hz].
+    /// Highest sweep frequency \[Hz\].
     #[arg(long, default_value_t = 20.0, value_name = "HZ")]
     pub f_max: f64,
-    /// Sweep frequency step [Hz].
+    /// Sweep frequency step \[Hz\].
     #[arg(long, default_value_t = 0.25, value_name = "HZ")]
     pub f_step: f64,
     /// Foam strain above which a column is flagged as densified.
@@ -88,13 +88,13 @@ pub struct Modes {
 pub struct Config {
     /// Modes to report (static + linear when none was asked).
     pub modes: Modes,
-    /// Seat acceleration amplitude [m/s²].
+    /// Seat acceleration amplitude \[m/s²\].
     pub amplitude_ms2: f64,
-    /// Sweep start [Hz].
+    /// Sweep start \[Hz\].
     pub f_min_hz: f64,
-    /// Sweep end [Hz].
+    /// Sweep end \[Hz\].
     pub f_max_hz: f64,
-    /// Sweep step [Hz].
+    /// Sweep step \[Hz\].
     pub f_step_hz: f64,
     /// Densification strain limit for the flags.
     pub densification_strain: f64,

@@ -21,19 +21,19 @@ pub struct Args {
     /// Occupant file (default: the embedded reference occupant).
     #[arg(long)]
     pub occupant: Option<PathBuf>,
-    /// Smoothing weight λ [N²/mm²].
+    /// Smoothing weight λ \[N²/mm²\].
     #[arg(long, default_value_t = 0.5)]
     pub lambda: f64,
-    /// Smallest upper-layer thickness [mm].
+    /// Smallest upper-layer thickness \[mm\].
     #[arg(long, default_value_t = 20.0)]
     pub min_thickness_mm: f64,
-    /// Largest upper-layer thickness [mm].
+    /// Largest upper-layer thickness \[mm\].
     #[arg(long, default_value_t = 80.0)]
     pub max_thickness_mm: f64,
-    /// Largest height change between neighbouring columns [mm].
+    /// Largest height change between neighbouring columns \[mm\].
     #[arg(long, default_value_t = 8.0)]
     pub slope_limit_mm: f64,
-    /// Largest unloaded column height [mm].
+    /// Largest unloaded column height \[mm\].
     #[arg(long, default_value_t = 120.0)]
     pub max_height_mm: f64,
     /// Sequential-QP iterations at most.

@@ -26,13 +26,13 @@ pub struct Args {
     /// Output format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
-    /// Lowest frequency listed [Hz].
+    /// Lowest frequency listed \[Hz\].
     #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     pub f_min: f64,
-    /// Highest frequency listed [Hz].
+    /// Highest frequency listed \[Hz\].
     #[arg(long, default_value_t = 25.0, allow_negative_numbers = true)]
     pub f_max: f64,
-    /// Frequency step of the listing [Hz].
+    /// Frequency step of the listing \[Hz\].
     #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     pub df: f64,
 }
@@ -40,7 +40,7 @@ pub struct Args {
 /// One PSD point.
 #[derive(Debug, Serialize)]
 pub struct Point {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
     /// `G(f)` [(m/s²)²/Hz].
     pub psd_m2s4_per_hz: f64,
@@ -51,15 +51,15 @@ pub struct Point {
 pub struct Output {
     /// Class name.
     pub spectrum: String,
-    /// Band of the r.m.s. [Hz].
+    /// Band of the r.m.s. \[Hz\].
     pub band_hz: (f64, f64),
-    /// r.m.s. over the band [m/s²].
+    /// r.m.s. over the band \[m/s²\].
     pub band_rms_ms2: f64,
     /// The listed PSD.
     pub points: Vec<Point>,
 }
 
-/// Validated listing grid `f_min, f_min + df, … ≤ f_max` [Hz].
+/// Validated listing grid `f_min, f_min + df, … ≤ f_max` \[Hz\].
 fn grid(f_min: f64, f_max: f64, df: f64) -> anyhow::Result<Vec<f64>> {
     if !(f_min.is_finite() && f_min >= 0.0) {
         anyhow::bail!("--f-min: {f_min} Hz must be finite and ≥ 0");

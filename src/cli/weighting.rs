@@ -21,7 +21,7 @@ pub enum Format {
 pub struct Args {
     /// The weighting: Wk (vertical, seat), Wd (horizontal), Wc (backrest x).
     pub weighting: String,
-    /// Frequencies [Hz], comma-separated.
+    /// Frequencies \[Hz\], comma-separated.
     #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',', allow_negative_numbers = true)]
     pub f: Vec<f64>,
     /// Output format on stdout.
@@ -32,11 +32,11 @@ pub struct Args {
 /// One point of the output.
 #[derive(Debug, Serialize)]
 pub struct Point {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
     /// `|W|` [-].
     pub magnitude: f64,
-    /// `arg W` [degrees].
+    /// `arg W` \[degrees\].
     pub phase_deg: f64,
 }
 
@@ -49,7 +49,7 @@ pub struct Output {
     pub points: Vec<Point>,
 }
 
-/// The one-third-octave band centres `10^(x/10)` from 0.5 to 80 Hz [Hz].
+/// The one-third-octave band centres `10^(x/10)` from 0.5 to 80 Hz \[Hz\].
 pub fn third_octave_bands() -> Vec<f64> {
     (-3..=19).map(|x| 10f64.powf(x as f64 / 10.0)).collect()
 }

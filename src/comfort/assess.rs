@@ -60,13 +60,13 @@ pub struct ComfortOptions {
     pub method: Method,
     /// Frequency weighting (Wk for the vertical seat axis).
     pub weighting: Weighting,
-    /// Length of synthesised records [s].
+    /// Length of synthesised records \[s\].
     pub duration_s: f64,
     /// Seed of synthesised records.
     pub seed: u64,
-    /// Sample interval of synthesised records [s].
+    /// Sample interval of synthesised records \[s\].
     pub dt_s: f64,
-    /// Start of the time-domain analysis window [s].
+    /// Start of the time-domain analysis window \[s\].
     pub settle_s: f64,
     /// Points of the frequency quadrature.
     pub quadrature_points: usize,
@@ -89,7 +89,7 @@ impl Default for ComfortOptions {
 /// Curves for plots: transmissibility and spectra on a frequency grid.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ComfortCurves {
-    /// Frequencies of the model curves [Hz].
+    /// Frequencies of the model curves \[Hz\].
     pub f_hz: Vec<f64>,
     /// `|H(f)|` of the linearised model [-].
     pub transmissibility: Vec<f64>,
@@ -101,7 +101,7 @@ pub struct ComfortCurves {
     pub input_psd: Vec<f64>,
     /// Seat PSD `|H|² G` [(m/s²)²/Hz] (empty for a record input).
     pub seat_psd: Vec<f64>,
-    /// Frequencies of the Welch estimates [Hz] (time-domain runs only).
+    /// Frequencies of the Welch estimates \[Hz\] (time-domain runs only).
     pub welch_f_hz: Vec<f64>,
     /// Welch PSD of the floor record [(m/s²)²/Hz].
     pub welch_input_psd: Vec<f64>,
@@ -122,17 +122,17 @@ pub struct ComfortAssessment {
     pub domain: String,
     /// Weighting used.
     pub weighting: String,
-    /// Unweighted floor r.m.s. [m/s²].
+    /// Unweighted floor r.m.s. \[m/s²\].
     pub input_rms_ms2: f64,
-    /// Weighted floor r.m.s. [m/s²].
+    /// Weighted floor r.m.s. \[m/s²\].
     pub input_weighted_rms_ms2: f64,
-    /// Weighted seat-surface r.m.s. [m/s²].
+    /// Weighted seat-surface r.m.s. \[m/s²\].
     pub seat_weighted_rms_ms2: f64,
-    /// SEAT [%].
+    /// SEAT \[%\].
     pub seat_percent: f64,
-    /// SEAT [%] in the frequency domain from the linearised model (PSD inputs only).
+    /// SEAT \[%\] in the frequency domain from the linearised model (PSD inputs only).
     pub seat_percent_frequency_domain: Option<f64>,
-    /// SEAT [%] in the time domain (record-based runs).
+    /// SEAT \[%\] in the time domain (record-based runs).
     pub seat_percent_time_domain: Option<f64>,
     /// VDV of the weighted seat-surface acceleration [m/s^1.75] (time domain).
     pub vdv_ms175: Option<f64>,
@@ -140,11 +140,11 @@ pub struct ComfortAssessment {
     pub crest_factor: Option<f64>,
     /// Peak of `|H(f)|` of the linearised model in 0.5–80 Hz [-].
     pub transmissibility_peak: f64,
-    /// Its frequency [Hz].
+    /// Its frequency \[Hz\].
     pub transmissibility_peak_hz: f64,
-    /// Length of the record used [s] (time domain).
+    /// Length of the record used \[s\] (time domain).
     pub duration_s: Option<f64>,
-    /// Analysis window skipped at the start [s] (time domain).
+    /// Analysis window skipped at the start \[s\] (time domain).
     pub settle_s: Option<f64>,
     /// Seed of the synthesised record (PSD inputs in the time domain).
     pub seed: Option<u64>,
@@ -155,7 +155,7 @@ pub struct ComfortAssessment {
     pub curves: ComfortCurves,
 }
 
-/// Welch segment length for plots [s].
+/// Welch segment length for plots \[s\].
 const WELCH_SEGMENT_S: f64 = 8.0;
 
 /// Runs the assessment of `sys` at its static equilibrium `st` (module docs).

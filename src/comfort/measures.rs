@@ -25,9 +25,9 @@ pub const DEFAULT_QUADRATURE_POINTS: usize = 301;
 /// `∫ g(f) df ≈ Σ_k w_k g(f_k)` on a log-spaced grid (Simpson in `u = ln f`, `df = f du`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quadrature {
-    /// Nodes [Hz].
+    /// Nodes \[Hz\].
     pub f_hz: Vec<f64>,
-    /// Weights [Hz].
+    /// Weights \[Hz\].
     pub weight_hz: Vec<f64>,
 }
 
@@ -62,7 +62,7 @@ impl Quadrature {
 pub struct WeightedInput {
     /// The weighting.
     pub weighting: Weighting,
-    /// Nodes [Hz].
+    /// Nodes \[Hz\].
     pub f_hz: Vec<f64>,
     /// `w_k G(f_k)` [(m/s²)²].
     pub power_m2s4: Vec<f64>,
@@ -78,22 +78,22 @@ impl WeightedInput {
         WeightedInput { weighting, f_hz: quad.f_hz.clone(), power_m2s4: power, weighted_power_m2s4: weighted }
     }
 
-    /// Unweighted input r.m.s. `(∫ G df)^½` [m/s²].
+    /// Unweighted input r.m.s. `(∫ G df)^½` \[m/s²\].
     pub fn input_rms_ms2(&self) -> f64 {
         self.power_m2s4.iter().sum::<f64>().sqrt()
     }
 
-    /// Weighted input r.m.s. `(∫ |W|² G df)^½` [m/s²].
+    /// Weighted input r.m.s. `(∫ |W|² G df)^½` \[m/s²\].
     pub fn input_weighted_rms_ms2(&self) -> f64 {
         self.weighted_power_m2s4.iter().sum::<f64>().sqrt()
     }
 
-    /// Weighted output r.m.s. `(∫ |W|² |H|² G df)^½` [m/s²] for transmissibility `h`.
+    /// Weighted output r.m.s. `(∫ |W|² |H|² G df)^½` \[m/s²\] for transmissibility `h`.
     pub fn output_weighted_rms_ms2(&self, h: impl Fn(f64) -> Complex64) -> f64 {
         self.f_hz.iter().zip(&self.weighted_power_m2s4).map(|(&f, &p)| p * h(f).norm_sqr()).sum::<f64>().sqrt()
     }
 
-    /// SEAT [%] `= 100 a_w,seat / a_w,floor` for transmissibility `h`.
+    /// SEAT \[%\] `= 100 a_w,seat / a_w,floor` for transmissibility `h`.
     /// An input with no weighted power is an error.
     pub fn seat_percent(&self, h: impl Fn(f64) -> Complex64) -> Result<f64, ComfortError> {
         let a_in = self.input_weighted_rms_ms2();
@@ -137,25 +137,25 @@ pub fn vdv_gaussian_ms175(aw_ms2: f64, duration_s: f64) -> f64 {
 /// Time-domain measures of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimeDomainMeasures {
-    /// Start of the analysis window [s].
+    /// Start of the analysis window \[s\].
     pub settle_s: f64,
-    /// Length of the analysis window [s].
+    /// Length of the analysis window \[s\].
     pub window_s: f64,
-    /// Unweighted floor r.m.s. [m/s²].
+    /// Unweighted floor r.m.s. \[m/s²\].
     pub input_rms_ms2: f64,
-    /// Weighted floor r.m.s. [m/s²].
+    /// Weighted floor r.m.s. \[m/s²\].
     pub input_weighted_rms_ms2: f64,
-    /// Weighted seat-surface r.m.s. [m/s²].
+    /// Weighted seat-surface r.m.s. \[m/s²\].
     pub seat_weighted_rms_ms2: f64,
-    /// SEAT [%].
+    /// SEAT \[%\].
     pub seat_percent: f64,
     /// VDV of the weighted seat-surface acceleration over the window [m/s^1.75].
     pub vdv_ms175: f64,
     /// Crest factor of the weighted seat-surface acceleration [-].
     pub crest_factor: f64,
-    /// Weighted floor acceleration over the whole record [m/s²].
+    /// Weighted floor acceleration over the whole record \[m/s²\].
     pub input_weighted_ms2: Vec<f64>,
-    /// Weighted seat-surface acceleration over the whole record [m/s²].
+    /// Weighted seat-surface acceleration over the whole record \[m/s²\].
     pub seat_weighted_ms2: Vec<f64>,
 }
 

@@ -36,7 +36,7 @@ pub mod transmissibility;
 pub mod weighting;
 pub mod welch;
 
-/// Frequency band of every comfort integral and synthesised signal [Hz]
+/// Frequency band of every comfort integral and synthesised signal \[Hz\]
 /// (ISO 2631-1 §8: 0.5–80 Hz for health and comfort).
 pub const BAND_HZ: (f64, f64) = (0.5, 80.0);
 

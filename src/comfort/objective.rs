@@ -28,7 +28,7 @@ pub fn weighted_class_input(class: &str) -> Result<&'static WeightedInput, Strin
     Ok(&all[c as usize])
 }
 
-/// SEAT [%] of a design for the ISO 7096 input class `class` (`"EM1"`…`"EM9"`),
+/// SEAT \[%\] of a design for the ISO 7096 input class `class` (`"EM1"`…`"EM9"`),
 /// from its linearised model: weighted (Wk) r.m.s. seat-surface acceleration
 /// over weighted floor acceleration, × 100.
 pub fn seat_percent_linear(lin: &LinearModel, class: &str) -> Result<f64, String> {
@@ -36,7 +36,7 @@ pub fn seat_percent_linear(lin: &LinearModel, class: &str) -> Result<f64, String
     input.seat_percent(|f| seat_transmissibility(lin, f)).map_err(|e| e.to_string())
 }
 
-/// Weighted (Wk) r.m.s. seat-surface acceleration `a_w` [m/s²] for the class
+/// Weighted (Wk) r.m.s. seat-surface acceleration `a_w` \[m/s²\] for the class
 /// `class` at its ISO 7096 level, from the linearised model.
 pub fn seat_weighted_rms_linear(lin: &LinearModel, class: &str) -> Result<f64, String> {
     let input = weighted_class_input(class)?;

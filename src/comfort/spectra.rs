@@ -10,7 +10,7 @@
 //! |H_lp|² = 1 / (1 + (f/f_lp)^(2 n_lp))                       Butterworth low-pass, order n_lp
 //! ```
 //!
-//! | class | f_hp [Hz] (order) | f_lp [Hz] (order) | G0 [(m/s²)²/Hz] | r.m.s. band [Hz] |
+//! | class | f_hp \[Hz\] (order) | f_lp \[Hz\] (order) | G0 [(m/s²)²/Hz] | r.m.s. band \[Hz\] |
 //! |---|---|---|---|---|
 //! | EM1 | 1.5 (4) | 2.5 (4) | 2.82 | 0.89–11.22 |
 //! | EM2 | 1.5 (4) | 3.0 (4) | 2.72 | 0.89–11.22 |
@@ -51,11 +51,11 @@ pub enum Iso7096Class {
 /// Parameters of one class (module table).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClassParams {
-    /// High-pass corner [Hz].
+    /// High-pass corner \[Hz\].
     pub f_hp_hz: f64,
     /// High-pass Butterworth order.
     pub n_hp: u32,
-    /// Low-pass corner [Hz].
+    /// Low-pass corner \[Hz\].
     pub f_lp_hz: f64,
     /// Low-pass Butterworth order.
     pub n_lp: u32,
@@ -117,7 +117,7 @@ impl Iso7096Class {
         p.g0_m2s4_per_hz * h / (1.0 + h) / (1.0 + l)
     }
 
-    /// The band over which ISO 7096 states the input r.m.s. [Hz]:
+    /// The band over which ISO 7096 states the input r.m.s. \[Hz\]:
     /// 0.89–11.22 Hz (EM1–EM4, EM7) or 0.89–17.78 Hz (EM5, EM6, EM8, EM9).
     pub fn rms_band_hz(self) -> (f64, f64) {
         match self {
@@ -126,7 +126,7 @@ impl Iso7096Class {
         }
     }
 
-    /// r.m.s. over [`Self::rms_band_hz`], `(∫ G df)^½` [m/s²] (composite Simpson, 20 000 panels).
+    /// r.m.s. over [`Self::rms_band_hz`], `(∫ G df)^½` \[m/s²\] (composite Simpson, 20 000 panels).
     pub fn band_rms_ms2(self) -> f64 {
         let (a, b) = self.rms_band_hz();
         integrate_simpson(|f| self.psd(f), a, b, 20_000).sqrt()
@@ -147,7 +147,7 @@ pub fn integrate_simpson(g: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f6
 /// A PSD given as points `(f_k, G_k)`, linear between points and zero outside.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TabulatedPsd {
-    /// Frequencies, strictly increasing, non-negative [Hz].
+    /// Frequencies, strictly increasing, non-negative \[Hz\].
     pub f_hz: Vec<f64>,
     /// PSD values, non-negative [(m/s²)²/Hz].
     pub psd_m2s4_per_hz: Vec<f64>,
@@ -233,9 +233,9 @@ impl InputSpectrum {
 /// A uniformly sampled acceleration record.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimeHistory {
-    /// Sample interval [s].
+    /// Sample interval \[s\].
     pub dt_s: f64,
-    /// Acceleration samples [m/s²].
+    /// Acceleration samples \[m/s²\].
     pub accel_ms2: Vec<f64>,
 }
 
@@ -255,7 +255,7 @@ impl TimeHistory {
         Ok(TimeHistory { dt_s, accel_ms2 })
     }
 
-    /// Duration `N·dt` [s].
+    /// Duration `N·dt` \[s\].
     pub fn duration_s(&self) -> f64 {
         self.accel_ms2.len() as f64 * self.dt_s
     }

@@ -21,7 +21,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rustfft::FftPlanner;
 
-/// Default sample rate of synthesised records [Hz] (above 2 f2 = 200 Hz of the weightings).
+/// Default sample rate of synthesised records \[Hz\] (above 2 f2 = 200 Hz of the weightings).
 pub const DEFAULT_SAMPLE_RATE_HZ: f64 = 400.0;
 
 /// Generates `duration_s` of floor acceleration sampled every `dt_s`, with

@@ -15,7 +15,7 @@ use crate::contact::LinearModel;
 use num_complex::Complex64;
 use rustfft::FftPlanner;
 
-/// Resolution of the transmissibility peak [Hz].
+/// Resolution of the transmissibility peak \[Hz\].
 pub const PEAK_RESOLUTION_HZ: f64 = 0.01;
 
 /// Seat-surface transmissibility `H(f)` [-] (module docs); `H(0) = 1`.
@@ -26,12 +26,12 @@ pub fn seat_transmissibility(lin: &LinearModel, f_hz: f64) -> Complex64 {
     lin.response(f_hz).pelvis_accel
 }
 
-/// Apparent mass of the occupant on the cushion `Σ F̂_i / ẍ_s` [kg] at `f_hz > 0`.
+/// Apparent mass of the occupant on the cushion `Σ F̂_i / ẍ_s` \[kg\] at `f_hz > 0`.
 pub fn cushion_apparent_mass(lin: &LinearModel, f_hz: f64) -> Complex64 {
     lin.response(f_hz).total_force()
 }
 
-/// `n` log-spaced frequencies from `f_lo` to `f_hi` inclusive [Hz].
+/// `n` log-spaced frequencies from `f_lo` to `f_hi` inclusive \[Hz\].
 pub fn log_grid(f_lo: f64, f_hi: f64, n: usize) -> Vec<f64> {
     let n = n.max(2);
     let (a, b) = (f_lo.ln(), f_hi.ln());
@@ -66,7 +66,7 @@ pub fn transmissibility_peak(lin: &LinearModel, band_hz: (f64, f64)) -> (f64, f6
     (pb, fb)
 }
 
-/// Seat-surface acceleration [m/s²] of the linearised model driven by the
+/// Seat-surface acceleration \[m/s²\] of the linearised model driven by the
 /// floor record `input`, by FFT: `ẍ2 = IFFT(H(f_k) · FFT(ẍ_s))`.
 ///
 /// `periodic = true` treats the record as one period of a periodic signal

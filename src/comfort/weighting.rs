@@ -13,7 +13,7 @@
 //!
 //! with `f1 = 0.4 Hz`, `f2 = 100 Hz` throughout and
 //!
-//! | weighting | f3 = f4 [Hz] | Q4 | f5 [Hz] | Q5 | f6 [Hz] | Q6 |
+//! | weighting | f3 = f4 \[Hz\] | Q4 | f5 \[Hz\] | Q5 | f6 \[Hz\] | Q6 |
 //! |---|---|---|---|---|---|---|
 //! | Wk (vertical, seat) | 12.5 | 0.63 | 2.37 | 0.91 | 3.35 | 0.91 |
 //! | Wd (horizontal) | 2.0 | 0.63 | – | – | – | – |
@@ -33,9 +33,9 @@ use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, SQRT_2};
 
-/// Band-limiting high-pass corner `f1` [Hz].
+/// Band-limiting high-pass corner `f1` \[Hz\].
 pub const F1_HZ: f64 = 0.4;
-/// Band-limiting low-pass corner `f2` [Hz].
+/// Band-limiting low-pass corner `f2` \[Hz\].
 pub const F2_HZ: f64 = 100.0;
 /// Band-limiting quality factor `Q1 = Q2 = 1/√2`.
 pub const Q_BAND: f64 = 1.0 / SQRT_2;
@@ -55,12 +55,12 @@ pub enum Weighting {
     Wc,
 }
 
-/// The parameters of one weighting (frequencies [Hz]).
+/// The parameters of one weighting (frequencies \[Hz\]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WeightingParams {
-    /// Acceleration–velocity transition numerator corner `f3` [Hz].
+    /// Acceleration–velocity transition numerator corner `f3` \[Hz\].
     pub f3_hz: f64,
-    /// Transition denominator corner `f4` [Hz].
+    /// Transition denominator corner `f4` \[Hz\].
     pub f4_hz: f64,
     /// Transition quality factor `Q4`.
     pub q4: f64,
@@ -130,7 +130,7 @@ impl Weighting {
 struct AnalogBiquad {
     b: [f64; 3],
     a: [f64; 3],
-    /// Characteristic angular frequencies [rad/s] to pre-warp: rebuild with warped values.
+    /// Characteristic angular frequencies \[rad/s\] to pre-warp: rebuild with warped values.
     kind: StageKind,
 }
 
@@ -214,7 +214,7 @@ impl Biquad {
 pub struct DigitalWeighting {
     /// Which weighting.
     pub weighting: Weighting,
-    /// Sample interval `T` [s].
+    /// Sample interval `T` \[s\].
     pub dt_s: f64,
     /// The sections, applied in order.
     pub sections: Vec<Biquad>,

@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 /// A one-sided spectral estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WelchEstimate {
-    /// Frequencies `k/(L T)` [Hz].
+    /// Frequencies `k/(L T)` \[Hz\].
     pub f_hz: Vec<f64>,
     /// Input auto-spectrum `P_xx` [(unit)²/Hz].
     pub pxx: Vec<f64>,

@@ -12,9 +12,9 @@ use super::system::{Column, ContactSystem, Piece};
 /// An element's force and its partial derivatives.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ElementForce {
-    /// Force `F` [N] (≥ 0).
+    /// Force `F` \[N\] (≥ 0).
     pub force_n: f64,
-    /// `∂F/∂δ` [N/m].
+    /// `∂F/∂δ` \[N/m\].
     pub stiffness_n_per_m: f64,
     /// `∂F/∂δ̇` [N s/m].
     pub damping_ns_per_m: f64,
@@ -35,7 +35,7 @@ pub(crate) fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> 
     }
 }
 
-/// Tissue element of `column`: eq. (2) + eq. (3) with compression `δ_T` [m]
+/// Tissue element of `column`: eq. (2) + eq. (3) with compression `δ_T` \[m\]
 /// and rate `δ̇_T` [m/s].
 #[inline]
 pub fn tissue_force(column: &Column, delta_m: f64, rate_m_s: f64) -> ElementForce {
@@ -43,7 +43,7 @@ pub fn tissue_force(column: &Column, delta_m: f64, rate_m_s: f64) -> ElementForc
     push_only(delta_m, f, k, column.tissue_damping_ns_per_m, rate_m_s)
 }
 
-/// Elastic force `A σ(δ/L)` [N] of a cushion piece and its tangent `A σ'/L` [N/m].
+/// Elastic force `A σ(δ/L)` \[N\] of a cushion piece and its tangent `A σ'/L` \[N/m\].
 #[inline]
 pub fn foam_elastic(sys: &ContactSystem, piece: &Piece, delta_m: f64) -> (f64, f64) {
     let l = piece.thickness_m;
@@ -58,7 +58,7 @@ pub fn foam_force(sys: &ContactSystem, piece: &Piece, delta_m: f64, rate_m_s: f6
     push_only(delta_m, f, k, piece.damping_ns_per_m, rate_m_s)
 }
 
-/// Compression [m] at which a piece's elastic force equals `force_n` [N].
+/// Compression \[m\] at which a piece's elastic force equals `force_n` \[N\].
 #[inline]
 pub fn foam_compression_at(sys: &ContactSystem, piece: &Piece, force_n: f64) -> f64 {
     piece.thickness_m * sys.materials[piece.material].law.strain_at(force_n / sys.area_m2)

@@ -107,7 +107,7 @@ impl FastAnalytic {
         (s1 + self.b * qn, ds1 + self.b * self.n * qn / q / (om * om))
     }
 
-    /// Stress [Pa] and tangent [Pa] at strain `e` (0 for `e ≤ 0`).
+    /// Stress \[Pa\] and tangent \[Pa\] at strain `e` (0 for `e ≤ 0`).
     #[inline(always)]
     pub fn stress_and_tangent(&self, e: f64) -> (f64, f64) {
         if e <= 0.0 {
@@ -138,7 +138,7 @@ impl FastLaw {
         }
     }
 
-    /// Stress `σ(ε)` [Pa] and tangent `dσ/dε` [Pa].
+    /// Stress `σ(ε)` \[Pa\] and tangent `dσ/dε` \[Pa\].
     #[inline(always)]
     pub fn stress_and_tangent(&self, e: f64) -> (f64, f64) {
         match self {
@@ -163,10 +163,10 @@ pub struct FastTissue {
     r: f64,
     /// `(·)^(1/r)`, specialised (`r = 0.4` gives `x² √x`).
     pow_inv_r: Power,
-    /// Force [N] and tangent [N/m] at `s = 0.95`, where the law turns linear.
+    /// Force \[N\] and tangent \[N/m\] at `s = 0.95`, where the law turns linear.
     f_lin: f64,
     k_lin: f64,
-    /// Tangent at `δ = 1e-12 m` [N/m]: the slope used at zero force.
+    /// Tangent at `δ = 1e-12 m` \[N/m\]: the slope used at zero force.
     k_zero: f64,
 }
 
@@ -187,7 +187,7 @@ impl FastTissue {
         }
     }
 
-    /// Elastic force `F_k(δ)` [N] and tangent [N/m]; `(0, 0)` for `δ ≤ 0`.
+    /// Elastic force `F_k(δ)` \[N\] and tangent \[N/m\]; `(0, 0)` for `δ ≤ 0`.
     #[inline]
     pub fn force_and_tangent(&self, delta_m: f64) -> (f64, f64) {
         if delta_m <= 0.0 {
@@ -203,7 +203,7 @@ impl FastTissue {
         }
     }
 
-    /// Compression `δ(F)` [m] and the tangent there [N/m]; at `F ≤ 0`,
+    /// Compression `δ(F)` \[m\] and the tangent there \[N/m\]; at `F ≤ 0`,
     /// `(0, k(1e-12 m))`.
     #[inline]
     pub fn compression_and_tangent(&self, force_n: f64) -> (f64, f64) {

@@ -56,7 +56,7 @@ pub enum DynamicsError {
     /// The integration failed.
     #[error("nonlinear dynamics at {f_hz} Hz: {failure}")]
     Integration {
-        /// Frequency of the run [Hz] (NaN-free: 0 for a sampled input).
+        /// Frequency of the run \[Hz\] (NaN-free: 0 for a sampled input).
         f_hz: f64,
         /// What failed.
         failure: String,

@@ -74,13 +74,13 @@ use std::f64::consts::SQRT_2;
 /// SDIRK2 coefficient and first stage node, `γ = 1 − 1/√2`.
 pub const GAMMA: f64 = 1.0 - 1.0 / SQRT_2;
 
-/// Newton convergence: largest position correction [m].
+/// Newton convergence: largest position correction \[m\].
 pub const NEWTON_TOL_M: f64 = 1e-11;
 /// Newton iterations before a stage is declared failed.
 pub const NEWTON_MAX_ITER: usize = 30;
-/// Smallest step the integrator halves down to before it gives up [s].
+/// Smallest step the integrator halves down to before it gives up \[s\].
 pub const MIN_STEP_S: f64 = 1e-10;
-/// A closing element is located to `|δ| ≤ EVENT_LANDING_M` [m].
+/// A closing element is located to `|δ| ≤ EVENT_LANDING_M` \[m\].
 pub const EVENT_LANDING_M: f64 = 1e-10;
 /// Most trial steps spent locating one closing.
 const LOCATE_MAX_ITER: usize = 40;
@@ -89,18 +89,18 @@ const MAX_EVENTS_PER_INTERVAL: usize = 10_000;
 /// Most substeps within one grid interval (a hang guard).
 const MAX_SUBSTEPS_PER_INTERVAL: usize = 100_000;
 
-/// Seat acceleration `ẍ_s(t)` [m/s²].
+/// Seat acceleration `ẍ_s(t)` \[m/s²\].
 pub trait SeatInput {
-    /// Seat acceleration at time `t_s` [s], in m/s².
+    /// Seat acceleration at time `t_s` \[s\], in m/s².
     fn accel_ms2(&self, t_s: f64) -> f64;
 }
 
 /// Harmonic seat input `ẍ_s = a sin ωt`.
 #[derive(Debug, Clone, Copy)]
 pub struct HarmonicInput {
-    /// Amplitude `a` [m/s²].
+    /// Amplitude `a` \[m/s²\].
     pub amplitude_ms2: f64,
-    /// Circular frequency `ω` [rad/s].
+    /// Circular frequency `ω` \[rad/s\].
     pub omega_rad_s: f64,
 }
 
@@ -115,9 +115,9 @@ impl SeatInput for HarmonicInput {
 /// at the last sample beyond the end.
 #[derive(Debug, Clone, Copy)]
 pub struct SampledInput<'a> {
-    /// Samples `ẍ_s(k dt)` [m/s²].
+    /// Samples `ẍ_s(k dt)` \[m/s²\].
     pub samples_ms2: &'a [f64],
-    /// Sample interval [s].
+    /// Sample interval \[s\].
     pub dt_s: f64,
 }
 
@@ -144,24 +144,24 @@ impl SeatInput for SampledInput<'_> {
 pub enum IntegrationFailure {
     /// Newton failed even with the step halved to [`MIN_STEP_S`].
     NewtonFailed {
-        /// Time at the start of the failing step [s].
+        /// Time at the start of the failing step \[s\].
         t_s: f64,
-        /// Last step tried [s].
+        /// Last step tried \[s\].
         step_s: f64,
     },
     /// A contact closing could not be located even in a step of [`MIN_STEP_S`].
     EventNotLocated {
-        /// Time at the start of the step [s].
+        /// Time at the start of the step \[s\].
         t_s: f64,
     },
     /// More than the allowed number of contact closings in one grid interval (chattering).
     TooManyEvents {
-        /// Time reached [s].
+        /// Time reached \[s\].
         t_s: f64,
     },
     /// Too many substeps inside one grid interval.
     TooManySubsteps {
-        /// Time reached [s].
+        /// Time reached \[s\].
         t_s: f64,
     },
 }
@@ -192,17 +192,17 @@ impl std::fmt::Display for IntegrationFailure {
 /// Degrees of freedom: `[y1, y2, pieces of column 1 (top first), pieces of column 2, …]`.
 #[derive(Debug, Clone)]
 pub struct Snapshot {
-    /// Time [s].
+    /// Time \[s\].
     pub t_s: f64,
-    /// Positions relative to the seat `y = x − x_s` [m].
+    /// Positions relative to the seat `y = x − x_s` \[m\].
     pub y_m: Vec<f64>,
     /// Velocities relative to the seat [m/s].
     pub v_ms: Vec<f64>,
-    /// Accelerations relative to the seat [m/s²].
+    /// Accelerations relative to the seat \[m/s²\].
     pub a_ms2: Vec<f64>,
-    /// Contact force per column `F_T,i` [N].
+    /// Contact force per column `F_T,i` \[N\].
     pub column_force_n: Vec<f64>,
-    /// Seat acceleration `ẍ_s(t)` [m/s²].
+    /// Seat acceleration `ẍ_s(t)` \[m/s²\].
     pub seat_accel_ms2: f64,
     /// Largest tissue compression ratio `δ_T/T⁰` over the columns.
     pub max_tissue_ratio: f64,
@@ -221,13 +221,13 @@ impl Snapshot {
         }
     }
 
-    /// Absolute pelvis acceleration `ẍ2 = ÿ2 + ẍ_s` [m/s²].
+    /// Absolute pelvis acceleration `ẍ2 = ÿ2 + ẍ_s` \[m/s²\].
     #[inline]
     pub fn pelvis_accel_ms2(&self) -> f64 {
         self.a_ms2[1] + self.seat_accel_ms2
     }
 
-    /// Total contact force `Σ F_T,i` [N].
+    /// Total contact force `Σ F_T,i` \[N\].
     #[inline]
     pub fn total_force_n(&self) -> f64 {
         self.column_force_n.iter().sum()
@@ -269,7 +269,7 @@ pub struct Stepper<'a> {
     sys: &'a ContactSystem,
     /// First DOF index of each column's pieces.
     offset: Vec<usize>,
-    /// Mass of each DOF [kg].
+    /// Mass of each DOF \[kg\].
     mass: Vec<f64>,
     /// The materials' laws, specialised for speed (same formula as the library's).
     laws: Vec<FastLaw>,
@@ -344,7 +344,7 @@ impl<'a> Stepper<'a> {
         self.offset[i]
     }
 
-    /// Compression `δ` [m] and rate `δ̇` [m/s] of element `e` (0 tissue, `j+1`
+    /// Compression `δ` \[m\] and rate `δ̇` [m/s] of element `e` (0 tissue, `j+1`
     /// piece `j`) of column `i`.
     #[inline]
     fn delta(&self, y: &[f64], v: &[f64], i: usize, e: usize) -> (f64, f64) {

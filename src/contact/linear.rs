@@ -45,7 +45,7 @@ pub struct LinearModel {
 /// Complex response at one frequency to a unit seat acceleration (1 m/s²).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrequencyPoint {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
     /// Dynamic contact force per column `F̂_i` [N per m/s²].
     pub column_force: Vec<Complex64>,
@@ -56,7 +56,7 @@ pub struct FrequencyPoint {
 }
 
 impl FrequencyPoint {
-    /// Total dynamic contact force `Σ F̂_i` [N per m/s²]: the apparent mass on the cushion [kg].
+    /// Total dynamic contact force `Σ F̂_i` [N per m/s²]: the apparent mass on the cushion \[kg\].
     pub fn total_force(&self) -> Complex64 {
         self.column_force.iter().sum()
     }
@@ -65,17 +65,17 @@ impl FrequencyPoint {
 /// A linearised sweep (MODEL.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearSweep {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// `|F̂_i(f)|` [N per m/s²], one row of 13 per frequency.
     pub column_amplitude_n_per_ms2: Vec<Vec<f64>>,
-    /// Contact resonance located to 0.01 Hz [Hz].
+    /// Contact resonance located to 0.01 Hz \[Hz\].
     pub resonance_hz: f64,
     /// `max_i |F̂_i|` at the resonance [N per m/s²].
     pub peak_amplitude_n_per_ms2: f64,
 }
 
-/// Resolution of the contact resonance search [Hz].
+/// Resolution of the contact resonance search \[Hz\].
 pub const RESONANCE_RESOLUTION_HZ: f64 = 0.01;
 
 impl LinearModel {

@@ -4,7 +4,7 @@
 //!
 //! - [`harmonic_response`]: one frequency, `ẍ_s = a sin ωt`, integrated until
 //!   the cycle repeats; per column max, min, mean and first-harmonic
-//!   amplitude `|(2/T)∫F e^{−jωt} dt|` of the contact force `F_T,i` [N].
+//!   amplitude `|(2/T)∫F e^{−jωt} dt|` of the contact force `F_T,i` \[N\].
 //! - [`nonlinear_sweep`]: every frequency in parallel (rayon), results in
 //!   input order and independent of the thread count (each frequency is a
 //!   self-contained deterministic run); the nonlinear resonance is the `f`
@@ -42,11 +42,11 @@ pub enum HarmonicStart {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct HarmonicOptions {
-    /// Seat acceleration amplitude `a` [m/s²] (MODEL.md default 1).
+    /// Seat acceleration amplitude `a` \[m/s²\] (MODEL.md default 1).
     pub amplitude_ms2: f64,
     /// Least number of equal grid intervals per period (default 128).
     pub steps_per_period: usize,
-    /// Largest grid interval [s] (default 2 ms): low frequencies get
+    /// Largest grid interval \[s\] (default 2 ms): low frequencies get
     /// `⌈T/max_step_s⌉` intervals so the body's own 2–5 Hz dynamics stay resolved.
     pub max_step_s: f64,
     /// Steady-state tolerance on the cycle-to-cycle change of every column's
@@ -86,17 +86,17 @@ impl From<DynamicsError> for ContactError {
 /// Steady-cycle results at one frequency.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HarmonicResult {
-    /// Frequency [Hz].
+    /// Frequency \[Hz\].
     pub f_hz: f64,
-    /// Per column, largest contact force over the steady cycle [N].
+    /// Per column, largest contact force over the steady cycle \[N\].
     pub column_max_n: Vec<f64>,
-    /// Per column, smallest contact force over the steady cycle [N].
+    /// Per column, smallest contact force over the steady cycle \[N\].
     pub column_min_n: Vec<f64>,
-    /// Per column, first-harmonic amplitude of the contact force [N].
+    /// Per column, first-harmonic amplitude of the contact force \[N\].
     pub column_first_harmonic_n: Vec<f64>,
-    /// Per column, mean contact force over the steady cycle [N].
+    /// Per column, mean contact force over the steady cycle \[N\].
     pub column_mean_n: Vec<f64>,
-    /// Mean of the total contact force over the steady cycle [N] (equals the weight).
+    /// Mean of the total contact force over the steady cycle \[N\] (equals the weight).
     pub total_mean_n: f64,
     /// Whether steady state was detected (false: the result is from the last cycle run).
     pub steady: bool,
@@ -109,17 +109,17 @@ pub struct HarmonicResult {
 /// A nonlinear sweep over frequency (MODEL.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NonlinearSweep {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
-    /// Per frequency, per column max force [N].
+    /// Per frequency, per column max force \[N\].
     pub column_max_n: Vec<Vec<f64>>,
-    /// Per frequency, per column min force [N].
+    /// Per frequency, per column min force \[N\].
     pub column_min_n: Vec<Vec<f64>>,
-    /// Per frequency, per column first-harmonic amplitude [N].
+    /// Per frequency, per column first-harmonic amplitude \[N\].
     pub column_first_harmonic_n: Vec<Vec<f64>>,
-    /// Frequency of the largest max-over-columns first-harmonic amplitude [Hz].
+    /// Frequency of the largest max-over-columns first-harmonic amplitude \[Hz\].
     pub resonance_hz: f64,
-    /// That amplitude [N].
+    /// That amplitude \[N\].
     pub peak_first_harmonic_n: f64,
     /// Per-frequency details.
     pub points: Vec<HarmonicResult>,
@@ -176,18 +176,18 @@ pub fn nonlinear_sweep(
 /// Result of a run driven by a sampled seat acceleration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TimeHistoryResult {
-    /// Sample interval [s].
+    /// Sample interval \[s\].
     pub dt_s: f64,
-    /// Pelvis (M_Is2) absolute acceleration at each sample [m/s²] (the seat-surface acceleration).
+    /// Pelvis (M_Is2) absolute acceleration at each sample \[m/s²\] (the seat-surface acceleration).
     pub pelvis_accel_ms2: Vec<f64>,
-    /// Total contact force at each sample [N].
+    /// Total contact force at each sample \[N\].
     pub total_force_n: Vec<f64>,
     /// Whether any tissue column reached compression ratio 0.95.
     pub tissue_bottoming_out: bool,
 }
 
 /// Integrates from static equilibrium driven by the seat acceleration samples
-/// `accel_ms2` [m/s²] taken every `dt_s` seconds (linear between samples; seat
+/// `accel_ms2` \[m/s²\] taken every `dt_s` seconds (linear between samples; seat
 /// and body at rest at `t = 0`), with the default [`TimeHistoryOptions`]
 /// (substeps of at most 1 ms). Per sample it records the absolute pelvis
 /// acceleration `ẍ2` and the total contact force.

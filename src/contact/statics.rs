@@ -29,15 +29,15 @@ pub const PA_PER_MMHG: f64 = 133.322_387_415;
 /// Full static state: every coordinate of MODEL.md §2.3 at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaticSolution {
-    /// Upper body `x1` [m].
+    /// Upper body `x1` \[m\].
     pub x1_m: f64,
-    /// Pelvis `x2` [m] (sink = −x2).
+    /// Pelvis `x2` \[m\] (sink = −x2).
     pub x2_m: f64,
-    /// Contact (tissue/cushion interface) force per column `F_i` [N].
+    /// Contact (tissue/cushion interface) force per column `F_i` \[N\].
     pub column_forces_n: Vec<f64>,
-    /// Tissue compression `δ_T,i` [m] (negative: out of contact).
+    /// Tissue compression `δ_T,i` \[m\] (negative: out of contact).
     pub tissue_compression_m: Vec<f64>,
-    /// Piece positions per column, top first [m].
+    /// Piece positions per column, top first \[m\].
     pub piece_position_m: Vec<[f64; MAX_LAYERS]>,
     /// Piece strains per column, top first.
     pub piece_strain: Vec<[f64; MAX_LAYERS]>,
@@ -80,15 +80,15 @@ impl StaticFlags {
 /// The static results of MODEL.md §2.4 in report units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StaticReport {
-    /// Pelvis sink `−x2` [mm].
+    /// Pelvis sink `−x2` \[mm\].
     pub sink_mm: f64,
-    /// Contact force per column [N].
+    /// Contact force per column \[N\].
     pub column_forces_n: Vec<f64>,
-    /// `F_i / A` [kPa].
+    /// `F_i / A` \[kPa\].
     pub pressures_kpa: Vec<f64>,
-    /// `F_i / A` [mmHg].
+    /// `F_i / A` \[mmHg\].
     pub pressures_mmhg: Vec<f64>,
-    /// Largest column force [N].
+    /// Largest column force \[N\].
     pub peak_n: f64,
     /// Peak-to-mean ratio.
     pub pmr: f64,
@@ -102,9 +102,9 @@ pub struct StaticReport {
     pub max_strain_lower: Option<f64>,
     /// Tissue compression ratio `δ_T/T⁰` per column (0 out of contact).
     pub tissue_compression: Vec<f64>,
-    /// Sum of the column forces [N]: equals the weight.
+    /// Sum of the column forces \[N\]: equals the weight.
     pub total_force_n: f64,
-    /// Weight carried `(M_Is1 + M_Is2) g` [N].
+    /// Weight carried `(M_Is1 + M_Is2) g` \[N\].
     pub weight_n: f64,
     /// Raised flags.
     pub flags: StaticFlags,
@@ -146,8 +146,8 @@ impl Prepared {
     }
 }
 
-/// Foam strain carrying `stress` [Pa], Newton from `guess` inside a growing
-/// bracket, and the tangent `dσ/dε` [Pa] there.
+/// Foam strain carrying `stress` \[Pa\], Newton from `guess` inside a growing
+/// bracket, and the tangent `dσ/dε` \[Pa\] there.
 #[inline]
 fn strain_near(law: &FastLaw, stress: f64, guess: f64) -> (f64, f64) {
     if stress <= 0.0 {
@@ -186,7 +186,7 @@ fn strain_near(law: &FastLaw, stress: f64, guess: f64) -> (f64, f64) {
     (e, ds_e)
 }
 
-/// Drop `d(F)` [m] and `dd/dF` [m/N] of column `i` for contact force `force` [N],
+/// Drop `d(F)` \[m\] and `dd/dF` [m/N] of column `i` for contact force `force` \[N\],
 /// updating the warm foam strains.
 #[inline]
 fn drop_for_force(

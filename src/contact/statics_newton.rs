@@ -33,8 +33,8 @@ pub(crate) struct Coupled {
     pub iterations: usize,
 }
 
-/// Runs the coupled Newton iteration from drop `d_start` [m]. `loads` are the
-/// per-piece weights `w_ij` [N], `d0` the drops at first contact [m] and
+/// Runs the coupled Newton iteration from drop `d_start` \[m\]. `loads` are the
+/// per-piece weights `w_ij` \[N\], `d0` the drops at first contact \[m\] and
 /// `self_strain` the strains under the cushion's own weight.
 pub(crate) fn coupled_newton(
     sys: &ContactSystem,

@@ -38,7 +38,7 @@ pub enum ContactError {
     StaticNotConverged {
         /// Iterations taken.
         iterations: usize,
-        /// Remaining force imbalance [N].
+        /// Remaining force imbalance \[N\].
         residual_n: f64,
     },
 }
@@ -49,9 +49,9 @@ pub enum ContactError {
 pub struct Piece {
     /// Index into [`ContactSystem::materials`].
     pub material: usize,
-    /// Thickness `L` [m].
+    /// Thickness `L` \[m\].
     pub thickness_m: f64,
-    /// Mass `ρ A L` [kg].
+    /// Mass `ρ A L` \[kg\].
     pub mass_kg: f64,
     /// Dashpot `c = η A / L` [N s/m].
     pub damping_ns_per_m: f64,
@@ -60,7 +60,7 @@ pub struct Piece {
 /// One column: tissue over 0, 1 or 2 cushion pieces (top first).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
-    /// Effective clearance `D_i` [m].
+    /// Effective clearance `D_i` \[m\].
     pub clearance_m: f64,
     /// Tissue elastic law, eq. (2).
     pub tissue: TissueLaw,
@@ -85,15 +85,15 @@ impl Column {
 pub struct ContactSystem {
     /// Design name.
     pub name: String,
-    /// Upper body `M_Is1` [kg].
+    /// Upper body `M_Is1` \[kg\].
     pub m_is1_kg: f64,
-    /// Pelvis `M_Is2` [kg].
+    /// Pelvis `M_Is2` \[kg\].
     pub m_is2_kg: f64,
-    /// `K_Isb` [N/m].
+    /// `K_Isb` \[N/m\].
     pub k_b_n_per_m: f64,
     /// `C_Isb` [N s/m].
     pub c_b_ns_per_m: f64,
-    /// Column area `A` [m²].
+    /// Column area `A` \[m²\].
     pub area_m2: f64,
     /// Number of layers (0 = stiff seat).
     pub n_layers: usize,
@@ -135,8 +135,8 @@ impl ContactSystem {
         Self::from_parts(occupant, &design.name, &design.clearances_m(occupant), &thick, &index, mats)
     }
 
-    /// Assembles from resolved parts: per-layer thicknesses [m] and material
-    /// indices into `materials`, and the effective clearances [m]. This is the
+    /// Assembles from resolved parts: per-layer thicknesses \[m\] and material
+    /// indices into `materials`, and the effective clearances \[m\]. This is the
     /// fast path the design search uses.
     pub fn from_parts(
         occupant: &Occupant,
@@ -187,7 +187,7 @@ impl ContactSystem {
         })
     }
 
-    /// Body weight carried by the columns, `(M_Is1 + M_Is2) g` [N].
+    /// Body weight carried by the columns, `(M_Is1 + M_Is2) g` \[N\].
     pub fn weight_n(&self) -> f64 {
         (self.m_is1_kg + self.m_is2_kg) * GRAVITY
     }

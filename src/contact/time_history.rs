@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct TimeHistoryOptions {
-    /// Largest integration step [s]; each sample interval is split into
+    /// Largest integration step \[s\]; each sample interval is split into
     /// `⌈dt/max_step_s⌉` substeps. Default 1 ms (≥ 12 steps per period at the
     /// 80 Hz top of the ISO 2631-1 band).
     pub max_step_s: f64,
@@ -32,9 +32,9 @@ impl Default for TimeHistoryOptions {
     }
 }
 
-/// Integrates from static equilibrium driven by `accel_ms2` [m/s²] sampled
-/// every `dt_s` [s], and records per sample the absolute pelvis acceleration
-/// `ẍ2` [m/s²] and the total contact force `Σ F_T,i` [N].
+/// Integrates from static equilibrium driven by `accel_ms2` \[m/s²\] sampled
+/// every `dt_s` \[s\], and records per sample the absolute pelvis acceleration
+/// `ẍ2` \[m/s²\] and the total contact force `Σ F_T,i` \[N\].
 pub fn run_time_history(
     sys: &ContactSystem,
     st: &StaticSolution,

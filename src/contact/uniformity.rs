@@ -9,15 +9,15 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Force below which a column counts as out of contact [N].
+/// Force below which a column counts as out of contact \[N\].
 pub const CONTACT_THRESHOLD_N: f64 = 1e-6;
 
 /// Peak-to-mean ratio, coefficient of variation and contact count.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Uniformity {
-    /// Largest force [N].
+    /// Largest force \[N\].
     pub peak_n: f64,
-    /// Mean over all columns [N].
+    /// Mean over all columns \[N\].
     pub mean_n: f64,
     /// `max/mean`.
     pub pmr: f64,

@@ -29,7 +29,7 @@ impl Geometry {
 pub struct LayerSpec {
     /// Library material name per column, from the centre line outward.
     pub materials: Vec<String>,
-    /// Base thickness per column [m] (before the shaped rule is applied).
+    /// Base thickness per column \[m\] (before the shaped rule is applied).
     pub thickness_m: Vec<f64>,
 }
 
@@ -69,7 +69,7 @@ pub enum DesignProblem {
         layer: usize,
         /// Column (1-based).
         column: usize,
-        /// The value [mm].
+        /// The value \[mm\].
         value_mm: f64,
     },
 }
@@ -122,7 +122,7 @@ impl Design {
         Ok(())
     }
 
-    /// Actual per-column thicknesses `TC_l,i` [m] per layer (top first),
+    /// Actual per-column thicknesses `TC_l,i` \[m\] per layer (top first),
     /// with the shaped rule applied to the top layer.
     pub fn thicknesses_m(&self, occupant: &Occupant) -> Vec<Vec<f64>> {
         self.layers
@@ -145,7 +145,7 @@ impl Design {
             .collect()
     }
 
-    /// Effective clearances `D_i` [m] between unloaded tissue and the cushion top
+    /// Effective clearances `D_i` \[m\] between unloaded tissue and the cushion top
     /// (see the module docs).
     pub fn clearances_m(&self, occupant: &Occupant) -> Vec<f64> {
         let th = self.thicknesses_m(occupant);
@@ -159,7 +159,7 @@ impl Design {
             .collect()
     }
 
-    /// Total unloaded height per column [m].
+    /// Total unloaded height per column \[m\].
     pub fn heights_m(&self, occupant: &Occupant) -> Vec<f64> {
         let th = self.thicknesses_m(occupant);
         (0..occupant.n_columns()).map(|i| th.iter().map(|l| l[i]).sum()).collect()

@@ -16,13 +16,13 @@ pub const ANALYTIC_LINEAR_FROM: f64 = 0.9;
 /// elastic rise and buckling plateau, the second the densification.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct AnalyticLaw {
-    /// Plateau stress `A_m` [Pa].
+    /// Plateau stress `A_m` \[Pa\].
     pub a_m_pa: f64,
-    /// Initial modulus `E` [Pa].
+    /// Initial modulus `E` \[Pa\].
     pub e_pa: f64,
     /// Plateau decay exponent `m` [-].
     pub m: f64,
-    /// Densification stress `B` [Pa].
+    /// Densification stress `B` \[Pa\].
     pub b_pa: f64,
     /// Densification exponent `n` [-].
     pub n: f64,
@@ -50,7 +50,7 @@ impl AnalyticLaw {
         (s1 + s2, ds1 + ds2)
     }
 
-    /// Stress [Pa] and tangent modulus `dσ/dε` [Pa] at strain `ε` (0 for ε ≤ 0).
+    /// Stress \[Pa\] and tangent modulus `dσ/dε` \[Pa\] at strain `ε` (0 for ε ≤ 0).
     #[inline]
     pub fn stress_and_tangent(&self, e: f64) -> (f64, f64) {
         if e <= 0.0 {
@@ -75,7 +75,7 @@ pub enum StressStrainLaw {
 }
 
 impl StressStrainLaw {
-    /// Stress `σ(ε)` [Pa] and tangent `dσ/dε` [Pa]; zero for `ε ≤ 0` (foam only pushes).
+    /// Stress `σ(ε)` \[Pa\] and tangent `dσ/dε` \[Pa\]; zero for `ε ≤ 0` (foam only pushes).
     #[inline]
     pub fn stress_and_tangent(&self, strain: f64) -> (f64, f64) {
         match self {
@@ -84,7 +84,7 @@ impl StressStrainLaw {
         }
     }
 
-    /// Stress `σ(ε)` [Pa].
+    /// Stress `σ(ε)` \[Pa\].
     #[inline]
     pub fn stress(&self, strain: f64) -> f64 {
         self.stress_and_tangent(strain).0

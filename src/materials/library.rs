@@ -10,7 +10,7 @@ pub struct Material {
     pub name: String,
     /// Free text: role, source or rationale.
     pub description: String,
-    /// Density `ρ` [kg/m³]: a piece of thickness L weighs `ρ A L g`.
+    /// Density `ρ` \[kg/m³\]: a piece of thickness L weighs `ρ A L g`.
     pub density_kg_m3: f64,
     /// Viscosity `η` [Pa s]: a piece's dashpot is `c = η A / L`.
     pub viscosity_pa_s: f64,

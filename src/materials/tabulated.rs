@@ -121,12 +121,12 @@ impl TabulatedLaw {
         &self.strain
     }
 
-    /// The table's stresses [Pa].
+    /// The table's stresses \[Pa\].
     pub fn stresses_pa(&self) -> &[f64] {
         &self.stress_pa
     }
 
-    /// Stress [Pa] and tangent [Pa] at `strain`; zero for `strain ≤ 0`.
+    /// Stress \[Pa\] and tangent \[Pa\] at `strain`; zero for `strain ≤ 0`.
     pub fn stress_and_tangent(&self, e: f64) -> (f64, f64) {
         if e <= 0.0 {
             return (0.0, 0.0);

@@ -17,16 +17,16 @@ pub const TISSUE_LINEAR_FROM: f64 = 0.95;
 /// Parameters of one tissue column's elastic law, paper eq. (2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TissueLaw {
-    /// Unloaded thickness `T⁰` [m].
+    /// Unloaded thickness `T⁰` \[m\].
     pub thickness_m: f64,
-    /// Force constant `F0` [N].
+    /// Force constant `F0` \[N\].
     pub f0_n: f64,
     /// Exponent `r` [-].
     pub exponent_r: f64,
 }
 
 impl TissueLaw {
-    /// Elastic force `F_k(δ)` [N] and its tangent `dF_k/dδ` [N/m] at compression `δ` [m].
+    /// Elastic force `F_k(δ)` \[N\] and its tangent `dF_k/dδ` \[N/m\] at compression `δ` \[m\].
     /// Returns `(0, 0)` for `δ ≤ 0` (no contact).
     #[inline]
     pub fn force_and_tangent(&self, delta_m: f64) -> (f64, f64) {
@@ -49,7 +49,7 @@ impl TissueLaw {
         }
     }
 
-    /// Compression `δ` [m] at which the elastic force equals `force_n` [N] (`force_n ≥ 0`).
+    /// Compression `δ` \[m\] at which the elastic force equals `force_n` \[N\] (`force_n ≥ 0`).
     /// Closed form on both branches of the law.
     #[inline]
     pub fn compression_at(&self, force_n: f64) -> f64 {

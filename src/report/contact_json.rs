@@ -27,15 +27,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StaticJson {
-    /// Pelvis sink `−x2` [mm].
+    /// Pelvis sink `−x2` \[mm\].
     pub sink_mm: f64,
-    /// Contact force per column `F_i` [N].
+    /// Contact force per column `F_i` \[N\].
     pub column_forces_n: Vec<f64>,
-    /// Contact pressure `F_i/A` [kPa].
+    /// Contact pressure `F_i/A` \[kPa\].
     pub pressures_kpa: Vec<f64>,
-    /// Contact pressure `F_i/A` [mmHg].
+    /// Contact pressure `F_i/A` \[mmHg\].
     pub pressures_mmhg: Vec<f64>,
-    /// `max_i F_i` [N].
+    /// `max_i F_i` \[N\].
     pub peak_n: f64,
     /// Peak-to-mean ratio `max F / mean F` [-].
     pub pmr: f64,
@@ -76,11 +76,11 @@ impl From<&StaticReport> for StaticJson {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinearJson {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// `|F̂_i(f)|` [N per m/s²], one row per frequency, one value per column.
     pub column_amplitude_n_per_ms2: Vec<Vec<f64>>,
-    /// Contact resonance, located to 0.01 Hz [Hz].
+    /// Contact resonance, located to 0.01 Hz \[Hz\].
     pub resonance_hz: f64,
     /// `max_i |F̂_i|` at the resonance [N per m/s²].
     pub peak_amplitude_n_per_ms2: f64,
@@ -101,17 +101,17 @@ impl From<&LinearSweep> for LinearJson {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NonlinearJson {
-    /// Frequencies [Hz].
+    /// Frequencies \[Hz\].
     pub frequencies_hz: Vec<f64>,
-    /// Per frequency, per column largest contact force over a steady cycle [N].
+    /// Per frequency, per column largest contact force over a steady cycle \[N\].
     pub column_max_n: Vec<Vec<f64>>,
-    /// Per frequency, per column smallest contact force over a steady cycle [N].
+    /// Per frequency, per column smallest contact force over a steady cycle \[N\].
     pub column_min_n: Vec<Vec<f64>>,
-    /// Per frequency, per column first-harmonic amplitude of the contact force [N].
+    /// Per frequency, per column first-harmonic amplitude of the contact force \[N\].
     pub column_first_harmonic_n: Vec<Vec<f64>>,
-    /// Frequency of the largest max-over-columns first-harmonic amplitude [Hz].
+    /// Frequency of the largest max-over-columns first-harmonic amplitude \[Hz\].
     pub resonance_hz: f64,
-    /// That amplitude [N].
+    /// That amplitude \[N\].
     pub peak_first_harmonic_n: f64,
 }
 
@@ -153,13 +153,13 @@ pub struct ColumnRow {
     pub design: String,
     /// Column number, 1 at the centre line.
     pub column: usize,
-    /// Lateral centre `(i − 0.5)·pitch` [mm].
+    /// Lateral centre `(i − 0.5)·pitch` \[mm\].
     pub centre_mm: f64,
-    /// Static contact force `F_i` [N].
+    /// Static contact force `F_i` \[N\].
     pub force_n: f64,
-    /// `F_i/A` [kPa].
+    /// `F_i/A` \[kPa\].
     pub pressure_kpa: f64,
-    /// `F_i/A` [mmHg].
+    /// `F_i/A` \[mmHg\].
     pub pressure_mmhg: f64,
     /// Tissue compression ratio `δ_T/T⁰` (0 out of contact).
     pub tissue_compression: f64,
@@ -171,11 +171,11 @@ pub struct ColumnRow {
     pub linear_max_amplitude_n_per_ms2: Option<f64>,
     /// Local dynamic ratio at that amplitude, `(max_f |F̂_i|)/(F_i/g)` [-] (MODEL.md §2.4).
     pub local_dynamic_ratio: Option<f64>,
-    /// Largest contact force over the nonlinear sweep [N].
+    /// Largest contact force over the nonlinear sweep \[N\].
     pub nonlinear_max_n: Option<f64>,
-    /// Smallest contact force over the nonlinear sweep [N].
+    /// Smallest contact force over the nonlinear sweep \[N\].
     pub nonlinear_min_n: Option<f64>,
-    /// Largest first-harmonic amplitude over the nonlinear sweep [N].
+    /// Largest first-harmonic amplitude over the nonlinear sweep \[N\].
     pub nonlinear_max_first_harmonic_n: Option<f64>,
 }
 

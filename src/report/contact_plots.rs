@@ -1,10 +1,10 @@
 //! SVG plots of the contact model (MODEL.md §2.4):
 //!
-//! - [`force_distribution`]: static contact force `F_i` [N] against the
-//!   lateral column centre `(i − 0.5)·pitch` [mm] for one or several designs
+//! - [`force_distribution`]: static contact force `F_i` \[N\] against the
+//!   lateral column centre `(i − 0.5)·pitch` \[mm\] for one or several designs
 //!   (the paper's Fig. 5);
 //! - [`frequency_map`]: a heat map of a per-column, per-frequency quantity
-//!   (linearised amplitude `|F̂_i(f)|` [N per m/s²] or nonlinear max force [N]),
+//!   (linearised amplitude `|F̂_i(f)|` [N per m/s²] or nonlinear max force \[N\]),
 //!   the paper's Fig. 6;
 //! - [`layout_drawing`]: a cross-section of a design: seat plate, cushion
 //!   columns coloured by material, the unloaded tissue and pelvis contour, and
@@ -48,13 +48,13 @@ fn err(path: &Path) -> impl Fn(DrawingAreaErrorKind<std::io::Error>) -> PlotErro
     move |e| PlotError::new(path, e)
 }
 
-/// Column centres `(i − 0.5)·pitch` [mm] of the occupant.
+/// Column centres `(i − 0.5)·pitch` \[mm\] of the occupant.
 pub fn column_centres_mm(occupant: &Occupant) -> Vec<f64> {
     (0..occupant.n_columns()).map(|i| occupant.column_centre_m(i) * 1e3).collect()
 }
 
-/// Static force distribution (paper Fig. 5): force [N] against the lateral
-/// distance of the column centre from the centre line [mm], one line with
+/// Static force distribution (paper Fig. 5): force \[N\] against the lateral
+/// distance of the column centre from the centre line \[mm\], one line with
 /// markers per `(label, forces_n)` series (each with one force per column).
 pub fn force_distribution(
     path: &Path,
@@ -172,8 +172,8 @@ pub fn heat_colour(t: f64) -> RGBColor {
 }
 
 /// Heat map of `values[k][i]` (frequency `frequencies_hz[k]`, column `i + 1`),
-/// the paper's Fig. 6: frequency [Hz] on x, column (with its lateral centre
-/// [mm]) on y, colour = value in `unit`, with a colour bar.
+/// the paper's Fig. 6: frequency \[Hz\] on x, column (with its lateral centre
+/// \[mm\]) on y, colour = value in `unit`, with a colour bar.
 pub fn frequency_map(
     path: &Path,
     title: &str,
@@ -274,10 +274,10 @@ pub fn frequency_map(
 /// Cross-section of `design` under `occupant`, mirrored about the centre line
 /// so the whole strip is seen: the seat plate, each cushion column piece
 /// coloured by its material (heights `TC_l,i` with the shaped rule applied),
-/// the unloaded soft tissue from `H_i + D_i` to `H_i + D_i + T_i⁰` [mm] over
+/// the unloaded soft tissue from `H_i + D_i` to `H_i + D_i + T_i⁰` \[mm\] over
 /// it (`H_i` the cushion height, `D_i` the effective clearance) and the
 /// pelvis contour above. With `forces_n` (one per column) a panel below draws
-/// the contact force of every column as a bar [N].
+/// the contact force of every column as a bar \[N\].
 pub fn layout_drawing(
     path: &Path,
     title: &str,

@@ -12,11 +12,11 @@ use std::path::Path;
 /// Largest strain drawn (the validated range of the laws is `0 < ε ≤ 0.95`).
 pub const PLOT_MAX_STRAIN: f64 = 0.95;
 
-/// Upper stress limit of the linear panel [kPa]: the range a seat cushion
+/// Upper stress limit of the linear panel \[kPa\]: the range a seat cushion
 /// works in (the reference occupant presses 15–40 kPa on a cushion).
 pub const LINEAR_PANEL_MAX_KPA: f64 = 100.0;
 
-/// Samples `σ(ε)` [kPa] of `m` at `n + 1` strains evenly over `[0, max_strain]`.
+/// Samples `σ(ε)` \[kPa\] of `m` at `n + 1` strains evenly over `[0, max_strain]`.
 pub fn sample_curve_kpa(m: &Material, max_strain: f64, n: usize) -> Vec<(f64, f64)> {
     (0..=n)
         .map(|k| {
@@ -26,7 +26,7 @@ pub fn sample_curve_kpa(m: &Material, max_strain: f64, n: usize) -> Vec<(f64, f6
         .collect()
 }
 
-/// Draws the curves of `materials` into `path`: left, `σ` [kPa] on a linear
+/// Draws the curves of `materials` into `path`: left, `σ` \[kPa\] on a linear
 /// axis up to [`LINEAR_PANEL_MAX_KPA`]; right, the whole range on a log axis.
 /// A dashed line marks `densification_strain` (MODEL.md §3, default 0.8).
 pub fn material_curves(

@@ -1,7 +1,7 @@
 //! Search exports: `ranking.json`, `ranking.csv`, `pareto.json` and one
 //! design file per top design (`designs/rank-NN.toml`, readable by
 //! `cushion simulate`). Thicknesses in the CSV are the actual per-column
-//! thicknesses `TC_l,i` [mm] (the shaped rule applied); design files hold the
+//! thicknesses `TC_l,i` \[mm\] (the shaped rule applied); design files hold the
 //! base thicknesses with the geometry rule, as every design file does.
 
 use crate::io::design_file::design_to_toml;
@@ -40,11 +40,11 @@ pub struct LayoutRow {
     pub geometry: String,
     /// Upper-layer material per column.
     pub upper_materials: Vec<String>,
-    /// Actual upper-layer thickness per column [mm].
+    /// Actual upper-layer thickness per column \[mm\].
     pub upper_thickness_mm: Vec<f64>,
     /// Lower-layer material (None: one layer).
     pub lower_material: Option<String>,
-    /// Lower-layer thickness [mm].
+    /// Lower-layer thickness \[mm\].
     pub lower_thickness_mm: Option<f64>,
 }
 
@@ -65,7 +65,7 @@ pub struct RankingRow<'a> {
     pub objectives: &'a crate::search::objectives::Objectives,
     /// Layout.
     pub layout: LayoutRow,
-    /// Static contact forces [N].
+    /// Static contact forces \[N\].
     pub column_forces_n: &'a [f64],
     /// Dynamic amplitudes at the resonance [N per m/s²].
     pub dynamic_amplitudes_n_per_ms2: &'a Option<Vec<f64>>,

@@ -50,9 +50,9 @@ pub struct StaticMeasures {
     pub max_foam_strain: f64,
     /// Largest tissue compression ratio of a column in contact.
     pub max_tissue_ratio: f64,
-    /// Sink [mm].
+    /// Sink \[mm\].
     pub sink_mm: f64,
-    /// Tallest unloaded column [mm].
+    /// Tallest unloaded column \[mm\].
     pub max_height_mm: f64,
 }
 

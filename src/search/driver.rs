@@ -177,9 +177,9 @@ pub struct SmoothRecord {
     pub cv_before: f64,
     /// CV after.
     pub cv_after: f64,
-    /// `‖D₂t‖` before [mm].
+    /// `‖D₂t‖` before \[mm\].
     pub roughness_before_mm: f64,
-    /// `‖D₂t‖` after [mm].
+    /// `‖D₂t‖` after \[mm\].
     pub roughness_after_mm: f64,
     /// The smoothed design (None if no step was accepted).
     pub result: Option<Candidate>,
@@ -296,7 +296,7 @@ pub struct RankedDesign {
 pub struct ParetoEntry {
     /// Static PMR.
     pub static_pmr: f64,
-    /// Contact resonance [Hz] (linear).
+    /// Contact resonance \[Hz\] (linear).
     pub resonance_hz: f64,
     /// Peak dynamic column force [N per m/s²] (linear).
     pub peak_force_n_per_ms2: f64,

@@ -52,7 +52,7 @@ pub struct Evaluation {
     pub fidelity: Fidelity,
     /// Objective values.
     pub objectives: Objectives,
-    /// Static contact force per column [N].
+    /// Static contact force per column \[N\].
     pub column_forces_n: Vec<f64>,
     /// Dynamic amplitude per column at the resonance [N per m/s²] (linear or nonlinear).
     pub dynamic_amplitudes_n_per_ms2: Option<Vec<f64>>,
@@ -127,7 +127,7 @@ impl Evaluator {
         )
     }
 
-    /// Tallest unloaded column of `cand` [mm].
+    /// Tallest unloaded column of `cand` \[mm\].
     pub fn max_height_mm(&self, cand: &Candidate) -> f64 {
         let d = cand.to_design("h", "", &self.library);
         d.heights_m(&self.occupant).iter().cloned().fold(0.0, f64::max) * 1e3
@@ -256,13 +256,13 @@ impl Evaluator {
         ev.score = ev.objectives.score(&self.weights);
     }
 
-    /// The nonlinear sweep grid [Hz].
+    /// The nonlinear sweep grid \[Hz\].
     pub fn nonlinear_grid(&self) -> Vec<f64> {
         let f = &self.fidelity;
         frequency_grid(f.nonlinear_f_min_hz, f.nonlinear_f_max_hz, f.nonlinear_f_step_hz)
     }
 
-    /// Nonlinear resonance [Hz] and peak first harmonic [N per m/s²] of the stiff seat.
+    /// Nonlinear resonance \[Hz\] and peak first harmonic [N per m/s²] of the stiff seat.
     pub fn stiff_nonlinear(&self) -> Result<(f64, f64), ContactError> {
         let sys = ContactSystem::new(&self.occupant, &Design::stiff(), &self.library)?;
         let st = solve_static(&sys)?;

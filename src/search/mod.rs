@@ -11,7 +11,7 @@
 //! - [`rank`], [`pareto`]: order-independent pools, the ranking, the front;
 //! - [`driver`]: the staged loop with observers and checkpoints;
 //! - [`checkpoint`]: atomic JSON checkpoints;
-//! - [`export`], [`plots`]: ranking.json/csv, pareto.json, design files and
+//! - [`crate::report::search_export`], [`crate::report::search_plots`]: ranking.json/csv, pareto.json, design files and
 //!   SVG plots (the I/O edge; the files live in `src/report/`).
 //!
 //! Fidelities, lowest first: `screen` (tabulated static), `static` (exact),

@@ -4,9 +4,9 @@
 //! - static uniformity `PMR = max F_i / mean F_i` and `CV = std F / mean F`;
 //! - dynamic uniformity `PMR_dyn = max_i |F̂_i| / mean_i |F̂_i|` at the contact
 //!   resonance (linearised, or the first harmonics of the nonlinear sweep);
-//! - resonance shift: the contact resonance `f_res` [Hz] and the peak dynamic
+//! - resonance shift: the contact resonance `f_res` \[Hz\] and the peak dynamic
 //!   column force `P` [N per m/s²], also as ratios to the stiff seat's;
-//! - sink [mm]; optionally SEAT [%] (ISO 2631-1).
+//! - sink \[mm\]; optionally SEAT \[%\] (ISO 2631-1).
 //!
 //! The ranking score (lower is better, every term ≥ 0):
 //!
@@ -51,7 +51,7 @@ impl Fidelity {
 /// The stiff seat's dynamic reference values.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StiffReference {
-    /// Contact resonance of the stiff seat [Hz].
+    /// Contact resonance of the stiff seat \[Hz\].
     pub resonance_hz: f64,
     /// Its peak dynamic column force [N per m/s²].
     pub peak_force_n_per_ms2: f64,
@@ -66,7 +66,7 @@ pub struct Objectives {
     pub static_pmr: f64,
     /// Static CV.
     pub static_cv: f64,
-    /// Sink [mm].
+    /// Sink \[mm\].
     pub sink_mm: f64,
     /// Columns in contact.
     pub contact_columns: usize,
@@ -76,11 +76,11 @@ pub struct Objectives {
     pub max_strain_lower: Option<f64>,
     /// Largest tissue compression ratio.
     pub max_tissue_compression: f64,
-    /// Tallest unloaded column [mm].
+    /// Tallest unloaded column \[mm\].
     pub max_height_mm: f64,
     /// Dynamic PMR at the contact resonance.
     pub dynamic_pmr: Option<f64>,
-    /// Contact resonance [Hz].
+    /// Contact resonance \[Hz\].
     pub resonance_hz: Option<f64>,
     /// Peak dynamic column force [N per m/s²].
     pub peak_force_n_per_ms2: Option<f64>,
@@ -88,7 +88,7 @@ pub struct Objectives {
     pub resonance_ratio: Option<f64>,
     /// `P / P_stiff`.
     pub peak_force_ratio: Option<f64>,
-    /// SEAT [%] (when its weight is positive).
+    /// SEAT \[%\] (when its weight is positive).
     pub seat_percent: Option<f64>,
 }
 

@@ -15,7 +15,7 @@ pub struct ParetoPoint {
     pub index: usize,
     /// Static PMR.
     pub static_pmr: f64,
-    /// Contact resonance [Hz].
+    /// Contact resonance \[Hz\].
     pub resonance_hz: f64,
     /// Peak dynamic column force [N per m/s²].
     pub peak_force_n_per_ms2: f64,

@@ -32,7 +32,7 @@ pub const TABLE_NODES: usize = 320;
 /// at each node of the force grid.
 #[derive(Debug, Clone)]
 pub struct ColumnTable {
-    /// Pelvis drop `d(F_k)` [m], strictly increasing.
+    /// Pelvis drop `d(F_k)` \[m\], strictly increasing.
     pub drop_m: Vec<f64>,
     /// Upper-layer strain at `F_k`.
     pub strain_upper: Vec<f64>,
@@ -48,20 +48,20 @@ pub struct ColumnTable {
 pub struct ContextTables {
     /// The context.
     pub context: Context,
-    /// Force grid `F_k` [N].
+    /// Force grid `F_k` \[N\].
     pub forces_n: Vec<f64>,
     /// Per upper material (library index), per column.
     pub tables: Vec<Option<Vec<ColumnTable>>>,
-    /// Weight carried `W` [N].
+    /// Weight carried `W` \[N\].
     pub weight_n: f64,
-    /// Unloaded height of the tallest column [mm].
+    /// Unloaded height of the tallest column \[mm\].
     pub max_height_mm: f64,
 }
 
 /// Screened static result.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScreenPoint {
-    /// Sink `d` [m].
+    /// Sink `d` \[m\].
     pub sink_m: f64,
     /// Largest upper-layer strain.
     pub max_strain_upper: f64,
@@ -107,7 +107,7 @@ impl ContextTables {
     }
 
     /// Screens the upper-layer assignment `upper` (library indices; every
-    /// one must have been tabulated), writing the column forces [N] into
+    /// one must have been tabulated), writing the column forces \[N\] into
     /// `forces_out`. None if the equilibrium cannot be bracketed.
     pub fn screen(&self, upper: &[u16], forces_out: &mut [f64]) -> Option<ScreenPoint> {
         let n = upper.len();

@@ -31,9 +31,9 @@ use serde::{Deserialize, Serialize};
 pub struct Context {
     /// Shaped top surface (`TC1_i = base + D_i⁰`).
     pub shaped: bool,
-    /// Upper-layer base thickness [µm].
+    /// Upper-layer base thickness \[µm\].
     pub upper_thickness_um: u32,
-    /// Lower layer: library material index and thickness [µm].
+    /// Lower layer: library material index and thickness \[µm\].
     pub lower: Option<(u16, u32)>,
 }
 
@@ -59,9 +59,9 @@ pub struct Candidate {
     pub shaped: bool,
     /// Upper-layer material per column (library index).
     pub upper_materials: Vec<u16>,
-    /// Upper-layer base thickness per column [µm] (before the shaped rule).
+    /// Upper-layer base thickness per column \[µm\] (before the shaped rule).
     pub upper_thickness_um: Vec<u32>,
-    /// Lower layer: material (library index) and uniform thickness [µm].
+    /// Lower layer: material (library index) and uniform thickness \[µm\].
     pub lower: Option<(u16, u32)>,
 }
 

@@ -52,9 +52,9 @@ pub struct SpaceSpec {
     /// Sizes of the material sets a design uses (1 to 3): every design uses
     /// exactly one set, counted once.
     pub set_sizes: Vec<usize>,
-    /// Base thicknesses of the upper layer to search [mm] (before the shaped rule).
+    /// Base thicknesses of the upper layer to search \[mm\] (before the shaped rule).
     pub upper_thickness_mm: Vec<f64>,
-    /// Thicknesses of the lower layer to search [mm].
+    /// Thicknesses of the lower layer to search \[mm\].
     pub lower_thickness_mm: Vec<f64>,
     /// Upper-layer assignment rule.
     pub assignment: AssignmentRule,
@@ -123,9 +123,9 @@ pub struct ConstraintSpec {
     pub max_foam_strain: f64,
     /// Reject tissue compression at or beyond 0.95 (outside the law's range).
     pub no_tissue_bottoming: bool,
-    /// Largest pelvis sink [mm].
+    /// Largest pelvis sink \[mm\].
     pub max_sink_mm: f64,
-    /// Largest unloaded cushion height of any column [mm].
+    /// Largest unloaded cushion height of any column \[mm\].
     pub max_total_height_mm: f64,
 }
 
@@ -180,17 +180,17 @@ pub struct FidelitySpec {
     pub exact_survivors: usize,
     /// Most designs given the linearised response (branch and bound stops earlier).
     pub max_linear: usize,
-    /// Linear resonance search range and grid [Hz] (located to 0.01 Hz).
+    /// Linear resonance search range and grid \[Hz\] (located to 0.01 Hz).
     pub linear_f_min_hz: f64,
-    /// Upper end [Hz].
+    /// Upper end \[Hz\].
     pub linear_f_max_hz: f64,
-    /// Coarse grid step [Hz].
+    /// Coarse grid step \[Hz\].
     pub linear_f_step_hz: f64,
-    /// Nonlinear sweep of the top-K designs: first frequency [Hz].
+    /// Nonlinear sweep of the top-K designs: first frequency \[Hz\].
     pub nonlinear_f_min_hz: f64,
-    /// Last frequency [Hz].
+    /// Last frequency \[Hz\].
     pub nonlinear_f_max_hz: f64,
-    /// Step [Hz] (default MODEL.md's 0.25 Hz).
+    /// Step \[Hz\] (default MODEL.md's 0.25 Hz).
     pub nonlinear_f_step_hz: f64,
 }
 
@@ -215,13 +215,13 @@ impl Default for FidelitySpec {
 pub struct SmoothSpec {
     /// How many of the best designs are smoothed (0: none).
     pub top: usize,
-    /// Smoothing weight λ [N²/mm²] on the second difference of the thickness.
+    /// Smoothing weight λ \[N²/mm²\] on the second difference of the thickness.
     pub lambda_n2_per_mm2: f64,
-    /// Smallest upper-layer thickness [mm].
+    /// Smallest upper-layer thickness \[mm\].
     pub min_thickness_mm: f64,
-    /// Largest upper-layer thickness [mm].
+    /// Largest upper-layer thickness \[mm\].
     pub max_thickness_mm: f64,
-    /// Largest height change between neighbouring columns [mm].
+    /// Largest height change between neighbouring columns \[mm\].
     pub slope_limit_mm: f64,
     /// Sequential-QP iterations at most.
     pub max_iterations: usize,

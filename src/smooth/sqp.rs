@@ -1,6 +1,6 @@
 //! The sequential QP on the upper-layer thicknesses of a design.
 //!
-//! Variables: the actual upper-layer thickness `t_i = TC1_i` [mm] of every
+//! Variables: the actual upper-layer thickness `t_i = TC1_i` \[mm\] of every
 //! column (the shaped rule included; the lower layer is fixed). With the
 //! static column forces `F(t)` and their mean `F̄ = W/n`, one iteration
 //! linearises `F(t + Δ) ≈ F(t) + J Δ` (J by forward finite differences of
@@ -15,7 +15,7 @@
 //! ```
 //!
 //! with `H_i` the column height, `D₂` the second difference
-//! (`(D₂t)_i = t_{i−1} − 2t_i + t_{i+1}`), λ [N²/mm²] and a tiny proximal
+//! (`(D₂t)_i = t_{i−1} − 2t_i + t_{i+1}`), λ \[N²/mm²\] and a tiny proximal
 //! `μ` for conditioning. The step is re-simulated; it is accepted only if the
 //! merit `‖F − F̄‖² + λ‖D₂t‖²` falls **and** neither PMR nor CV rises and no
 //! new static flag (densification, tissue bottoming out) appears. A rejected
@@ -36,23 +36,23 @@ use serde::{Deserialize, Serialize};
 /// Options of the QP stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SmoothOptions {
-    /// Smoothing weight λ [N²/mm²].
+    /// Smoothing weight λ \[N²/mm²\].
     pub lambda_n2_per_mm2: f64,
-    /// Smallest upper-layer thickness [mm] (shaped: also ≥ D_i⁰ + 1 mm).
+    /// Smallest upper-layer thickness \[mm\] (shaped: also ≥ D_i⁰ + 1 mm).
     pub min_thickness_mm: f64,
-    /// Largest upper-layer thickness [mm].
+    /// Largest upper-layer thickness \[mm\].
     pub max_thickness_mm: f64,
-    /// Largest height change between neighbouring columns [mm] (None: no limit).
+    /// Largest height change between neighbouring columns \[mm\] (None: no limit).
     pub slope_limit_mm: Option<f64>,
-    /// Largest unloaded column height [mm].
+    /// Largest unloaded column height \[mm\].
     pub max_total_height_mm: f64,
     /// Iterations at most.
     pub max_iterations: usize,
-    /// Initial trust radius [mm].
+    /// Initial trust radius \[mm\].
     pub initial_trust_mm: f64,
-    /// Trust radius below which the loop stops [mm].
+    /// Trust radius below which the loop stops \[mm\].
     pub min_trust_mm: f64,
-    /// Finite-difference step [mm].
+    /// Finite-difference step \[mm\].
     pub fd_step_mm: f64,
     /// Relative merit improvement below which the loop has stalled.
     pub stall_tolerance: f64,
@@ -81,17 +81,17 @@ impl Default for SmoothOptions {
 /// The state of the design at one point of the loop.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SmoothPoint {
-    /// Upper-layer thickness per column [mm].
+    /// Upper-layer thickness per column \[mm\].
     pub thickness_mm: Vec<f64>,
-    /// Static contact forces [N].
+    /// Static contact forces \[N\].
     pub column_forces_n: Vec<f64>,
     /// Static PMR.
     pub pmr: f64,
     /// Static CV.
     pub cv: f64,
-    /// `‖D₂ t‖` [mm].
+    /// `‖D₂ t‖` \[mm\].
     pub roughness_mm: f64,
-    /// `‖F − F̄‖² + λ‖D₂t‖²` [N²].
+    /// `‖F − F̄‖² + λ‖D₂t‖²` \[N²\].
     pub merit: f64,
 }
 
@@ -102,7 +102,7 @@ pub struct SmoothStep {
     pub iteration: usize,
     /// QP status.
     pub qp_status: QpStatus,
-    /// Trust radius used [mm].
+    /// Trust radius used \[mm\].
     pub trust_mm: f64,
     /// Whether the step was accepted.
     pub accepted: bool,
@@ -143,9 +143,9 @@ pub struct SmoothResult {
     pub steps: Vec<SmoothStep>,
     /// Why it stopped.
     pub stop: SmoothStop,
-    /// Lower bound per column [mm].
+    /// Lower bound per column \[mm\].
     pub lower_bound_mm: Vec<f64>,
-    /// Upper bound per column [mm] (thickness and height limits combined).
+    /// Upper bound per column \[mm\] (thickness and height limits combined).
     pub upper_bound_mm: Vec<f64>,
 }
 
