@@ -26,6 +26,24 @@
 //! - [`io`]: reading occupant, material and design files;
 //! - [`cli`]: the `cushion` command line.
 //!
+//! ## Example: the stiff seat against MODEL.md's check values
+//!
+//! ```
+//! use cushion::contact::{statics::solve_static, ContactSystem, LinearModel};
+//! use cushion::io::design_file::reference_design;
+//! use cushion::materials::MaterialLibrary;
+//! use cushion::occupant::Occupant;
+//!
+//! let design = reference_design("stiff").unwrap();
+//! let sys = ContactSystem::new(&Occupant::reference(), &design, &MaterialLibrary::embedded()).unwrap();
+//! let st = solve_static(&sys).unwrap();
+//! let report = st.report(&sys, 0.8);
+//! assert!((report.sink_mm - 11.85).abs() < 0.005); // mm
+//! assert!((report.column_forces_n[5] - 81.86).abs() < 0.005); // N, column 6
+//! let (f_res, _peak) = LinearModel::new(&sys, &st).contact_resonance(0.25, 20.0, 0.25);
+//! assert!((f_res - 4.23).abs() < 0.005); // Hz
+//! ```
+//!
 //! Units are SI inside the code (m, kg, s, N, Pa); files and reports say
 //! their unit in the field name (`sink_mm`, `pressure_kpa`).
 #![warn(missing_docs)]
