@@ -5,7 +5,7 @@
 //!   with the Welch estimates of a time-domain run (log–log).
 
 use crate::comfort::assess::ComfortAssessment;
-use crate::report::svg::{ensure_font, palette, PlotError, Series, FONT_FAMILY};
+use crate::report::svg::{draw_series_with_legend, ensure_font, PlotError, Series, FONT_FAMILY};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -30,31 +30,7 @@ macro_rules! draw_chart {
             .label_style((FONT_FAMILY, 14))
             .draw()
             .map_err(|e| PlotError::new(path, e))?;
-        for (i, s) in $series.iter().enumerate() {
-            let color = palette(i);
-            let pts: Vec<(f64, f64)> = s.points.clone();
-            if s.markers {
-                chart
-                    .draw_series(pts.into_iter().map(|p| Circle::new(p, 2, color.filled())))
-                    .map_err(|e| PlotError::new(path, e))?
-                    .label(s.label.clone())
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
-            } else {
-                chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                    .map_err(|e| PlotError::new(path, e))?
-                    .label(s.label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            }
-        }
-        chart
-            .configure_series_labels()
-            .position($legend)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT_FAMILY, 14))
-            .draw()
-            .map_err(|e| PlotError::new(path, e))?;
+        draw_series_with_legend(&mut chart, &$series, path, 2, Some($legend))?;
         root.present().map_err(|e| PlotError::new(path, e))?;
     }};
 }

@@ -63,6 +63,49 @@ pub fn palette(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
+/// Draws `series` into `chart` (lines, or markers of radius `marker_px`, in
+/// the [`palette`] colours) and its legend at `legend` (plotters' default
+/// place when `None`). Works on any pair of `f64` axes, linear or log.
+pub fn draw_series_with_legend<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    series: &[Series],
+    path: &Path,
+    marker_px: u32,
+    legend: Option<SeriesLabelPosition>,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (i, s) in series.iter().enumerate() {
+        let color = palette(i);
+        if s.markers {
+            chart
+                .draw_series(s.points.iter().map(|&p| Circle::new(p, marker_px, color.filled())))
+                .map_err(|e| PlotError::new(path, e))?
+                .label(s.label.clone())
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+        } else {
+            chart
+                .draw_series(LineSeries::new(s.points.iter().cloned(), color.stroke_width(2)))
+                .map_err(|e| PlotError::new(path, e))?
+                .label(s.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+    }
+    let mut labels = chart.configure_series_labels();
+    if let Some(pos) = legend {
+        labels.position(pos);
+    }
+    labels
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT_FAMILY, 14))
+        .draw()
+        .map_err(|e| PlotError::new(path, e))
+}
+
 /// Draws a line chart of `series` to an SVG file.
 pub fn line_chart(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<(), PlotError> {
     ensure_font();
@@ -100,29 +143,7 @@ pub fn line_chart(path: &Path, title: &str, x_label: &str, y_label: &str, series
         .label_style((FONT_FAMILY, 14))
         .draw()
         .map_err(|e| PlotError::new(path, e))?;
-    for (i, s) in series.iter().enumerate() {
-        let color = palette(i);
-        if s.markers {
-            chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                .map_err(|e| PlotError::new(path, e))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
-        } else {
-            chart
-                .draw_series(LineSeries::new(s.points.iter().cloned(), color.stroke_width(2)))
-                .map_err(|e| PlotError::new(path, e))?
-                .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-        }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT_FAMILY, 14))
-        .draw()
-        .map_err(|e| PlotError::new(path, e))?;
+    draw_series_with_legend(&mut chart, series, path, 3, None)?;
     root.present().map_err(|e| PlotError::new(path, e))?;
     Ok(())
 }
