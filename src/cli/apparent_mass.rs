@@ -27,15 +27,9 @@ pub struct Args {
     /// Vibration axis: x (fore-and-aft), y (side-to-side) or z (vertical).
     #[arg(long, default_value = "z", value_name = "x|y|z")]
     pub axis: String,
-    /// Lowest frequency \[Hz\].
-    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_min: f64,
-    /// Highest frequency \[Hz\].
-    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_max: f64,
-    /// Frequency step \[Hz\].
-    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_step: f64,
+    /// Frequency grid `--f-min`, `--f-max`, `--f-step` \[Hz\].
+    #[command(flatten)]
+    pub freq: super::common::FrequencyArgs,
     /// Output format (default json).
     #[arg(long, value_enum)]
     pub format: Option<Format>,
@@ -117,7 +111,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return list(&sets, args.format == Some(Format::Json));
     }
     let axis: Axis = args.axis.parse()?;
-    let grid = FrequencyGrid::new(args.f_min, args.f_max, args.f_step)?;
+    let grid = FrequencyGrid::new(args.freq.f_min, args.freq.f_max, args.freq.f_step)?;
     let mut chosen = Vec::with_capacity(args.condition.len());
     for id in &args.condition {
         chosen.push(sets.get(id, axis)?.clone());

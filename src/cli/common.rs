@@ -46,3 +46,19 @@ pub fn write_file(path: &Path, text: &str) -> anyhow::Result<()> {
     }
     std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
 }
+
+/// The frequency-grid flags shared by `simulate`, `apparent-mass` and `fit`
+/// (MODEL.md's default sweep, 0.25–20 Hz by 0.25 Hz). Each command validates
+/// the values it is given.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FrequencyArgs {
+    /// Lowest frequency \[Hz\].
+    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
+    pub f_min: f64,
+    /// Highest frequency \[Hz\].
+    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
+    pub f_max: f64,
+    /// Frequency step \[Hz\].
+    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
+    pub f_step: f64,
+}

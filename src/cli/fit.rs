@@ -49,15 +49,9 @@ pub struct Args {
     /// Seed of the multi-start perturbations.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Lowest fit frequency \[Hz\].
-    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_min: f64,
-    /// Highest fit frequency \[Hz\].
-    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_max: f64,
-    /// Fit frequency step \[Hz\].
-    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
-    pub f_step: f64,
+    /// Frequency grid `--f-min`, `--f-max`, `--f-step` \[Hz\].
+    #[command(flatten)]
+    pub freq: super::common::FrequencyArgs,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
@@ -117,7 +111,7 @@ fn validate(args: Args) -> anyhow::Result<Config> {
         moving_masses_kg: moving_masses,
         ground: args.ground,
         with_phase: args.phase,
-        grid: FrequencyGrid::new(args.f_min, args.f_max, args.f_step)?,
+        grid: FrequencyGrid::new(args.freq.f_min, args.freq.f_max, args.freq.f_step)?,
         starts: args.starts,
         seed: args.seed,
     };

@@ -49,15 +49,9 @@ pub struct Args {
     /// Seat acceleration amplitude `a` of the nonlinear sweep \[m/s²\].
     #[arg(long, default_value_t = 1.0, value_name = "M/S2")]
     pub amplitude: f64,
-    /// Lowest sweep frequency \[Hz\].
-    #[arg(long, default_value_t = 0.25, value_name = "HZ")]
-    pub f_min: f64,
-    /// Highest sweep frequency \[Hz\].
-    #[arg(long, default_value_t = 20.0, value_name = "HZ")]
-    pub f_max: f64,
-    /// Sweep frequency step \[Hz\].
-    #[arg(long, default_value_t = 0.25, value_name = "HZ")]
-    pub f_step: f64,
+    /// Frequency grid `--f-min`, `--f-max`, `--f-step` \[Hz\].
+    #[command(flatten)]
+    pub freq: super::common::FrequencyArgs,
     /// Foam strain above which a column is flagged as densified.
     #[arg(long, default_value_t = DEFAULT_DENSIFICATION_STRAIN, value_name = "STRAIN")]
     pub densification: f64,
@@ -113,9 +107,9 @@ impl Config {
             }
         };
         let amplitude_ms2 = pos("amplitude", a.amplitude)?;
-        let f_min_hz = pos("f-min", a.f_min)?;
-        let f_max_hz = pos("f-max", a.f_max)?;
-        let f_step_hz = pos("f-step", a.f_step)?;
+        let f_min_hz = pos("f-min", a.freq.f_min)?;
+        let f_max_hz = pos("f-max", a.freq.f_max)?;
+        let f_step_hz = pos("f-step", a.freq.f_step)?;
         if f_max_hz < f_min_hz {
             anyhow::bail!("--f-max: {f_max_hz} Hz is below --f-min {f_min_hz} Hz");
         }
