@@ -115,9 +115,15 @@ fn sharded(m: usize, n: usize) {
     }
     let t = Instant::now();
     let setup = build(None);
-    let merged = merge_states(&setup, &states).expect("merge");
-    let r = finished(&setup, merged);
+    let t_setup = t.elapsed().as_secs_f64();
+    let mut merged = merge_states(&setup, &states).expect("merge");
+    let t_merge = t.elapsed().as_secs_f64() - t_setup;
+    let mut clock = Clock { stage: None, times: vec![] };
+    let RunOutcome::Finished(r) = run_search(&setup, &mut merged, &mut clock).expect("merge run") else { panic!("not finished") };
+    clock.lap();
+    let r = *r;
     let dt = t.elapsed().as_secs_f64();
+    eprintln!("merge: setup {t_setup:.2} s, records {t_merge:.2} s, stages {:?}", clock.times);
     println!("| merge | {dt:.2} | {:.1} % |", 100.0 * dt / t_whole);
     println!();
     println!("slowest shard {:.1} % of the one-machine time (1/N = {:.1} %); merged ranking equals the one-machine ranking: {}",

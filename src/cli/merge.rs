@@ -1,7 +1,11 @@
-//! `cushion merge DIR_0 … DIR_{N-1} --out DIR [--threads N] [--quiet]`:
+//! `cushion merge DIR_0 … DIR_{N-1} --out DIR [--screen] [--threads N] [--quiet]`:
 //! puts the shards of a search together (docs/scale-out.md).
 //!
-//! Each shard folder holds the checkpoint of `cushion search --shard I/N`.
+//! Each shard folder holds the checkpoint of `cushion search --shard I/N`
+//! (family shards) or of `cushion sweep SCREENED --shard I/N` (sweep
+//! shards). With `--screen`, a merge of family shards stops once the
+//! nonlinear targets are fixed and leaves a screened state for
+//! `cushion sweep` ([`crate::cli::sweep`]).
 //! The merge reads them, rebuilds the whole search's setup from the spec
 //! they record (its material library and occupant are loaded again and
 //! must still have the shards' fingerprints), refuses shards of another
@@ -28,6 +32,10 @@ pub struct Args {
     /// Worker threads (default: all cores). The result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Stop once the nonlinear targets are fixed, leaving the sweeps to
+    /// `cushion sweep` (the first merge of a two-phase job; family shards only).
+    #[arg(long)]
+    pub screen: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -47,8 +55,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         shards.push((dir.display().to_string(), state));
     }
     let (first, state) = &shards[0];
+    if a.screen && state.stage != crate::search::driver::Stage::Exact {
+        anyhow::bail!("--screen: {first} is a sweep shard, whose search is already screened; merge the sweep shards without --screen");
+    }
     let lib = crate::cli::common::library(state.spec.materials_dir.as_ref().map(std::path::PathBuf::from).as_ref())?;
     let spec = crate::io::search_spec_file::validate_spec(state.spec.clone(), &format!("{first}/{CHECKPOINT_FILE} (spec)"), &lib)?;
-    let job = Job { out, threads: a.threads, quiet: a.quiet, resuming: false };
+    let job = Job { out, threads: a.threads, quiet: a.quiet, resuming: false, screen_only: a.screen };
     execute(&job, &spec, |setup| Ok(merge_states(setup, &shards)?), None)
 }

@@ -21,6 +21,7 @@ pub mod population;
 pub mod population_eval;
 pub mod report;
 pub mod merge;
+pub mod sweep;
 pub mod search;
 pub mod search_out;
 pub mod simulate;
@@ -53,8 +54,10 @@ pub enum Command {
     Simulate(simulate::Args),
     /// Search cushion designs and export the ranked layouts (the main job).
     Search(search::Args),
-    /// Merge the shards of a search (`search --shard I/N`) into its one-machine result.
+    /// Merge the shards of a search (`search --shard I/N`, or `sweep`) into its one-machine result (or, with --screen, a screened search).
     Merge(merge::Args),
+    /// Sweep shard I of N of a screened search (`merge --screen`): the second phase of a sharded search.
+    Sweep(sweep::Args),
     /// Smooth a design's thickness profile with the QP stage.
     Smooth(smooth::Args),
     /// Whole-body vibration comfort: SEAT, weighted r.m.s. and VDV of a design.
@@ -86,6 +89,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => simulate::run(a),
         Command::Search(a) => search::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Sweep(a) => sweep::run(a),
         Command::Smooth(a) => smooth::run(a),
         Command::Comfort(a) => comfort::run(a),
         Command::Weighting(a) => weighting::run(a),

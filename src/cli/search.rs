@@ -16,7 +16,7 @@ use crate::cli::search_out::OutDir;
 use crate::search::checkpoint::{self, CHECKPOINT_FILE};
 use crate::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
 use crate::io::search_spec_file::{parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML};
-use crate::search::shard::Shard;
+use crate::search::shard::{Phase, Shard};
 use crate::search::spec::ValidSpec;
 use crate::search::{run_search, Control, SearchObserver};
 use anyhow::Context;
@@ -166,7 +166,7 @@ impl SearchObserver for CliObserver {
 /// Runs `cushion search`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = configure(args)?;
-    let job = Job { out: cfg.out.clone(), threads: cfg.threads, quiet: cfg.quiet, resuming: cfg.resume.is_some() };
+    let job = Job { out: cfg.out.clone(), threads: cfg.threads, quiet: cfg.quiet, resuming: cfg.resume.is_some(), screen_only: false };
     let (spec, shard, resume) = (cfg.spec, cfg.shard, cfg.resume);
     execute(&job, &spec, |setup| Ok(resume.clone().unwrap_or_else(|| setup.initial_state())), shard)
 }
@@ -181,6 +181,8 @@ pub(crate) struct Job {
     pub quiet: bool,
     /// Keep the out directory's checkpoint (a resume).
     pub resuming: bool,
+    /// Stop once the nonlinear targets are fixed (`cushion merge --screen`).
+    pub screen_only: bool,
 }
 
 /// Loads the spec's library and occupant, builds the setup of `shard` on a
@@ -209,15 +211,21 @@ pub(crate) fn execute(
         let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
     }
     let started = std::time::Instant::now();
-    let (outcome, setup, population) = pool.install(|| -> anyhow::Result<_> {
-        let setup = SearchSetup::for_shard(spec.clone(), lib.clone(), occ.clone(), crate::io::defaults::reference_designs(), shard)?;
+    let (outcome, setup, population, manifest, screened) = pool.install(|| -> anyhow::Result<_> {
+        let mut setup = SearchSetup::for_shard(spec.clone(), lib.clone(), occ.clone(), crate::io::defaults::reference_designs(), shard)?;
+        setup.screen_only = job.screen_only;
         let mut state = initial(&setup)?;
+        let part = match shard.map(|s| (s, crate::search::shard::shard_of("", &state).map(|p| p.1))) {
+            None => String::new(),
+            Some((s, Ok(Phase::Sweeps))) => format!(" (sweep shard {s}: {} of {} sweeps)", (0..state.sweeps.len()).filter(|&u| s.owns(u)).count(), state.sweeps.len()),
+            Some((s, _)) => format!(" ({} in shard {s})", setup.order.len()),
+        };
         if !job.quiet {
             eprintln!(
                 "search '{}': {} families{}, {:.4e} designs ({:.4e} pruned by height), {} threads{}",
                 setup.spec.name,
                 setup.families.len(),
-                shard.map_or(String::new(), |s| format!(" ({} in shard {s})", setup.order.len())),
+                part,
                 setup.designs_in_space.0,
                 setup.designs_in_space.1,
                 rayon::current_num_threads(),
@@ -241,7 +249,9 @@ pub(crate) fn execute(
         if let Some((s, t)) = obs.stage_clock.take() {
             obs.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
         }
-        Ok((out, setup, population))
+        let manifest = shard.map(|s| ShardManifest::of(&setup, s, &state));
+        let screened = matches!(out, RunOutcome::Screened).then(|| ScreenManifest::of(&setup, &state));
+        Ok((out, setup, population, manifest, screened))
     })?;
     match outcome {
         RunOutcome::Interrupted => {
@@ -253,18 +263,41 @@ pub(crate) fn execute(
         }
         RunOutcome::ShardFinished => {
             let staging = out.staging()?;
-            let manifest = ShardManifest::of(&setup, shard.expect("only a shard finishes as one"));
+            let manifest = manifest.expect("only a shard finishes as one");
             let text = serde_json::to_string_pretty(&manifest).context("shard manifest")?;
             crate::cli::search_out::write_atomic(&staging.join(SHARD_FILE), &text)
                 .with_context(|| format!("{}: cannot write", staging.join(SHARD_FILE).display()))?;
             out.publish(&staging)?;
             println!(
-                "shard {} of search '{}' finished in {:.1} s: {} of {} families; wrote {}/{SHARD_FILE} and {CHECKPOINT_FILE}",
-                manifest.shard_index.to_string() + "/" + &manifest.shard_count.to_string(),
+                "{} shard {}/{} of search '{}' finished in {:.1} s: {} of {} {}; wrote {}/{SHARD_FILE} and {CHECKPOINT_FILE}",
+                manifest.phase,
+                manifest.shard_index,
+                manifest.shard_count,
                 setup.spec.name,
                 started.elapsed().as_secs_f64(),
-                setup.order.len(),
-                setup.families.len(),
+                manifest.units_in_shard,
+                manifest.units_total,
+                manifest.phase_units,
+                job.out.display()
+            );
+            Ok(())
+        }
+        RunOutcome::Screened => {
+            let staging = out.staging()?;
+            let manifest = screened.expect("a screened run has its manifest");
+            let text = serde_json::to_string_pretty(&manifest).context("screen manifest")?;
+            crate::cli::search_out::write_atomic(&staging.join(SCREEN_FILE), &text)
+                .with_context(|| format!("{}: cannot write", staging.join(SCREEN_FILE).display()))?;
+            out.publish(&staging)?;
+            println!(
+                "search '{}' screened in {:.1} s: {} nonlinear sweeps left; wrote {}/{SCREEN_FILE} and {CHECKPOINT_FILE}",
+                setup.spec.name,
+                started.elapsed().as_secs_f64(),
+                manifest.sweep_units,
+                job.out.display()
+            );
+            println!(
+                "  sweep with: cushion sweep {0} --shard I/N --out DIR_I (I = 0 … N-1), then cushion merge DIR_0 … --out DIR; or finish here: cushion search --resume {0}",
                 job.out.display()
             );
             Ok(())
@@ -295,26 +328,66 @@ pub(crate) fn execute(
 /// File name of a shard's manifest in its out directory.
 pub const SHARD_FILE: &str = "shard.json";
 
+/// File name of a screened search's manifest in its out directory.
+pub const SCREEN_FILE: &str = "screen.json";
+
 /// What a finished shard's `shard.json` says (for people and scripts; the
 /// merge reads the checkpoint).
 #[derive(Debug, serde::Serialize)]
 struct ShardManifest {
     spec_name: String,
+    /// "family" (exact stage) or "sweep" (nonlinear sweeps).
+    phase: String,
+    /// What the units are: "families" or "sweeps".
+    phase_units: &'static str,
     shard_index: usize,
     shard_count: usize,
-    families_total: usize,
-    families_in_shard: usize,
+    units_total: usize,
+    units_in_shard: usize,
     fingerprint: crate::search::driver::Fingerprint,
+    /// A sweep shard's screened state (its fingerprint).
+    screen: Option<String>,
 }
 
 impl ShardManifest {
-    fn of(setup: &SearchSetup, shard: Shard) -> ShardManifest {
+    fn of(setup: &SearchSetup, shard: Shard, state: &SearchState) -> ShardManifest {
+        let phase = crate::search::shard::shard_of("", state).map_or(Phase::Families, |p| p.1);
+        let total = match phase {
+            Phase::Families => setup.families.len(),
+            Phase::Sweeps => state.sweeps.len(),
+        };
         ShardManifest {
             spec_name: setup.spec.name.clone(),
+            phase: phase.to_string(),
+            phase_units: phase.units(),
             shard_index: shard.index,
             shard_count: shard.count,
-            families_total: setup.families.len(),
-            families_in_shard: setup.order.len(),
+            units_total: total,
+            units_in_shard: (0..total).filter(|&u| shard.owns(u)).count(),
+            fingerprint: setup.fingerprint.clone(),
+            screen: state.screen.clone(),
+        }
+    }
+}
+
+/// What a screened search's `screen.json` says: the sweeps left for
+/// `cushion sweep` (unit 0 is the stiff seat, `j + 1` the target `j`).
+#[derive(Debug, serde::Serialize)]
+struct ScreenManifest {
+    spec_name: String,
+    /// Units of the nonlinear stage (the targets and the stiff seat).
+    sweep_units: usize,
+    /// Families of the rank's targets, by unit 1, 2, ….
+    targets: Vec<String>,
+    fingerprint: crate::search::driver::Fingerprint,
+}
+
+impl ScreenManifest {
+    fn of(setup: &SearchSetup, state: &SearchState) -> ScreenManifest {
+        ScreenManifest {
+            spec_name: setup.spec.name.clone(),
+            sweep_units: state.sweeps.len(),
+            targets: state.nonlinear_targets.iter().flatten().map(|c| c.family_label(&setup.evaluator.library)).collect(),
             fingerprint: setup.fingerprint.clone(),
         }
     }

@@ -17,7 +17,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 /// Result entries a search writes into its out directory.
-pub const RESULT_ENTRIES: &[&str] = &["ranking.json", "ranking.csv", "pareto.json", "designs", "plots", "shard.json", "population.json", "population.csv"];
+pub const RESULT_ENTRIES: &[&str] = &["ranking.json", "ranking.csv", "pareto.json", "designs", "plots", "shard.json", "screen.json", "population.json", "population.csv"];
 
 /// A locked out directory.
 #[derive(Debug)]

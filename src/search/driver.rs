@@ -21,7 +21,7 @@
 //! exact stage's pruning threshold) come only from finished batches.
 
 use super::bottleneck::{ContextChains, StaticLimits};
-use super::evaluate::{Evaluation, Evaluator};
+use super::evaluate::{Evaluation, Evaluator, SweepOutcome};
 use super::objectives::StiffReference;
 use super::space::{allowed_materials, contexts, subsets, Candidate, Context, Family, RuleMachine};
 use super::shard::Shard;
@@ -37,7 +37,7 @@ use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 /// Version of the checkpointed state.
-pub const STATE_VERSION: u32 = 3;
+pub const STATE_VERSION: u32 = 4;
 
 /// Errors of a search (bad setup; numerical outcomes are data).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -232,18 +232,25 @@ pub struct SearchState {
     pub smooth: Vec<SmoothRecord>,
     /// The smooth stage's targets (fixed when it starts).
     pub smooth_targets: Option<Vec<Candidate>>,
-    /// The stiff seat's nonlinear (resonance Hz, peak N per m/s²) or the error.
+    /// The stiff seat's nonlinear (resonance Hz, peak N per m/s²) or the
+    /// error (set when the nonlinear stage ends, from unit 0 of `sweeps`).
     pub nonlinear_stiff: Option<Result<(f64, f64), String>>,
     /// The top-K at the start of the nonlinear stage.
     pub nonlinear_targets: Option<Vec<Candidate>>,
-    /// Nonlinear evaluations done.
+    /// The nonlinear stage's units, by unit index: 0 is the stiff seat,
+    /// `j + 1` the target `j`; None until swept (a sweep shard fills only its own).
+    pub sweeps: Vec<Option<SweepOutcome>>,
+    /// Nonlinear evaluations of the targets (set when the nonlinear stage ends).
     pub nonlinear: Vec<Evaluation>,
+    /// A sweep shard's: fingerprint of the screened state it was made from
+    /// (the merge refuses sweep shards of different screened states).
+    pub screen: Option<String>,
 }
 
 impl SearchState {
     /// Evaluations of every fidelity so far (exact-stage families count one each).
     pub fn evaluations(&self) -> u64 {
-        (self.families.iter().flatten().count() + self.statics.len() + self.linear.len() + self.nonlinear.len()) as u64
+        (self.families.iter().flatten().count() + self.statics.len() + self.linear.len() + self.sweeps.iter().flatten().count()) as u64
     }
 }
 
@@ -342,8 +349,13 @@ pub enum RunOutcome {
     Finished(Box<SearchResult>),
     /// Stopped by the observer; the state was checkpointed.
     Interrupted,
-    /// A shard finished its families; the state (checkpointed) awaits the merge.
+    /// A shard finished its part (families, or sweeps); the state
+    /// (checkpointed) awaits the merge.
     ShardFinished,
+    /// The screening stages are done and the nonlinear targets fixed
+    /// ([`SearchSetup::screen_only`]); the state (checkpointed) awaits the
+    /// sweeps.
+    Screened,
 }
 
 /// Everything derived from spec, library and occupant (rebuilt on resume).
@@ -379,9 +391,13 @@ pub struct SearchSetup {
     pub fingerprint: Fingerprint,
     /// Checkpoint interval.
     pub checkpoint_interval: Duration,
+    /// Stop once the nonlinear targets are fixed, leaving the sweeps to
+    /// sweep shards (the first merge of a two-phase sharded search).
+    pub screen_only: bool,
 }
 
-fn fnv1a(bytes: &[u8]) -> String {
+/// FNV-1a hash of `bytes`, as 16 hex digits (fingerprints, not security).
+pub(crate) fn fnv1a(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf29ce484222325;
     for b in bytes {
         h ^= *b as u64;
@@ -477,6 +493,7 @@ impl SearchSetup {
             references,
             fingerprint,
             checkpoint_interval: Duration::from_secs(2),
+            screen_only: false,
         };
         Ok(setup)
     }
@@ -498,7 +515,9 @@ impl SearchSetup {
             smooth_targets: None,
             nonlinear_stiff: None,
             nonlinear_targets: None,
+            sweeps: vec![],
             nonlinear: vec![],
+            screen: None,
         }
     }
 
@@ -604,6 +623,10 @@ pub fn run_search(setup: &SearchSetup, state: &mut SearchState, obs: &mut dyn Se
             StageStatus::ShardDone => {
                 r.checkpoint(state);
                 return Ok(RunOutcome::ShardFinished);
+            }
+            StageStatus::ScreenDone => {
+                r.checkpoint(state);
+                return Ok(RunOutcome::Screened);
             }
             StageStatus::Done => {}
         }

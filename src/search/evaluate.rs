@@ -305,26 +305,36 @@ impl Evaluator {
         Ok(NonlinearPeak { resonance_hz: fr, peak_n_per_ms2: pk, amplitudes_n_per_ms2: amps, tissue_bottoming_out: bottomed })
     }
 
-    /// Nonlinear resonance \[Hz\] and peak first harmonic [N per m/s²] of the
-    /// stiff seat (refined as [`Self::nonlinear_resonance`]).
-    pub fn stiff_nonlinear(&self) -> Result<(f64, f64), ContactError> {
-        let sys = ContactSystem::new(&self.occupant, &Design::stiff(), &self.library)?;
-        let st = solve_static(&sys)?;
-        let p = self.nonlinear_resonance(&sys, &st)?;
-        Ok((p.resonance_hz, p.peak_n_per_ms2))
-    }
-
-    /// Replaces the dynamic objectives of a linear evaluation with the
-    /// nonlinear sweep's (ratios against `stiff`, the stiff seat's nonlinear
-    /// resonance and peak). On failure, records a note and keeps the linear values.
-    pub fn add_nonlinear(&self, ev: &mut Evaluation, stiff: Option<(f64, f64)>) {
+    /// The refined nonlinear sweep of the stiff seat (unit 0 of the
+    /// nonlinear stage): its resonance and peak are the nonlinear ratios'
+    /// denominators.
+    pub fn sweep_stiff(&self) -> SweepOutcome {
         let run = || -> Result<NonlinearPeak, ContactError> {
-            let sys = self.system(&ev.candidate)?;
+            let sys = ContactSystem::new(&self.occupant, &Design::stiff(), &self.library)?;
             let st = solve_static(&sys)?;
             self.nonlinear_resonance(&sys, &st)
         };
-        match (run(), stiff) {
-            (Ok(p), Some((sf, sp))) if p.resonance_hz.is_finite() && p.peak_n_per_ms2.is_finite() => {
+        SweepOutcome::of(run())
+    }
+
+    /// The refined nonlinear sweep of one candidate (a unit of the
+    /// nonlinear stage; independent of every other unit).
+    pub fn sweep(&self, c: &Candidate) -> SweepOutcome {
+        let run = || -> Result<NonlinearPeak, ContactError> {
+            let sys = self.system(c)?;
+            let st = solve_static(&sys)?;
+            self.nonlinear_resonance(&sys, &st)
+        };
+        SweepOutcome::of(run())
+    }
+
+    /// Replaces the dynamic objectives of a linear evaluation with its
+    /// nonlinear sweep's (ratios against `stiff`, the stiff seat's nonlinear
+    /// resonance \[Hz\] and peak [N per m/s²]). On failure, records a note
+    /// and keeps the linear values.
+    pub fn apply_nonlinear(&self, ev: &mut Evaluation, sweep: &SweepOutcome, stiff: Option<(f64, f64)>) {
+        match (sweep, stiff) {
+            (SweepOutcome::Peak(p), Some((sf, sp))) => {
                 let seat_percent = ev.objectives.dynamics.as_ref().and_then(|d| d.seat_percent);
                 ev.objectives.dynamics = Some(DynamicObjectives {
                     dynamic_pmr: peak_to_mean(&p.amplitudes_n_per_ms2),
@@ -334,16 +344,16 @@ impl Evaluator {
                     peak_force_ratio: p.peak_n_per_ms2 / sp,
                     seat_percent,
                 });
-                ev.dynamic_amplitudes_n_per_ms2 = Some(p.amplitudes_n_per_ms2);
+                ev.dynamic_amplitudes_n_per_ms2 = Some(p.amplitudes_n_per_ms2.clone());
                 ev.fidelity = Fidelity::Nonlinear;
                 ev.score = ev.objectives.score(&self.weights);
                 if p.tissue_bottoming_out {
                     ev.notes.push("nonlinear: tissue bottoms out during a steady cycle".into());
                 }
             }
-            (Ok(_), None) => ev.notes.push("nonlinear: the stiff seat's sweep failed; linear values kept".into()),
-            (Ok(_), Some(_)) => ev.notes.push("nonlinear: sweep returned no finite resonance; linear values kept".into()),
-            (Err(e), _) => ev.notes.push(format!("nonlinear sweep failed ({e}); linear values kept")),
+            (SweepOutcome::Peak(_) | SweepOutcome::NotFinite, None) => ev.notes.push("nonlinear: the stiff seat's sweep failed; linear values kept".into()),
+            (SweepOutcome::NotFinite, Some(_)) => ev.notes.push("nonlinear: sweep returned no finite resonance; linear values kept".into()),
+            (SweepOutcome::Failed(e), _) => ev.notes.push(format!("nonlinear sweep failed ({e}); linear values kept")),
         }
     }
 
@@ -353,8 +363,43 @@ impl Evaluator {
     }
 }
 
+/// What one unit of the nonlinear stage gave; checkpointed, so that the
+/// units can run in any process (docs/scale-out.md, sweep shards).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepOutcome {
+    /// The refined peak, every value finite.
+    Peak(NonlinearPeak),
+    /// The sweep ran but gave a non-finite resonance, peak or amplitude.
+    NotFinite,
+    /// The sweep failed (the solver's message).
+    Failed(String),
+}
+
+impl SweepOutcome {
+    fn of(r: Result<NonlinearPeak, ContactError>) -> SweepOutcome {
+        match r {
+            Ok(p) if p.resonance_hz.is_finite() && p.peak_n_per_ms2.is_finite() && p.amplitudes_n_per_ms2.iter().all(|v| v.is_finite()) => {
+                SweepOutcome::Peak(p)
+            }
+            Ok(_) => SweepOutcome::NotFinite,
+            Err(e) => SweepOutcome::Failed(e.to_string()),
+        }
+    }
+
+    /// The stiff seat's (resonance \[Hz\], peak [N per m/s²]) from its
+    /// outcome, or why there is none.
+    pub fn as_stiff(&self) -> Result<(f64, f64), String> {
+        match self {
+            SweepOutcome::Peak(p) => Ok((p.resonance_hz, p.peak_n_per_ms2)),
+            SweepOutcome::NotFinite => Err("the stiff seat's sweep returned no finite resonance".into()),
+            SweepOutcome::Failed(e) => Err(e.clone()),
+        }
+    }
+}
+
 /// The refined nonlinear resonance of a design.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NonlinearPeak {
     /// Resonance \[Hz\].
     pub resonance_hz: f64,

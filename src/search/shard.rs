@@ -6,6 +6,13 @@
 //! A shard runs the exact stage on its families only and stops; the merge
 //! puts the family records together and runs the rest of the pipeline once.
 //!
+//! Optionally the nonlinear sweeps are sharded too (a second phase): a merge
+//! with [`SearchSetup::screen_only`] stops once the nonlinear targets are
+//! fixed; each sweep shard takes that screened state and sweeps the units
+//! `u` with `u mod N = I` (unit 0 is the stiff seat, `j + 1` the target
+//! `j`); the second merge puts the sweeps together and finishes. A sweep
+//! is a pure function of its design, so any split gives the same result.
+//!
 //! Why the merge equals the one-machine run: every family whose record can
 //! reach the results (its lower bound is within the final candidate
 //! threshold) is solved along a path that does not depend on the incumbents
@@ -77,10 +84,22 @@ pub enum MergeError {
         what: String,
     },
     /// A state that is not a shard's.
-    #[error("{label}: not a shard's state (it is a whole search, or it went past the exact stage)")]
+    #[error("{label}: not a shard's state (it is a whole search, or it went past the stage it shards)")]
     NotAShard {
         /// The folder.
         label: String,
+    },
+    /// Shards of the two phases mixed.
+    #[error("{label} is a {phase} shard but {first} is a {other} shard: merge the shards of one phase at a time")]
+    MixedPhases {
+        /// The odd shard.
+        label: String,
+        /// Its phase.
+        phase: Phase,
+        /// The first shard.
+        first: String,
+        /// The first shard's phase.
+        other: Phase,
     },
     /// Two folders hold the same shard.
     #[error("{label} and {other} both hold shard {shard}")]
@@ -101,39 +120,101 @@ pub enum MergeError {
         count: usize,
     },
     /// A shard has not finished.
-    #[error("{label}: shard {shard} has done {done} of its {owned} families; resume it (cushion search --resume {label}) before merging")]
+    #[error("{label}: shard {shard} has done {done} of its {owned} {units}; resume it (cushion search --resume {label}) before merging")]
     Unfinished {
         /// The folder.
         label: String,
         /// The shard.
         shard: Shard,
-        /// Families done.
+        /// Units done.
         done: usize,
-        /// Families it owns.
+        /// Units it owns.
         owned: usize,
+        /// What the units are: "families" or "sweeps".
+        units: &'static str,
     },
 }
 
-/// The shard a state belongs to, or an error naming `label`.
-fn shard_of(label: &str, s: &SearchState) -> Result<Shard, MergeError> {
+/// What a shard shards.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// The exact stage's families (`cushion search --shard`).
+    Families,
+    /// The nonlinear sweeps of a screened search (`cushion sweep`).
+    Sweeps,
+}
+
+impl Phase {
+    /// What its units are called.
+    pub fn units(&self) -> &'static str {
+        match self {
+            Phase::Families => "families",
+            Phase::Sweeps => "sweeps",
+        }
+    }
+
+    /// Units of shard `sh` in state `s`: (done, owned).
+    fn progress(&self, s: &SearchState, sh: Shard) -> (usize, usize) {
+        let done = |f: usize| match self {
+            Phase::Families => s.families[f].is_some(),
+            Phase::Sweeps => s.sweeps[f].is_some(),
+        };
+        let n = match self {
+            Phase::Families => s.families.len(),
+            Phase::Sweeps => s.sweeps.len(),
+        };
+        ((0..n).filter(|&f| sh.owns(f) && done(f)).count(), (0..n).filter(|&f| sh.owns(f)).count())
+    }
+}
+
+impl std::fmt::Display for Phase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Phase::Families => "family",
+            Phase::Sweeps => "sweep",
+        })
+    }
+}
+
+/// The shard a state belongs to and its phase, or an error naming `label`.
+pub fn shard_of(label: &str, s: &SearchState) -> Result<(Shard, Phase), MergeError> {
     match s.shard {
-        Some(sh) if s.stage == Stage::Exact => Ok(sh),
+        Some(sh) if s.stage == Stage::Exact => Ok((sh, Phase::Families)),
+        Some(sh) if s.stage == Stage::Nonlinear && s.screen.is_some() => Ok((sh, Phase::Sweeps)),
         _ => Err(MergeError::NotAShard { label: label.into() }),
     }
 }
 
-/// Puts finished shard states together into the state of the whole search,
-/// at the end of the exact stage's family phase. `setup` is the whole
+/// Whether `s` is a screened state (`cushion merge --screen`): the
+/// nonlinear targets fixed, no sweep done, not a shard.
+pub fn is_screened(s: &SearchState) -> bool {
+    s.stage == Stage::Nonlinear && s.shard.is_none() && s.nonlinear_targets.is_some() && s.sweeps.iter().all(|u| u.is_none())
+}
+
+/// The sweep shard `shard` of a screened state: the same state, owned by
+/// the shard, with the screened state's fingerprint.
+pub fn sweep_shard(screened: &SearchState, shard: Shard) -> SearchState {
+    let text = serde_json::to_string(screened).unwrap_or_default();
+    SearchState { shard: Some(shard), screen: Some(super::driver::fnv1a(text.as_bytes())), ..screened.clone() }
+}
+
+/// Puts finished shard states together into the state of the whole search:
+/// at the end of the exact stage's family phase (family shards), or with
+/// every sweep done (sweep shards of one screened state). `setup` is the whole
 /// search's (no shard); every shard must match its fingerprints, and
 /// every shard `0..N` must be present once and finished.
 pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Result<SearchState, MergeError> {
     let Some((first_label, first)) = shards.first() else {
         return Err(MergeError::Empty);
     };
-    let count = shard_of(first_label, first)?.count;
-    let mut holder: Vec<Option<&str>> = vec![None; count];
+    let (Shard { count, .. }, phase) = shard_of(first_label, first)?;
+    let mut holder: Vec<Option<&SearchState>> = vec![None; count];
+    let mut holder_label: Vec<Option<&str>> = vec![None; count];
     for (label, s) in shards {
-        let sh = shard_of(label, s)?;
+        let (sh, ph) = shard_of(label, s)?;
+        if ph != phase {
+            return Err(MergeError::MixedPhases { label: label.clone(), phase: ph, first: first_label.clone(), other: phase });
+        }
         let (a, b) = (&s.fingerprint, &first.fingerprint);
         let what = if s.version != first.version {
             Some("program version")
@@ -143,6 +224,8 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
             Some("material library")
         } else if a.occupant != b.occupant || s.families.len() != first.families.len() {
             Some("occupant")
+        } else if s.screen != first.screen {
+            Some("screened search")
         } else if sh.count != count {
             Some("shard count")
         } else {
@@ -151,14 +234,14 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
         if let Some(what) = what {
             return Err(MergeError::Mismatch { label: label.clone(), first: first_label.clone(), what: what.into() });
         }
-        if let Some(other) = holder[sh.index] {
+        if let Some(other) = holder_label[sh.index] {
             return Err(MergeError::Duplicate { label: label.clone(), other: other.into(), shard: sh });
         }
-        holder[sh.index] = Some(label);
-        let owned = (0..s.families.len()).filter(|&f| sh.owns(f)).count();
-        let done = (0..s.families.len()).filter(|&f| sh.owns(f) && s.families[f].is_some()).count();
+        holder[sh.index] = Some(s);
+        holder_label[sh.index] = Some(label);
+        let (done, owned) = phase.progress(s, sh);
         if done < owned {
-            return Err(MergeError::Unfinished { label: label.clone(), shard: sh, done, owned });
+            return Err(MergeError::Unfinished { label: label.clone(), shard: sh, done, owned, units: phase.units() });
         }
     }
     if let Err(SearchError::Fingerprint { what }) = setup.check_state(&SearchState { shard: None, ..first.clone() }) {
@@ -168,16 +251,20 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
     if !missing.is_empty() {
         return Err(MergeError::Missing { missing: missing.join(", "), count });
     }
-    let mut state = setup.initial_state();
-    for (_, s) in shards {
-        let sh = s.shard.expect("checked");
-        for (f, rec) in s.families.iter().enumerate() {
-            if sh.owns(f) {
-                state.families[f] = rec.clone();
+    let owner = |u: usize| holder[u % count].expect("checked");
+    Ok(match phase {
+        Phase::Families => {
+            let mut state = setup.initial_state();
+            for (f, rec) in state.families.iter_mut().enumerate() {
+                *rec = owner(f).families[f].clone();
             }
+            state
         }
-    }
-    Ok(state)
+        Phase::Sweeps => {
+            let sweeps = (0..first.sweeps.len()).map(|u| owner(u).sweeps[u].clone()).collect();
+            SearchState { shard: None, screen: None, sweeps, ..first.clone() }
+        }
+    })
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 
 use super::bottleneck::{FamilyOutcome, FamilyProblem};
 use super::driver::{Certificate, FamilyRecord, ParetoEntry, RankedDesign, Runner, SearchError, SearchResult, SearchSetup, SearchState, SearchSummary, SmoothRecord};
-use super::evaluate::{Evaluation, Origin};
+use super::evaluate::{Evaluation, Origin, SweepOutcome};
 use super::objectives::Fidelity;
 use super::pareto::pareto_front;
 use super::rank::evaluation_order;
@@ -20,8 +20,12 @@ pub enum StageStatus {
     Done,
     /// The observer stopped it; the state holds the finished batches.
     Interrupted,
-    /// A shard's part of the exact stage is complete (the rest is the merge's).
+    /// A shard's part (of the exact stage, or of the sweeps) is complete
+    /// (the rest is the merge's).
     ShardDone,
+    /// The screening stages are complete and the sweeps are left to sweep
+    /// shards ([`SearchSetup::screen_only`]).
+    ScreenDone,
 }
 
 /// Families solved per batch of the exact stage (fixed, so that pruning
@@ -372,39 +376,56 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
 }
 
 /// Stage 5: the nonlinear sweep of the top-K by linear score.
+///
+/// Its units are the stiff seat's sweep (unit 0, the ratios' denominators)
+/// and one sweep per target (unit `j + 1`); each is independent of the
+/// others, so the batches run in parallel, their size changes no result,
+/// and a sweep shard ([`SearchSetup::shard`] on a screened state) runs only
+/// the units it owns (`u mod N = I`). The evaluations are assembled from
+/// the units once all are done.
 pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     if state.nonlinear_targets.is_none() {
-        state.nonlinear_targets = Some(ranked(&state.linear).iter().take(setup.spec.top_k).map(|e| e.candidate.clone()).collect());
+        let targets: Vec<Candidate> = ranked(&state.linear).iter().take(setup.spec.top_k).map(|e| e.candidate.clone()).collect();
+        state.sweeps = vec![None; targets.len() + 1];
+        state.nonlinear_targets = Some(targets);
+    }
+    if setup.screen_only {
+        return Ok(StageStatus::ScreenDone);
     }
     let targets = state.nonlinear_targets.clone().unwrap_or_default();
-    let total = targets.len() as u64 + 1;
+    let units: Vec<usize> = (0..state.sweeps.len()).filter(|&u| setup.shard.is_none_or(|s| s.owns(u))).collect();
+    let total = units.len() as u64;
     r.obs.stage_started(super::driver::Stage::Nonlinear, total);
-    if state.nonlinear_stiff.is_none() {
-        state.nonlinear_stiff = Some(setup.evaluator.stiff_nonlinear().map_err(|e| e.to_string()));
-        if r.after_batch(state, 1, total) {
+    let todo: Vec<usize> = units.iter().copied().filter(|&u| state.sweeps[u].is_none()).collect();
+    let mut done = total - todo.len() as u64;
+    for batch in todo.chunks(EVAL_BATCH) {
+        let out: Vec<SweepOutcome> =
+            batch.par_iter().map(|&u| if u == 0 { setup.evaluator.sweep_stiff() } else { setup.evaluator.sweep(&targets[u - 1]) }).collect();
+        for (&u, o) in batch.iter().zip(out) {
+            state.sweeps[u] = Some(o);
+        }
+        done += batch.len() as u64;
+        if r.after_batch(state, done, total) {
             return Ok(StageStatus::Interrupted);
         }
     }
-    let stiff = state.nonlinear_stiff.clone().and_then(|r| r.ok());
-    // Each sweep is independent of the others: batches run in parallel and
-    // their size does not change any result.
-    while state.nonlinear.len() < targets.len() {
-        let s = state.nonlinear.len();
-        let e = (s + EVAL_BATCH).min(targets.len());
-        let evs: Vec<Evaluation> = targets[s..e]
-            .par_iter()
-            .map(|c| {
-                let mut ev = state.linear.iter().find(|e| &e.candidate == c).cloned().expect("target is in the linear list");
-                setup.evaluator.add_nonlinear(&mut ev, stiff);
-                ev
-            })
-            .collect();
-        state.nonlinear.extend(evs);
-        if r.after_batch(state, state.nonlinear.len() as u64 + 1, total) {
-            return Ok(StageStatus::Interrupted);
-        }
+    if setup.shard.is_some() {
+        return Ok(StageStatus::ShardDone);
     }
+    let unit = |u: usize| state.sweeps[u].as_ref().expect("every unit is swept");
+    let stiff = unit(0).as_stiff();
+    let nonlinear: Vec<Evaluation> = targets
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let mut ev = state.linear.iter().find(|e| &e.candidate == c).cloned().expect("target is in the linear list");
+            setup.evaluator.apply_nonlinear(&mut ev, unit(j + 1), stiff.clone().ok());
+            ev
+        })
+        .collect();
+    state.nonlinear_stiff = Some(stiff);
+    state.nonlinear = nonlinear;
     let failed = state.nonlinear.iter().filter(|e| e.fidelity != Fidelity::Nonlinear).count();
     if failed > 0 {
         let why = state.nonlinear.iter().flat_map(|e| e.notes.iter()).find(|t| t.starts_with("nonlinear")).cloned().unwrap_or_default();

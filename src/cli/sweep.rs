@@ -1,0 +1,65 @@
+//! `cushion sweep SCREENED --shard I/N --out DIR [--threads N] [--quiet]`:
+//! the nonlinear sweeps of shard `I` of `N` of a screened search (the second
+//! phase of a sharded search, docs/scale-out.md).
+//!
+//! `SCREENED` is the out directory of `cushion merge SHARDS --screen`: its
+//! checkpoint holds the whole search up to the fixed nonlinear targets. The
+//! shard sweeps the units `u` with `u mod N = I` (unit 0 is the stiff seat,
+//! `j + 1` the target `j`) and leaves its checkpoint and `shard.json` in
+//! `DIR` for `cushion merge DIR_0 … DIR_{N-1} --out RESULT`, which writes
+//! the one-machine result. `cushion search --resume DIR` resumes the shard.
+
+use crate::cli::search::{execute, Job};
+use crate::search::checkpoint::{self, CHECKPOINT_FILE};
+use crate::search::shard::{is_screened, sweep_shard, Shard};
+use anyhow::Context;
+use std::path::PathBuf;
+
+/// Arguments of `cushion sweep`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The screened search's folder (`cushion merge … --screen --out SCREENED`).
+    #[arg(value_name = "SCREENED")]
+    pub screened: PathBuf,
+    /// Sweep only shard I of N (0-based) of the nonlinear units.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    pub shard: Shard,
+    /// Output directory of the sweep shard (a folder, so not -).
+    #[arg(long)]
+    pub out: crate::cli::output::OutputTarget,
+    /// Worker threads (default: all cores). The result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs `cushion sweep`.
+pub fn run(a: Args) -> anyhow::Result<()> {
+    if a.threads == Some(0) {
+        anyhow::bail!("--threads: must be at least 1");
+    }
+    let out = a.out.dir("--out")?.to_path_buf();
+    let path = a.screened.join(CHECKPOINT_FILE);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read the screened search's checkpoint", path.display()))?;
+    let state = checkpoint::from_json(&text, &path.display().to_string())?;
+    if !is_screened(&state) {
+        anyhow::bail!(
+            "{}: not a screened search (stage {}{}); make one with cushion merge SHARD_DIRS… --screen --out {}",
+            path.display(),
+            state.stage.as_str(),
+            if state.shard.is_some() { ", a shard" } else { "" },
+            a.screened.display()
+        );
+    }
+    let lib = crate::cli::common::library(state.spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
+    let spec = crate::io::search_spec_file::validate_spec(state.spec.clone(), &format!("{} (spec)", path.display()), &lib)?;
+    let shard = a.shard;
+    let job = Job { out, threads: a.threads, quiet: a.quiet, resuming: false, screen_only: false };
+    execute(&job, &spec, |setup| {
+        let st = sweep_shard(&state, shard);
+        setup.check_state(&st).with_context(|| format!("{}: the inputs at the spec's paths have changed since the search was screened", path.display()))?;
+        Ok(st)
+    }, Some(shard))
+}
