@@ -210,3 +210,92 @@ fn shards_merge_into_the_one_machine_result_and_bad_merges_exit_1() {
         .stderr(predicate::str::contains(format!("{}: made with another spec than {}", odd.display(), shard(0).display())));
     cushion().args(["search", small_spec(), "--shard", "3/3"]).assert().code(predicate::ne(0)).stderr(predicate::str::contains("0-based"));
 }
+
+#[test]
+fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name);
+    cushion().args(["search", small_spec(), "--quiet", "--out"]).arg(p("whole")).assert().success();
+    for i in 0..2 {
+        cushion().args(["search", small_spec(), "--quiet", "--shard", &format!("{i}/2"), "--out"]).arg(p(&format!("shard-{i}"))).assert().success();
+    }
+    cushion()
+        .args(["merge", "--quiet", "--screen", "--out"])
+        .arg(p("screen"))
+        .arg(p("shard-1"))
+        .arg(p("shard-0"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("nonlinear sweeps left"));
+    assert!(p("screen/screen.json").exists() && !p("screen/ranking.json").exists());
+    let screen: serde_json::Value = serde_json::from_slice(&std::fs::read(p("screen/screen.json")).unwrap()).unwrap();
+    let units = screen["sweep_units"].as_u64().unwrap() as usize;
+    assert!(units >= 2, "the stiff seat and the targets");
+    // A family shard is not a screened search.
+    cushion()
+        .args(["sweep", "--quiet", "--shard", "0/2", "--out"])
+        .arg(p("bad"))
+        .arg(p("shard-0"))
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("not a screened search"));
+    for i in 0..2 {
+        cushion()
+            .args(["sweep", "--quiet", "--shard", &format!("{i}/2"), "--out"])
+            .arg(p(&format!("sweep-{i}")))
+            .arg(p("screen"))
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(format!("sweep shard {i}/2")));
+    }
+    cushion()
+        .args(["merge", "--quiet", "--screen", "--out"])
+        .arg(p("bad"))
+        .arg(p("sweep-0"))
+        .arg(p("sweep-1"))
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("already screened"));
+    cushion().args(["merge", "--quiet", "--out"]).arg(p("merged")).arg(p("sweep-0")).arg(p("sweep-1")).assert().success();
+    // Finishing the screened search on one machine gives the same result too.
+    cushion().args(["search", "--quiet", "--resume"]).arg(p("screen")).assert().success();
+    for f in ["ranking.json", "ranking.csv", "pareto.json", "designs/rank-01.toml", "designs/rank-01.dxf", "plots/pareto.svg"] {
+        let want = std::fs::read(p("whole").join(f)).unwrap();
+        assert_eq!(want, std::fs::read(p("merged").join(f)).unwrap(), "{f} differs after the sweep merge");
+        assert_eq!(want, std::fs::read(p("screen").join(f)).unwrap(), "{f} differs after resuming the screened search");
+    }
+    assert!(!p("screen/screen.json").exists(), "a finished folder keeps no screen manifest");
+}
+
+#[test]
+fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let bin = assert_cmd::cargo::cargo_bin("cushion");
+    let mut child = std::process::Command::new(&bin)
+        .args(["search", "--quiet", "--threads", "1", "--out"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The first checkpoint is written as the run starts.
+    let t0 = std::time::Instant::now();
+    while !out.join("checkpoint.json").exists() {
+        assert!(t0.elapsed().as_secs() < 60, "no checkpoint after 60 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let ok = std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    assert!(ok.success());
+    let got = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&got.stderr);
+    assert_eq!(got.status.code(), Some(1), "a terminated search exits 1: {stderr}");
+    assert!(stderr.contains("interrupted") && stderr.contains("--resume"), "{stderr}");
+    assert!(!out.join("ranking.json").exists());
+    cushion().args(["search", "--quiet", "--resume"]).arg(&out).assert().success();
+    let straight = dir.path().join("straight");
+    cushion().args(["search", "--quiet", "--out"]).arg(&straight).assert().success();
+    for f in ["ranking.json", "ranking.csv", "pareto.json"] {
+        assert_eq!(std::fs::read(out.join(f)).unwrap(), std::fs::read(straight.join(f)).unwrap(), "{f} differs after SIGTERM and resume");
+    }
+}

@@ -139,3 +139,92 @@ fn a_shard_resumes_on_its_own() {
     let other = setup(spec, Some(Shard { index: 0, count: 2 }));
     assert!(other.check_state(&st).unwrap_err().to_string().contains("another shard"));
 }
+
+/// The screened state of a search (the first merge of a two-phase job),
+/// from `n` family shards, through JSON.
+fn screened(spec: &SearchSpec, whole: &SearchSetup, n: usize) -> SearchState {
+    let shards: Vec<(String, SearchState)> = (0..n).map(|i| (format!("shard-{i}"), run_shard(spec, i, n))).collect();
+    let mut st = merge_states(whole, &shards).unwrap();
+    let mut screen = whole.clone();
+    screen.screen_only = true;
+    assert_eq!(run_search(&screen, &mut st, &mut NoObserver).unwrap(), RunOutcome::Screened);
+    assert!(cushion::search::shard::is_screened(&st));
+    serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
+}
+
+/// Sweep shard `i` of `n` of a screened state, run to its end, through JSON.
+fn run_sweep(spec: &SearchSpec, screened: &SearchState, i: usize, n: usize) -> SearchState {
+    let shard = Shard { index: i, count: n };
+    let s = setup(spec.clone(), Some(shard));
+    let mut st = cushion::search::shard::sweep_shard(screened, shard);
+    assert_eq!(run_search(&s, &mut st, &mut NoObserver).unwrap(), RunOutcome::ShardFinished);
+    serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
+}
+
+#[test]
+fn two_phase_merge_equals_the_one_machine_run() {
+    let spec = spec();
+    let whole = setup(spec.clone(), None);
+    let (straight, straight_state) = finish(&whole, whole.initial_state());
+    for families in [2, 3] {
+        let sc = screened(&spec, &whole, families);
+        let units = sc.sweeps.len();
+        assert!(units >= 3, "the stiff seat and at least two targets");
+        // Finished on one machine, the screened state gives the result too.
+        assert_eq!(json(&finish(&whole, sc.clone()).0), json(&straight), "screened from {families} shards, finished at once");
+        for n in [1, 2, 3, units, units + 2] {
+            let shards: Vec<(String, SearchState)> = (0..n).map(|i| (format!("sweep-{i}"), run_sweep(&spec, &sc, i, n))).collect();
+            // Each sweep shard did its own units and no other.
+            for (i, (_, s)) in shards.iter().enumerate() {
+                for u in 0..units {
+                    assert_eq!(s.sweeps[u].is_some(), u % n == i, "sweep shard {i}/{n}, unit {u}");
+                }
+            }
+            let merged = merge_states(&whole, &shards).unwrap();
+            let (r, st) = finish(&whole, merged);
+            assert_eq!(json(&r), json(&straight), "{families} family shards, {n} sweep shards");
+            // Beyond the family records (which shards prune differently), the final state is the one-machine state.
+            let rest = |s: &SearchState| SearchState { families: vec![], ..s.clone() };
+            assert!(rest(&st) == rest(&straight_state), "{families} family shards, {n} sweep shards: the final state differs");
+        }
+    }
+}
+
+#[test]
+fn bad_sweep_merges_are_refused_naming_the_shard() {
+    let spec = spec();
+    let whole = setup(spec.clone(), None);
+    let sc = screened(&spec, &whole, 2);
+    let a = run_sweep(&spec, &sc, 0, 2);
+    let b = run_sweep(&spec, &sc, 1, 2);
+    let named = |v: Vec<(&str, &SearchState)>| v.into_iter().map(|(l, s)| (l.to_string(), s.clone())).collect::<Vec<_>>();
+    assert!(merge_states(&whole, &named(vec![("w0", &a), ("w1", &b)])).is_ok());
+
+    let e = merge_states(&whole, &named(vec![("w0", &a)])).unwrap_err();
+    assert_eq!(e, MergeError::Missing { missing: "1".into(), count: 2 });
+
+    let family = run_shard(&spec, 1, 2);
+    let e = merge_states(&whole, &named(vec![("w0", &a), ("f1", &family)])).unwrap_err();
+    assert!(e.to_string().contains("f1 is a family shard but w0 is a sweep shard"), "{e}");
+
+    let mut other = b.clone();
+    other.screen = Some("0000000000000000".into());
+    let e = merge_states(&whole, &named(vec![("w0", &a), ("other", &other)])).unwrap_err();
+    assert!(e.to_string().contains("other: made with another screened search than w0"), "{e}");
+
+    let mut half = b.clone();
+    let u = (0..half.sweeps.len()).find(|&u| u % 2 == 1).unwrap();
+    half.sweeps[u] = None;
+    let e = merge_states(&whole, &named(vec![("w0", &a), ("half", &half)])).unwrap_err();
+    assert!(e.to_string().contains("half: shard 1/2 has done"), "{e}");
+    assert!(e.to_string().contains("sweeps; resume it"), "{e}");
+
+    // The screened state itself is not a shard.
+    let e = merge_states(&whole, &named(vec![("screened", &sc)])).unwrap_err();
+    assert!(e.to_string().contains("screened: not a shard's state"), "{e}");
+
+    // A sweep shard resumes: a unit taken back is swept again, to the same outcome.
+    let s1 = setup(spec.clone(), Some(Shard { index: 1, count: 2 }));
+    assert_eq!(run_search(&s1, &mut half, &mut NoObserver).unwrap(), RunOutcome::ShardFinished);
+    assert!(half == b, "the resumed sweep shard differs from the one run straight");
+}
