@@ -246,7 +246,7 @@ fn resume_after_interrupts_gives_the_uninterrupted_result() {
     let result = loop {
         match run_search(&s, &mut state, &mut obs).unwrap() {
             RunOutcome::Finished(r) => break *r,
-            RunOutcome::ShardFinished => panic!("not a shard"),
+            RunOutcome::ShardFinished | RunOutcome::Screened => panic!("not a shard, not screened"),
             RunOutcome::Interrupted => {
                 // Resume from the checkpoint as a new process would: through JSON, with a fresh setup.
                 let text = obs.saved.clone().expect("checkpoint written on stop");

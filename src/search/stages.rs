@@ -39,10 +39,10 @@ const FAMILY_TOL_PMR: f64 = 1e-3;
 /// Tolerance to which the families that could hold the optimum are then
 /// narrowed, in PMR: the certificate's gap is at most this.
 const PROOF_TOL_PMR: f64 = 1e-7;
-/// Rigorous bisection steps of the ordering bound, on PMR in
-/// [`ORDER_BRACKET`] (resolution 1/32).
+/// Rigorous bisection steps of a family's ordering bracket, on PMR in
+/// [`ORDER_BRACKET`] (resolution 1/32), before it is solved.
 const ORDER_STEPS: usize = 5;
-/// Bracket of the ordering bisection: families beyond 2 are ordered last.
+/// Bracket of the ordering bisection: families beyond 2 come last.
 const ORDER_BRACKET: (f64, f64) = (1.0, 2.0);
 
 /// The chains of family `f` (built by [`SearchSetup::build_chains`] before use).
@@ -55,37 +55,6 @@ fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
     let chains = chains(setup, f);
     let sp = &setup.spec.space;
     FamilyProblem::new(chains, fam, RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers()))
-}
-
-/// Orders families by a cheap rigorous lower bound of their PMR (a few
-/// bisection steps of the relaxed test), so that good incumbents come early
-/// and later families are pruned without an exact solve. Ties keep the
-/// canonical order.
-///
-/// Returns the families in order with their bound (PMR): the exact stage
-/// prunes a family whose bound already exceeds its threshold without
-/// testing it again.
-pub fn order_families(setup: &SearchSetup, todo: &[usize]) -> Vec<(usize, f64)> {
-    let bounds: Vec<(f64, usize)> = todo
-        .par_iter()
-        .map(|&f| {
-            let p = problem(setup, f);
-            let c = chains(setup, f);
-            let (mut lo, mut hi) = ORDER_BRACKET;
-            for _ in 0..ORDER_STEPS {
-                let mid = 0.5 * (lo + hi);
-                if p.may_be_feasible(c.force_of(mid)) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            (lo, f)
-        })
-        .collect();
-    let mut b = bounds;
-    b.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    b.into_iter().map(|x| (x.1, x.0)).collect()
 }
 
 /// The pruning threshold (PMR) from the finished families: the best PMR
@@ -106,17 +75,6 @@ fn threshold_of(k: usize, tolerance_pmr: f64, records: &[Option<FamilyRecord>]) 
         t = t.min(p[k - 1]);
     }
     t
-}
-
-/// The pruning threshold of a batch. A shard of `N` holds about `1/N` of
-/// the families, so its `K`-th best optimum would be the space's `K·N`-th:
-/// it prunes with its `⌈K/N⌉`-th best instead. That may prune a family the
-/// whole search needs; the merge finds and solves every such family
-/// ([`repair`]), so the merged result is the one-machine result.
-fn batch_threshold(setup: &SearchSetup, records: &[Option<FamilyRecord>]) -> f64 {
-    let fi = &setup.spec.fidelity;
-    let k = setup.shard.map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
-    threshold_of(k, fi.candidate_tolerance_pmr, records)
 }
 
 /// Solves (canonically) every family pruned with a bound within the
@@ -160,31 +118,145 @@ fn solve_family(setup: &SearchSetup, f: usize, t: f64) -> FamilyRecord {
     }
 }
 
+/// The optima (PMR) of the solved families, sorted, kept as records are
+/// added, so that a batch's threshold costs `O(log n)` rather than a pass
+/// over every family.
+struct Optima {
+    sorted: Vec<f64>,
+}
+
+impl Optima {
+    fn of(records: &[Option<FamilyRecord>]) -> Optima {
+        let mut o = Optima { sorted: Vec::new() };
+        for r in records.iter().flatten() {
+            o.add(r);
+        }
+        o
+    }
+
+    fn add(&mut self, r: &FamilyRecord) {
+        if let Some(d) = r.designs.first() {
+            let i = self.sorted.partition_point(|&x| x.total_cmp(&d.0).is_le());
+            self.sorted.insert(i, d.0);
+        }
+    }
+
+    /// [`threshold_of`] over these optima.
+    fn threshold(&self, k: usize, tolerance_pmr: f64) -> f64 {
+        match self.sorted.first() {
+            None => f64::INFINITY,
+            Some(&best) if self.sorted.len() >= k => (best + tolerance_pmr).min(self.sorted[k - 1]),
+            Some(&best) => best + tolerance_pmr,
+        }
+    }
+}
+
+/// Relaxed tests per batch of the exact stage's ordering (fixed, like
+/// [`EXACT_BATCH`], so that nothing depends on the thread count).
+const TEST_BATCH: usize = 1024;
+
+/// A family not yet settled by the exact stage: its ordering bracket
+/// `[lo, hi]` (PMR; the family's optimum is above `lo`) after `steps`
+/// rigorous bisection steps of the relaxed test.
+#[derive(Debug, Clone, Copy)]
+struct Open {
+    hi: f64,
+    steps: usize,
+}
+
 /// Stage 1: the exact static stage.
+///
+/// Best first: the unsettled families wait in a queue ordered by their
+/// proven lower bound `lo` (ties: canonical order). Each batch takes the
+/// families of least `lo` within the current threshold `t`: a family with
+/// fewer than [`ORDER_STEPS`] steps gets one more bisection step of the
+/// relaxed test on its bracket (from [`ORDER_BRACKET`]); one with all its
+/// steps is solved ([`solve_family`], at most [`EXACT_BATCH`] per batch).
+/// After each batch, every queued family with `lo > t` is pruned with bound
+/// `lo` (the threshold only falls, so it stays pruned); the stage ends when
+/// the queue is empty. A family far above the threshold thus costs one or
+/// two tests instead of the whole ordering bisection.
 pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     let total = setup.order.len() as u64;
     r.obs.stage_started(super::driver::Stage::Exact, total);
     let todo: Vec<usize> = setup.order.iter().copied().filter(|&f| state.families[f].is_none()).collect();
-    // Ordered here, not in the setup, so that a merge (nothing left to do)
-    // does not pay for it; a resume orders the rest the same way.
     setup.build_chains(&todo)?;
-    let todo = if todo.is_empty() { vec![] } else { order_families(setup, &todo) };
+    // A shard of `N` holds about `1/N` of the families, so its `K`-th best
+    // optimum would be the space's `K·N`-th: it prunes with its `⌈K/N⌉`-th
+    // best instead. That may prune a family the whole search needs; the
+    // merge finds and solves every such family ([`repair`]), so the merged
+    // result is the one-machine result.
+    let fi = &setup.spec.fidelity;
+    let k = setup.shard.map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
+    let mut optima = Optima::of(&state.families);
+    let mut open: Vec<Option<Open>> = vec![None; setup.families.len()];
+    let mut queue: std::collections::BTreeSet<(u64, usize)> = std::collections::BTreeSet::new();
+    for &f in &todo {
+        open[f] = Some(Open { hi: ORDER_BRACKET.1, steps: 0 });
+        // Bounds are positive, so their bits order like the values.
+        queue.insert((ORDER_BRACKET.0.to_bits(), f));
+    }
     let mut done = total - todo.len() as u64;
-    for batch in todo.chunks(EXACT_BATCH) {
-        let t = batch_threshold(setup, &state.families);
-        let out: Vec<FamilyRecord> = batch
+    loop {
+        let t = optima.threshold(k, fi.candidate_tolerance_pmr);
+        // Settle what the threshold prunes.
+        while let Some(&(lo, f)) = queue.last() {
+            if f64::from_bits(lo) <= t {
+                break;
+            }
+            queue.pop_last();
+            open[f] = None;
+            state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(f64::from_bits(lo)), designs: vec![] });
+            done += 1;
+        }
+        let mut batch: Vec<(usize, f64, Open)> = Vec::new();
+        let mut solves = 0;
+        while let Some(&(lo, f)) = queue.first() {
+            let o = open[f].expect("a queued family is open");
+            let solve = o.steps >= ORDER_STEPS;
+            if batch.len() == TEST_BATCH || (solve && solves == EXACT_BATCH) {
+                break;
+            }
+            queue.pop_first();
+            solves += solve as usize;
+            batch.push((f, f64::from_bits(lo), o));
+        }
+        if batch.is_empty() {
+            break;
+        }
+        enum Step {
+            Test(f64, Open),
+            Solved(FamilyRecord),
+        }
+        let out: Vec<Step> = batch
             .par_iter()
-            .map(|&(f, bound)| {
-                if bound > t {
-                    return FamilyRecord { lower_bound_pmr: Some(bound), designs: vec![] };
+            .map(|&(f, lo, o)| {
+                if o.steps >= ORDER_STEPS {
+                    return Step::Solved(solve_family(setup, f, t));
                 }
-                solve_family(setup, f, t)
+                let mid = 0.5 * (lo + o.hi);
+                let c = chains(setup, f);
+                if problem(setup, f).may_be_feasible(c.force_of(mid)) {
+                    Step::Test(lo, Open { hi: mid, steps: o.steps + 1 })
+                } else {
+                    Step::Test(mid, Open { hi: o.hi, steps: o.steps + 1 })
+                }
             })
             .collect();
-        for (&(f, _), rec) in batch.iter().zip(out) {
-            state.families[f] = Some(rec);
-            done += 1;
+        for (&(f, _, _), step) in batch.iter().zip(out) {
+            match step {
+                Step::Test(lo, o) => {
+                    open[f] = Some(o);
+                    queue.insert((lo.to_bits(), f));
+                }
+                Step::Solved(rec) => {
+                    open[f] = None;
+                    optima.add(&rec);
+                    state.families[f] = Some(rec);
+                    done += 1;
+                }
+            }
         }
         if r.after_batch(state, done, total) {
             return Ok(StageStatus::Interrupted);
