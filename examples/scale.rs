@@ -14,9 +14,11 @@
 //! `--one N`), so that the peak memory (`VmHWM`) is that size's alone.
 //!
 //! `--shards N --size M` instead times the sharded search on the M-material
-//! library: the one-machine run, then shards `0/N … N-1/N` one after
-//! another (each with its own setup, as on separate machines), then the
-//! merge, and checks that the merged ranking equals the one-machine one.
+//! library through the command line (`target/release/cushion`, or
+//! `CUSHION_BIN`), each step a separate process run one after another: the
+//! one-machine run, the family shards `0/N … N-1/N`, the screen merge, the
+//! sweep shards, the final merge (and a one-phase merge for comparison), and
+//! checks that the merged results equal the one-machine one.
 
 use cushion::io::defaults::reference_designs;
 use cushion::materials::variants::with_stiffer_variants;
@@ -82,52 +84,71 @@ fn one(n: usize) {
     );
 }
 
-fn finished(setup: &SearchSetup, mut state: cushion::search::SearchState) -> cushion::search::SearchResult {
-    match run_search(setup, &mut state, &mut cushion::search::NoObserver).expect("search") {
-        RunOutcome::Finished(r) => *r,
-        _ => panic!("not finished"),
-    }
+/// Runs `bin` with `args`, returns its wall time \[s\]; panics with its
+/// stderr if it fails.
+fn timed(bin: &std::path::Path, args: &[String]) -> f64 {
+    let t = Instant::now();
+    let out = std::process::Command::new(bin).args(args).output().expect("run cushion");
+    assert!(out.status.success(), "cushion {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
+    t.elapsed().as_secs_f64()
 }
 
+/// The sharded search on the `m`-material library through the command
+/// line, every step a separate `cushion` process run one after another:
+/// the one-machine run, the `n` family shards, the screen merge, the `n`
+/// sweep shards and the final merge; then the one-phase merge of the same
+/// family shards. Checks that both merged results equal the one-machine one.
 fn sharded(m: usize, n: usize) {
-    use cushion::search::shard::{merge_states, Shard};
+    let bin = std::env::var_os("CUSHION_BIN").map_or_else(|| std::path::PathBuf::from("target/release/cushion"), std::path::PathBuf::from);
+    // SCALE_KEEP=DIR keeps the folders there (to look at or profile them).
+    let kept = std::env::var_os("SCALE_KEEP").map(std::path::PathBuf::from);
+    let temp = tempfile::tempdir().expect("temporary folder");
+    let root = kept.unwrap_or_else(|| temp.path().to_path_buf());
+    let w = |name: &str| root.join(name).display().to_string();
+    std::fs::create_dir(w("lib")).expect("library folder");
     let lib = with_stiffer_variants(&cushion::io::defaults::embedded_library(), m);
-    let occ = cushion::io::defaults::reference_occupant();
-    let build = |shard: Option<Shard>| SearchSetup::for_shard(validate_spec(default_spec(), "designs/search-default.toml", &lib).expect("the default spec is valid"), lib.clone(), occ.clone(), reference_designs(), shard).expect("setup");
-    let t0 = Instant::now();
-    let whole = build(None);
-    let straight = finished(&whole, whole.initial_state());
-    let t_whole = t0.elapsed().as_secs_f64();
-    println!("| shard | wall time [s] | share of the one-machine time |");
-    println!("|---|---|---|");
-    println!("| one machine ({} families) | {t_whole:.2} | 100 % |", whole.families.len());
-    let mut states = Vec::new();
-    let mut slowest = 0.0f64;
-    for i in 0..n {
-        let t = Instant::now();
-        let s = build(Some(Shard { index: i, count: n }));
-        let mut st = s.initial_state();
-        assert_eq!(run_search(&s, &mut st, &mut cushion::search::NoObserver).expect("shard"), RunOutcome::ShardFinished);
-        let dt = t.elapsed().as_secs_f64();
-        slowest = slowest.max(dt);
-        println!("| {i}/{n} ({} families) | {dt:.2} | {:.1} % |", s.order.len(), 100.0 * dt / t_whole);
-        states.push((format!("shard-{i}"), st));
+    for mat in lib.materials() {
+        let text = cushion::io::material_writer::material_toml(mat, &["scaling variant library (examples/scale.rs)".into()]);
+        std::fs::write(root.join("lib").join(format!("{}.toml", mat.name)), text).expect("write material");
     }
-    let t = Instant::now();
-    let setup = build(None);
-    let t_setup = t.elapsed().as_secs_f64();
-    let mut merged = merge_states(&setup, &states).expect("merge");
-    let t_merge = t.elapsed().as_secs_f64() - t_setup;
-    let mut clock = Clock { stage: None, times: vec![] };
-    let RunOutcome::Finished(r) = run_search(&setup, &mut merged, &mut clock).expect("merge run") else { panic!("not finished") };
-    clock.lap();
-    let r = *r;
-    let dt = t.elapsed().as_secs_f64();
-    eprintln!("merge: setup {t_setup:.2} s, records {t_merge:.2} s, stages {:?}", clock.times);
-    println!("| merge | {dt:.2} | {:.1} % |", 100.0 * dt / t_whole);
+    let search = |extra: &[&str], out: &str| -> Vec<String> {
+        let mut a: Vec<String> = ["search", "--quiet", "--materials", &w("lib"), "--out", out].iter().map(|s| s.to_string()).collect();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let t_whole = timed(&bin, &search(&[], &w("one")));
+    let row = |what: String, t: f64| println!("| {what} | {t:.2} | {:.1} % |", 100.0 * t / t_whole);
+    println!("| process | wall time [s] | share of the one-machine time |");
+    println!("|---|---|---|");
+    row("one machine".into(), t_whole);
+    let shards: Vec<String> = (0..n).map(|i| w(&format!("shard-{i}"))).collect();
+    for (i, d) in shards.iter().enumerate() {
+        row(format!("family shard {i}/{n}"), timed(&bin, &search(&["--shard", &format!("{i}/{n}")], d)));
+    }
+    let mut merge: Vec<String> = ["merge", "--quiet", "--screen", "--out", &w("screen")].iter().map(|s| s.to_string()).collect();
+    merge.extend(shards.iter().cloned());
+    let t_screen = timed(&bin, &merge);
+    row("screen merge (`merge --screen`)".into(), t_screen);
+    let sweeps: Vec<String> = (0..n).map(|i| w(&format!("sweep-{i}"))).collect();
+    for (i, d) in sweeps.iter().enumerate() {
+        let a: Vec<String> = ["sweep", "--quiet", &w("screen"), "--shard", &format!("{i}/{n}"), "--out", d].iter().map(|s| s.to_string()).collect();
+        row(format!("sweep shard {i}/{n}"), timed(&bin, &a));
+    }
+    let mut merge2: Vec<String> = ["merge", "--quiet", "--out", &w("result")].iter().map(|s| s.to_string()).collect();
+    merge2.extend(sweeps.iter().cloned());
+    let t_final = timed(&bin, &merge2);
+    row("final merge".into(), t_final);
+    row("both merges".into(), t_screen + t_final);
+    let mut merge1: Vec<String> = ["merge", "--quiet", "--out", &w("one-phase")].iter().map(|s| s.to_string()).collect();
+    merge1.extend(shards.iter().cloned());
+    row("one-phase merge (for comparison)".into(), timed(&bin, &merge1));
     println!();
-    println!("slowest shard {:.1} % of the one-machine time (1/N = {:.1} %); merged ranking equals the one-machine ranking: {}",
-        100.0 * slowest / t_whole, 100.0 / n as f64, serde_json::to_string(&r).unwrap() == serde_json::to_string(&straight).unwrap());
+    for dir in ["result", "one-phase"] {
+        let same = ["ranking.json", "ranking.csv", "pareto.json"]
+            .iter()
+            .all(|f| std::fs::read(root.join("one").join(f)).ok() == std::fs::read(root.join(dir).join(f)).ok());
+        println!("{dir}: ranking.json, ranking.csv and pareto.json equal to the one-machine run's: {}", if same { "yes" } else { "NO" });
+    }
 }
 
 fn main() {

@@ -28,14 +28,43 @@ pub fn to_json(state: &SearchState) -> String {
 }
 
 /// Parses a state and checks its version; `file` names it in errors.
+///
+/// The text is parsed straight into the state (a checkpoint of a large
+/// search holds ~10⁵ family records, and a generic JSON tree of them costs
+/// more than the merge that reads it); only when that fails is the version
+/// read on its own, to say why.
 pub fn from_json(text: &str, file: &str) -> Result<SearchState, CheckpointError> {
-    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| CheckpointError { file: file.into(), reason: e.to_string() })?;
-    let version = v.get("version").and_then(|x| x.as_u64());
-    if version != Some(STATE_VERSION as u64) {
-        return Err(CheckpointError {
-            file: file.into(),
-            reason: format!("version {version:?}; this program writes version {STATE_VERSION}: start the search again"),
-        });
+    #[derive(serde::Deserialize)]
+    struct Version {
+        version: Option<u64>,
     }
-    serde_json::from_value(v).map_err(|e| CheckpointError { file: file.into(), reason: e.to_string() })
+    let wrong = |version: Option<u64>| CheckpointError {
+        file: file.into(),
+        reason: format!("version {version:?}; this program writes version {STATE_VERSION}: start the search again"),
+    };
+    match serde_json::from_str::<SearchState>(text) {
+        Ok(s) if s.version == STATE_VERSION => Ok(s),
+        Ok(s) => Err(wrong(Some(s.version as u64))),
+        Err(e) => match serde_json::from_str::<Version>(text) {
+            Ok(Version { version }) if version != Some(STATE_VERSION as u64) => Err(wrong(version)),
+            _ => Err(CheckpointError { file: file.into(), reason: e.to_string() }),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_checkpoint_of_another_version_or_no_state_is_refused_with_the_reason() {
+        let e = from_json(r#"{"version": 2, "stage": "exact"}"#, "old.json").unwrap_err();
+        assert!(e.to_string().contains("old.json: not a usable checkpoint: version Some(2); this program writes version"), "{e}");
+        let e = from_json(r#"{"stage": "exact"}"#, "none.json").unwrap_err();
+        assert!(e.to_string().contains("version None"), "{e}");
+        let e = from_json(&format!(r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#), "cut.json").unwrap_err();
+        assert!(e.to_string().contains("cut.json: not a usable checkpoint: missing field"), "{e}");
+        let e = from_json("{", "broken.json").unwrap_err();
+        assert!(e.to_string().contains("broken.json: not a usable checkpoint: EOF"), "{e}");
+    }
 }
