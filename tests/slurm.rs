@@ -2,17 +2,21 @@
 //! test-built `cushion`.
 //!
 //! The script starts a one-node cluster (munged, slurmctld, slurmd) on
-//! localhost, runs `tests/slurm/spec.toml` on one machine, submits a 4-shard
-//! job array and the merge with `deploy/slurm/submit.sh`, and compares every
+//! localhost, runs `tests/slurm/spec.toml` on one machine, submits the
+//! two-phase job with `deploy/slurm/submit.sh` (a 4-shard family array, the
+//! screen merge, a 3-shard sweep array, the final merge) and compares every
 //! merged result file byte for byte with the one-machine run; then it
-//! re-submits into the same folder, so that every shard resumes from its
-//! checkpoint, and compares again; a merge job given three of the four
-//! shards must fail and name the missing one. It stops its daemons by PID
-//! and removes its state whatever happens.
+//! re-submits into the same folder, so that every family and sweep shard
+//! resumes from its checkpoint, and compares again; `submit.sh` must refuse
+//! the folder for another shard count; merge jobs given three of the four
+//! family shards, or two of the three sweep shards, must fail and name the
+//! missing one; the one-phase job (`SWEEP_SHARDS=0`) must give the
+//! one-machine result too. It stops its daemons by PID and removes its
+//! state whatever happens.
 //!
 //! Slurm and munge are installed with apt-get when missing (root only);
 //! without them the test fails with the reason instead of passing silently.
-//! `cargo test --test slurm -- --nocapture` shows the shard timings.
+//! `cargo test --test slurm -- --nocapture` shows the job timings.
 
 use std::process::Command;
 use std::sync::Mutex;
@@ -45,17 +49,21 @@ fn sharded_search_on_slurm_merges_to_the_one_machine_result() {
         stderr.lines().rev().take(5).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n")
     );
     assert!(stderr.contains("slurm test: PASSED"), "{script} exited 0 without reporting PASSED");
-    for what in ["fresh run", "resubmitted (shards resume)"] {
+    for what in ["two-phase run", "resubmitted (shards resume)", "one-phase run (SWEEP_SHARDS=0)"] {
         assert!(
-            stderr.contains(&format!("{what}: the ")) && stderr.contains("byte-identical to the one-machine run"),
+            stderr.lines().any(|l| l.contains(&format!("{what}: the ")) && l.contains("byte-identical to the one-machine run")),
             "{script}: no byte-identical comparison reported for the {what}"
         );
     }
-    assert!(
-        stderr.contains("a merge job with shard 3 missing failed and named it"),
-        "{script}: the refused merge job was not reported"
-    );
-    for job in ["shard-0", "shard-1", "shard-2", "shard-3", "merge"] {
+    for said in [
+        "every family and sweep shard resumed from its checkpoint",
+        "submit.sh refuses to reuse the folder",
+        "a merge job with shard 3 missing failed and named it",
+        "a merge job with sweep shard 2 missing failed and named it",
+    ] {
+        assert!(stderr.contains(said), "{script}: did not report: {said}");
+    }
+    for job in ["shard-0", "shard-1", "shard-2", "shard-3", "screen", "sweep-0", "sweep-1", "sweep-2", "merge"] {
         assert!(stdout.lines().any(|l| l.starts_with(job)), "no timing line for {job} in:\n{stdout}");
     }
 }
@@ -85,31 +93,77 @@ fn field<'a>(manifest: &'a str, key: &str, file: &str) -> &'a str {
         .unwrap_or_else(|| panic!("{file}: no `{key}:`"))
 }
 
+/// The value of env variable `name` in a manifest (the `value:` line after
+/// `- name: NAME`).
+fn env_value(yaml: &str, name: &str, file: &str) -> String {
+    let mut it = yaml.lines().skip_while(|l| l.trim() != format!("- name: {name}"));
+    it.next().unwrap_or_else(|| panic!("{file}: no env {name}"));
+    field(it.next().unwrap_or_else(|| panic!("{file}: env {name} has no value")), "value", file).to_string()
+}
+
+/// Every result file of the one-machine run `one` must be in `result` with
+/// the same bytes; returns how many were compared.
+fn assert_same_result(one: &std::path::Path, result: &std::path::Path, what: &str) -> usize {
+    let mut compared = 0;
+    let mut stack = vec![one.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let rel = p.strip_prefix(one).unwrap();
+            if rel == std::path::Path::new("checkpoint.json") || rel == std::path::Path::new(".lock") {
+                continue;
+            }
+            let merged = result.join(rel);
+            assert!(std::fs::read(&merged).ok() == std::fs::read(&p).ok(), "{what}: {}: the merged file differs from the one-machine run", rel.display());
+            compared += 1;
+        }
+    }
+    assert!(compared >= 5, "{what}: only {compared} result files compared");
+    compared
+}
+
 /// The Kubernetes manifests cannot run here (no cluster), but their pods'
-/// shell commands can: each shard pod's script runs with its
-/// `JOB_COMPLETION_INDEX`, the volume and the ConfigMap replaced by
-/// folders, then the merge pod's script; the result must equal the
-/// one-machine run byte for byte. A second pass over finished shards must
-/// take the resume branch.
+/// shell commands can, in the order of `kubectl apply`: each family shard
+/// pod's script with its `JOB_COMPLETION_INDEX` (the volume and the
+/// ConfigMap replaced by folders), the screen merge pod's, each sweep
+/// shard pod's, then the final merge pod's; the result must equal the
+/// one-machine run byte for byte. A second pass over finished shards of
+/// either kind must take the resume branch. The merge pod with
+/// `SWEEP_SHARDS=0` (the one-phase run) must give the same result from the
+/// family shards alone.
 #[test]
 fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let root = env!("CARGO_MANIFEST_DIR");
     let bin = std::path::Path::new(env!("CARGO_BIN_EXE_cushion"));
-    let shards_file = format!("{root}/deploy/k8s/shards.yaml");
-    let merge_file = format!("{root}/deploy/k8s/merge.yaml");
-    let shards_yaml = std::fs::read_to_string(&shards_file).unwrap();
-    let merge_yaml = std::fs::read_to_string(&merge_file).unwrap();
-    assert_eq!(field(&shards_yaml, "completionMode", &shards_file), "Indexed");
-    let n: usize = field(&shards_yaml, "completions", &shards_file).parse().unwrap();
-    assert_eq!(field(&shards_yaml, "parallelism", &shards_file), n.to_string(), "{shards_file}: parallelism ≠ completions");
-    let value_after = |yaml: &str, name: &str, file: &str| -> String {
-        let mut it = yaml.lines().skip_while(|l| l.trim() != format!("- name: {name}"));
-        it.next().unwrap_or_else(|| panic!("{file}: no env {name}"));
-        field(it.next().unwrap(), "value", file).to_string()
+    let read = |name: &str| {
+        let file = format!("{root}/deploy/k8s/{name}");
+        let yaml = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+        (file, yaml)
     };
-    assert_eq!(value_after(&shards_yaml, "SHARDS", &shards_file), n.to_string(), "{shards_file}: SHARDS ≠ completions");
-    assert_eq!(value_after(&merge_yaml, "SHARDS", &merge_file), n.to_string(), "{merge_file}: SHARDS ≠ the shard Job's completions");
+    let (shards_file, shards_yaml) = read("shards.yaml");
+    let (screen_file, screen_yaml) = read("screen.yaml");
+    let (sweeps_file, sweeps_yaml) = read("sweeps.yaml");
+    let (merge_file, merge_yaml) = read("merge.yaml");
+    // Both Indexed Jobs: completions = parallelism = the count variable,
+    // and the merges agree with them.
+    let indexed = |yaml: &str, file: &str, var: &str| -> usize {
+        assert_eq!(field(yaml, "completionMode", file), "Indexed", "{file}");
+        let n: usize = field(yaml, "completions", file).parse().unwrap();
+        assert_eq!(field(yaml, "parallelism", file), n.to_string(), "{file}: parallelism ≠ completions");
+        assert_eq!(env_value(yaml, var, file), n.to_string(), "{file}: {var} ≠ completions");
+        n
+    };
+    let n = indexed(&shards_yaml, &shards_file, "SHARDS");
+    let m = indexed(&sweeps_yaml, &sweeps_file, "SWEEP_SHARDS");
+    assert!(n >= 2 && m >= 2, "the manifests shard both phases ({n} family shards, {m} sweep shards)");
+    assert_eq!(env_value(&screen_yaml, "SHARDS", &screen_file), n.to_string(), "{screen_file}: SHARDS ≠ the shard Job's completions");
+    assert_eq!(env_value(&merge_yaml, "SHARDS", &merge_file), n.to_string(), "{merge_file}: SHARDS ≠ the shard Job's completions");
+    assert_eq!(env_value(&merge_yaml, "SWEEP_SHARDS", &merge_file), m.to_string(), "{merge_file}: SWEEP_SHARDS ≠ the sweep Job's completions");
 
     let dir = tempfile::tempdir().unwrap();
     let work = dir.path().join("work");
@@ -117,11 +171,18 @@ fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
     let spec = format!("{root}/tests/slurm/spec.toml");
     let local = |script: String| script.replace("/work/", &format!("{}/", work.display())).replace("/spec/spec.toml", &spec);
     let shard_script = local(container_script(&shards_yaml, &shards_file));
+    let screen_script = local(container_script(&screen_yaml, &screen_file));
+    let sweep_script = local(container_script(&sweeps_yaml, &sweeps_file));
     let merge_script = local(container_script(&merge_yaml, &merge_file));
     let path = format!("{}:{}", bin.parent().unwrap().display(), std::env::var("PATH").unwrap_or_default());
-    let sh = |script: &str, index: Option<usize>, what: &str| -> String {
+    let sh = |script: &str, index: Option<usize>, sweep_shards: usize, what: &str| -> String {
         let mut cmd = Command::new("sh");
-        cmd.arg("-c").arg(script).env("PATH", &path).env("SHARDS", n.to_string()).env("THREADS", "1");
+        cmd.arg("-c")
+            .arg(script)
+            .env("PATH", &path)
+            .env("SHARDS", n.to_string())
+            .env("SWEEP_SHARDS", sweep_shards.to_string())
+            .env("THREADS", "1");
         if let Some(i) = index {
             cmd.env("JOB_COMPLETION_INDEX", i.to_string());
         }
@@ -132,32 +193,35 @@ fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
     };
     for pass in ["fresh", "resumed"] {
         for i in 0..n {
-            let log = sh(&shard_script, Some(i), &format!("shard pod {i} ({pass})"));
-            assert_eq!(log.contains("resuming from"), pass == "resumed", "shard pod {i} ({pass}):\n{log}");
+            let log = sh(&shard_script, Some(i), m, &format!("family shard pod {i} ({pass})"));
+            assert_eq!(log.contains("resuming from"), pass == "resumed", "family shard pod {i} ({pass}):\n{log}");
         }
     }
-    sh(&merge_script, None, "merge pod");
+    sh(&screen_script, None, m, "screen merge pod");
+    let screen: serde_json::Value = serde_json::from_slice(&std::fs::read(work.join("screen/screen.json")).expect("the screen pod wrote screen/screen.json")).unwrap();
+    // Unit 0 is the stiff seat, units 1 … the nonlinear targets: at most
+    // top_k = 2 of tests/slurm/spec.toml.
+    let units = screen["sweep_units"].as_u64().expect("screen.json: sweep_units") as usize;
+    assert!((2..=3).contains(&units), "screen.json: {units} sweep units, expected the stiff seat and 1 to top_k = 2 targets");
+    assert!(!work.join("screen/ranking.json").exists(), "the screen merge must stop before the sweeps");
+    for pass in ["fresh", "resumed"] {
+        for i in 0..m {
+            let log = sh(&sweep_script, Some(i), m, &format!("sweep shard pod {i} ({pass})"));
+            assert_eq!(log.contains("resuming from"), pass == "resumed", "sweep shard pod {i} ({pass}):\n{log}");
+            let manifest: serde_json::Value = serde_json::from_slice(&std::fs::read(work.join(format!("sweep-{i}/shard.json"))).unwrap()).unwrap();
+            assert_eq!(manifest["phase"], "sweep", "sweep-{i}/shard.json");
+            assert_eq!(manifest["shard_count"], m, "sweep-{i}/shard.json");
+        }
+    }
+    sh(&merge_script, None, m, "merge pod");
 
     let one = dir.path().join("one");
     let st = Command::new(bin).args(["search", &spec, "--quiet", "--threads", "1", "--out"]).arg(&one).output().unwrap();
     assert!(st.status.success(), "one-machine search: {}", String::from_utf8_lossy(&st.stderr));
-    let mut compared = 0;
-    let mut stack = vec![one.clone()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-                continue;
-            }
-            let rel = p.strip_prefix(&one).unwrap();
-            if rel == std::path::Path::new("checkpoint.json") || rel == std::path::Path::new(".lock") {
-                continue;
-            }
-            let merged = work.join("result").join(rel);
-            assert!(std::fs::read(&merged).ok() == std::fs::read(&p).ok(), "{}: the merged file differs from the one-machine run", rel.display());
-            compared += 1;
-        }
-    }
-    assert!(compared >= 5, "only {compared} result files compared");
+    assert_same_result(&one, &work.join("result"), "two-phase pods");
+
+    // The one-phase run: the merge pod with SWEEP_SHARDS=0 merges the family shards.
+    std::fs::remove_dir_all(work.join("result")).unwrap();
+    sh(&merge_script, None, 0, "merge pod (SWEEP_SHARDS=0)");
+    assert_same_result(&one, &work.join("result"), "one-phase pods");
 }

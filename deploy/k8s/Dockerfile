@@ -1,4 +1,5 @@
-# An image with the cushion binary for deploy/k8s/shards.yaml and merge.yaml.
+# An image with the cushion binary for the Jobs in deploy/k8s/ (shards.yaml,
+# screen.yaml, sweeps.yaml, merge.yaml).
 # Build from the repository root:
 #   docker build -f deploy/k8s/Dockerfile -t cushion:latest .
 # Untested here (no container daemon available): see docs/scale-out.md.

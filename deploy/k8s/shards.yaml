@@ -4,10 +4,18 @@
 # must agree: completions, parallelism and the SHARDS variable.
 # A pod that finds a checkpoint in its folder (a retried index) resumes.
 #
+# The two-phase run, in this order (each Job reads what the one before wrote):
 #   kubectl create configmap cushion-spec --from-file=spec.toml=designs/search-default.toml
 #   kubectl apply -f deploy/k8s/volume.yaml -f deploy/k8s/shards.yaml
 #   kubectl wait --for=condition=complete job/cushion-shards --timeout=24h
+#   kubectl apply -f deploy/k8s/screen.yaml
+#   kubectl wait --for=condition=complete job/cushion-screen --timeout=24h
+#   kubectl apply -f deploy/k8s/sweeps.yaml
+#   kubectl wait --for=condition=complete job/cushion-sweeps --timeout=24h
 #   kubectl apply -f deploy/k8s/merge.yaml
+#   kubectl wait --for=condition=complete job/cushion-merge --timeout=24h
+# One-phase: skip screen.yaml and sweeps.yaml and set merge.yaml's
+# SWEEP_SHARDS to "0".
 #
 # The image must hold the cushion binary on PATH (deploy/k8s/Dockerfile).
 # Untested here (no cluster available): see docs/scale-out.md.

@@ -1,5 +1,6 @@
-# Shared work folder of a sharded `cushion search` on Kubernetes: every shard
-# writes /work/shard-I, the merge reads them all and writes /work/result.
+# Shared work folder of a sharded `cushion search` on Kubernetes: every
+# family shard writes /work/shard-I, the screen merge /work/screen, every
+# sweep shard /work/sweep-I, and the final merge /work/result.
 # ReadWriteMany needs a storage class that supports it (NFS, CephFS, EFS,
 # Azure Files, ...); set storageClassName for your cluster.
 # Untested here: see docs/scale-out.md.

@@ -8,21 +8,28 @@
 # 2. Writes a single-node slurm.conf (localhost, 2 CPUs, proctrack/linuxproc,
 #    task/none, no cgroups) and a munge key into a temporary state folder,
 #    and starts munged, slurmctld and slurmd on free ports.
-# 3. Runs the spec on one machine, then submits a SHARDS-task array and the
-#    merge with deploy/slurm/submit.sh, waits for the merge (bounded), and
-#    compares every result file of the merge with the one-machine run (cmp).
-# 4. Prints the shard and merge timings the job scripts recorded.
+# 3. Runs the spec on one machine, then the two-phase job with
+#    deploy/slurm/submit.sh: a SHARDS-task family array, the screen merge,
+#    a SWEEP_SHARDS-task sweep array and the final merge; waits for the
+#    merge (bounded) and compares every result file with the one-machine
+#    run (cmp). Submits again into the same folder (every shard resumes)
+#    and compares again; checks that submit.sh refuses the folder for
+#    another shard count, and that merges given one shard too few fail and
+#    name it; runs the one-phase job (SWEEP_SHARDS=0) and compares it too.
+# 4. Prints the job timings the job scripts recorded.
 # Whatever happens, the daemons it started (and their job processes) are
 # stopped by PID and the state folder is removed. Every wait is bounded.
 #
 # Environment: SPEC (default tests/slurm/spec.toml), SHARDS (default 4),
-# TIMEOUT seconds for the jobs (default 300), KEEP=1 keeps the state folder.
+# SWEEP_SHARDS (default 3, at least 2), TIMEOUT seconds for all the jobs
+# (default 300), KEEP=1 keeps the state folder.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cushion=${1:-${CUSHION_BIN:-}}
 spec=${SPEC:-$repo/tests/slurm/spec.toml}
 shards=${SHARDS:-4}
+sweep_shards=${SWEEP_SHARDS:-3}
 job_timeout=${TIMEOUT:-300}
 
 failure=
@@ -37,6 +44,8 @@ log() { echo "slurm test: $*" >&2; }
 [[ -x $cushion ]] || fail "$cushion: not an executable cushion binary"
 cushion=$(realpath "$cushion")
 [[ -f $spec ]] || fail "$spec: no such spec"
+[[ $shards =~ ^[2-9]$|^[1-9][0-9]+$ ]] || fail "SHARDS: at least 2 (got '$shards')"
+[[ $sweep_shards =~ ^[2-9]$|^[1-9][0-9]+$ ]] || fail "SWEEP_SHARDS: at least 2 (got '$sweep_shards')"
 
 # --- 1. Slurm and munge ---------------------------------------------------
 missing() {
@@ -249,7 +258,7 @@ node_idle() { [[ $(timeout 5 sinfo -h -N -n "$node" -o %t 2>/dev/null) == idle ]
 wait_for 60 "node '$node' to become idle" node_idle
 log "cluster up: $(timeout 5 sinfo -h -N -o '%N %t %c CPUs'); $(sbatch --version), $(munged --version | head -n 1)"
 
-# --- 3. One machine, then the sharded run ---------------------------------
+# --- 3. One machine, then the sharded runs --------------------------------
 one=$state/one
 work=$state/work
 t0=$(date +%s.%N)
@@ -264,100 +273,186 @@ done
 deadline=$((SECONDS + job_timeout))
 
 job_state() { timeout 5 scontrol -o show job "$1" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1; }
-
-# Submits the array and the merge with deploy/slurm/submit.sh, waits for the
-# merge (within the overall deadline) and compares every result file.
-sharded_run() {
-    local what=$1 out array_job merge_job st f rel compared=0
-    out=$(CUSHION_BIN=$cushion CUSHION_THREADS=1 timeout 30 env "$tag" "$repo/deploy/slurm/submit.sh" "$spec" "$shards" "$work" -- --time=10) ||
-        fail "$what: deploy/slurm/submit.sh failed"
-    array_job=$(sed -n 's/^array_job=//p' <<<"$out")
-    merge_job=$(sed -n 's/^merge_job=//p' <<<"$out")
-    [[ -n $array_job && -n $merge_job ]] || fail "$what: submit.sh printed no job ids: $out"
-    started_jobs+=("$array_job" "$merge_job")
-    log "$what: array job $array_job ($shards shards), merge job $merge_job"
+# One line per job (or array task) of job $1, named $2: state and exit code.
+job_report() {
+    timeout 5 scontrol -o show job "$1" 2>/dev/null |
+        sed -E -e "s/.*ArrayTaskId=([0-9]+) .*JobState=([A-Z_]+) .*ExitCode=([0-9:]+) .*/  $2 task \\1: \\2, exit code \\3/" \
+            -e "s/^JobId=[0-9]+ .*JobState=([A-Z_]+) .*ExitCode=([0-9:]+) .*/  $2: \\1, exit code \\2/" >&2 || true
+}
+# Waits (within the overall deadline) until job $1 has ended; sets `ended`
+# to its final state. $2 says what the job is, for the messages.
+wait_job() {
+    local id=$1 what=$2 st
     while :; do
-        st=$(job_state "$merge_job")
+        st=$(job_state "$id")
         case $st in
-        COMPLETED) break ;;
-        FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE | PREEMPTED)
-            timeout 5 scontrol -o show job "$array_job" 2>/dev/null |
-                sed -E 's/.*ArrayTaskId=([0-9]+) .*JobState=([A-Z_]+) .*ExitCode=([0-9:]+) .*/  shard \1: \2, exit code \3/' >&2 || true
-            fail "$what: the merge job $merge_job ended $st (a shard failed, or the merge refused the shards)"
+        COMPLETED | FAILED | CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE | PREEMPTED)
+            ended=$st
+            return
             ;;
         esac
-        if timeout 5 scontrol -o show job "$merge_job" 2>/dev/null | grep -q 'Reason=DependencyNeverSatisfied'; then
-            fail "$what: a shard of array job $array_job failed, so the merge can never run"
+        if timeout 5 scontrol -o show job "$id" 2>/dev/null | grep -q 'Reason=DependencyNeverSatisfied'; then
+            ended=DEPENDENCY_NEVER_SATISFIED
+            return
         fi
-        ((SECONDS < deadline)) || fail "$what: the jobs did not finish within $job_timeout s (merge state: ${st:-unknown})"
-        sleep 1
+        ((SECONDS < deadline)) || fail "$what: job $id did not finish within $job_timeout s (state: ${st:-unknown})"
+        sleep 0.5
     done
-    [[ -d $work/result ]] || fail "$what: the merge wrote no $work/result"
+}
+ended=
+
+# Compares every result file of the one-machine run with folder $2; $1 says
+# which run it is.
+compare_result() {
+    local what=$1 result=$2 f rel compared=0
+    [[ -d $result ]] || fail "$what: the merge wrote no $result"
     while IFS= read -r -d '' f; do
         rel=${f#"$one"/}
         case $rel in checkpoint.json | .lock) continue ;; esac
-        [[ -f $work/result/$rel ]] || fail "$what: $rel: written by the one-machine run but not by the merge"
-        cmp "$one/$rel" "$work/result/$rel" || fail "$what: $rel: the merged file differs from the one-machine run"
+        [[ -f $result/$rel ]] || fail "$what: $rel: written by the one-machine run but not by the merge"
+        cmp "$one/$rel" "$result/$rel" || fail "$what: $rel: the merged file differs from the one-machine run"
         compared=$((compared + 1))
     done < <(find "$one" -type f -print0 | sort -z)
+    ((compared >= 5)) || fail "$what: only $compared result files to compare"
     log "$what: the $compared result files of the merge (ranking.json, ranking.csv, pareto.json, designs/, plots/) are byte-identical to the one-machine run"
 }
 
-# Wall times of the jobs, from the timestamps the job scripts wrote.
+# Submits the job with deploy/slurm/submit.sh into folder $2 with $3 sweep
+# shards (0: the one-phase job), waits for the final merge and compares
+# every result file.
+sharded_run() {
+    local what=$1 dir=$2 m=$3 out array_job screen_job sweep_job merge_job
+    out=$(SWEEP_SHARDS=$m CUSHION_BIN=$cushion CUSHION_THREADS=1 timeout 30 env "$tag" "$repo/deploy/slurm/submit.sh" "$spec" "$shards" "$dir" -- --time=10) ||
+        fail "$what: deploy/slurm/submit.sh failed"
+    array_job=$(sed -n 's/^array_job=//p' <<<"$out")
+    screen_job=$(sed -n 's/^screen_job=//p' <<<"$out")
+    sweep_job=$(sed -n 's/^sweep_job=//p' <<<"$out")
+    merge_job=$(sed -n 's/^merge_job=//p' <<<"$out")
+    [[ -n $array_job && -n $merge_job ]] || fail "$what: submit.sh printed no job ids: $out"
+    [[ $out == "$(cat "$dir/jobs.env")" ]] || fail "$what: $dir/jobs.env differs from what submit.sh printed"
+    if ((m > 0)); then
+        [[ -n $screen_job && -n $sweep_job ]] || fail "$what: submit.sh printed no screen or sweep job id: $out"
+        started_jobs+=("$array_job" "$screen_job" "$sweep_job" "$merge_job")
+        log "$what: family array $array_job ($shards shards), screen merge $screen_job, sweep array $sweep_job ($m shards), merge $merge_job"
+    else
+        [[ -z $screen_job && -z $sweep_job ]] || fail "$what: the one-phase job has a screen or sweep job: $out"
+        started_jobs+=("$array_job" "$merge_job")
+        log "$what: family array $array_job ($shards shards), merge $merge_job (one phase)"
+    fi
+    wait_job "$merge_job" "$what (merge)"
+    if [[ $ended != COMPLETED ]]; then
+        job_report "$array_job" "family array"
+        [[ -n $screen_job ]] && job_report "$screen_job" "screen merge"
+        [[ -n $sweep_job ]] && job_report "$sweep_job" "sweep array"
+        job_report "$merge_job" "merge"
+        fail "$what: the merge job $merge_job ended $ended (a job before it failed, or a merge refused its shards; states above)"
+    fi
+    if ((m > 0)); then
+        [[ -f $dir/screen/screen.json && -f $dir/screen/checkpoint.json ]] ||
+            fail "$what: the screen merge left no screened search in $dir/screen"
+        [[ ! -e $dir/screen/ranking.json ]] || fail "$what: the screen merge wrote a ranking; it must stop before the sweeps"
+        for ((i = 0; i < m; i++)); do
+            grep -q '"phase": "sweep"' "$dir/sweep-$i/shard.json" 2>/dev/null ||
+                fail "$what: $dir/sweep-$i/shard.json is not a sweep shard's manifest"
+        done
+    fi
+    compare_result "$what" "$dir/result"
+}
+
+# Wall times of the jobs in folder $1, from the timestamps the job scripts
+# wrote: family shards, screen merge, sweep shards, final merge.
 timing_table() {
-    local f kind id s e first
-    first=$(cut -f3 "$work"/timings/*.tsv | sort -g | head -n 1)
+    local dir=$1 f kind id s e first
+    first=$(cut -f3 "$dir"/timings/*.tsv | sort -g | head -n 1)
     printf '%-8s %8s %8s %8s\n' job start end wall
-    for f in "$work"/timings/shard-*.tsv "$work"/timings/merge.tsv; do
-        [[ -f $f ]] || fail "$f: the job script recorded no timing"
+    for f in "$dir"/timings/shard-*.tsv "$dir"/timings/screen.tsv "$dir"/timings/sweep-*.tsv "$dir"/timings/merge.tsv; do
+        [[ -f $f ]] || continue
         IFS=$'\t' read -r kind id s e _ <"$f"
         [[ $id != - ]] && kind="$kind-$id"
         awk -v n="$kind" -v f="$first" -v a="$s" -v b="$e" 'BEGIN { printf "%-8s %8.2f %8.2f %8.2f\n", n, a - f, b - f, b - a }'
     done
 }
+# Every job of a run in folder $1 with $2 sweep shards recorded its timing.
+check_timings() {
+    local dir=$1 m=$2 f i
+    local want=()
+    for ((i = 0; i < shards; i++)); do want+=("shard-$i"); done
+    if ((m > 0)); then
+        want+=(screen)
+        for ((i = 0; i < m; i++)); do want+=("sweep-$i"); done
+    fi
+    want+=(merge)
+    for f in "${want[@]}"; do
+        [[ -f $dir/timings/$f.tsv ]] || fail "$dir/timings/$f.tsv: the job script recorded no timing"
+    done
+}
 
-sharded_run "fresh run"
-table=$(timing_table)
+sharded_run "two-phase run" "$work" "$sweep_shards"
+check_timings "$work" "$sweep_shards"
+table=$(timing_table "$work")
+
 # Re-submitting into the same folder resumes every shard from its checkpoint.
 rm -rf "$work/result"
-sharded_run "resubmitted (shards resume)"
+sharded_run "resubmitted (shards resume)" "$work" "$sweep_shards"
 for ((i = 0; i < shards; i++)); do
-    grep -q "resuming from" "$work/logs/shard-$i.out" || fail "the resubmitted shard $i did not resume from its checkpoint"
+    grep -q "resuming from" "$work/logs/shard-$i.out" || fail "the resubmitted family shard $i did not resume from its checkpoint"
 done
+for ((i = 0; i < sweep_shards; i++)); do
+    grep -q "resuming from" "$work/logs/sweep-$i.out" || fail "the resubmitted sweep shard $i did not resume from its checkpoint"
+done
+log "resubmitted: every family and sweep shard resumed from its checkpoint"
 
 # The same folder with another shard count is refused before anything is queued.
-if CUSHION_BIN=$cushion timeout 30 env "$tag" "$repo/deploy/slurm/submit.sh" "$spec" "$((shards + 1))" "$work" >"$state/reuse.out" 2>&1; then
-    fail "submit.sh accepted a work folder of $shards shards for $((shards + 1)) shards"
-fi
-grep -q "holds a run of another spec or shard count" "$state/reuse.out" || fail "submit.sh refused the reused folder without saying why: $(cat "$state/reuse.out")"
-log "submit.sh refuses to reuse the folder for another shard count"
+refused() {
+    local what=$1 n=$2 m=$3
+    if SWEEP_SHARDS=$m CUSHION_BIN=$cushion timeout 30 env "$tag" "$repo/deploy/slurm/submit.sh" "$spec" "$n" "$work" >"$state/reuse.out" 2>&1; then
+        fail "submit.sh accepted a work folder of $shards shards and $sweep_shards sweep shards for $what"
+    fi
+    grep -q "holds a run of another spec or shard count" "$state/reuse.out" ||
+        fail "submit.sh refused the reused folder for $what without saying why: $(cat "$state/reuse.out")"
+}
+refused "$((shards + 1)) shards" "$((shards + 1))" "$sweep_shards"
+refused "$((sweep_shards + 1)) sweep shards" "$shards" "$((sweep_shards + 1))"
+refused "the one-phase job" "$shards" 0
+log "submit.sh refuses to reuse the folder for another shard count, sweep shard count or the one-phase job"
 
-# A merge job given only the first N - 1 shard folders must fail and name the missing shard.
+# Merge jobs given one shard folder too few must fail and name the missing
+# shard: the family shards (one-phase merge), and the sweep shards.
 bad=$(timeout 30 env "$tag" CUSHION_BIN="$cushion" sbatch --parsable --chdir="$work" --output="$work/logs/bad-merge.out" \
     "$repo/deploy/slurm/merge.sbatch" "$((shards - 1))" "$work") || fail "cannot submit the bad merge"
 bad=${bad%%;*}
-started_jobs+=("$bad")
-while :; do
-    st=$(job_state "$bad")
-    case $st in
-    FAILED) break ;;
-    COMPLETED) fail "the merge of $((shards - 1)) of $shards shards succeeded; it must refuse the missing shard" ;;
-    CANCELLED | TIMEOUT | NODE_FAIL | OUT_OF_MEMORY | BOOT_FAIL | DEADLINE | PREEMPTED) fail "the bad merge job $bad ended $st" ;;
-    esac
-    ((SECONDS < deadline)) || fail "the bad merge job $bad did not finish within $job_timeout s (state: ${st:-unknown})"
-    sleep 1
-done
+# Both write WORKDIR/result, so the second waits for the first (a merge
+# refuses a folder another one is writing into).
+bad_sweep=$(timeout 30 env "$tag" CUSHION_BIN="$cushion" sbatch --parsable --dependency="afterany:$bad" --chdir="$work" --output="$work/logs/bad-sweep-merge.out" \
+    "$repo/deploy/slurm/merge.sbatch" --sweeps "$((sweep_shards - 1))" "$work") || fail "cannot submit the bad sweep merge"
+bad_sweep=${bad_sweep%%;*}
+started_jobs+=("$bad" "$bad_sweep")
+
+# The one-phase job (SWEEP_SHARDS=0) in a folder of its own, queued behind the bad merges.
+sharded_run "one-phase run (SWEEP_SHARDS=0)" "$state/work1" 0
+check_timings "$state/work1" 0
+table1=$(timing_table "$state/work1")
+
+wait_job "$bad" "the bad merge"
+[[ $ended == FAILED ]] || fail "the merge of $((shards - 1)) of $shards shards ended $ended; it must fail and refuse the missing shard"
 grep -q "missing shard(s) $((shards - 1)) of $shards" "$work/logs/bad-merge.out" ||
     fail "the failed merge job did not name the missing shard $((shards - 1)): $(cat "$work/logs/bad-merge.out")"
 log "a merge job with shard $((shards - 1)) missing failed and named it: $(grep -m1 "missing shard" "$work/logs/bad-merge.out")"
+wait_job "$bad_sweep" "the bad sweep merge"
+[[ $ended == FAILED ]] || fail "the merge of $((sweep_shards - 1)) of $sweep_shards sweep shards ended $ended; it must fail and refuse the missing shard"
+grep -q "missing shard(s) $((sweep_shards - 1)) of $sweep_shards" "$work/logs/bad-sweep-merge.out" ||
+    fail "the failed sweep merge job did not name the missing sweep shard $((sweep_shards - 1)): $(cat "$work/logs/bad-sweep-merge.out")"
+log "a merge job with sweep shard $((sweep_shards - 1)) missing failed and named it: $(grep -m1 "missing shard" "$work/logs/bad-sweep-merge.out")"
 
 # --- 4. Timings -----------------------------------------------------------
-echo "shard timings (s) of the fresh run, $shards shards on a 2-CPU node, spec $(basename "$spec"):"
+echo "job timings (s) of the two-phase run, $shards family shards and $sweep_shards sweep shards on a 2-CPU node, spec $(basename "$spec"):"
 echo "$table"
+echo "job timings (s) of the one-phase run (SWEEP_SHARDS=0):"
+echo "$table1"
 echo "one-machine run (1 thread): $one_s s"
 if [[ -f $state/jobcomp.log ]]; then
     echo "Slurm job records (jobcomp/filetxt, every job):"
-    sed -E -e 's/.*JobId=([0-9]+) .*JobState=([A-Z]+) .*StartTime=([^ ]+) EndTime=([^ ]+) .*ArrayJobId=([0-9]+) ArrayTaskId=([0-9]+) .*/  job \1 (array \5_\6) \2 \3 → \4/' \
-        -e 's/.*JobId=([0-9]+) .*JobState=([A-Z]+) .*StartTime=([^ ]+) EndTime=([^ ]+) .*/  job \1 \2 \3 → \4/' "$state/jobcomp.log"
+    sed -E -e 's/.*JobId=([0-9]+) .* Name=([^ ]+) .*JobState=([A-Z]+) .*StartTime=([^ ]+) EndTime=([^ ]+) .*ArrayJobId=([0-9]+) ArrayTaskId=([0-9]+) .*/  job \1 \2 (array \6_\7) \3 \4 → \5/' \
+        -e 's/.*JobId=([0-9]+) .* Name=([^ ]+) .*JobState=([A-Z]+) .*StartTime=([^ ]+) EndTime=([^ ]+) .*/  job \1 \2 \3 \4 → \5/' "$state/jobcomp.log"
 fi
 log "PASSED"
