@@ -272,7 +272,7 @@ fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     let bin = assert_cmd::cargo::cargo_bin("cushion");
-    let mut child = std::process::Command::new(&bin)
+    let child = std::process::Command::new(&bin)
         .args(["search", "--quiet", "--threads", "1", "--out"])
         .arg(&out)
         .stderr(std::process::Stdio::piped())
