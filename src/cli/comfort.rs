@@ -216,11 +216,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         t.note_written();
     }
     if let Some(dir) = plot_dir {
-        for plot in plots::comfort_plots(&a)? {
-            let f = dir.join(&plot.file_name);
-            super::output::write_file(&f, &plot.svg)?;
-            eprintln!("wrote {}", f.display());
-        }
+        super::output::write_svgs_noted(dir, plots::comfort_plots(&a)?)?;
     }
     Ok(())
 }

@@ -14,6 +14,7 @@
 //!   so no NaN or infinity is ever written.
 
 use crate::report::finite;
+use crate::report::svg::NamedSvg;
 use serde::Serialize;
 use std::fmt;
 use std::io::Write;
@@ -102,6 +103,17 @@ impl OutputTarget {
         self.write_str(&text)
     }
 
+    /// [`write_json`](Self::write_json) of the results of a run over one or
+    /// more items (designs, populations): the one item as an object, several
+    /// as an array.
+    pub fn write_json_items<T: Serialize>(&self, flag: &str, items: &[T]) -> anyhow::Result<()> {
+        if items.len() == 1 {
+            self.write_json(flag, &items[0])
+        } else {
+            self.write_json(flag, items)
+        }
+    }
+
     /// Writes CSV text after the finite-number guard.
     pub fn write_csv(&self, flag: &str, text: &str) -> anyhow::Result<()> {
         finite::check_csv(text).map_err(|e| anyhow::anyhow!("{flag} {self}: {e}"))?;
@@ -148,6 +160,91 @@ impl OutputTarget {
         if let OutputTarget::File(p) = self {
             eprintln!("wrote {}", p.display());
         }
+    }
+}
+
+/// Writes the two table exports of a run over one or more items: `--json`
+/// gets `items` ([`OutputTarget::write_json_items`]), `--csv` gets
+/// `csv_text`; each file written is noted on standard error.
+pub fn write_json_csv<T: Serialize>(
+    json: Option<&OutputTarget>,
+    items: &[T],
+    csv: Option<&OutputTarget>,
+    csv_text: &str,
+) -> anyhow::Result<()> {
+    if let Some(t) = json {
+        t.write_json_items("--json", items)?;
+        t.note_written();
+    }
+    if let Some(t) = csv {
+        t.write_csv("--csv", csv_text)?;
+        t.note_written();
+    }
+    Ok(())
+}
+
+/// Writes each SVG into the plot directory `dir` under its own file name,
+/// noting `wrote FILE` on standard error after each one.
+pub fn write_svgs_noted(dir: &Path, svgs: impl IntoIterator<Item = NamedSvg>) -> anyhow::Result<()> {
+    for svg in svgs {
+        let f = dir.join(&svg.file_name);
+        write_file(&f, &svg.svg)?;
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+/// The format of the table a command prints on standard output
+/// (`--format text|json|csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableFormat {
+    /// A human-readable table.
+    Text,
+    /// JSON, through the finite-number guard.
+    Json,
+    /// CSV, through the finite-number guard.
+    Csv,
+}
+
+impl TableFormat {
+    /// The `--format` value parser (`text`, `json`, `csv`), each value with
+    /// the command's own description of what it prints, as `--help` lists it.
+    pub fn parser(
+        text: &'static str,
+        json: &'static str,
+        csv: &'static str,
+    ) -> impl clap::builder::TypedValueParser<Value = TableFormat> {
+        use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+        PossibleValuesParser::new([
+            PossibleValue::new("text").help(text),
+            PossibleValue::new("json").help(json),
+            PossibleValue::new("csv").help(csv),
+        ])
+        .map(|s| match s.as_str() {
+            "json" => TableFormat::Json,
+            "csv" => TableFormat::Csv,
+            _ => TableFormat::Text,
+        })
+    }
+
+    /// The output text in this format: `value` as JSON, or the table that
+    /// `csv` or `text` builds (only the one asked for is built). JSON and
+    /// CSV pass the finite-number guard.
+    pub fn render<T: Serialize>(
+        self,
+        value: &T,
+        csv: impl FnOnce() -> String,
+        text: impl FnOnce() -> String,
+    ) -> anyhow::Result<String> {
+        Ok(match self {
+            TableFormat::Json => finite::to_json_string(value)?,
+            TableFormat::Csv => {
+                let s = csv();
+                finite::check_csv(&s)?;
+                s
+            }
+            TableFormat::Text => text(),
+        })
     }
 }
 

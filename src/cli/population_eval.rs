@@ -82,23 +82,9 @@ pub fn run_simulate(args: &simulate::Args, path: &Path) -> anyhow::Result<()> {
     let csv_text = population_csv(&evals).context("cannot format the per-member CSV table")?;
     let summary: String = evals.iter().map(simulate_summary).collect();
     console.print(&summary)?;
-    if let Some(t) = &args.json {
-        if evals.len() == 1 {
-            t.write_json("--json", &evals[0])?;
-        } else {
-            t.write_json("--json", &evals)?;
-        }
-        t.note_written();
-    }
-    if let Some(t) = &args.csv {
-        t.write_csv("--csv", &csv_text)?;
-        t.note_written();
-    }
+    super::output::write_json_csv(args.json.as_ref(), &evals, args.csv.as_ref(), &csv_text)?;
     if let Some(dir) = plot_dir {
-        let svg = population_svg(&evals)?;
-        let f = dir.join(&svg.file_name);
-        super::output::write_file(&f, &svg.svg)?;
-        eprintln!("wrote {}", f.display());
+        super::output::write_svgs_noted(dir, [population_svg(&evals)?])?;
     }
     Ok(())
 }
@@ -156,10 +142,7 @@ pub fn run_comfort(args: &comfort_cli::Args, path: &Path, csv: Option<&OutputTar
         t.note_written();
     }
     if let Some(dir) = plot_dir {
-        let svg = comfort_population_svg(&e)?;
-        let f = dir.join(&svg.file_name);
-        super::output::write_file(&f, &svg.svg)?;
-        eprintln!("wrote {}", f.display());
+        super::output::write_svgs_noted(dir, [comfort_population_svg(&e)?])?;
     }
     Ok(())
 }

@@ -169,6 +169,17 @@ fn band(f: &[f64]) -> String {
     }
 }
 
+/// The resonance of a sweep over the frequencies `f` \[Hz\] as the summary
+/// prints it: `PEAK Hz`, or `outside the band A–B Hz` when the largest
+/// response lies at an edge of the band.
+fn resonance(at_edge: bool, f: &[f64], peak_hz: f64) -> String {
+    if at_edge {
+        format!("outside the band {}", band(f))
+    } else {
+        format!("{peak_hz:.2} Hz")
+    }
+}
+
 /// Everything computed for one design.
 #[derive(Debug, Clone)]
 pub struct DesignRun {
@@ -303,11 +314,7 @@ impl DesignRun {
         }
         let edges = self.edges();
         if let Some(l) = &self.linear {
-            let res = if edges.linear {
-                format!("outside the band {}", band(&l.frequencies_hz))
-            } else {
-                format!("{:.2} Hz", l.peak_frequency_hz)
-            };
+            let res = resonance(edges.linear, &l.frequencies_hz, l.peak_frequency_hz);
             s.push_str(&format!(
                 "  linear: contact resonance {res}, peak column amplitude {:.2} N per m/s²\n",
                 l.peak_amplitude_n_per_ms2
@@ -316,11 +323,7 @@ impl DesignRun {
         if let Some(n) = &self.nonlinear {
             let unsteady = n.points.iter().filter(|p| !p.steady).count();
             let bottom = n.points.iter().filter(|p| p.tissue_bottoming_out).count();
-            let res = if edges.nonlinear {
-                format!("outside the band {}", band(&n.frequencies_hz))
-            } else {
-                format!("{:.2} Hz", n.peak_frequency_hz)
-            };
+            let res = resonance(edges.nonlinear, &n.frequencies_hz, n.peak_frequency_hz);
             s.push_str(&format!(
                 "  nonlinear: resonance {res}, peak first-harmonic force {:.2} N ({} of {} frequencies not steady, tissue bottoming out at {})\n",
                 n.peak_first_harmonic_n,
@@ -377,18 +380,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             eprintln!("{w}");
         }
     }
-    if let Some(t) = &args.json {
-        if reports.len() == 1 {
-            t.write_json("--json", &reports[0])?;
-        } else {
-            t.write_json("--json", &reports)?;
-        }
-        t.note_written();
-    }
-    if let Some(t) = &args.csv {
-        t.write_csv("--csv", &csv_text)?;
-        t.note_written();
-    }
+    super::output::write_json_csv(args.json.as_ref(), &reports, args.csv.as_ref(), &csv_text)?;
     if let Some(dir) = plot_dir {
         let files = write_plots(dir, &occ, &runs, cfg.amplitude_ms2)?;
         eprintln!("wrote {} plots into {}", files.len(), dir.display());

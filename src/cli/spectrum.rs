@@ -5,19 +5,9 @@
 //! reads back as a user PSD file for `cushion comfort --spectrum FILE`.
 
 use super::common::{check_range, limits};
+use super::output::TableFormat;
 use crate::comfort::spectra::Iso7096Class;
 use serde::Serialize;
-
-/// Output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// A human-readable table.
-    Text,
-    /// `{"spectrum","band_hz","band_rms_ms2","points":[{"f_hz","psd_m2s4_per_hz"}]}`.
-    Json,
-    /// `f_hz,psd_m2s4_per_hz` rows after a `#` comment with the band r.m.s.
-    Csv,
-}
 
 /// Arguments of `cushion spectrum`.
 #[derive(Debug, clap::Args)]
@@ -25,8 +15,12 @@ pub struct Args {
     /// The ISO 7096 class, EM1 … EM9.
     pub class: String,
     /// Output format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    #[arg(long, default_value = "text", value_parser = TableFormat::parser(
+        "A human-readable table",
+        "`{\"spectrum\",\"band_hz\",\"band_rms_ms2\",\"points\":[{\"f_hz\",\"psd_m2s4_per_hz\"}]}`",
+        "`f_hz,psd_m2s4_per_hz` rows after a `#` comment with the band r.m.s",
+    ))]
+    pub format: TableFormat,
     /// Lowest frequency listed, in Hz.
     #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     pub f_min: f64,
@@ -88,24 +82,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .collect(),
     };
     let (lo, hi) = out.band_hz;
-    let text = match args.format {
-        Format::Json => crate::report::finite::to_json_string(&out)?,
-        Format::Csv => {
+    let text = args.format.render(
+        &out,
+        || {
             let mut s = format!("# spectrum {} band {lo}-{hi} Hz band_rms_ms2 {}\nf_hz,psd_m2s4_per_hz\n", out.spectrum, out.band_rms_ms2);
             for p in &out.points {
                 s += &format!("{},{}\n", p.f_hz, p.psd_m2s4_per_hz);
             }
-            crate::report::finite::check_csv(&s)?;
             s
-        }
-        Format::Text => {
+        },
+        || {
             let mut s = format!("{} (ISO 7096): r.m.s. over {lo}–{hi} Hz = {:.4} m/s²\n", out.spectrum, out.band_rms_ms2);
             s += &format!("{:>10} {:>14}\n", "f [Hz]", "PSD [(m/s²)²/Hz]");
             for p in &out.points {
                 s += &format!("{:>10.3} {:>14.6}\n", p.f_hz, p.psd_m2s4_per_hz);
             }
             s
-        }
-    };
+        },
+    )?;
     super::output::emit(&text)
 }

@@ -3,19 +3,9 @@
 //! given frequencies (default: the one-third-octave bands 0.5–80 Hz).
 
 use super::common::{check_range, limits};
+use super::output::TableFormat;
 use crate::comfort::weighting::Weighting;
 use serde::Serialize;
-
-/// Output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// A human-readable table.
-    Text,
-    /// `{"weighting","points":[{"f_hz","magnitude","phase_deg"}]}`.
-    Json,
-    /// `f_hz,magnitude,phase_deg` rows.
-    Csv,
-}
 
 /// Arguments of `cushion weighting`.
 #[derive(Debug, clap::Args)]
@@ -26,8 +16,12 @@ pub struct Args {
     #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',', allow_negative_numbers = true)]
     pub f: Vec<f64>,
     /// Output format on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    #[arg(long, default_value = "text", value_parser = TableFormat::parser(
+        "A human-readable table",
+        "`{\"weighting\",\"points\":[{\"f_hz\",\"magnitude\",\"phase_deg\"}]}`",
+        "`f_hz,magnitude,phase_deg` rows",
+    ))]
+    pub format: TableFormat,
 }
 
 /// One point of the output.
@@ -77,23 +71,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let w = Weighting::parse(&args.weighting)?;
     let f = if args.f.is_empty() { third_octave_bands() } else { args.f };
     let out = evaluate(w, &f)?;
-    let text = match args.format {
-        Format::Json => crate::report::finite::to_json_string(&out)?,
-        Format::Csv => {
+    let text = args.format.render(
+        &out,
+        || {
             let mut s = String::from("f_hz,magnitude,phase_deg\n");
             for p in &out.points {
                 s += &format!("{},{},{}\n", p.f_hz, p.magnitude, p.phase_deg);
             }
-            crate::report::finite::check_csv(&s)?;
             s
-        }
-        Format::Text => {
+        },
+        || {
             let mut s = format!("{} (ISO 2631-1)\n{:>10} {:>10} {:>10}\n", out.weighting, "f [Hz]", "|W|", "phase [°]");
             for p in &out.points {
                 s += &format!("{:>10.4} {:>10.4} {:>10.2}\n", p.f_hz, p.magnitude, p.phase_deg);
             }
             s
-        }
-    };
+        },
+    )?;
     emit(&text)
 }

@@ -132,30 +132,17 @@ pub fn column_rows(
 
 /// Writes rows as CSV text with a header row (units in the column names).
 pub fn rows_to_csv(rows: &[ColumnRow]) -> Result<String, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r)?;
-    }
-    let bytes = w.into_inner().map_err(|e| e.into_error())?;
-    Ok(String::from_utf8(bytes).expect("csv writes UTF-8"))
+    super::csv_text::rows_text(rows)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::statics::solve_static;
-    use crate::contact::LinearModel;
-    use crate::io::defaults::reference_design;
+    use crate::report::test_fixtures::{flat_2mat, Flat2Mat};
 
     #[test]
     fn json_has_the_issue_fields_and_csv_a_row_per_column() {
-        let o = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let d = reference_design("flat-2mat").unwrap();
-        let sys = ContactSystem::new(&o, &d, &lib).unwrap();
-        let st = solve_static(&sys).unwrap();
-        let rep = st.report(&sys, 0.8);
-        let lin = LinearModel::new(&sys, &st).sweep(1.0, 5.0, 1.0).unwrap();
+        let Flat2Mat { o, d, sys, st, rep, lin } = flat_2mat(5.0);
         let j = SimulationJson {
             design: d.name.clone(),
             static_: Some(rep.clone()),

@@ -252,8 +252,7 @@ pub fn cutting_list_csv(design: &str, blocks: &[CutBlock]) -> Result<String, csv
     total.extend([String::new(), String::new()]);
     total.push(cost.map(|c| format!("{c:.2}")).unwrap_or_default());
     w.write_record(&total)?;
-    let bytes = w.into_inner().map_err(|e| e.into_error())?;
-    Ok(String::from_utf8(bytes).expect("csv writes UTF-8"))
+    super::csv_text::writer_text(w)
 }
 
 #[cfg(test)]

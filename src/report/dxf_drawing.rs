@@ -178,6 +178,16 @@ mod tests {
     use crate::io::defaults::reference_design;
     use crate::report::cutting_list::cutting_list;
 
+    /// `shaped-3mat` under the reference occupant and its cutting list (default spec).
+    fn shaped_3mat() -> (Design, Occupant, Vec<CutBlock>, CuttingSpec) {
+        let o = crate::io::defaults::reference_occupant();
+        let lib = crate::io::defaults::embedded_library();
+        let d = reference_design("shaped-3mat").unwrap();
+        let spec = CuttingSpec::default();
+        let blocks = cutting_list(&d, &o, &lib, &[], &spec).unwrap();
+        (d, o, blocks, spec)
+    }
+
     fn area(p: &[(f64, f64)]) -> f64 {
         let n = p.len();
         0.5 * (0..n).map(|k| p[k].0 * p[(k + 1) % n].1 - p[(k + 1) % n].0 * p[k].1).sum::<f64>().abs()
@@ -187,11 +197,7 @@ mod tests {
     /// and the fixed header values read back.
     #[test]
     fn drawings_are_reproducible() {
-        let o = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let d = reference_design("shaped-3mat").unwrap();
-        let spec = CuttingSpec::default();
-        let blocks = cutting_list(&d, &o, &lib, &[], &spec).unwrap();
+        let (d, o, blocks, spec) = shaped_3mat();
         let a = drawing_to_string(&design_drawing(&d, &o, &blocks, &spec)).unwrap();
         std::thread::sleep(std::time::Duration::from_millis(20));
         let b = drawing_to_string(&design_drawing(&d, &o, &blocks, &spec)).unwrap();
@@ -205,11 +211,7 @@ mod tests {
     /// the column heights, and the outlines' areas sum to the cross-section area.
     #[test]
     fn round_trips_through_the_dxf_reader() {
-        let o = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let d = reference_design("shaped-3mat").unwrap();
-        let spec = CuttingSpec::default();
-        let blocks = cutting_list(&d, &o, &lib, &[], &spec).unwrap();
+        let (d, o, blocks, spec) = shaped_3mat();
         let text = drawing_to_string(&design_drawing(&d, &o, &blocks, &spec)).unwrap();
         let back = Drawing::load(&mut text.as_bytes()).unwrap();
         let polys: Vec<(&str, &LwPolyline)> = back

@@ -5,6 +5,8 @@
 use super::contact_plots::tick_label;
 use super::svg::{ensure_font, palette, PlotError, FONT_FAMILY};
 use crate::materials::Material;
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
@@ -34,6 +36,28 @@ pub fn material_curves(
     densification_strain: f64,
 ) -> Result<(), PlotError> {
     super::svg::write_svg(path, &material_curves_svg(title, materials, densification_strain)?)
+}
+
+/// Draws the grid and the axes of one panel: strain ε \[-\] across, stress
+/// σ \[kPa\] up (linear or log axis), light grey grid lines.
+fn draw_stress_mesh<DB, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, Y>>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc("strain ε [-]")
+        .y_desc("stress σ [kPa]")
+        .x_label_formatter(&tick_label)
+        .y_label_formatter(&tick_label)
+        .bold_line_style(RGBColor(225, 225, 225))
+        .light_line_style(WHITE)
+        .label_style((FONT_FAMILY, 13))
+        .axis_desc_style((FONT_FAMILY, 14))
+        .draw()
 }
 
 /// The curves of `materials` as SVG text: left, `σ` \[kPa\] on a linear
@@ -68,17 +92,7 @@ pub fn material_curves_svg(
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..PLOT_MAX_STRAIN, 0.0..LINEAR_PANEL_MAX_KPA)
             .map_err(e)?;
-        lin.configure_mesh()
-            .x_desc("strain ε [-]")
-            .y_desc("stress σ [kPa]")
-            .x_label_formatter(&tick_label)
-            .y_label_formatter(&tick_label)
-            .bold_line_style(RGBColor(225, 225, 225))
-            .light_line_style(WHITE)
-            .label_style((FONT_FAMILY, 13))
-            .axis_desc_style((FONT_FAMILY, 14))
-            .draw()
-            .map_err(e)?;
+        draw_stress_mesh(&mut lin).map_err(e)?;
         let smax = curves.iter().flatten().map(|p| p.1).fold(1.0f64, f64::max);
         let ymax_log = 10f64.powf(smax.log10().ceil());
         let mut log = ChartBuilder::on(&right)
@@ -88,17 +102,7 @@ pub fn material_curves_svg(
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..PLOT_MAX_STRAIN, (0.1f64..ymax_log).log_scale())
             .map_err(e)?;
-        log.configure_mesh()
-            .x_desc("strain ε [-]")
-            .y_desc("stress σ [kPa]")
-            .x_label_formatter(&tick_label)
-            .y_label_formatter(&tick_label)
-            .bold_line_style(RGBColor(225, 225, 225))
-            .light_line_style(WHITE)
-            .label_style((FONT_FAMILY, 13))
-            .axis_desc_style((FONT_FAMILY, 14))
-            .draw()
-            .map_err(e)?;
+        draw_stress_mesh(&mut log).map_err(e)?;
         for (k, (m, pts)) in materials.iter().zip(&curves).enumerate() {
             let c = palette(k);
             let clipped: Vec<(f64, f64)> =

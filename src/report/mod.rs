@@ -4,6 +4,7 @@
 //!
 //! - [`svg`]: shared plotting helpers (font, palette, line chart);
 //! - [`contact_json`]: the `simulate` JSON report and per-column CSV;
+//! - [`csv_text`]: CSV text from the `csv` crate's in-memory writer;
 //! - [`contact_plots`]: force distribution (paper Fig. 5), frequency map
 //!   (Fig. 6) and the cushion cross-section drawing;
 //! - [`simulation_plots`]: every plot of `cushion simulate`, as named SVG text;
@@ -19,6 +20,7 @@
 
 pub mod comfort_plots;
 pub mod contact_json;
+pub mod csv_text;
 pub mod finite;
 pub mod contact_plots;
 pub mod cutting_list;
@@ -32,3 +34,5 @@ pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;
 pub mod svg;
+#[cfg(test)]
+mod test_fixtures;

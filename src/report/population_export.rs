@@ -58,14 +58,10 @@ pub fn population_csv(evals: &[PopulationEvaluation]) -> Result<String, csv::Err
             })?;
         }
     }
-    Ok(String::from_utf8(w.into_inner().map_err(|e| e.into_error())?).expect("CSV is UTF-8"))
+    super::csv_text::writer_text(w)
 }
 
 /// The per-member CSV of a comfort evaluation.
 pub fn comfort_population_csv(e: &ComfortEvaluation) -> Result<String, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for m in &e.members {
-        w.serialize(m)?;
-    }
-    Ok(String::from_utf8(w.into_inner().map_err(|e| e.into_error())?).expect("CSV is UTF-8"))
+    super::csv_text::rows_text(&e.members)
 }

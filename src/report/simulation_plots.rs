@@ -39,54 +39,52 @@ fn row_max(f: &[f64], rows: &[Vec<f64>]) -> Vec<(f64, f64)> {
     f.iter().zip(rows).map(|(&f, row)| (f, row.iter().cloned().fold(0.0, f64::max))).collect()
 }
 
-/// The largest linearised column force against frequency of every design
-/// with a linear sweep (`None`: no design has one).
-pub fn linear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotError> {
-    let lin: Vec<Series> = runs
+/// The largest column response against frequency, one line per design that
+/// has the sweep `sweep` picks (`(peak frequency [Hz], frequencies [Hz],
+/// per-frequency column values)`, `None` for a design without it), labelled
+/// `NAME (PEAK Hz)`; `None` when no design has the sweep.
+fn peak_svg<'a>(
+    runs: &[SimulatedDesign<'a>],
+    sweep: impl Fn(&SimulatedDesign<'a>) -> Option<(f64, &'a [f64], &'a [Vec<f64>])>,
+    title: &str,
+    y_label: &str,
+) -> Result<Option<String>, PlotError> {
+    let series: Vec<Series> = runs
         .iter()
         .filter_map(|r| {
-            r.linear.map(|l| Series {
-                label: format!("{} ({:.2} Hz)", r.design.name, l.peak_frequency_hz),
-                points: row_max(&l.frequencies_hz, &l.column_amplitude_n_per_ms2),
+            sweep(r).map(|(peak_hz, f, rows)| Series {
+                label: format!("{} ({:.2} Hz)", r.design.name, peak_hz),
+                points: row_max(f, rows),
                 markers: false,
             })
         })
         .collect();
-    if lin.is_empty() {
+    if series.is_empty() {
         return Ok(None);
     }
-    line_chart_svg(
+    line_chart_svg(title, "frequency [Hz]", y_label, &series).map(Some)
+}
+
+/// The largest linearised column force against frequency of every design
+/// with a linear sweep (`None`: no design has one).
+pub fn linear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotError> {
+    peak_svg(
+        runs,
+        |r| r.linear.map(|l| (l.peak_frequency_hz, &l.frequencies_hz[..], &l.column_amplitude_n_per_ms2[..])),
         "Largest linearised column force per unit seat acceleration",
-        "frequency [Hz]",
         "max over columns |F̂ᵢ| [N per m/s²]",
-        &lin,
     )
-    .map(Some)
 }
 
 /// The largest nonlinear first-harmonic column force against frequency of
 /// every design with a nonlinear sweep (`None`: no design has one).
 pub fn nonlinear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotError> {
-    let nl: Vec<Series> = runs
-        .iter()
-        .filter_map(|r| {
-            r.nonlinear.map(|n| Series {
-                label: format!("{} ({:.2} Hz)", r.design.name, n.peak_frequency_hz),
-                points: row_max(&n.frequencies_hz, &n.column_first_harmonic_n),
-                markers: false,
-            })
-        })
-        .collect();
-    if nl.is_empty() {
-        return Ok(None);
-    }
-    line_chart_svg(
+    peak_svg(
+        runs,
+        |r| r.nonlinear.map(|n| (n.peak_frequency_hz, &n.frequencies_hz[..], &n.column_first_harmonic_n[..])),
         "Largest nonlinear first-harmonic column force",
-        "frequency [Hz]",
         "max over columns first harmonic [N]",
-        &nl,
     )
-    .map(Some)
 }
 
 /// Every plot of `runs`, named for the files the CLI writes
@@ -150,19 +148,11 @@ pub fn simulation_plots(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::statics::solve_static;
-    use crate::contact::{ContactSystem, LinearModel};
-    use crate::io::defaults::reference_design;
+    use crate::report::test_fixtures::{flat_2mat, Flat2Mat};
 
     #[test]
     fn names_files_uniquely_and_draws_each_sweep() {
-        let o = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let d = reference_design("flat-2mat").unwrap();
-        let sys = ContactSystem::new(&o, &d, &lib).unwrap();
-        let st = solve_static(&sys).unwrap();
-        let rep = st.report(&sys, 0.8);
-        let lin = LinearModel::new(&sys, &st).sweep(1.0, 6.0, 1.0).unwrap();
+        let Flat2Mat { o, d, rep, lin, .. } = flat_2mat(6.0);
         let a = SimulatedDesign { design: &d, statics: &rep, linear: Some(&lin), nonlinear: None };
         let b = SimulatedDesign { linear: None, ..a };
         let plots = simulation_plots(&o, &[a, b], 1.0).unwrap();
