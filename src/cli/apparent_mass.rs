@@ -143,8 +143,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     ])?;
                 }
             }
-            let bytes = w.into_inner().context("cannot format CSV")?;
-            let text = String::from_utf8(bytes).context("CSV is UTF-8")?;
+            let text = crate::report::csv_text::writer_text(w).context("cannot format CSV")?;
             crate::report::finite::check_csv(&text).map_err(|e| anyhow::anyhow!("apparent-mass CSV: {e}"))?;
             cfg.console.print(&text)?;
         }

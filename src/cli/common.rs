@@ -40,6 +40,16 @@ pub fn design(arg: &str, library: &MaterialLibrary) -> anyhow::Result<Design> {
 
 pub use super::output::write_file;
 
+/// Parses `argv` (the words after the program name) into one command's
+/// arguments `A` as the binary's parser would, for the unit tests of a
+/// command's argument checks.
+#[cfg(test)]
+pub(crate) fn parse_args<A: clap::Args>(argv: &[&str]) -> Result<A, clap::Error> {
+    let words = std::iter::once("cushion").chain(argv.iter().copied());
+    let matches = A::augment_args(clap::Command::new("cushion")).try_get_matches_from(words)?;
+    A::from_arg_matches(&matches)
+}
+
 /// Limits of the numeric flags, checked before any work starts (the table
 /// in docs/cli.md lists them with their reasons). They keep a mistyped
 /// value from allocating without bound or running for days.

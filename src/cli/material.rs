@@ -10,9 +10,10 @@ use crate::materials::datasheet::{from_datasheet, Datasheet, DatasheetAssumption
 use crate::materials::fit::{fit_analytic, fit_tabulated, viscosity_from_loss_factor, FitQuality, DEFAULT_TABLE_POINTS};
 use crate::materials::{Material, Source, StressStrainLaw};
 use crate::report::measure_plots::{datasheet_plot, fit_plot};
+use crate::report::svg::PlotError;
 use anyhow::Context;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `cushion material`.
 #[derive(Debug, clap::Args)]
@@ -40,8 +41,59 @@ pub enum LawArg {
     Tabulated,
 }
 
+/// The outputs both subcommands write: the material file, and on request
+/// a plot and a JSON report (each subcommand's `--help` says what its plot
+/// and report hold).
+#[derive(Debug, clap::Args)]
+pub struct MaterialOutputs {
+    /// Write the material file here (- for standard output).
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: OutputTarget,
+    /// Plot the data and the law.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<OutputTarget>,
+    /// Write the JSON report here (- for standard output).
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<OutputTarget>,
+}
+
+impl MaterialOutputs {
+    /// The console of the run, once it is checked that at most one output is `-`.
+    fn console(&self) -> anyhow::Result<Console> {
+        Console::new(&[("--out", Some(&self.out)), ("--json", self.json.as_ref()), ("--plot", self.plot.as_ref())])
+    }
+
+    /// Prints `summary` on `console`, then writes the material file (`m`
+    /// after the `comment` lines), the plot `draw` renders into the file it
+    /// is given, and the JSON report `report` builds (each only when asked
+    /// for), noting each file written.
+    fn write<R: Serialize>(
+        &self,
+        console: &Console,
+        summary: &str,
+        m: &Material,
+        comment: &[String],
+        draw: impl FnOnce(&Path) -> Result<(), PlotError>,
+        report: impl FnOnce() -> anyhow::Result<R>,
+    ) -> anyhow::Result<()> {
+        console.print(summary)?;
+        self.out.write_str(&material_toml(m, comment))?;
+        self.out.note_written();
+        if let Some(p) = &self.plot {
+            p.write_svg(draw)?;
+            p.note_written();
+        }
+        if let Some(p) = &self.json {
+            p.write_json("--json", &report()?)?;
+            p.note_written();
+        }
+        Ok(())
+    }
+}
+
 /// Arguments of `cushion material fit`.
 #[derive(Debug, clap::Args)]
+#[command(mut_arg("plot", |a| a.help("Plot the loading branch and the fitted law")))]
 pub struct FitArgs {
     /// Compression test CSV: strain,stress_kpa or displacement_mm,force_n (rows as recorded; cycles allowed).
     #[arg(long, value_name = "FILE.csv")]
@@ -76,15 +128,9 @@ pub struct FitArgs {
     /// Loaded area (mm²) (displacement_mm,force_n files).
     #[arg(long = "area-mm2", value_name = "MM2", allow_negative_numbers = true)]
     pub area_mm2: Option<f64>,
-    /// Write the material file here (- for standard output).
-    #[arg(long, value_name = "FILE.toml")]
-    pub out: OutputTarget,
-    /// Plot the loading branch and the fitted law.
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<OutputTarget>,
-    /// Write the JSON report here (- for standard output).
-    #[arg(long, value_name = "FILE")]
-    pub json: Option<OutputTarget>,
+    /// The material file, the plot and the JSON report.
+    #[command(flatten)]
+    pub outputs: MaterialOutputs,
     /// Reference written into the material file (default: the data file and the cycle used).
     #[arg(long)]
     pub reference: Option<String>,
@@ -98,6 +144,8 @@ pub struct FitArgs {
 
 /// Arguments of `cushion material from-datasheet`.
 #[derive(Debug, clap::Args)]
+#[command(mut_arg("plot", |a| a.help("Plot the datasheet points, the nominal law and its band")))]
+#[command(mut_arg("json", |a| a.help("Write the JSON report (law, band, assumptions) here (- for standard output)")))]
 pub struct DatasheetArgs {
     /// Material name.
     #[arg(long)]
@@ -126,15 +174,9 @@ pub struct DatasheetArgs {
     /// Tolerance of each reading (%) (widens the band).
     #[arg(long = "tolerance-percent", value_name = "P", default_value_t = 15.0, allow_negative_numbers = true)]
     pub tolerance_percent: f64,
-    /// Write the material file here (- for standard output).
-    #[arg(long, value_name = "FILE.toml")]
-    pub out: OutputTarget,
-    /// Plot the datasheet points, the nominal law and its band.
-    #[arg(long, value_name = "FILE.svg")]
-    pub plot: Option<OutputTarget>,
-    /// Write the JSON report (law, band, assumptions) here (- for standard output).
-    #[arg(long, value_name = "FILE")]
-    pub json: Option<OutputTarget>,
+    /// The material file, the plot and the JSON report.
+    #[command(flatten)]
+    pub outputs: MaterialOutputs,
     /// Reference written into the material file (default: the readings).
     #[arg(long)]
     pub reference: Option<String>,
@@ -194,7 +236,7 @@ fn law_parameters(law: &StressStrainLaw) -> serde_json::Value {
 }
 
 fn run_fit(a: FitArgs) -> anyhow::Result<()> {
-    let console = Console::new(&[("--out", Some(&a.out)), ("--json", a.json.as_ref()), ("--plot", a.plot.as_ref())])?;
+    let console = a.outputs.console()?;
     check_name(&a.name)?;
     let density = check_positive("--density-kg-m3", a.density_kg_m3)?;
     let geometry = match (a.thickness_mm, a.area_mm2) {
@@ -284,35 +326,33 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
     if status.get("status").and_then(|s| s.as_str()) == Some("stopped") {
         text += &format!("  warning: the fit did not meet its convergence test ({})\n", status["reason"]);
     }
-    console.print(&text)?;
-    a.out.write_str(&material_toml(&m, &comment))?;
-    a.out.note_written();
-    if let Some(p) = &a.plot {
-        p.write_svg(|path| fit_plot(path, &format!("{}: compression test and fitted {kind} law", a.name), &branch.strain, &branch.stress_pa, &law))?;
-        p.note_written();
-    }
-    if let Some(p) = &a.json {
-        let r = FitReport {
-            name: &a.name,
-            data: file.clone(),
-            law: kind,
-            parameters: law_parameters(&law),
-            quality,
-            status,
-            parameters_at_bound: at_bound,
-            branch_points: branch.strain.len(),
-            cycles_found: branch.cycles,
-            branch_first_line: first_line,
-            strain_range: (branch.strain[0], branch.strain[branch.strain.len() - 1]),
-            viscosity_pa_s: viscosity,
-            viscosity_from,
-            source: Source::Measured.as_str(),
-            reference: &reference,
-        };
-        p.write_json("--json", &r)?;
-        p.note_written();
-    }
-    Ok(())
+    let title = format!("{}: compression test and fitted {kind} law", a.name);
+    a.outputs.write(
+        &console,
+        &text,
+        &m,
+        &comment,
+        |path| fit_plot(path, &title, &branch.strain, &branch.stress_pa, &law),
+        || {
+            Ok(FitReport {
+                name: &a.name,
+                data: file.clone(),
+                law: kind,
+                parameters: law_parameters(&law),
+                quality,
+                status,
+                parameters_at_bound: at_bound,
+                branch_points: branch.strain.len(),
+                cycles_found: branch.cycles,
+                branch_first_line: first_line,
+                strain_range: (branch.strain[0], branch.strain[branch.strain.len() - 1]),
+                viscosity_pa_s: viscosity,
+                viscosity_from,
+                source: Source::Measured.as_str(),
+                reference: &reference,
+            })
+        },
+    )
 }
 
 /// Strains at which the datasheet summary prints the band.
@@ -353,7 +393,7 @@ fn datasheet_summary(name: &str, c: &DatasheetConversion) -> String {
 }
 
 fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
-    let console = Console::new(&[("--out", Some(&a.out)), ("--json", a.json.as_ref()), ("--plot", a.plot.as_ref())])?;
+    let console = a.outputs.console()?;
     check_name(&a.name)?;
     let tol = a.tolerance_percent;
     if !(tol.is_finite() && (0.0..100.0).contains(&tol)) {
@@ -403,20 +443,19 @@ fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
             c.band.low_kpa[9], c.band.high_kpa[9], c.band.low_kpa[79], c.band.high_kpa[79]
         ),
     ];
-    console.print(&datasheet_summary(&a.name, &c))?;
-    a.out.write_str(&material_toml(&m, &comment))?;
-    a.out.note_written();
-    if let Some(p) = &a.plot {
-        p.write_svg(|path| datasheet_plot(path, &format!("{}: datasheet points, nominal law and band (ε ≤ 0.75)", a.name), &c))?;
-        p.note_written();
-    }
-    if let Some(p) = &a.json {
-        let mut v = serde_json::to_value(&c)?;
-        v["name"] = serde_json::Value::String(a.name.clone());
-        v["law_kpa"] = law_parameters(&m.law);
-        v["source"] = serde_json::Value::String("datasheet".into());
-        p.write_json("--json", &v)?;
-        p.note_written();
-    }
-    Ok(())
+    let title = format!("{}: datasheet points, nominal law and band (ε ≤ 0.75)", a.name);
+    a.outputs.write(
+        &console,
+        &datasheet_summary(&a.name, &c),
+        &m,
+        &comment,
+        |path| datasheet_plot(path, &title, &c),
+        || {
+            let mut v = serde_json::to_value(&c)?;
+            v["name"] = serde_json::Value::String(a.name.clone());
+            v["law_kpa"] = law_parameters(&m.law);
+            v["source"] = serde_json::Value::String("datasheet".into());
+            Ok(v)
+        },
+    )
 }

@@ -190,18 +190,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct T {
-        #[command(flatten)]
-        a: Args,
-    }
+    use crate::cli::common::parse_args;
 
     fn cfg(argv: &[&str]) -> anyhow::Result<Config> {
-        let mut v = vec!["t", "--from", "x.csv", "--out", "-"];
+        let mut v = vec!["--from", "x.csv", "--out", "-"];
         v.extend_from_slice(argv);
-        Config::from_args(&T::try_parse_from(v).map_err(|e| anyhow::anyhow!("{e}"))?.a)
+        Config::from_args(&parse_args::<Args>(&v).map_err(|e| anyhow::anyhow!("{e}"))?)
     }
 
     #[test]

@@ -391,18 +391,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct T {
-        #[command(flatten)]
-        a: Args,
-    }
+    use crate::cli::common::parse_args;
 
     fn cfg(argv: &[&str]) -> anyhow::Result<Config> {
-        let mut v = vec!["t"];
-        v.extend_from_slice(argv);
-        Config::from_args(&T::try_parse_from(v).unwrap().a)
+        Config::from_args(&parse_args::<Args>(argv).unwrap())
     }
 
     #[test]

@@ -28,7 +28,7 @@
 //! Every entry is checked as a material file is, and an error names the file,
 //! the entry (`material[2] 'FOAM-B'`, or the CSV line) and the field.
 
-use super::material_file::{load_library_dir, parse_material};
+use super::material_file::{insert_new, load_library_dir, parse_material};
 use super::{field_err, read_text, InputError};
 use crate::materials::{Material, MaterialLibrary};
 use std::path::Path;
@@ -170,10 +170,7 @@ pub fn load_library(path: &Path) -> Result<MaterialLibrary, InputError> {
     }
     let mut lib = MaterialLibrary::new();
     for m in load_file(path)? {
-        if lib.get(&m.name).is_some() {
-            return Err(field_err(&path.display().to_string(), "name", format!("material '{}' is defined twice", m.name)));
-        }
-        lib.insert(m);
+        insert_new(&mut lib, m, path)?;
     }
     Ok(lib)
 }

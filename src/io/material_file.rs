@@ -157,13 +157,20 @@ pub fn load_library_dir(dir: &Path) -> Result<MaterialLibrary, InputError> {
     let mut lib = MaterialLibrary::new();
     for p in paths {
         for m in super::catalogue::load_file(&p)? {
-            if lib.get(&m.name).is_some() {
-                return Err(field_err(&p.display().to_string(), "name", format!("material '{}' is defined twice", m.name)));
-            }
-            lib.insert(m);
+            insert_new(&mut lib, m, &p)?;
         }
     }
     Ok(lib)
+}
+
+/// Adds `m`, read from `file`, to `lib`; a name already in `lib` is an
+/// error naming `file` and the field `name`.
+pub fn insert_new(lib: &mut MaterialLibrary, m: Material, file: &Path) -> Result<(), InputError> {
+    if lib.get(&m.name).is_some() {
+        return Err(field_err(&file.display().to_string(), "name", format!("material '{}' is defined twice", m.name)));
+    }
+    lib.insert(m);
+    Ok(())
 }
 
 #[cfg(test)]
