@@ -14,10 +14,9 @@
 //! exactly as a one-machine search would: the result files are byte for
 //! byte those of `cushion search SPEC --out DIR`.
 
-use crate::cli::search::{execute, Job};
-use crate::search::checkpoint::{self, CHECKPOINT_FILE};
+use crate::cli::search::{check_threads, execute, read_checkpoint, Job};
+use crate::search::checkpoint::CHECKPOINT_FILE;
 use crate::search::shard::merge_states;
-use anyhow::Context;
 use std::path::PathBuf;
 
 /// Arguments of `cushion merge`.
@@ -43,15 +42,11 @@ pub struct Args {
 
 /// Runs `cushion merge`.
 pub fn run(a: Args) -> anyhow::Result<()> {
-    if a.threads == Some(0) {
-        anyhow::bail!("--threads: must be at least 1");
-    }
+    check_threads(a.threads)?;
     let out = a.out.dir("--out")?.to_path_buf();
     let mut shards = Vec::new();
     for dir in &a.shards {
-        let path = dir.join(CHECKPOINT_FILE);
-        let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read the shard's checkpoint", path.display()))?;
-        let state = checkpoint::from_json(&text, &path.display().to_string())?;
+        let (_, state) = read_checkpoint(dir, "the shard's checkpoint")?;
         shards.push((dir.display().to_string(), state));
     }
     let (first, state) = &shards[0];

@@ -68,9 +68,7 @@ struct Config {
 
 fn configure(a: Args) -> anyhow::Result<Config> {
     if let Some(dir) = &a.resume {
-        let path = dir.join(CHECKPOINT_FILE);
-        let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read the checkpoint", path.display()))?;
-        let st = checkpoint::from_json(&text, &path.display().to_string())?;
+        let (path, st) = read_checkpoint(dir, "the checkpoint")?;
         let shard = st.shard;
         let lib = common::library(st.spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
         let spec = validate_spec(st.spec.clone(), &format!("{} (spec)", path.display()), &lib)?;
@@ -101,9 +99,7 @@ fn configure(a: Args) -> anyhow::Result<Config> {
     if let Some(s) = a.seed {
         spec.seed = s;
     }
-    if a.threads == Some(0) {
-        anyhow::bail!("--threads: must be at least 1");
-    }
+    check_threads(a.threads)?;
     let lib = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
     let spec = validate_spec(spec, &file, &lib)?;
     let out = match &a.out {
@@ -169,6 +165,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let job = Job { out: cfg.out.clone(), threads: cfg.threads, quiet: cfg.quiet, resuming: cfg.resume.is_some(), screen_only: false };
     let (spec, shard, resume) = (cfg.spec, cfg.shard, cfg.resume);
     execute(&job, &spec, |setup| Ok(resume.clone().unwrap_or_else(|| setup.initial_state())), shard)
+}
+
+/// The state checkpointed in `dir` (its `checkpoint.json`), and the file's
+/// path for messages; `what` says whose checkpoint it should be.
+pub(crate) fn read_checkpoint(dir: &Path, what: &str) -> anyhow::Result<(PathBuf, SearchState)> {
+    let path = dir.join(CHECKPOINT_FILE);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    let state = checkpoint::from_json(&text, &path.display().to_string())?;
+    Ok((path, state))
+}
+
+/// Refuses `--threads 0`.
+pub(crate) fn check_threads(threads: Option<usize>) -> anyhow::Result<()> {
+    if threads == Some(0) {
+        anyhow::bail!("--threads: must be at least 1");
+    }
+    Ok(())
 }
 
 /// Where and how a search (or a merge) runs.

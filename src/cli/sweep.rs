@@ -9,8 +9,7 @@
 //! `DIR` for `cushion merge DIR_0 … DIR_{N-1} --out RESULT`, which writes
 //! the one-machine result. `cushion search --resume DIR` resumes the shard.
 
-use crate::cli::search::{execute, Job};
-use crate::search::checkpoint::{self, CHECKPOINT_FILE};
+use crate::cli::search::{check_threads, execute, read_checkpoint, Job};
 use crate::search::shard::{is_screened, sweep_shard, Shard};
 use anyhow::Context;
 use std::path::PathBuf;
@@ -37,13 +36,9 @@ pub struct Args {
 
 /// Runs `cushion sweep`.
 pub fn run(a: Args) -> anyhow::Result<()> {
-    if a.threads == Some(0) {
-        anyhow::bail!("--threads: must be at least 1");
-    }
+    check_threads(a.threads)?;
     let out = a.out.dir("--out")?.to_path_buf();
-    let path = a.screened.join(CHECKPOINT_FILE);
-    let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read the screened search's checkpoint", path.display()))?;
-    let state = checkpoint::from_json(&text, &path.display().to_string())?;
+    let (path, state) = read_checkpoint(&a.screened, "the screened search's checkpoint")?;
     if !is_screened(&state) {
         anyhow::bail!(
             "{}: not a screened search (stage {}{}); make one with cushion merge SHARD_DIRS… --screen --out {}",
