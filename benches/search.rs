@@ -1,7 +1,12 @@
 //! Search benchmarks.
 //!
 //! - `exact/chains-shaped-2L-mat123`: building the chains of one context
-//!   (13 columns × 9 stacks of MAT1–MAT3, exact tables);
+//!   and tabulating all of them (13 columns × 9 stacks of MAT1–MAT3, exact
+//!   tables);
+//! - `exact/context-64-one-family`: a context of 64 materials (the library
+//!   and its stiffer variants, 4096 stacks) built, and only one 3-set
+//!   family's 9 stacks tabulated and tested once: the chains are lazy, so
+//!   this is what a process touching a single family pays;
 //! - `exact/relaxed-test`: one rigorous relaxed threshold test of the
 //!   3-set family of that context (per-column rule);
 //! - `exact/family-solve`: the family's proven optimum (bisection with the
@@ -35,7 +40,23 @@ fn bench(c: &mut Criterion) {
     let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
     let mut g = c.benchmark_group("exact");
     g.sample_size(10);
-    g.bench_function("chains-shaped-2L-mat123", |b| b.iter(|| black_box(ContextChains::build(&occ, &lib, &ctx, &mats, &limits).unwrap().chains.len())));
+    let build_all = |mats: &[u16]| {
+        let c = ContextChains::build(&occ, &lib, &ctx, mats, &limits).unwrap();
+        (0..c.n_options()).map(|o| c.option(o).len()).sum::<usize>()
+    };
+    g.bench_function("chains-shaped-2L-mat123", |b| b.iter(|| black_box(build_all(&mats))));
+    // 64 materials (the library and its stiffer variants): the shared part
+    // of the context, then one 3-set family's 9 options, what a merge that
+    // narrows a single family pays.
+    let lib64 = cushion::materials::variants::with_stiffer_variants(&lib, 64);
+    let mats64: Vec<u16> = (0..64).collect();
+    let fam64 = Family { context: ctx, set: vec![0, 1, 2] };
+    g.bench_function("context-64-one-family", |b| {
+        b.iter(|| {
+            let c = ContextChains::build(&occ, &lib64, &ctx, &mats64, &limits).unwrap();
+            black_box(FamilyProblem::new(&c, &fam64, RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2)).may_be_feasible(c.force_of(1.2)))
+        })
+    });
     let chains = ContextChains::build(&occ, &lib, &ctx, &mats, &limits).unwrap();
     let fam = Family { context: ctx, set: mats.clone() };
     let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2));

@@ -28,8 +28,9 @@ use super::space::{Candidate, Context, Family, RuleMachine};
 use crate::contact::{ContactError, ContactSystem};
 use crate::materials::{Material, MaterialLibrary, StressStrainLaw};
 use crate::occupant::Occupant;
-use rayon::prelude::*;
-use std::sync::Arc;
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 /// Fine intervals of the force grid, on `[0, 3 W/n]` (PMR ≤ 3).
 const FINE_INTERVALS: usize = 384;
@@ -37,7 +38,14 @@ const FINE_INTERVALS: usize = 384;
 const COARSE_INTERVALS: usize = 32;
 
 /// The chains of one context: every (upper, lower) stack option of the
-/// allowed materials at every column.
+/// allowed materials at every column, each tabulated on first use.
+///
+/// [`ContextChains::build`] does only the shared part (force grid, weight,
+/// clearances, thicknesses, tissue table); an option's chains are
+/// tabulated the first time [`ContextChains::option`] asks for them, and
+/// the strain table of a piece `(law, load)` the first time any option
+/// needs it, then shared by every option with that piece. Both are
+/// thread-safe and computed once.
 #[derive(Debug, Clone)]
 pub struct ContextChains {
     /// The context.
@@ -46,14 +54,61 @@ pub struct ContextChains {
     pub materials: Vec<u16>,
     /// The shared force grid.
     pub grid: ForceGrid,
-    /// `chains[option][column]`, option `pu·M + pl` (two layers) or `pu`.
-    pub chains: Vec<Vec<Chain>>,
     /// Weight carried `W` \[N\].
     pub weight_n: f64,
     /// Columns `n`.
     pub n_columns: usize,
     /// Sink limit `Y_max` \[m\].
     pub max_sink_m: f64,
+    /// `options[o]`: the chains of option `o` (`pu·M + pl` for two layers,
+    /// `pu` for one), one per column, tabulated on first use.
+    options: Vec<OnceLock<Vec<Chain>>>,
+    /// What tabulating an option needs.
+    inputs: OptionInputs,
+}
+
+/// The option-independent inputs of a context's chains.
+#[derive(Debug, Clone)]
+struct OptionInputs {
+    occupant: Occupant,
+    /// The library's materials, and their laws (whose addresses key the
+    /// piece tables).
+    materials: Vec<Arc<Material>>,
+    laws: Vec<Arc<StressStrainLaw>>,
+    /// Clearances `D_i` \[m\] and piece thicknesses `[layer][column]` \[m\]
+    /// (the context fixes both, whatever the materials).
+    clearances_m: Vec<f64>,
+    thicknesses_m: Vec<Vec<f64>>,
+    /// Tissue compression `δ_T(F_k)` \[m\] per column on the grid.
+    tissue_m: Vec<Vec<f64>>,
+    limits: StaticLimits,
+    /// Piece strain tables by (law address, load bits), computed on first use.
+    tables: PieceTables,
+}
+
+/// A piece's strain table `ε((F_k + W)/A)`, shared by every chain with that
+/// (law, load).
+type PieceTable = Arc<OnceLock<Vec<f64>>>;
+
+/// The piece strain tables computed so far. The lock is held only to find
+/// or insert a table's cell, never while it is computed.
+#[derive(Debug, Default)]
+struct PieceTables(Mutex<HashMap<(usize, u64), PieceTable>>);
+
+impl Clone for PieceTables {
+    fn clone(&self) -> PieceTables {
+        PieceTables(Mutex::new(self.0.lock().unwrap_or_else(PoisonError::into_inner).clone()))
+    }
+}
+
+impl PieceTables {
+    /// The table of a piece of `law` carrying `load_n` \[N\] above it.
+    fn get(&self, law: &Arc<StressStrainLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid) -> PieceTable {
+        let key = (Arc::as_ptr(law) as usize, load_n.to_bits());
+        let cell = self.0.lock().unwrap_or_else(PoisonError::into_inner).entry(key).or_default().clone();
+        cell.get_or_init(|| piece_strains(law, load_n, area_m2, grid));
+        cell
+    }
 }
 
 /// The static constraints the exact stage honours.
@@ -68,7 +123,8 @@ pub struct StaticLimits {
 }
 
 impl ContextChains {
-    /// Builds the chains of `context` for the `materials` (library indices).
+    /// The chains of `context` for the `materials` (library indices):
+    /// the shared part now, each option's chains on first use.
     pub fn build(
         occupant: &Occupant,
         library: &MaterialLibrary,
@@ -85,56 +141,77 @@ impl ContextChains {
         // Any stack works for the geometry and weight.
         let probe = Candidate::new(context, &vec![materials[0]; n], &vec![materials[0]; n]).to_design("chain", "", library);
         let clear = probe.clearances_m(occupant);
+        let thick = probe.thicknesses_m(occupant);
         let weight_n = {
             let sys = ContactSystem::new(occupant, &probe, library)?;
             sys.weight_n()
         };
+        // What can fail depends on the occupant and the layer count only, so
+        // checking one option checks them all ([`ContextChains::option`]).
+        ContactSystem::from_parts(occupant, "chain", &clear, &thick, &vec![vec![materials[0] as usize; n]; layers], lib_materials.clone())?;
         let grid = ForceGrid::new(3.0 * weight_n / n as f64, FINE_INTERVALS, weight_n, COARSE_INTERVALS);
-        // Untabulated chains first; then every distinct piece table (law and
-        // load) once, shared by all the stacks that contain that piece.
-        let mut chains: Vec<Vec<Chain>> = (0..n_opt)
-            .into_par_iter()
-            .map(|o| {
-                let (pu, pl) = if layers == 2 { (o / mm, o % mm) } else { (o, 0) };
-                let up = vec![materials[pu] as usize; n];
-                let lo = vec![materials[pl] as usize; n];
-                let design = Candidate::new(context, &vec![materials[pu]; n], &vec![materials[pl]; n]).to_design("chain", "", library);
-                let thick = design.thicknesses_m(occupant);
-                let idx: Vec<Vec<usize>> = if layers == 2 { vec![up, lo] } else { vec![up] };
-                let sys = ContactSystem::from_parts(occupant, "chain", &clear, &thick, &idx, lib_materials.clone())?;
-                Ok(sys
-                    .columns
-                    .iter()
-                    .map(|c| Chain::untabulated(c, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming))
-                    .collect())
+        let tissue_m: Vec<Vec<f64>> = (0..n).map(|i| grid.forces_n.iter().map(|&f| occupant.tissue_law(i).compression_at(f)).collect()).collect();
+        Ok(ContextChains {
+            context: *context,
+            materials: materials.to_vec(),
+            grid,
+            weight_n,
+            n_columns: n,
+            max_sink_m: limits.max_sink_mm * 1e-3,
+            options: (0..n_opt).map(|_| OnceLock::new()).collect(),
+            inputs: OptionInputs {
+                occupant: occupant.clone(),
+                materials: lib_materials,
+                laws,
+                clearances_m: clear,
+                thicknesses_m: thick,
+                tissue_m,
+                limits: *limits,
+                tables: PieceTables::default(),
+            },
+        })
+    }
+
+    /// Number of stack options (`M²` for two layers, `M` for one).
+    pub fn n_options(&self) -> usize {
+        self.options.len()
+    }
+
+    /// The chains of option `o`, one per column (tabulated now if this is
+    /// their first use; sequentially, so that it may run inside any rayon
+    /// task).
+    pub fn option(&self, o: usize) -> &[Chain] {
+        self.options[o].get_or_init(|| self.tabulate_option(o))
+    }
+
+    /// Whether option `o` has been tabulated yet.
+    pub fn is_tabulated(&self, o: usize) -> bool {
+        self.options[o].get().is_some()
+    }
+
+    fn tabulate_option(&self, o: usize) -> Vec<Chain> {
+        let inp = &self.inputs;
+        let (n, mm) = (self.n_columns, self.materials.len());
+        let layers = self.context.n_layers();
+        let (pu, pl) = if layers == 2 { (o / mm, o % mm) } else { (o, 0) };
+        let up = vec![self.materials[pu] as usize; n];
+        let lo = vec![self.materials[pl] as usize; n];
+        let idx: Vec<Vec<usize>> = if layers == 2 { vec![up, lo] } else { vec![up] };
+        let sys = ContactSystem::from_parts(&inp.occupant, "chain", &inp.clearances_m, &inp.thicknesses_m, &idx, inp.materials.clone())
+            .expect("ContextChains::build checked what from_parts can refuse (occupant, layer count)");
+        let area = inp.occupant.column_area_m2();
+        let lim = &inp.limits;
+        sys.columns
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let mut ch = Chain::untabulated(c, &inp.laws, sys.area_m2, lim.max_foam_strain, lim.no_tissue_bottoming);
+                let tables: Vec<PieceTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid)).collect();
+                let st: Vec<&[f64]> = tables.iter().map(|t| t.get().expect("PieceTables::get fills the cell").as_slice()).collect();
+                ch.tabulate(&inp.tissue_m[i], &st);
+                ch
             })
-            .collect::<Result<_, ContactError>>()?;
-        let area = occupant.column_area_m2();
-        let key = |law: &Arc<StressStrainLaw>, load: f64| (Arc::as_ptr(law) as usize, load.to_bits());
-        let mut keys: Vec<(usize, u64)> = Vec::new();
-        let mut key_laws: Vec<(Arc<StressStrainLaw>, f64)> = Vec::new();
-        {
-            let mut seen = std::collections::HashSet::new();
-            for ch in chains.iter().flatten() {
-                for (law, load) in ch.piece_keys() {
-                    if seen.insert(key(&law, load)) {
-                        keys.push(key(&law, load));
-                        key_laws.push((law, load));
-                    }
-                }
-            }
-        }
-        let tables: Vec<Vec<f64>> = key_laws.par_iter().map(|(law, load)| piece_strains(law, *load, area, &grid)).collect();
-        let table_of: std::collections::HashMap<(usize, u64), usize> = keys.iter().enumerate().map(|(j, k)| (*k, j)).collect();
-        let tissue: Vec<Vec<f64>> =
-            occupant.columns.iter().enumerate().map(|(i, _)| grid.forces_n.iter().map(|&f| occupant.tissue_law(i).compression_at(f)).collect()).collect();
-        chains.par_iter_mut().for_each(|cols| {
-            for (i, ch) in cols.iter_mut().enumerate() {
-                let st: Vec<&[f64]> = ch.piece_keys().iter().map(|(l, w)| tables[table_of[&key(l, *w)]].as_slice()).collect();
-                ch.tabulate(&tissue[i], &st);
-            }
-        });
-        Ok(ContextChains { context: *context, materials: materials.to_vec(), grid, chains, weight_n, n_columns: n, max_sink_m: limits.max_sink_mm * 1e-3 })
+            .collect()
     }
 
     /// PMR of a largest column force `t_n` \[N\]: `n T / W`.
@@ -152,11 +229,31 @@ impl ContextChains {
 #[derive(Debug, Clone)]
 pub struct FamilyProblem<'a> {
     chains: &'a ContextChains,
-    /// Chain option index per rule option.
-    option_chain: Vec<usize>,
+    /// The chains of each rule option (`[o][i]`), tabulated when the
+    /// problem is made.
+    option_chains: Vec<&'a [Chain]>,
     /// Library index (upper, lower) per rule option.
     option_materials: Vec<(u16, u16)>,
+    /// Per (column, option), `i·no + o`: the first grid index `k` with
+    /// `F_k ≥ min(cap_io, W)`, for [`Self::may_be_feasible`].
+    cap_index: Vec<usize>,
     machine: RuleMachine,
+}
+
+/// Scratch of [`FamilyProblem::may_be_feasible`], one per thread, so that
+/// the test allocates nothing once warm.
+#[derive(Default)]
+struct RelaxedScratch {
+    tau: Vec<f64>,
+    yhi: Vec<f64>,
+    ys: Vec<f64>,
+    /// Per (column, option): the count of table drops `≤ y` at the sweep's
+    /// current event `y`.
+    above: Vec<usize>,
+}
+
+thread_local! {
+    static RELAXED_SCRATCH: RefCell<RelaxedScratch> = RefCell::new(RelaxedScratch::default());
 }
 
 /// A design found by the threshold test, with its exact equilibrium.
@@ -202,28 +299,32 @@ impl FamilyOutcome {
 
 impl<'a> FamilyProblem<'a> {
     /// The problem of `family` (its context must be `chains.context`; every
-    /// set member must be among `chains.materials`).
+    /// set member must be among `chains.materials`). Tabulates the chains
+    /// of the family's options if they are not yet.
     pub fn new(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
         let mm = chains.materials.len();
         let pos: Vec<usize> = family.set.iter().map(|m| chains.materials.iter().position(|x| x == m).expect("set member is allowed")).collect();
-        let mut option_chain = Vec::new();
+        let mut option_chains = Vec::new();
         let mut option_materials = Vec::new();
         for o in 0..machine.n_options() {
             let (a, b) = machine.option(o);
             if machine.layers == 2 {
-                option_chain.push(pos[a] * mm + pos[b]);
+                option_chains.push(chains.option(pos[a] * mm + pos[b]));
                 option_materials.push((family.set[a], family.set[b]));
             } else {
-                option_chain.push(pos[a]);
+                option_chains.push(chains.option(pos[a]));
                 option_materials.push((family.set[a], family.set[a]));
             }
         }
-        FamilyProblem { chains, option_chain, option_materials, machine }
+        let (n, no) = (chains.n_columns, machine.n_options());
+        let f = &chains.grid.forces_n;
+        let cap_index = (0..n * no).map(|k| f.partition_point(|&x| x < option_chains[k % no][k / no].cap_n.min(chains.weight_n))).collect();
+        FamilyProblem { chains, option_chains, option_materials, cap_index, machine }
     }
 
     #[inline]
-    fn chain(&self, o: usize, i: usize) -> &Chain {
-        &self.chains.chains[self.option_chain[o]][i]
+    fn chain(&self, o: usize, i: usize) -> &'a Chain {
+        &self.option_chains[o][i]
     }
 
     fn tau(&self, t_n: f64, o: usize, i: usize) -> f64 {
@@ -232,21 +333,46 @@ impl<'a> FamilyProblem<'a> {
 
     /// The rigorous relaxed test: false proves that no design of the family
     /// has every column force `≤ t_n` under the constraints.
+    ///
+    /// Hot (most of an exact stage's time): it allocates nothing (a
+    /// per-thread scratch), finds each table index of `τ_io` from one grid
+    /// search (the index of `min(t_n, W)` against the precomputed index of
+    /// the cap: the index is monotone in the force, so the index of the
+    /// minimum is the minimum of the indices), and sweeps the events upwards
+    /// advancing each option's table position instead of searching it
+    /// again. The sums are the same, in the same order, as a direct
+    /// evaluation at each event, so the answer is bit for bit that of the
+    /// definition below.
     pub fn may_be_feasible(&self, t_n: f64) -> bool {
+        RELAXED_SCRATCH.with(|s| self.may_be_feasible_in(t_n, &mut s.borrow_mut()))
+    }
+
+    fn may_be_feasible_in(&self, t_n: f64, s: &mut RelaxedScratch) -> bool {
         let n = self.chains.n_columns;
         let no = self.machine.n_options();
         let grid = &self.chains.grid;
+        let forces = grid.forces_n.as_slice();
         let ymax = self.chains.max_sink_m;
-        let mut tau = vec![0.0; n * no];
-        let mut yhi = vec![f64::NEG_INFINITY; n * no];
-        let mut ys = Vec::with_capacity(n * no + 1);
+        let w = self.chains.weight_n;
+        let RelaxedScratch { tau, yhi, ys, above } = s;
+        tau.clear();
+        tau.resize(n * no, 0.0);
+        yhi.clear();
+        yhi.resize(n * no, f64::NEG_INFINITY);
+        above.clear();
+        above.resize(n * no, 0);
+        ys.clear();
+        // The table index of τ = min(t_n, cap, W) is min(k(min(t_n, W)), k(min(cap, W))).
+        let kt = forces.partition_point(|&f| f < t_n.min(w));
         for i in 0..n {
             for o in 0..no {
+                let k = i * no + o;
                 let t = self.tau(t_n, o, i);
-                tau[i * no + o] = t;
+                tau[k] = t;
                 if t >= 0.0 {
-                    let y = self.chain(o, i).drop_upper_bound(t, grid);
-                    yhi[i * no + o] = y;
+                    // Chain::drop_upper_bound(t, grid), from the index.
+                    let y = self.chain(o, i).drop_m.get(kt.min(self.cap_index[k])).copied().unwrap_or(f64::INFINITY);
+                    yhi[k] = y;
                     if y < ymax {
                         ys.push(y);
                     }
@@ -254,9 +380,9 @@ impl<'a> FamilyProblem<'a> {
             }
         }
         ys.push(ymax);
-        ys.sort_by(|a, b| a.total_cmp(b));
+        // Equal under total_cmp means equal bits: an unstable sort gives the same list.
+        ys.sort_unstable_by(|a, b| a.total_cmp(b));
         ys.dedup();
-        let w = self.chains.weight_n;
         // S(y) = Σ_i max over options alive at y (y ≤ yhi) of min(F⁺(y), τ)
         // is what must reach W at some event y. Two monotone envelopes
         // bound it and cut the events to a window:
@@ -266,6 +392,8 @@ impl<'a> FamilyProblem<'a> {
         //   U(y) = Σ_i max over options alive at y of τ ≥ S(y),
         //          nonincreasing in y (options only die), so events above
         //          the last y with U ≥ W cannot pass.
+        // (Both inequalities hold in floating point too: the same terms,
+        // each no smaller, summed in the same order.)
         let sum_over = |y: f64, alive_only: bool, forces: bool| -> Option<f64> {
             let mut sum = 0.0;
             for i in 0..n {
@@ -287,8 +415,49 @@ impl<'a> FamilyProblem<'a> {
         };
         let first = ys.partition_point(|&y| sum_over(y, false, true).is_none_or(|g| g < w));
         let end = ys.partition_point(|&y| sum_over(y, true, false).is_some_and(|u| u >= w));
-        for &y in ys.iter().take(end).skip(first) {
-            if sum_over(y, true, true).is_some_and(|s| s >= w) {
+        if first >= end {
+            return false;
+        }
+        // S at each event of the window, upwards: `above[k]` is the
+        // partition point `#{drops ≤ y}` of option k's table, advanced from
+        // the previous event; an option once dead stays dead.
+        let y0 = ys[first];
+        for k in 0..n * no {
+            if yhi[k] != f64::NEG_INFINITY && y0 <= yhi[k] {
+                above[k] = self.chain(k % no, k / no).drop_m.partition_point(|&x| x <= y0);
+            }
+        }
+        'y: for &y in &ys[first..end] {
+            let mut sum = 0.0;
+            for i in 0..n {
+                let mut best = f64::NEG_INFINITY;
+                for o in 0..no {
+                    let k = i * no + o;
+                    if yhi[k] == f64::NEG_INFINITY || y > yhi[k] {
+                        continue;
+                    }
+                    let d = &self.chain(o, i).drop_m;
+                    let mut p = above[k];
+                    while p < d.len() && d[p] <= y {
+                        p += 1;
+                    }
+                    above[k] = p;
+                    // Chain::force_upper_bound(y, grid), from the partition point.
+                    let fu = if y <= d[0] {
+                        0.0
+                    } else if p == d.len() {
+                        f64::INFINITY
+                    } else {
+                        forces[p]
+                    };
+                    best = best.max(fu.min(tau[k]));
+                }
+                if best == f64::NEG_INFINITY {
+                    continue 'y;
+                }
+                sum += best;
+            }
+            if sum >= w {
                 return true;
             }
         }
@@ -593,6 +762,7 @@ mod tests {
     use crate::contact::statics::solve_static;
     use crate::search::constraints::{self, StaticMeasures};
     use crate::search::spec::{AssignmentRule, ConstraintSpec};
+    use rayon::prelude::*;
 
     fn lib3() -> (MaterialLibrary, Vec<u16>) {
         let lib = crate::io::defaults::embedded_library();
