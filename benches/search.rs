@@ -9,6 +9,10 @@
 //!   this is what a process touching a single family pays;
 //! - `exact/relaxed-test`: one rigorous relaxed threshold test of the
 //!   3-set family of that context (per-column rule);
+//! - `exact/relaxed-order-8mat`: the exact stage's ordering pass, where
+//!   most relaxed tests are spent: five bisection steps on PMR in [1, 2]
+//!   for each of the 92 families of 1–3 of the 8 embedded materials in
+//!   that context;
 //! - `exact/family-solve`: the family's proven optimum (bisection with the
 //!   exact test, 1e-7 in PMR);
 //! - `exact-static/shaped-3mat`: one full static solve, what every candidate costs;
@@ -62,6 +66,42 @@ fn bench(c: &mut Criterion) {
     let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2));
     let t = chains.force_of(1.2);
     g.bench_function("relaxed-test", |b| b.iter(|| black_box(p.may_be_feasible(t))));
+    // The exact stage's ordering pass (what most relaxed tests are): five
+    // bisection steps on PMR in [1, 2] for every family of 1–3 of the 8
+    // embedded materials in that context (92 families).
+    let all: Vec<u16> = (0..lib.materials().len() as u16).collect();
+    let chains8 = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+    let mut sets: Vec<Vec<u16>> = Vec::new();
+    for a in 0..all.len() as u16 {
+        sets.push(vec![a]);
+        for b in a + 1..all.len() as u16 {
+            sets.push(vec![a, b]);
+            sets.extend((b + 1..all.len() as u16).map(|c| vec![a, b, c]));
+        }
+    }
+    let problems: Vec<FamilyProblem> = sets
+        .iter()
+        .map(|set| FamilyProblem::new(&chains8, &Family { context: ctx, set: set.clone() }, RuleMachine::new(AssignmentRule::PerColumn, 1, set.len(), 2)))
+        .collect();
+    g.bench_function("relaxed-order-8mat", |b| {
+        b.iter(|| {
+            problems
+                .iter()
+                .map(|p| {
+                    let (mut lo, mut hi) = (1.0, 2.0);
+                    for _ in 0..5 {
+                        let mid = 0.5 * (lo + hi);
+                        if p.may_be_feasible(chains8.force_of(mid)) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    lo
+                })
+                .sum::<f64>()
+        })
+    });
     g.bench_function("family-solve", |b| b.iter(|| black_box(p.solve(f64::INFINITY, chains.force_of(1e-7)))));
     g.finish();
     let d = reference_design("shaped-3mat").unwrap();

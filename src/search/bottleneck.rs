@@ -22,6 +22,28 @@
 //!   bounds of every force, later events, the rule relaxed) can only pass
 //!   more often, so when it fails `T` is proven infeasible without an exact
 //!   solve. It prunes families and raises lower bounds cheaply.
+//!
+//! **What is lazy, and why.** A context of `M` materials has `M` (one layer)
+//! or `M²` (two layers) stack options, and tabulating one (13 chains, a
+//! strain table per piece) costs milliseconds: at `M = 64` all of them take
+//! most of a second per context. Every process of a sharded search, and a
+//! merge that narrows a few families, would pay that in full for the few
+//! options it touches. So [`ContextChains::build`] computes only what all
+//! options share (the force grid, the weight, clearances, thicknesses and
+//! the tissue table); an option's chains are tabulated on first use
+//! ([`ContextChains::option`], a `OnceLock` per option, called by
+//! [`FamilyProblem::new`]), and a piece's strain table, which depends only
+//! on its (law, load), is computed on first use and shared by every option
+//! that has that piece (the upper piece's by all options with that upper
+//! material). The values are the same as those of an eager build; only
+//! when they are computed changes. Tabulation runs sequentially inside the
+//! caller's task (never a nested rayon job under a `OnceLock`, which could
+//! block on itself); the parallelism is across families.
+//!
+//! **Hot path.** [`FamilyProblem::may_be_feasible`] is most of an exact
+//! stage's time (hundreds of thousands of calls at `M = 64`); it is
+//! written for speed, with the reasons in its documentation, and checked
+//! bit for bit against the direct evaluation of its definition.
 
 use super::chain::{piece_strains, Chain, ForceGrid};
 use super::space::{Candidate, Context, Family, RuleMachine};
@@ -237,6 +259,10 @@ pub struct FamilyProblem<'a> {
     /// Per (column, option), `i·no + o`: the first grid index `k` with
     /// `F_k ≥ min(cap_io, W)`, for [`Self::may_be_feasible`].
     cap_index: Vec<usize>,
+    /// Per (column, option), `i·no + o`: the table of drops, and its first
+    /// drop (the drop at zero force).
+    drops: Vec<&'a [f64]>,
+    drop0: Vec<f64>,
     machine: RuleMachine,
 }
 
@@ -244,12 +270,20 @@ pub struct FamilyProblem<'a> {
 /// the test allocates nothing once warm.
 #[derive(Default)]
 struct RelaxedScratch {
+    /// Per (column, option) `i·no + o`: `τ_io`.
     tau: Vec<f64>,
+    /// Per (column, option): `Y⁺_io` (−∞: no admissible force).
     yhi: Vec<f64>,
+    /// The events, ascending.
     ys: Vec<f64>,
-    /// Per (column, option): the count of table drops `≤ y` at the sweep's
-    /// current event `y`.
-    above: Vec<usize>,
+    /// Per (column, option): the grid index of `τ_io`.
+    ktau: Vec<usize>,
+    /// Per (column, option): the table drop just below `τ`'s index (−∞ at
+    /// index 0); from it on, `F⁺ ≥ τ`.
+    ysat: Vec<f64>,
+    /// Per (column, option): a partition point of its table at or below
+    /// that of the current event.
+    at: Vec<usize>,
 }
 
 thread_local! {
@@ -319,7 +353,9 @@ impl<'a> FamilyProblem<'a> {
         let (n, no) = (chains.n_columns, machine.n_options());
         let f = &chains.grid.forces_n;
         let cap_index = (0..n * no).map(|k| f.partition_point(|&x| x < option_chains[k % no][k / no].cap_n.min(chains.weight_n))).collect();
-        FamilyProblem { chains, option_chains, option_materials, cap_index, machine }
+        let drops: Vec<&'a [f64]> = (0..n * no).map(|k| option_chains[k % no][k / no].drop_m.as_slice()).collect();
+        let drop0 = drops.iter().map(|d| d[0]).collect();
+        FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine }
     }
 
     #[inline]
@@ -334,15 +370,31 @@ impl<'a> FamilyProblem<'a> {
     /// The rigorous relaxed test: false proves that no design of the family
     /// has every column force `≤ t_n` under the constraints.
     ///
-    /// Hot (most of an exact stage's time): it allocates nothing (a
-    /// per-thread scratch), finds each table index of `τ_io` from one grid
-    /// search (the index of `min(t_n, W)` against the precomputed index of
-    /// the cap: the index is monotone in the force, so the index of the
-    /// minimum is the minimum of the indices), and sweeps the events upwards
-    /// advancing each option's table position instead of searching it
-    /// again. The sums are the same, in the same order, as a direct
-    /// evaluation at each event, so the answer is bit for bit that of the
-    /// definition below.
+    /// With `τ_io = min(t_n, cap_io, W)`, `Y⁺_io` the table's upper bound of
+    /// the drop `d_io(τ_io)` and `F⁺_io(y)` its upper bound of the force, the
+    /// test passes iff at some event `y` (a `Y⁺_io` below `Y_max`, or
+    /// `Y_max`) every column has an option alive (`y ≤ Y⁺_io`) and
+    ///
+    /// ```text
+    /// S(y) = Σ_i max_{o alive at y} min(F⁺_io(y), τ_io) ≥ W.
+    /// ```
+    ///
+    /// Hot (most of an exact stage's time), so written for speed with the
+    /// same answer, bit for bit, as evaluating `S` at every event (the test
+    /// `relaxed_test_matches_its_definition` checks it against that):
+    /// - no allocation (a per-thread scratch);
+    /// - one grid search per call: the table index of `τ_io` is
+    ///   `min(k(min(t_n, W)), k(min(cap_io, W)))`, the second precomputed
+    ///   (the index is monotone in the force);
+    /// - the window of events that can pass is cut by two monotone
+    ///   envelopes of `S`, found by bisection: `U(y) = Σ_i max_{alive} τ_io`
+    ///   (nonincreasing, reads no table) and `G(y) = Σ_i max_{all}
+    ///   min(F⁺_io(y), τ_io)` (nondecreasing);
+    /// - a term needs no table search when `y ≤ d_io(0)` (it is 0) or `y` is
+    ///   at or above the drop just below `τ`'s index (`F⁺ ≥ τ`: it is `τ`);
+    ///   otherwise it is below `τ_io`, so it is looked up only if `τ_io`
+    ///   exceeds the column's best so far, by galloping from the previous
+    ///   event's position rather than a fresh binary search.
     pub fn may_be_feasible(&self, t_n: f64) -> bool {
         RELAXED_SCRATCH.with(|s| self.may_be_feasible_in(t_n, &mut s.borrow_mut()))
     }
@@ -350,19 +402,21 @@ impl<'a> FamilyProblem<'a> {
     fn may_be_feasible_in(&self, t_n: f64, s: &mut RelaxedScratch) -> bool {
         let n = self.chains.n_columns;
         let no = self.machine.n_options();
-        let grid = &self.chains.grid;
-        let forces = grid.forces_n.as_slice();
+        let forces = self.chains.grid.forces_n.as_slice();
         let ymax = self.chains.max_sink_m;
         let w = self.chains.weight_n;
-        let RelaxedScratch { tau, yhi, ys, above } = s;
+        let RelaxedScratch { tau, yhi, ys, ktau, ysat, at } = s;
         tau.clear();
         tau.resize(n * no, 0.0);
         yhi.clear();
         yhi.resize(n * no, f64::NEG_INFINITY);
-        above.clear();
-        above.resize(n * no, 0);
+        ktau.clear();
+        ktau.resize(n * no, 0);
+        ysat.clear();
+        ysat.resize(n * no, f64::NEG_INFINITY);
+        at.clear();
+        at.resize(n * no, 0);
         ys.clear();
-        // The table index of τ = min(t_n, cap, W) is min(k(min(t_n, W)), k(min(cap, W))).
         let kt = forces.partition_point(|&f| f < t_n.min(w));
         for i in 0..n {
             for o in 0..no {
@@ -371,7 +425,13 @@ impl<'a> FamilyProblem<'a> {
                 tau[k] = t;
                 if t >= 0.0 {
                     // Chain::drop_upper_bound(t, grid), from the index.
-                    let y = self.chain(o, i).drop_m.get(kt.min(self.cap_index[k])).copied().unwrap_or(f64::INFINITY);
+                    let kk = kt.min(self.cap_index[k]);
+                    ktau[k] = kk;
+                    let d = self.drops[k];
+                    if kk > 0 {
+                        ysat[k] = d[kk - 1];
+                    }
+                    let y = d.get(kk).copied().unwrap_or(f64::INFINITY);
                     yhi[k] = y;
                     if y < ymax {
                         ys.push(y);
@@ -383,6 +443,132 @@ impl<'a> FamilyProblem<'a> {
         // Equal under total_cmp means equal bits: an unstable sort gives the same list.
         ys.sort_unstable_by(|a, b| a.total_cmp(b));
         ys.dedup();
+        // Column i's best term max_o min(F⁺_io(y), τ_io) over its options
+        // (alive at y only, or all): −∞ if there is none. `at[k]` is a
+        // partition point of option k's table at or below that of y,
+        // advanced in place.
+        //
+        // The term needs no table when y ≤ d(0) (it is 0) or y ≥ `ysat`
+        // (F⁺ ≥ τ: it is τ); otherwise it is the force at y's partition
+        // point, below τ, so it cannot raise a best already ≥ τ: those
+        // options are looked up last, and only when they could matter.
+        let column_best = |i: usize, y: f64, alive_only: bool, at: &mut [usize]| -> f64 {
+            let mut best = f64::NEG_INFINITY;
+            let mut pending = false;
+            for k in i * no..(i + 1) * no {
+                if yhi[k] == f64::NEG_INFINITY || (alive_only && y > yhi[k]) {
+                    continue;
+                }
+                if y <= self.drop0[k] {
+                    best = best.max(0.0f64.min(tau[k]));
+                } else if ysat[k] <= y {
+                    best = best.max(tau[k]);
+                } else {
+                    pending = true;
+                }
+            }
+            if pending {
+                for k in i * no..(i + 1) * no {
+                    if yhi[k] == f64::NEG_INFINITY || (alive_only && y > yhi[k]) {
+                        continue;
+                    }
+                    if y > self.drop0[k] && y < ysat[k] && tau[k] > best {
+                        let p = advance_partition(&self.drops[k][..ktau[k]], at[k], y);
+                        at[k] = p;
+                        best = best.max(forces[p]);
+                    }
+                }
+            }
+            best
+        };
+        // U(y) = Σ_i max over options alive at y of τ ≥ S(y), nonincreasing
+        // in y (options only die), so events above the last y with U ≥ W
+        // cannot pass. U ≥ W (false if some column has no option alive):
+        let u_reaches = |y: f64| -> bool {
+            let mut sum = 0.0;
+            for i in 0..n {
+                let mut best = f64::NEG_INFINITY;
+                for k in i * no..(i + 1) * no {
+                    if yhi[k] != f64::NEG_INFINITY && y <= yhi[k] {
+                        best = best.max(tau[k]);
+                    }
+                }
+                if best == f64::NEG_INFINITY {
+                    return false;
+                }
+                sum += best;
+            }
+            sum >= w
+        };
+        let end = ys.partition_point(|&y| u_reaches(y));
+        // G(y) = Σ_i max over every option of min(F⁺(y), τ) ≥ S(y),
+        // nondecreasing in y (F⁺ is), so events below the first y with
+        // G ≥ W cannot pass. G < W (or a column without options):
+        let mut scratch_at = std::mem::take(at);
+        let g_short = |y: f64, at: &mut [usize]| -> bool {
+            at.iter_mut().for_each(|p| *p = 0);
+            let mut sum = 0.0;
+            for i in 0..n {
+                let best = column_best(i, y, false, at);
+                if best == f64::NEG_INFINITY {
+                    return true;
+                }
+                sum += best;
+            }
+            sum < w
+        };
+        let first = ys[..end].partition_point(|&y| g_short(y, &mut scratch_at));
+        // (Both envelopes bound S in floating point too: the same terms,
+        // each no smaller, summed in the same order.)
+        // S at each event of the window, upwards; an option once dead stays dead.
+        scratch_at.iter_mut().for_each(|p| *p = 0);
+        let mut found = false;
+        'y: for &y in &ys[first..end] {
+            let mut sum = 0.0;
+            for i in 0..n {
+                let best = column_best(i, y, true, &mut scratch_at);
+                if best == f64::NEG_INFINITY {
+                    continue 'y;
+                }
+                sum += best;
+            }
+            if sum >= w {
+                found = true;
+                break;
+            }
+        }
+        *at = scratch_at;
+        found
+    }
+
+    /// [`Self::may_be_feasible`] as defined, event by event with fresh
+    /// table searches: the oracle of its test.
+    #[cfg(test)]
+    fn may_be_feasible_reference(&self, t_n: f64) -> bool {
+        let n = self.chains.n_columns;
+        let no = self.machine.n_options();
+        let grid = &self.chains.grid;
+        let ymax = self.chains.max_sink_m;
+        let mut tau = vec![0.0; n * no];
+        let mut yhi = vec![f64::NEG_INFINITY; n * no];
+        let mut ys = Vec::with_capacity(n * no + 1);
+        for i in 0..n {
+            for o in 0..no {
+                let t = self.tau(t_n, o, i);
+                tau[i * no + o] = t;
+                if t >= 0.0 {
+                    let y = self.chain(o, i).drop_upper_bound(t, grid);
+                    yhi[i * no + o] = y;
+                    if y < ymax {
+                        ys.push(y);
+                    }
+                }
+            }
+        }
+        ys.push(ymax);
+        ys.sort_by(|a, b| a.total_cmp(b));
+        ys.dedup();
+        let w = self.chains.weight_n;
         // S(y) = Σ_i max over options alive at y (y ≤ yhi) of min(F⁺(y), τ)
         // is what must reach W at some event y. Two monotone envelopes
         // bound it and cut the events to a window:
@@ -392,8 +578,6 @@ impl<'a> FamilyProblem<'a> {
         //   U(y) = Σ_i max over options alive at y of τ ≥ S(y),
         //          nonincreasing in y (options only die), so events above
         //          the last y with U ≥ W cannot pass.
-        // (Both inequalities hold in floating point too: the same terms,
-        // each no smaller, summed in the same order.)
         let sum_over = |y: f64, alive_only: bool, forces: bool| -> Option<f64> {
             let mut sum = 0.0;
             for i in 0..n {
@@ -415,49 +599,8 @@ impl<'a> FamilyProblem<'a> {
         };
         let first = ys.partition_point(|&y| sum_over(y, false, true).is_none_or(|g| g < w));
         let end = ys.partition_point(|&y| sum_over(y, true, false).is_some_and(|u| u >= w));
-        if first >= end {
-            return false;
-        }
-        // S at each event of the window, upwards: `above[k]` is the
-        // partition point `#{drops ≤ y}` of option k's table, advanced from
-        // the previous event; an option once dead stays dead.
-        let y0 = ys[first];
-        for k in 0..n * no {
-            if yhi[k] != f64::NEG_INFINITY && y0 <= yhi[k] {
-                above[k] = self.chain(k % no, k / no).drop_m.partition_point(|&x| x <= y0);
-            }
-        }
-        'y: for &y in &ys[first..end] {
-            let mut sum = 0.0;
-            for i in 0..n {
-                let mut best = f64::NEG_INFINITY;
-                for o in 0..no {
-                    let k = i * no + o;
-                    if yhi[k] == f64::NEG_INFINITY || y > yhi[k] {
-                        continue;
-                    }
-                    let d = &self.chain(o, i).drop_m;
-                    let mut p = above[k];
-                    while p < d.len() && d[p] <= y {
-                        p += 1;
-                    }
-                    above[k] = p;
-                    // Chain::force_upper_bound(y, grid), from the partition point.
-                    let fu = if y <= d[0] {
-                        0.0
-                    } else if p == d.len() {
-                        f64::INFINITY
-                    } else {
-                        forces[p]
-                    };
-                    best = best.max(fu.min(tau[k]));
-                }
-                if best == f64::NEG_INFINITY {
-                    continue 'y;
-                }
-                sum += best;
-            }
-            if sum >= w {
+        for &y in ys.iter().take(end).skip(first) {
+            if sum_over(y, true, true).is_some_and(|s| s >= w) {
                 return true;
             }
         }
@@ -747,6 +890,30 @@ impl<'a> FamilyProblem<'a> {
     }
 }
 
+/// The partition point `#{x ≤ y}` of the nondecreasing `d`, given one at or
+/// below it (`p`, the point of a smaller `y`): galloping from `p`, so a short
+/// advance costs a comparison or two and a long one a logarithmic search.
+#[inline]
+fn advance_partition(d: &[f64], p: usize, y: f64) -> usize {
+    if p >= d.len() || d[p] > y {
+        return p;
+    }
+    // d[..=p] ≤ y: gallop for an index above it.
+    let (mut lo, mut step) = (p + 1, 1);
+    let hi = loop {
+        let probe = lo + step - 1;
+        if probe >= d.len() {
+            break d.len();
+        }
+        if d[probe] > y {
+            break probe;
+        }
+        lo = probe + 1;
+        step *= 2;
+    };
+    lo + d[lo..hi].partition_point(|&x| x <= y)
+}
+
 fn cap_or_inf(cap: f64, weight: f64, asked: f64) -> f64 {
     // A cap at or above the weight proves there is no feasible design at all.
     if cap >= weight && asked >= weight {
@@ -838,6 +1005,73 @@ mod tests {
             }
             (FamilyOutcome::Pruned { lower_bound_n }, None) => assert!(lower_bound_n.is_infinite()),
             (o, b) => panic!("exact stage {o:?} vs brute force {b:?}"),
+        }
+    }
+
+    /// The fast relaxed test against its definition evaluated directly
+    /// (every event, fresh table searches), over many thresholds, families,
+    /// rules and contexts: the answers must be identical.
+    #[test]
+    fn relaxed_test_matches_its_definition() {
+        let occ = crate::io::defaults::reference_occupant();
+        let lib = crate::io::defaults::embedded_library();
+        let all: Vec<u16> = (0..lib.materials().len() as u16).collect();
+        let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
+        let contexts = [
+            Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(40_000) },
+            Context { shaped: false, upper_thickness_um: 60_000, lower_thickness_um: None },
+        ];
+        let (mut tested, mut passed) = (0, 0);
+        for ctx in contexts {
+            let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+            let sets: Vec<Vec<u16>> = vec![vec![0], vec![1, 4], vec![0, 2, 5], vec![3, 6, 7], vec![2, 4, 6]];
+            for set in sets {
+                for (rule, zones) in [(AssignmentRule::PerColumn, 1), (AssignmentRule::Zones, 2)] {
+                    let fam = Family { context: ctx, set: set.clone() };
+                    let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
+                    for j in 0..=120 {
+                        let t = chains.force_of(0.9 + 0.02 * j as f64);
+                        assert_eq!(p.may_be_feasible(t), p.may_be_feasible_reference(t), "{ctx:?} {set:?} {rule:?} at PMR {}", chains.pmr_of(t));
+                        tested += 1;
+                        passed += p.may_be_feasible(t) as usize;
+                    }
+                    for t in [0.0, chains.weight_n, f64::INFINITY, -1.0] {
+                        assert_eq!(p.may_be_feasible(t), p.may_be_feasible_reference(t));
+                    }
+                }
+            }
+        }
+        // Both answers occur, so the comparison covers both sides.
+        assert!(passed > 0 && passed < tested, "{passed} of {tested} passed");
+    }
+
+    /// A lazily tabulated option equals the chain built eagerly on its own
+    /// ([`Chain::new`], its own piece tables), and touching a family
+    /// tabulates only its options.
+    #[test]
+    fn lazy_chains_equal_eager_ones_and_only_touched_options_are_built() {
+        let occ = crate::io::defaults::reference_occupant();
+        let lib = crate::io::defaults::embedded_library();
+        let all: Vec<u16> = (0..lib.materials().len() as u16).collect();
+        let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
+        let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(30_000) };
+        let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+        let m = all.len();
+        assert_eq!(chains.n_options(), m * m);
+        assert!((0..m * m).all(|o| !chains.is_tabulated(o)));
+        let fam = Family { context: ctx, set: vec![1, 5] };
+        let _p = FamilyProblem::new(&chains, &fam, RuleMachine::new(AssignmentRule::PerColumn, 1, 2, 2));
+        let touched: Vec<usize> = (0..m * m).filter(|&o| chains.is_tabulated(o)).collect();
+        assert_eq!(touched, vec![m + 1, m + 5, 5 * m + 1, 5 * m + 5]);
+        // Option (5, 1) eagerly: the stack's own system and tables.
+        let c = Candidate::new(&ctx, &vec![5; occ.n_columns()], &vec![1; occ.n_columns()]);
+        let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
+        let laws: Vec<Arc<StressStrainLaw>> = sys.materials.iter().map(|m| Arc::new(m.law.clone())).collect();
+        for (i, col) in sys.columns.iter().enumerate() {
+            let eager = Chain::new(col, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming, &chains.grid);
+            let lazy = &chains.option(5 * m + 1)[i];
+            assert_eq!(eager.drop_m, lazy.drop_m, "column {}", i + 1);
+            assert_eq!(eager.cap_n, lazy.cap_n);
         }
     }
 
