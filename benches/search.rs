@@ -1,8 +1,8 @@
 //! Search benchmarks.
 //!
 //! - `exact/chains-shaped-2L-mat123`: building the chains of one context
-//!   and tabulating all of them (13 columns × 9 stacks of MAT1–MAT3, exact
-//!   tables);
+//!   and tabulating all of them, options in parallel (13 columns × 9
+//!   stacks of MAT1–MAT3, exact tables);
 //! - `exact/context-64-one-family`: a context of 64 materials (the library
 //!   and its stiffer variants, 4096 stacks) built, and only one 3-set
 //!   family's 9 stacks tabulated and tested once: the chains are lazy, so
@@ -32,6 +32,7 @@ use cushion::search::bottleneck::{ContextChains, FamilyProblem, StaticLimits};
 use cushion::search::space::{Context, Family, RuleMachine};
 use cushion::search::spec::AssignmentRule;
 use cushion::smooth::{smooth_design, SmoothOptions};
+use rayon::prelude::*;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -46,7 +47,8 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     let build_all = |mats: &[u16]| {
         let c = ContextChains::build(&occ, &lib, &ctx, mats, &limits).unwrap();
-        (0..c.n_options()).map(|o| c.option(o).len()).sum::<usize>()
+        // In parallel, as a search's families touch them.
+        (0..c.n_options()).into_par_iter().map(|o| c.option(o).len()).sum::<usize>()
     };
     g.bench_function("chains-shaped-2L-mat123", |b| b.iter(|| black_box(build_all(&mats))));
     // 64 materials (the library and its stiffer variants): the shared part
