@@ -97,6 +97,15 @@ impl StressStrainLaw {
     /// `stress_pa ≤ 0` gives 0. A stress the law does not reach below
     /// `ε = 10⁶`, or a solve that does not converge, is an error with its status.
     pub fn strain_at(&self, stress_pa: f64) -> Result<f64, RootFailure> {
+        self.strain_at_from(stress_pa, 0.0)
+    }
+
+    /// [`Self::strain_at`] for a stress known to need at least the strain
+    /// `below` (the strain of a lower stress: the law is increasing), which
+    /// is then both the lower end of the bracket and the first guess (0: the
+    /// cold start at 0.25). Tabulating an increasing run of stresses this
+    /// way takes a few Newton steps per entry instead of a dozen.
+    pub fn strain_at_from(&self, stress_pa: f64, below: f64) -> Result<f64, RootFailure> {
         if stress_pa <= 0.0 {
             return Ok(0.0);
         }
@@ -113,7 +122,8 @@ impl StressStrainLaw {
             let (s, ds) = self.stress_and_tangent(e);
             (s - stress_pa, ds)
         };
-        newton_bracketed(f, 0.25, 0.0, f64::INFINITY, &settings).into_result()
+        let x0 = if below > 0.0 { below } else { 0.25 };
+        newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &settings).into_result()
     }
 
     /// Checks that the law is strictly increasing and finite on `0 < ε ≤ 0.95`,

@@ -239,8 +239,22 @@ impl Chain {
 }
 
 /// A piece's strains `ε((F_k + W)/A)` on the grid (exact inversions of its law).
+///
+/// The grid stresses increase, so each inversion starts from the previous
+/// strain, which also brackets it from below
+/// ([`StressStrainLaw::strain_at_from`]).
 pub fn piece_strains(law: &StressStrainLaw, load_n: f64, area_m2: f64, grid: &ForceGrid) -> Vec<f64> {
-    grid.forces_n.iter().map(|&f| strain(law, (f + load_n) / area_m2)).collect()
+    let mut prev = 0.0;
+    grid.forces_n
+        .iter()
+        .map(|&f| {
+            let e = law.strain_at_from((f + load_n) / area_m2, prev).unwrap_or(f64::INFINITY);
+            if e.is_finite() {
+                prev = e;
+            }
+            e
+        })
+        .collect()
 }
 
 /// `ε(σ)` by the law's bracketed inverse; a stress the law cannot reach

@@ -600,12 +600,18 @@ impl Runner<'_> {
 }
 
 /// Runs (or resumes) the search from `state` to the end, or until the
-/// observer stops it. The state is checkpointed at once, after every stage
-/// and at the checkpoint interval.
+/// observer stops it. The state is checkpointed at once when the search is
+/// fresh, at the checkpoint interval (after a batch or a stage), when the
+/// observer stops it, when a shard's part or the screening ends, and at the end.
 pub fn run_search(setup: &SearchSetup, state: &mut SearchState, obs: &mut dyn SearchObserver) -> Result<RunOutcome, SearchError> {
     setup.check_state(state)?;
     let mut r = Runner { setup, obs, last_checkpoint: Instant::now() };
-    r.checkpoint(state);
+    // A fresh search is checkpointed at once (its folder shows the run has
+    // started); a resumed or merged state is already on disk or can be made
+    // again from the shards, and a large one costs a noticeable write.
+    if state.stage == Stage::Exact && state.families.iter().all(|f| f.is_none()) {
+        r.checkpoint(state);
+    }
     for stage in [Stage::Exact, Stage::Static, Stage::Linear, Stage::Smooth, Stage::Nonlinear] {
         if state.stage != stage {
             continue;
@@ -637,7 +643,11 @@ pub fn run_search(setup: &SearchSetup, state: &mut SearchState, obs: &mut dyn Se
             Stage::Smooth => Stage::Nonlinear,
             _ => Stage::Done,
         };
-        r.checkpoint(state);
+        // Between stages only at the interval (a resume then redoes at most
+        // one short stage); the last stage always.
+        if state.stage == Stage::Done || r.last_checkpoint.elapsed() >= setup.checkpoint_interval {
+            r.checkpoint(state);
+        }
     }
     Ok(RunOutcome::Finished(Box::new(stages::finish(setup, state))))
 }
