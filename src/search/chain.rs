@@ -272,6 +272,23 @@ mod tests {
     use crate::io::defaults::reference_design;
 
     #[test]
+    fn warm_started_tables_equal_cold_inversions_to_the_law_tolerance() {
+        let lib = crate::io::defaults::embedded_library();
+        let grid = ForceGrid::new(40.0, 384, 600.0, 32);
+        for m in lib.materials() {
+            let t = piece_strains(&m.law, 0.3, 2.5e-3, &grid);
+            for (k, &f) in grid.forces_n.iter().enumerate() {
+                let stress = (f + 0.3) / 2.5e-3;
+                let cold = strain(&m.law, stress);
+                // Both solve σ(ε) = stress to 1e-12 relative; the strains
+                // then agree to that over the law's slope.
+                assert!((t[k] - cold).abs() <= 1e-9 * cold.max(1e-6), "{}: grid {k}: {} vs {cold}", m.name, t[k]);
+                assert!((m.law.stress(t[k]) - stress).abs() <= 1e-12 * stress.max(1.0) * 1.0001, "{}: grid {k}", m.name);
+            }
+        }
+    }
+
+    #[test]
     fn chains_reproduce_the_exact_static_solution() {
         let occ = crate::io::defaults::reference_occupant();
         let lib = crate::io::defaults::embedded_library();
