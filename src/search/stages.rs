@@ -164,6 +164,50 @@ struct Open {
     steps: usize,
 }
 
+/// Pruned families of a shard whose bound lies within this margin (PMR, one
+/// ordering resolution) above the shard's final threshold are refined.
+const NEAR_MISS_PMR: f64 = 1.0 / 32.0;
+/// Relaxed bisection steps of that refinement (resolution 2⁻¹⁷ in PMR).
+const NEAR_MISS_STEPS: usize = 12;
+
+/// A shard prunes against its own threshold; the merge re-solves, exactly,
+/// every family a shard pruned below the merged threshold ([`repair`]), and
+/// that costs the merge the family's chain tables. The families a merged
+/// threshold can reach are those pruned just above the shard's own: their
+/// ordering brackets (`open`) are narrowed further here with the relaxed
+/// test, on tables the shard has already built, so that the merge repairs
+/// only families whose relaxed bound really lies below its threshold. Only
+/// pruned records' bounds change, which no result depends on.
+fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Option<Open>], t: f64) {
+    let near: Vec<(usize, f64, f64)> = (0..state.families.len())
+        .filter_map(|f| {
+            let o = open[f]?;
+            let r = state.families[f].as_ref().filter(|r| r.designs.is_empty())?;
+            let lo = r.lower_bound_pmr?;
+            (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
+        })
+        .collect();
+    let refined: Vec<f64> = near
+        .par_iter()
+        .map(|&(f, mut lo, mut hi)| {
+            let p = problem(setup, f);
+            let c = chains(setup, f);
+            for _ in 0..NEAR_MISS_STEPS {
+                let mid = 0.5 * (lo + hi);
+                if p.may_be_feasible(c.force_of(mid)) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            lo
+        })
+        .collect();
+    for (&(f, _, _), lo) in near.iter().zip(refined) {
+        state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] });
+    }
+}
+
 /// Stage 1: the exact static stage.
 ///
 /// Best first: the unsettled families wait in a queue ordered by their
@@ -206,7 +250,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                 break;
             }
             queue.pop_last();
-            open[f] = None;
+            // `open[f]` keeps the bracket, for a shard's refinement below.
             state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(f64::from_bits(lo)), designs: vec![] });
             done += 1;
         }
@@ -263,6 +307,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         }
     }
     if setup.shard.is_some() {
+        refine_near_misses(setup, state, &open, optima.threshold(k, fi.candidate_tolerance_pmr));
         return Ok(StageStatus::ShardDone);
     }
     let repaired = repair(setup, state)?;
