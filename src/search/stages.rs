@@ -164,11 +164,12 @@ struct Open {
     steps: usize,
 }
 
-/// Pruned families of a shard whose bound lies within this margin (PMR, one
-/// ordering resolution) above the shard's final threshold are refined.
-const NEAR_MISS_PMR: f64 = 1.0 / 32.0;
-/// Relaxed bisection steps of that refinement (resolution 2⁻¹⁷ in PMR).
-const NEAR_MISS_STEPS: usize = 12;
+/// Pruned families of a shard whose bound lies within this margin (PMR)
+/// above the shard's final threshold are refined: about how far the merged
+/// threshold lies from a shard's.
+const NEAR_MISS_PMR: f64 = 0.01;
+/// Relaxed bisection steps of that refinement (resolution 2⁻¹⁵ in PMR).
+const NEAR_MISS_STEPS: usize = 10;
 
 /// A shard prunes against its own threshold; the merge re-solves, exactly,
 /// every family a shard pruned below the merged threshold ([`repair`]), and
