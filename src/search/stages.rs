@@ -60,21 +60,8 @@ fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
 /// The pruning threshold (PMR) from the finished families: the best PMR
 /// plus the candidate tolerance, or the K-th best when K are known.
 fn threshold(setup: &SearchSetup, records: &[Option<FamilyRecord>]) -> f64 {
-    threshold_of(setup.spec.fidelity.candidates, setup.spec.fidelity.candidate_tolerance_pmr, records)
-}
-
-/// The threshold with the `k`-th best family optimum.
-fn threshold_of(k: usize, tolerance_pmr: f64, records: &[Option<FamilyRecord>]) -> f64 {
-    let mut p: Vec<f64> = records.iter().flatten().filter_map(|r| r.designs.first().map(|b| b.0)).collect();
-    if p.is_empty() {
-        return f64::INFINITY;
-    }
-    p.sort_by(|a, b| a.total_cmp(b));
-    let mut t = p[0] + tolerance_pmr;
-    if p.len() >= k {
-        t = t.min(p[k - 1]);
-    }
-    t
+    let fi = &setup.spec.fidelity;
+    Optima::of(records).threshold(fi.candidates, fi.candidate_tolerance_pmr)
 }
 
 /// Solves (canonically) every family pruned with a bound within the
@@ -127,11 +114,9 @@ struct Optima {
 
 impl Optima {
     fn of(records: &[Option<FamilyRecord>]) -> Optima {
-        let mut o = Optima { sorted: Vec::new() };
-        for r in records.iter().flatten() {
-            o.add(r);
-        }
-        o
+        let mut sorted: Vec<f64> = records.iter().flatten().filter_map(|r| r.designs.first().map(|d| d.0)).collect();
+        sorted.sort_by(|a, b| a.total_cmp(b));
+        Optima { sorted }
     }
 
     fn add(&mut self, r: &FamilyRecord) {
@@ -141,13 +126,25 @@ impl Optima {
         }
     }
 
-    /// [`threshold_of`] over these optima.
+    /// The threshold with the `k`-th best optimum: the best plus
+    /// `tolerance_pmr`, or the `k`-th best if lower (∞ with none).
     fn threshold(&self, k: usize, tolerance_pmr: f64) -> f64 {
         match self.sorted.first() {
             None => f64::INFINITY,
             Some(&best) if self.sorted.len() >= k => (best + tolerance_pmr).min(self.sorted[k - 1]),
             Some(&best) => best + tolerance_pmr,
         }
+    }
+}
+
+/// One rigorous bisection step of the relaxed test on family `f`'s PMR
+/// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
+fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
+    let mid = 0.5 * (lo + hi);
+    if problem(setup, f).may_be_feasible(chains(setup, f).force_of(mid)) {
+        (lo, mid)
+    } else {
+        (mid, hi)
     }
 }
 
@@ -190,19 +187,7 @@ fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Opti
         .collect();
     let refined: Vec<f64> = near
         .par_iter()
-        .map(|&(f, mut lo, mut hi)| {
-            let p = problem(setup, f);
-            let c = chains(setup, f);
-            for _ in 0..NEAR_MISS_STEPS {
-                let mid = 0.5 * (lo + hi);
-                if p.may_be_feasible(c.force_of(mid)) {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            lo
-        })
+        .map(|&(f, lo, hi)| (0..NEAR_MISS_STEPS).fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi)).0)
         .collect();
     for (&(f, _, _), lo) in near.iter().zip(refined) {
         state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] });
@@ -280,13 +265,8 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                 if o.steps >= ORDER_STEPS {
                     return Step::Solved(solve_family(setup, f, t));
                 }
-                let mid = 0.5 * (lo + o.hi);
-                let c = chains(setup, f);
-                if problem(setup, f).may_be_feasible(c.force_of(mid)) {
-                    Step::Test(lo, Open { hi: mid, steps: o.steps + 1 })
-                } else {
-                    Step::Test(mid, Open { hi: o.hi, steps: o.steps + 1 })
-                }
+                let (lo, hi) = relaxed_step(setup, f, lo, o.hi);
+                Step::Test(lo, Open { hi, steps: o.steps + 1 })
             })
             .collect();
         for (&(f, _, _), step) in batch.iter().zip(out) {
