@@ -50,7 +50,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         shards.push((dir.display().to_string(), state));
     }
     let (first, state) = &shards[0];
-    if a.screen && state.stage != crate::search::driver::Stage::Exact {
+    if a.screen && crate::search::shard::Phase::of(state) == Some(crate::search::shard::Phase::Sweeps) {
         anyhow::bail!("--screen: {first} is a sweep shard, whose search is already screened; merge the sweep shards without --screen");
     }
     let lib = crate::cli::common::library(state.spec.materials_dir.as_ref().map(std::path::PathBuf::from).as_ref())?;

@@ -228,10 +228,14 @@ pub(crate) fn execute(
         let mut setup = SearchSetup::for_shard(spec.clone(), lib.clone(), occ.clone(), crate::io::defaults::reference_designs(), shard)?;
         setup.screen_only = job.screen_only;
         let mut state = initial(&setup)?;
-        let part = match shard.map(|s| (s, crate::search::shard::shard_of("", &state).map(|p| p.1))) {
+        // What a shard is doing does not change as it runs.
+        let manifest = shard.map(|s| ShardManifest::of(&setup, s, &state));
+        let part = match &manifest {
             None => String::new(),
-            Some((s, Ok(Phase::Sweeps))) => format!(" (sweep shard {s}: {} of {} sweeps)", (0..state.sweeps.len()).filter(|&u| s.owns(u)).count(), state.sweeps.len()),
-            Some((s, _)) => format!(" ({} in shard {s})", setup.order.len()),
+            Some(m) if Phase::of(&state) == Some(Phase::Sweeps) => {
+                format!(" (sweep shard {}/{}: {} of {} sweeps)", m.shard_index, m.shard_count, m.units_in_shard, m.units_total)
+            }
+            Some(m) => format!(" ({} in shard {}/{})", m.units_in_shard, m.shard_index, m.shard_count),
         };
         if !job.quiet {
             eprintln!(
@@ -262,7 +266,6 @@ pub(crate) fn execute(
         if let Some((s, t)) = obs.stage_clock.take() {
             obs.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
         }
-        let manifest = shard.map(|s| ShardManifest::of(&setup, s, &state));
         let screened = matches!(out, RunOutcome::Screened).then(|| ScreenManifest::of(&setup, &state));
         Ok((out, setup, population, manifest, screened))
     })?;
@@ -275,12 +278,8 @@ pub(crate) fn execute(
             )
         }
         RunOutcome::ShardFinished => {
-            let staging = out.staging()?;
             let manifest = manifest.expect("only a shard finishes as one");
-            let text = serde_json::to_string_pretty(&manifest).context("shard manifest")?;
-            crate::cli::search_out::write_atomic(&staging.join(SHARD_FILE), &text)
-                .with_context(|| format!("{}: cannot write", staging.join(SHARD_FILE).display()))?;
-            out.publish(&staging)?;
+            publish_manifest(&out, SHARD_FILE, &manifest)?;
             println!(
                 "{} shard {}/{} of search '{}' finished in {:.1} s: {} of {} {}; wrote {}/{SHARD_FILE} and {CHECKPOINT_FILE}",
                 manifest.phase,
@@ -296,12 +295,8 @@ pub(crate) fn execute(
             Ok(())
         }
         RunOutcome::Screened => {
-            let staging = out.staging()?;
             let manifest = screened.expect("a screened run has its manifest");
-            let text = serde_json::to_string_pretty(&manifest).context("screen manifest")?;
-            crate::cli::search_out::write_atomic(&staging.join(SCREEN_FILE), &text)
-                .with_context(|| format!("{}: cannot write", staging.join(SCREEN_FILE).display()))?;
-            out.publish(&staging)?;
+            publish_manifest(&out, SCREEN_FILE, &manifest)?;
             println!(
                 "search '{}' screened in {:.1} s: {} nonlinear sweeps left; wrote {}/{SCREEN_FILE} and {CHECKPOINT_FILE}",
                 setup.spec.name,
@@ -338,6 +333,15 @@ pub(crate) fn execute(
     }
 }
 
+/// Writes `manifest` as `file` into the out directory (staged, then
+/// published like every result).
+fn publish_manifest(out: &OutDir, file: &str, manifest: &impl serde::Serialize) -> anyhow::Result<()> {
+    let staging = out.staging()?;
+    let text = serde_json::to_string_pretty(manifest).with_context(|| format!("{file}: cannot serialise"))?;
+    crate::cli::search_out::write_atomic(&staging.join(file), &text).with_context(|| format!("{}: cannot write", staging.join(file).display()))?;
+    out.publish(&staging)
+}
+
 /// File name of a shard's manifest in its out directory.
 pub const SHARD_FILE: &str = "shard.json";
 
@@ -364,19 +368,15 @@ struct ShardManifest {
 
 impl ShardManifest {
     fn of(setup: &SearchSetup, shard: Shard, state: &SearchState) -> ShardManifest {
-        let phase = crate::search::shard::shard_of("", state).map_or(Phase::Families, |p| p.1);
-        let total = match phase {
-            Phase::Families => setup.families.len(),
-            Phase::Sweeps => state.sweeps.len(),
-        };
+        let phase = Phase::of(state).unwrap_or(Phase::Families);
         ShardManifest {
             spec_name: setup.spec.name.clone(),
             phase: phase.to_string(),
             phase_units: phase.units(),
             shard_index: shard.index,
             shard_count: shard.count,
-            units_total: total,
-            units_in_shard: (0..total).filter(|&u| shard.owns(u)).count(),
+            units_total: phase.len(state),
+            units_in_shard: phase.progress(state, shard).1,
             fingerprint: setup.fingerprint.clone(),
             screen: state.screen.clone(),
         }

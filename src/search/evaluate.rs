@@ -309,23 +309,21 @@ impl Evaluator {
     /// nonlinear stage): its resonance and peak are the nonlinear ratios'
     /// denominators.
     pub fn sweep_stiff(&self) -> SweepOutcome {
-        let run = || -> Result<NonlinearPeak, ContactError> {
-            let sys = ContactSystem::new(&self.occupant, &Design::stiff(), &self.library)?;
-            let st = solve_static(&sys)?;
-            self.nonlinear_resonance(&sys, &st)
-        };
-        SweepOutcome::of(run())
+        self.sweep_system(ContactSystem::new(&self.occupant, &Design::stiff(), &self.library))
     }
 
     /// The refined nonlinear sweep of one candidate (a unit of the
     /// nonlinear stage; independent of every other unit).
     pub fn sweep(&self, c: &Candidate) -> SweepOutcome {
-        let run = || -> Result<NonlinearPeak, ContactError> {
-            let sys = self.system(c)?;
+        self.sweep_system(self.system(c))
+    }
+
+    /// The refined sweep about the static equilibrium of an assembled system.
+    fn sweep_system(&self, sys: Result<ContactSystem, ContactError>) -> SweepOutcome {
+        SweepOutcome::of(sys.and_then(|sys| {
             let st = solve_static(&sys)?;
             self.nonlinear_resonance(&sys, &st)
-        };
-        SweepOutcome::of(run())
+        }))
     }
 
     /// Replaces the dynamic objectives of a linear evaluation with its

@@ -153,17 +153,32 @@ impl Phase {
         }
     }
 
+    /// The phase of a shard's state (None: not a shard's).
+    pub fn of(s: &SearchState) -> Option<Phase> {
+        match s.stage {
+            _ if s.shard.is_none() => None,
+            Stage::Exact => Some(Phase::Families),
+            Stage::Nonlinear if s.screen.is_some() => Some(Phase::Sweeps),
+            _ => None,
+        }
+    }
+
+    /// How many units of this phase the search has.
+    pub fn len(&self, s: &SearchState) -> usize {
+        match self {
+            Phase::Families => s.families.len(),
+            Phase::Sweeps => s.sweeps.len(),
+        }
+    }
+
     /// Units of shard `sh` in state `s`: (done, owned).
-    fn progress(&self, s: &SearchState, sh: Shard) -> (usize, usize) {
+    pub fn progress(&self, s: &SearchState, sh: Shard) -> (usize, usize) {
         let done = |f: usize| match self {
             Phase::Families => s.families[f].is_some(),
             Phase::Sweeps => s.sweeps[f].is_some(),
         };
-        let n = match self {
-            Phase::Families => s.families.len(),
-            Phase::Sweeps => s.sweeps.len(),
-        };
-        ((0..n).filter(|&f| sh.owns(f) && done(f)).count(), (0..n).filter(|&f| sh.owns(f)).count())
+        let owned = (0..self.len(s)).filter(|&f| sh.owns(f));
+        (owned.clone().filter(|&f| done(f)).count(), owned.count())
     }
 }
 
@@ -177,10 +192,9 @@ impl std::fmt::Display for Phase {
 }
 
 /// The shard a state belongs to and its phase, or an error naming `label`.
-pub fn shard_of(label: &str, s: &SearchState) -> Result<(Shard, Phase), MergeError> {
-    match s.shard {
-        Some(sh) if s.stage == Stage::Exact => Ok((sh, Phase::Families)),
-        Some(sh) if s.stage == Stage::Nonlinear && s.screen.is_some() => Ok((sh, Phase::Sweeps)),
+fn shard_of(label: &str, s: &SearchState) -> Result<(Shard, Phase), MergeError> {
+    match (s.shard, Phase::of(s)) {
+        (Some(sh), Some(phase)) => Ok((sh, phase)),
         _ => Err(MergeError::NotAShard { label: label.into() }),
     }
 }
@@ -208,8 +222,7 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
         return Err(MergeError::Empty);
     };
     let (Shard { count, .. }, phase) = shard_of(first_label, first)?;
-    let mut holder: Vec<Option<&SearchState>> = vec![None; count];
-    let mut holder_label: Vec<Option<&str>> = vec![None; count];
+    let mut holder: Vec<Option<(&str, &SearchState)>> = vec![None; count];
     for (label, s) in shards {
         let (sh, ph) = shard_of(label, s)?;
         if ph != phase {
@@ -234,11 +247,10 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
         if let Some(what) = what {
             return Err(MergeError::Mismatch { label: label.clone(), first: first_label.clone(), what: what.into() });
         }
-        if let Some(other) = holder_label[sh.index] {
+        if let Some((other, _)) = holder[sh.index] {
             return Err(MergeError::Duplicate { label: label.clone(), other: other.into(), shard: sh });
         }
-        holder[sh.index] = Some(s);
-        holder_label[sh.index] = Some(label);
+        holder[sh.index] = Some((label, s));
         let (done, owned) = phase.progress(s, sh);
         if done < owned {
             return Err(MergeError::Unfinished { label: label.clone(), shard: sh, done, owned, units: phase.units() });
@@ -251,7 +263,7 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
     if !missing.is_empty() {
         return Err(MergeError::Missing { missing: missing.join(", "), count });
     }
-    let owner = |u: usize| holder[u % count].expect("checked");
+    let owner = |u: usize| holder[u % count].expect("checked").1;
     Ok(match phase {
         Phase::Families => {
             let mut state = setup.initial_state();
@@ -261,7 +273,7 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
             state
         }
         Phase::Sweeps => {
-            let sweeps = (0..first.sweeps.len()).map(|u| owner(u).sweeps[u].clone()).collect();
+            let sweeps = (0..phase.len(first)).map(|u| owner(u).sweeps[u].clone()).collect();
             SearchState { shard: None, screen: None, sweeps, ..first.clone() }
         }
     })
