@@ -66,6 +66,23 @@ impl AnalyticLaw {
     }
 }
 
+/// The settings of the bracketed Newton that inverts a law at `stress_pa`
+/// \[Pa\] ([`StressStrainLaw::strain_at_from`], and the search's chains
+/// with the same law in specialised form): converged at
+/// `|σ(ε) − σ_target| ≤ 1e-12 max(σ_target, 1 Pa)` or a relative step of
+/// 1e-15; a strain beyond 10⁶ is not reached.
+pub fn inversion_settings(stress_pa: f64) -> RootSettings {
+    RootSettings {
+        f_tol: 1e-12 * stress_pa.max(1.0),
+        x_tol: 1e-15,
+        max_iterations: 200,
+        x_max: 1e6,
+        growth: 1.0,
+        min_growth_step: 1e-3,
+        bisect_when_slow: false,
+    }
+}
+
 /// A stress–strain law: analytic or tabulated from measurements.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum StressStrainLaw {
@@ -109,21 +126,12 @@ impl StressStrainLaw {
         if stress_pa <= 0.0 {
             return Ok(0.0);
         }
-        let settings = RootSettings {
-            f_tol: 1e-12 * stress_pa.max(1.0),
-            x_tol: 1e-15,
-            max_iterations: 200,
-            x_max: 1e6,
-            growth: 1.0,
-            min_growth_step: 1e-3,
-            bisect_when_slow: false,
-        };
         let f = |e: f64| {
             let (s, ds) = self.stress_and_tangent(e);
             (s - stress_pa, ds)
         };
         let x0 = if below > 0.0 { below } else { 0.25 };
-        newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &settings).into_result()
+        newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa)).into_result()
     }
 
     /// Checks that the law is strictly increasing and finite on `0 < ε ≤ 0.95`,

@@ -45,10 +45,11 @@
 //! written for speed, with the reasons in its documentation, and checked
 //! bit for bit against the direct evaluation of its definition.
 
-use super::chain::{piece_strains, Chain, ForceGrid};
+use super::chain::{piece_strains, tissue_table, Chain, ForceGrid, StrainTable};
+use crate::contact::fast_law::{FastLaw, FastTissue};
 use super::space::{Candidate, Context, Family, RuleMachine};
 use crate::contact::{ContactError, ContactSystem};
-use crate::materials::{Material, MaterialLibrary, StressStrainLaw};
+use crate::materials::{Material, MaterialLibrary};
 use crate::occupant::Occupant;
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -96,7 +97,7 @@ struct OptionInputs {
     /// The library's materials, and their laws (whose addresses key the
     /// piece tables).
     materials: Vec<Arc<Material>>,
-    laws: Vec<Arc<StressStrainLaw>>,
+    laws: Vec<Arc<FastLaw>>,
     /// Clearances `D_i` \[m\] and piece thicknesses `[layer][column]` \[m\]
     /// (the context fixes both, whatever the materials).
     clearances_m: Vec<f64>,
@@ -109,8 +110,8 @@ struct OptionInputs {
 }
 
 /// A piece's strain table `ε((F_k + W)/A)`, shared by every chain with that
-/// (law, load).
-type PieceTable = Arc<OnceLock<Vec<f64>>>;
+/// (law, load), filled on first use.
+type PieceTable = Arc<OnceLock<StrainTable>>;
 
 /// The piece strain tables computed so far. The lock is held only to find
 /// or insert a table's cell, never while it is computed.
@@ -125,11 +126,10 @@ impl Clone for PieceTables {
 
 impl PieceTables {
     /// The table of a piece of `law` carrying `load_n` \[N\] above it.
-    fn get(&self, law: &Arc<StressStrainLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid) -> PieceTable {
+    fn get(&self, law: &Arc<FastLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid) -> StrainTable {
         let key = (Arc::as_ptr(law) as usize, load_n.to_bits());
         let cell = self.0.lock().unwrap_or_else(PoisonError::into_inner).entry(key).or_default().clone();
-        cell.get_or_init(|| piece_strains(law, load_n, area_m2, grid));
-        cell
+        cell.get_or_init(|| piece_strains(law, load_n, area_m2, grid)).clone()
     }
 }
 
@@ -156,7 +156,7 @@ impl ContextChains {
     ) -> Result<ContextChains, ContactError> {
         let n = occupant.n_columns();
         let lib_materials: Vec<Arc<Material>> = library.materials().iter().map(|m| Arc::new(m.clone())).collect();
-        let laws: Vec<Arc<StressStrainLaw>> = library.materials().iter().map(|m| Arc::new(m.law.clone())).collect();
+        let laws: Vec<Arc<FastLaw>> = library.materials().iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
         let mm = materials.len();
         let layers = context.n_layers();
         let n_opt = if layers == 2 { mm * mm } else { mm };
@@ -172,7 +172,7 @@ impl ContextChains {
         // checking one option checks them all ([`ContextChains::option`]).
         ContactSystem::from_parts(occupant, "chain", &clear, &thick, &vec![vec![materials[0] as usize; n]; layers], lib_materials.clone())?;
         let grid = ForceGrid::new(3.0 * weight_n / n as f64, FINE_INTERVALS, weight_n, COARSE_INTERVALS);
-        let tissue_m: Vec<Vec<f64>> = (0..n).map(|i| grid.forces_n.iter().map(|&f| occupant.tissue_law(i).compression_at(f)).collect()).collect();
+        let tissue_m: Vec<Vec<f64>> = (0..n).map(|i| tissue_table(&FastTissue::new(&occupant.tissue_law(i)), &grid)).collect();
         Ok(ContextChains {
             context: *context,
             materials: materials.to_vec(),
@@ -228,9 +228,8 @@ impl ContextChains {
             .enumerate()
             .map(|(i, c)| {
                 let mut ch = Chain::untabulated(c, &inp.laws, sys.area_m2, lim.max_foam_strain, lim.no_tissue_bottoming);
-                let tables: Vec<PieceTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid)).collect();
-                let st: Vec<&[f64]> = tables.iter().map(|t| t.get().expect("PieceTables::get fills the cell").as_slice()).collect();
-                ch.tabulate(&inp.tissue_m[i], &st);
+                let tables: Vec<StrainTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid)).collect();
+                ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n);
                 ch
             })
             .collect()
@@ -351,8 +350,7 @@ impl<'a> FamilyProblem<'a> {
             }
         }
         let (n, no) = (chains.n_columns, machine.n_options());
-        let f = &chains.grid.forces_n;
-        let cap_index = (0..n * no).map(|k| f.partition_point(|&x| x < option_chains[k % no][k / no].cap_n.min(chains.weight_n))).collect();
+        let cap_index = (0..n * no).map(|k| option_chains[k % no][k / no].cap_index).collect();
         let drops: Vec<&'a [f64]> = (0..n * no).map(|k| option_chains[k % no][k / no].drop_m.as_slice()).collect();
         let drop0 = drops.iter().map(|d| d[0]).collect();
         FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine }
@@ -1066,7 +1064,7 @@ mod tests {
         // Option (5, 1) eagerly: the stack's own system and tables.
         let c = Candidate::new(&ctx, &vec![5; occ.n_columns()], &vec![1; occ.n_columns()]);
         let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
-        let laws: Vec<Arc<StressStrainLaw>> = sys.materials.iter().map(|m| Arc::new(m.law.clone())).collect();
+        let laws: Vec<Arc<FastLaw>> = sys.materials.iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
         for (i, col) in sys.columns.iter().enumerate() {
             let eager = Chain::new(col, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming, &chains.grid);
             let lazy = &chains.option(5 * m + 1)[i];

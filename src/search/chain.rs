@@ -23,8 +23,10 @@
 //! `ε_j ≤ ε_max ⇔ F ≤ A σ_j(ε_max) − W_j`, and tissue bottoming
 //! `δ_T/T⁰ < 0.95 ⇔ F < F_k(0.95 T⁰)`, both monotone in `F`.
 
+use crate::contact::fast_law::{FastLaw, FastTissue};
 use crate::contact::Column;
-use crate::materials::StressStrainLaw;
+use crate::materials::law::inversion_settings;
+use crate::numerics::root::newton_bracketed;
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
 use std::sync::Arc;
@@ -57,24 +59,38 @@ impl ForceGrid {
 /// One foam piece of a chain.
 #[derive(Debug, Clone)]
 struct ChainPiece {
-    law: Arc<StressStrainLaw>,
+    law: Arc<FastLaw>,
     thickness_m: f64,
     /// Weight of this piece and the pieces above it `W_j` \[N\].
     load_n: f64,
 }
 
+/// A piece's strains `ε((F_k + W)/A)` on a [`ForceGrid`], shared by every
+/// chain with that (law, load).
+pub type StrainTable = Arc<[f64]>;
+
 /// A column stack: its exact drop–force relation, its force cap and the
 /// table of exact drops on a [`ForceGrid`].
+///
+/// The laws are the library's in specialised form
+/// ([`crate::contact::fast_law`], agreeing to 1e-13 relative), as in the
+/// full static solver that re-solves the candidates.
 #[derive(Debug, Clone)]
 pub struct Chain {
     clearance_m: f64,
-    tissue: crate::occupant::TissueLaw,
+    tissue: FastTissue,
     pieces: Vec<ChainPiece>,
     area_m2: f64,
     /// Largest force the constraints allow \[N\] (∞ when unconstrained).
     pub cap_n: f64,
     /// Exact drops `d(F_k)` \[m\] on the grid.
     pub drop_m: Vec<f64>,
+    /// The first grid index `k` with `F_k ≥ min(cap_n, W)` (set with the
+    /// table, for the relaxed test).
+    pub cap_index: usize,
+    /// Each piece's strain table (top first), which brackets its strain
+    /// between two grid forces.
+    strains: Vec<StrainTable>,
 }
 
 /// Relative tolerance of the inversion `F(Y)`.
@@ -86,21 +102,21 @@ impl Chain {
     /// tissue limit, tabulated on `grid`.
     pub fn new(
         column: &Column,
-        laws: &[Arc<StressStrainLaw>],
+        laws: &[Arc<FastLaw>],
         area_m2: f64,
         max_foam_strain: f64,
         no_bottoming: bool,
         grid: &ForceGrid,
     ) -> Chain {
         let mut c = Chain::untabulated(column, laws, area_m2, max_foam_strain, no_bottoming);
-        let tissue: Vec<f64> = grid.forces_n.iter().map(|&f| c.tissue.compression_at(f)).collect();
-        let strains: Vec<Vec<f64>> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid)).collect();
-        c.tabulate(&tissue, &strains.iter().map(|v| v.as_slice()).collect::<Vec<_>>());
+        let tissue = tissue_table(&c.tissue, grid);
+        let strains: Vec<StrainTable> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid)).collect();
+        c.tabulate(&tissue, strains, grid, grid.top_n());
         c
     }
 
     /// The chain without its table; [`Self::tabulate`] completes it.
-    pub fn untabulated(column: &Column, laws: &[Arc<StressStrainLaw>], area_m2: f64, max_foam_strain: f64, no_bottoming: bool) -> Chain {
+    pub fn untabulated(column: &Column, laws: &[Arc<FastLaw>], area_m2: f64, max_foam_strain: f64, no_bottoming: bool) -> Chain {
         let mut acc = 0.0;
         let pieces: Vec<ChainPiece> = column
             .pieces()
@@ -112,55 +128,79 @@ impl Chain {
             .collect();
         let mut cap = f64::INFINITY;
         for p in &pieces {
-            cap = cap.min(area_m2 * p.law.stress(max_foam_strain) - p.load_n);
+            cap = cap.min(area_m2 * p.law.stress_and_tangent(max_foam_strain).0 - p.load_n);
         }
         if no_bottoming {
             let t = &column.tissue;
             cap = cap.min(t.force_and_tangent(TISSUE_LINEAR_FROM * t.thickness_m).0);
         }
-        Chain { clearance_m: column.clearance_m, tissue: column.tissue, pieces, area_m2, cap_n: cap, drop_m: Vec::new() }
+        Chain {
+            clearance_m: column.clearance_m,
+            tissue: FastTissue::new(&column.tissue),
+            pieces,
+            area_m2,
+            cap_n: cap,
+            drop_m: Vec::new(),
+            cap_index: 0,
+            strains: Vec::new(),
+        }
     }
 
     /// `(law, load W_j [N])` of each piece, top first: what its strain table depends on.
-    pub fn piece_keys(&self) -> Vec<(Arc<StressStrainLaw>, f64)> {
+    pub fn piece_keys(&self) -> Vec<(Arc<FastLaw>, f64)> {
         self.pieces.iter().map(|p| (p.law.clone(), p.load_n)).collect()
     }
 
-    /// Fills the table from the tissue compressions `δ_T(F_k)` \[m\] and each
-    /// piece's strains `ε_j((F_k + W_j)/A)` on the grid:
-    /// `d(F_k) = D_i + δ_T(F_k) + Σ_j L_j ε_j`, kept non-decreasing.
-    pub fn tabulate(&mut self, tissue_m: &[f64], strains: &[&[f64]]) {
+    /// Fills the table from the tissue compressions `δ_T(F_k)` \[m\]
+    /// ([`tissue_table`]) and each piece's strains `ε_j((F_k + W_j)/A)` on
+    /// the grid ([`piece_strains`]): `d(F_k) = D_i + δ_T(F_k) + Σ_j L_j ε_j`,
+    /// kept non-decreasing, and the cap's grid index for the weight
+    /// `weight_n` \[N\]. Written as whole-row passes, which vectorise:
+    /// every chain of a search is tabulated (hundreds of megabytes at 64
+    /// materials), and this loop was a tenth of a family shard's time.
+    pub fn tabulate(&mut self, tissue_m: &[f64], strains: Vec<StrainTable>, grid: &ForceGrid, weight_n: f64) {
+        let mut d: Vec<f64> = tissue_m.iter().map(|&t| self.clearance_m + t).collect();
+        for (p, e) in self.pieces.iter().zip(&strains) {
+            let l = p.thickness_m;
+            for (x, &e) in d.iter_mut().zip(e.iter()) {
+                *x += l * e;
+            }
+        }
+        // `max(x, prev)` (a NaN becomes `prev`), branching on the rare case.
         let mut prev = f64::NEG_INFINITY;
-        self.drop_m = (0..tissue_m.len())
-            .map(|k| {
-                let mut d = self.clearance_m + tissue_m[k];
-                for (p, e) in self.pieces.iter().zip(strains) {
-                    d += p.thickness_m * e[k];
-                }
-                let d = d.max(prev);
-                prev = d;
-                d
-            })
-            .collect();
+        for x in d.iter_mut() {
+            if !(*x >= prev) {
+                *x = prev;
+            }
+            prev = *x;
+        }
+        self.drop_m = d;
+        self.strains = strains;
+        self.cap_index = grid.forces_n.partition_point(|&x| x < self.cap_n.min(weight_n));
     }
 
     /// The exact drop `d(F)` \[m\] at which the column carries `force_n` \[N\].
     pub fn drop_at(&self, force_n: f64) -> f64 {
-        let mut d = self.clearance_m + self.tissue.compression_at(force_n);
+        let mut d = self.clearance_m + self.tissue.compression_and_tangent(force_n).0;
         for p in &self.pieces {
-            d += p.thickness_m * strain(&p.law, (force_n + p.load_n) / self.area_m2);
+            d += p.thickness_m * strain(&p.law, (force_n + p.load_n) / self.area_m2, 0.0, 0.0);
         }
         d
     }
 
-    /// `d(F)` \[m\] and `dd/dF` \[m/N\].
-    fn drop_and_compliance(&self, force_n: f64) -> (f64, f64) {
-        let dt = self.tissue.compression_at(force_n);
-        let kt = self.tissue.force_and_tangent(dt).1;
+    /// `d(F)` \[m\] and `dd/dF` \[m/N\] for a force of grid segment `k`
+    /// (`F_k ≤ F ≤ F_{k+1}`), each piece's strain solved from the bracket
+    /// its table gives there.
+    fn drop_and_compliance(&self, force_n: f64, k: usize, grid: &ForceGrid) -> (f64, f64) {
+        let (dt, kt) = self.tissue.compression_and_tangent(force_n);
         let mut d = self.clearance_m + dt;
         let mut c = if kt > 0.0 { 1.0 / kt } else { 0.0 };
-        for p in &self.pieces {
-            let e = strain(&p.law, (force_n + p.load_n) / self.area_m2);
+        let (f0, f1) = (grid.forces_n[k], grid.forces_n[k + 1]);
+        let w = if f1 > f0 { ((force_n - f0) / (f1 - f0)).clamp(0.0, 1.0) } else { 0.0 };
+        for (p, t) in self.pieces.iter().zip(&self.strains) {
+            let (e0, e1) = (t[k], t[k + 1]);
+            let guess = if e1.is_finite() { e0 + w * (e1 - e0) } else { e0 };
+            let e = strain(&p.law, (force_n + p.load_n) / self.area_m2, e0, guess);
             let ds = p.law.stress_and_tangent(e).1;
             d += p.thickness_m * e;
             if ds > 0.0 {
@@ -216,7 +256,7 @@ impl Chain {
         let (dlo, dhi) = (self.drop_m[k], self.drop_m[k + 1]);
         let mut f = if dhi > dlo { lo + (hi - lo) * (y_m - dlo) / (dhi - dlo) } else { lo };
         for _ in 0..60 {
-            let (d, c) = self.drop_and_compliance(f);
+            let (d, c) = self.drop_and_compliance(f, k, grid);
             let r = d - y_m;
             if r > 0.0 {
                 hi = f;
@@ -238,17 +278,22 @@ impl Chain {
     }
 }
 
+/// The tissue compressions `δ_T(F_k)` \[m\] of a column on the grid.
+pub fn tissue_table(tissue: &FastTissue, grid: &ForceGrid) -> Vec<f64> {
+    grid.forces_n.iter().map(|&f| tissue.compression_and_tangent(f).0).collect()
+}
+
 /// A piece's strains `ε((F_k + W)/A)` on the grid (exact inversions of its law).
 ///
 /// The grid stresses increase, so each inversion starts from the previous
-/// strain, which also brackets it from below
-/// ([`StressStrainLaw::strain_at_from`]).
-pub fn piece_strains(law: &StressStrainLaw, load_n: f64, area_m2: f64, grid: &ForceGrid) -> Vec<f64> {
+/// strain, which also brackets it from below (as
+/// [`crate::materials::StressStrainLaw::strain_at_from`]).
+pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid) -> StrainTable {
     let mut prev = 0.0;
     grid.forces_n
         .iter()
         .map(|&f| {
-            let e = law.strain_at_from((f + load_n) / area_m2, prev).unwrap_or(f64::INFINITY);
+            let e = strain(law, (f + load_n) / area_m2, prev, prev);
             if e.is_finite() {
                 prev = e;
             }
@@ -257,11 +302,23 @@ pub fn piece_strains(law: &StressStrainLaw, load_n: f64, area_m2: f64, grid: &Fo
         .collect()
 }
 
-/// `ε(σ)` by the law's bracketed inverse; a stress the law cannot reach
-/// counts as an infinite strain (an infinite drop: that force is never carried).
+/// `ε(σ)`: the bracketed Newton of
+/// [`crate::materials::StressStrainLaw::strain_at_from`] (its settings,
+/// [`inversion_settings`]) from `guess ≥ below`, for a stress known to need
+/// at least the strain `below` (0: the cold start at 0.25). A stress the
+/// law cannot reach counts as an infinite strain (an infinite drop: that
+/// force is never carried).
 #[inline]
-fn strain(law: &StressStrainLaw, stress_pa: f64) -> f64 {
-    law.strain_at(stress_pa).unwrap_or(f64::INFINITY)
+fn strain(law: &FastLaw, stress_pa: f64, below: f64, guess: f64) -> f64 {
+    if stress_pa <= 0.0 {
+        return 0.0;
+    }
+    let f = |e: f64| {
+        let (s, ds) = law.stress_and_tangent(e);
+        (s - stress_pa, ds)
+    };
+    let x0 = if guess > 0.0 { guess } else { 0.25 };
+    newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa)).into_result().unwrap_or(f64::INFINITY)
 }
 
 #[cfg(test)]
@@ -276,14 +333,16 @@ mod tests {
         let lib = crate::io::defaults::embedded_library();
         let grid = ForceGrid::new(40.0, 384, 600.0, 32);
         for m in lib.materials() {
-            let t = piece_strains(&m.law, 0.3, 2.5e-3, &grid);
+            let t = piece_strains(&FastLaw::new(&m.law), 0.3, 2.5e-3, &grid);
             for (k, &f) in grid.forces_n.iter().enumerate() {
                 let stress = (f + 0.3) / 2.5e-3;
-                let cold = strain(&m.law, stress);
-                // Both solve σ(ε) = stress to 1e-12 relative; the strains
-                // then agree to that over the law's slope.
+                // The library's own law, inverted from its cold start.
+                let cold = m.law.strain_at(stress).unwrap();
+                // Both solve σ(ε) = stress to 1e-12 relative (the specialised
+                // law agrees with the library's to 1e-13); the strains then
+                // agree to that over the law's slope.
                 assert!((t[k] - cold).abs() <= 1e-9 * cold.max(1e-6), "{}: grid {k}: {} vs {cold}", m.name, t[k]);
-                assert!((m.law.stress(t[k]) - stress).abs() <= 1e-12 * stress.max(1.0) * 1.0001, "{}: grid {k}", m.name);
+                assert!((m.law.stress(t[k]) - stress).abs() <= 1.2e-12 * stress.max(1.0), "{}: grid {k}", m.name);
             }
         }
     }
@@ -296,7 +355,7 @@ mod tests {
             let d = reference_design(name).unwrap();
             let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
             let st = solve_static(&sys).unwrap();
-            let laws: Vec<Arc<StressStrainLaw>> = sys.materials.iter().map(|m| Arc::new(m.law.clone())).collect();
+            let laws: Vec<Arc<FastLaw>> = sys.materials.iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
             let grid = ForceGrid::new(40.0, 200, sys.weight_n(), 20);
             let y = -st.x2_m;
             let mut total = 0.0;
