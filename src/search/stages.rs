@@ -168,15 +168,18 @@ const NEAR_MISS_PMR: f64 = 0.01;
 /// Relaxed bisection steps of that refinement (resolution 2⁻¹⁵ in PMR).
 const NEAR_MISS_STEPS: usize = 10;
 
-/// A shard prunes against its own threshold; the merge re-solves, exactly,
-/// every family a shard pruned below the merged threshold ([`repair`]), and
-/// that costs the merge the family's chain tables. The families a merged
-/// threshold can reach are those pruned just above the shard's own: their
-/// ordering brackets (`open`) are narrowed further here with the relaxed
-/// test, on tables the shard has already built, so that the merge repairs
-/// only families whose relaxed bound really lies below its threshold. Only
-/// pruned records' bounds change, which no result depends on.
-fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Option<Open>], t: f64) {
+/// A shard prunes against its own threshold `t`; the merge re-solves,
+/// exactly, every family a shard pruned below the merged threshold
+/// ([`repair`]), and that costs the merge the family's chain tables. The
+/// families a merged threshold can reach are those pruned just above the
+/// shard's own: their ordering brackets (`open`) are narrowed further here
+/// with the relaxed test, on tables the shard has already built, and those
+/// whose bound still lies within `t + NEAR_MISS_PMR` are solved here
+/// (canonically, [`solve_family`], stopping above `t + NEAR_MISS_PMR`), so
+/// that the merge repairs nothing unless its threshold lies further above
+/// a shard's. Either way the records are canonical or pruned with a valid
+/// bound, so the merge's result is the same; only who does the work moves.
+fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Option<Open>], t: f64) -> usize {
     let near: Vec<(usize, f64, f64)> = (0..state.families.len())
         .filter_map(|f| {
             let o = open[f]?;
@@ -185,13 +188,23 @@ fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Opti
             (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
         })
         .collect();
-    let refined: Vec<f64> = near
+    let reach = t + NEAR_MISS_PMR;
+    let refined: Vec<FamilyRecord> = near
         .par_iter()
-        .map(|&(f, lo, hi)| (0..NEAR_MISS_STEPS).fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi)).0)
+        .map(|&(f, lo, hi)| {
+            let lo = (0..NEAR_MISS_STEPS).fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi)).0;
+            if lo < reach {
+                solve_family(setup, f, reach)
+            } else {
+                FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] }
+            }
+        })
         .collect();
-    for (&(f, _, _), lo) in near.iter().zip(refined) {
-        state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] });
+    let solved = refined.iter().filter(|r| !r.designs.is_empty() || r.lower_bound_pmr.is_some_and(|lo| lo >= reach)).count();
+    for (&(f, _, _), rec) in near.iter().zip(refined) {
+        state.families[f] = Some(rec);
     }
+    solved
 }
 
 /// Stage 1: the exact static stage.
@@ -288,7 +301,8 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         }
     }
     if setup.shard.is_some() {
-        refine_near_misses(setup, state, &open, optima.threshold(k, fi.candidate_tolerance_pmr));
+        let solved = refine_near_misses(setup, state, &open, optima.threshold(k, fi.candidate_tolerance_pmr));
+        r.obs.note(&format!("exact: {solved} families pruned just above the shard's threshold solved for the merge"));
         return Ok(StageStatus::ShardDone);
     }
     let repaired = repair(setup, state)?;
