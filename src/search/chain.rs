@@ -183,7 +183,7 @@ impl Chain {
     pub fn drop_at(&self, force_n: f64) -> f64 {
         let mut d = self.clearance_m + self.tissue.compression_and_tangent(force_n).0;
         for p in &self.pieces {
-            d += p.thickness_m * strain(&p.law, (force_n + p.load_n) / self.area_m2, 0.0, 0.0);
+            d += p.thickness_m * strain(&p.law, (force_n + p.load_n) / self.area_m2, 0.0, 0.0).0;
         }
         d
     }
@@ -200,8 +200,7 @@ impl Chain {
         for (p, t) in self.pieces.iter().zip(&self.strains) {
             let (e0, e1) = (t[k], t[k + 1]);
             let guess = if e1.is_finite() { e0 + w * (e1 - e0) } else { e0 };
-            let e = strain(&p.law, (force_n + p.load_n) / self.area_m2, e0, guess);
-            let ds = p.law.stress_and_tangent(e).1;
+            let (e, ds) = strain(&p.law, (force_n + p.load_n) / self.area_m2, e0, guess);
             d += p.thickness_m * e;
             if ds > 0.0 {
                 c += p.thickness_m / (self.area_m2 * ds);
@@ -285,17 +284,22 @@ pub fn tissue_table(tissue: &FastTissue, grid: &ForceGrid) -> Vec<f64> {
 
 /// A piece's strains `ε((F_k + W)/A)` on the grid (exact inversions of its law).
 ///
-/// The grid stresses increase, so each inversion starts from the previous
-/// strain, which also brackets it from below (as
-/// [`crate::materials::StressStrainLaw::strain_at_from`]).
+/// The grid stresses increase, so each inversion is bracketed from below
+/// by the previous strain (as
+/// [`crate::materials::StressStrainLaw::strain_at_from`]) and starts from
+/// the previous point's tangent step, `ε_{k−1} + (σ_k − σ_{k−1})/σ'(ε_{k−1})`
+/// (one law evaluation fewer than starting at `ε_{k−1}`).
 pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid) -> StrainTable {
-    let mut prev = 0.0;
+    let (mut prev, mut prev_stress, mut prev_ds) = (0.0, 0.0, 0.0);
     grid.forces_n
         .iter()
         .map(|&f| {
-            let e = strain(law, (f + load_n) / area_m2, prev, prev);
+            let stress = (f + load_n) / area_m2;
+            let step = (stress - prev_stress) / prev_ds;
+            let guess = if prev > 0.0 && step.is_finite() && step >= 0.0 { prev + step } else { prev };
+            let (e, ds) = strain(law, stress, prev, guess);
             if e.is_finite() {
-                prev = e;
+                (prev, prev_stress, prev_ds) = (e, stress, ds);
             }
             e
         })
@@ -305,20 +309,25 @@ pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid)
 /// `ε(σ)`: the bracketed Newton of
 /// [`crate::materials::StressStrainLaw::strain_at_from`] (its settings,
 /// [`inversion_settings`]) from `guess ≥ below`, for a stress known to need
-/// at least the strain `below` (0: the cold start at 0.25). A stress the
-/// law cannot reach counts as an infinite strain (an infinite drop: that
-/// force is never carried).
+/// at least the strain `below` (0: the cold start at 0.25), with the
+/// tangent `dσ/dε` \[Pa\] there. A stress the law cannot reach counts as an
+/// infinite strain (an infinite drop: that force is never carried).
 #[inline]
-fn strain(law: &FastLaw, stress_pa: f64, below: f64, guess: f64) -> f64 {
+fn strain(law: &FastLaw, stress_pa: f64, below: f64, guess: f64) -> (f64, f64) {
     if stress_pa <= 0.0 {
-        return 0.0;
+        return (0.0, law.stress_and_tangent(0.0).1);
     }
     let f = |e: f64| {
         let (s, ds) = law.stress_and_tangent(e);
         (s - stress_pa, ds)
     };
     let x0 = if guess > 0.0 { guess } else { 0.25 };
-    newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa)).into_result().unwrap_or(f64::INFINITY)
+    let r = newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa));
+    if r.converged() {
+        (r.x, r.df)
+    } else {
+        (f64::INFINITY, 0.0)
+    }
 }
 
 #[cfg(test)]
