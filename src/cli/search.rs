@@ -171,9 +171,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// path for messages; `what` says whose checkpoint it should be.
 pub(crate) fn read_checkpoint(dir: &Path, what: &str) -> anyhow::Result<(PathBuf, SearchState)> {
     let path = dir.join(CHECKPOINT_FILE);
-    let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    let text = std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
     let state = checkpoint::from_json(&text, &path.display().to_string())?;
     Ok((path, state))
+}
+
+/// [`read_checkpoint`] without the family records
+/// ([`checkpoint::from_json_without_families`]): the state with `families`
+/// empty, and how many records the file holds.
+pub(crate) fn read_checkpoint_without_families(dir: &Path, what: &str) -> anyhow::Result<(PathBuf, SearchState, usize)> {
+    let path = dir.join(CHECKPOINT_FILE);
+    let text = std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    let (state, families) = checkpoint::from_json_without_families(&text, &path.display().to_string())?;
+    Ok((path, state, families))
 }
 
 /// Refuses `--threads 0`.

@@ -24,7 +24,12 @@ pub struct CheckpointError {
 
 /// The state as JSON text.
 pub fn to_json(state: &SearchState) -> String {
-    serde_json::to_string(state).expect("the search state holds only finite numbers and strings")
+    // Room for the whole text at once (a large search's is megabytes, made
+    // again at every checkpoint): ~40 bytes per pruned family record, more
+    // for the few solved ones, and the candidates' evaluations.
+    let mut text = Vec::with_capacity(64 * state.families.len() + (1 << 20));
+    serde_json::to_writer(&mut text, state).expect("the search state holds only finite numbers and strings");
+    String::from_utf8(text).expect("serde_json writes UTF-8")
 }
 
 /// Parses a state and checks its version; `file` names it in errors.
@@ -33,7 +38,8 @@ pub fn to_json(state: &SearchState) -> String {
 /// search holds ~10⁵ family records, and a generic JSON tree of them costs
 /// more than the merge that reads it); only when that fails is the version
 /// read on its own, to say why.
-pub fn from_json(text: &str, file: &str) -> Result<SearchState, CheckpointError> {
+pub fn from_json<T: AsRef<[u8]> + ?Sized>(text: &T, file: &str) -> Result<SearchState, CheckpointError> {
+    let text = text.as_ref();
     #[derive(serde::Deserialize)]
     struct Version {
         version: Option<u64>,
@@ -42,13 +48,96 @@ pub fn from_json(text: &str, file: &str) -> Result<SearchState, CheckpointError>
         file: file.into(),
         reason: format!("version {version:?}; this program writes version {STATE_VERSION}: start the search again"),
     };
-    match serde_json::from_str::<SearchState>(text) {
+    match serde_json::from_slice::<SearchState>(text) {
         Ok(s) if s.version == STATE_VERSION => Ok(s),
         Ok(s) => Err(wrong(Some(s.version as u64))),
-        Err(e) => match serde_json::from_str::<Version>(text) {
+        Err(e) => match serde_json::from_slice::<Version>(text) {
             Ok(Version { version }) if version != Some(STATE_VERSION as u64) => Err(wrong(version)),
             _ => Err(CheckpointError { file: file.into(), reason: e.to_string() }),
         },
+    }
+}
+
+/// Parses a state without its family records: the state comes back with
+/// `families` empty, together with the number of records the file holds.
+///
+/// A sweep shard's family records are those of the screened state it was
+/// made from (its `screen` fingerprint), alike in every sweep shard of that
+/// state, and they are nearly all of the file (one per family of the space);
+/// the merge takes them from one shard and reads the others with this. The
+/// records are skipped without being parsed into records (so a damaged
+/// record there goes unnoticed; nothing reads it). Any other fault, or
+/// another version, is refused with the message of [`from_json`].
+pub fn from_json_without_families<T: AsRef<[u8]> + ?Sized>(text: &T, file: &str) -> Result<(SearchState, usize), CheckpointError> {
+    let skimmed = serde_json::from_slice::<Skimmed>(text.as_ref()).ok().and_then(|Skimmed { mut rest, families }| {
+        rest.insert("families".into(), serde_json::Value::Array(vec![]));
+        let state: SearchState = serde_json::from_value(serde_json::Value::Object(rest)).ok()?;
+        (state.version == STATE_VERSION).then_some((state, families?))
+    });
+    match skimmed {
+        Some(read) => Ok(read),
+        // Whatever is wrong, the whole parse says it.
+        None => from_json(text, file).map(|s| {
+            let n = s.families.len();
+            (SearchState { families: vec![], ..s }, n)
+        }),
+    }
+}
+
+/// A state's fields but `families`, as JSON values, and the number of family records.
+struct Skimmed {
+    rest: serde_json::Map<String, serde_json::Value>,
+    families: Option<usize>,
+}
+
+impl<'de> serde::Deserialize<'de> for Skimmed {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Fields;
+        impl<'de> serde::de::Visitor<'de> for Fields {
+            type Value = Skimmed;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a search state")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Skimmed, A::Error> {
+                let mut out = Skimmed { rest: serde_json::Map::new(), families: None };
+                while let Some(key) = map.next_key::<String>()? {
+                    let repeated = if key == "families" {
+                        out.families.replace(map.next_value::<Count>()?.0).is_some()
+                    } else {
+                        let value = map.next_value()?;
+                        out.rest.insert(key, value).is_some()
+                    };
+                    if repeated {
+                        return Err(serde::de::Error::custom("a field repeated"));
+                    }
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_map(Fields)
+    }
+}
+
+/// The length of a JSON array, its elements skipped.
+struct Count(usize);
+
+impl<'de> serde::Deserialize<'de> for Count {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Elements;
+        impl<'de> serde::de::Visitor<'de> for Elements {
+            type Value = Count;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an array")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Count, A::Error> {
+                let mut n = 0;
+                while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    n += 1;
+                }
+                Ok(Count(n))
+            }
+        }
+        d.deserialize_seq(Elements)
     }
 }
 

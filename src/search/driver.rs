@@ -446,24 +446,32 @@ impl SearchSetup {
         let mut kept: Vec<Context> = Vec::new();
         let mut designs = 0.0;
         let mut pruned = 0.0;
-        let mut families = Vec::new();
-        let mut family_context = Vec::new();
-        for (ctx, height_mm) in contexts(&spec.space, dmax_mm) {
-            let tall = height_mm > c.max_total_height_mm + 1e-9;
-            for &k in &spec.space.set_sizes {
-                let m = RuleMachine::new(spec.space.assignment, spec.space.max_zones, k, ctx.n_layers());
+        // The material sets of each size, the same in every context; a large
+        // library has ~10⁵ families, so their list is made at its full size.
+        let sets: Vec<(usize, Vec<Vec<u16>>)> = spec.space.set_sizes.iter().map(|&k| (k, subsets(&mats, k))).collect();
+        let all_contexts = contexts(&spec.space, dmax_mm);
+        let tall = |height_mm: f64| height_mm > c.max_total_height_mm + 1e-9;
+        let n_families = all_contexts.iter().filter(|(_, h)| !tall(*h)).count() * sets.iter().map(|(_, s)| s.len()).sum::<usize>();
+        let mut families = Vec::with_capacity(n_families);
+        let mut family_context = Vec::with_capacity(n_families);
+        for (ctx, height_mm) in all_contexts {
+            let tall = tall(height_mm);
+            for (k, sets) in &sets {
+                let m = RuleMachine::new(spec.space.assignment, spec.space.max_zones, *k, ctx.n_layers());
                 let count = m.count(n);
-                for set in subsets(&mats, k) {
+                if !tall && !sets.is_empty() && !kept.contains(&ctx) {
+                    kept.push(ctx);
+                }
+                let context_index = kept.iter().position(|x| *x == ctx);
+                for set in sets {
                     designs += count;
-                    if tall {
-                        pruned += count;
-                        continue;
+                    match context_index {
+                        Some(i) if !tall => {
+                            family_context.push(i);
+                            families.push(Family { context: ctx, set: set.clone() });
+                        }
+                        _ => pruned += count,
                     }
-                    if !kept.contains(&ctx) {
-                        kept.push(ctx);
-                    }
-                    family_context.push(kept.iter().position(|x| *x == ctx).expect("just kept"));
-                    families.push(Family { context: ctx, set });
                 }
             }
         }

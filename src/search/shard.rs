@@ -212,32 +212,84 @@ pub fn sweep_shard(screened: &SearchState, shard: Shard) -> SearchState {
     SearchState { shard: Some(shard), screen: Some(super::driver::fnv1a(text.as_bytes())), ..screened.clone() }
 }
 
+/// A shard's state as the merge takes it: read whole, or without its family
+/// records (`state.families` empty; [`crate::search::checkpoint::from_json_without_families`]).
+///
+/// A sweep shard's records are those of the screened state it was made from,
+/// alike in every sweep shard of it (the merge checks the screened state's
+/// fingerprint), so the merge of sweep shards needs them from the first
+/// shard only: the others may come without them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardState {
+    /// The folder, naming the shard in errors.
+    pub label: String,
+    /// The state.
+    pub state: SearchState,
+    /// Family records the shard's state holds (`state.families.len()` when read whole).
+    pub families: usize,
+}
+
+impl ShardState {
+    /// A state read whole.
+    pub fn whole(label: impl Into<String>, state: SearchState) -> ShardState {
+        ShardState { label: label.into(), families: state.families.len(), state }
+    }
+
+    /// Whether the family records were read.
+    pub fn is_whole(&self) -> bool {
+        self.state.families.len() == self.families
+    }
+
+    /// Units of shard `sh` done and owned in this phase; family records not
+    /// read count as not done.
+    fn progress(&self, phase: Phase, sh: Shard) -> (usize, usize) {
+        match phase {
+            Phase::Families if !self.is_whole() => (0, (0..self.families).filter(|&f| sh.owns(f)).count()),
+            _ => phase.progress(&self.state, sh),
+        }
+    }
+}
+
 /// Puts finished shard states together into the state of the whole search:
 /// at the end of the exact stage's family phase (family shards), or with
 /// every sweep done (sweep shards of one screened state). `setup` is the whole
 /// search's (no shard); every shard must match its fingerprints, and
 /// every shard `0..N` must be present once and finished.
+/// ([`merge_shards`] with every state whole.)
 pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Result<SearchState, MergeError> {
-    let Some((first_label, first)) = shards.first() else {
+    merge_shards(setup, shards.iter().map(|(label, s)| ShardState::whole(label.clone(), s.clone())).collect())
+}
+
+/// [`merge_states`] of shards taken by value (their records are moved into
+/// the merged state, not copied). The first shard must be whole; the others
+/// may come without their family records if they are sweep shards (a family
+/// shard without its records is refused as unfinished).
+///
+/// # Panics
+/// If the first shard is not whole.
+pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<SearchState, MergeError> {
+    let Some(first) = shards.first() else {
         return Err(MergeError::Empty);
     };
-    let (Shard { count, .. }, phase) = shard_of(first_label, first)?;
-    let mut holder: Vec<Option<(&str, &SearchState)>> = vec![None; count];
-    for (label, s) in shards {
-        let (sh, ph) = shard_of(label, s)?;
+    assert!(first.is_whole(), "the first shard of a merge is read whole");
+    let (Shard { count, .. }, phase) = shard_of(&first.label, &first.state)?;
+    let mut holder: Vec<Option<usize>> = vec![None; count];
+    for (i, s) in shards.iter().enumerate() {
+        let label = &s.label;
+        let (sh, ph) = shard_of(label, &s.state)?;
         if ph != phase {
-            return Err(MergeError::MixedPhases { label: label.clone(), phase: ph, first: first_label.clone(), other: phase });
+            return Err(MergeError::MixedPhases { label: label.clone(), phase: ph, first: first.label.clone(), other: phase });
         }
-        let (a, b) = (&s.fingerprint, &first.fingerprint);
-        let what = if s.version != first.version {
+        let (a, b) = (&s.state.fingerprint, &first.state.fingerprint);
+        let what = if s.state.version != first.state.version {
             Some("program version")
         } else if a.spec != b.spec {
             Some("spec")
         } else if a.library != b.library {
             Some("material library")
-        } else if a.occupant != b.occupant || s.families.len() != first.families.len() {
+        } else if a.occupant != b.occupant || s.families != first.families {
             Some("occupant")
-        } else if s.screen != first.screen {
+        } else if s.state.screen != first.state.screen {
             Some("screened search")
         } else if sh.count != count {
             Some("shard count")
@@ -245,36 +297,41 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
             None
         };
         if let Some(what) = what {
-            return Err(MergeError::Mismatch { label: label.clone(), first: first_label.clone(), what: what.into() });
+            return Err(MergeError::Mismatch { label: label.clone(), first: first.label.clone(), what: what.into() });
         }
-        if let Some((other, _)) = holder[sh.index] {
-            return Err(MergeError::Duplicate { label: label.clone(), other: other.into(), shard: sh });
+        if let Some(other) = holder[sh.index] {
+            return Err(MergeError::Duplicate { label: label.clone(), other: shards[other].label.clone(), shard: sh });
         }
-        holder[sh.index] = Some((label, s));
-        let (done, owned) = phase.progress(s, sh);
+        holder[sh.index] = Some(i);
+        let (done, owned) = s.progress(phase, sh);
         if done < owned {
             return Err(MergeError::Unfinished { label: label.clone(), shard: sh, done, owned, units: phase.units() });
         }
     }
-    if let Err(SearchError::Fingerprint { what }) = setup.check_state(&SearchState { shard: None, ..first.clone() }) {
+    // The whole search's setup checks the first state as its own (no shard).
+    let own = shards[0].state.shard.take();
+    let checked = setup.check_state(&shards[0].state);
+    shards[0].state.shard = own;
+    if let Err(SearchError::Fingerprint { what }) = checked {
         return Err(MergeError::Changed { what });
     }
     let missing: Vec<String> = (0..count).filter(|&i| holder[i].is_none()).map(|i| i.to_string()).collect();
     if !missing.is_empty() {
         return Err(MergeError::Missing { missing: missing.join(", "), count });
     }
-    let owner = |u: usize| holder[u % count].expect("checked").1;
+    let owner = |u: usize| holder[u % count].expect("checked");
     Ok(match phase {
         Phase::Families => {
             let mut state = setup.initial_state();
             for (f, rec) in state.families.iter_mut().enumerate() {
-                *rec = owner(f).families[f].clone();
+                *rec = shards[owner(f)].state.families[f].take();
             }
             state
         }
         Phase::Sweeps => {
-            let sweeps = (0..phase.len(first)).map(|u| owner(u).sweeps[u].clone()).collect();
-            SearchState { shard: None, screen: None, sweeps, ..first.clone() }
+            let sweeps = (0..phase.len(&shards[0].state)).map(|u| shards[owner(u)].state.sweeps.get_mut(u).and_then(Option::take)).collect();
+            let first = shards.swap_remove(0).state;
+            SearchState { shard: None, screen: None, sweeps, ..first }
         }
     })
 }
