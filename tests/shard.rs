@@ -3,7 +3,7 @@
 //! (its JSON, byte for byte), and bad merges are refused by name.
 
 use cushion::search::driver::{RunOutcome, SearchResult, SearchSetup, SearchState};
-use cushion::search::shard::{merge_states, MergeError, Shard};
+use cushion::search::shard::{merge_shards, merge_states, MergeError, Shard, ShardState};
 use cushion::io::search_spec_file::{parse_spec, validate_spec, SMALL_SPEC_TOML};
 use cushion::search::spec::SearchSpec;
 use cushion::search::{run_search, NoObserver};
@@ -227,4 +227,70 @@ fn bad_sweep_merges_are_refused_naming_the_shard() {
     let s1 = setup(spec.clone(), Some(Shard { index: 1, count: 2 }));
     assert_eq!(run_search(&s1, &mut half, &mut NoObserver).unwrap(), RunOutcome::ShardFinished);
     assert!(half == b, "the resumed sweep shard differs from the one run straight");
+}
+
+/// A shard's state as `cushion merge` reads every sweep shard after the
+/// first: through JSON, without its family records.
+fn without_families(label: &str, s: &SearchState) -> ShardState {
+    let text = cushion::search::checkpoint::to_json(s);
+    let (state, families) = cushion::search::checkpoint::from_json_without_families(&text, label).unwrap();
+    assert!(state.families.is_empty());
+    assert_eq!(families, s.families.len());
+    assert!(state == SearchState { families: vec![], ..s.clone() }, "{label}: read without its families, the rest of the state differs");
+    ShardState { label: label.into(), state, families }
+}
+
+#[test]
+fn sweep_shards_read_without_their_family_records_merge_and_are_refused_as_whole_ones() {
+    let spec = spec();
+    let whole = setup(spec.clone(), None);
+    let sc = screened(&spec, &whole, 2);
+    let a = run_sweep(&spec, &sc, 0, 2);
+    let b = run_sweep(&spec, &sc, 1, 2);
+    let named = |v: Vec<(&str, &SearchState)>| v.into_iter().map(|(l, s)| (l.to_string(), s.clone())).collect::<Vec<_>>();
+    // The first shard whole, the others without their records: the merge `cushion merge` makes.
+    let skimmed = |v: Vec<(&str, &SearchState)>| {
+        v.iter().enumerate().map(|(i, &(l, s))| if i == 0 { ShardState::whole(l, s.clone()) } else { without_families(l, s) }).collect::<Vec<_>>()
+    };
+    let (straight, _) = finish(&whole, whole.initial_state());
+    let merged = merge_shards(&whole, skimmed(vec![("w0", &a), ("w1", &b)])).unwrap();
+    assert!(merged == merge_states(&whole, &named(vec![("w0", &a), ("w1", &b)])).unwrap());
+    assert_eq!(json(&finish(&whole, merged).0), json(&straight));
+
+    // Every refusal is the one of the shards read whole, with the same message.
+    let mut other = b.clone();
+    other.screen = Some("0000000000000000".into());
+    let mut half = b.clone();
+    let u = (0..half.sweeps.len()).find(|&u| u % 2 == 1).unwrap();
+    half.sweeps[u] = None;
+    let mut fewer = b.clone();
+    fewer.families.pop();
+    let mut seed = spec.clone();
+    seed.seed += 1;
+    let odd = run_sweep(&seed, &screened(&seed, &setup(seed.clone(), None), 2), 1, 2);
+    let family = run_shard(&spec, 1, 2);
+    let three = run_sweep(&spec, &sc, 1, 3);
+    let cases: Vec<(Vec<(&str, &SearchState)>, &str)> = vec![
+        (vec![("w0", &a), ("other", &other)], "other: made with another screened search than w0"),
+        (vec![("w0", &a), ("half", &half)], "half: shard 1/2 has done"),
+        (vec![("w0", &a), ("fewer", &fewer)], "fewer: made with another occupant than w0"),
+        (vec![("w0", &a), ("odd", &odd)], "odd: made with another spec than w0"),
+        (vec![("w0", &a), ("f1", &family)], "f1 is a family shard but w0 is a sweep shard"),
+        (vec![("w0", &a), ("three", &three)], "three: made with another shard count than w0"),
+        (vec![("w0", &a), ("again", &a)], "again and w0 both hold shard 0/2"),
+        (vec![("w1", &b), ("screened", &sc)], "screened: not a shard's state"),
+        (vec![("w1", &b), ("w1 again", &b)], "w1 again and w1 both hold shard 1/2"),
+    ];
+    for (shards, message) in cases {
+        let e = merge_shards(&whole, skimmed(shards.clone())).unwrap_err();
+        assert!(e.to_string().contains(message), "{e}");
+        assert_eq!(e, merge_states(&whole, &named(shards)).unwrap_err());
+    }
+    let e = merge_shards(&whole, skimmed(vec![("w1", &b)])).unwrap_err();
+    assert_eq!(e, MergeError::Missing { missing: "0".into(), count: 2 });
+
+    // A family shard whose records were not read has done none of its families.
+    let f0 = run_shard(&spec, 0, 2);
+    let e = merge_shards(&whole, skimmed(vec![("f0", &f0), ("f1", &family)])).unwrap_err();
+    assert!(e.to_string().contains("f1: shard 1/2 has done 0 of its"), "{e}");
 }

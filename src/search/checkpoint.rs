@@ -156,4 +156,22 @@ mod tests {
         let e = from_json("{", "broken.json").unwrap_err();
         assert!(e.to_string().contains("broken.json: not a usable checkpoint: EOF"), "{e}");
     }
+
+    #[test]
+    fn a_checkpoint_read_without_its_families_is_refused_as_a_whole_one() {
+        let texts = [
+            r#"{"version": 2, "stage": "exact"}"#.to_string(),
+            r#"{"stage": "exact"}"#.to_string(),
+            format!(r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#),
+            format!(r#"{{"version": {STATE_VERSION}, "families": null}}"#),
+            format!(r#"{{"version": {STATE_VERSION}, "families": [], "families": []}}"#),
+            "{".to_string(),
+            "[]".to_string(),
+        ];
+        for t in &texts {
+            let whole = from_json(t, "f.json").unwrap_err().to_string();
+            let skimmed = from_json_without_families(t, "f.json").unwrap_err().to_string();
+            assert_eq!(skimmed, whole, "{t}");
+        }
+    }
 }
