@@ -13,6 +13,11 @@
 //! folder or the shard, and then runs the rest of the pipeline into `--out`
 //! exactly as a one-machine search would: the result files are byte for
 //! byte those of `cushion search SPEC --out DIR`.
+//!
+//! The checkpoints are read in parallel. Every sweep shard holds the family
+//! records of its screened state (one per family of the space, nearly all of
+//! its checkpoint); they are read from the first shard only, the others
+//! without them (their number and everything else still checked).
 
 use crate::cli::search::{check_threads, execute, read_checkpoint, read_checkpoint_without_families, Job};
 use crate::search::checkpoint::CHECKPOINT_FILE;

@@ -450,12 +450,12 @@ impl SearchSetup {
         // library has ~10⁵ families, so their list is made at its full size.
         let sets: Vec<(usize, Vec<Vec<u16>>)> = spec.space.set_sizes.iter().map(|&k| (k, subsets(&mats, k))).collect();
         let all_contexts = contexts(&spec.space, dmax_mm);
-        let tall = |height_mm: f64| height_mm > c.max_total_height_mm + 1e-9;
-        let n_families = all_contexts.iter().filter(|(_, h)| !tall(*h)).count() * sets.iter().map(|(_, s)| s.len()).sum::<usize>();
+        let too_tall = |height_mm: f64| height_mm > c.max_total_height_mm + 1e-9;
+        let n_families = all_contexts.iter().filter(|(_, h)| !too_tall(*h)).count() * sets.iter().map(|(_, s)| s.len()).sum::<usize>();
         let mut families = Vec::with_capacity(n_families);
         let mut family_context = Vec::with_capacity(n_families);
         for (ctx, height_mm) in all_contexts {
-            let tall = tall(height_mm);
+            let tall = too_tall(height_mm);
             for (k, sets) in &sets {
                 let m = RuleMachine::new(spec.space.assignment, spec.space.max_zones, *k, ctx.n_layers());
                 let count = m.count(n);
