@@ -18,7 +18,8 @@
 //! `CUSHION_BIN`), each step a separate process run one after another: the
 //! one-machine run, the family shards `0/N … N-1/N`, the screen merge, the
 //! sweep shards, the final merge (and a one-phase merge for comparison), and
-//! checks that the merged results equal the one-machine one.
+//! checks that the merged results equal the one-machine one; `--threads T`
+//! gives every process `T` threads (default: all cores).
 
 use cushion::io::defaults::reference_designs;
 use cushion::materials::variants::with_stiffer_variants;
@@ -86,9 +87,11 @@ fn one(n: usize) {
 
 /// Runs `bin` with `args`, returns its wall time \[s\]; panics with its
 /// stderr if it fails.
-fn timed(bin: &std::path::Path, args: &[String]) -> f64 {
+/// Runs `bin args` (with `--threads T` if `threads` is set) and returns its wall time [s].
+fn timed(bin: &std::path::Path, args: &[String], threads: Option<usize>) -> f64 {
     let t = Instant::now();
-    let out = std::process::Command::new(bin).args(args).output().expect("run cushion");
+    let extra: Vec<String> = threads.map(|t| vec!["--threads".into(), t.to_string()]).unwrap_or_default();
+    let out = std::process::Command::new(bin).args(args).args(&extra).output().expect("run cushion");
     assert!(out.status.success(), "cushion {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
     t.elapsed().as_secs_f64()
 }
@@ -98,7 +101,9 @@ fn timed(bin: &std::path::Path, args: &[String]) -> f64 {
 /// the one-machine run, the `n` family shards, the screen merge, the `n`
 /// sweep shards and the final merge; then the one-phase merge of the same
 /// family shards. Checks that both merged results equal the one-machine one.
-fn sharded(m: usize, n: usize) {
+/// Every process gets `--threads T` if `threads` is set (else all cores).
+fn sharded(m: usize, n: usize, threads: Option<usize>) {
+    let timed = |bin: &std::path::Path, args: &[String]| timed(bin, args, threads);
     let bin = std::env::var_os("CUSHION_BIN").map_or_else(|| std::path::PathBuf::from("target/release/cushion"), std::path::PathBuf::from);
     // SCALE_KEEP=DIR keeps the folders there (to look at or profile them).
     let kept = std::env::var_os("SCALE_KEEP").map(std::path::PathBuf::from);
@@ -155,7 +160,8 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     if let Some(i) = args.iter().position(|a| a == "--shards") {
         let m = args.iter().position(|a| a == "--size").map_or(64, |j| args[j + 1].parse().expect("--size M"));
-        sharded(m, args[i + 1].parse().expect("--shards N"));
+        let threads = args.iter().position(|a| a == "--threads").map(|j| args[j + 1].parse().expect("--threads T"));
+        sharded(m, args[i + 1].parse().expect("--shards N"), threads);
         return;
     }
     if let Some(i) = args.iter().position(|a| a == "--one") {

@@ -206,6 +206,18 @@ impl ContextChains {
         self.options[o].get_or_init(|| self.tabulate_option(o))
     }
 
+    /// Tabulates the options `wanted` (indices for [`Self::option`]) that
+    /// are not yet, in parallel over options. A run that will touch many
+    /// options calls it first: tabulating them one family at a time, as
+    /// the families' tests first need them, keeps threads waiting on the
+    /// options their neighbours are tabulating.
+    pub fn tabulate(&self, wanted: &[usize]) {
+        use rayon::prelude::*;
+        wanted.par_iter().for_each(|&o| {
+            self.option(o);
+        });
+    }
+
     /// Whether option `o` has been tabulated yet.
     pub fn is_tabulated(&self, o: usize) -> bool {
         self.options[o].get().is_some()
@@ -335,25 +347,31 @@ impl<'a> FamilyProblem<'a> {
     /// set member must be among `chains.materials`). Tabulates the chains
     /// of the family's options if they are not yet.
     pub fn new(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
-        let mm = chains.materials.len();
-        let pos: Vec<usize> = family.set.iter().map(|m| chains.materials.iter().position(|x| x == m).expect("set member is allowed")).collect();
-        let mut option_chains = Vec::new();
-        let mut option_materials = Vec::new();
-        for o in 0..machine.n_options() {
-            let (a, b) = machine.option(o);
-            if machine.layers == 2 {
-                option_chains.push(chains.option(pos[a] * mm + pos[b]));
-                option_materials.push((family.set[a], family.set[b]));
-            } else {
-                option_chains.push(chains.option(pos[a]));
-                option_materials.push((family.set[a], family.set[a]));
-            }
-        }
+        let option_chains: Vec<&'a [Chain]> = Self::stack_options(chains, family, &machine).into_iter().map(|o| chains.option(o)).collect();
+        let option_materials = (0..machine.n_options())
+            .map(|o| {
+                let (a, b) = machine.option(o);
+                if machine.layers == 2 { (family.set[a], family.set[b]) } else { (family.set[a], family.set[a]) }
+            })
+            .collect();
         let (n, no) = (chains.n_columns, machine.n_options());
         let cap_index = (0..n * no).map(|k| option_chains[k % no][k / no].cap_index).collect();
         let drops: Vec<&'a [f64]> = (0..n * no).map(|k| option_chains[k % no][k / no].drop_m.as_slice()).collect();
         let drop0 = drops.iter().map(|d| d[0]).collect();
         FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine }
+    }
+
+    /// The stack options of `chains` (indices for [`ContextChains::option`])
+    /// that the problem of `family` uses, by rule option.
+    pub fn stack_options(chains: &ContextChains, family: &Family, machine: &RuleMachine) -> Vec<usize> {
+        let mm = chains.materials.len();
+        let pos: Vec<usize> = family.set.iter().map(|m| chains.materials.iter().position(|x| x == m).expect("set member is allowed")).collect();
+        (0..machine.n_options())
+            .map(|o| {
+                let (a, b) = machine.option(o);
+                if machine.layers == 2 { pos[a] * mm + pos[b] } else { pos[a] }
+            })
+            .collect()
     }
 
     #[inline]

@@ -57,6 +57,23 @@ fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
     FamilyProblem::new(chains, fam, RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers()))
 }
 
+/// Tabulates, in parallel over options, every stack option the families
+/// `todo` use ([`super::bottleneck::ContextChains::tabulate`]; their
+/// chains are built).
+fn tabulate_options(setup: &SearchSetup, todo: &[usize]) {
+    let mut wanted: BTreeMap<usize, (usize, std::collections::BTreeSet<usize>)> = BTreeMap::new();
+    let sp = &setup.spec.space;
+    for &f in todo {
+        let fam = &setup.families[f];
+        let m = RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers());
+        let e = wanted.entry(setup.family_context[f]).or_insert_with(|| (f, Default::default()));
+        e.1.extend(FamilyProblem::stack_options(chains(setup, f), fam, &m));
+    }
+    for (f, options) in wanted.values() {
+        chains(setup, *f).tabulate(&options.iter().copied().collect::<Vec<_>>());
+    }
+}
+
 /// The pruning threshold (PMR) from the finished families: the best PMR
 /// plus the candidate tolerance, or the K-th best when K are known.
 fn threshold(setup: &SearchSetup, records: &[Option<FamilyRecord>]) -> f64 {
@@ -81,6 +98,7 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
             return Ok(solved);
         }
         setup.build_chains(&todo)?;
+        tabulate_options(setup, &todo);
         let out: Vec<FamilyRecord> = todo.par_iter().map(|&f| solve_family(setup, f, t)).collect();
         for (&f, rec) in todo.iter().zip(out) {
             state.families[f] = Some(rec);
@@ -225,6 +243,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     r.obs.stage_started(super::driver::Stage::Exact, total);
     let todo: Vec<usize> = setup.order.iter().copied().filter(|&f| state.families[f].is_none()).collect();
     setup.build_chains(&todo)?;
+    tabulate_options(setup, &todo);
     // A shard of `N` holds about `1/N` of the families, so its `K`-th best
     // optimum would be the space's `K·N`-th: it prunes with its `⌈K/N⌉`-th
     // best instead. That may prune a family the whole search needs; the
