@@ -55,6 +55,10 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
+/// The largest PMR the head tables answer ([`FamilyProblem::for_ordering`]):
+/// the top of the exact stage's ordering bracket.
+pub const HEAD_PMR: f64 = 2.0;
+
 /// Fine intervals of the force grid, on `[0, 3 W/n]` (PMR ≤ 3).
 const FINE_INTERVALS: usize = 384;
 /// Coarse intervals above it, up to `W`.
@@ -86,6 +90,12 @@ pub struct ContextChains {
     /// `options[o]`: the chains of option `o` (`pu·M + pl` for two layers,
     /// `pu` for one), one per column, tabulated on first use.
     options: Vec<OnceLock<Vec<Chain>>>,
+    /// `heads[o]`: the same chains with the first `head_rows` entries of
+    /// their tables only, for the relaxed test of the ordering.
+    heads: Vec<OnceLock<Vec<Chain>>>,
+    /// Table entries of a head: up to the first grid force at or above
+    /// [`HEAD_PMR`].
+    head_rows: usize,
     /// What tabulating an option needs.
     inputs: OptionInputs,
 }
@@ -173,6 +183,8 @@ impl ContextChains {
         ContactSystem::from_parts(occupant, "chain", &clear, &thick, &vec![vec![materials[0] as usize; n]; layers], lib_materials.clone())?;
         let grid = ForceGrid::new(3.0 * weight_n / n as f64, FINE_INTERVALS, weight_n, COARSE_INTERVALS);
         let tissue_m: Vec<Vec<f64>> = (0..n).map(|i| tissue_table(&FastTissue::new(&occupant.tissue_law(i)), &grid)).collect();
+        let head_top = HEAD_PMR * weight_n / n as f64;
+        let head_rows = (grid.forces_n.partition_point(|&f| f < head_top) + 1).min(grid.forces_n.len());
         Ok(ContextChains {
             context: *context,
             materials: materials.to_vec(),
@@ -181,6 +193,8 @@ impl ContextChains {
             n_columns: n,
             max_sink_m: limits.max_sink_mm * 1e-3,
             options: (0..n_opt).map(|_| OnceLock::new()).collect(),
+            heads: (0..n_opt).map(|_| OnceLock::new()).collect(),
+            head_rows,
             inputs: OptionInputs {
                 occupant: occupant.clone(),
                 materials: lib_materials,
@@ -203,18 +217,43 @@ impl ContextChains {
     /// their first use; sequentially, so that it may run inside any rayon
     /// task).
     pub fn option(&self, o: usize) -> &[Chain] {
-        self.options[o].get_or_init(|| self.tabulate_option(o))
+        self.options[o].get_or_init(|| match self.heads[o].get() {
+            Some(head) => head.iter().enumerate().map(|(i, c)| c.completed(&self.inputs.tissue_m[i])).collect(),
+            None => self.tabulate_option(o, self.grid.forces_n.len()),
+        })
+    }
+
+    /// The chains of option `o` with the first [`Self::head_force_n`] part
+    /// of their tables only (the whole chains if those exist already).
+    /// Most families are pruned by the relaxed tests of the ordering, on
+    /// PMR up to [`HEAD_PMR`], which read no further; about 40 % of the
+    /// grid, its time and its memory, is then never tabulated.
+    pub fn option_head(&self, o: usize) -> &[Chain] {
+        if let Some(full) = self.options[o].get() {
+            return full;
+        }
+        self.heads[o].get_or_init(|| self.tabulate_option(o, self.head_rows))
+    }
+
+    /// The largest threshold \[N\] the heads answer: the grid force of
+    /// their last entry (at least [`HEAD_PMR`] in PMR).
+    pub fn head_force_n(&self) -> f64 {
+        self.grid.forces_n[self.head_rows - 1]
     }
 
     /// Tabulates the options `wanted` (indices for [`Self::option`]) that
-    /// are not yet, in parallel over options. A run that will touch many
-    /// options calls it first: tabulating them one family at a time, as
-    /// the families' tests first need them, keeps threads waiting on the
-    /// options their neighbours are tabulating.
-    pub fn tabulate(&self, wanted: &[usize]) {
+    /// are not yet, whole or (`head`) their heads, in parallel over options.
+    /// A run that will touch many options calls it first: tabulating them
+    /// one family at a time, as the families' tests first need them, keeps
+    /// threads waiting on the options their neighbours are tabulating.
+    pub fn tabulate(&self, wanted: &[usize], head: bool) {
         use rayon::prelude::*;
         wanted.par_iter().for_each(|&o| {
-            self.option(o);
+            if head {
+                self.option_head(o);
+            } else {
+                self.option(o);
+            }
         });
     }
 
@@ -223,7 +262,7 @@ impl ContextChains {
         self.options[o].get().is_some()
     }
 
-    fn tabulate_option(&self, o: usize) -> Vec<Chain> {
+    fn tabulate_option(&self, o: usize, rows: usize) -> Vec<Chain> {
         let inp = &self.inputs;
         let (n, mm) = (self.n_columns, self.materials.len());
         let layers = self.context.n_layers();
@@ -241,7 +280,7 @@ impl ContextChains {
             .map(|(i, c)| {
                 let mut ch = Chain::untabulated(c, &inp.laws, sys.area_m2, lim.max_foam_strain, lim.no_tissue_bottoming);
                 let tables: Vec<StrainTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid)).collect();
-                ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n);
+                ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows);
                 ch
             })
             .collect()
@@ -275,6 +314,9 @@ pub struct FamilyProblem<'a> {
     drops: Vec<&'a [f64]>,
     drop0: Vec<f64>,
     machine: RuleMachine,
+    /// The largest threshold \[N\] the relaxed test answers (∞; a problem
+    /// [`Self::for_ordering`] has head tables only).
+    limit_n: f64,
 }
 
 /// Scratch of [`FamilyProblem::may_be_feasible`], one per thread, so that
@@ -347,7 +389,25 @@ impl<'a> FamilyProblem<'a> {
     /// set member must be among `chains.materials`). Tabulates the chains
     /// of the family's options if they are not yet.
     pub fn new(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
-        let option_chains: Vec<&'a [Chain]> = Self::stack_options(chains, family, &machine).into_iter().map(|o| chains.option(o)).collect();
+        Self::with_chains(chains, family, machine, false)
+    }
+
+    /// The problem of `family` on head tables ([`ContextChains::option_head`]),
+    /// for the relaxed test only, at thresholds up to
+    /// [`ContextChains::head_force_n`]: it reads no further into a table
+    /// (the index of `τ` is at most that of the threshold), so it answers
+    /// exactly as the problem on whole tables. Beyond that limit it answers
+    /// `true` (may be feasible), which is always rigorous; callers ask
+    /// within it.
+    pub fn for_ordering(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
+        Self::with_chains(chains, family, machine, true)
+    }
+
+    fn with_chains(chains: &'a ContextChains, family: &Family, machine: RuleMachine, head: bool) -> FamilyProblem<'a> {
+        let option_chains: Vec<&'a [Chain]> = Self::stack_options(chains, family, &machine)
+            .into_iter()
+            .map(|o| if head { chains.option_head(o) } else { chains.option(o) })
+            .collect();
         let option_materials = (0..machine.n_options())
             .map(|o| {
                 let (a, b) = machine.option(o);
@@ -358,7 +418,8 @@ impl<'a> FamilyProblem<'a> {
         let cap_index = (0..n * no).map(|k| option_chains[k % no][k / no].cap_index).collect();
         let drops: Vec<&'a [f64]> = (0..n * no).map(|k| option_chains[k % no][k / no].drop_m.as_slice()).collect();
         let drop0 = drops.iter().map(|d| d[0]).collect();
-        FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine }
+        let limit_n = if head { chains.head_force_n() } else { f64::INFINITY };
+        FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine, limit_n }
     }
 
     /// The stack options of `chains` (indices for [`ContextChains::option`])
@@ -412,6 +473,10 @@ impl<'a> FamilyProblem<'a> {
     ///   exceeds the column's best so far, by galloping from the previous
     ///   event's position rather than a fresh binary search.
     pub fn may_be_feasible(&self, t_n: f64) -> bool {
+        debug_assert!(t_n <= self.limit_n, "a relaxed test at {t_n} N beyond the head tables ({} N)", self.limit_n);
+        if t_n > self.limit_n {
+            return true;
+        }
         RELAXED_SCRATCH.with(|s| self.may_be_feasible_in(t_n, &mut s.borrow_mut()))
     }
 

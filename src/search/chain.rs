@@ -111,7 +111,7 @@ impl Chain {
         let mut c = Chain::untabulated(column, laws, area_m2, max_foam_strain, no_bottoming);
         let tissue = tissue_table(&c.tissue, grid);
         let strains: Vec<StrainTable> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid)).collect();
-        c.tabulate(&tissue, strains, grid, grid.top_n());
+        c.tabulate(&tissue, strains, grid, grid.top_n(), grid.forces_n.len());
         c
     }
 
@@ -151,15 +151,19 @@ impl Chain {
         self.pieces.iter().map(|p| (p.law.clone(), p.load_n)).collect()
     }
 
-    /// Fills the table from the tissue compressions `δ_T(F_k)` \[m\]
-    /// ([`tissue_table`]) and each piece's strains `ε_j((F_k + W_j)/A)` on
-    /// the grid ([`piece_strains`]): `d(F_k) = D_i + δ_T(F_k) + Σ_j L_j ε_j`,
-    /// kept non-decreasing, and the cap's grid index for the weight
-    /// `weight_n` \[N\]. Written as whole-row passes, which vectorise:
-    /// every chain of a search is tabulated (hundreds of megabytes at 64
-    /// materials), and this loop was a tenth of a family shard's time.
-    pub fn tabulate(&mut self, tissue_m: &[f64], strains: Vec<StrainTable>, grid: &ForceGrid, weight_n: f64) {
-        let mut d: Vec<f64> = tissue_m.iter().map(|&t| self.clearance_m + t).collect();
+    /// Fills the first `rows` entries of the table (all: the grid's length)
+    /// from the tissue compressions `δ_T(F_k)` \[m\] ([`tissue_table`]) and
+    /// each piece's strains `ε_j((F_k + W_j)/A)` on the grid
+    /// ([`piece_strains`]): `d(F_k) = D_i + δ_T(F_k) + Σ_j L_j ε_j`, kept
+    /// non-decreasing, and the cap's grid index for the weight `weight_n`
+    /// \[N\]. Written as whole-row passes, which vectorise: every chain of a
+    /// search is tabulated (hundreds of megabytes at 64 materials), and this
+    /// loop was a tenth of a family shard's time. A partial table serves
+    /// only the relaxed test up to its last force
+    /// ([`crate::search::bottleneck::FamilyProblem::for_ordering`]);
+    /// [`Self::completed`] fills the rest.
+    pub fn tabulate(&mut self, tissue_m: &[f64], strains: Vec<StrainTable>, grid: &ForceGrid, weight_n: f64, rows: usize) {
+        let mut d: Vec<f64> = tissue_m[..rows.min(tissue_m.len())].iter().map(|&t| self.clearance_m + t).collect();
         for (p, e) in self.pieces.iter().zip(&strains) {
             let l = p.thickness_m;
             for (x, &e) in d.iter_mut().zip(e.iter()) {
@@ -177,6 +181,28 @@ impl Chain {
         self.drop_m = d;
         self.strains = strains;
         self.cap_index = grid.forces_n.partition_point(|&x| x < self.cap_n.min(weight_n));
+    }
+
+    /// This chain with its table filled to the whole grid (`tissue_m` as
+    /// for [`Self::tabulate`]): the same values, bit for bit, as tabulating
+    /// it whole (the same sums in the same order, the running maximum
+    /// carried on).
+    pub fn completed(&self, tissue_m: &[f64]) -> Chain {
+        let mut c = self.clone();
+        let mut prev = c.drop_m.last().copied().unwrap_or(f64::NEG_INFINITY);
+        c.drop_m.reserve(tissue_m.len().saturating_sub(c.drop_m.len()));
+        for k in c.drop_m.len()..tissue_m.len() {
+            let mut x = c.clearance_m + tissue_m[k];
+            for (p, e) in c.pieces.iter().zip(&c.strains) {
+                x += p.thickness_m * e[k];
+            }
+            if !(x >= prev) {
+                x = prev;
+            }
+            prev = x;
+            c.drop_m.push(x);
+        }
+        c
     }
 
     /// The exact drop `d(F)` \[m\] at which the column carries `force_n` \[N\].

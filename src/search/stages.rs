@@ -43,7 +43,7 @@ const PROOF_TOL_PMR: f64 = 1e-7;
 /// [`ORDER_BRACKET`] (resolution 1/32), before it is solved.
 const ORDER_STEPS: usize = 5;
 /// Bracket of the ordering bisection: families beyond 2 come last.
-const ORDER_BRACKET: (f64, f64) = (1.0, 2.0);
+const ORDER_BRACKET: (f64, f64) = (1.0, super::bottleneck::HEAD_PMR);
 
 /// The chains of family `f` (built by [`SearchSetup::build_chains`] before use).
 fn chains(setup: &SearchSetup, f: usize) -> &super::bottleneck::ContextChains {
@@ -51,26 +51,27 @@ fn chains(setup: &SearchSetup, f: usize) -> &super::bottleneck::ContextChains {
 }
 
 fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
+    FamilyProblem::new(chains(setup, f), &setup.families[f], machine(setup, f))
+}
+
+/// Family `f`'s rule machine.
+fn machine(setup: &SearchSetup, f: usize) -> RuleMachine {
     let fam = &setup.families[f];
-    let chains = chains(setup, f);
     let sp = &setup.spec.space;
-    FamilyProblem::new(chains, fam, RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers()))
+    RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers())
 }
 
 /// Tabulates, in parallel over options, every stack option the families
-/// `todo` use ([`super::bottleneck::ContextChains::tabulate`]; their
+/// `todo` use, whole or (`head`) the heads the ordering needs ([`super::bottleneck::ContextChains::tabulate`]; their
 /// chains are built).
-fn tabulate_options(setup: &SearchSetup, todo: &[usize]) {
+fn tabulate_options(setup: &SearchSetup, todo: &[usize], head: bool) {
     let mut wanted: BTreeMap<usize, (usize, std::collections::BTreeSet<usize>)> = BTreeMap::new();
-    let sp = &setup.spec.space;
     for &f in todo {
-        let fam = &setup.families[f];
-        let m = RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers());
         let e = wanted.entry(setup.family_context[f]).or_insert_with(|| (f, Default::default()));
-        e.1.extend(FamilyProblem::stack_options(chains(setup, f), fam, &m));
+        e.1.extend(FamilyProblem::stack_options(chains(setup, f), &setup.families[f], &machine(setup, f)));
     }
     for (f, options) in wanted.values() {
-        chains(setup, *f).tabulate(&options.iter().copied().collect::<Vec<_>>());
+        chains(setup, *f).tabulate(&options.iter().copied().collect::<Vec<_>>(), head);
     }
 }
 
@@ -98,7 +99,7 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
             return Ok(solved);
         }
         setup.build_chains(&todo)?;
-        tabulate_options(setup, &todo);
+        tabulate_options(setup, &todo, false);
         let out: Vec<FamilyRecord> = todo.par_iter().map(|&f| solve_family(setup, f, t)).collect();
         for (&f, rec) in todo.iter().zip(out) {
             state.families[f] = Some(rec);
@@ -159,7 +160,11 @@ impl Optima {
 /// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
 fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
     let mid = 0.5 * (lo + hi);
-    if problem(setup, f).may_be_feasible(chains(setup, f).force_of(mid)) {
+    let c = chains(setup, f);
+    let t = c.force_of(mid);
+    // Within the ordering bracket the head tables answer, exactly as whole ones.
+    let p = if t <= c.head_force_n() { FamilyProblem::for_ordering(c, &setup.families[f], machine(setup, f)) } else { problem(setup, f) };
+    if p.may_be_feasible(t) {
         (lo, mid)
     } else {
         (mid, hi)
@@ -243,7 +248,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     r.obs.stage_started(super::driver::Stage::Exact, total);
     let todo: Vec<usize> = setup.order.iter().copied().filter(|&f| state.families[f].is_none()).collect();
     setup.build_chains(&todo)?;
-    tabulate_options(setup, &todo);
+    tabulate_options(setup, &todo, true);
     // A shard of `N` holds about `1/N` of the families, so its `K`-th best
     // optimum would be the space's `K·N`-th: it prunes with its `⌈K/N⌉`-th
     // best instead. That may prune a family the whole search needs; the
