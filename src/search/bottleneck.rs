@@ -36,7 +36,15 @@
 //! on its (law, load), is computed on first use and shared by every option
 //! that has that piece (the upper piece's by all options with that upper
 //! material). The values are the same as those of an eager build; only
-//! when they are computed changes. Tabulation runs sequentially inside the
+//! when they are computed changes. An option is first tabulated as a
+//! **head**, the table up to the first grid force at PMR [`HEAD_PMR`]
+//! (the top of the exact stage's ordering bracket): the ordering's relaxed
+//! tests, which prune most families, read no further
+//! ([`FamilyProblem::for_ordering`]); a family that is solved completes its
+//! options' tables ([`ContextChains::option`], continuing the head's sums
+//! and inversions, so the whole tables are bit for bit those of a whole
+//! build). A process that will touch many options tabulates them first, in
+//! parallel over options ([`ContextChains::tabulate`]). Tabulation runs sequentially inside the
 //! caller's task (never a nested rayon job under a `OnceLock`, which could
 //! block on itself); the parallelism is across families.
 //!
@@ -45,7 +53,7 @@
 //! written for speed, with the reasons in its documentation, and checked
 //! bit for bit against the direct evaluation of its definition.
 
-use super::chain::{piece_strains, tissue_table, Chain, ForceGrid, StrainTable};
+use super::chain::{piece_strains, piece_strains_completed, tissue_table, Chain, ForceGrid, StrainTable};
 use crate::contact::fast_law::{FastLaw, FastTissue};
 use super::space::{Candidate, Context, Family, RuleMachine};
 use crate::contact::{ContactError, ContactSystem};
@@ -120,8 +128,9 @@ struct OptionInputs {
 }
 
 /// A piece's strain table `ε((F_k + W)/A)`, shared by every chain with that
-/// (law, load), filled on first use.
-type PieceTable = Arc<OnceLock<StrainTable>>;
+/// (law, load), filled on first use: its head (the rows of the head
+/// chains) and the whole table (continued from the head if there is one).
+type PieceTable = Arc<(OnceLock<StrainTable>, OnceLock<StrainTable>)>;
 
 /// The piece strain tables computed so far. The lock is held only to find
 /// or insert a table's cell, never while it is computed.
@@ -136,10 +145,24 @@ impl Clone for PieceTables {
 
 impl PieceTables {
     /// The table of a piece of `law` carrying `load_n` \[N\] above it.
-    fn get(&self, law: &Arc<FastLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid) -> StrainTable {
+    /// `rows` below the grid's length: at least the first `rows` entries
+    /// (the whole table if it exists already).
+    fn get(&self, law: &Arc<FastLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid, rows: usize) -> StrainTable {
         let key = (Arc::as_ptr(law) as usize, load_n.to_bits());
         let cell = self.0.lock().unwrap_or_else(PoisonError::into_inner).entry(key).or_default().clone();
-        cell.get_or_init(|| piece_strains(law, load_n, area_m2, grid)).clone()
+        let (head, whole) = &*cell;
+        if rows < grid.forces_n.len() {
+            if let Some(w) = whole.get() {
+                return w.clone();
+            }
+            return head.get_or_init(|| piece_strains(law, load_n, area_m2, grid, rows)).clone();
+        }
+        whole
+            .get_or_init(|| match head.get() {
+                Some(h) => piece_strains_completed(law, load_n, area_m2, grid, h),
+                None => piece_strains(law, load_n, area_m2, grid, rows),
+            })
+            .clone()
     }
 }
 
@@ -218,7 +241,15 @@ impl ContextChains {
     /// task).
     pub fn option(&self, o: usize) -> &[Chain] {
         self.options[o].get_or_init(|| match self.heads[o].get() {
-            Some(head) => head.iter().enumerate().map(|(i, c)| c.completed(&self.inputs.tissue_m[i])).collect(),
+            Some(head) => head
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let rows = self.grid.forces_n.len();
+                    let strains = c.piece_keys().iter().map(|(law, load)| self.inputs.tables.get(law, *load, self.inputs.occupant.column_area_m2(), &self.grid, rows)).collect();
+                    c.completed(&self.inputs.tissue_m[i], strains)
+                })
+                .collect(),
             None => self.tabulate_option(o, self.grid.forces_n.len()),
         })
     }
@@ -279,7 +310,7 @@ impl ContextChains {
             .enumerate()
             .map(|(i, c)| {
                 let mut ch = Chain::untabulated(c, &inp.laws, sys.area_m2, lim.max_foam_strain, lim.no_tissue_bottoming);
-                let tables: Vec<StrainTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid)).collect();
+                let tables: Vec<StrainTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid, rows)).collect();
                 ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows);
                 ch
             })
@@ -1110,12 +1141,20 @@ mod tests {
                 for (rule, zones) in [(AssignmentRule::PerColumn, 1), (AssignmentRule::Zones, 2)] {
                     let fam = Family { context: ctx, set: set.clone() };
                     let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
+                    // The ordering's problem on head tables only (fresh chains).
+                    let head_chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+                    let ph = FamilyProblem::for_ordering(&head_chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
+                    assert!(ph.drops.iter().all(|d| d.len() < chains.grid.forces_n.len()));
                     for j in 0..=120 {
                         let t = chains.force_of(0.9 + 0.02 * j as f64);
                         assert_eq!(p.may_be_feasible(t), p.may_be_feasible_reference(t), "{ctx:?} {set:?} {rule:?} at PMR {}", chains.pmr_of(t));
+                        if t <= head_chains.head_force_n() {
+                            assert_eq!(ph.may_be_feasible(t), p.may_be_feasible_reference(t), "head tables: {ctx:?} {set:?} {rule:?} at PMR {}", chains.pmr_of(t));
+                        }
                         tested += 1;
                         passed += p.may_be_feasible(t) as usize;
                     }
+                    assert!(chains.pmr_of(head_chains.head_force_n()) >= HEAD_PMR);
                     for t in [0.0, chains.weight_n, f64::INFINITY, -1.0] {
                         assert_eq!(p.may_be_feasible(t), p.may_be_feasible_reference(t));
                     }
@@ -1153,6 +1192,18 @@ mod tests {
             let lazy = &chains.option(5 * m + 1)[i];
             assert_eq!(eager.drop_m, lazy.drop_m, "column {}", i + 1);
             assert_eq!(eager.cap_n, lazy.cap_n);
+        }
+        // Head first, then completed (tables and piece tables continued):
+        // the same whole tables, bit for bit.
+        let fresh = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+        let heads: Vec<usize> = fresh.option_head(5 * m + 1).iter().map(|c| c.drop_m.len()).collect();
+        assert!(heads.iter().all(|&r| r < fresh.grid.forces_n.len()), "{heads:?}");
+        assert!(!fresh.is_tabulated(5 * m + 1));
+        for (i, col) in sys.columns.iter().enumerate() {
+            let eager = Chain::new(col, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming, &chains.grid);
+            let done = &fresh.option(5 * m + 1)[i];
+            assert_eq!(eager.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), done.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), "column {}", i + 1);
+            assert_eq!(eager.cap_index, done.cap_index);
         }
     }
 

@@ -110,7 +110,7 @@ impl Chain {
     ) -> Chain {
         let mut c = Chain::untabulated(column, laws, area_m2, max_foam_strain, no_bottoming);
         let tissue = tissue_table(&c.tissue, grid);
-        let strains: Vec<StrainTable> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid)).collect();
+        let strains: Vec<StrainTable> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid, grid.forces_n.len())).collect();
         c.tabulate(&tissue, strains, grid, grid.top_n(), grid.forces_n.len());
         c
     }
@@ -184,11 +184,12 @@ impl Chain {
     }
 
     /// This chain with its table filled to the whole grid (`tissue_m` as
-    /// for [`Self::tabulate`]): the same values, bit for bit, as tabulating
-    /// it whole (the same sums in the same order, the running maximum
-    /// carried on).
-    pub fn completed(&self, tissue_m: &[f64]) -> Chain {
+    /// for [`Self::tabulate`], `strains` its pieces' whole strain tables):
+    /// the same values, bit for bit, as tabulating it whole (the same sums
+    /// in the same order, the running maximum carried on).
+    pub fn completed(&self, tissue_m: &[f64], strains: Vec<StrainTable>) -> Chain {
         let mut c = self.clone();
+        c.strains = strains;
         let mut prev = c.drop_m.last().copied().unwrap_or(f64::NEG_INFINITY);
         c.drop_m.reserve(tissue_m.len().saturating_sub(c.drop_m.len()));
         for k in c.drop_m.len()..tissue_m.len() {
@@ -308,28 +309,58 @@ pub fn tissue_table(tissue: &FastTissue, grid: &ForceGrid) -> Vec<f64> {
     grid.forces_n.iter().map(|&f| tissue.compression_and_tangent(f).0).collect()
 }
 
-/// A piece's strains `ε((F_k + W)/A)` on the grid (exact inversions of its law).
+/// A piece's strains `ε((F_k + W)/A)` on the first `rows` grid forces
+/// (exact inversions of its law).
 ///
 /// The grid stresses increase, so each inversion is bracketed from below
 /// by the previous strain (as
 /// [`crate::materials::StressStrainLaw::strain_at_from`]) and starts from
 /// the previous point's tangent step, `ε_{k−1} + (σ_k − σ_{k−1})/σ'(ε_{k−1})`
 /// (one law evaluation fewer than starting at `ε_{k−1}`).
-pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid) -> StrainTable {
-    let (mut prev, mut prev_stress, mut prev_ds) = (0.0, 0.0, 0.0);
-    grid.forces_n
-        .iter()
-        .map(|&f| {
-            let stress = (f + load_n) / area_m2;
-            let step = (stress - prev_stress) / prev_ds;
-            let guess = if prev > 0.0 && step.is_finite() && step >= 0.0 { prev + step } else { prev };
-            let (e, ds) = strain(law, stress, prev, guess);
-            if e.is_finite() {
-                (prev, prev_stress, prev_ds) = (e, stress, ds);
-            }
-            e
-        })
-        .collect()
+pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, rows: usize) -> StrainTable {
+    let mut out = Vec::with_capacity(rows);
+    strains_onwards(law, load_n, area_m2, grid, (0.0, 0.0, 0.0), rows, &mut out);
+    out.into()
+}
+
+/// A piece's first strains `head` ([`piece_strains`]) continued to the
+/// whole grid: the same values, bit for bit, as [`piece_strains`] on the
+/// whole grid (the inversion's state is recovered from the last finite entry).
+pub fn piece_strains_completed(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, head: &[f64]) -> StrainTable {
+    let state = match head.iter().rposition(|e| e.is_finite()) {
+        Some(j) => (head[j], (grid.forces_n[j] + load_n) / area_m2, strain_state_tangent(law, head[j], (grid.forces_n[j] + load_n) / area_m2)),
+        None => (0.0, 0.0, 0.0),
+    };
+    let mut out = Vec::with_capacity(grid.forces_n.len());
+    out.extend_from_slice(head);
+    strains_onwards(law, load_n, area_m2, grid, state, grid.forces_n.len(), &mut out);
+    out.into()
+}
+
+/// The tangent [`strain`] returns with the strain `e` solved at `stress_pa`.
+fn strain_state_tangent(law: &FastLaw, e: f64, stress_pa: f64) -> f64 {
+    if stress_pa <= 0.0 {
+        law.stress_and_tangent(0.0).1
+    } else {
+        law.stress_and_tangent(e).1
+    }
+}
+
+/// Appends the strains of grid entries `out.len()..rows` to `out`, from
+/// the inversion state `(ε, σ, σ')` of the last finite entry.
+fn strains_onwards(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, state: (f64, f64, f64), rows: usize, out: &mut Vec<f64>) {
+    let (mut prev, mut prev_stress, mut prev_ds) = state;
+    let start = out.len();
+    for &f in &grid.forces_n[start..rows.max(start)] {
+        let stress = (f + load_n) / area_m2;
+        let step = (stress - prev_stress) / prev_ds;
+        let guess = if prev > 0.0 && step.is_finite() && step >= 0.0 { prev + step } else { prev };
+        let (e, ds) = strain(law, stress, prev, guess);
+        if e.is_finite() {
+            (prev, prev_stress, prev_ds) = (e, stress, ds);
+        }
+        out.push(e);
+    }
 }
 
 /// `ε(σ)`: the bracketed Newton of
@@ -368,7 +399,14 @@ mod tests {
         let lib = crate::io::defaults::embedded_library();
         let grid = ForceGrid::new(40.0, 384, 600.0, 32);
         for m in lib.materials() {
-            let t = piece_strains(&FastLaw::new(&m.law), 0.3, 2.5e-3, &grid);
+            let law = FastLaw::new(&m.law);
+            let t = piece_strains(&law, 0.3, 2.5e-3, &grid, grid.forces_n.len());
+            // A head continued equals the whole table, bit for bit.
+            for rows in [0, 1, 100, 257, grid.forces_n.len()] {
+                let head = piece_strains(&law, 0.3, 2.5e-3, &grid, rows);
+                let whole = piece_strains_completed(&law, 0.3, 2.5e-3, &grid, &head);
+                assert_eq!(whole.iter().map(|e| e.to_bits()).collect::<Vec<_>>(), t.iter().map(|e| e.to_bits()).collect::<Vec<_>>(), "{}: {rows}", m.name);
+            }
             for (k, &f) in grid.forces_n.iter().enumerate() {
                 let stress = (f + 0.3) / 2.5e-3;
                 // The library's own law, inverted from its cold start.
