@@ -19,7 +19,9 @@
 //! one-machine run, the family shards `0/N … N-1/N`, the screen merge, the
 //! sweep shards, the final merge (and a one-phase merge for comparison), and
 //! checks that the merged results equal the one-machine one; `--threads T`
-//! gives every process `T` threads (default: all cores).
+//! gives every process `T` threads (default: all cores), `--repeat R` runs the
+//! whole sequence `R` times and times each process by its median (on a
+//! shared machine single runs vary by ±10 %).
 
 use cushion::io::defaults::reference_designs;
 use cushion::materials::variants::with_stiffer_variants;
@@ -85,12 +87,15 @@ fn one(n: usize) {
     );
 }
 
-/// Runs `bin` with `args`, returns its wall time \[s\]; panics with its
-/// stderr if it fails.
-/// Runs `bin args` (with `--threads T` if `threads` is set) and returns its wall time [s].
+/// Runs `bin args` (with `--threads T` if `threads` is set) into a fresh
+/// `--out` folder and returns its wall time \[s\]; panics with its stderr
+/// if it fails.
 fn timed(bin: &std::path::Path, args: &[String], threads: Option<usize>) -> f64 {
-    let t = Instant::now();
     let extra: Vec<String> = threads.map(|t| vec!["--threads".into(), t.to_string()]).unwrap_or_default();
+    if let Some(i) = args.iter().position(|a| a == "--out") {
+        let _ = std::fs::remove_dir_all(&args[i + 1]);
+    }
+    let t = Instant::now();
     let out = std::process::Command::new(bin).args(args).args(&extra).output().expect("run cushion");
     assert!(out.status.success(), "cushion {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
     t.elapsed().as_secs_f64()
@@ -102,7 +107,10 @@ fn timed(bin: &std::path::Path, args: &[String], threads: Option<usize>) -> f64 
 /// sweep shards and the final merge; then the one-phase merge of the same
 /// family shards. Checks that both merged results equal the one-machine one.
 /// Every process gets `--threads T` if `threads` is set (else all cores).
-fn sharded(m: usize, n: usize, threads: Option<usize>) {
+/// The whole sequence runs `repeat` times and each process is timed by its
+/// median, so that a slow spell of a shared machine weighs on every
+/// process alike.
+fn sharded(m: usize, n: usize, threads: Option<usize>, repeat: usize) {
     let timed = |bin: &std::path::Path, args: &[String]| timed(bin, args, threads);
     let bin = std::env::var_os("CUSHION_BIN").map_or_else(|| std::path::PathBuf::from("target/release/cushion"), std::path::PathBuf::from);
     // SCALE_KEEP=DIR keeps the folders there (to look at or profile them).
@@ -121,32 +129,50 @@ fn sharded(m: usize, n: usize, threads: Option<usize>) {
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
-    let t_whole = timed(&bin, &search(&[], &w("one")));
-    let row = |what: String, t: f64| println!("| {what} | {t:.2} | {:.1} % |", 100.0 * t / t_whole);
-    println!("| process | wall time [s] | share of the one-machine time |");
-    println!("|---|---|---|");
-    row("one machine".into(), t_whole);
     let shards: Vec<String> = (0..n).map(|i| w(&format!("shard-{i}"))).collect();
-    for (i, d) in shards.iter().enumerate() {
-        row(format!("family shard {i}/{n}"), timed(&bin, &search(&["--shard", &format!("{i}/{n}")], d)));
-    }
-    let mut merge: Vec<String> = ["merge", "--quiet", "--screen", "--out", &w("screen")].iter().map(|s| s.to_string()).collect();
-    merge.extend(shards.iter().cloned());
-    let t_screen = timed(&bin, &merge);
-    row("screen merge (`merge --screen`)".into(), t_screen);
     let sweeps: Vec<String> = (0..n).map(|i| w(&format!("sweep-{i}"))).collect();
-    for (i, d) in sweeps.iter().enumerate() {
-        let a: Vec<String> = ["sweep", "--quiet", &w("screen"), "--shard", &format!("{i}/{n}"), "--out", d].iter().map(|s| s.to_string()).collect();
-        row(format!("sweep shard {i}/{n}"), timed(&bin, &a));
+    // One pass: (process, wall time) in order.
+    let pass = || -> Vec<(String, f64)> {
+        let mut t = vec![("one machine".to_string(), timed(&bin, &search(&[], &w("one"))))];
+        for (i, d) in shards.iter().enumerate() {
+            t.push((format!("family shard {i}/{n}"), timed(&bin, &search(&["--shard", &format!("{i}/{n}")], d))));
+        }
+        let mut merge: Vec<String> = ["merge", "--quiet", "--screen", "--out", &w("screen")].iter().map(|s| s.to_string()).collect();
+        merge.extend(shards.iter().cloned());
+        t.push(("screen merge (`merge --screen`)".into(), timed(&bin, &merge)));
+        for (i, d) in sweeps.iter().enumerate() {
+            let a: Vec<String> = ["sweep", "--quiet", &w("screen"), "--shard", &format!("{i}/{n}"), "--out", d].iter().map(|s| s.to_string()).collect();
+            t.push((format!("sweep shard {i}/{n}"), timed(&bin, &a)));
+        }
+        let mut merge2: Vec<String> = ["merge", "--quiet", "--out", &w("result")].iter().map(|s| s.to_string()).collect();
+        merge2.extend(sweeps.iter().cloned());
+        t.push(("final merge".into(), timed(&bin, &merge2)));
+        let mut merge1: Vec<String> = ["merge", "--quiet", "--out", &w("one-phase")].iter().map(|s| s.to_string()).collect();
+        merge1.extend(shards.iter().cloned());
+        t.push(("one-phase merge (for comparison)".into(), timed(&bin, &merge1)));
+        t
+    };
+    let passes: Vec<Vec<(String, f64)>> = (0..repeat.max(1)).map(|_| pass()).collect();
+    let median = |j: usize| {
+        let mut v: Vec<f64> = passes.iter().map(|p| p[j].1).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let t_whole = median(0);
+    let row = |what: &str, t: f64| println!("| {what} | {t:.2} | {:.1} % |", 100.0 * t / t_whole);
+    println!("| process | wall time [s] (median of {}) | share of the one-machine time |", passes.len());
+    println!("|---|---|---|");
+    let labels: Vec<String> = passes[0].iter().map(|p| p.0.clone()).collect();
+    let (screen, last) = (n + 1, 2 * n + 2);
+    for (j, label) in labels.iter().enumerate() {
+        row(label, median(j));
+        if j == last {
+            // The merges of the two-phase job, pass by pass.
+            let mut both: Vec<f64> = passes.iter().map(|p| p[screen].1 + p[last].1).collect();
+            both.sort_by(f64::total_cmp);
+            row("both merges", both[both.len() / 2]);
+        }
     }
-    let mut merge2: Vec<String> = ["merge", "--quiet", "--out", &w("result")].iter().map(|s| s.to_string()).collect();
-    merge2.extend(sweeps.iter().cloned());
-    let t_final = timed(&bin, &merge2);
-    row("final merge".into(), t_final);
-    row("both merges".into(), t_screen + t_final);
-    let mut merge1: Vec<String> = ["merge", "--quiet", "--out", &w("one-phase")].iter().map(|s| s.to_string()).collect();
-    merge1.extend(shards.iter().cloned());
-    row("one-phase merge (for comparison)".into(), timed(&bin, &merge1));
     println!();
     for dir in ["result", "one-phase"] {
         let same = ["ranking.json", "ranking.csv", "pareto.json"]
@@ -161,7 +187,8 @@ fn main() {
     if let Some(i) = args.iter().position(|a| a == "--shards") {
         let m = args.iter().position(|a| a == "--size").map_or(64, |j| args[j + 1].parse().expect("--size M"));
         let threads = args.iter().position(|a| a == "--threads").map(|j| args[j + 1].parse().expect("--threads T"));
-        sharded(m, args[i + 1].parse().expect("--shards N"), threads);
+        let repeat = args.iter().position(|a| a == "--repeat").map_or(1, |j| args[j + 1].parse().expect("--repeat R"));
+        sharded(m, args[i + 1].parse().expect("--shards N"), threads, repeat);
         return;
     }
     if let Some(i) = args.iter().position(|a| a == "--one") {

@@ -190,6 +190,12 @@ struct Open {
 const NEAR_MISS_PMR: f64 = 0.01;
 /// Relaxed bisection steps of that refinement (resolution 2⁻¹⁵ in PMR).
 const NEAR_MISS_STEPS: usize = 10;
+/// Refined families whose bound is still within this margin (PMR) above
+/// the shard's threshold are solved by the shard. On the 64-material
+/// benchmark the merged threshold lay at most 0.0012 above a shard's; a
+/// family beyond the margin that the merged threshold reaches is still
+/// solved by the merge ([`repair`]).
+const NEAR_MISS_SOLVE_PMR: f64 = 0.002;
 
 /// A shard prunes against its own threshold `t`; the merge re-solves,
 /// exactly, every family a shard pruned below the merged threshold
@@ -197,10 +203,9 @@ const NEAR_MISS_STEPS: usize = 10;
 /// families a merged threshold can reach are those pruned just above the
 /// shard's own: their ordering brackets (`open`) are narrowed further here
 /// with the relaxed test, on tables the shard has already built, and those
-/// whose bound still lies within `t + NEAR_MISS_PMR` are solved here
-/// (canonically, [`solve_family`], stopping above `t + NEAR_MISS_PMR`), so
-/// that the merge repairs nothing unless its threshold lies further above
-/// a shard's. Either way the records are canonical or pruned with a valid
+/// whose bound still lies within `t + NEAR_MISS_SOLVE_PMR` are solved here
+/// (canonically, [`solve_family`], stopping above that), so that the merge
+/// repairs nothing unless its threshold lies further above a shard's. Either way the records are canonical or pruned with a valid
 /// bound, so the merge's result is the same; only who does the work moves.
 fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Option<Open>], t: f64) -> usize {
     let near: Vec<(usize, f64, f64)> = (0..state.families.len())
@@ -211,20 +216,20 @@ fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Opti
             (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
         })
         .collect();
-    let reach = t + NEAR_MISS_PMR;
-    let refined: Vec<FamilyRecord> = near
+    let reach = t + NEAR_MISS_SOLVE_PMR;
+    let refined: Vec<(FamilyRecord, bool)> = near
         .par_iter()
         .map(|&(f, lo, hi)| {
             let lo = (0..NEAR_MISS_STEPS).fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi)).0;
             if lo < reach {
-                solve_family(setup, f, reach)
+                (solve_family(setup, f, reach), true)
             } else {
-                FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] }
+                (FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] }, false)
             }
         })
         .collect();
-    let solved = refined.iter().filter(|r| !r.designs.is_empty() || r.lower_bound_pmr.is_some_and(|lo| lo >= reach)).count();
-    for (&(f, _, _), rec) in near.iter().zip(refined) {
+    let solved = refined.iter().filter(|r| r.1).count();
+    for (&(f, _, _), (rec, _)) in near.iter().zip(refined) {
         state.families[f] = Some(rec);
     }
     solved
