@@ -279,6 +279,11 @@ pub(crate) fn execute(
         let screened = matches!(out, RunOutcome::Screened).then(|| ScreenManifest::of(&setup, &state));
         Ok((out, setup, population, manifest, screened))
     })?;
+    // The setup holds every chain table of the run (hundreds of megabytes
+    // and some 10⁵ allocations at 64 materials); freeing them one by one
+    // took a tenth of a second, at the end of a process that is about to
+    // exit, so they are left to the operating system.
+    let setup = std::mem::ManuallyDrop::new(setup);
     match outcome {
         RunOutcome::Interrupted => {
             anyhow::bail!(
