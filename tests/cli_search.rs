@@ -81,6 +81,20 @@ fn search_writes_ranking_pareto_designs_plots_and_checkpoint() {
 }
 
 #[test]
+fn stage_notes_reach_a_piped_stderr() {
+    // stderr is a pipe here, so the progress bar is hidden; the stage notes
+    // must still be printed (a hidden bar drops its own lines).
+    let dir = tempfile::tempdir().unwrap();
+    cushion()
+        .args(["search", small_spec(), "--top", "2", "--out"])
+        .arg(dir.path().join("run"))
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("exact: ").and(predicate::str::contains("solved to optimality")))
+        .stderr(predicate::str::contains("(exact stage: "));
+}
+
+#[test]
 fn a_new_search_replaces_the_old_results_and_a_locked_folder_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");

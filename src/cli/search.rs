@@ -152,7 +152,8 @@ impl SearchObserver for CliObserver {
     }
     fn note(&mut self, text: &str) {
         match &self.bar {
-            Some(b) if !self.quiet => b.println(text),
+            // A hidden bar (stderr not a terminal) prints nothing, not even its lines.
+            Some(b) if !self.quiet && !b.is_hidden() => b.println(text),
             _ if !self.quiet => eprintln!("{text}"),
             _ => {}
         }
