@@ -277,23 +277,12 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
     let screen_of = |text: &str| serde_json::from_str::<serde_json::Value>(text).unwrap()["screen"].as_str().unwrap().to_string();
     std::fs::create_dir(p("odd")).unwrap();
     std::fs::write(p("odd/checkpoint.json"), ckpt.replace(&screen_of(&ckpt), "0000000000000000")).unwrap();
-    cushion()
-        .args(["merge", "--quiet", "--out"])
-        .arg(p("bad"))
-        .arg(p("sweep-0"))
-        .arg(p("odd"))
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains(format!("{}: made with another screened search than {}", p("odd").display(), p("sweep-0").display())));
+    let merge_odd_refused = |message: String| {
+        cushion().args(["merge", "--quiet", "--out"]).arg(p("bad")).arg(p("sweep-0")).arg(p("odd")).assert().code(1).stderr(predicate::str::contains(message));
+    };
+    merge_odd_refused(format!("{}: made with another screened search than {}", p("odd").display(), p("sweep-0").display()));
     std::fs::write(p("odd/checkpoint.json"), &ckpt[..ckpt.len() / 2]).unwrap();
-    cushion()
-        .args(["merge", "--quiet", "--out"])
-        .arg(p("bad"))
-        .arg(p("sweep-0"))
-        .arg(p("odd"))
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains(format!("{}: not a usable checkpoint: EOF", p("odd/checkpoint.json").display())));
+    merge_odd_refused(format!("{}: not a usable checkpoint: EOF", p("odd/checkpoint.json").display()));
     // Finishing the screened search on one machine gives the same result too.
     cushion().args(["search", "--quiet", "--resume"]).arg(p("screen")).assert().success();
     for f in ["ranking.json", "ranking.csv", "pareto.json", "designs/rank-01.toml", "designs/rank-01.dxf", "plots/pareto.svg"] {

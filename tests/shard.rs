@@ -161,6 +161,29 @@ fn run_sweep(spec: &SearchSpec, screened: &SearchState, i: usize, n: usize) -> S
     serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
 }
 
+/// A search screened from 2 family shards, and its 2 sweep shards.
+struct TwoSweepShards {
+    spec: SearchSpec,
+    whole: SearchSetup,
+    screened: SearchState,
+    a: SearchState,
+    b: SearchState,
+}
+
+fn two_sweep_shards() -> TwoSweepShards {
+    let spec = spec();
+    let whole = setup(spec.clone(), None);
+    let screened = screened(&spec, &whole, 2);
+    let a = run_sweep(&spec, &screened, 0, 2);
+    let b = run_sweep(&spec, &screened, 1, 2);
+    TwoSweepShards { spec, whole, screened, a, b }
+}
+
+/// Labelled shard states, as `merge_states` takes them.
+fn named(v: Vec<(&str, &SearchState)>) -> Vec<(String, SearchState)> {
+    v.into_iter().map(|(l, s)| (l.to_string(), s.clone())).collect()
+}
+
 #[test]
 fn two_phase_merge_equals_the_one_machine_run() {
     let spec = spec();
@@ -192,12 +215,7 @@ fn two_phase_merge_equals_the_one_machine_run() {
 
 #[test]
 fn bad_sweep_merges_are_refused_naming_the_shard() {
-    let spec = spec();
-    let whole = setup(spec.clone(), None);
-    let sc = screened(&spec, &whole, 2);
-    let a = run_sweep(&spec, &sc, 0, 2);
-    let b = run_sweep(&spec, &sc, 1, 2);
-    let named = |v: Vec<(&str, &SearchState)>| v.into_iter().map(|(l, s)| (l.to_string(), s.clone())).collect::<Vec<_>>();
+    let TwoSweepShards { spec, whole, screened: sc, a, b } = two_sweep_shards();
     assert!(merge_states(&whole, &named(vec![("w0", &a), ("w1", &b)])).is_ok());
 
     let e = merge_states(&whole, &named(vec![("w0", &a)])).unwrap_err();
@@ -242,12 +260,7 @@ fn without_families(label: &str, s: &SearchState) -> ShardState {
 
 #[test]
 fn sweep_shards_read_without_their_family_records_merge_and_are_refused_as_whole_ones() {
-    let spec = spec();
-    let whole = setup(spec.clone(), None);
-    let sc = screened(&spec, &whole, 2);
-    let a = run_sweep(&spec, &sc, 0, 2);
-    let b = run_sweep(&spec, &sc, 1, 2);
-    let named = |v: Vec<(&str, &SearchState)>| v.into_iter().map(|(l, s)| (l.to_string(), s.clone())).collect::<Vec<_>>();
+    let TwoSweepShards { spec, whole, screened: sc, a, b } = two_sweep_shards();
     // The first shard whole, the others without their records: the merge `cushion merge` makes.
     let skimmed = |v: Vec<(&str, &SearchState)>| {
         v.iter().enumerate().map(|(i, &(l, s))| if i == 0 { ShardState::whole(l, s.clone()) } else { without_families(l, s) }).collect::<Vec<_>>()

@@ -70,15 +70,8 @@ pub(crate) fn piece_loads(sys: &ContactSystem, i: usize) -> [f64; MAX_LAYERS] {
 /// `|σ − stress| ≤ 1e-13 stress`, step `≤ 1e-15 (1 + ε)`, strain below 10⁶.
 #[inline]
 fn foam_settings(stress: f64) -> RootSettings {
-    RootSettings {
-        f_tol: 1e-13 * stress,
-        x_tol: 1e-15,
-        max_iterations: 200,
-        x_max: 1e6,
-        growth: 1.0,
-        min_growth_step: 1e-3,
-        bisect_when_slow: false,
-    }
+    // The library's inversion, to a tighter residual.
+    RootSettings { f_tol: 1e-13 * stress, ..crate::materials::law::inversion_settings(stress) }
 }
 
 /// Foam strain carrying `stress` \[Pa\], Newton from `guess` (cold start from

@@ -1120,15 +1120,20 @@ mod tests {
         }
     }
 
+    /// The reference occupant, the embedded library, all its materials and
+    /// the default static limits.
+    fn embedded() -> (Occupant, MaterialLibrary, Vec<u16>, StaticLimits) {
+        let lib = crate::io::defaults::embedded_library();
+        let all = (0..lib.materials().len() as u16).collect();
+        (crate::io::defaults::reference_occupant(), lib, all, StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 })
+    }
+
     /// The fast relaxed test against its definition evaluated directly
     /// (every event, fresh table searches), over many thresholds, families,
     /// rules and contexts: the answers must be identical.
     #[test]
     fn relaxed_test_matches_its_definition() {
-        let occ = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let all: Vec<u16> = (0..lib.materials().len() as u16).collect();
-        let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
+        let (occ, lib, all, limits) = embedded();
         let contexts = [
             Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(40_000) },
             Context { shaped: false, upper_thickness_um: 60_000, lower_thickness_um: None },
@@ -1136,13 +1141,14 @@ mod tests {
         let (mut tested, mut passed) = (0, 0);
         for ctx in contexts {
             let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+            // For the ordering's problems on head tables only: chains whose
+            // options are never completed.
+            let head_chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
             let sets: Vec<Vec<u16>> = vec![vec![0], vec![1, 4], vec![0, 2, 5], vec![3, 6, 7], vec![2, 4, 6]];
             for set in sets {
                 for (rule, zones) in [(AssignmentRule::PerColumn, 1), (AssignmentRule::Zones, 2)] {
                     let fam = Family { context: ctx, set: set.clone() };
                     let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
-                    // The ordering's problem on head tables only (fresh chains).
-                    let head_chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
                     let ph = FamilyProblem::for_ordering(&head_chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
                     assert!(ph.drops.iter().all(|d| d.len() < chains.grid.forces_n.len()));
                     for j in 0..=120 {
@@ -1170,10 +1176,7 @@ mod tests {
     /// tabulates only its options.
     #[test]
     fn lazy_chains_equal_eager_ones_and_only_touched_options_are_built() {
-        let occ = crate::io::defaults::reference_occupant();
-        let lib = crate::io::defaults::embedded_library();
-        let all: Vec<u16> = (0..lib.materials().len() as u16).collect();
-        let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
+        let (occ, lib, all, limits) = embedded();
         let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(30_000) };
         let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
         let m = all.len();

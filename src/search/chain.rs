@@ -163,22 +163,7 @@ impl Chain {
     /// ([`crate::search::bottleneck::FamilyProblem::for_ordering`]);
     /// [`Self::completed`] fills the rest.
     pub fn tabulate(&mut self, tissue_m: &[f64], strains: Vec<StrainTable>, grid: &ForceGrid, weight_n: f64, rows: usize) {
-        let mut d: Vec<f64> = tissue_m[..rows.min(tissue_m.len())].iter().map(|&t| self.clearance_m + t).collect();
-        for (p, e) in self.pieces.iter().zip(&strains) {
-            let l = p.thickness_m;
-            for (x, &e) in d.iter_mut().zip(e.iter()) {
-                *x += l * e;
-            }
-        }
-        // `max(x, prev)` (a NaN becomes `prev`), branching on the rare case.
-        let mut prev = f64::NEG_INFINITY;
-        for x in d.iter_mut() {
-            if !(*x >= prev) {
-                *x = prev;
-            }
-            prev = *x;
-        }
-        self.drop_m = d;
+        self.drop_m = self.drops(tissue_m, &strains, 0..rows.min(tissue_m.len()), f64::NEG_INFINITY);
         self.strains = strains;
         self.cap_index = grid.forces_n.partition_point(|&x| x < self.cap_n.min(weight_n));
     }
@@ -189,21 +174,31 @@ impl Chain {
     /// in the same order, the running maximum carried on).
     pub fn completed(&self, tissue_m: &[f64], strains: Vec<StrainTable>) -> Chain {
         let mut c = self.clone();
+        let prev = c.drop_m.last().copied().unwrap_or(f64::NEG_INFINITY);
+        let rest = c.drops(tissue_m, &strains, c.drop_m.len()..tissue_m.len(), prev);
+        c.drop_m.extend(rest);
         c.strains = strains;
-        let mut prev = c.drop_m.last().copied().unwrap_or(f64::NEG_INFINITY);
-        c.drop_m.reserve(tissue_m.len().saturating_sub(c.drop_m.len()));
-        for k in c.drop_m.len()..tissue_m.len() {
-            let mut x = c.clearance_m + tissue_m[k];
-            for (p, e) in c.pieces.iter().zip(&c.strains) {
-                x += p.thickness_m * e[k];
-            }
-            if !(x >= prev) {
-                x = prev;
-            }
-            prev = x;
-            c.drop_m.push(x);
-        }
         c
+    }
+
+    /// The drops of grid entries `range`, `D_i + δ_T(F_k) + Σ_j L_j ε_j`,
+    /// kept non-decreasing from `prev` (the drop before the range).
+    fn drops(&self, tissue_m: &[f64], strains: &[StrainTable], range: std::ops::Range<usize>, mut prev: f64) -> Vec<f64> {
+        let mut d: Vec<f64> = tissue_m[range.clone()].iter().map(|&t| self.clearance_m + t).collect();
+        for (p, e) in self.pieces.iter().zip(strains) {
+            let l = p.thickness_m;
+            for (x, &e) in d.iter_mut().zip(&e[range.clone()]) {
+                *x += l * e;
+            }
+        }
+        // `max(x, prev)` (a NaN becomes `prev`), branching on the rare case.
+        for x in d.iter_mut() {
+            if !(*x >= prev) {
+                *x = prev;
+            }
+            prev = *x;
+        }
+        d
     }
 
     /// The exact drop `d(F)` \[m\] at which the column carries `force_n` \[N\].
@@ -328,7 +323,10 @@ pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid,
 /// whole grid (the inversion's state is recovered from the last finite entry).
 pub fn piece_strains_completed(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, head: &[f64]) -> StrainTable {
     let state = match head.iter().rposition(|e| e.is_finite()) {
-        Some(j) => (head[j], (grid.forces_n[j] + load_n) / area_m2, strain_state_tangent(law, head[j], (grid.forces_n[j] + load_n) / area_m2)),
+        Some(j) => {
+            let stress = (grid.forces_n[j] + load_n) / area_m2;
+            (head[j], stress, strain_state_tangent(law, head[j], stress))
+        }
         None => (0.0, 0.0, 0.0),
     };
     let mut out = Vec::with_capacity(grid.forces_n.len());
