@@ -17,7 +17,12 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn system(name: &str) -> ContactSystem {
-    ContactSystem::new(&cushion::io::defaults::reference_occupant(), &reference_design(name).unwrap(), &cushion::io::defaults::embedded_library()).unwrap()
+    ContactSystem::new(
+        &cushion::io::defaults::reference_occupant(),
+        &reference_design(name).unwrap(),
+        &cushion::io::defaults::embedded_library(),
+    )
+    .unwrap()
 }
 
 fn seat_linear(c: &mut Criterion) {
@@ -25,7 +30,9 @@ fn seat_linear(c: &mut Criterion) {
     let st = solve_static(&sys).unwrap();
     let lin = LinearModel::new(&sys, &st);
     seat_percent_linear(&lin, "EM6").unwrap(); // builds the class cache outside the timing
-    c.bench_function("seat_em6_from_linear_model", |b| b.iter(|| seat_percent_linear(black_box(&lin), "EM6").unwrap()));
+    c.bench_function("seat_em6_from_linear_model", |b| {
+        b.iter(|| seat_percent_linear(black_box(&lin), "EM6").unwrap())
+    });
     c.bench_function("seat_em6_static_linearise_and_seat", |b| {
         b.iter(|| {
             let st = solve_static(black_box(&sys)).unwrap();
@@ -36,23 +43,50 @@ fn seat_linear(c: &mut Criterion) {
 
 fn weighting_filter(c: &mut Criterion) {
     let dt = 1.0 / DEFAULT_SAMPLE_RATE_HZ;
-    let rec = synthesize(&InputSpectrum::Class(Iso7096Class::EM6), 60.0, dt, BAND_HZ, 1).unwrap();
+    let rec = synthesize(
+        &InputSpectrum::Class(Iso7096Class::EM6),
+        60.0,
+        dt,
+        BAND_HZ,
+        1,
+    )
+    .unwrap();
     let f = DigitalWeighting::new(Weighting::Wk, dt).unwrap();
     c.bench_function("synthesise_em6_60s_400hz", |b| {
-        b.iter(|| synthesize(&InputSpectrum::Class(Iso7096Class::EM6), 60.0, dt, BAND_HZ, black_box(1)).unwrap())
+        b.iter(|| {
+            synthesize(
+                &InputSpectrum::Class(Iso7096Class::EM6),
+                60.0,
+                dt,
+                BAND_HZ,
+                black_box(1),
+            )
+            .unwrap()
+        })
     });
-    c.bench_function("wk_filter_60s_400hz", |b| b.iter(|| f.filter(black_box(&rec.accel_ms2))));
+    c.bench_function("wk_filter_60s_400hz", |b| {
+        b.iter(|| f.filter(black_box(&rec.accel_ms2)))
+    });
 }
 
 fn nonlinear_60s(c: &mut Criterion) {
     let mut g = c.benchmark_group("nonlinear_time_history");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
     let dt = 1.0 / DEFAULT_SAMPLE_RATE_HZ;
-    let rec = synthesize(&InputSpectrum::Class(Iso7096Class::EM6), 60.0, dt, BAND_HZ, 1).unwrap();
+    let rec = synthesize(
+        &InputSpectrum::Class(Iso7096Class::EM6),
+        60.0,
+        dt,
+        BAND_HZ,
+        1,
+    )
+    .unwrap();
     for name in ["stiff", "shaped-3mat"] {
         let sys = system(name);
         let st = solve_static(&sys).unwrap();
-        g.bench_function(format!("{name}_em6_60s"), |b| b.iter(|| time_history(&sys, &st, black_box(&rec.accel_ms2), dt).unwrap()));
+        g.bench_function(format!("{name}_em6_60s"), |b| {
+            b.iter(|| time_history(&sys, &st, black_box(&rec.accel_ms2), dt).unwrap())
+        });
     }
     g.finish();
 }

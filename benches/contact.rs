@@ -4,7 +4,9 @@
 //! two-layer design ≤ 2 s wall. Run: `cargo bench --bench contact`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::linear::frequency_grid;
-use cushion::contact::nonlinear::{harmonic_response, nonlinear_sweep, HarmonicOptions, HarmonicStart};
+use cushion::contact::nonlinear::{
+    harmonic_response, nonlinear_sweep, HarmonicOptions, HarmonicStart,
+};
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactSystem, LinearModel};
 use cushion::io::defaults::reference_design;
@@ -20,7 +22,9 @@ fn system(name: &str) -> ContactSystem {
 fn statics(c: &mut Criterion) {
     for name in ["shaped-3mat", "stiff"] {
         let sys = system(name);
-        c.bench_function(&format!("static/{name}"), |b| b.iter(|| solve_static(black_box(&sys)).unwrap()));
+        c.bench_function(&format!("static/{name}"), |b| {
+            b.iter(|| solve_static(black_box(&sys)).unwrap())
+        });
     }
 }
 
@@ -39,8 +43,14 @@ fn nonlinear(c: &mut Criterion) {
     for name in ["shaped-3mat", "stiff"] {
         let sys = system(name);
         let st = solve_static(&sys).unwrap();
-        for (label, start) in [("static_rest", HarmonicStart::StaticRest), ("linear_start", HarmonicStart::LinearSteadyState)] {
-            let o = HarmonicOptions { start, ..Default::default() };
+        for (label, start) in [
+            ("static_rest", HarmonicStart::StaticRest),
+            ("linear_start", HarmonicStart::LinearSteadyState),
+        ] {
+            let o = HarmonicOptions {
+                start,
+                ..Default::default()
+            };
             g.bench_function(format!("sweep_80/{name}/{label}"), |b| {
                 b.iter(|| nonlinear_sweep(black_box(&sys), black_box(&st), &freqs, &o).unwrap())
             });

@@ -20,7 +20,12 @@ fn scaling(c: &mut Criterion) {
     let r = reference_occupant();
     let people = ten_people();
     c.bench_function("population/scale_10", |b| {
-        b.iter(|| people.iter().map(|(_, a)| scale_occupant(black_box(&r), black_box(a))).collect::<Vec<_>>())
+        b.iter(|| {
+            people
+                .iter()
+                .map(|(_, a)| scale_occupant(black_box(&r), black_box(a)))
+                .collect::<Vec<_>>()
+        })
     });
 }
 
@@ -31,7 +36,8 @@ fn evaluation(c: &mut Criterion) {
     let people = ten_people();
     c.bench_function("population/scale_and_evaluate_10/shaped-3mat", |b| {
         b.iter(|| {
-            let p = Population::from_anthropometry("bench", "sample", black_box(&r), people.clone());
+            let p =
+                Population::from_anthropometry("bench", "sample", black_box(&r), people.clone());
             evaluate_population(&p, &d, &lib, Band::default(), 0.8).unwrap()
         })
     });

@@ -30,14 +30,25 @@ fn search_folder(dir: &Path, rows: usize) {
     let front: Vec<serde_json::Value> = (1..=10).map(|r| serde_json::json!({"static_pmr": 1.3 + 0.01 * r as f64, "peak_force_n_per_ms2": 4.0 - 0.1 * r as f64, "resonance_hz": 2.0, "rank": r})).collect();
     std::fs::create_dir_all(dir.join("designs")).unwrap();
     std::fs::write(dir.join("ranking.json"), json.to_string()).unwrap();
-    std::fs::write(dir.join("pareto.json"), serde_json::json!({"front": front}).to_string()).unwrap();
-    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/designs/shaped-3mat.toml"), dir.join("designs/rank-01.toml")).unwrap();
+    std::fs::write(
+        dir.join("pareto.json"),
+        serde_json::json!({"front": front}).to_string(),
+    )
+    .unwrap();
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/designs/shaped-3mat.toml"),
+        dir.join("designs/rank-01.toml"),
+    )
+    .unwrap();
 }
 
 fn report_50_rows(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
     search_folder(dir.path(), 50);
-    let args = Args { out: Some("-".into()), ..Args::with_input(&dir.path().display().to_string()) };
+    let args = Args {
+        out: Some("-".into()),
+        ..Args::with_input(&dir.path().display().to_string())
+    };
     let cfg = Config::from_args(&args).unwrap();
     let html = report_html(&prepare_from_args(&args, &cfg).unwrap().data());
     assert!(html.len() < 5_000_000, "report is {} bytes", html.len());

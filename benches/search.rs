@@ -41,33 +41,65 @@ fn bench(c: &mut Criterion) {
     let names = lib.names();
     let ix = |s: &str| names.iter().position(|n| n == s).unwrap() as u16;
     let mats = vec![ix("MAT1"), ix("MAT2"), ix("MAT3")];
-    let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(40_000) };
-    let limits = StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 };
+    let ctx = Context {
+        shaped: true,
+        upper_thickness_um: 40_000,
+        lower_thickness_um: Some(40_000),
+    };
+    let limits = StaticLimits {
+        max_foam_strain: 0.8,
+        no_tissue_bottoming: true,
+        max_sink_mm: 80.0,
+    };
     let mut g = c.benchmark_group("exact");
     g.sample_size(10);
     let build_all = |mats: &[u16]| {
         let c = ContextChains::build(&occ, &lib, &ctx, mats, &limits).unwrap();
         // In parallel, as a search's families touch them.
-        (0..c.n_options()).into_par_iter().map(|o| c.option(o).len()).sum::<usize>()
+        (0..c.n_options())
+            .into_par_iter()
+            .map(|o| c.option(o).len())
+            .sum::<usize>()
     };
-    g.bench_function("chains-shaped-2L-mat123", |b| b.iter(|| black_box(build_all(&mats))));
+    g.bench_function("chains-shaped-2L-mat123", |b| {
+        b.iter(|| black_box(build_all(&mats)))
+    });
     // 64 materials (the library and its stiffer variants): the shared part
     // of the context, then one 3-set family's 9 options, what a merge that
     // narrows a single family pays.
     let lib64 = cushion::materials::variants::with_stiffer_variants(&lib, 64);
     let mats64: Vec<u16> = (0..64).collect();
-    let fam64 = Family { context: ctx, set: vec![0, 1, 2] };
+    let fam64 = Family {
+        context: ctx,
+        set: vec![0, 1, 2],
+    };
     g.bench_function("context-64-one-family", |b| {
         b.iter(|| {
             let c = ContextChains::build(&occ, &lib64, &ctx, &mats64, &limits).unwrap();
-            black_box(FamilyProblem::new(&c, &fam64, RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2)).may_be_feasible(c.force_of(1.2)))
+            black_box(
+                FamilyProblem::new(
+                    &c,
+                    &fam64,
+                    RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2),
+                )
+                .may_be_feasible(c.force_of(1.2)),
+            )
         })
     });
     let chains = ContextChains::build(&occ, &lib, &ctx, &mats, &limits).unwrap();
-    let fam = Family { context: ctx, set: mats.clone() };
-    let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2));
+    let fam = Family {
+        context: ctx,
+        set: mats.clone(),
+    };
+    let p = FamilyProblem::new(
+        &chains,
+        &fam,
+        RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2),
+    );
     let t = chains.force_of(1.2);
-    g.bench_function("relaxed-test", |b| b.iter(|| black_box(p.may_be_feasible(t))));
+    g.bench_function("relaxed-test", |b| {
+        b.iter(|| black_box(p.may_be_feasible(t)))
+    });
     // The exact stage's ordering pass (what most relaxed tests are): five
     // bisection steps on PMR in [1, 2] for every family of 1–3 of the 8
     // embedded materials in that context (92 families).
@@ -83,7 +115,16 @@ fn bench(c: &mut Criterion) {
     }
     let problems: Vec<FamilyProblem> = sets
         .iter()
-        .map(|set| FamilyProblem::new(&chains8, &Family { context: ctx, set: set.clone() }, RuleMachine::new(AssignmentRule::PerColumn, 1, set.len(), 2)))
+        .map(|set| {
+            FamilyProblem::new(
+                &chains8,
+                &Family {
+                    context: ctx,
+                    set: set.clone(),
+                },
+                RuleMachine::new(AssignmentRule::PerColumn, 1, set.len(), 2),
+            )
+        })
         .collect();
     g.bench_function("relaxed-order-8mat", |b| {
         b.iter(|| {
@@ -104,47 +145,89 @@ fn bench(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
-    g.bench_function("family-solve", |b| b.iter(|| black_box(p.solve(f64::INFINITY, chains.force_of(1e-7)))));
+    g.bench_function("family-solve", |b| {
+        b.iter(|| black_box(p.solve(f64::INFINITY, chains.force_of(1e-7))))
+    });
     g.finish();
     let d = reference_design("shaped-3mat").unwrap();
     let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
-    c.bench_function("exact-static/shaped-3mat", |b| b.iter(|| black_box(solve_static(&sys).unwrap().x2_m)));
+    c.bench_function("exact-static/shaped-3mat", |b| {
+        b.iter(|| black_box(solve_static(&sys).unwrap().x2_m))
+    });
     let mut g = c.benchmark_group("smooth");
     g.sample_size(10);
-    g.bench_function("shaped-3mat", |b| b.iter(|| black_box(smooth_design(&occ, &d, &lib, &SmoothOptions::default()).unwrap().final_point.pmr)));
+    g.bench_function("shaped-3mat", |b| {
+        b.iter(|| {
+            black_box(
+                smooth_design(&occ, &d, &lib, &SmoothOptions::default())
+                    .unwrap()
+                    .final_point
+                    .pmr,
+            )
+        })
+    });
     g.finish();
 }
 
 fn search_small(pop: Option<&cushion::population::Population>) -> f64 {
     use cushion::search::driver::{RunOutcome, SearchSetup};
     let lib = cushion::io::defaults::embedded_library();
-    let spec = cushion::io::search_spec_file::parse_spec(cushion::io::search_spec_file::SMALL_SPEC_TOML, "search-small.toml").unwrap();
-    let spec = cushion::io::search_spec_file::validate_spec(spec, "search-small.toml", &lib).unwrap();
-    let setup = SearchSetup::new(spec, lib, cushion::io::defaults::reference_occupant(), vec![]).unwrap();
+    let spec = cushion::io::search_spec_file::parse_spec(
+        cushion::io::search_spec_file::SMALL_SPEC_TOML,
+        "search-small.toml",
+    )
+    .unwrap();
+    let spec =
+        cushion::io::search_spec_file::validate_spec(spec, "search-small.toml", &lib).unwrap();
+    let setup = SearchSetup::new(
+        spec,
+        lib,
+        cushion::io::defaults::reference_occupant(),
+        vec![],
+    )
+    .unwrap();
     let mut st = setup.initial_state();
-    let RunOutcome::Finished(r) = cushion::search::run_search(&setup, &mut st, &mut cushion::search::NoObserver).unwrap() else { panic!() };
+    let RunOutcome::Finished(r) =
+        cushion::search::run_search(&setup, &mut st, &mut cushion::search::NoObserver).unwrap()
+    else {
+        panic!()
+    };
     match pop {
         None => r.certificate.best,
-        Some(p) => cushion::search::population::search_population(&setup, &st, &r, p, cushion::search::spec::PopulationObjective::Worst)
-            .unwrap()
-            .certificate
-            .best
-            .unwrap(),
+        Some(p) => cushion::search::population::search_population(
+            &setup,
+            &st,
+            &r,
+            p,
+            cushion::search::spec::PopulationObjective::Worst,
+        )
+        .unwrap()
+        .certificate
+        .best
+        .unwrap(),
     }
 }
 
 fn bench_population(c: &mut Criterion) {
-    let survey = cushion::io::anthropometry_csv::load_anthropometry_csv(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/designs/occupants/ansur2-seated.csv"
-    )))
-    .unwrap();
+    let survey =
+        cushion::io::anthropometry_csv::load_anthropometry_csv(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/designs/occupants/ansur2-seated.csv"
+        )))
+        .unwrap();
     let people = cushion::population::sampling::sample_people(&survey, None, 10, 1).unwrap();
-    let pop = cushion::population::Population::from_anthropometry("ansur-10", "bench", &cushion::io::defaults::reference_occupant(), people);
+    let pop = cushion::population::Population::from_anthropometry(
+        "ansur-10",
+        "bench",
+        &cushion::io::defaults::reference_occupant(),
+        people,
+    );
     let mut g = c.benchmark_group("population");
     g.sample_size(10);
     g.bench_function("reference", |b| b.iter(|| black_box(search_small(None))));
-    g.bench_function("ansur-10", |b| b.iter(|| black_box(search_small(Some(&pop)))));
+    g.bench_function("ansur-10", |b| {
+        b.iter(|| black_box(search_small(Some(&pop))))
+    });
     g.finish();
 }
 

@@ -6,6 +6,7 @@
 //! screenshots the HTML report of shaped-3mat with headless chromium
 //! (`report.png`) when chromium is installed.
 
+use cushion::cli::report::{prepare_from_args, Args, Config};
 use cushion::comfort::assess::{assess, ComfortInput, ComfortOptions};
 use cushion::comfort::spectra::{InputSpectrum, Iso7096Class};
 use cushion::contact::statics::solve_static;
@@ -13,9 +14,8 @@ use cushion::contact::{ContactSystem, LinearModel};
 use cushion::io::defaults::{reference_design, REFERENCE_DESIGNS};
 use cushion::report::comfort_plots::transmissibility_svg;
 use cushion::report::contact_plots::{force_distribution_svg, frequency_map_svg, layout_svg};
-use cushion::report::material_plots::material_curves_svg;
-use cushion::cli::report::{prepare_from_args, Args, Config};
 use cushion::report::html::report_html;
+use cushion::report::material_plots::material_curves_svg;
 use std::path::Path;
 use std::process::Command;
 
@@ -33,13 +33,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let d = reference_design("shaped-3mat").ok_or("no reference design shaped-3mat")?;
     let sys = ContactSystem::new(&occ, &d, &lib)?;
     let st = solve_static(&sys)?;
-    write("layout-shaped-3mat.svg", layout_svg("shaped-3mat: cross-section and static contact forces", &occ, &d, Some(&st.column_forces_n))?)?;
+    write(
+        "layout-shaped-3mat.svg",
+        layout_svg(
+            "shaped-3mat: cross-section and static contact forces",
+            &occ,
+            &d,
+            Some(&st.column_forces_n),
+        )?,
+    )?;
     let lin = LinearModel::new(&sys, &st).sweep(0.25, 20.0, 0.25)?;
-    let title = format!("shaped-3mat: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)", lin.peak_frequency_hz);
-    write("frequency-map-shaped-3mat.svg", frequency_map_svg(&title, &occ, &lin.frequencies_hz, &lin.column_amplitude_n_per_ms2, "|F̂ᵢ| [N per m/s²]")?)?;
+    let title = format!(
+        "shaped-3mat: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)",
+        lin.peak_frequency_hz
+    );
+    write(
+        "frequency-map-shaped-3mat.svg",
+        frequency_map_svg(
+            &title,
+            &occ,
+            &lin.frequencies_hz,
+            &lin.column_amplitude_n_per_ms2,
+            "|F̂ᵢ| [N per m/s²]",
+        )?,
+    )?;
     let input = ComfortInput::Spectrum(InputSpectrum::Class(Iso7096Class::EM6));
     let a = assess(&sys, &st, &input, "EM6", &ComfortOptions::default())?;
-    write("transmissibility-shaped-3mat.svg", transmissibility_svg(&a)?)?;
+    write(
+        "transmissibility-shaped-3mat.svg",
+        transmissibility_svg(&a)?,
+    )?;
 
     let mut series = Vec::new();
     for (name, _) in REFERENCE_DESIGNS {
@@ -47,18 +70,43 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let sys = ContactSystem::new(&occ, &d, &lib)?;
         series.push((name.to_string(), solve_static(&sys)?.column_forces_n));
     }
-    write("force-distribution.svg", force_distribution_svg("Static contact force distribution (cf. paper Fig. 5)", &occ, &series)?)?;
-    write("materials.svg", material_curves_svg("Material library: stress–strain curves", lib.materials(), 0.8)?)?;
+    write(
+        "force-distribution.svg",
+        force_distribution_svg(
+            "Static contact force distribution (cf. paper Fig. 5)",
+            &occ,
+            &series,
+        )?,
+    )?;
+    write(
+        "materials.svg",
+        material_curves_svg(
+            "Material library: stress–strain curves",
+            lib.materials(),
+            0.8,
+        )?,
+    )?;
 
-    let args = Args { out: Some("-".into()), nonlinear: true, ..Args::with_input("shaped-3mat") };
+    let args = Args {
+        out: Some("-".into()),
+        nonlinear: true,
+        ..Args::with_input("shaped-3mat")
+    };
     let cfg = Config::from_args(&args)?;
     let html = std::env::temp_dir().join(format!("cushion-gallery-{}.html", std::process::id()));
     std::fs::write(&html, report_html(&prepare_from_args(&args, &cfg)?.data()))?;
     let profile = std::env::temp_dir().join(format!("cushion-gallery-{}", std::process::id()));
     let shot = Command::new("chromium")
         .args([
-            "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-            "--disable-background-networking", "--disable-component-update", "--disable-sync", "--hide-scrollbars",
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--hide-scrollbars",
             "--window-size=1280,1800",
         ])
         .arg(format!("--user-data-dir={}", profile.display()))

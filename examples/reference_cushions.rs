@@ -17,7 +17,18 @@ fn main() {
             "{:20} sink {:6.2} mm  PMR {:.3} CV {:.3} contact {:2} peak {:6.2} N  res {:.2} Hz  peak dyn {:6.2} N/(m/s2) iters {}",
             d.name, r.sink_mm, r.pmr, r.cv, r.contact_columns, r.peak_n, fr, pk, st.iterations
         );
-        println!("   forces {:?}", r.column_forces_n.iter().map(|f| (f * 100.0).round() / 100.0).collect::<Vec<_>>());
-        println!("   strain upper {:?} lower {:?} flags {:?}", r.max_strain_upper, r.max_strain_lower, r.flags.labels());
+        println!(
+            "   forces {:?}",
+            r.column_forces_n
+                .iter()
+                .map(|f| (f * 100.0).round() / 100.0)
+                .collect::<Vec<_>>()
+        );
+        println!(
+            "   strain upper {:?} lower {:?} flags {:?}",
+            r.max_strain_upper,
+            r.max_strain_lower,
+            r.flags.labels()
+        );
     }
 }

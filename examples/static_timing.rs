@@ -14,6 +14,11 @@ fn main() {
         for _ in 0..n {
             it = std::hint::black_box(solve_static(&sys).unwrap()).iterations;
         }
-        println!("{:20} {:8.2} us  outer iterations {}", d.name, t.elapsed().as_secs_f64() / n as f64 * 1e6, it);
+        println!(
+            "{:20} {:8.2} us  outer iterations {}",
+            d.name,
+            t.elapsed().as_secs_f64() / n as f64 * 1e6,
+            it
+        );
     }
 }

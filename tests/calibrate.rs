@@ -2,7 +2,9 @@
 //! transmissibilities made by the model itself, clean and noisy.
 
 use assert_cmd::Command;
-use cushion::calibrate::{calibrate, model_transmissibility, with_damping, CalibrationSpec, MeasuredTransmissibility};
+use cushion::calibrate::{
+    calibrate, model_transmissibility, with_damping, CalibrationSpec, MeasuredTransmissibility,
+};
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::defaults::reference_design;
@@ -13,7 +15,12 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 
 fn system(name: &str) -> (ContactSystem, cushion::contact::statics::StaticSolution) {
-    let sys = ContactSystem::new(&cushion::io::defaults::reference_occupant(), &reference_design(name).unwrap(), &cushion::io::defaults::embedded_library()).unwrap();
+    let sys = ContactSystem::new(
+        &cushion::io::defaults::reference_occupant(),
+        &reference_design(name).unwrap(),
+        &cushion::io::defaults::embedded_library(),
+    )
+    .unwrap();
     let st = solve_static(&sys).unwrap();
     (sys, st)
 }
@@ -23,7 +30,13 @@ fn grid() -> Vec<f64> {
 }
 
 /// The model's transmissibility with `scales` per material and tissue damping `tissue`.
-fn synthetic(sys: &ContactSystem, st: &cushion::contact::statics::StaticSolution, scales: &[f64], tissue: Option<f64>, phase: bool) -> MeasuredTransmissibility {
+fn synthetic(
+    sys: &ContactSystem,
+    st: &cushion::contact::statics::StaticSolution,
+    scales: &[f64],
+    tissue: Option<f64>,
+    phase: bool,
+) -> MeasuredTransmissibility {
     let f = grid();
     let h = model_transmissibility(&with_damping(sys, scales, tissue), st, &f);
     MeasuredTransmissibility {
@@ -38,14 +51,26 @@ fn one_scale_and_tissue_damping_recovered_from_clean_data() {
     let (sys, st) = system("flat-2mat");
     let n = sys.materials.len();
     let data = synthetic(&sys, &st, &vec![1.7; n], Some(80.0), true);
-    let spec = CalibrationSpec { tissue_damping: true, ..Default::default() };
+    let spec = CalibrationSpec {
+        tissue_damping: true,
+        ..Default::default()
+    };
     let c = calibrate(&sys, &st, &data, &spec).unwrap();
     for m in &c.materials {
         assert!((m.scale / 1.7 - 1.0).abs() < 1e-4, "{m:?}");
         assert!((m.viscosity_pa_s / (1.7 * m.viscosity_before_pa_s) - 1.0).abs() < 1e-4);
     }
-    assert!((c.tissue_damping_ns_per_m.unwrap() / 80.0 - 1.0).abs() < 1e-3, "{:?}", c.tissue_damping_ns_per_m);
-    assert!(c.rms_error < 1e-6 && c.initial_rms_error > 1e-3, "{} {}", c.rms_error, c.initial_rms_error);
+    assert!(
+        (c.tissue_damping_ns_per_m.unwrap() / 80.0 - 1.0).abs() < 1e-3,
+        "{:?}",
+        c.tissue_damping_ns_per_m
+    );
+    assert!(
+        c.rms_error < 1e-6 && c.initial_rms_error > 1e-3,
+        "{} {}",
+        c.rms_error,
+        c.initial_rms_error
+    );
 }
 
 #[test]
@@ -55,7 +80,10 @@ fn per_material_scales_recovered_from_clean_data() {
     assert_eq!(names.len(), 2, "{names:?}");
     let truth = [1.5, 0.6];
     let data = synthetic(&sys, &st, &truth, None, true);
-    let spec = CalibrationSpec { per_material: true, ..Default::default() };
+    let spec = CalibrationSpec {
+        per_material: true,
+        ..Default::default()
+    };
     let c = calibrate(&sys, &st, &data, &spec).unwrap();
     for (m, t) in c.materials.iter().zip(truth) {
         assert!((m.scale / t - 1.0).abs() < 1e-3, "{m:?} vs {t}");
@@ -87,9 +115,17 @@ fn stiff_seat_has_no_foam_to_calibrate() {
     let data = synthetic(&sys, &st, &[], Some(120.0), false);
     let e = calibrate(&sys, &st, &data, &CalibrationSpec::default()).unwrap_err();
     assert!(e.to_string().contains("no foam"), "{e}");
-    let spec = CalibrationSpec { viscosity: false, tissue_damping: true, ..Default::default() };
+    let spec = CalibrationSpec {
+        viscosity: false,
+        tissue_damping: true,
+        ..Default::default()
+    };
     let c = calibrate(&sys, &st, &data, &spec).unwrap();
-    assert!((c.tissue_damping_ns_per_m.unwrap() / 120.0 - 1.0).abs() < 1e-3, "{:?}", c.tissue_damping_ns_per_m);
+    assert!(
+        (c.tissue_damping_ns_per_m.unwrap() / 120.0 - 1.0).abs() < 1e-3,
+        "{:?}",
+        c.tissue_damping_ns_per_m
+    );
 }
 
 #[test]
@@ -103,31 +139,71 @@ fn cli_writes_fitted_values_plot_and_measured_materials() {
     let out = dir.path().join("cal");
     let o = Command::cargo_bin("cushion")
         .unwrap()
-        .args(["calibrate", "flat-2mat", "--transmissibility", csv.to_str().unwrap(), "--fit", "viscosity", "--out", out.to_str().unwrap()])
+        .args([
+            "calibrate",
+            "flat-2mat",
+            "--transmissibility",
+            csv.to_str().unwrap(),
+            "--fit",
+            "viscosity",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap()).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("calibration.json")).unwrap())
+            .unwrap();
     assert!((v["materials"][0]["scale"].as_f64().unwrap() / 1.7 - 1.0).abs() < 1e-4);
-    assert!(std::fs::read_to_string(out.join("transmissibility.svg")).unwrap().contains("<svg"));
+    assert!(std::fs::read_to_string(out.join("transmissibility.svg"))
+        .unwrap()
+        .contains("<svg"));
     for m in sys.materials.iter() {
-        let text = std::fs::read_to_string(out.join("materials").join(format!("{}.toml", m.name))).unwrap();
+        let text = std::fs::read_to_string(out.join("materials").join(format!("{}.toml", m.name)))
+            .unwrap();
         let back = parse_material(&text, "cal.toml").unwrap();
         assert_eq!(back.source, Source::Measured);
-        assert!(back.reference.contains("measured.csv") && back.reference.contains("flat-2mat"), "{}", back.reference);
+        assert!(
+            back.reference.contains("measured.csv") && back.reference.contains("flat-2mat"),
+            "{}",
+            back.reference
+        );
         assert!((back.viscosity_pa_s / (1.7 * m.viscosity_pa_s) - 1.0).abs() < 1e-4);
         assert!((back.law.stress(0.5) - m.law.stress(0.5)).abs() < 1e-6 * m.law.stress(0.5));
     }
     // Bad measured files exit 1 naming the file, field, line and value.
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "f_hz,modulus\n1,1.0\n2,-0.5\n3,1.0\n").unwrap();
-    let o = Command::cargo_bin("cushion").unwrap().args(["calibrate", "flat-2mat", "--transmissibility", bad.to_str().unwrap()]).output().unwrap();
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bad.csv") && err.contains("'modulus'") && err.contains("line 3") && err.contains("-0.5"), "{err}");
     let o = Command::cargo_bin("cushion")
         .unwrap()
-        .args(["calibrate", "flat-2mat", "--transmissibility", csv.to_str().unwrap(), "--fit", "stiffness"])
+        .args([
+            "calibrate",
+            "flat-2mat",
+            "--transmissibility",
+            bad.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("bad.csv")
+            && err.contains("'modulus'")
+            && err.contains("line 3")
+            && err.contains("-0.5"),
+        "{err}"
+    );
+    let o = Command::cargo_bin("cushion")
+        .unwrap()
+        .args([
+            "calibrate",
+            "flat-2mat",
+            "--transmissibility",
+            csv.to_str().unwrap(),
+            "--fit",
+            "stiffness",
+        ])
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(1));

@@ -18,7 +18,11 @@ use std::path::Path;
 /// every subcommand (the subcommand list comes from clap).
 fn helps() -> Vec<(String, String)> {
     let run = |args: &[&str]| {
-        let out = assert_cmd::Command::cargo_bin("cushion").unwrap().args(args).output().unwrap();
+        let out = assert_cmd::Command::cargo_bin("cushion")
+            .unwrap()
+            .args(args)
+            .output()
+            .unwrap();
         assert!(out.status.success(), "{args:?}");
         String::from_utf8(out.stdout).unwrap()
     };
@@ -31,7 +35,12 @@ fn helps() -> Vec<(String, String)> {
 }
 
 fn normalise(help: &str) -> String {
-    help.lines().map(str::trim_end).collect::<Vec<_>>().join("\n").trim_end().to_string()
+    help.lines()
+        .map(str::trim_end)
+        .collect::<Vec<_>>()
+        .join("\n")
+        .trim_end()
+        .to_string()
 }
 
 /// The byte range of the fenced block after `## \`heading\``, if any.
@@ -59,7 +68,10 @@ fn docs_cli_md_matches_help() {
         let Some((a, b)) = block_range(&doc, &heading) else {
             if update {
                 // A new command: its section goes at the end of the page.
-                doc = format!("{}\n\n## `{heading}`\n\n```text\n{help}\n```\n", doc.trim_end());
+                doc = format!(
+                    "{}\n\n## `{heading}`\n\n```text\n{help}\n```\n",
+                    doc.trim_end()
+                );
                 continue;
             }
             panic!("docs/cli.md has no '## `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli_help");
@@ -82,7 +94,10 @@ fn docs_cli_md_matches_help() {
 #[test]
 fn help_has_no_backslashes() {
     for (heading, help) in helps() {
-        assert!(!help.contains('\\'), "{heading} --help has a backslash:\n{help}");
+        assert!(
+            !help.contains('\\'),
+            "{heading} --help has a backslash:\n{help}"
+        );
     }
 }
 
@@ -94,12 +109,24 @@ fn output_options_document_dash() {
         let lines: Vec<&str> = help.lines().collect();
         for (i, l) in lines.iter().enumerate() {
             let l = l.trim_start();
-            let out_flag = ["--json <", "--csv <", "--out <", "--write-record <", "--save-params <", "--plot <"].iter().any(|f| l.starts_with(f));
+            let out_flag = [
+                "--json <",
+                "--csv <",
+                "--out <",
+                "--write-record <",
+                "--save-params <",
+                "--plot <",
+            ]
+            .iter()
+            .any(|f| l.starts_with(f));
             if !out_flag || heading == "cushion search" {
                 continue;
             }
             let text: String = lines[i..(i + 4).min(lines.len())].join(" ");
-            assert!(text.contains("- for standard output") || text.contains("directory"), "{heading}: {l}: {text}");
+            assert!(
+                text.contains("- for standard output") || text.contains("directory"),
+                "{heading}: {l}: {text}"
+            );
         }
     }
 }
@@ -113,11 +140,17 @@ fn readme_links_every_doc_page() {
     for e in std::fs::read_dir(root.join("docs")).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().to_string();
         if name.ends_with(".md") {
-            assert!(readme.contains(&format!("(docs/{name})")), "README.md does not link docs/{name}");
+            assert!(
+                readme.contains(&format!("(docs/{name})")),
+                "README.md does not link docs/{name}"
+            );
         }
     }
     for part in readme.split("(docs/").skip(1) {
         let target = &part[..part.find([')', '#']).unwrap()];
-        assert!(root.join("docs").join(target).exists(), "README.md links docs/{target}, which does not exist");
+        assert!(
+            root.join("docs").join(target).exists(),
+            "README.md links docs/{target}, which does not exist"
+        );
     }
 }

@@ -13,8 +13,17 @@ struct Run {
 }
 
 fn run_in(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::cargo_bin("cushion").unwrap().current_dir(dir).args(args).output().unwrap();
-    Run { code: out.status.code(), stdout: String::from_utf8_lossy(&out.stdout).into(), stderr: String::from_utf8_lossy(&out.stderr).into() }
+    let out = Command::cargo_bin("cushion")
+        .unwrap()
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    Run {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into(),
+        stderr: String::from_utf8_lossy(&out.stderr).into(),
+    }
 }
 
 /// Every file in `dir`, recursively, relative to it.
@@ -35,12 +44,26 @@ fn files(dir: &Path) -> Vec<String> {
 
 fn assert_no_dash_file(dir: &Path, args: &[&str]) {
     let f = files(dir);
-    assert!(!f.iter().any(|p| p == "-" || p.ends_with("/-")), "{args:?} created a file named '-': {f:?}");
+    assert!(
+        !f.iter().any(|p| p == "-" || p.ends_with("/-")),
+        "{args:?} created a file named '-': {f:?}"
+    );
 }
 
 /// A measured apparent-mass CSV for `fit`, from the CLI itself.
 fn write_am_csv(dir: &Path) {
-    let r = run_in(dir, &["apparent-mass", "--condition", "reference", "--axis", "z", "--format", "csv"]);
+    let r = run_in(
+        dir,
+        &[
+            "apparent-mass",
+            "--condition",
+            "reference",
+            "--axis",
+            "z",
+            "--format",
+            "csv",
+        ],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     std::fs::write(dir.join("am.csv"), r.stdout).unwrap();
 }
@@ -49,12 +72,30 @@ fn write_am_csv(dir: &Path) {
 #[test]
 fn comfort_json_to_stdout() {
     let t = tempfile::tempdir().unwrap();
-    let r = run_in(t.path(), &["comfort", "stiff", "--spectrum", "EM6", "--duration", "10", "--settle", "1", "--json", "-"]);
+    let r = run_in(
+        t.path(),
+        &[
+            "comfort",
+            "stiff",
+            "--spectrum",
+            "EM6",
+            "--duration",
+            "10",
+            "--settle",
+            "1",
+            "--json",
+            "-",
+        ],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let v: Value = serde_json::from_str(&r.stdout).expect("stdout is the JSON report alone");
     assert_eq!(v["design"], "stiff");
     assert!(v["seat_percent"].as_f64().unwrap() > 0.0);
-    assert!(r.stderr.contains("SEAT"), "the summary moves to stderr: {}", r.stderr);
+    assert!(
+        r.stderr.contains("SEAT"),
+        "the summary moves to stderr: {}",
+        r.stderr
+    );
     assert_no_dash_file(t.path(), &["comfort --json -"]);
 }
 
@@ -62,7 +103,21 @@ fn comfort_json_to_stdout() {
 #[test]
 fn comfort_record_to_stdout() {
     let t = tempfile::tempdir().unwrap();
-    let r = run_in(t.path(), &["comfort", "stiff", "--spectrum", "EM6", "--duration", "4", "--settle", "1", "--write-record", "-"]);
+    let r = run_in(
+        t.path(),
+        &[
+            "comfort",
+            "stiff",
+            "--spectrum",
+            "EM6",
+            "--duration",
+            "4",
+            "--settle",
+            "1",
+            "--write-record",
+            "-",
+        ],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let mut lines = r.stdout.lines();
     assert_eq!(lines.next(), Some("t_s,accel_ms2"));
@@ -92,10 +147,17 @@ fn simulate_csv_and_json_to_stdout() {
 #[test]
 fn plot_directory_cannot_be_stdout() {
     let t = tempfile::tempdir().unwrap();
-    for args in [&["simulate", "stiff", "--plot", "-"][..], &["comfort", "stiff", "--spectrum", "EM6", "--plot", "-"]] {
+    for args in [
+        &["simulate", "stiff", "--plot", "-"][..],
+        &["comfort", "stiff", "--spectrum", "EM6", "--plot", "-"],
+    ] {
         let r = run_in(t.path(), args);
         assert_eq!(r.code, Some(2), "{args:?}: {}", r.stderr);
-        assert!(r.stderr.contains("--plot takes a directory"), "{}", r.stderr);
+        assert!(
+            r.stderr.contains("--plot takes a directory"),
+            "{}",
+            r.stderr
+        );
         assert!(r.stdout.is_empty());
     }
     assert!(files(t.path()).is_empty(), "{:?}", files(t.path()));
@@ -115,7 +177,11 @@ fn single_svg_to_stdout() {
         let r = run_in(t.path(), args);
         assert_eq!(r.code, Some(0), "{args:?}: {}", r.stderr);
         let body = r.stdout.trim_start();
-        assert!(body.starts_with("<svg") || body.starts_with("<?xml"), "{args:?}: {}", &body[..body.len().min(80)]);
+        assert!(
+            body.starts_with("<svg") || body.starts_with("<?xml"),
+            "{args:?}: {}",
+            &body[..body.len().min(80)]
+        );
         assert!(r.stdout.trim_end().ends_with("</svg>"));
         assert!(!r.stderr.is_empty(), "{args:?}: the report goes to stderr");
     }
@@ -127,11 +193,24 @@ fn single_svg_to_stdout() {
 #[test]
 fn smooth_out_to_stdout() {
     let t = tempfile::tempdir().unwrap();
-    let r = run_in(t.path(), &["smooth", "shaped-3mat", "--max-iterations", "2", "--out", "-"]);
+    let r = run_in(
+        t.path(),
+        &[
+            "smooth",
+            "shaped-3mat",
+            "--max-iterations",
+            "2",
+            "--out",
+            "-",
+        ],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let v: toml::Value = toml::from_str(&r.stdout).expect("stdout is the design file alone");
     assert_eq!(v["name"].as_str(), Some("shaped-3mat-smoothed"));
-    assert!(r.stderr.contains("QP thickness stage"), "the log moves to stderr");
+    assert!(
+        r.stderr.contains("QP thickness stage"),
+        "the log moves to stderr"
+    );
     std::fs::write(t.path().join("s.toml"), &r.stdout).unwrap();
     let r = run_in(t.path(), &["simulate", "s.toml", "--static"]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
@@ -143,7 +222,18 @@ fn smooth_out_to_stdout() {
 fn fit_params_to_stdout() {
     let t = tempfile::tempdir().unwrap();
     write_am_csv(t.path());
-    let r = run_in(t.path(), &["fit", "--data", "am.csv", "--starts", "2", "--save-params", "-"]);
+    let r = run_in(
+        t.path(),
+        &[
+            "fit",
+            "--data",
+            "am.csv",
+            "--starts",
+            "2",
+            "--save-params",
+            "-",
+        ],
+    );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let v: toml::Value = toml::from_str(&r.stdout).unwrap();
     assert_eq!(v["set"][0]["id"].as_str(), Some("fitted"));
@@ -155,7 +245,10 @@ fn fit_params_to_stdout() {
 #[test]
 fn two_outputs_on_stdout_are_refused() {
     let t = tempfile::tempdir().unwrap();
-    let r = run_in(t.path(), &["simulate", "stiff", "--json", "-", "--csv", "-"]);
+    let r = run_in(
+        t.path(),
+        &["simulate", "stiff", "--json", "-", "--csv", "-"],
+    );
     assert_eq!(r.code, Some(2), "{}", r.stderr);
     assert!(r.stderr.contains("--json and --csv"), "{}", r.stderr);
     assert!(r.stdout.is_empty());
@@ -166,5 +259,8 @@ fn two_outputs_on_stdout_are_refused() {
 #[test]
 fn repository_has_no_dash_file() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    assert!(!root.join("-").exists(), "a file named '-' is at the repository root");
+    assert!(
+        !root.join("-").exists(),
+        "a file named '-' is at the repository root"
+    );
 }

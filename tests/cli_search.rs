@@ -17,38 +17,81 @@ fn search_writes_ranking_pareto_designs_plots_and_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     cushion()
-        .args(["search", small_spec(), "--top", "2", "--threads", "2", "--quiet", "--out"])
+        .args([
+            "search",
+            small_spec(),
+            "--top",
+            "2",
+            "--threads",
+            "2",
+            "--quiet",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success()
         .stdout(predicate::str::contains("best design"))
         .stdout(predicate::str::contains("shaped-3mat"))
         .stdout(predicate::str::contains("gap"));
-    for f in ["ranking.json", "ranking.csv", "pareto.json", "checkpoint.json", "designs/rank-01.toml", "designs/rank-02.toml", "plots/pareto.svg", "plots/rank-01.svg"] {
+    for f in [
+        "ranking.json",
+        "ranking.csv",
+        "pareto.json",
+        "checkpoint.json",
+        "designs/rank-01.toml",
+        "designs/rank-02.toml",
+        "plots/pareto.svg",
+        "plots/rank-01.svg",
+    ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
     // What a workshop builds from, for each top design: the cutting list and a DXF the crate reads back.
     for r in ["01", "02"] {
-        let csv = std::fs::read_to_string(out.join(format!("designs/rank-{r}-cutting-list.csv"))).unwrap();
+        let csv = std::fs::read_to_string(out.join(format!("designs/rank-{r}-cutting-list.csv")))
+            .unwrap();
         assert!(csv.lines().count() > 1, "{csv}");
         let d = dxf::Drawing::load_file(out.join(format!("designs/rank-{r}.dxf"))).unwrap();
         assert!(d.entities().count() > 0);
     }
     let csv = std::fs::read_to_string(out.join("ranking.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for col in ["rank", "score", "fidelity", "family", "static_pmr", "sink_mm", "resonance_hz", "upper_material_c1", "upper_thickness_mm_c13"] {
+    for col in [
+        "rank",
+        "score",
+        "fidelity",
+        "family",
+        "static_pmr",
+        "sink_mm",
+        "resonance_hz",
+        "upper_material_c1",
+        "upper_thickness_mm_c13",
+    ] {
         assert!(header.split(',').any(|h| h == col), "{col} not in {header}");
     }
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
     let cert = &json["certificate"];
     assert_eq!(cert["objective"], "static_pmr");
-    assert!(cert["gap"].as_f64().unwrap() <= 1e-4 && cert["lower_bound"].as_f64().unwrap() <= cert["best"].as_f64().unwrap());
-    assert!(json["stiff_seat"]["linear"]["resonance_hz"].as_f64().unwrap() > 4.0);
-    assert!(json["stiff_seat"]["nonlinear"]["resonance_hz"].as_f64().is_some());
+    assert!(
+        cert["gap"].as_f64().unwrap() <= 1e-4
+            && cert["lower_bound"].as_f64().unwrap() <= cert["best"].as_f64().unwrap()
+    );
+    assert!(
+        json["stiff_seat"]["linear"]["resonance_hz"]
+            .as_f64()
+            .unwrap()
+            > 4.0
+    );
+    assert!(json["stiff_seat"]["nonlinear"]["resonance_hz"]
+        .as_f64()
+        .is_some());
     let first = &json["ranking"][0];
     assert_eq!(first["rank"], 1);
     assert!(["linear", "nonlinear"].contains(&first["fidelity"].as_str().unwrap()));
-    assert_eq!(first["layout"]["upper_materials"].as_array().unwrap().len(), 13);
+    assert_eq!(
+        first["layout"]["upper_materials"].as_array().unwrap().len(),
+        13
+    );
     let svg = std::fs::read_to_string(out.join("plots/pareto.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("Pareto"));
     // The top design file is accepted by `cushion simulate` and gives the ranked static PMR.
@@ -62,22 +105,37 @@ fn search_writes_ranking_pareto_designs_plots_and_checkpoint() {
     // Ranks are monotone in score within each fidelity, and pareto.json agrees with ranking.json.
     let rows = json["ranking"].as_array().unwrap();
     for fid in ["linear", "nonlinear"] {
-        let sc: Vec<f64> = rows.iter().filter(|r| r["fidelity"] == fid).map(|r| r["score"].as_f64().unwrap()).collect();
+        let sc: Vec<f64> = rows
+            .iter()
+            .filter(|r| r["fidelity"] == fid)
+            .map(|r| r["score"].as_f64().unwrap())
+            .collect();
         assert!(sc.windows(2).all(|w| w[0] <= w[1]), "{fid}: {sc:?}");
     }
-    let pareto: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("pareto.json")).unwrap()).unwrap();
+    let pareto: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("pareto.json")).unwrap()).unwrap();
     for p in pareto["front"].as_array().unwrap() {
         if let Some(rank) = p["rank"].as_u64() {
             let r = &rows[rank as usize - 1];
             assert_eq!(p["resonance_hz"], r["objectives"]["resonance_hz"]);
-            assert_eq!(p["peak_force_n_per_ms2"], r["objectives"]["peak_force_n_per_ms2"]);
+            assert_eq!(
+                p["peak_force_n_per_ms2"],
+                r["objectives"]["peak_force_n_per_ms2"]
+            );
             assert_eq!(p["fidelity"], r["fidelity"]);
         }
     }
     // Resuming a finished run reproduces the same ranking.
     let before = std::fs::read_to_string(out.join("ranking.csv")).unwrap();
-    cushion().args(["search", "--quiet", "--resume"]).arg(&out).assert().success();
-    assert_eq!(std::fs::read_to_string(out.join("ranking.csv")).unwrap(), before);
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read_to_string(out.join("ranking.csv")).unwrap(),
+        before
+    );
 }
 
 #[test]
@@ -90,7 +148,10 @@ fn stage_notes_reach_a_piped_stderr() {
         .arg(dir.path().join("run"))
         .assert()
         .success()
-        .stderr(predicate::str::contains("exact: ").and(predicate::str::contains("solved to optimality")))
+        .stderr(
+            predicate::str::contains("exact: ")
+                .and(predicate::str::contains("solved to optimality")),
+        )
         .stderr(predicate::str::contains("(exact stage: "));
 }
 
@@ -111,24 +172,47 @@ fn a_new_search_replaces_the_old_results_and_a_locked_folder_is_refused() {
         .assert()
         .failure()
         .code(1)
-        .stderr(predicate::str::contains("another search is writing into this folder"));
-    assert!(out.join("designs/rank-09.toml").exists(), "a refused run touches nothing");
+        .stderr(predicate::str::contains(
+            "another search is writing into this folder",
+        ));
+    assert!(
+        out.join("designs/rank-09.toml").exists(),
+        "a refused run touches nothing"
+    );
     drop(lock);
-    cushion().args(["search", small_spec(), "--top", "1", "--quiet", "--out"]).arg(&out).assert().success();
-    assert!(!out.join("designs/rank-09.toml").exists(), "stale rank files are removed");
+    cushion()
+        .args(["search", small_spec(), "--top", "1", "--quiet", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(
+        !out.join("designs/rank-09.toml").exists(),
+        "stale rank files are removed"
+    );
     assert!(out.join("designs/rank-01.toml").exists());
-    let names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    assert!(!names.iter().any(|n| n.starts_with(".staging")), "{names:?}");
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        !names.iter().any(|n| n.starts_with(".staging")),
+        "{names:?}"
+    );
 }
 
 #[test]
 fn resume_with_another_library_says_what_changed() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    cushion().args(["search", small_spec(), "--top", "1", "--quiet", "--out"]).arg(&out).assert().success();
+    cushion()
+        .args(["search", small_spec(), "--top", "1", "--quiet", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
     // Edit the checkpoint's library fingerprint as a changed library would.
     let p = out.join("checkpoint.json");
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
     v["fingerprint"]["library"] = serde_json::json!("0000000000000000");
     std::fs::write(&p, v.to_string()).unwrap();
     cushion()
@@ -177,20 +261,42 @@ fn smooth_writes_a_more_uniform_design() {
         .stdout(predicate::str::contains("PMR 1.3630 →"));
     assert!(Path::new(&out).exists());
     let text = std::fs::read_to_string(&out).unwrap();
-    let d = cushion::io::design_file::parse_design(&text, "s.toml", Some(&cushion::io::defaults::embedded_library())).unwrap();
+    let d = cushion::io::design_file::parse_design(
+        &text,
+        "s.toml",
+        Some(&cushion::io::defaults::embedded_library()),
+    )
+    .unwrap();
     assert_eq!(d.name, "shaped-3mat-smoothed");
-    assert!(d.layers[0].thickness_m.windows(2).any(|w| (w[0] - w[1]).abs() > 1e-6), "per-column thicknesses");
+    assert!(
+        d.layers[0]
+            .thickness_m
+            .windows(2)
+            .any(|w| (w[0] - w[1]).abs() > 1e-6),
+        "per-column thicknesses"
+    );
 }
 
 #[test]
 fn shards_merge_into_the_one_machine_result_and_bad_merges_exit_1() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    cushion().args(["search", small_spec(), "--quiet", "--out"]).arg(&whole).assert().success();
+    cushion()
+        .args(["search", small_spec(), "--quiet", "--out"])
+        .arg(&whole)
+        .assert()
+        .success();
     let shard = |i: usize| dir.path().join(format!("shard-{i}"));
     for i in 0..3 {
         cushion()
-            .args(["search", small_spec(), "--quiet", "--shard", &format!("{i}/3"), "--out"])
+            .args([
+                "search",
+                small_spec(),
+                "--quiet",
+                "--shard",
+                &format!("{i}/3"),
+                "--out",
+            ])
             .arg(shard(i))
             .assert()
             .success()
@@ -198,9 +304,28 @@ fn shards_merge_into_the_one_machine_result_and_bad_merges_exit_1() {
         assert!(shard(i).join("shard.json").exists() && !shard(i).join("ranking.json").exists());
     }
     let merged = dir.path().join("merged");
-    cushion().args(["merge", "--quiet", "--out"]).arg(&merged).arg(shard(2)).arg(shard(0)).arg(shard(1)).assert().success();
-    for f in ["ranking.json", "ranking.csv", "pareto.json", "designs/rank-01.toml", "designs/rank-01.dxf", "designs/rank-01-cutting-list.csv", "plots/pareto.svg"] {
-        assert_eq!(std::fs::read(whole.join(f)).unwrap(), std::fs::read(merged.join(f)).unwrap(), "{f} differs");
+    cushion()
+        .args(["merge", "--quiet", "--out"])
+        .arg(&merged)
+        .arg(shard(2))
+        .arg(shard(0))
+        .arg(shard(1))
+        .assert()
+        .success();
+    for f in [
+        "ranking.json",
+        "ranking.csv",
+        "pareto.json",
+        "designs/rank-01.toml",
+        "designs/rank-01.dxf",
+        "designs/rank-01-cutting-list.csv",
+        "plots/pareto.svg",
+    ] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(merged.join(f)).unwrap(),
+            "{f} differs"
+        );
     }
     // A missing shard, and a shard of another spec, are refused by name.
     cushion()
@@ -212,7 +337,20 @@ fn shards_merge_into_the_one_machine_result_and_bad_merges_exit_1() {
         .code(1)
         .stderr(predicate::str::contains("missing shard(s) 1 of 3"));
     let odd = dir.path().join("odd");
-    cushion().args(["search", small_spec(), "--quiet", "--seed", "99", "--shard", "1/3", "--out"]).arg(&odd).assert().success();
+    cushion()
+        .args([
+            "search",
+            small_spec(),
+            "--quiet",
+            "--seed",
+            "99",
+            "--shard",
+            "1/3",
+            "--out",
+        ])
+        .arg(&odd)
+        .assert()
+        .success();
     cushion()
         .args(["merge", "--quiet", "--out"])
         .arg(dir.path().join("m3"))
@@ -221,17 +359,40 @@ fn shards_merge_into_the_one_machine_result_and_bad_merges_exit_1() {
         .arg(shard(2))
         .assert()
         .code(1)
-        .stderr(predicate::str::contains(format!("{}: made with another spec than {}", odd.display(), shard(0).display())));
-    cushion().args(["search", small_spec(), "--shard", "3/3"]).assert().code(predicate::ne(0)).stderr(predicate::str::contains("0-based"));
+        .stderr(predicate::str::contains(format!(
+            "{}: made with another spec than {}",
+            odd.display(),
+            shard(0).display()
+        )));
+    cushion()
+        .args(["search", small_spec(), "--shard", "3/3"])
+        .assert()
+        .code(predicate::ne(0))
+        .stderr(predicate::str::contains("0-based"));
 }
 
 #[test]
 fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
     let dir = tempfile::tempdir().unwrap();
     let p = |name: &str| dir.path().join(name);
-    cushion().args(["search", small_spec(), "--quiet", "--out"]).arg(p("whole")).assert().success();
+    cushion()
+        .args(["search", small_spec(), "--quiet", "--out"])
+        .arg(p("whole"))
+        .assert()
+        .success();
     for i in 0..2 {
-        cushion().args(["search", small_spec(), "--quiet", "--shard", &format!("{i}/2"), "--out"]).arg(p(&format!("shard-{i}"))).assert().success();
+        cushion()
+            .args([
+                "search",
+                small_spec(),
+                "--quiet",
+                "--shard",
+                &format!("{i}/2"),
+                "--out",
+            ])
+            .arg(p(&format!("shard-{i}")))
+            .assert()
+            .success();
     }
     cushion()
         .args(["merge", "--quiet", "--screen", "--out"])
@@ -242,7 +403,8 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
         .success()
         .stdout(predicate::str::contains("nonlinear sweeps left"));
     assert!(p("screen/screen.json").exists() && !p("screen/ranking.json").exists());
-    let screen: serde_json::Value = serde_json::from_slice(&std::fs::read(p("screen/screen.json")).unwrap()).unwrap();
+    let screen: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p("screen/screen.json")).unwrap()).unwrap();
     let units = screen["sweep_units"].as_u64().unwrap() as usize;
     assert!(units >= 2, "the stiff seat and the targets");
     // A family shard is not a screened search.
@@ -270,27 +432,78 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains("already screened"));
-    cushion().args(["merge", "--quiet", "--out"]).arg(p("merged")).arg(p("sweep-0")).arg(p("sweep-1")).assert().success();
+    cushion()
+        .args(["merge", "--quiet", "--out"])
+        .arg(p("merged"))
+        .arg(p("sweep-0"))
+        .arg(p("sweep-1"))
+        .assert()
+        .success();
     // A sweep shard after the first (read without its family records) of
     // another screened state, or with a damaged checkpoint, is refused by name.
     let ckpt = std::fs::read_to_string(p("sweep-1/checkpoint.json")).unwrap();
-    let screen_of = |text: &str| serde_json::from_str::<serde_json::Value>(text).unwrap()["screen"].as_str().unwrap().to_string();
-    std::fs::create_dir(p("odd")).unwrap();
-    std::fs::write(p("odd/checkpoint.json"), ckpt.replace(&screen_of(&ckpt), "0000000000000000")).unwrap();
-    let merge_odd_refused = |message: String| {
-        cushion().args(["merge", "--quiet", "--out"]).arg(p("bad")).arg(p("sweep-0")).arg(p("odd")).assert().code(1).stderr(predicate::str::contains(message));
+    let screen_of = |text: &str| {
+        serde_json::from_str::<serde_json::Value>(text).unwrap()["screen"]
+            .as_str()
+            .unwrap()
+            .to_string()
     };
-    merge_odd_refused(format!("{}: made with another screened search than {}", p("odd").display(), p("sweep-0").display()));
+    std::fs::create_dir(p("odd")).unwrap();
+    std::fs::write(
+        p("odd/checkpoint.json"),
+        ckpt.replace(&screen_of(&ckpt), "0000000000000000"),
+    )
+    .unwrap();
+    let merge_odd_refused = |message: String| {
+        cushion()
+            .args(["merge", "--quiet", "--out"])
+            .arg(p("bad"))
+            .arg(p("sweep-0"))
+            .arg(p("odd"))
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(message));
+    };
+    merge_odd_refused(format!(
+        "{}: made with another screened search than {}",
+        p("odd").display(),
+        p("sweep-0").display()
+    ));
     std::fs::write(p("odd/checkpoint.json"), &ckpt[..ckpt.len() / 2]).unwrap();
-    merge_odd_refused(format!("{}: not a usable checkpoint: EOF", p("odd/checkpoint.json").display()));
+    merge_odd_refused(format!(
+        "{}: not a usable checkpoint: EOF",
+        p("odd/checkpoint.json").display()
+    ));
     // Finishing the screened search on one machine gives the same result too.
-    cushion().args(["search", "--quiet", "--resume"]).arg(p("screen")).assert().success();
-    for f in ["ranking.json", "ranking.csv", "pareto.json", "designs/rank-01.toml", "designs/rank-01.dxf", "plots/pareto.svg"] {
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(p("screen"))
+        .assert()
+        .success();
+    for f in [
+        "ranking.json",
+        "ranking.csv",
+        "pareto.json",
+        "designs/rank-01.toml",
+        "designs/rank-01.dxf",
+        "plots/pareto.svg",
+    ] {
         let want = std::fs::read(p("whole").join(f)).unwrap();
-        assert_eq!(want, std::fs::read(p("merged").join(f)).unwrap(), "{f} differs after the sweep merge");
-        assert_eq!(want, std::fs::read(p("screen").join(f)).unwrap(), "{f} differs after resuming the screened search");
+        assert_eq!(
+            want,
+            std::fs::read(p("merged").join(f)).unwrap(),
+            "{f} differs after the sweep merge"
+        );
+        assert_eq!(
+            want,
+            std::fs::read(p("screen").join(f)).unwrap(),
+            "{f} differs after resuming the screened search"
+        );
     }
-    assert!(!p("screen/screen.json").exists(), "a finished folder keeps no screen manifest");
+    assert!(
+        !p("screen/screen.json").exists(),
+        "a finished folder keeps no screen manifest"
+    );
 }
 
 #[test]
@@ -311,17 +524,39 @@ fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     std::thread::sleep(std::time::Duration::from_millis(300));
-    let ok = std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(ok.success());
     let got = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&got.stderr);
-    assert_eq!(got.status.code(), Some(1), "a terminated search exits 1: {stderr}");
-    assert!(stderr.contains("interrupted") && stderr.contains("--resume"), "{stderr}");
+    assert_eq!(
+        got.status.code(),
+        Some(1),
+        "a terminated search exits 1: {stderr}"
+    );
+    assert!(
+        stderr.contains("interrupted") && stderr.contains("--resume"),
+        "{stderr}"
+    );
     assert!(!out.join("ranking.json").exists());
-    cushion().args(["search", "--quiet", "--resume"]).arg(&out).assert().success();
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .success();
     let straight = dir.path().join("straight");
-    cushion().args(["search", "--quiet", "--out"]).arg(&straight).assert().success();
+    cushion()
+        .args(["search", "--quiet", "--out"])
+        .arg(&straight)
+        .assert()
+        .success();
     for f in ["ranking.json", "ranking.csv", "pareto.json"] {
-        assert_eq!(std::fs::read(out.join(f)).unwrap(), std::fs::read(straight.join(f)).unwrap(), "{f} differs after SIGTERM and resume");
+        assert_eq!(
+            std::fs::read(out.join(f)).unwrap(),
+            std::fs::read(straight.join(f)).unwrap(),
+            "{f} differs after SIGTERM and resume"
+        );
     }
 }

@@ -20,7 +20,9 @@ fn cushion_in(dir: &Path) -> Command {
 /// Copies the shipped design file into `dir/designs/`.
 fn copy_design(dir: &Path, name: &str) {
     std::fs::create_dir_all(dir.join("designs")).unwrap();
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("designs").join(format!("{name}.toml"));
+    let src = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("designs")
+        .join(format!("{name}.toml"));
     std::fs::copy(src, dir.join("designs").join(format!("{name}.toml"))).unwrap();
 }
 
@@ -28,7 +30,11 @@ fn copy_design(dir: &Path, name: &str) {
 /// element closed in order, no stray text outside the root.
 fn assert_well_formed_svg(text: &str, what: &str) {
     let body = text.trim();
-    let body = body.strip_prefix("<?xml").map(|r| &r[r.find("?>").unwrap() + 2..]).unwrap_or(body).trim_start();
+    let body = body
+        .strip_prefix("<?xml")
+        .map(|r| &r[r.find("?>").unwrap() + 2..])
+        .unwrap_or(body)
+        .trim_start();
     assert!(body.starts_with("<svg"), "{what}: no <svg> root");
     assert!(body.ends_with("</svg>"), "{what}: not closed");
     let mut stack: Vec<String> = Vec::new();
@@ -38,13 +44,21 @@ fn assert_well_formed_svg(text: &str, what: &str) {
         if stack.is_empty() {
             assert!(rest[..i].trim().is_empty(), "{what}: text outside the root");
         }
-        let j = rest[i..].find('>').unwrap_or_else(|| panic!("{what}: unterminated tag")) + i;
+        let j = rest[i..]
+            .find('>')
+            .unwrap_or_else(|| panic!("{what}: unterminated tag"))
+            + i;
         let tag = &rest[i + 1..j];
         if let Some(name) = tag.strip_prefix('/') {
-            let open = stack.pop().unwrap_or_else(|| panic!("{what}: </{name}> without opening tag"));
+            let open = stack
+                .pop()
+                .unwrap_or_else(|| panic!("{what}: </{name}> without opening tag"));
             assert_eq!(open, name.trim(), "{what}: mismatched tags");
         } else if !tag.starts_with('!') && !tag.starts_with('?') {
-            let name: String = tag.chars().take_while(|c| !c.is_whitespace() && *c != '/').collect();
+            let name: String = tag
+                .chars()
+                .take_while(|c| !c.is_whitespace() && *c != '/')
+                .collect();
             if stack.is_empty() {
                 roots += 1;
                 assert_eq!(name, "svg", "{what}: root is <{name}>");
@@ -60,7 +74,11 @@ fn assert_well_formed_svg(text: &str, what: &str) {
 }
 
 fn f64s(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap_or_else(|| panic!("not an array: {v}")).iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap_or_else(|| panic!("not an array: {v}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -69,10 +87,25 @@ fn simulate_shaped_3mat_static_linear_json_and_plots() {
     let d = t.path();
     copy_design(d, "shaped-3mat");
     let out = cushion_in(d)
-        .args(["simulate", "designs/shaped-3mat.toml", "--static", "--linear", "--json", "out.json", "--csv", "out.csv", "--plot", "out/"])
+        .args([
+            "simulate",
+            "designs/shaped-3mat.toml",
+            "--static",
+            "--linear",
+            "--json",
+            "out.json",
+            "--csv",
+            "out.csv",
+            "--plot",
+            "out/",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("contact resonance 1.99 Hz"));
 
     // The library's results for the same case.
@@ -83,11 +116,17 @@ fn simulate_shaped_3mat_static_linear_json_and_plots() {
     let rep = st.report(&sys, 0.8);
     let lin = LinearModel::new(&sys, &st).sweep(0.25, 20.0, 0.25).unwrap();
 
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(d.join("out.json")).unwrap()).unwrap();
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("out.json")).unwrap()).unwrap();
     assert_eq!(v["design"], "shaped-3mat");
     assert!(v.get("nonlinear").is_none(), "nonlinear was not asked for");
     let s = &v["static"];
-    for key in ["column_forces_n", "pressures_kpa", "pressures_mmhg", "tissue_compression"] {
+    for key in [
+        "column_forces_n",
+        "pressures_kpa",
+        "pressures_mmhg",
+        "tissue_compression",
+    ] {
         assert_eq!(f64s(&s[key]).len(), 13, "{key}");
     }
     // JSON floats round-trip exactly (shortest representation), so compare exactly.
@@ -118,18 +157,32 @@ fn simulate_shaped_3mat_static_linear_json_and_plots() {
         assert_eq!(f64s(row), lin.column_amplitude_n_per_ms2[k]);
     }
     assert_eq!(l["resonance_hz"].as_f64(), lin.resonance_hz);
-    assert_eq!(l["peak_amplitude_n_per_ms2"].as_f64().unwrap(), lin.peak_amplitude_n_per_ms2);
+    assert_eq!(
+        l["peak_amplitude_n_per_ms2"].as_f64().unwrap(),
+        lin.peak_amplitude_n_per_ms2
+    );
 
     let csv = std::fs::read_to_string(d.join("out.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 14);
-    assert!(lines[0].starts_with("design,column,centre_mm,force_n,pressure_kpa,pressure_mmhg,tissue_compression"));
+    assert!(lines[0].starts_with(
+        "design,column,centre_mm,force_n,pressure_kpa,pressure_mmhg,tissue_compression"
+    ));
     let row6: Vec<&str> = lines[6].split(',').collect();
     assert_eq!((row6[0], row6[1]), ("shaped-3mat", "6"));
-    assert_eq!(row6[2].parse::<f64>().unwrap(), 66.0, "centre of column 6 at 5.5 × 12 mm");
+    assert_eq!(
+        row6[2].parse::<f64>().unwrap(),
+        66.0,
+        "centre of column 6 at 5.5 × 12 mm"
+    );
     assert_eq!(row6[3].parse::<f64>().unwrap(), f6);
 
-    for f in ["shaped-3mat-layout.svg", "shaped-3mat-linear-map.svg", "force-distribution.svg", "linear-peak.svg"] {
+    for f in [
+        "shaped-3mat-layout.svg",
+        "shaped-3mat-linear-map.svg",
+        "force-distribution.svg",
+        "linear-peak.svg",
+    ] {
         let p = d.join("out").join(f);
         let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert_well_formed_svg(&text, f);
@@ -144,12 +197,32 @@ fn simulate_several_designs_share_the_plots() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     let out = cushion_in(d)
-        .args(["simulate", "stiff", "flat-3mat", "shaped-3mat", "--static", "--plot", "out", "--json", "all.json"])
+        .args([
+            "simulate",
+            "stiff",
+            "flat-3mat",
+            "shaped-3mat",
+            "--static",
+            "--plot",
+            "out",
+            "--json",
+            "all.json",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(d.join("all.json")).unwrap()).unwrap();
-    let names: Vec<&str> = v.as_array().unwrap().iter().map(|r| r["design"].as_str().unwrap()).collect();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("all.json")).unwrap()).unwrap();
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["design"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["stiff", "flat-3mat", "shaped-3mat"]);
     assert!(v[0].get("linear").is_none());
     // MODEL.md check value through the CLI.
@@ -167,7 +240,10 @@ fn simulate_several_designs_share_the_plots() {
 #[test]
 fn json_to_stdout() {
     let t = tempfile::tempdir().unwrap();
-    let out = cushion_in(t.path()).args(["simulate", "stiff", "--json", "-"]).output().unwrap();
+    let out = cushion_in(t.path())
+        .args(["simulate", "stiff", "--json", "-"])
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["linear"]["resonance_hz"].as_f64().unwrap() - 4.23).abs() < 0.011);
@@ -181,18 +257,48 @@ fn simulate_nonlinear_coarse_sweep() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
     let out = cushion_in(d)
-        .args(["simulate", "shaped-2mat", "--nonlinear", "--f-min", "1", "--f-max", "9", "--f-step", "2", "--json", "nl.json", "--plot", "p"])
+        .args([
+            "simulate",
+            "shaped-2mat",
+            "--nonlinear",
+            "--f-min",
+            "1",
+            "--f-max",
+            "9",
+            "--f-step",
+            "2",
+            "--json",
+            "nl.json",
+            "--plot",
+            "p",
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(d.join("nl.json")).unwrap()).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("nl.json")).unwrap()).unwrap();
     assert!(v.get("static").is_none() && v.get("linear").is_none());
     let n = &v["nonlinear"];
     assert_eq!(f64s(&n["frequencies_hz"]), [1.0, 3.0, 5.0, 7.0, 9.0]);
     let occ = cushion::io::defaults::reference_occupant();
-    let sys = ContactSystem::new(&occ, &reference_design("shaped-2mat").unwrap(), &cushion::io::defaults::embedded_library()).unwrap();
+    let sys = ContactSystem::new(
+        &occ,
+        &reference_design("shaped-2mat").unwrap(),
+        &cushion::io::defaults::embedded_library(),
+    )
+    .unwrap();
     let st = solve_static(&sys).unwrap();
-    let lib_sweep = nonlinear_sweep(&sys, &st, &[1.0, 3.0, 5.0, 7.0, 9.0], &HarmonicOptions::default()).unwrap();
+    let lib_sweep = nonlinear_sweep(
+        &sys,
+        &st,
+        &[1.0, 3.0, 5.0, 7.0, 9.0],
+        &HarmonicOptions::default(),
+    )
+    .unwrap();
     for key in ["column_max_n", "column_min_n", "column_first_harmonic_n"] {
         let rows = n[key].as_array().unwrap();
         assert_eq!(rows.len(), 5, "{key}");
@@ -209,11 +315,20 @@ fn simulate_nonlinear_coarse_sweep() {
     }
     // On this coarse grid the largest response is at the 1 Hz edge, so no
     // resonance is reported (the band-edge rule of docs/cli.md).
-    assert_eq!((lib_sweep.resonance_hz, lib_sweep.peak_frequency_hz), (None, 1.0));
-    assert_eq!(lib_sweep.resonance_band_edge, Some(cushion::contact::BandEdge::Lower));
+    assert_eq!(
+        (lib_sweep.resonance_hz, lib_sweep.peak_frequency_hz),
+        (None, 1.0)
+    );
+    assert_eq!(
+        lib_sweep.resonance_band_edge,
+        Some(cushion::contact::BandEdge::Lower)
+    );
     assert!(n["resonance_hz"].is_null());
     assert_eq!(n["resonance_outside_band"], Value::Bool(true));
-    assert_eq!(n["peak_first_harmonic_n"].as_f64().unwrap(), lib_sweep.peak_first_harmonic_n);
+    assert_eq!(
+        n["peak_first_harmonic_n"].as_f64().unwrap(),
+        lib_sweep.peak_first_harmonic_n
+    );
     // Max ≥ static ≥ min per column (the static force lies inside the cycle).
     for k in 0..5 {
         for i in 0..13 {
@@ -221,7 +336,11 @@ fn simulate_nonlinear_coarse_sweep() {
             assert!(mx >= st.column_forces_n[i] - 1e-9 && mn <= st.column_forces_n[i] + 1e-9);
         }
     }
-    for f in ["shaped-2mat-nonlinear-map.svg", "shaped-2mat-nonlinear-harmonic-map.svg", "nonlinear-peak.svg"] {
+    for f in [
+        "shaped-2mat-nonlinear-map.svg",
+        "shaped-2mat-nonlinear-harmonic-map.svg",
+        "nonlinear-peak.svg",
+    ] {
         assert_well_formed_svg(&std::fs::read_to_string(d.join("p").join(f)).unwrap(), f);
     }
 }
@@ -230,8 +349,15 @@ fn simulate_nonlinear_coarse_sweep() {
 fn materials_lists_the_library_and_plots_it() {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    let out = cushion_in(d).args(["materials", "--format", "json", "--plot", "m/curves.svg"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cushion_in(d)
+        .args(["materials", "--format", "json", "--plot", "m/curves.svg"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     let lib = cushion::io::defaults::embedded_library();
     let list = v.as_array().unwrap();
@@ -265,23 +391,55 @@ fn materials_lists_the_library_and_plots_it() {
 #[test]
 fn resonance_at_the_band_edge_is_not_reported() {
     let t = tempfile::tempdir().unwrap();
-    let out = cushion_in(t.path()).args(["simulate", "stiff", "--linear", "--f-min", "5", "--f-max", "10", "--json", "-"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = cushion_in(t.path())
+        .args([
+            "simulate", "stiff", "--linear", "--f-min", "5", "--f-max", "10", "--json", "-",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert!(v["linear"]["resonance_hz"].is_null(), "{}", v["linear"]["resonance_hz"]);
+    assert!(
+        v["linear"]["resonance_hz"].is_null(),
+        "{}",
+        v["linear"]["resonance_hz"]
+    );
     assert_eq!(v["linear"]["resonance_outside_band"], Value::Bool(true));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("warning: stiff: the linearised contact resonance lies outside the swept band 5–10 Hz"), "{err}");
-    assert!(err.contains("contact resonance outside the band 5–10 Hz") && !err.contains("resonance 5.00 Hz"), "{err}");
+    assert!(
+        err.contains(
+            "warning: stiff: the linearised contact resonance lies outside the swept band 5–10 Hz"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("contact resonance outside the band 5–10 Hz")
+            && !err.contains("resonance 5.00 Hz"),
+        "{err}"
+    );
     // A band that holds the resonance reports it, unflagged, at the value of
     // the full default band (4.23 Hz, the json_to_stdout test).
-    let out = cushion_in(t.path()).args(["simulate", "stiff", "--linear", "--f-min", "1", "--f-max", "10", "--json", "-"]).output().unwrap();
+    let out = cushion_in(t.path())
+        .args([
+            "simulate", "stiff", "--linear", "--f-min", "1", "--f-max", "10", "--json", "-",
+        ])
+        .output()
+        .unwrap();
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!((v["linear"]["resonance_hz"].as_f64().unwrap() - 4.23).abs() < 0.011);
     assert_eq!(v["linear"]["resonance_outside_band"], Value::Bool(false));
     assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
     // The upper edge too: a band below the resonance.
-    let out = cushion_in(t.path()).args(["simulate", "stiff", "--linear", "--f-min", "1", "--f-max", "3", "--json", "-"]).output().unwrap();
+    let out = cushion_in(t.path())
+        .args([
+            "simulate", "stiff", "--linear", "--f-min", "1", "--f-max", "3", "--json", "-",
+        ])
+        .output()
+        .unwrap();
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["linear"]["resonance_hz"].is_null());
     assert_eq!(v["linear"]["resonance_outside_band"], Value::Bool(true));

@@ -8,7 +8,9 @@ use cushion::comfort::measures::{rms, time_domain_measures, Quadrature, Weighted
 use cushion::comfort::objective::seat_percent_linear;
 use cushion::comfort::spectra::{InputSpectrum, Iso7096Class, TabulatedPsd};
 use cushion::comfort::synth::synthesize;
-use cushion::comfort::transmissibility::{cushion_apparent_mass, linear_time_response, seat_transmissibility, transmissibility_peak};
+use cushion::comfort::transmissibility::{
+    cushion_apparent_mass, linear_time_response, seat_transmissibility, transmissibility_peak,
+};
 use cushion::comfort::weighting::{DigitalWeighting, Weighting};
 use cushion::comfort::welch::welch;
 use cushion::comfort::BAND_HZ;
@@ -65,7 +67,11 @@ fn wk_and_wd_match_iso_2631_table_3() {
         for (w, v) in [(Weighting::Wk, wk), (Weighting::Wd, wd)] {
             let got = w.magnitude(f) * 1000.0;
             let unit = if v >= 100.0 { 1.0 } else { 0.1 };
-            assert!((got - v).abs() <= unit, "{} at {f} Hz: {got:.2} vs table {v}", w.name());
+            assert!(
+                (got - v).abs() <= unit,
+                "{} at {f} Hz: {got:.2} vs table {v}",
+                w.name()
+            );
         }
     }
 }
@@ -78,7 +84,9 @@ fn iso_magnitude(f: f64, f3: f64, f4: f64, q4: f64, step: Option<(f64, f64, f64,
     let hh = f * f / quad(f1, q);
     let hl = f2 * f2 / quad(f2, q);
     let ht = (1.0 + (f / f3).powi(2)).sqrt() * f4 * f4 / quad(f4, q4);
-    let hs = step.map(|(f5, q5, f6, q6)| quad(f5, q5) / quad(f6, q6)).unwrap_or(1.0);
+    let hs = step
+        .map(|(f5, q5, f6, q6)| quad(f5, q5) / quad(f6, q6))
+        .unwrap_or(1.0);
     hh * hl * ht * hs
 }
 
@@ -86,12 +94,19 @@ fn iso_magnitude(f: f64, f3: f64, f4: f64, q4: f64, step: Option<(f64, f64, f64,
 fn weightings_follow_the_iso_formulas() {
     for f in [0.3, 0.5, 1.0, 2.37, 3.35, 5.0, 8.0, 12.5, 31.5, 80.0, 250.0] {
         let cases = [
-            (Weighting::Wk, iso_magnitude(f, 12.5, 12.5, 0.63, Some((2.37, 0.91, 3.35, 0.91)))),
+            (
+                Weighting::Wk,
+                iso_magnitude(f, 12.5, 12.5, 0.63, Some((2.37, 0.91, 3.35, 0.91))),
+            ),
             (Weighting::Wd, iso_magnitude(f, 2.0, 2.0, 0.63, None)),
             (Weighting::Wc, iso_magnitude(f, 8.0, 8.0, 0.63, None)),
         ];
         for (w, expect) in cases {
-            assert!((w.magnitude(f) / expect - 1.0).abs() < 1e-12, "{} at {f} Hz", w.name());
+            assert!(
+                (w.magnitude(f) / expect - 1.0).abs() < 1e-12,
+                "{} at {f} Hz",
+                w.name()
+            );
         }
     }
     // Phase: the band-limiting high-pass leads by +90° at f1 = 0.4 Hz and the rest is near 0 there.
@@ -110,16 +125,32 @@ fn digital_weightings_match_the_analogue_responses() {
             let mut f = 0.5;
             while f <= fs / 16.0 {
                 let (a, g) = (w.response(f), d.response(f));
-                assert!((g.norm() / a.norm() - 1.0).abs() < 0.01, "{} fs {fs} f {f}: {} vs {}", w.name(), g.norm(), a.norm());
-                assert!((g / a).arg().to_degrees().abs() < 5.0, "{} fs {fs} f {f}: phase", w.name());
+                assert!(
+                    (g.norm() / a.norm() - 1.0).abs() < 0.01,
+                    "{} fs {fs} f {f}: {} vs {}",
+                    w.name(),
+                    g.norm(),
+                    a.norm()
+                );
+                assert!(
+                    (g / a).arg().to_degrees().abs() < 5.0,
+                    "{} fs {fs} f {f}: phase",
+                    w.name()
+                );
                 f *= 1.25;
             }
             // Time domain: the steady amplitude of a filtered sine is |W| (20 s, last 10 s measured).
             for f in [1.0, 4.0, 16.0] {
-                let x: Vec<f64> = (0..(20.0 * fs) as usize).map(|k| (2.0 * PI * f * k as f64 * dt).sin()).collect();
+                let x: Vec<f64> = (0..(20.0 * fs) as usize)
+                    .map(|k| (2.0 * PI * f * k as f64 * dt).sin())
+                    .collect();
                 let y = d.filter(&x);
                 let amp = rms(&y[(10.0 * fs) as usize..]) * 2f64.sqrt();
-                assert!((amp / w.magnitude(f) - 1.0).abs() < 0.01, "{} fs {fs} f {f}: {amp}", w.name());
+                assert!(
+                    (amp / w.magnitude(f) - 1.0).abs() < 0.01,
+                    "{} fs {fs} f {f}: {amp}",
+                    w.name()
+                );
             }
         }
     }
@@ -140,35 +171,73 @@ fn iso_7096_psd_follows_butterworth_formula_and_band_rms() {
         let (a, b) = c.rms_band_hz();
         let n = 1_000_000;
         let dx = (b - a) / n as f64;
-        let trap: f64 = (0..=n).map(|k| c.psd(a + k as f64 * dx) * if k == 0 || k == n { 0.5 } else { 1.0 }).sum::<f64>() * dx;
-        assert!((c.band_rms_ms2() / trap.sqrt() - 1.0).abs() < 1e-6, "{}", c.name());
+        let trap: f64 = (0..=n)
+            .map(|k| c.psd(a + k as f64 * dx) * if k == 0 || k == n { 0.5 } else { 1.0 })
+            .sum::<f64>()
+            * dx;
+        assert!(
+            (c.band_rms_ms2() / trap.sqrt() - 1.0).abs() < 1e-6,
+            "{}",
+            c.name()
+        );
     }
 }
 
 #[test]
 fn synthesised_record_rms_equals_the_psd_integral_within_sampling_error() {
-    for (c, seed) in [(Iso7096Class::EM6, 3u64), (Iso7096Class::EM1, 11), (Iso7096Class::EM5, 5)] {
+    for (c, seed) in [
+        (Iso7096Class::EM6, 3u64),
+        (Iso7096Class::EM1, 11),
+        (Iso7096Class::EM5, 5),
+    ] {
         let spec = InputSpectrum::Class(c);
         let (dur, dt) = (60.0, 1.0 / 400.0);
         let rec = synthesize(&spec, dur, dt, BAND_HZ, seed).unwrap();
         let n = rec.accel_ms2.len();
         let df = 1.0 / (n as f64 * dt);
         // Expected mean square and its sampling std: each line's power is exponential with mean G Δf.
-        let lines: Vec<f64> = (1..n / 2).map(|k| k as f64 * df).filter(|f| *f >= BAND_HZ.0 && *f <= BAND_HZ.1).collect();
+        let lines: Vec<f64> = (1..n / 2)
+            .map(|k| k as f64 * df)
+            .filter(|f| *f >= BAND_HZ.0 && *f <= BAND_HZ.1)
+            .collect();
         let ms: f64 = lines.iter().map(|&f| spec.psd(f) * df).sum();
-        let sd: f64 = lines.iter().map(|&f| (spec.psd(f) * df).powi(2)).sum::<f64>().sqrt();
+        let sd: f64 = lines
+            .iter()
+            .map(|&f| (spec.psd(f) * df).powi(2))
+            .sum::<f64>()
+            .sqrt();
         // The line sum is the integral of the PSD over the band (Simpson, fine grid).
-        let integral = cushion::comfort::spectra::integrate_simpson(|f| spec.psd(f), BAND_HZ.0, BAND_HZ.1, 200_000);
-        assert!((ms / integral - 1.0).abs() < 2e-3, "{}: lines {ms} vs ∫ {integral}", c.name());
+        let integral = cushion::comfort::spectra::integrate_simpson(
+            |f| spec.psd(f),
+            BAND_HZ.0,
+            BAND_HZ.1,
+            200_000,
+        );
+        assert!(
+            (ms / integral - 1.0).abs() < 2e-3,
+            "{}: lines {ms} vs ∫ {integral}",
+            c.name()
+        );
         let got = rms(&rec.accel_ms2).powi(2);
-        assert!((got - ms).abs() < 4.0 * sd, "{}: ms {got} vs {ms} ± {sd}", c.name());
+        assert!(
+            (got - ms).abs() < 4.0 * sd,
+            "{}: ms {got} vs {ms} ± {sd}",
+            c.name()
+        );
         // The record's own spectrum: Parseval, and no power outside the band.
-        let mut y: Vec<Complex64> = rec.accel_ms2.iter().map(|&a| Complex64::new(a, 0.0)).collect();
+        let mut y: Vec<Complex64> = rec
+            .accel_ms2
+            .iter()
+            .map(|&a| Complex64::new(a, 0.0))
+            .collect();
         FftPlanner::<f64>::new().plan_fft_forward(n).process(&mut y);
         let line_power = |k: usize| 2.0 * y[k].norm_sqr() / (n as f64).powi(2);
         let spec_ms: f64 = (1..n.div_ceil(2)).map(line_power).sum();
         assert!((spec_ms / got - 1.0).abs() < 1e-9);
-        let outside: f64 = (1..n.div_ceil(2)).filter(|&k| (k as f64 * df) < BAND_HZ.0 || (k as f64 * df) > BAND_HZ.1).map(line_power).sum();
+        let outside: f64 = (1..n.div_ceil(2))
+            .filter(|&k| (k as f64 * df) < BAND_HZ.0 || (k as f64 * df) > BAND_HZ.1)
+            .map(line_power)
+            .sum();
         assert!(outside < 1e-20 * got);
     }
 }
@@ -182,15 +251,30 @@ fn welch_estimate_of_a_long_record_matches_the_target_psd() {
     let w = welch(&rec.accel_ms2, None, dt, 4000);
     let df = w.f_hz[1];
     let band = |lo: f64, hi: f64| -> (f64, f64) {
-        let est: f64 = w.f_hz.iter().zip(&w.pxx).filter(|(f, _)| **f >= lo && **f < hi).map(|(_, p)| p * df).sum();
-        let tgt: f64 = w.f_hz.iter().filter(|f| **f >= lo && **f < hi).map(|&f| spec.psd(f) * df).sum();
+        let est: f64 = w
+            .f_hz
+            .iter()
+            .zip(&w.pxx)
+            .filter(|(f, _)| **f >= lo && **f < hi)
+            .map(|(_, p)| p * df)
+            .sum();
+        let tgt: f64 = w
+            .f_hz
+            .iter()
+            .filter(|f| **f >= lo && **f < hi)
+            .map(|&f| spec.psd(f) * df)
+            .sum();
         (est, tgt)
     };
     let (e, t) = band(2.0, 30.0);
     assert!((e / t - 1.0).abs() < 0.05, "2–30 Hz: {e} vs {t}");
     for lo in [5.0, 6.0, 7.0, 8.0, 9.0, 10.0] {
         let (e, t) = band(lo, lo + 1.0);
-        assert!((e / t - 1.0).abs() < 0.2, "{lo}–{} Hz: {e} vs {t}", lo + 1.0);
+        assert!(
+            (e / t - 1.0).abs() < 0.2,
+            "{lo}–{} Hz: {e} vs {t}",
+            lo + 1.0
+        );
     }
 }
 
@@ -201,7 +285,9 @@ fn tabulated_psd_reproduces_a_class() {
     let t = InputSpectrum::Table(TabulatedPsd::new(f, g).unwrap());
     let q = Quadrature::log_simpson(BAND_HZ, 301);
     let lin = linear("shaped-3mat");
-    let a = WeightedInput::new(&t, Weighting::Wk, &q).seat_percent(|f| seat_transmissibility(&lin, f)).unwrap();
+    let a = WeightedInput::new(&t, Weighting::Wk, &q)
+        .seat_percent(|f| seat_transmissibility(&lin, f))
+        .unwrap();
     let b = seat_percent_linear(&lin, "EM6").unwrap();
     assert!((a / b - 1.0).abs() < 1e-3, "{a} vs {b}");
 }
@@ -218,7 +304,11 @@ fn frequency_quadrature_is_converged() {
                 .seat_percent(|f| seat_transmissibility(&lin, f))
                 .unwrap();
             let s = seat_percent_linear(&lin, c.name()).unwrap();
-            assert!((s / s_fine - 1.0).abs() < 1e-4, "{name} {}: {s} vs {s_fine}", c.name());
+            assert!(
+                (s / s_fine - 1.0).abs() < 1e-4,
+                "{name} {}: {s} vs {s_fine}",
+                c.name()
+            );
         }
     }
 }
@@ -229,15 +319,29 @@ fn rigid_seat_has_seat_100_percent() {
     let (sys, st) = system(&rigid_tissue_occupant(), "stiff");
     let lin = LinearModel::new(&sys, &st);
     for f in [0.5, 2.0, 5.0, 20.0, 80.0] {
-        assert!((seat_transmissibility(&lin, f) - 1.0).norm() < 2e-3, "H({f}) = {}", seat_transmissibility(&lin, f));
+        assert!(
+            (seat_transmissibility(&lin, f) - 1.0).norm() < 2e-3,
+            "H({f}) = {}",
+            seat_transmissibility(&lin, f)
+        );
     }
     for c in Iso7096Class::ALL {
         let s = seat_percent_linear(&lin, c.name()).unwrap();
         assert!((s - 100.0).abs() < 0.1, "{}: {s}", c.name());
     }
     // Time domain through the digital weighting too.
-    let opts = ComfortOptions { duration_s: 20.0, ..Default::default() };
-    let rec = synthesize(&InputSpectrum::Class(Iso7096Class::EM6), 20.0, opts.dt_s, BAND_HZ, 2).unwrap();
+    let opts = ComfortOptions {
+        duration_s: 20.0,
+        ..Default::default()
+    };
+    let rec = synthesize(
+        &InputSpectrum::Class(Iso7096Class::EM6),
+        20.0,
+        opts.dt_s,
+        BAND_HZ,
+        2,
+    )
+    .unwrap();
     let seat = linear_time_response(&lin, &rec, true);
     let td = time_domain_measures(&rec, &seat, Weighting::Wk, 2.0).unwrap();
     assert!((td.seat_percent - 100.0).abs() < 0.2, "{}", td.seat_percent);
@@ -266,22 +370,39 @@ fn stiff_strip_with_rigid_tissue_is_0_3_of_the_z_reference_apparent_mass() {
         let f = 0.25 * k as f64;
         let m = cushion_apparent_mass(&lin, f);
         let z = 0.3 * z_reference_apparent_mass(f);
-        assert!((m - z).norm() / z.norm() < 1.5e-3, "{f} Hz: |M| {} vs 0.3 |M_Z| {}", m.norm(), z.norm());
+        assert!(
+            (m - z).norm() / z.norm() < 1.5e-3,
+            "{f} Hz: |M| {} vs 0.3 |M_Z| {}",
+            m.norm(),
+            z.norm()
+        );
     }
 }
 
 #[test]
 fn shaped_3mat_transmits_less_than_the_stiff_seat_for_em6() {
     let (stiff, shaped) = (linear("stiff"), linear("shaped-3mat"));
-    let (s0, s1) = (seat_percent_linear(&stiff, "EM6").unwrap(), seat_percent_linear(&shaped, "EM6").unwrap());
+    let (s0, s1) = (
+        seat_percent_linear(&stiff, "EM6").unwrap(),
+        seat_percent_linear(&shaped, "EM6").unwrap(),
+    );
     // EM6's energy lies at 6.5–9 Hz, well above the cushion's ≈ 2 Hz seat resonance: isolation.
     assert!(s1 < 0.5 * s0, "shaped-3mat {s1} % vs stiff {s0} %");
     let (_, f_stiff) = transmissibility_peak(&stiff, BAND_HZ);
     let (_, f_shaped) = transmissibility_peak(&shaped, BAND_HZ);
-    assert!(f_shaped < 3.0 && f_stiff > 3.5, "peaks at {f_shaped} and {f_stiff} Hz");
+    assert!(
+        f_shaped < 3.0 && f_stiff > 3.5,
+        "peaks at {f_shaped} and {f_stiff} Hz"
+    );
     // EM1's energy lies at 1.5–2.5 Hz, on the cushion's resonance: the cushion amplifies.
-    let (e0, e1) = (seat_percent_linear(&stiff, "EM1").unwrap(), seat_percent_linear(&shaped, "EM1").unwrap());
-    assert!(e1 > e0 && e1 > 100.0, "EM1: shaped-3mat {e1} % vs stiff {e0} %");
+    let (e0, e1) = (
+        seat_percent_linear(&stiff, "EM1").unwrap(),
+        seat_percent_linear(&shaped, "EM1").unwrap(),
+    );
+    assert!(
+        e1 > e0 && e1 > 100.0,
+        "EM1: shaped-3mat {e1} % vs stiff {e0} %"
+    );
 }
 
 /// `(σ of ln SEAT²)` for a record whose line powers are exponential with mean `G Δf`:
@@ -293,27 +414,62 @@ fn seat_sampling_sd(spec: &InputSpectrum, lin: &LinearModel, n: usize, dt: f64) 
         .filter(|f| *f >= BAND_HZ.0 && *f <= BAND_HZ.1)
         .map(|f| {
             let w2 = Weighting::Wk.magnitude(f).powi(2);
-            (spec.psd(f) * df, w2 * seat_transmissibility(lin, f).norm_sqr(), w2)
+            (
+                spec.psd(f) * df,
+                w2 * seat_transmissibility(lin, f).norm_sqr(),
+                w2,
+            )
         })
         .collect();
     let nn: f64 = lines.iter().map(|(p, a, _)| p * a).sum();
     let dd: f64 = lines.iter().map(|(p, _, b)| p * b).sum();
-    lines.iter().map(|(p, a, b)| (p * (a / nn - b / dd)).powi(2)).sum::<f64>().sqrt()
+    lines
+        .iter()
+        .map(|(p, a, b)| (p * (a / nn - b / dd)).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[test]
 fn linear_time_domain_seat_agrees_with_the_frequency_domain() {
     let (sys, st) = system(&cushion::io::defaults::reference_occupant(), "shaped-3mat");
     let lin = LinearModel::new(&sys, &st);
-    for (c, seed) in [(Iso7096Class::EM6, 1u64), (Iso7096Class::EM1, 2), (Iso7096Class::EM8, 3)] {
+    for (c, seed) in [
+        (Iso7096Class::EM6, 1u64),
+        (Iso7096Class::EM1, 2),
+        (Iso7096Class::EM8, 3),
+    ] {
         let spec = InputSpectrum::Class(c);
-        let opts = ComfortOptions { method: Method::Linear, duration_s: 60.0, seed, ..Default::default() };
-        let a = assess(&sys, &st, &ComfortInput::Spectrum(spec.clone()), c.name(), &opts).unwrap();
-        let (f, t) = (a.seat_percent_frequency_domain.unwrap(), a.seat_percent_time_domain.unwrap());
-        let sd = 0.5 * seat_sampling_sd(&spec, &lin, (60.0 / opts.dt_s).round() as usize, opts.dt_s);
-        eprintln!("{} on shaped-3mat: time {t:.3} % vs frequency {f:.3} % (σ {sd:.4})", c.name());
+        let opts = ComfortOptions {
+            method: Method::Linear,
+            duration_s: 60.0,
+            seed,
+            ..Default::default()
+        };
+        let a = assess(
+            &sys,
+            &st,
+            &ComfortInput::Spectrum(spec.clone()),
+            c.name(),
+            &opts,
+        )
+        .unwrap();
+        let (f, t) = (
+            a.seat_percent_frequency_domain.unwrap(),
+            a.seat_percent_time_domain.unwrap(),
+        );
+        let sd =
+            0.5 * seat_sampling_sd(&spec, &lin, (60.0 / opts.dt_s).round() as usize, opts.dt_s);
+        eprintln!(
+            "{} on shaped-3mat: time {t:.3} % vs frequency {f:.3} % (σ {sd:.4})",
+            c.name()
+        );
         // 4 σ of sampling, plus 0.5 % for the digital filter and the 2 s settling window.
-        assert!((t / f).ln().abs() < 4.0 * sd + 5e-3, "{}: time {t} vs frequency {f} (σ {sd})", c.name());
+        assert!(
+            (t / f).ln().abs() < 4.0 * sd + 5e-3,
+            "{}: time {t} vs frequency {f} (σ {sd})",
+            c.name()
+        );
         assert!(a.vdv_ms175.unwrap() > 0.0 && a.crest_factor.unwrap() > 2.0);
     }
 }
@@ -324,19 +480,46 @@ fn nonlinear_time_domain_seat_agrees_with_the_frequency_domain_at_small_amplitud
     let (sys, st) = system(&cushion::io::defaults::reference_occupant(), "shaped-3mat");
     let lin = LinearModel::new(&sys, &st);
     let spec = InputSpectrum::Class(Iso7096Class::EM6).scaled_rms(0.02);
-    let opts = ComfortOptions { method: Method::Nonlinear, duration_s: 20.0, seed: 4, ..Default::default() };
-    let a = match assess(&sys, &st, &ComfortInput::Spectrum(spec.clone()), "EM6×0.02", &opts) {
+    let opts = ComfortOptions {
+        method: Method::Nonlinear,
+        duration_s: 20.0,
+        seed: 4,
+        ..Default::default()
+    };
+    let a = match assess(
+        &sys,
+        &st,
+        &ComfortInput::Spectrum(spec.clone()),
+        "EM6×0.02",
+        &opts,
+    ) {
         Ok(a) => a,
         Err(e) => panic!("nonlinear time history failed: {e}"),
     };
     let (f, t) = (a.seat_percent_frequency_domain.unwrap(), a.seat_percent);
     let sd = 0.5 * seat_sampling_sd(&spec, &lin, (20.0 / opts.dt_s).round() as usize, opts.dt_s);
-    assert!((t / f).ln().abs() < 4.0 * sd + 0.01, "nonlinear time {t} vs frequency {f} (σ {sd})");
+    assert!(
+        (t / f).ln().abs() < 4.0 * sd + 0.01,
+        "nonlinear time {t} vs frequency {f} (σ {sd})"
+    );
     // And against the linear model driven by the same record (no sampling error at all).
-    let lin_opts = ComfortOptions { method: Method::Linear, ..opts.clone() };
-    let b = assess(&sys, &st, &ComfortInput::Spectrum(spec), "EM6×0.02", &lin_opts).unwrap();
+    let lin_opts = ComfortOptions {
+        method: Method::Linear,
+        ..opts.clone()
+    };
+    let b = assess(
+        &sys,
+        &st,
+        &ComfortInput::Spectrum(spec),
+        "EM6×0.02",
+        &lin_opts,
+    )
+    .unwrap();
     let tl = b.seat_percent_time_domain.unwrap();
     eprintln!("small-amplitude EM6 on shaped-3mat: nonlinear {t:.3} %, linear same record {tl:.3} %, frequency domain {f:.3} % (σ {sd:.4})");
-    assert!((t / tl - 1.0).abs() < 0.01, "nonlinear {t} vs linear {tl} on the same record");
+    assert!(
+        (t / tl - 1.0).abs() < 0.01,
+        "nonlinear {t} vs linear {tl} on the same record"
+    );
     assert_eq!(a.tissue_bottoming_out, Some(false));
 }

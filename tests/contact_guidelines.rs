@@ -9,7 +9,9 @@
 
 use cushion::contact::elements::{foam_force, tissue_force};
 use cushion::contact::statics::solve_static;
-use cushion::contact::{BandEdge, ContactSystem, LinearModel, Resonance, StaticReport, StaticSolution};
+use cushion::contact::{
+    BandEdge, ContactSystem, LinearModel, Resonance, StaticReport, StaticSolution,
+};
 use cushion::cushion::{Design, Geometry};
 use cushion::io::defaults::{reference_design, reference_designs};
 use cushion::materials::MaterialLibrary;
@@ -36,7 +38,10 @@ fn solve_design(d: &Design, lib: &MaterialLibrary) -> Solved {
 }
 
 fn solve(name: &str) -> Solved {
-    solve_design(&reference_design(name).unwrap(), &cushion::io::defaults::embedded_library())
+    solve_design(
+        &reference_design(name).unwrap(),
+        &cushion::io::defaults::embedded_library(),
+    )
 }
 
 /// The resonance of a sweep whose maximum must be inside the band.
@@ -63,17 +68,39 @@ fn stiff_seat_resonance_below_the_band_is_not_the_band_edge() {
     let r = s.lin.contact_resonance(3.0, 6.0, 0.25).unwrap();
     assert!((r.f_hz().unwrap() - 4.23).abs() < 0.005, "{r:?}");
     let sw = s.lin.sweep(5.0, 10.0, 0.25).unwrap();
-    assert_eq!((sw.resonance_hz, sw.resonance_band_edge, sw.peak_frequency_hz), (None, Some(BandEdge::Lower), 5.0));
+    assert_eq!(
+        (
+            sw.resonance_hz,
+            sw.resonance_band_edge,
+            sw.peak_frequency_hz
+        ),
+        (None, Some(BandEdge::Lower), 5.0)
+    );
 }
 
 /// MODEL.md §2.5 "Check values": stiff seat.
 #[test]
 fn stiff_seat_matches_model_md_check_values() {
     let s = solve("stiff");
-    assert!((s.rep.sink_mm - 11.85).abs() <= 0.01, "sink {}", s.rep.sink_mm);
-    assert!((s.rep.column_forces_n[5] - 81.86).abs() <= 0.01, "F6 {}", s.rep.column_forces_n[5]);
-    assert!((s.rep.column_forces_n[6] - 54.24).abs() <= 0.01, "F7 {}", s.rep.column_forces_n[6]);
-    assert!(s.rep.column_forces_n[11] <= 1e-6 && s.rep.column_forces_n[12] <= 1e-6, "columns 12, 13 out of contact");
+    assert!(
+        (s.rep.sink_mm - 11.85).abs() <= 0.01,
+        "sink {}",
+        s.rep.sink_mm
+    );
+    assert!(
+        (s.rep.column_forces_n[5] - 81.86).abs() <= 0.01,
+        "F6 {}",
+        s.rep.column_forces_n[5]
+    );
+    assert!(
+        (s.rep.column_forces_n[6] - 54.24).abs() <= 0.01,
+        "F7 {}",
+        s.rep.column_forces_n[6]
+    );
+    assert!(
+        s.rep.column_forces_n[11] <= 1e-6 && s.rep.column_forces_n[12] <= 1e-6,
+        "columns 12, 13 out of contact"
+    );
     assert_eq!(s.rep.contact_columns, 10);
     let (fr, _) = interior(s.lin.contact_resonance(F_MIN, F_MAX, F_STEP));
     // MODEL.md's independent value 4.23 Hz; the paper reports 4.25–4.5 Hz
@@ -96,7 +123,11 @@ fn stiff_seat_peaks_under_the_ischial_tuberosities() {
     assert_eq!(order[1], 6, "second largest on column 7");
     for &i in &order[..2] {
         let x_mm = occ.column_centre_m(i) * 1e3;
-        assert!((60.0..=84.0).contains(&x_mm), "column {} at {x_mm} mm", i + 1);
+        assert!(
+            (60.0..=84.0).contains(&x_mm),
+            "column {} at {x_mm} mm",
+            i + 1
+        );
     }
     // Together the two columns carry most of the weight (a sharp peak).
     assert!((f[5] + f[6]) / s.rep.total_force_n > 0.85);
@@ -109,8 +140,18 @@ fn shaped_beats_its_flat_twin() {
     for pair in ["homogeneous", "2mat", "3mat"] {
         let flat = solve(&format!("flat-{pair}")).rep;
         let shaped = solve(&format!("shaped-{pair}")).rep;
-        assert!(shaped.pmr < flat.pmr, "{pair}: PMR shaped {} flat {}", shaped.pmr, flat.pmr);
-        assert!(shaped.cv < flat.cv, "{pair}: CV shaped {} flat {}", shaped.cv, flat.cv);
+        assert!(
+            shaped.pmr < flat.pmr,
+            "{pair}: PMR shaped {} flat {}",
+            shaped.pmr,
+            flat.pmr
+        );
+        assert!(
+            shaped.cv < flat.cv,
+            "{pair}: CV shaped {} flat {}",
+            shaped.cv,
+            flat.cv
+        );
     }
 }
 
@@ -122,8 +163,18 @@ fn heterogeneous_beats_homogeneous() {
         let homo = solve(&format!("{geom}-homogeneous")).rep;
         for het in ["2mat", "3mat"] {
             let r = solve(&format!("{geom}-{het}")).rep;
-            assert!(r.pmr < homo.pmr, "{geom}-{het}: PMR {} vs homogeneous {}", r.pmr, homo.pmr);
-            assert!(r.cv < homo.cv, "{geom}-{het}: CV {} vs homogeneous {}", r.cv, homo.cv);
+            assert!(
+                r.pmr < homo.pmr,
+                "{geom}-{het}: PMR {} vs homogeneous {}",
+                r.pmr,
+                homo.pmr
+            );
+            assert!(
+                r.cv < homo.cv,
+                "{geom}-{het}: CV {} vs homogeneous {}",
+                r.cv,
+                homo.cv
+            );
         }
     }
 }
@@ -138,8 +189,20 @@ fn shaped_3mat_is_the_most_uniform() {
             continue;
         }
         let r = solve(&d.name).rep;
-        assert!(best.pmr < r.pmr, "PMR shaped-3mat {} vs {} {}", best.pmr, d.name, r.pmr);
-        assert!(best.cv < r.cv, "CV shaped-3mat {} vs {} {}", best.cv, d.name, r.cv);
+        assert!(
+            best.pmr < r.pmr,
+            "PMR shaped-3mat {} vs {} {}",
+            best.pmr,
+            d.name,
+            r.pmr
+        );
+        assert!(
+            best.cv < r.cv,
+            "CV shaped-3mat {} vs {} {}",
+            best.cv,
+            d.name,
+            r.cv
+        );
         assert_eq!(best.contact_columns, 13);
     }
 }
@@ -150,11 +213,21 @@ fn shaped_3mat_is_the_most_uniform() {
 #[test]
 fn composite_cushion_lowers_dynamic_force_and_resonance() {
     let (f_stiff, p_stiff) = interior(solve("stiff").lin.contact_resonance(F_MIN, F_MAX, F_STEP));
-    let (f_comp, p_comp) = interior(solve("shaped-3mat").lin.contact_resonance(F_MIN, F_MAX, F_STEP));
+    let (f_comp, p_comp) = interior(
+        solve("shaped-3mat")
+            .lin
+            .contact_resonance(F_MIN, F_MAX, F_STEP),
+    );
     let ratio = p_stiff / p_comp;
     assert!(ratio >= 3.0, "peak dynamic force ratio {ratio}");
-    assert!((f_comp - 2.0).abs() <= 0.25, "composite resonance {f_comp} Hz");
-    assert!(f_stiff - f_comp >= 2.0, "resonance shift {f_stiff} → {f_comp}");
+    assert!(
+        (f_comp - 2.0).abs() <= 0.25,
+        "composite resonance {f_comp} Hz"
+    );
+    assert!(
+        f_stiff - f_comp >= 2.0,
+        "resonance shift {f_stiff} → {f_comp}"
+    );
 }
 
 /// Statics: the column forces sum to the weight `(M_Is1 + M_Is2) g` to 1e-9
@@ -168,28 +241,51 @@ fn static_forces_sum_to_the_weight_and_satisfy_each_element() {
     for d in reference_designs() {
         let s = solve_design(&d, &cushion::io::defaults::embedded_library());
         let total: f64 = s.st.column_forces_n.iter().sum();
-        assert!(((total - weight) / weight).abs() <= 1e-9, "{}: {total} vs {weight}", d.name);
+        assert!(
+            ((total - weight) / weight).abs() <= 1e-9,
+            "{}: {total} vs {weight}",
+            d.name
+        );
         assert!((s.rep.total_force_n - total).abs() < 1e-12);
         for (i, col) in s.sys.columns.iter().enumerate() {
             let fi = s.st.column_forces_n[i];
             let t = tissue_force(col, s.st.tissue_compression_m[i], 0.0).force_n;
-            assert!((t - fi).abs() <= 1e-8 * (1.0 + fi), "{} column {}: tissue {t} vs {fi}", d.name, i + 1);
+            assert!(
+                (t - fi).abs() <= 1e-8 * (1.0 + fi),
+                "{} column {}: tissue {t} vs {fi}",
+                d.name,
+                i + 1
+            );
             // Each piece carries the contact force plus the weight of the pieces above it.
             let mut carried = fi;
             for (j, p) in col.pieces().iter().enumerate() {
                 carried += p.mass_kg * GRAVITY;
                 let n = foam_force(&s.sys, p, s.st.piece_strain[i][j] * p.thickness_m, 0.0).force_n;
-                assert!((n - carried).abs() <= 1e-8 * (1.0 + carried), "{} column {} piece {j}: {n} vs {carried}", d.name, i + 1);
+                assert!(
+                    (n - carried).abs() <= 1e-8 * (1.0 + carried),
+                    "{} column {} piece {j}: {n} vs {carried}",
+                    d.name,
+                    i + 1
+                );
             }
             // Geometry: δ_T = x_top − x2 − D_i, with x_top the top of the cushion (seat plate at 0).
-            let top = if col.n_pieces > 0 { s.st.piece_position_m[i][0] } else { 0.0 };
+            let top = if col.n_pieces > 0 {
+                s.st.piece_position_m[i][0]
+            } else {
+                0.0
+            };
             let dt = top - s.st.x2_m - col.clearance_m;
             assert!((dt - s.st.tissue_compression_m[i]).abs() < 1e-12);
         }
         // Upper body hangs on K_Isb: K_b (x2 − x1) = M_Is1 g.
         let kb = s.sys.k_b_n_per_m * (s.st.x2_m - s.st.x1_m);
         assert!((kb - s.sys.m_is1_kg * GRAVITY).abs() < 1e-9);
-        assert!(s.st.iterations < 50, "{}: {} iterations", d.name, s.st.iterations);
+        assert!(
+            s.st.iterations < 50,
+            "{}: {} iterations",
+            d.name,
+            s.st.iterations
+        );
     }
 }
 
@@ -210,7 +306,10 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
         let s = solve(name);
         let p = s.lin.response(0.01);
         let tot = p.total_force();
-        assert!((tot.re - body).abs() / body < 1e-3 && tot.im.abs() / body < 1e-2, "{name}: Σ F̂ = {tot}");
+        assert!(
+            (tot.re - body).abs() / body < 1e-3 && tot.im.abs() / body < 1e-2,
+            "{name}: Σ F̂ = {tot}"
+        );
         assert!((p.pelvis_accel.re - 1.0).abs() < 1e-3 && (p.upper_accel.re - 1.0).abs() < 1e-3);
         let k: Vec<f64> = s
             .sys
@@ -224,7 +323,14 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
                 }
                 let mut compliance = 1.0 / kt;
                 for (j, piece) in col.pieces().iter().enumerate() {
-                    compliance += 1.0 / foam_force(&s.sys, piece, s.st.piece_strain[i][j] * piece.thickness_m, 0.0).stiffness_n_per_m;
+                    compliance += 1.0
+                        / foam_force(
+                            &s.sys,
+                            piece,
+                            s.st.piece_strain[i][j] * piece.thickness_m,
+                            0.0,
+                        )
+                        .stiffness_n_per_m;
                 }
                 1.0 / compliance
             })
@@ -233,7 +339,11 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
         for i in 0..13 {
             let expect = body * k[i] / ksum;
             let got = p.column_force[i].norm();
-            assert!((got - expect).abs() <= 2e-3 * body / 13.0, "{name} column {}: {got} vs {expect}", i + 1);
+            assert!(
+                (got - expect).abs() <= 2e-3 * body / 13.0,
+                "{name} column {}: {got} vs {expect}",
+                i + 1
+            );
         }
     }
 }
@@ -248,7 +358,13 @@ fn stiff_material(factor: f64) -> cushion::materials::Material {
         description: String::new(),
         density_kg_m3: 50.0,
         viscosity_pa_s: 2000.0,
-        law: StressStrainLaw::Analytic(AnalyticLaw { a_m_pa: 40e3 * factor, e_pa: 320e3 * factor, m: 2.0, b_pa: 6e3 * factor, n: 2.5 }),
+        law: StressStrainLaw::Analytic(AnalyticLaw {
+            a_m_pa: 40e3 * factor,
+            e_pa: 320e3 * factor,
+            m: 2.0,
+            b_pa: 6e3 * factor,
+            n: 2.5,
+        }),
         source: Default::default(),
         reference: String::new(),
     }
@@ -268,7 +384,12 @@ fn very_stiff_cushion_converges_to_the_stiff_seat() {
     let mut errs = Vec::new();
     for factor in [1e3, 1e4, 1e5] {
         lib.insert(stiff_material(factor));
-        let d = Design::uniform("rigid", Geometry::Flat, &[("RIGID", 0.04), ("RIGID", 0.04)], 13);
+        let d = Design::uniform(
+            "rigid",
+            Geometry::Flat,
+            &[("RIGID", 0.04), ("RIGID", 0.04)],
+            13,
+        );
         let s = solve_design(&d, &lib);
         let err = s
             .rep
@@ -280,14 +401,25 @@ fn very_stiff_cushion_converges_to_the_stiff_seat() {
         if factor == 1e4 {
             let (fr, _) = interior(s.lin.contact_resonance(F_MIN, F_MAX, F_STEP));
             assert!(err <= 0.05, "max force difference {err} N");
-            assert!((fr - f_ref).abs() <= 0.01 + 1e-9, "resonance {fr} vs {f_ref}");
-            assert!((s.rep.sink_mm - stiff.rep.sink_mm).abs() < 0.01, "{} vs {}", s.rep.sink_mm, stiff.rep.sink_mm);
+            assert!(
+                (fr - f_ref).abs() <= 0.01 + 1e-9,
+                "resonance {fr} vs {f_ref}"
+            );
+            assert!(
+                (s.rep.sink_mm - stiff.rep.sink_mm).abs() < 0.01,
+                "{} vs {}",
+                s.rep.sink_mm,
+                stiff.rep.sink_mm
+            );
             assert_eq!(s.rep.contact_columns, stiff.rep.contact_columns);
         }
         errs.push(err);
     }
     for w in errs.windows(2) {
         let r = w[0] / w[1];
-        assert!((9.0..=11.0).contains(&r), "not first-order convergence: {errs:?}");
+        assert!(
+            (9.0..=11.0).contains(&r),
+            "not first-order convergence: {errs:?}"
+        );
     }
 }

@@ -29,7 +29,12 @@ const GRID_S: f64 = 1e-4; // s
 
 fn drop_system() -> ContactSystem {
     let (t0, r) = (1e3, 0.01);
-    let empty = Piece { material: 0, thickness_m: 1.0, mass_kg: 0.0, damping_ns_per_m: 0.0 };
+    let empty = Piece {
+        material: 0,
+        thickness_m: 1.0,
+        mass_kg: 0.0,
+        damping_ns_per_m: 0.0,
+    };
     ContactSystem {
         name: "drop".into(),
         m_is1_kg: 1e-9,
@@ -40,7 +45,11 @@ fn drop_system() -> ContactSystem {
         n_layers: 0,
         columns: vec![Column {
             clearance_m: 0.0,
-            tissue: TissueLaw { thickness_m: t0, f0_n: K * t0 / r, exponent_r: r },
+            tissue: TissueLaw {
+                thickness_m: t0,
+                f0_n: K * t0 / r,
+                exponent_r: r,
+            },
             tissue_damping_ns_per_m: 0.0,
             n_pieces: 0,
             pieces: [empty; 2],
@@ -54,14 +63,19 @@ fn drop_system() -> ContactSystem {
 fn run(t_end: f64) -> (Vec<(f64, f64, f64)>, usize) {
     let sys = drop_system();
     let samples = [0.0, 0.0];
-    let input = SampledInput { samples_ms2: &samples, dt_s: 1e9 };
+    let input = SampledInput {
+        samples_ms2: &samples,
+        dt_s: 1e9,
+    };
     let mut stepper = Stepper::new(&sys);
     let mut cur: Snapshot = stepper.snapshot(0.0, &[H, H], &[0.0, 0.0], &input);
     let mut out = vec![(0.0, H, 0.0)];
     let n = (t_end / GRID_S).ceil() as usize;
     for k in 1..=n {
         stepper
-            .advance(&mut cur, k as f64 * GRID_S, &input, &mut |_, _, s1| out.push((s1.t_s, s1.y_m[1], s1.v_ms[1])))
+            .advance(&mut cur, k as f64 * GRID_S, &input, &mut |_, _, s1| {
+                out.push((s1.t_s, s1.y_m[1], s1.v_ms[1]))
+            })
             .unwrap();
     }
     (out, stepper.counters.events)
@@ -83,7 +97,14 @@ fn analytic() -> Analytic {
     let y_s = M * GRAVITY / K;
     let amp = (y_s * y_s + (v_c / omega).powi(2)).sqrt();
     let theta0 = (y_s / amp).acos();
-    Analytic { t_c, v_c, omega, y_s, amp, tau_open: (2.0 * PI - 2.0 * theta0) / omega }
+    Analytic {
+        t_c,
+        v_c,
+        omega,
+        y_s,
+        amp,
+        tau_open: (2.0 * PI - 2.0 * theta0) / omega,
+    }
 }
 
 /// The instant the contact closes is located to 1e-9 s of `t_c = √(2H/g)`
@@ -95,9 +116,17 @@ fn contact_closes_at_the_free_fall_instant() {
     let (path, events) = run(a.t_c + 0.01);
     assert_eq!(events, 1, "one located closing");
     let &(t, y, v) = path.iter().find(|p| p.1 <= 1e-10).unwrap();
-    assert!((t - a.t_c).abs() < 1e-9, "closing at {t} s, analytic {} s", a.t_c);
+    assert!(
+        (t - a.t_c).abs() < 1e-9,
+        "closing at {t} s, analytic {} s",
+        a.t_c
+    );
     assert!(y.abs() <= 1e-10, "landed at y = {y}");
-    assert!((v + a.v_c).abs() < 1e-9 * a.v_c, "impact speed {v} vs {}", -a.v_c);
+    assert!(
+        (v + a.v_c).abs() < 1e-9 * a.v_c,
+        "impact speed {v} vs {}",
+        -a.v_c
+    );
 }
 
 /// In contact the motion follows the undamped spring solution: every
@@ -111,13 +140,22 @@ fn drop_onto_a_linear_spring_follows_the_analytic_solution() {
     let mut worst = 0.0f64;
     for &(t, y, _) in path.iter().filter(|p| p.0 > a.t_c + 1e-9) {
         let tau = t - a.t_c;
-        let exact = -a.y_s + a.y_s * (a.omega * tau).cos() - a.v_c / a.omega * (a.omega * tau).sin();
+        let exact =
+            -a.y_s + a.y_s * (a.omega * tau).cos() - a.v_c / a.omega * (a.omega * tau).sin();
         worst = worst.max((y - exact).abs());
     }
-    assert!(worst <= 1e-4 * a.amp, "largest deviation {worst} m of amplitude {} m", a.amp);
+    assert!(
+        worst <= 1e-4 * a.amp,
+        "largest deviation {worst} m of amplitude {} m",
+        a.amp
+    );
     let deepest = path.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     let exact = a.y_s + a.amp;
-    assert!((-deepest - exact).abs() <= 1e-4 * exact, "max compression {} vs {exact}", -deepest);
+    assert!(
+        (-deepest - exact).abs() <= 1e-4 * exact,
+        "max compression {} vs {exact}",
+        -deepest
+    );
 }
 
 /// Without damping the energy `½mv² + mgy + ½k min(y,0)²` stays within 1e-4
@@ -137,6 +175,13 @@ fn undamped_drop_conserves_energy_and_rebounds_to_its_height() {
         drift = drift.max((e - e0).abs());
     }
     assert!(drift <= 1e-4 * e0, "energy drift {drift} J of {e0} J");
-    let apex = path.iter().filter(|p| p.0 > a.t_c + a.tau_open).map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
-    assert!((apex - H).abs() <= 1e-4 * H, "rebound apex {apex} m vs {H} m");
+    let apex = path
+        .iter()
+        .filter(|p| p.0 > a.t_c + a.tau_open)
+        .map(|p| p.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        (apex - H).abs() <= 1e-4 * H,
+        "rebound apex {apex} m vs {H} m"
+    );
 }

@@ -9,7 +9,11 @@ use cushion::io::defaults::reference_design;
 use cushion::io::guideline_file::{default_guidelines, parse_guidelines};
 
 fn outcome(report: &cushion::guidelines::CheckReport, id: &str) -> (Outcome, Option<f64>) {
-    let r = report.results.iter().find(|r| r.guideline == id).unwrap_or_else(|| panic!("no guideline {id}"));
+    let r = report
+        .results
+        .iter()
+        .find(|r| r.guideline == id)
+        .unwrap_or_else(|| panic!("no guideline {id}"));
     (r.outcome, r.value)
 }
 
@@ -55,11 +59,21 @@ fn population_is_judged_on_its_worst_occupant() {
     let d = reference_design("shaped-3mat").unwrap();
     let both = [light.clone(), heavy.clone()];
     let r = check(&d, &g, &CheckContext::new(&both, &lib)).unwrap();
-    let alone = check(&d, &g, &CheckContext::new(std::slice::from_ref(&heavy), &lib)).unwrap();
+    let alone = check(
+        &d,
+        &g,
+        &CheckContext::new(std::slice::from_ref(&heavy), &lib),
+    )
+    .unwrap();
     // The heavier occupant sinks deeper; the population's value is the heavy one's.
     assert_eq!(r.results[0].occupant, "heavy");
     assert_eq!(r.results[0].value, alone.results[0].value);
-    let light_only = check(&d, &g, &CheckContext::new(std::slice::from_ref(&light), &lib)).unwrap();
+    let light_only = check(
+        &d,
+        &g,
+        &CheckContext::new(std::slice::from_ref(&light), &lib),
+    )
+    .unwrap();
     assert!(r.results[0].value.unwrap() > light_only.results[0].value.unwrap());
 }
 
@@ -67,10 +81,22 @@ fn population_is_judged_on_its_worst_occupant() {
 fn cli_exit_codes_messages_and_junit() {
     let dir = tempfile::tempdir().unwrap();
     let junit = dir.path().join("junit.xml");
-    Command::cargo_bin("cushion").unwrap().args(["check", "shaped-3mat", "shaped-2mat"]).assert().success();
+    Command::cargo_bin("cushion")
+        .unwrap()
+        .args(["check", "shaped-3mat", "shaped-2mat"])
+        .assert()
+        .success();
     let out = Command::cargo_bin("cushion")
         .unwrap()
-        .args(["check", "shaped-3mat", "stiff", "--junit", junit.to_str().unwrap(), "--json", "-"])
+        .args([
+            "check",
+            "shaped-3mat",
+            "stiff",
+            "--junit",
+            junit.to_str().unwrap(),
+            "--json",
+            "-",
+        ])
         .assert()
         .failure()
         .code(1)
@@ -78,7 +104,10 @@ fn cli_exit_codes_messages_and_junit() {
         .clone();
     let err = String::from_utf8_lossy(&out.stderr);
     // Each failure names the guideline, the value and the threshold.
-    assert!(err.contains("stiff: contact-resonance: contact_resonance_hz = 4.23"), "{err}");
+    assert!(
+        err.contains("stiff: contact-resonance: contact_resonance_hz = 4.23"),
+        "{err}"
+    );
     assert!(err.contains("required ≤ 4 Hz"), "{err}");
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json.as_array().unwrap().len(), 2);
@@ -89,18 +118,33 @@ fn cli_exit_codes_messages_and_junit() {
     let doc = roxmltree::Document::parse(&xml).unwrap();
     let root = doc.root_element();
     assert_eq!(root.tag_name().name(), "testsuites");
-    let suites: Vec<_> = root.children().filter(|n| n.has_tag_name("testsuite")).collect();
+    let suites: Vec<_> = root
+        .children()
+        .filter(|n| n.has_tag_name("testsuite"))
+        .collect();
     assert_eq!(suites.len(), 2);
     let n_guidelines = default_guidelines().guidelines.len();
     for s in &suites {
         for a in ["name", "tests", "failures", "errors"] {
             assert!(s.attribute(a).is_some(), "testsuite lacks '{a}'");
         }
-        let cases: Vec<_> = s.children().filter(|n| n.has_tag_name("testcase")).collect();
+        let cases: Vec<_> = s
+            .children()
+            .filter(|n| n.has_tag_name("testcase"))
+            .collect();
         assert_eq!(cases.len(), n_guidelines);
-        assert_eq!(s.attribute("tests").unwrap().parse::<usize>().unwrap(), n_guidelines);
-        let failures = cases.iter().filter(|c| c.children().any(|x| x.has_tag_name("failure"))).count();
-        assert_eq!(s.attribute("failures").unwrap().parse::<usize>().unwrap(), failures);
+        assert_eq!(
+            s.attribute("tests").unwrap().parse::<usize>().unwrap(),
+            n_guidelines
+        );
+        let failures = cases
+            .iter()
+            .filter(|c| c.children().any(|x| x.has_tag_name("failure")))
+            .count();
+        assert_eq!(
+            s.attribute("failures").unwrap().parse::<usize>().unwrap(),
+            failures
+        );
         for c in &cases {
             assert!(c.attribute("name").is_some() && c.attribute("classname").is_some());
             for f in c.children().filter(|x| x.has_tag_name("failure")) {
@@ -110,12 +154,30 @@ fn cli_exit_codes_messages_and_junit() {
     }
     assert_eq!(suites[0].attribute("name"), Some("shaped-3mat"));
     assert_eq!(suites[0].attribute("failures"), Some("0"));
-    assert!(suites[1].attribute("failures").unwrap().parse::<usize>().unwrap() >= 2);
+    assert!(
+        suites[1]
+            .attribute("failures")
+            .unwrap()
+            .parse::<usize>()
+            .unwrap()
+            >= 2
+    );
 
     // A bad guideline file: exit 1 with the file, field and reason.
     let bad = dir.path().join("bad.toml");
-    std::fs::write(&bad, "name = \"b\"\n[[guideline]]\nid = \"x\"\nmetric = \"static_pmr\"\nsource = \"s\"\n").unwrap();
-    let out = Command::cargo_bin("cushion").unwrap().args(["check", "stiff", "--guidelines", bad.to_str().unwrap()]).assert().code(1);
+    std::fs::write(
+        &bad,
+        "name = \"b\"\n[[guideline]]\nid = \"x\"\nmetric = \"static_pmr\"\nsource = \"s\"\n",
+    )
+    .unwrap();
+    let out = Command::cargo_bin("cushion")
+        .unwrap()
+        .args(["check", "stiff", "--guidelines", bad.to_str().unwrap()])
+        .assert()
+        .code(1);
     let err = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
-    assert!(err.contains("bad.toml") && err.contains("guideline[1].max"), "{err}");
+    assert!(
+        err.contains("bad.toml") && err.contains("guideline[1].max"),
+        "{err}"
+    );
 }

@@ -41,7 +41,17 @@ fn population(masses: &[(f64, f64)]) -> Population {
     let people = masses
         .iter()
         .enumerate()
-        .map(|(i, &(m, b))| (format!("p{i}"), Anthropometry { body_mass_kg: m, hip_breadth_mm: b, sex: None, stature_mm: None }))
+        .map(|(i, &(m, b))| {
+            (
+                format!("p{i}"),
+                Anthropometry {
+                    body_mass_kg: m,
+                    hip_breadth_mm: b,
+                    sex: None,
+                    stature_mm: None,
+                },
+            )
+        })
         .collect();
     Population::from_anthropometry("test", "test", &reference_occupant(), people)
 }
@@ -51,7 +61,9 @@ fn nominal() -> (SearchSetup, SearchState, SearchResult) {
     let spec = validate_spec(parse_spec(SPEC, "tiny.toml").unwrap(), "tiny.toml", &lib).unwrap();
     let setup = SearchSetup::new(spec, lib, reference_occupant(), reference_designs()).unwrap();
     let mut st = setup.initial_state();
-    let RunOutcome::Finished(r) = run_search(&setup, &mut st, &mut NoObserver).unwrap() else { panic!("finished") };
+    let RunOutcome::Finished(r) = run_search(&setup, &mut st, &mut NoObserver).unwrap() else {
+        panic!("finished")
+    };
     (setup, st, *r)
 }
 
@@ -81,13 +93,32 @@ fn brute(setup: &SearchSetup, pop: &Population, objective: PopulationObjective) 
     let evs: Vec<Evaluator> = pop
         .members
         .iter()
-        .map(|m| Evaluator::new(m.occupant.clone(), setup.evaluator.library.clone(), s.constraints.clone(), s.objectives.clone(), s.fidelity.clone()).unwrap())
+        .map(|m| {
+            Evaluator::new(
+                m.occupant.clone(),
+                setup.evaluator.library.clone(),
+                s.constraints.clone(),
+                s.objectives.clone(),
+                s.fidelity.clone(),
+            )
+            .unwrap()
+        })
         .collect();
     every_design(setup)
         .iter()
         .filter_map(|c| {
-            let per: Vec<_> = evs.iter().map(|e| e.evaluate_static(c, Origin::Exact).0).collect();
-            per.iter().all(|e| e.feasible()).then(|| aggregate(objective, &per.iter().map(|e| e.objectives.statics.static_pmr).collect::<Vec<_>>()))
+            let per: Vec<_> = evs
+                .iter()
+                .map(|e| e.evaluate_static(c, Origin::Exact).0)
+                .collect();
+            per.iter().all(|e| e.feasible()).then(|| {
+                aggregate(
+                    objective,
+                    &per.iter()
+                        .map(|e| e.objectives.statics.static_pmr)
+                        .collect::<Vec<_>>(),
+                )
+            })
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -97,15 +128,28 @@ fn certificate_brackets_the_brute_force_optimum_and_robust_beats_nominal() {
     let (setup, st, r) = nominal();
     assert_eq!(setup.families.len(), 1);
     let pop = population(&[(55.0, 350.0), (68.8, 374.0), (95.0, 410.0)]);
-    for objective in [PopulationObjective::Worst, PopulationObjective::Mean, PopulationObjective::Percentile(90.0)] {
+    for objective in [
+        PopulationObjective::Worst,
+        PopulationObjective::Mean,
+        PopulationObjective::Percentile(90.0),
+    ] {
         let out = search_population(&setup, &st, &r, &pop, objective).unwrap();
         let c = &out.certificate;
         let truth = brute(&setup, &pop, objective);
         let (best, lower) = (c.best.unwrap(), c.lower_bound.unwrap());
-        assert!(lower <= truth + 1e-9, "{objective}: bound {lower} above the optimum {truth}");
-        assert!(best >= truth - 1e-9, "{objective}: best {best} below the optimum {truth}");
+        assert!(
+            lower <= truth + 1e-9,
+            "{objective}: bound {lower} above the optimum {truth}"
+        );
+        assert!(
+            best >= truth - 1e-9,
+            "{objective}: best {best} below the optimum {truth}"
+        );
         // On this space the candidates contain the optimum.
-        assert!((best - truth).abs() < 1e-9, "{objective}: best {best}, optimum {truth}");
+        assert!(
+            (best - truth).abs() < 1e-9,
+            "{objective}: best {best}, optimum {truth}"
+        );
         // Robust against nominal: the nominal best design over the same population.
         let nominal = out.nominal.as_ref().unwrap();
         assert!(best <= nominal.aggregate_static_pmr + 1e-12, "{objective}");
@@ -119,10 +163,18 @@ fn certificate_brackets_the_brute_force_optimum_and_robust_beats_nominal() {
 #[test]
 fn a_population_of_the_reference_alone_is_the_certified_single_occupant_search() {
     let (setup, st, r) = nominal();
-    let pop = population(&[(cushion::population::Anthropometry::reference().body_mass_kg, cushion::population::REFERENCE_HIP_BREADTH_MM)]);
+    let pop = population(&[(
+        cushion::population::Anthropometry::reference().body_mass_kg,
+        cushion::population::REFERENCE_HIP_BREADTH_MM,
+    )]);
     let out = search_population(&setup, &st, &r, &pop, PopulationObjective::Worst).unwrap();
     let c = &out.certificate;
-    assert!((c.best.unwrap() - r.certificate.best).abs() < 1e-12, "{} vs {}", c.best.unwrap(), r.certificate.best);
+    assert!(
+        (c.best.unwrap() - r.certificate.best).abs() < 1e-12,
+        "{} vs {}",
+        c.best.unwrap(),
+        r.certificate.best
+    );
     // The population's bounds are the exact stage's first-pass family
     // bounds, to 1e-3 in PMR (the proof refinement is the nominal search's).
     assert!(c.gap.unwrap() < 2e-3, "gap {}", c.gap.unwrap());

@@ -25,10 +25,17 @@ const MATS: [&str; 3] = ["MAT1", "MAT2", "MAT3"];
 fn design() -> impl Strategy<Value = Design> {
     (
         any::<bool>(),
-        proptest::collection::vec((proptest::collection::vec(0usize..3, 13), 0.02f64..0.06), 1..=2),
+        proptest::collection::vec(
+            (proptest::collection::vec(0usize..3, 13), 0.02f64..0.06),
+            1..=2,
+        ),
     )
         .prop_map(|(shaped, layers)| {
-            let geometry = if shaped { Geometry::Shaped } else { Geometry::Flat };
+            let geometry = if shaped {
+                Geometry::Shaped
+            } else {
+                Geometry::Flat
+            };
             let mut d = Design::uniform("prop", geometry, &vec![("MAT3", 0.04); layers.len()], 13);
             for (l, (mats, t)) in layers.iter().enumerate() {
                 d.layers[l].materials = mats.iter().map(|&m| MATS[m].to_string()).collect();
@@ -50,7 +57,11 @@ fn stiffer(base: &Material, name: &str, k: f64) -> Material {
         }
         other => panic!("analytic reference material expected, got {other:?}"),
     };
-    Material { name: name.into(), law, ..base.clone() }
+    Material {
+        name: name.into(),
+        law,
+        ..base.clone()
+    }
 }
 
 proptest! {

@@ -18,7 +18,11 @@ use std::process::Command as Proc;
 
 fn find_chromium() -> Option<PathBuf> {
     for name in ["chromium", "chromium-browser", "google-chrome"] {
-        if let Ok(out) = Proc::new("sh").arg("-c").arg(format!("command -v {name}")).output() {
+        if let Ok(out) = Proc::new("sh")
+            .arg("-c")
+            .arg(format!("command -v {name}"))
+            .output()
+        {
             let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
             if out.status.success() && !p.is_empty() {
                 return Some(PathBuf::from(p));
@@ -33,12 +37,18 @@ fn chromium() -> PathBuf {
     if let Some(p) = find_chromium() {
         return p;
     }
-    let uid = Proc::new("id").arg("-u").output().map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let uid = Proc::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     if uid.ok().as_deref() != Some("0") {
         panic!("chromium is not installed and this test is not running as root, so it cannot install it: run `apt-get update && apt-get install -y chromium` as root");
     }
     let run = |args: &[&str]| {
-        let out = Proc::new("apt-get").args(args).output().unwrap_or_else(|e| panic!("cannot run apt-get: {e}"));
+        let out = Proc::new("apt-get")
+            .args(args)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run apt-get: {e}"));
         if !out.status.success() {
             panic!(
                 "apt-get {} failed (no network or no package source?):\n{}",
@@ -48,7 +58,14 @@ fn chromium() -> PathBuf {
         }
     };
     run(&["update", "-q"]);
-    run(&["install", "-y", "-q", "-o", "DPkg::Lock::Timeout=300", "chromium"]);
+    run(&[
+        "install",
+        "-y",
+        "-q",
+        "-o",
+        "DPkg::Lock::Timeout=300",
+        "chromium",
+    ]);
     find_chromium().expect("apt-get installed chromium, but no chromium binary is on PATH")
 }
 
@@ -79,37 +96,61 @@ fn headless(chromium: &Path, profile: &Path, extra: &[String]) -> std::process::
     cmd.arg(format!("--user-data-dir={}", profile.display()));
     cmd.args(extra);
     let out = cmd.output().expect("cannot start chromium");
-    assert!(out.status.success(), "chromium failed ({}):\n{}", out.status, String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "chromium failed ({}):\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
     out
 }
 
 fn render(chromium: &Path, page: &Path, dir: &Path) -> Rendered {
     let url = format!("file://{}", page.canonicalize().unwrap().display());
     let profile = tempfile::tempdir().unwrap();
-    let dom = headless(chromium, profile.path(), &["--dump-dom".into(), url.clone()]);
-    let png = dir.join(format!("{}.png", page.file_stem().unwrap().to_string_lossy()));
+    let dom = headless(
+        chromium,
+        profile.path(),
+        &["--dump-dom".into(), url.clone()],
+    );
+    let png = dir.join(format!(
+        "{}.png",
+        page.file_stem().unwrap().to_string_lossy()
+    ));
     let profile = tempfile::tempdir().unwrap();
     let shot = headless(
         chromium,
         profile.path(),
-        &["--window-size=1280,2400".into(), format!("--screenshot={}", png.display()), url],
+        &[
+            "--window-size=1280,2400".into(),
+            format!("--screenshot={}", png.display()),
+            url,
+        ],
     );
     let mut console = String::from_utf8_lossy(&dom.stderr).into_owned();
     console += &String::from_utf8_lossy(&shot.stderr);
-    Rendered { dom: String::from_utf8_lossy(&dom.stdout).into_owned(), console, png }
+    Rendered {
+        dom: String::from_utf8_lossy(&dom.stdout).into_owned(),
+        console,
+        png,
+    }
 }
 
 /// Console lines that report a script error.
 fn console_errors(log: &str) -> Vec<String> {
     log.lines()
-        .filter(|l| l.contains("CONSOLE") && (l.contains("ERROR") || l.contains("Uncaught") || l.contains("Error")))
+        .filter(|l| {
+            l.contains("CONSOLE")
+                && (l.contains("ERROR") || l.contains("Uncaught") || l.contains("Error"))
+        })
         .map(|l| l.to_string())
         .collect()
 }
 
 /// Standard deviation of the luminance (0–255) of a PNG.
 fn luminance_std(png_path: &Path) -> f64 {
-    let file = std::fs::File::open(png_path).unwrap_or_else(|e| panic!("{}: no screenshot: {e}", png_path.display()));
+    let file = std::fs::File::open(png_path)
+        .unwrap_or_else(|e| panic!("{}: no screenshot: {e}", png_path.display()));
     let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder.read_info().unwrap();
@@ -117,10 +158,21 @@ fn luminance_std(png_path: &Path) -> f64 {
     let info = reader.next_frame(&mut buf).unwrap();
     let bytes = &buf[..info.buffer_size()];
     let channels = info.color_type.samples();
-    assert!(info.width >= 800 && info.height >= 800, "screenshot is {}×{}", info.width, info.height);
+    assert!(
+        info.width >= 800 && info.height >= 800,
+        "screenshot is {}×{}",
+        info.width,
+        info.height
+    );
     let lum: Vec<f64> = bytes
         .chunks(channels)
-        .map(|p| if channels >= 3 { 0.299 * p[0] as f64 + 0.587 * p[1] as f64 + 0.114 * p[2] as f64 } else { p[0] as f64 })
+        .map(|p| {
+            if channels >= 3 {
+                0.299 * p[0] as f64 + 0.587 * p[1] as f64 + 0.114 * p[2] as f64
+            } else {
+                p[0] as f64
+            }
+        })
         .collect();
     let mean = lum.iter().sum::<f64>() / lum.len() as f64;
     (lum.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
@@ -147,20 +199,45 @@ fn search_fixture(dir: &Path) {
     std::fs::create_dir_all(dir.join("designs")).unwrap();
     std::fs::write(dir.join("ranking.json"), ranking.to_string()).unwrap();
     std::fs::write(dir.join("pareto.json"), pareto.to_string()).unwrap();
-    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/designs/shaped-3mat.toml"), dir.join("designs/rank-01.toml")).unwrap();
+    std::fs::copy(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/designs/shaped-3mat.toml"),
+        dir.join("designs/rank-01.toml"),
+    )
+    .unwrap();
 }
 
 fn check_page(chromium: &Path, html: &Path, dir: &Path) -> Rendered {
     let r = render(chromium, html, dir);
     for id in SECTION_IDS {
-        assert!(r.dom.contains(&format!("<section id=\"{id}\">")), "{}: the DOM has no section '{id}'", html.display());
+        assert!(
+            r.dom.contains(&format!("<section id=\"{id}\">")),
+            "{}: the DOM has no section '{id}'",
+            html.display()
+        );
     }
-    assert!(r.dom.contains("data-script=\"ready\""), "{}: the page's script did not finish", html.display());
-    assert!(r.dom.contains("<p id=\"js-errors\" hidden=\"\"></p>"), "{}: script errors recorded in the DOM", html.display());
+    assert!(
+        r.dom.contains("data-script=\"ready\""),
+        "{}: the page's script did not finish",
+        html.display()
+    );
+    assert!(
+        r.dom.contains("<p id=\"js-errors\" hidden=\"\"></p>"),
+        "{}: script errors recorded in the DOM",
+        html.display()
+    );
     let errors = console_errors(&r.console);
-    assert!(errors.is_empty(), "{}: console errors:\n{}", html.display(), errors.join("\n"));
+    assert!(
+        errors.is_empty(),
+        "{}: console errors:\n{}",
+        html.display(),
+        errors.join("\n")
+    );
     let std = luminance_std(&r.png);
-    assert!(std > 20.0, "{}: the screenshot looks blank (luminance std {std:.2})", html.display());
+    assert!(
+        std > 20.0,
+        "{}: the screenshot looks blank (luminance std {std:.2})",
+        html.display()
+    );
     r
 }
 
@@ -174,7 +251,12 @@ fn report_renders_in_chromium_with_every_section_and_no_script_error() {
     let search_html = dir.path().join("search-report.html");
     Command::cargo_bin("cushion")
         .unwrap()
-        .args(["report", search.to_str().unwrap(), "--out", search_html.to_str().unwrap()])
+        .args([
+            "report",
+            search.to_str().unwrap(),
+            "--out",
+            search_html.to_str().unwrap(),
+        ])
         .assert()
         .success();
     let r = check_page(&chromium, &search_html, dir.path());
@@ -183,22 +265,40 @@ fn report_renders_in_chromium_with_every_section_and_no_script_error() {
     let table = &table[..table.find("</table>").unwrap()];
     assert_eq!(table.matches("<tr>").count(), 6, "header + 5 rows");
     let pareto = &r.dom[r.dom.find("<section id=\"pareto\">").unwrap()..];
-    assert!(pareto[..pareto.find("</section>").unwrap()].contains("lower bound</th><td>not available"));
+    assert!(
+        pareto[..pareto.find("</section>").unwrap()].contains("lower bound</th><td>not available")
+    );
 
     let design_html = dir.path().join("design-report.html");
     Command::cargo_bin("cushion")
         .unwrap()
-        .args(["report", "shaped-3mat", "--out", design_html.to_str().unwrap()])
+        .args([
+            "report",
+            "shaped-3mat",
+            "--out",
+            design_html.to_str().unwrap(),
+        ])
         .assert()
         .success();
     check_page(&chromium, &design_html, dir.path());
 
     // Probe: a page whose script throws must be caught by both detectors.
     let probe = dir.path().join("probe.html");
-    let html = std::fs::read_to_string(&design_html).unwrap().replacen("(function () {", "(function () { throw new Error('probe error');", 1);
+    let html = std::fs::read_to_string(&design_html).unwrap().replacen(
+        "(function () {",
+        "(function () { throw new Error('probe error');",
+        1,
+    );
     std::fs::write(&probe, html).unwrap();
     let p = render(&chromium, &probe, dir.path());
     assert!(!p.dom.contains("data-script=\"ready\""));
-    assert!(p.dom.contains("probe error"), "the DOM hook did not record the probe error");
-    assert!(!console_errors(&p.console).is_empty(), "the console log shows no probe error:\n{}", p.console);
+    assert!(
+        p.dom.contains("probe error"),
+        "the DOM hook did not record the probe error"
+    );
+    assert!(
+        !console_errors(&p.console).is_empty(),
+        "the console log shows no probe error:\n{}",
+        p.console
+    );
 }

@@ -4,9 +4,9 @@
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::defaults::reference_design;
+use cushion::io::search_spec_file::{parse_spec, validate_spec, SMALL_SPEC_TOML};
 use cushion::materials::MaterialLibrary;
 use cushion::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState};
-use cushion::io::search_spec_file::{parse_spec, validate_spec, SMALL_SPEC_TOML};
 use cushion::search::spec::SearchSpec;
 use cushion::search::{run_search, Control, NoObserver, SearchObserver};
 use cushion::smooth::{roughness, smooth_design, solve_qp, DenseQp, QpStatus, SmoothOptions};
@@ -14,7 +14,13 @@ use cushion::smooth::{roughness, smooth_design, solve_qp, DenseQp, QpStatus, Smo
 fn setup(spec: SearchSpec) -> SearchSetup {
     let lib = cushion::io::defaults::embedded_library();
     let spec = validate_spec(spec, "test spec", &lib).unwrap();
-    SearchSetup::new(spec, lib, cushion::io::defaults::reference_occupant(), cushion::io::defaults::reference_designs()).unwrap()
+    SearchSetup::new(
+        spec,
+        lib,
+        cushion::io::defaults::reference_occupant(),
+        cushion::io::defaults::reference_designs(),
+    )
+    .unwrap()
 }
 
 fn run_to_end(s: &SearchSetup) -> SearchResult {
@@ -39,27 +45,54 @@ fn reference_case_best_beats_shaped_3mat_with_softer_foam_under_the_tuberosities
     let s = setup(small());
     let r = run_to_end(&s);
     let best = &r.ranking[0].evaluation;
-    let sh3 = &r.references.iter().find(|(n, _)| n == "shaped-3mat").unwrap().1;
+    let sh3 = &r
+        .references
+        .iter()
+        .find(|(n, _)| n == "shaped-3mat")
+        .unwrap()
+        .1;
     // The paper's best cushion, evaluated by the same code. Regression value: PMR 1.363 is
     // this code's own output (MODEL.md publishes no cushion values), kept to catch drift.
-    assert!((sh3.objectives.statics.static_pmr - 1.363).abs() < 2e-3, "{}", sh3.objectives.statics.static_pmr);
-    assert!(best.objectives.statics.static_pmr <= sh3.objectives.statics.static_pmr, "{} vs {}", best.objectives.statics.static_pmr, sh3.objectives.statics.static_pmr);
+    assert!(
+        (sh3.objectives.statics.static_pmr - 1.363).abs() < 2e-3,
+        "{}",
+        sh3.objectives.statics.static_pmr
+    );
+    assert!(
+        best.objectives.statics.static_pmr <= sh3.objectives.statics.static_pmr,
+        "{} vs {}",
+        best.objectives.statics.static_pmr,
+        sh3.objectives.statics.static_pmr
+    );
     assert!(best.score <= sh3.score);
     assert!(best.feasible());
     // Softer material under the ischial tuberosities (columns 5–8) than elsewhere in the upper layer.
     let lib = &s.evaluator.library;
     let up = &best.candidate.upper_materials;
     let under: Vec<f64> = (4..8).map(|i| stress_at_half(lib, up[i])).collect();
-    let elsewhere: Vec<f64> = (0..13).filter(|i| !(4..8).contains(i)).map(|i| stress_at_half(lib, up[i])).collect();
+    let elsewhere: Vec<f64> = (0..13)
+        .filter(|i| !(4..8).contains(i))
+        .map(|i| stress_at_half(lib, up[i]))
+        .collect();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    assert!(mean(&under) < mean(&elsewhere), "under {under:?} elsewhere {elsewhere:?}");
-    assert!(under.iter().cloned().fold(0.0, f64::max) <= elsewhere.iter().cloned().fold(f64::INFINITY, f64::min) + 1e-9 || mean(&under) < 0.8 * mean(&elsewhere));
+    assert!(
+        mean(&under) < mean(&elsewhere),
+        "under {under:?} elsewhere {elsewhere:?}"
+    );
+    assert!(
+        under.iter().cloned().fold(0.0, f64::max)
+            <= elsewhere.iter().cloned().fold(f64::INFINITY, f64::min) + 1e-9
+            || mean(&under) < 0.8 * mean(&elsewhere)
+    );
     // Every ranked design is feasible, sorted, and states its fidelity.
     for w in r.ranking.windows(2) {
         assert!(w[0].rank < w[1].rank);
     }
     assert!(r.ranking.iter().all(|d| d.evaluation.feasible()));
-    assert!(r.ranking.iter().all(|d| d.evaluation.fidelity >= cushion::search::objectives::Fidelity::Linear));
+    assert!(r
+        .ranking
+        .iter()
+        .all(|d| d.evaluation.fidelity >= cushion::search::objectives::Fidelity::Linear));
     // The reported static numbers are the exact solver's, not the screen's.
     let sys = s.evaluator.system(&best.candidate).unwrap();
     let st = solve_static(&sys).unwrap();
@@ -68,7 +101,9 @@ fn reference_case_best_beats_shaped_3mat_with_softer_foam_under_the_tuberosities
 
 /// Static PMR of a candidate by the full static solver, if feasible under the spec's constraints.
 fn brute_pmr(s: &SearchSetup, c: &cushion::search::space::Candidate) -> Option<f64> {
-    let (e, _) = s.evaluator.evaluate_static(c, cushion::search::evaluate::Origin::Exact);
+    let (e, _) = s
+        .evaluator
+        .evaluate_static(c, cushion::search::evaluate::Origin::Exact);
     e.feasible().then_some(e.objectives.statics.static_pmr)
 }
 
@@ -96,8 +131,15 @@ fn certificate_holds_against_brute_force_on_one_layer_of_three_materials() {
     let s = setup(parse_spec(text, "brute3.toml").unwrap());
     let r = run_to_end(&s);
     let lib = &s.evaluator.library;
-    let ix: Vec<u16> = ["MAT1", "MAT2", "MAT3"].iter().map(|n| lib.names().iter().position(|x| x == n).unwrap() as u16).collect();
-    let ctx = cushion::search::space::Context { shaped: true, upper_thickness_um: 50_000, lower_thickness_um: None };
+    let ix: Vec<u16> = ["MAT1", "MAT2", "MAT3"]
+        .iter()
+        .map(|n| lib.names().iter().position(|x| x == n).unwrap() as u16)
+        .collect();
+    let ctx = cushion::search::space::Context {
+        shaped: true,
+        upper_thickness_um: 50_000,
+        lower_thickness_um: None,
+    };
     use rayon::prelude::*;
     let best = (0..3u32.pow(13))
         .into_par_iter()
@@ -110,14 +152,31 @@ fn certificate_holds_against_brute_force_on_one_layer_of_three_materials() {
                 })
                 .collect();
             let c = cushion::search::space::Candidate::new(&ctx, &up, &[]);
-            (c.material_set().len() == 3).then(|| brute_pmr(&s, &c)).flatten()
+            (c.material_set().len() == 3)
+                .then(|| brute_pmr(&s, &c))
+                .flatten()
         })
         .reduce(|| f64::INFINITY, f64::min);
     let cert = &r.certificate;
-    assert_eq!(cert.designs_in_space, (3u64.pow(13) - 3 * 2u64.pow(13) + 3) as f64);
-    assert!((cert.best - best).abs() < 1e-6, "certified {} vs brute force {best}", cert.best);
-    assert!(cert.lower_bound <= best + 1e-9 && cert.gap <= 1e-4, "{cert:?}");
-    assert!(r.ranking.iter().any(|d| (d.evaluation.objectives.statics.static_pmr - cert.best).abs() < 1e-9), "the optimum is in the ranking");
+    assert_eq!(
+        cert.designs_in_space,
+        (3u64.pow(13) - 3 * 2u64.pow(13) + 3) as f64
+    );
+    assert!(
+        (cert.best - best).abs() < 1e-6,
+        "certified {} vs brute force {best}",
+        cert.best
+    );
+    assert!(
+        cert.lower_bound <= best + 1e-9 && cert.gap <= 1e-4,
+        "{cert:?}"
+    );
+    assert!(
+        r.ranking
+            .iter()
+            .any(|d| (d.evaluation.objectives.statics.static_pmr - cert.best).abs() < 1e-9),
+        "the optimum is in the ranking"
+    );
 }
 
 #[test]
@@ -153,20 +212,36 @@ fn certificate_holds_against_brute_force_on_random_libraries() {
             );
             let spec = parse_spec(&text, "rnd.toml").unwrap();
             let spec = validate_spec(spec, "rnd.toml", &lib).unwrap();
-            let s = SearchSetup::new(spec, lib.clone(), cushion::io::defaults::reference_occupant(), vec![]).unwrap();
+            let s = SearchSetup::new(
+                spec,
+                lib.clone(),
+                cushion::io::defaults::reference_occupant(),
+                vec![],
+            )
+            .unwrap();
             let r = run_to_end(&s);
             // Brute force: every family member, through the rule machine.
             let mut best = f64::INFINITY;
             let mut count = 0.0;
             for f in &s.families {
-                let m = cushion::search::space::RuleMachine::new(s.spec.space.assignment, zones, f.set.len(), layers);
-                let mut stack: Vec<(usize, Vec<usize>)> = (0..m.n_options()).map(|o| (m.start(o), vec![o])).collect();
+                let m = cushion::search::space::RuleMachine::new(
+                    s.spec.space.assignment,
+                    zones,
+                    f.set.len(),
+                    layers,
+                );
+                let mut stack: Vec<(usize, Vec<usize>)> =
+                    (0..m.n_options()).map(|o| (m.start(o), vec![o])).collect();
                 while let Some((st, opts)) = stack.pop() {
                     if opts.len() == 13 {
                         if m.mask_of(st) == m.full_mask() {
                             count += 1.0;
                             let up: Vec<u16> = opts.iter().map(|&o| f.set[m.option(o).0]).collect();
-                            let lo: Vec<u16> = if layers == 2 { opts.iter().map(|&o| f.set[m.option(o).1]).collect() } else { vec![] };
+                            let lo: Vec<u16> = if layers == 2 {
+                                opts.iter().map(|&o| f.set[m.option(o).1]).collect()
+                            } else {
+                                vec![]
+                            };
                             let c = cushion::search::space::Candidate::new(&f.context, &up, &lo);
                             if let Some(p) = brute_pmr(&s, &c) {
                                 best = best.min(p);
@@ -185,7 +260,11 @@ fn certificate_holds_against_brute_force_on_random_libraries() {
             }
             let cert = &r.certificate;
             assert_eq!(cert.designs_in_space, count, "{names:?} {layers} layers");
-            assert!((cert.best - best).abs() < 1e-6, "seed {seed}, {layers} layers: certified {} vs brute force {best}", cert.best);
+            assert!(
+                (cert.best - best).abs() < 1e-6,
+                "seed {seed}, {layers} layers: certified {} vs brute force {best}",
+                cert.best
+            );
             assert!(cert.lower_bound <= best + 1e-9 && cert.gap <= 1e-4);
         }
     }
@@ -198,14 +277,21 @@ fn ranking_json(r: &SearchResult) -> String {
 #[test]
 fn same_seed_same_ranking_with_one_and_two_threads() {
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
-            let s = setup(small());
-            run_to_end(&s)
-        })
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let s = setup(small());
+                run_to_end(&s)
+            })
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(ranking_json(&a), ranking_json(&b));
-    assert_eq!(serde_json::to_string(&a.pareto).unwrap(), serde_json::to_string(&b.pareto).unwrap());
+    assert_eq!(
+        serde_json::to_string(&a.pareto).unwrap(),
+        serde_json::to_string(&b.pareto).unwrap()
+    );
 }
 
 /// Stops the run each time the evaluation count passes the next mark, keeping the checkpoint.
@@ -241,7 +327,11 @@ fn resume_after_interrupts_gives_the_uninterrupted_result() {
     // Interrupt inside the exact stage, then in the static, linear and later stages.
     let nf = s.families.len() as u64;
     let marks = vec![1, nf / 2, nf + 2, nf + 6, nf + 12, u64::MAX];
-    let mut obs = Interrupter { marks, saved: None, stops: 0 };
+    let mut obs = Interrupter {
+        marks,
+        saved: None,
+        stops: 0,
+    };
     let mut state = s.initial_state();
     let result = loop {
         match run_search(&s, &mut state, &mut obs).unwrap() {
@@ -268,20 +358,40 @@ fn qp_stage_is_never_less_uniform_honours_bounds_and_is_smoother_than_equalisati
         let opts = SmoothOptions::default();
         let r = smooth_design(&occ, &d, &lib, &opts).unwrap();
         let (i, f) = (&r.initial, &r.final_point);
-        assert!(f.pmr <= i.pmr && f.cv <= i.cv, "{name}: PMR {} → {}, CV {} → {}", i.pmr, f.pmr, i.cv, f.cv);
-        assert!(f.pmr < i.pmr - 0.01, "{name}: the stage should improve the reference cushion ({} → {})", i.pmr, f.pmr);
+        assert!(
+            f.pmr <= i.pmr && f.cv <= i.cv,
+            "{name}: PMR {} → {}, CV {} → {}",
+            i.pmr,
+            f.pmr,
+            i.cv,
+            f.cv
+        );
+        assert!(
+            f.pmr < i.pmr - 0.01,
+            "{name}: the stage should improve the reference cushion ({} → {})",
+            i.pmr,
+            f.pmr
+        );
         // Bounds, slope limit, height limit: on the design actually returned.
         let th = r.design.thicknesses_m(&occ);
         let h = r.design.heights_m(&occ);
         for c in 0..13 {
             let t = th[0][c] * 1e3;
-            assert!(t >= opts.min_thickness_mm - 1e-9 && t <= opts.max_thickness_mm + 1e-9, "{name} column {c}: {t}");
+            assert!(
+                t >= opts.min_thickness_mm - 1e-9 && t <= opts.max_thickness_mm + 1e-9,
+                "{name} column {c}: {t}"
+            );
             assert!(h[c] * 1e3 <= opts.max_total_height_mm + 1e-9);
             assert!(r.design.layers[0].thickness_m[c] > 0.0);
         }
         for c in 0..12 {
             let dh = (h[c + 1] - h[c]).abs() * 1e3;
-            assert!(dh <= opts.slope_limit_mm.unwrap() + 1e-6, "{name}: slope {dh} mm between columns {} and {}", c + 1, c + 2);
+            assert!(
+                dh <= opts.slope_limit_mm.unwrap() + 1e-6,
+                "{name}: slope {dh} mm between columns {} and {}",
+                c + 1,
+                c + 2
+            );
         }
         // Every accepted step lowered the merit without raising PMR.
         let mut pmr = i.pmr;
@@ -294,7 +404,11 @@ fn qp_stage_is_never_less_uniform_honours_bounds_and_is_smoother_than_equalisati
         let st = solve_static(&sys).unwrap();
         assert!((st.uniformity().pmr - f.pmr).abs() < 1e-9);
         // Unconstrained equalisation (no smoothing, no slope limit) is rougher.
-        let eq = SmoothOptions { lambda_n2_per_mm2: 0.0, slope_limit_mm: None, ..SmoothOptions::default() };
+        let eq = SmoothOptions {
+            lambda_n2_per_mm2: 0.0,
+            slope_limit_mm: None,
+            ..SmoothOptions::default()
+        };
         let re = smooth_design(&occ, &d, &lib, &eq).unwrap();
         assert!(
             roughness(&f.thickness_mm) < roughness(&re.final_point.thickness_mm),
@@ -311,7 +425,10 @@ fn qp_stage_reports_an_infeasible_slope_limit() {
     let occ = cushion::io::defaults::reference_occupant();
     let lib = cushion::io::defaults::embedded_library();
     let d = reference_design("shaped-2mat").unwrap();
-    let opts = SmoothOptions { slope_limit_mm: Some(0.1), ..SmoothOptions::default() };
+    let opts = SmoothOptions {
+        slope_limit_mm: Some(0.1),
+        ..SmoothOptions::default()
+    };
     let r = smooth_design(&occ, &d, &lib, &opts).unwrap();
     assert_eq!(r.stop, cushion::smooth::SmoothStop::Infeasible);
     assert_eq!(r.steps[0].qp_status, QpStatus::Infeasible);
@@ -331,7 +448,11 @@ fn qp_with_a_known_analytic_solution() {
     };
     let out = solve_qp(&qp).unwrap();
     assert_eq!(out.status, QpStatus::Solved);
-    assert!((out.x[0] - 1.5).abs() < 1e-7 && (out.x[1] - 0.5).abs() < 1e-7, "{:?}", out.x);
+    assert!(
+        (out.x[0] - 1.5).abs() < 1e-7 && (out.x[1] - 0.5).abs() < 1e-7,
+        "{:?}",
+        out.x
+    );
     assert!((out.objective + 4.5).abs() < 1e-7);
 }
 
@@ -347,13 +468,34 @@ fn bad_specs_give_clear_errors() {
             assert!(e.contains(w), "{e:?} should contain {w:?}");
         }
     };
-    check("[space]\nlayers = [0]\n", &["bad.toml", "space.layers", "1 or 2"]);
-    check("[space]\nmaterials = ['MAT1', 'NOPE']\n", &["bad.toml", "space.materials", "unknown material 'NOPE'"]);
-    check("[space]\nupper_thickness_mm = [-5]\n", &["bad.toml", "space.upper_thickness_mm[0]", "-5", "1–300 mm"]);
-    check("[objectives]\nstatic_pmr = -1\n", &["objectives.static_pmr"]);
-    check("[objectives]\nstatic_pmr = 0\nstatic_cv = 0\n", &["objectives", "static weight"]);
-    check("[fidelity]\nlinear_f_max_hz = 0.1\n", &["fidelity.linear_f_max_hz"]);
+    check(
+        "[space]\nlayers = [0]\n",
+        &["bad.toml", "space.layers", "1 or 2"],
+    );
+    check(
+        "[space]\nmaterials = ['MAT1', 'NOPE']\n",
+        &["bad.toml", "space.materials", "unknown material 'NOPE'"],
+    );
+    check(
+        "[space]\nupper_thickness_mm = [-5]\n",
+        &["bad.toml", "space.upper_thickness_mm[0]", "-5", "1–300 mm"],
+    );
+    check(
+        "[objectives]\nstatic_pmr = -1\n",
+        &["objectives.static_pmr"],
+    );
+    check(
+        "[objectives]\nstatic_pmr = 0\nstatic_cv = 0\n",
+        &["objectives", "static weight"],
+    );
+    check(
+        "[fidelity]\nlinear_f_max_hz = 0.1\n",
+        &["fidelity.linear_f_max_hz"],
+    );
     check("top_k = 5\nranking_size = 2\n", &["ranking_size"]);
-    check("[constraints]\nmax_sink_mm = 'deep'\n", &["bad.toml", "line 2"]);
+    check(
+        "[constraints]\nmax_sink_mm = 'deep'\n",
+        &["bad.toml", "line 2"],
+    );
     check("[smooth]\nlambda = 1\n", &["bad.toml", "lambda"]);
 }

@@ -46,12 +46,28 @@ fn sharded_search_on_slurm_merges_to_the_one_machine_result() {
         out.status.success(),
         "{script} failed ({}); see its messages above; the last lines:\n{}",
         out.status,
-        stderr.lines().rev().take(5).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n")
+        stderr
+            .lines()
+            .rev()
+            .take(5)
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
-    assert!(stderr.contains("slurm test: PASSED"), "{script} exited 0 without reporting PASSED");
-    for what in ["two-phase run", "resubmitted (shards resume)", "one-phase run (SWEEP_SHARDS=0)"] {
+    assert!(
+        stderr.contains("slurm test: PASSED"),
+        "{script} exited 0 without reporting PASSED"
+    );
+    for what in [
+        "two-phase run",
+        "resubmitted (shards resume)",
+        "one-phase run (SWEEP_SHARDS=0)",
+    ] {
         assert!(
-            stderr.lines().any(|l| l.contains(&format!("{what}: the ")) && l.contains("byte-identical to the one-machine run")),
+            stderr.lines().any(|l| l.contains(&format!("{what}: the "))
+                && l.contains("byte-identical to the one-machine run")),
             "{script}: no byte-identical comparison reported for the {what}"
         );
     }
@@ -63,15 +79,24 @@ fn sharded_search_on_slurm_merges_to_the_one_machine_result() {
     ] {
         assert!(stderr.contains(said), "{script}: did not report: {said}");
     }
-    for job in ["shard-0", "shard-1", "shard-2", "shard-3", "screen", "sweep-0", "sweep-1", "sweep-2", "merge"] {
-        assert!(stdout.lines().any(|l| l.starts_with(job)), "no timing line for {job} in:\n{stdout}");
+    for job in [
+        "shard-0", "shard-1", "shard-2", "shard-3", "screen", "sweep-0", "sweep-1", "sweep-2",
+        "merge",
+    ] {
+        assert!(
+            stdout.lines().any(|l| l.starts_with(job)),
+            "no timing line for {job} in:\n{stdout}"
+        );
     }
 }
 
 /// The block scalar under `args: - |` of a manifest's container, dedented.
 fn container_script(manifest: &str, file: &str) -> String {
     let lines: Vec<&str> = manifest.lines().collect();
-    let start = lines.iter().position(|l| l.trim() == "- |").unwrap_or_else(|| panic!("{file}: no `- |` script under args"));
+    let start = lines
+        .iter()
+        .position(|l| l.trim() == "- |")
+        .unwrap_or_else(|| panic!("{file}: no `- |` script under args"));
     let indent = lines[start + 1].len() - lines[start + 1].trim_start().len();
     let mut script = String::new();
     for l in &lines[start + 1..] {
@@ -96,9 +121,17 @@ fn field<'a>(manifest: &'a str, key: &str, file: &str) -> &'a str {
 /// The value of env variable `name` in a manifest (the `value:` line after
 /// `- name: NAME`).
 fn env_value(yaml: &str, name: &str, file: &str) -> String {
-    let mut it = yaml.lines().skip_while(|l| l.trim() != format!("- name: {name}"));
+    let mut it = yaml
+        .lines()
+        .skip_while(|l| l.trim() != format!("- name: {name}"));
     it.next().unwrap_or_else(|| panic!("{file}: no env {name}"));
-    field(it.next().unwrap_or_else(|| panic!("{file}: env {name} has no value")), "value", file).to_string()
+    field(
+        it.next()
+            .unwrap_or_else(|| panic!("{file}: env {name} has no value")),
+        "value",
+        file,
+    )
+    .to_string()
 }
 
 /// Every result file of the one-machine run `one` must be in `result` with
@@ -114,15 +147,24 @@ fn assert_same_result(one: &std::path::Path, result: &std::path::Path, what: &st
                 continue;
             }
             let rel = p.strip_prefix(one).unwrap();
-            if rel == std::path::Path::new("checkpoint.json") || rel == std::path::Path::new(".lock") {
+            if rel == std::path::Path::new("checkpoint.json")
+                || rel == std::path::Path::new(".lock")
+            {
                 continue;
             }
             let merged = result.join(rel);
-            assert!(std::fs::read(&merged).ok() == std::fs::read(&p).ok(), "{what}: {}: the merged file differs from the one-machine run", rel.display());
+            assert!(
+                std::fs::read(&merged).ok() == std::fs::read(&p).ok(),
+                "{what}: {}: the merged file differs from the one-machine run",
+                rel.display()
+            );
             compared += 1;
         }
     }
-    assert!(compared >= 5, "{what}: only {compared} result files compared");
+    assert!(
+        compared >= 5,
+        "{what}: only {compared} result files compared"
+    );
     compared
 }
 
@@ -154,27 +196,58 @@ fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
     let indexed = |yaml: &str, file: &str, var: &str| -> usize {
         assert_eq!(field(yaml, "completionMode", file), "Indexed", "{file}");
         let n: usize = field(yaml, "completions", file).parse().unwrap();
-        assert_eq!(field(yaml, "parallelism", file), n.to_string(), "{file}: parallelism ≠ completions");
-        assert_eq!(env_value(yaml, var, file), n.to_string(), "{file}: {var} ≠ completions");
+        assert_eq!(
+            field(yaml, "parallelism", file),
+            n.to_string(),
+            "{file}: parallelism ≠ completions"
+        );
+        assert_eq!(
+            env_value(yaml, var, file),
+            n.to_string(),
+            "{file}: {var} ≠ completions"
+        );
         n
     };
     let n = indexed(&shards_yaml, &shards_file, "SHARDS");
     let m = indexed(&sweeps_yaml, &sweeps_file, "SWEEP_SHARDS");
-    assert!(n >= 2 && m >= 2, "the manifests shard both phases ({n} family shards, {m} sweep shards)");
-    assert_eq!(env_value(&screen_yaml, "SHARDS", &screen_file), n.to_string(), "{screen_file}: SHARDS ≠ the shard Job's completions");
-    assert_eq!(env_value(&merge_yaml, "SHARDS", &merge_file), n.to_string(), "{merge_file}: SHARDS ≠ the shard Job's completions");
-    assert_eq!(env_value(&merge_yaml, "SWEEP_SHARDS", &merge_file), m.to_string(), "{merge_file}: SWEEP_SHARDS ≠ the sweep Job's completions");
+    assert!(
+        n >= 2 && m >= 2,
+        "the manifests shard both phases ({n} family shards, {m} sweep shards)"
+    );
+    assert_eq!(
+        env_value(&screen_yaml, "SHARDS", &screen_file),
+        n.to_string(),
+        "{screen_file}: SHARDS ≠ the shard Job's completions"
+    );
+    assert_eq!(
+        env_value(&merge_yaml, "SHARDS", &merge_file),
+        n.to_string(),
+        "{merge_file}: SHARDS ≠ the shard Job's completions"
+    );
+    assert_eq!(
+        env_value(&merge_yaml, "SWEEP_SHARDS", &merge_file),
+        m.to_string(),
+        "{merge_file}: SWEEP_SHARDS ≠ the sweep Job's completions"
+    );
 
     let dir = tempfile::tempdir().unwrap();
     let work = dir.path().join("work");
     std::fs::create_dir_all(&work).unwrap();
     let spec = format!("{root}/tests/slurm/spec.toml");
-    let local = |script: String| script.replace("/work/", &format!("{}/", work.display())).replace("/spec/spec.toml", &spec);
+    let local = |script: String| {
+        script
+            .replace("/work/", &format!("{}/", work.display()))
+            .replace("/spec/spec.toml", &spec)
+    };
     let shard_script = local(container_script(&shards_yaml, &shards_file));
     let screen_script = local(container_script(&screen_yaml, &screen_file));
     let sweep_script = local(container_script(&sweeps_yaml, &sweeps_file));
     let merge_script = local(container_script(&merge_yaml, &merge_file));
-    let path = format!("{}:{}", bin.parent().unwrap().display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin.parent().unwrap().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let sh = |script: &str, index: Option<usize>, sweep_shards: usize, what: &str| -> String {
         let mut cmd = Command::new("sh");
         cmd.arg("-c")
@@ -187,28 +260,69 @@ fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
             cmd.env("JOB_COMPLETION_INDEX", i.to_string());
         }
         let out = cmd.output().unwrap();
-        let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-        assert!(out.status.success(), "{what} failed ({}):\n{text}", out.status);
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.status.success(),
+            "{what} failed ({}):\n{text}",
+            out.status
+        );
         text
     };
     for pass in ["fresh", "resumed"] {
         for i in 0..n {
-            let log = sh(&shard_script, Some(i), m, &format!("family shard pod {i} ({pass})"));
-            assert_eq!(log.contains("resuming from"), pass == "resumed", "family shard pod {i} ({pass}):\n{log}");
+            let log = sh(
+                &shard_script,
+                Some(i),
+                m,
+                &format!("family shard pod {i} ({pass})"),
+            );
+            assert_eq!(
+                log.contains("resuming from"),
+                pass == "resumed",
+                "family shard pod {i} ({pass}):\n{log}"
+            );
         }
     }
     sh(&screen_script, None, m, "screen merge pod");
-    let screen: serde_json::Value = serde_json::from_slice(&std::fs::read(work.join("screen/screen.json")).expect("the screen pod wrote screen/screen.json")).unwrap();
+    let screen: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(work.join("screen/screen.json"))
+            .expect("the screen pod wrote screen/screen.json"),
+    )
+    .unwrap();
     // Unit 0 is the stiff seat, units 1 … the nonlinear targets: at most
     // top_k = 2 of tests/slurm/spec.toml.
-    let units = screen["sweep_units"].as_u64().expect("screen.json: sweep_units") as usize;
-    assert!((2..=3).contains(&units), "screen.json: {units} sweep units, expected the stiff seat and 1 to top_k = 2 targets");
-    assert!(!work.join("screen/ranking.json").exists(), "the screen merge must stop before the sweeps");
+    let units = screen["sweep_units"]
+        .as_u64()
+        .expect("screen.json: sweep_units") as usize;
+    assert!(
+        (2..=3).contains(&units),
+        "screen.json: {units} sweep units, expected the stiff seat and 1 to top_k = 2 targets"
+    );
+    assert!(
+        !work.join("screen/ranking.json").exists(),
+        "the screen merge must stop before the sweeps"
+    );
     for pass in ["fresh", "resumed"] {
         for i in 0..m {
-            let log = sh(&sweep_script, Some(i), m, &format!("sweep shard pod {i} ({pass})"));
-            assert_eq!(log.contains("resuming from"), pass == "resumed", "sweep shard pod {i} ({pass}):\n{log}");
-            let manifest: serde_json::Value = serde_json::from_slice(&std::fs::read(work.join(format!("sweep-{i}/shard.json"))).unwrap()).unwrap();
+            let log = sh(
+                &sweep_script,
+                Some(i),
+                m,
+                &format!("sweep shard pod {i} ({pass})"),
+            );
+            assert_eq!(
+                log.contains("resuming from"),
+                pass == "resumed",
+                "sweep shard pod {i} ({pass}):\n{log}"
+            );
+            let manifest: serde_json::Value = serde_json::from_slice(
+                &std::fs::read(work.join(format!("sweep-{i}/shard.json"))).unwrap(),
+            )
+            .unwrap();
             assert_eq!(manifest["phase"], "sweep", "sweep-{i}/shard.json");
             assert_eq!(manifest["shard_count"], m, "sweep-{i}/shard.json");
         }
@@ -216,8 +330,16 @@ fn kubernetes_pod_commands_shard_and_merge_to_the_one_machine_result() {
     sh(&merge_script, None, m, "merge pod");
 
     let one = dir.path().join("one");
-    let st = Command::new(bin).args(["search", &spec, "--quiet", "--threads", "1", "--out"]).arg(&one).output().unwrap();
-    assert!(st.status.success(), "one-machine search: {}", String::from_utf8_lossy(&st.stderr));
+    let st = Command::new(bin)
+        .args(["search", &spec, "--quiet", "--threads", "1", "--out"])
+        .arg(&one)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "one-machine search: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     assert_same_result(&one, &work.join("result"), "two-phase pods");
 
     // The one-phase run: the merge pod with SWEEP_SHARDS=0 merges the family shards.

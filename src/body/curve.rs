@@ -25,27 +25,48 @@ impl FrequencyGrid {
     /// in steps of `f_step` \[Hz\]. Needs `0 < f_min ≤ f_max`, `f_step > 0`
     /// and at most [`MAX_GRID_POINTS`] points.
     pub fn new(f_min_hz: f64, f_max_hz: f64, f_step_hz: f64) -> Result<Self, BodyError> {
-        for (name, v) in [("f-min", f_min_hz), ("f-max", f_max_hz), ("f-step", f_step_hz)] {
+        for (name, v) in [
+            ("f-min", f_min_hz),
+            ("f-max", f_max_hz),
+            ("f-step", f_step_hz),
+        ] {
             if !v.is_finite() {
                 return Err(invalid(name, format!("{v} is not a finite number")));
             }
             if v <= 0.0 {
-                return Err(invalid(name, format!("{v} Hz must be positive (M(s) is evaluated at s = j2πf, f > 0)")));
+                return Err(invalid(
+                    name,
+                    format!("{v} Hz must be positive (M(s) is evaluated at s = j2πf, f > 0)"),
+                ));
             }
         }
         if f_max_hz < f_min_hz {
-            return Err(invalid("f-max", format!("{f_max_hz} Hz is below f-min {f_min_hz} Hz")));
+            return Err(invalid(
+                "f-max",
+                format!("{f_max_hz} Hz is below f-min {f_min_hz} Hz"),
+            ));
         }
         let steps = ((f_max_hz - f_min_hz) / f_step_hz + 1e-9).floor();
         if steps + 1.0 > MAX_GRID_POINTS as f64 {
-            return Err(invalid("f-step", format!("{f_step_hz} Hz gives more than {MAX_GRID_POINTS} points")));
+            return Err(invalid(
+                "f-step",
+                format!("{f_step_hz} Hz gives more than {MAX_GRID_POINTS} points"),
+            ));
         }
-        Ok(FrequencyGrid { f_min_hz, f_step_hz, len: steps as usize + 1 })
+        Ok(FrequencyGrid {
+            f_min_hz,
+            f_step_hz,
+            len: steps as usize + 1,
+        })
     }
 
     /// The paper's grid: 0.25–20 Hz in 0.25 Hz steps (80 points).
     pub fn paper() -> Self {
-        FrequencyGrid { f_min_hz: 0.25, f_step_hz: 0.25, len: 80 }
+        FrequencyGrid {
+            f_min_hz: 0.25,
+            f_step_hz: 0.25,
+            len: 80,
+        }
     }
 
     /// Frequency `f_i = f_min + i·Δf` \[Hz\].
@@ -101,7 +122,11 @@ pub fn curve(model: &BodyModel, grid: &FrequencyGrid) -> Vec<CurvePoint> {
     grid.frequencies_hz()
         .map(|f| {
             let m = model.apparent_mass(f);
-            CurvePoint { f_hz: f, modulus_kg: m.norm(), phase_deg: m.arg().to_degrees() }
+            CurvePoint {
+                f_hz: f,
+                modulus_kg: m.norm(),
+                phase_deg: m.arg().to_degrees(),
+            }
         })
         .collect()
 }
@@ -114,14 +139,24 @@ pub fn peaks(model: &BodyModel, grid: &FrequencyGrid) -> Vec<Peak> {
     let static_mass = model.static_mass_kg();
     extrema(model, grid, 1.0)
         .into_iter()
-        .map(|(f, m)| Peak { f_hz: f, modulus_kg: m, normalized: m / static_mass })
+        .map(|(f, m)| Peak {
+            f_hz: f,
+            modulus_kg: m,
+            normalized: m / static_mass,
+        })
         .collect()
 }
 
 /// The local minima of `|M|` (same rule as [`peaks`] with the inequalities
 /// reversed), e.g. the footrest model's spurious minimum below 1 Hz (paper §4).
 pub fn troughs(model: &BodyModel, grid: &FrequencyGrid) -> Vec<Trough> {
-    extrema(model, grid, -1.0).into_iter().map(|(f, m)| Trough { f_hz: f, modulus_kg: m }).collect()
+    extrema(model, grid, -1.0)
+        .into_iter()
+        .map(|(f, m)| Trough {
+            f_hz: f,
+            modulus_kg: m,
+        })
+        .collect()
 }
 
 /// Interior local maxima of `sign·|M|`, refined; returns `(f, |M|)`.
@@ -133,7 +168,11 @@ fn extrema(model: &BodyModel, grid: &FrequencyGrid, sign: f64) -> Vec<(f64, f64)
         if vals[i] > vals[i - 1] && vals[i] >= vals[i + 1] {
             let (f, v) = golden_max(g, grid.frequency_hz(i - 1), grid.frequency_hz(i + 1), 1e-6);
             // The bracket holds the grid point, so the refined value is never worse.
-            let (f, v) = if v >= vals[i] { (f, v) } else { (grid.frequency_hz(i), vals[i]) };
+            let (f, v) = if v >= vals[i] {
+                (f, v)
+            } else {
+                (grid.frequency_hz(i), vals[i])
+            };
             out.push((f, sign * v));
         }
     }
@@ -192,14 +231,29 @@ mod tests {
     fn peak_of_undamped_like_oscillator_sits_near_its_natural_frequency() {
         // Lightly damped 1-DOF (ζ = 0.02): |M| peaks at f_n within 0.1 %,
         // with |M| ≈ m2 + m/(2ζ) (Q factor), to a few percent.
-        let mm = MovingMass { mass_kg: 10.0, stiffness_n_per_m: 10.0 * (2.0 * std::f64::consts::PI * 3.0f64).powi(2), damping_ns_per_m: 0.0 };
+        let mm = MovingMass {
+            mass_kg: 10.0,
+            stiffness_n_per_m: 10.0 * (2.0 * std::f64::consts::PI * 3.0f64).powi(2),
+            damping_ns_per_m: 0.0,
+        };
         let c = 2.0 * 0.02 * (mm.stiffness_n_per_m * mm.mass_kg).sqrt();
-        let model = BodyModel { rigid_mass_kg: 1.0, moving: vec![MovingMass { damping_ns_per_m: c, ..mm }], ground: None };
+        let model = BodyModel {
+            rigid_mass_kg: 1.0,
+            moving: vec![MovingMass {
+                damping_ns_per_m: c,
+                ..mm
+            }],
+            ground: None,
+        };
         let p = peaks(&model, &FrequencyGrid::paper());
         assert_eq!(p.len(), 1);
         assert!((p[0].f_hz - 3.0).abs() < 3e-3, "{:?}", p);
         let expect = 1.0 + 10.0 / (2.0 * 0.02);
-        assert!((p[0].modulus_kg / expect - 1.0).abs() < 0.03, "{:?} vs {expect}", p);
+        assert!(
+            (p[0].modulus_kg / expect - 1.0).abs() < 0.03,
+            "{:?} vs {expect}",
+            p
+        );
         assert!((p[0].normalized - p[0].modulus_kg / 11.0).abs() < 1e-12);
     }
 }

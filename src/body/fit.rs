@@ -38,8 +38,16 @@ pub struct MeasuredData {
 impl MeasuredData {
     /// Validated data: equal lengths, at least 2 points, all finite,
     /// `f ≥ 0` strictly increasing, `|M| ≥ 0`.
-    pub fn new(f_hz: Vec<f64>, modulus_kg: Vec<f64>, phase_deg: Option<Vec<f64>>) -> Result<Self, BodyError> {
-        let d = MeasuredData { f_hz, modulus_kg, phase_deg };
+    pub fn new(
+        f_hz: Vec<f64>,
+        modulus_kg: Vec<f64>,
+        phase_deg: Option<Vec<f64>>,
+    ) -> Result<Self, BodyError> {
+        let d = MeasuredData {
+            f_hz,
+            modulus_kg,
+            phase_deg,
+        };
         d.validate()?;
         Ok(d)
     }
@@ -51,7 +59,9 @@ impl MeasuredData {
         let n = f_hz.len();
         let unusable = |reason: String| BodyError::UnusableData { reason };
         if modulus_kg.len() != n || phase_deg.as_ref().is_some_and(|p| p.len() != n) {
-            return Err(unusable("frequency, modulus and phase columns differ in length".into()));
+            return Err(unusable(
+                "frequency, modulus and phase columns differ in length".into(),
+            ));
         }
         if n < 2 {
             return Err(unusable(format!("{n} data point(s); need at least 2")));
@@ -59,17 +69,30 @@ impl MeasuredData {
         for i in 0..n {
             let (f, m) = (f_hz[i], modulus_kg[i]);
             if !f.is_finite() || f < 0.0 {
-                return Err(unusable(format!("row {}: frequency {f} Hz is not a finite non-negative number", i + 1)));
+                return Err(unusable(format!(
+                    "row {}: frequency {f} Hz is not a finite non-negative number",
+                    i + 1
+                )));
             }
             if i > 0 && f <= f_hz[i - 1] {
-                return Err(unusable(format!("row {}: frequency {f} Hz does not increase", i + 1)));
+                return Err(unusable(format!(
+                    "row {}: frequency {f} Hz does not increase",
+                    i + 1
+                )));
             }
             if !m.is_finite() || m < 0.0 {
-                return Err(unusable(format!("row {}: modulus {m} kg is not a finite non-negative number", i + 1)));
+                return Err(unusable(format!(
+                    "row {}: modulus {m} kg is not a finite non-negative number",
+                    i + 1
+                )));
             }
             if let Some(p) = phase_deg {
                 if !p[i].is_finite() {
-                    return Err(unusable(format!("row {}: phase {} is not finite", i + 1, p[i])));
+                    return Err(unusable(format!(
+                        "row {}: phase {} is not finite",
+                        i + 1,
+                        p[i]
+                    )));
                 }
             }
         }
@@ -145,7 +168,15 @@ pub struct FitSpec {
 impl FitSpec {
     /// Modulus-only fit without ground term, on the paper's grid, 16 starts, seed 1.
     pub fn new(rigid_mass_kg: f64, moving_masses_kg: Vec<f64>) -> Self {
-        FitSpec { rigid_mass_kg, moving_masses_kg, ground: false, with_phase: false, grid: FrequencyGrid::paper(), starts: 16, seed: 1 }
+        FitSpec {
+            rigid_mass_kg,
+            moving_masses_kg,
+            ground: false,
+            with_phase: false,
+            grid: FrequencyGrid::paper(),
+            starts: 16,
+            seed: 1,
+        }
     }
 
     fn n_params(&self) -> usize {
@@ -221,11 +252,22 @@ fn build_model(spec: &FitSpec, p: &[f64]) -> BodyModel {
         .moving_masses_kg
         .iter()
         .enumerate()
-        .map(|(k, &m)| MovingMass { mass_kg: m, stiffness_n_per_m: p[2 * k], damping_ns_per_m: p[2 * k + 1] })
+        .map(|(k, &m)| MovingMass {
+            mass_kg: m,
+            stiffness_n_per_m: p[2 * k],
+            damping_ns_per_m: p[2 * k + 1],
+        })
         .collect();
     let g = 2 * spec.moving_masses_kg.len();
-    let ground = spec.ground.then(|| GroundLink { stiffness_n_per_m: p[g], damping_ns_per_m: p[g + 1] });
-    BodyModel { rigid_mass_kg: spec.rigid_mass_kg, moving, ground }
+    let ground = spec.ground.then(|| GroundLink {
+        stiffness_n_per_m: p[g],
+        damping_ns_per_m: p[g + 1],
+    });
+    BodyModel {
+        rigid_mass_kg: spec.rigid_mass_kg,
+        moving,
+        ground,
+    }
 }
 
 impl Problem<'_> {
@@ -320,10 +362,14 @@ fn kc_from_resonance(m: f64, f_p: f64, zeta: f64) -> (f64, f64) {
 fn initial_guesses(spec: &FitSpec, f: &[f64], y: &[f64]) -> Vec<Vec<f64>> {
     let static_mass = spec.rigid_mass_kg + spec.moving_masses_kg.iter().sum::<f64>();
     // Measured peaks, largest first; the global maximum if there is none inside.
-    let mut pk: Vec<usize> = (1..y.len().saturating_sub(1)).filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1]).collect();
+    let mut pk: Vec<usize> = (1..y.len().saturating_sub(1))
+        .filter(|&i| y[i] > y[i - 1] && y[i] >= y[i + 1])
+        .collect();
     pk.sort_by(|&a, &b| y[b].total_cmp(&y[a]));
     if pk.is_empty() {
-        let imax = (0..y.len()).max_by(|&a, &b| y[a].total_cmp(&y[b])).unwrap_or(0);
+        let imax = (0..y.len())
+            .max_by(|&a, &b| y[a].total_cmp(&y[b]))
+            .unwrap_or(0);
         pk.push(imax);
     }
     let ms = &spec.moving_masses_kg;
@@ -338,7 +384,11 @@ fn initial_guesses(spec: &FitSpec, f: &[f64], y: &[f64]) -> Vec<Vec<f64>> {
         _ => {
             // Second resonance: the second measured peak, or a decade-third
             // above / below the first when the data show only one.
-            let others: Vec<f64> = if pk.len() > 1 { vec![f[pk[1]]] } else { vec![3.0 * f1, f1 / 3.0] };
+            let others: Vec<f64> = if pk.len() > 1 {
+                vec![f[pk[1]]]
+            } else {
+                vec![3.0 * f1, f1 / 3.0]
+            };
             for f2 in others {
                 for (a, b) in [(0usize, 1usize), (1, 0)] {
                     let mut v = vec![0.0; 4];
@@ -384,14 +434,26 @@ fn initial_guesses(spec: &FitSpec, f: &[f64], y: &[f64]) -> Vec<Vec<f64>> {
 pub fn fit(data: &MeasuredData, spec: &FitSpec) -> Result<FitResult, BodyError> {
     data.validate()?;
     if !(spec.rigid_mass_kg.is_finite() && spec.rigid_mass_kg > 0.0) {
-        return Err(invalid("masses", format!("m2 = {} kg must be a positive number", spec.rigid_mass_kg)));
+        return Err(invalid(
+            "masses",
+            format!("m2 = {} kg must be a positive number", spec.rigid_mass_kg),
+        ));
     }
     if !(1..=2).contains(&spec.moving_masses_kg.len()) {
-        return Err(invalid("moving", format!("{} moving masses; the model takes 1 or 2", spec.moving_masses_kg.len())));
+        return Err(invalid(
+            "moving",
+            format!(
+                "{} moving masses; the model takes 1 or 2",
+                spec.moving_masses_kg.len()
+            ),
+        ));
     }
     for &m in &spec.moving_masses_kg {
         if !(m.is_finite() && m > 0.0) {
-            return Err(invalid("masses", format!("moving mass {m} kg must be a positive number")));
+            return Err(invalid(
+                "masses",
+                format!("moving mass {m} kg must be a positive number"),
+            ));
         }
     }
     if spec.starts == 0 {
@@ -399,7 +461,9 @@ pub fn fit(data: &MeasuredData, spec: &FitSpec) -> Result<FitResult, BodyError> 
     }
     let phase = data.unwrapped_phase();
     if spec.with_phase && phase.is_none() {
-        return Err(BodyError::UnusableData { reason: "a modulus-and-phase fit needs a phase_deg column".into() });
+        return Err(BodyError::UnusableData {
+            reason: "a modulus-and-phase fit needs a phase_deg column".into(),
+        });
     }
 
     // Fit points: grid frequencies inside the data range, data interpolated.
@@ -428,20 +492,39 @@ pub fn fit(data: &MeasuredData, spec: &FitSpec) -> Result<FitResult, BodyError> 
         });
     }
     if y.iter().all(|&v| v <= 0.0) {
-        return Err(BodyError::UnusableData { reason: "all measured moduli are zero in the fit range".into() });
+        return Err(BodyError::UnusableData {
+            reason: "all measured moduli are zero in the fit range".into(),
+        });
     }
-    let s: Vec<Complex64> = f.iter().map(|&fi| Complex64::new(0.0, 2.0 * PI * fi)).collect();
+    let s: Vec<Complex64> = f
+        .iter()
+        .map(|&fi| Complex64::new(0.0, 2.0 * PI * fi))
+        .collect();
     let target_complex: Option<Vec<Complex64>> = spec.with_phase.then(|| {
-        y.iter().zip(&ph).map(|(&m, p)| Complex64::from_polar(m, p.unwrap_or(0.0).to_radians())).collect()
+        y.iter()
+            .zip(&ph)
+            .map(|(&m, p)| Complex64::from_polar(m, p.unwrap_or(0.0).to_radians()))
+            .collect()
     });
 
     let bases = initial_guesses(spec, &f, &y);
-    let problem = Problem { spec, s: &s, target_modulus: &y, target_complex: target_complex.as_deref() };
+    let problem = Problem {
+        spec,
+        s: &s,
+        target_modulus: &y,
+        target_complex: target_complex.as_deref(),
+    };
     let bounds = vec![Bound::new((-LN_LIMIT).exp(), LN_LIMIT.exp()); spec.n_params()];
     let initial: Vec<Vec<f64>> = bases.iter().take(spec.starts).cloned().collect();
-    let opts = LmOptions { starts: spec.starts, seed: spec.seed, spread: START_SPREAD };
+    let opts = LmOptions {
+        starts: spec.starts,
+        seed: spec.seed,
+        spread: START_SPREAD,
+    };
     let Some(best) = fit_bounded(&problem, &bounds, &initial, &opts) else {
-        return Err(BodyError::UnusableData { reason: "every start failed numerically (non-finite model values)".into() });
+        return Err(BodyError::UnusableData {
+            reason: "every start failed numerically (non-finite model values)".into(),
+        });
     };
     let status = best.status;
     let cost = (best.residuals.iter().map(|r| r * r).sum::<f64>() / f.len() as f64).sqrt();
@@ -481,7 +564,12 @@ pub fn fit(data: &MeasuredData, spec: &FitSpec) -> Result<FitResult, BodyError> 
         max_abs_error_kg,
         rms_complex_kg: spec.with_phase.then_some(cost),
         status,
-        parameters_at_bound: parameter_names(spec).into_iter().zip(&best.at_bound).filter(|(_, &b)| b).map(|(n, _)| n.to_string()).collect(),
+        parameters_at_bound: parameter_names(spec)
+            .into_iter()
+            .zip(&best.at_bound)
+            .filter(|(_, &b)| b)
+            .map(|(n, _)| n.to_string())
+            .collect(),
         starts: best.starts,
         evaluations: best.evaluations,
         points,
@@ -501,7 +589,11 @@ fn parameter_names(spec: &FitSpec) -> Vec<&'static str> {
 /// Wraps an angle to (−180, 180] degrees.
 fn wrap_deg(a: f64) -> f64 {
     let w = a - 360.0 * ((a + 180.0) / 360.0).floor();
-    if w == -180.0 { 180.0 } else { w }
+    if w == -180.0 {
+        180.0
+    } else {
+        w
+    }
 }
 
 #[cfg(test)]
@@ -519,10 +611,18 @@ mod tests {
         for with_phase in [false, true] {
             spec.with_phase = with_phase;
             let f: Vec<f64> = data.f_hz.clone();
-            let s: Vec<Complex64> = f.iter().map(|&x| Complex64::new(0.0, 2.0 * PI * x)).collect();
+            let s: Vec<Complex64> = f
+                .iter()
+                .map(|&x| Complex64::new(0.0, 2.0 * PI * x))
+                .collect();
             let y: Vec<f64> = data.modulus_kg.iter().map(|v| v * 1.05).collect();
             let t: Vec<Complex64> = y.iter().map(|&v| Complex64::new(v, 1.0)).collect();
-            let pr = Problem { spec: &spec, s: &s, target_modulus: &y, target_complex: with_phase.then_some(&t[..]) };
+            let pr = Problem {
+                spec: &spec,
+                s: &s,
+                target_modulus: &y,
+                target_complex: with_phase.then_some(&t[..]),
+            };
             let p = [40000.0, 700.0, 1000.0, 100.0];
             let (rows, n) = (pr.len(), p.len());
             let mut jac = vec![0.0; rows * n];
@@ -538,7 +638,11 @@ mod tests {
                 assert!(pr.residuals(&q, &mut r1));
                 for i in 0..rows {
                     let fd = (r1[i] - r0[i]) / h;
-                    assert!((fd - jac[i * n + j]).abs() <= 1e-4 * (1.0 + fd.abs()), "row {i} col {j}: fd {fd} vs {}", jac[i * n + j]);
+                    assert!(
+                        (fd - jac[i * n + j]).abs() <= 1e-4 * (1.0 + fd.abs()),
+                        "row {i} col {j}: fd {fd} vs {}",
+                        jac[i * n + j]
+                    );
                 }
             }
         }
@@ -561,25 +665,60 @@ mod tests {
         let model = conditions().get("reference", Axis::Z).unwrap().model();
         let data = MeasuredData::from_model(&model, &FrequencyGrid::paper());
         let r = fit(&data, &FitSpec::new(6.0, vec![45.6])).unwrap();
-        assert!(r.parameters_at_bound.is_empty(), "{:?}", r.parameters_at_bound);
-        assert!((r.model.moving[0].stiffness_n_per_m / 45005.3 - 1.0).abs() < 1e-6, "{:?}", r.model);
-        assert!((r.model.moving[0].damping_ns_per_m / 1360.0 - 1.0).abs() < 1e-6, "{:?}", r.model);
+        assert!(
+            r.parameters_at_bound.is_empty(),
+            "{:?}",
+            r.parameters_at_bound
+        );
+        assert!(
+            (r.model.moving[0].stiffness_n_per_m / 45005.3 - 1.0).abs() < 1e-6,
+            "{:?}",
+            r.model
+        );
+        assert!(
+            (r.model.moving[0].damping_ns_per_m / 1360.0 - 1.0).abs() < 1e-6,
+            "{:?}",
+            r.model
+        );
         // |M| ≈ 0 everywhere: no K, C of a 51.6 kg body fits it. The fit
         // ends with m1 rigid to the seat (K → e^40 N/m), where |M| is the
         // static mass at every frequency: an RMS error of 51.6 kg, a result
         // the CLI flags as a poor fit, not an error.
-        let flat = MeasuredData::new(data.f_hz.clone(), vec![1e-300; data.f_hz.len()], None).unwrap();
-        let r = fit(&flat, &FitSpec { starts: 2, ..FitSpec::new(6.0, vec![45.6]) }).unwrap();
+        let flat =
+            MeasuredData::new(data.f_hz.clone(), vec![1e-300; data.f_hz.len()], None).unwrap();
+        let r = fit(
+            &flat,
+            &FitSpec {
+                starts: 2,
+                ..FitSpec::new(6.0, vec![45.6])
+            },
+        )
+        .unwrap();
         assert!(r.model.moving[0].stiffness_n_per_m > 1e15, "{:?}", r.model);
-        assert!((r.rms_modulus_kg - 51.6).abs() < 1e-6, "{}", r.rms_modulus_kg);
-        assert_eq!(parameter_names(&FitSpec { ground: true, ..FitSpec::new(6.0, vec![1.0, 2.0]) }), ["K_b", "C_b", "K_f", "C_f", "K_g", "C_g"]);
+        assert!(
+            (r.rms_modulus_kg - 51.6).abs() < 1e-6,
+            "{}",
+            r.rms_modulus_kg
+        );
+        assert_eq!(
+            parameter_names(&FitSpec {
+                ground: true,
+                ..FitSpec::new(6.0, vec![1.0, 2.0])
+            }),
+            ["K_b", "C_b", "K_f", "C_f", "K_g", "C_g"]
+        );
     }
 
     #[test]
     fn wraps_and_unwraps_phase() {
         assert_eq!(wrap_deg(190.0), -170.0);
         assert_eq!(wrap_deg(-180.0), 180.0);
-        let d = MeasuredData::new(vec![1.0, 2.0, 3.0], vec![1.0; 3], Some(vec![170.0, -170.0, -150.0])).unwrap();
+        let d = MeasuredData::new(
+            vec![1.0, 2.0, 3.0],
+            vec![1.0; 3],
+            Some(vec![170.0, -170.0, -150.0]),
+        )
+        .unwrap();
         assert_eq!(d.unwrapped_phase().unwrap(), vec![170.0, 190.0, 210.0]);
     }
 }

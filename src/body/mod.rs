@@ -75,5 +75,8 @@ pub enum BodyError {
 }
 
 pub(crate) fn invalid(field: &str, reason: impl Into<String>) -> BodyError {
-    BodyError::InvalidParameter { field: field.to_string(), reason: reason.into() }
+    BodyError::InvalidParameter {
+        field: field.to_string(),
+        reason: reason.into(),
+    }
 }

@@ -127,7 +127,11 @@ mod tests {
     fn one_dof() -> BodyModel {
         BodyModel {
             rigid_mass_kg: 6.0,
-            moving: vec![MovingMass { mass_kg: 45.6, stiffness_n_per_m: 45005.3, damping_ns_per_m: 1360.0 }],
+            moving: vec![MovingMass {
+                mass_kg: 45.6,
+                stiffness_n_per_m: 45005.3,
+                damping_ns_per_m: 1360.0,
+            }],
             ground: None,
         }
     }
@@ -152,18 +156,33 @@ mod tests {
     #[test]
     fn at_undamped_natural_frequency_matches_closed_form() {
         // At ω_n: D = jω_n C, so T = m(K + jω_n C)/(jω_n C) = m(1 − jK/(ω_n C)).
-        let mm = MovingMass { mass_kg: 10.0, stiffness_n_per_m: 4000.0, damping_ns_per_m: 50.0 };
+        let mm = MovingMass {
+            mass_kg: 10.0,
+            stiffness_n_per_m: 4000.0,
+            damping_ns_per_m: 50.0,
+        };
         let wn = (400.0f64).sqrt();
         let t = mm.apparent_mass(Complex64::new(0.0, wn));
         assert_relative_eq!(t.re, 10.0, max_relative = 1e-12);
         assert_relative_eq!(t.im, -10.0 * 4000.0 / (wn * 50.0), max_relative = 1e-12);
-        assert_relative_eq!(mm.natural_frequency_hz(), wn / (2.0 * PI), max_relative = 1e-12);
-        assert_relative_eq!(mm.damping_ratio(), 50.0 / (2.0 * (4000.0f64 * 10.0).sqrt()), max_relative = 1e-12);
+        assert_relative_eq!(
+            mm.natural_frequency_hz(),
+            wn / (2.0 * PI),
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            mm.damping_ratio(),
+            50.0 / (2.0 * (4000.0f64 * 10.0).sqrt()),
+            max_relative = 1e-12
+        );
     }
 
     #[test]
     fn ground_term_is_minus_k_over_omega_squared_minus_j_c_over_omega() {
-        let g = GroundLink { stiffness_n_per_m: 2000.0, damping_ns_per_m: 151.6 };
+        let g = GroundLink {
+            stiffness_n_per_m: 2000.0,
+            damping_ns_per_m: 151.6,
+        };
         let w = 2.0 * PI;
         let v = g.apparent_mass(Complex64::new(0.0, w));
         assert_relative_eq!(v.re, -2000.0 / (w * w), max_relative = 1e-12);

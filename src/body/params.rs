@@ -46,7 +46,10 @@ impl FromStr for Axis {
             "x" => Ok(Axis::X),
             "y" => Ok(Axis::Y),
             "z" => Ok(Axis::Z),
-            _ => Err(super::invalid("axis", format!("'{s}' is not an axis (expected x, y or z)"))),
+            _ => Err(super::invalid(
+                "axis",
+                format!("'{s}' is not an axis (expected x, y or z)"),
+            )),
         }
     }
 }
@@ -124,16 +127,33 @@ pub struct ConditionSet {
 impl ConditionSet {
     /// The apparent-mass model of this row (see the type's doc for the rule).
     pub fn model(&self) -> BodyModel {
-        let mut moving = vec![MovingMass { mass_kg: self.m1_kg, stiffness_n_per_m: self.kb_n_per_m, damping_ns_per_m: self.cb_ns_per_m }];
+        let mut moving = vec![MovingMass {
+            mass_kg: self.m1_kg,
+            stiffness_n_per_m: self.kb_n_per_m,
+            damping_ns_per_m: self.cb_ns_per_m,
+        }];
         let mut ground = None;
         let kf = self.kf_n_per_m.unwrap_or(0.0);
         let cf = self.cf_ns_per_m.unwrap_or(0.0);
         match self.m3_kg {
-            Some(m3) => moving.push(MovingMass { mass_kg: m3, stiffness_n_per_m: kf, damping_ns_per_m: cf }),
-            None if kf > 0.0 || cf > 0.0 => ground = Some(GroundLink { stiffness_n_per_m: kf, damping_ns_per_m: cf }),
+            Some(m3) => moving.push(MovingMass {
+                mass_kg: m3,
+                stiffness_n_per_m: kf,
+                damping_ns_per_m: cf,
+            }),
+            None if kf > 0.0 || cf > 0.0 => {
+                ground = Some(GroundLink {
+                    stiffness_n_per_m: kf,
+                    damping_ns_per_m: cf,
+                })
+            }
             None => {}
         }
-        BodyModel { rigid_mass_kg: self.m2_kg, moving, ground }
+        BodyModel {
+            rigid_mass_kg: self.m2_kg,
+            moving,
+            ground,
+        }
     }
 
     /// The static mass m1 + m2 (+ m3) \[kg\].
@@ -160,13 +180,20 @@ impl ConditionSets {
     /// The row for `id` on `axis`. `magnitude-1` is an alias of `reference`
     /// unless a set of that id exists.
     pub fn get(&self, id: &str, axis: Axis) -> Result<&ConditionSet, BodyError> {
-        let id = if id == "magnitude-1" && !self.sets.iter().any(|s| s.id == id) { "reference" } else { id };
+        let id = if id == "magnitude-1" && !self.sets.iter().any(|s| s.id == id) {
+            "reference"
+        } else {
+            id
+        };
         if let Some(s) = self.sets.iter().find(|s| s.id == id && s.axis == axis) {
             return Ok(s);
         }
         let axes = self.axes(id);
         if axes.is_empty() {
-            Err(BodyError::UnknownCondition { id: id.to_string(), known: self.ids().join(", ") })
+            Err(BodyError::UnknownCondition {
+                id: id.to_string(),
+                known: self.ids().join(", "),
+            })
         } else {
             Err(BodyError::AxisNotAvailable {
                 id: id.to_string(),
@@ -189,7 +216,12 @@ impl ConditionSets {
 
     /// The axes that `id` has, in order X, Y, Z.
     pub fn axes(&self, id: &str) -> Vec<Axis> {
-        let mut a: Vec<Axis> = self.sets.iter().filter(|s| s.id == id).map(|s| s.axis).collect();
+        let mut a: Vec<Axis> = self
+            .sets
+            .iter()
+            .filter(|s| s.id == id)
+            .map(|s| s.axis)
+            .collect();
         a.sort();
         a
     }
@@ -198,7 +230,11 @@ impl ConditionSets {
     /// existing one in place, new rows are appended.
     pub fn merge(&mut self, other: ConditionSets) {
         for s in other.sets {
-            match self.sets.iter_mut().find(|t| t.id == s.id && t.axis == s.axis) {
+            match self
+                .sets
+                .iter_mut()
+                .find(|t| t.id == s.id && t.axis == s.axis)
+            {
                 Some(t) => *t = s,
                 None => self.sets.push(s),
             }
@@ -259,10 +295,16 @@ mod tests {
     fn rows_carry_table1_values() {
         let c = conditions();
         let x = c.get("reference", Axis::X).unwrap();
-        assert_eq!((x.m1_kg, x.m2_kg, x.m3_kg, x.kb_n_per_m, x.cb_ns_per_m), (22.8, 6.0, Some(22.8), 506.3, 51.3));
+        assert_eq!(
+            (x.m1_kg, x.m2_kg, x.m3_kg, x.kb_n_per_m, x.cb_ns_per_m),
+            (22.8, 6.0, Some(22.8), 506.3, 51.3)
+        );
         assert_eq!((x.kf_n_per_m, x.cf_ns_per_m), (Some(5625.6), Some(508.5)));
         let z = reference_z();
-        assert_eq!((z.m1_kg, z.m2_kg, z.kb_n_per_m, z.cb_ns_per_m), (45.6, 6.0, 45005.3, 1360.0));
+        assert_eq!(
+            (z.m1_kg, z.m2_kg, z.kb_n_per_m, z.cb_ns_per_m),
+            (45.6, 6.0, 45005.3, 1360.0)
+        );
         assert_eq!(z.static_mass_kg(), 51.6);
         let n = c.get("muscle-normal", Axis::Z).unwrap();
         assert_eq!(n.kb_n_per_m, 45005.0);
@@ -288,7 +330,13 @@ mod tests {
         let c = conditions();
         let fr = c.get("footrest-8cm", Axis::Z).unwrap().model();
         assert_eq!(fr.moving.len(), 1);
-        assert_eq!(fr.ground, Some(GroundLink { stiffness_n_per_m: 752.0, damping_ns_per_m: 92.9 }));
+        assert_eq!(
+            fr.ground,
+            Some(GroundLink {
+                stiffness_n_per_m: 752.0,
+                damping_ns_per_m: 92.9
+            })
+        );
         assert_eq!(fr.static_mass_kg(), 51.6);
         let top = c.get("footrest-20cm", Axis::Z).unwrap().model();
         assert!(top.ground.is_none() && top.moving.len() == 1);
@@ -303,7 +351,10 @@ mod tests {
     fn unknown_id_and_missing_axis_are_errors_naming_them() {
         let c = conditions();
         let e = c.get("nope", Axis::Z).unwrap_err().to_string();
-        assert!(e.contains("unknown condition 'nope'") && e.contains("footrest-8cm"), "{e}");
+        assert!(
+            e.contains("unknown condition 'nope'") && e.contains("footrest-8cm"),
+            "{e}"
+        );
         let e = c.get("footrest-8cm", Axis::X).unwrap_err().to_string();
         assert!(e.contains("no x axis") && e.contains("available: z"), "{e}");
         assert!("w".parse::<Axis>().is_err());

@@ -62,7 +62,17 @@ pub struct CalibrationSpec {
 
 impl Default for CalibrationSpec {
     fn default() -> Self {
-        CalibrationSpec { viscosity: true, per_material: false, tissue_damping: false, use_phase: true, lm: LmOptions { starts: 6, seed: 1, spread: 0.7 } }
+        CalibrationSpec {
+            viscosity: true,
+            per_material: false,
+            tissue_damping: false,
+            use_phase: true,
+            lm: LmOptions {
+                starts: 6,
+                seed: 1,
+                spread: 0.7,
+            },
+        }
     }
 }
 
@@ -175,9 +185,15 @@ pub fn with_damping(sys: &ContactSystem, scales: &[f64], tissue: Option<f64>) ->
 }
 
 /// The model's `H(f)` at `f_hz` for `sys` linearised about `st`.
-pub fn model_transmissibility(sys: &ContactSystem, st: &StaticSolution, f_hz: &[f64]) -> Vec<Complex64> {
+pub fn model_transmissibility(
+    sys: &ContactSystem,
+    st: &StaticSolution,
+    f_hz: &[f64],
+) -> Vec<Complex64> {
     let lin = LinearModel::new(sys, st);
-    f_hz.iter().map(|&f| seat_transmissibility(&lin, f)).collect()
+    f_hz.iter()
+        .map(|&f| seat_transmissibility(&lin, f))
+        .collect()
 }
 
 struct Problem<'a> {
@@ -233,7 +249,12 @@ impl Residuals for Problem<'_> {
 }
 
 /// Fits the damping of `sys` (linearised about `st`) to `data` (module docs).
-pub fn calibrate(sys: &ContactSystem, st: &StaticSolution, data: &MeasuredTransmissibility, spec: &CalibrationSpec) -> Result<Calibration, CalibrationError> {
+pub fn calibrate(
+    sys: &ContactSystem,
+    st: &StaticSolution,
+    data: &MeasuredTransmissibility,
+    spec: &CalibrationSpec,
+) -> Result<Calibration, CalibrationError> {
     if !spec.viscosity && !spec.tissue_damping {
         return Err(CalibrationError::NothingToFit);
     }
@@ -244,29 +265,63 @@ pub fn calibrate(sys: &ContactSystem, st: &StaticSolution, data: &MeasuredTransm
     if data.modulus.len() != n || data.phase_deg.as_ref().is_some_and(|p| p.len() != n) {
         return Err(CalibrationError::BadData("columns differ in length".into()));
     }
-    if let Some(i) = (0..n).find(|&i| !(data.f_hz[i].is_finite() && data.f_hz[i] > 0.0 && data.modulus[i].is_finite() && data.modulus[i] >= 0.0)) {
-        return Err(CalibrationError::BadData(format!("row {}: frequency must be positive and modulus non-negative", i + 1)));
+    if let Some(i) = (0..n).find(|&i| {
+        !(data.f_hz[i].is_finite()
+            && data.f_hz[i] > 0.0
+            && data.modulus[i].is_finite()
+            && data.modulus[i] >= 0.0)
+    }) {
+        return Err(CalibrationError::BadData(format!(
+            "row {}: frequency must be positive and modulus non-negative",
+            i + 1
+        )));
     }
     let n_mat = sys.materials.len();
-    let n_scales = if !spec.viscosity { 0 } else if spec.per_material { n_mat } else { 1 };
+    let n_scales = if !spec.viscosity {
+        0
+    } else if spec.per_material {
+        n_mat
+    } else {
+        1
+    };
     let n_params = n_scales + usize::from(spec.tissue_damping);
     if n < n_params + 2 {
-        return Err(CalibrationError::TooFewPoints { points: n, params: n_params });
+        return Err(CalibrationError::TooFewPoints {
+            points: n,
+            params: n_params,
+        });
     }
     let used_phase = spec.use_phase && data.phase_deg.is_some();
     let target = used_phase.then(|| {
         let p = data.phase_deg.as_ref().expect("phase present");
-        (0..n).map(|i| Complex64::from_polar(data.modulus[i], p[i].to_radians())).collect()
+        (0..n)
+            .map(|i| Complex64::from_polar(data.modulus[i], p[i].to_radians()))
+            .collect()
     });
-    let c_t0 = sys.columns.first().map(|c| c.tissue_damping_ns_per_m).unwrap_or(50.0);
-    let problem = Problem { sys, st, data, target, spec: *spec, n_scales };
+    let c_t0 = sys
+        .columns
+        .first()
+        .map(|c| c.tissue_damping_ns_per_m)
+        .unwrap_or(50.0);
+    let problem = Problem {
+        sys,
+        st,
+        data,
+        target,
+        spec: *spec,
+        n_scales,
+    };
     let mut bounds = vec![Bound::new(SCALE_BOUNDS.0, SCALE_BOUNDS.1); n_scales];
     let mut start = vec![1.0; n_scales];
     if spec.tissue_damping {
         bounds.push(Bound::new(TISSUE_DAMPING_BOUNDS.0, TISSUE_DAMPING_BOUNDS.1));
-        start.push(c_t0.clamp(TISSUE_DAMPING_BOUNDS.0 * 1.01, TISSUE_DAMPING_BOUNDS.1 / 1.01));
+        start.push(c_t0.clamp(
+            TISSUE_DAMPING_BOUNDS.0 * 1.01,
+            TISSUE_DAMPING_BOUNDS.1 / 1.01,
+        ));
     }
-    let fit = fit_bounded(&problem, &bounds, &[start.clone()], &spec.lm).ok_or(CalibrationError::Failed)?;
+    let fit = fit_bounded(&problem, &bounds, &[start.clone()], &spec.lm)
+        .ok_or(CalibrationError::Failed)?;
     let h0 = problem.h(&start);
     let h1 = problem.h(&fit.params);
     let (scales, tissue) = problem.split(&fit.params);
@@ -280,7 +335,9 @@ pub fn calibrate(sys: &ContactSystem, st: &StaticSolution, data: &MeasuredTransm
             measured_phase_deg: data.phase_deg.as_ref().map(|p| p[i]),
         })
         .collect();
-    let rms = |f: &dyn Fn(&CalibrationPoint) -> f64| (points.iter().map(|p| f(p).powi(2)).sum::<f64>() / n as f64).sqrt();
+    let rms = |f: &dyn Fn(&CalibrationPoint) -> f64| {
+        (points.iter().map(|p| f(p).powi(2)).sum::<f64>() / n as f64).sqrt()
+    };
     let materials = if spec.viscosity {
         sys.materials
             .iter()
@@ -303,7 +360,10 @@ pub fn calibrate(sys: &ContactSystem, st: &StaticSolution, data: &MeasuredTransm
         tissue_damping_at_bound: spec.tissue_damping && fit.at_bound[n_scales],
         initial_rms_error: rms(&|p| p.initial_modulus - p.measured_modulus),
         rms_error: rms(&|p| p.model_modulus - p.measured_modulus),
-        max_error: points.iter().map(|p| (p.model_modulus - p.measured_modulus).abs()).fold(0.0, f64::max),
+        max_error: points
+            .iter()
+            .map(|p| (p.model_modulus - p.measured_modulus).abs())
+            .fold(0.0, f64::max),
         used_phase,
         status: fit.status,
         points,

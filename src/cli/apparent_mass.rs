@@ -3,8 +3,10 @@
 //! an optional SVG plot of several conditions together (paper Fig. 4).
 
 use super::output::{Console, OutputTarget};
+use crate::body::{
+    curve, peaks, Axis, ConditionSet, ConditionSets, CurvePoint, FrequencyGrid, Peak,
+};
 use crate::io::defaults::load_condition_sets;
-use crate::body::{curve, peaks, Axis, ConditionSet, ConditionSets, CurvePoint, FrequencyGrid, Peak};
 use crate::report::svg::{line_chart, Series};
 use anyhow::Context;
 use serde::Serialize;
@@ -23,7 +25,11 @@ pub enum Format {
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Condition id (see --list); repeat to compute and plot several together.
-    #[arg(long = "condition", value_name = "ID", required_unless_present = "list")]
+    #[arg(
+        long = "condition",
+        value_name = "ID",
+        required_unless_present = "list"
+    )]
     pub condition: Vec<String>,
     /// Vibration axis: x (fore-and-aft), y (side-to-side) or z (vertical).
     #[arg(long, default_value = "z", value_name = "x|y|z")]
@@ -75,7 +81,13 @@ pub struct CurveReport {
 /// Computes the report of one condition set on `grid`.
 pub fn report(set: &ConditionSet, grid: &FrequencyGrid) -> CurveReport {
     let model = set.model();
-    CurveReport { condition: set.id.clone(), axis: set.axis, static_mass_kg: model.static_mass_kg(), points: curve(&model, grid), peaks: peaks(&model, grid) }
+    CurveReport {
+        condition: set.id.clone(),
+        axis: set.axis,
+        static_mass_kg: model.static_mass_kg(),
+        points: curve(&model, grid),
+        peaks: peaks(&model, grid),
+    }
 }
 
 fn list(sets: &ConditionSets, json: bool) -> anyhow::Result<()> {
@@ -89,11 +101,30 @@ fn list(sets: &ConditionSets, json: bool) -> anyhow::Result<()> {
     let _ = writeln!(o, "{:<24} {:<18} {:<20} axes", "id", "condition", "setting");
     for id in sets.ids() {
         let axes = sets.axes(id);
-        let first = sets.iter().find(|s| s.id == id).expect("id from the same collection");
+        let first = sets
+            .iter()
+            .find(|s| s.id == id)
+            .expect("id from the same collection");
         let names: Vec<&str> = axes.iter().map(|a| a.name()).collect();
-        let flagged: Vec<&str> = sets.iter().filter(|s| s.id == id && s.flag.is_some()).map(|s| s.axis.name()).collect();
-        let flag = if flagged.is_empty() { String::new() } else { format!("   (flagged: {})", flagged.join(", ")) };
-        let _ = writeln!(o, "{:<24} {:<18} {:<20} {}{}", id, first.condition.name(), first.setting, names.join(","), flag);
+        let flagged: Vec<&str> = sets
+            .iter()
+            .filter(|s| s.id == id && s.flag.is_some())
+            .map(|s| s.axis.name())
+            .collect();
+        let flag = if flagged.is_empty() {
+            String::new()
+        } else {
+            format!("   (flagged: {})", flagged.join(", "))
+        };
+        let _ = writeln!(
+            o,
+            "{:<24} {:<18} {:<20} {}{}",
+            id,
+            first.condition.name(),
+            first.setting,
+            names.join(","),
+            flag
+        );
     }
     emit(&o)
 }
@@ -111,7 +142,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for id in &args.condition {
         chosen.push(sets.get(id, axis)?.clone());
     }
-    let cfg = Config { sets: chosen, grid, format: args.format.unwrap_or(Format::Json), plot: args.plot, console };
+    let cfg = Config {
+        sets: chosen,
+        grid,
+        format: args.format.unwrap_or(Format::Json),
+        plot: args.plot,
+        console,
+    };
 
     for s in &cfg.sets {
         if let Some(flag) = &s.flag {
@@ -126,11 +163,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             } else {
                 crate::report::finite::to_json_string(&reports)
             };
-            cfg.console.print(&text.map_err(|e| anyhow::anyhow!("apparent-mass JSON: {e}"))?)?;
+            cfg.console
+                .print(&text.map_err(|e| anyhow::anyhow!("apparent-mass JSON: {e}"))?)?;
         }
         Format::Csv => {
             let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record(["condition", "axis", "f_hz", "modulus_kg", "phase_deg", "normalized"])?;
+            w.write_record([
+                "condition",
+                "axis",
+                "f_hz",
+                "modulus_kg",
+                "phase_deg",
+                "normalized",
+            ])?;
             for r in &reports {
                 for p in &r.points {
                     w.write_record([
@@ -144,17 +189,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
             }
             let text = crate::report::csv_text::writer_text(w).context("cannot format CSV")?;
-            crate::report::finite::check_csv(&text).map_err(|e| anyhow::anyhow!("apparent-mass CSV: {e}"))?;
+            crate::report::finite::check_csv(&text)
+                .map_err(|e| anyhow::anyhow!("apparent-mass CSV: {e}"))?;
             cfg.console.print(&text)?;
         }
     }
     if let Some(path) = &cfg.plot {
         let series: Vec<Series> = reports
             .iter()
-            .map(|r| Series { label: format!("{} ({})", r.condition, r.axis), points: r.points.iter().map(|p| (p.f_hz, p.modulus_kg)).collect(), markers: false })
+            .map(|r| Series {
+                label: format!("{} ({})", r.condition, r.axis),
+                points: r.points.iter().map(|p| (p.f_hz, p.modulus_kg)).collect(),
+                markers: false,
+            })
             .collect();
         let axes: Vec<String> = {
-            let mut a: Vec<String> = reports.iter().map(|r| r.axis.name().to_uppercase()).collect();
+            let mut a: Vec<String> = reports
+                .iter()
+                .map(|r| r.axis.name().to_uppercase())
+                .collect();
             a.dedup();
             a
         };

@@ -29,7 +29,11 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_value = "viscosity")]
     pub fit: Vec<String>,
     /// Drop the rows whose coherence column is below this (0–1).
-    #[arg(long = "min-coherence", value_name = "C", allow_negative_numbers = true)]
+    #[arg(
+        long = "min-coherence",
+        value_name = "C",
+        allow_negative_numbers = true
+    )]
     pub min_coherence: Option<f64>,
     /// Fit the modulus only even when the data have a phase.
     #[arg(long)]
@@ -49,7 +53,15 @@ pub struct Args {
 }
 
 fn text(design: &str, c: &Calibration) -> String {
-    let mut s = format!("calibration of {design} to a measured transmissibility ({} points{})\n", c.points.len(), if c.used_phase { ", modulus and phase" } else { ", modulus" });
+    let mut s = format!(
+        "calibration of {design} to a measured transmissibility ({} points{})\n",
+        c.points.len(),
+        if c.used_phase {
+            ", modulus and phase"
+        } else {
+            ", modulus"
+        }
+    );
     for m in &c.materials {
         s += &format!(
             "  {:<14} η {:.1} → {:.1} Pa s (× {:.4}){}\n",
@@ -57,7 +69,11 @@ fn text(design: &str, c: &Calibration) -> String {
             m.viscosity_before_pa_s,
             m.viscosity_pa_s,
             m.scale,
-            if m.at_bound { "  on a bound: not determined by the data" } else { "" }
+            if m.at_bound {
+                "  on a bound: not determined by the data"
+            } else {
+                ""
+            }
         );
     }
     if let Some(t) = c.tissue_damping_ns_per_m {
@@ -65,10 +81,17 @@ fn text(design: &str, c: &Calibration) -> String {
             "  tissue damping c {:.2} → {:.2} N s/m{}\n",
             c.tissue_damping_before_ns_per_m,
             t,
-            if c.tissue_damping_at_bound { "  on a bound: not determined by the data" } else { "" }
+            if c.tissue_damping_at_bound {
+                "  on a bound: not determined by the data"
+            } else {
+                ""
+            }
         );
     }
-    s += &format!("  RMS error of |H|: {:.5} before, {:.5} after (max {:.5})\n", c.initial_rms_error, c.rms_error, c.max_error);
+    s += &format!(
+        "  RMS error of |H|: {:.5} before, {:.5} after (max {:.5})\n",
+        c.initial_rms_error, c.rms_error, c.max_error
+    );
     if let crate::fitting::Status::Stopped(r) = &c.status {
         s += &format!("  warning: the fit did not meet its convergence test ({r})\n");
     }
@@ -78,7 +101,11 @@ fn text(design: &str, c: &Calibration) -> String {
 /// Runs `cushion calibrate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let out = args.out.dir("--out")?;
-    let mut spec = CalibrationSpec { viscosity: false, use_phase: !args.modulus_only, ..Default::default() };
+    let mut spec = CalibrationSpec {
+        viscosity: false,
+        use_phase: !args.modulus_only,
+        ..Default::default()
+    };
     for f in &args.fit {
         match f.trim() {
             "viscosity" => spec.viscosity = true,
@@ -87,7 +114,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 spec.per_material = true;
             }
             "tissue-damping" => spec.tissue_damping = true,
-            other => anyhow::bail!("--fit: '{other}' is not one of viscosity, viscosity-per-material, tissue-damping"),
+            other => anyhow::bail!(
+                "--fit: '{other}' is not one of viscosity, viscosity-per-material, tissue-damping"
+            ),
         }
     }
     if let Some(c) = args.min_coherence {
@@ -100,9 +129,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let occ = occupant(args.occupant.as_ref())?;
     let d = design(&args.design, &lib)?;
     let sys = ContactSystem::new(&occ, &d, &lib).with_context(|| format!("design {}", d.name))?;
-    let st = solve_static(&sys).with_context(|| format!("design {}: static equilibrium", d.name))?;
+    let st =
+        solve_static(&sys).with_context(|| format!("design {}: static equilibrium", d.name))?;
     let file = args.transmissibility.display().to_string();
-    let c = calibrate(&sys, &st, &data, &spec).with_context(|| format!("{file} on design {}", d.name))?;
+    let c = calibrate(&sys, &st, &data, &spec)
+        .with_context(|| format!("{file} on design {}", d.name))?;
     emit(&text(&d.name, &c))?;
     let mut v = serde_json::to_value(&c)?;
     v["design"] = serde_json::Value::String(d.name.clone());
@@ -111,10 +142,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     json.write_json("--out", &v)?;
     json.note_written();
     let plot = out.join("transmissibility.svg");
-    calibration_plot(&plot, &format!("{}: measured and model transmissibility", d.name), &c)?;
+    calibration_plot(
+        &plot,
+        &format!("{}: measured and model transmissibility", d.name),
+        &c,
+    )?;
     eprintln!("wrote {}", plot.display());
     for cm in &c.materials {
-        let Some(orig) = sys.materials.iter().find(|m| m.name == cm.name) else { continue };
+        let Some(orig) = sys.materials.iter().find(|m| m.name == cm.name) else {
+            continue;
+        };
         let mut m = (**orig).clone();
         m.viscosity_pa_s = cm.viscosity_pa_s;
         m.source = Source::Measured;
@@ -125,7 +162,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 d.name, cm.scale, cm.viscosity_before_pa_s, c.rms_error
             )
         });
-        let comment = vec![format!("viscosity fitted by `cushion calibrate` ({} → {:.1} Pa s)", cm.viscosity_before_pa_s, cm.viscosity_pa_s)];
+        let comment = vec![format!(
+            "viscosity fitted by `cushion calibrate` ({} → {:.1} Pa s)",
+            cm.viscosity_before_pa_s, cm.viscosity_pa_s
+        )];
         let p = out.join("materials").join(format!("{}.toml", cm.name));
         write_file(&p, &material_toml(&m, &comment))?;
         eprintln!("wrote {}", p.display());

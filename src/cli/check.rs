@@ -76,7 +76,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let occupants: Vec<Occupant> = if args.occupant.is_empty() {
         vec![crate::io::defaults::reference_occupant()]
     } else {
-        args.occupant.iter().map(|p| Ok(crate::io::occupant_file::load_occupant(p)?)).collect::<anyhow::Result<_>>()?
+        args.occupant
+            .iter()
+            .map(|p| Ok(crate::io::occupant_file::load_occupant(p)?))
+            .collect::<anyhow::Result<_>>()?
     };
     let ctx = CheckContext::new(&occupants, &lib);
     let mut reports = Vec::with_capacity(args.designs.len());
@@ -92,11 +95,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         print!("{text}");
     }
     if let Some(p) = &args.json {
-        let v = if reports.len() == 1 { serde_json::to_value(&reports[0])? } else { serde_json::to_value(&reports)? };
+        let v = if reports.len() == 1 {
+            serde_json::to_value(&reports[0])?
+        } else {
+            serde_json::to_value(&reports)?
+        };
         write_out(p, &(serde_json::to_string_pretty(&v)? + "\n"))?;
     }
     if let Some(p) = &args.junit {
-        write_out(p, &junit_xml(&reports).with_context(|| format!("{}: cannot write JUnit XML", p.display()))?)?;
+        write_out(
+            p,
+            &junit_xml(&reports)
+                .with_context(|| format!("{}: cannot write JUnit XML", p.display()))?,
+        )?;
     }
     let failed: usize = reports.iter().map(|r| r.failures().count()).sum();
     let total: usize = reports.iter().map(|r| r.results.len()).sum();

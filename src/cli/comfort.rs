@@ -48,7 +48,12 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = MethodArg::Linear)]
     pub method: MethodArg,
     /// Length of the record synthesised from a PSD, in s.
-    #[arg(long, value_name = "S", default_value_t = 60.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 60.0,
+        allow_negative_numbers = true
+    )]
     pub duration: f64,
     /// Seed of the synthesised record.
     #[arg(long, value_name = "N", default_value_t = 1)]
@@ -57,7 +62,12 @@ pub struct Args {
     #[arg(long, value_name = "HZ", default_value_t = crate::comfort::synth::DEFAULT_SAMPLE_RATE_HZ, allow_negative_numbers = true)]
     pub sample_rate: f64,
     /// Start of the time-domain analysis window, in s.
-    #[arg(long, value_name = "S", default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 2.0,
+        allow_negative_numbers = true
+    )]
     pub settle: f64,
     /// Frequency weighting (Wk for the vertical seat axis).
     #[arg(long, default_value = "Wk")]
@@ -103,11 +113,29 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
         MethodArg::Linear => Method::Linear,
         MethodArg::Nonlinear => Method::Nonlinear,
     };
-    check_range("--duration", args.duration, 0.0, limits::MAX_DURATION_S, false, "s")?;
-    if !(args.sample_rate.is_finite() && args.sample_rate > 2.0 * crate::comfort::weighting::F2_HZ) {
-        anyhow::bail!("--sample-rate: {} Hz must exceed 200 Hz (twice the weighting's band limit f2)", args.sample_rate);
+    check_range(
+        "--duration",
+        args.duration,
+        0.0,
+        limits::MAX_DURATION_S,
+        false,
+        "s",
+    )?;
+    if !(args.sample_rate.is_finite() && args.sample_rate > 2.0 * crate::comfort::weighting::F2_HZ)
+    {
+        anyhow::bail!(
+            "--sample-rate: {} Hz must exceed 200 Hz (twice the weighting's band limit f2)",
+            args.sample_rate
+        );
     }
-    check_range("--sample-rate", args.sample_rate, 0.0, limits::MAX_SAMPLE_RATE_HZ, false, "Hz")?;
+    check_range(
+        "--sample-rate",
+        args.sample_rate,
+        0.0,
+        limits::MAX_SAMPLE_RATE_HZ,
+        false,
+        "Hz",
+    )?;
     let samples = args.duration * args.sample_rate;
     if samples > MAX_SAMPLES {
         anyhow::bail!(
@@ -117,7 +145,11 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
         );
     }
     if !(args.settle.is_finite() && args.settle >= 0.0 && args.settle < args.duration) {
-        anyhow::bail!("--settle: {} s must be ≥ 0 and shorter than --duration ({} s)", args.settle, args.duration);
+        anyhow::bail!(
+            "--settle: {} s must be ≥ 0 and shorter than --duration ({} s)",
+            args.settle,
+            args.duration
+        );
     }
     let options = ComfortOptions {
         method,
@@ -153,25 +185,44 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
         (None, None) => anyhow::bail!("give the input: --spectrum EM1..EM9|FILE or --time-history FILE"),
         (Some(_), Some(_)) => anyhow::bail!("give either --spectrum or --time-history, not both"),
     };
-    Ok(Config { input, label, options })
+    Ok(Config {
+        input,
+        label,
+        options,
+    })
 }
 
 fn summary(design: &str, a: &ComfortAssessment) -> String {
-    let opt = |v: Option<f64>, unit: &str| v.map(|v| format!("{v:.4} {unit}")).unwrap_or_else(|| "–".into());
+    let opt = |v: Option<f64>, unit: &str| {
+        v.map(|v| format!("{v:.4} {unit}"))
+            .unwrap_or_else(|| "–".into())
+    };
     let mut s = format!(
         "comfort of {design}: input {} ({} method, {} domain, {})\n",
         a.spectrum, a.method, a.domain, a.weighting
     );
     s += &format!("  input r.m.s.            {:.4} m/s²\n", a.input_rms_ms2);
-    s += &format!("  input weighted r.m.s.   {:.4} m/s²\n", a.input_weighted_rms_ms2);
-    s += &format!("  seat weighted r.m.s.    {:.4} m/s²\n", a.seat_weighted_rms_ms2);
+    s += &format!(
+        "  input weighted r.m.s.   {:.4} m/s²\n",
+        a.input_weighted_rms_ms2
+    );
+    s += &format!(
+        "  seat weighted r.m.s.    {:.4} m/s²\n",
+        a.seat_weighted_rms_ms2
+    );
     s += &format!("  SEAT                    {:.2} %\n", a.seat_percent);
     if let (Some(f), Some(t)) = (a.seat_percent_frequency_domain, a.seat_percent_time_domain) {
         s += &format!("  SEAT freq. / time dom.  {f:.2} % / {t:.2} %\n");
     }
-    s += &format!("  VDV (seat)              {}\n", opt(a.vdv_ms175, "m/s^1.75"));
+    s += &format!(
+        "  VDV (seat)              {}\n",
+        opt(a.vdv_ms175, "m/s^1.75")
+    );
     s += &format!("  crest factor (seat)     {}\n", opt(a.crest_factor, ""));
-    s += &format!("  transmissibility peak   {:.4} at {:.2} Hz\n", a.transmissibility_peak, a.transmissibility_peak_hz);
+    s += &format!(
+        "  transmissibility peak   {:.4} at {:.2} Hz\n",
+        a.transmissibility_peak, a.transmissibility_peak_hz
+    );
     if a.tissue_bottoming_out == Some(true) {
         s += "  warning: tissue bottoming out during the run (compression ratio ≥ 0.95)\n";
     }
@@ -184,13 +235,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return super::population_eval::run_comfort(&args, p, args.csv.as_ref());
     }
     let cfg = configure(&args)?;
-    let console = Console::new(&[("--json", args.json.as_ref()), ("--plot", args.plot.as_ref()), ("--write-record", args.write_record.as_ref())])?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--plot", args.plot.as_ref()),
+        ("--write-record", args.write_record.as_ref()),
+    ])?;
     let plot_dir = args.plot.as_ref().map(|p| p.dir("--plot")).transpose()?;
     let lib = library(args.materials.as_ref())?;
     let occ = occupant(args.occupant.as_ref())?;
     let d = design(&args.design, &lib)?;
     let sys = ContactSystem::new(&occ, &d, &lib).with_context(|| format!("design {}", d.name))?;
-    let st = solve_static(&sys).with_context(|| format!("design {}: static equilibrium", d.name))?;
+    let st =
+        solve_static(&sys).with_context(|| format!("design {}: static equilibrium", d.name))?;
     if let Some(t) = &args.write_record {
         let rec = match &cfg.input {
             ComfortInput::Record(r) => r.clone(),
@@ -205,9 +261,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         t.write_csv("--write-record", &files::time_history_csv(&rec))?;
         t.note_written();
     }
-    let a = assess(&sys, &st, &cfg.input, &cfg.label, &cfg.options).with_context(|| format!("design {}", d.name))?;
+    let a = assess(&sys, &st, &cfg.input, &cfg.label, &cfg.options)
+        .with_context(|| format!("design {}", d.name))?;
     // The guard runs whether or not --json is given: no NaN reaches the summary either.
-    crate::report::finite::check_finite(&a).with_context(|| format!("design {}: comfort assessment", d.name))?;
+    crate::report::finite::check_finite(&a)
+        .with_context(|| format!("design {}: comfort assessment", d.name))?;
     console.print(&summary(&d.name, &a))?;
     if let Some(t) = &args.json {
         let mut v = serde_json::to_value(&a)?;

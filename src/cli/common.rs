@@ -34,7 +34,10 @@ pub fn design(arg: &str, library: &MaterialLibrary) -> anyhow::Result<Design> {
         return Ok(design_file::load_design(p, library)?);
     }
     defaults::reference_design(arg).with_context(|| {
-        format!("{arg}: no such design file, and not a reference design name ({})", defaults::reference_design_names().join(", "))
+        format!(
+            "{arg}: no such design file, and not a reference design name ({})",
+            defaults::reference_design_names().join(", ")
+        )
     })
 }
 
@@ -77,15 +80,34 @@ pub mod limits {
 
 /// Checks that a numeric flag is finite and in `lo < v ≤ hi` (`lo ≤ v ≤ hi`
 /// when `closed_low`); the error names the flag, the value, the unit and the range.
-pub fn check_range(flag: &str, v: f64, lo: f64, hi: f64, closed_low: bool, unit: &str) -> anyhow::Result<f64> {
-    let range = if closed_low { Range::closed(lo, hi, "", "", "") } else { Range::above(lo, hi, "", "", "") };
+pub fn check_range(
+    flag: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    closed_low: bool,
+    unit: &str,
+) -> anyhow::Result<f64> {
+    let range = if closed_low {
+        Range::closed(lo, hi, "", "", "")
+    } else {
+        Range::above(lo, hi, "", "", "")
+    };
     if range.contains(v) {
         return Ok(v);
     }
-    let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
     match (lo == 0.0, closed_low) {
-        (true, false) => anyhow::bail!("{flag}: {v}{unit} is out of range: it must be positive, finite and at most {hi}{unit}"),
-        (true, true) => anyhow::bail!("{flag}: {v}{unit} is out of range: it must be finite, ≥ 0 and at most {hi}{unit}"),
+        (true, false) => anyhow::bail!(
+            "{flag}: {v}{unit} is out of range: it must be positive, finite and at most {hi}{unit}"
+        ),
+        (true, true) => anyhow::bail!(
+            "{flag}: {v}{unit} is out of range: it must be finite, ≥ 0 and at most {hi}{unit}"
+        ),
         _ => {
             let op = if closed_low { "≤" } else { "<" };
             anyhow::bail!("{flag}: {v}{unit} is out of range: it must be finite with {lo}{unit} {op} value ≤ {hi}{unit}")
@@ -108,13 +130,28 @@ pub fn check_count(flag: &str, v: usize, lo: usize, hi: usize) -> anyhow::Result
 #[derive(Debug, Clone, clap::Args)]
 pub struct FrequencyArgs {
     /// Lowest frequency, in Hz.
-    #[arg(long = "f-min", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
+    #[arg(
+        long = "f-min",
+        default_value_t = 0.25,
+        value_name = "HZ",
+        allow_negative_numbers = true
+    )]
     pub f_min: f64,
     /// Highest frequency, in Hz.
-    #[arg(long = "f-max", default_value_t = 20.0, value_name = "HZ", allow_negative_numbers = true)]
+    #[arg(
+        long = "f-max",
+        default_value_t = 20.0,
+        value_name = "HZ",
+        allow_negative_numbers = true
+    )]
     pub f_max: f64,
     /// Frequency step, in Hz.
-    #[arg(long = "f-step", default_value_t = 0.25, value_name = "HZ", allow_negative_numbers = true)]
+    #[arg(
+        long = "f-step",
+        default_value_t = 0.25,
+        value_name = "HZ",
+        allow_negative_numbers = true
+    )]
     pub f_step: f64,
 }
 
@@ -130,10 +167,30 @@ impl FrequencyArgs {
             anyhow::bail!("--f-max: {f_max} Hz is below --f-min {f_min} Hz");
         }
         // The point count and its cap are those of every grid read from a file.
-        grid_points("command line", ("--f-min", "--f-max", "--f-step"), f_min, f_max, f_step).map_err(|e| match e {
-            InputError::Value { field, value, reason, hint, .. } => {
-                let hint = if hint.is_empty() { String::new() } else { format!("; {hint}") };
-                anyhow::anyhow!("{field}: {} Hz from {f_min} to {f_max} Hz {reason}{hint}", crate::io::show_number(value))
+        grid_points(
+            "command line",
+            ("--f-min", "--f-max", "--f-step"),
+            f_min,
+            f_max,
+            f_step,
+        )
+        .map_err(|e| match e {
+            InputError::Value {
+                field,
+                value,
+                reason,
+                hint,
+                ..
+            } => {
+                let hint = if hint.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {hint}")
+                };
+                anyhow::anyhow!(
+                    "{field}: {} Hz from {f_min} to {f_max} Hz {reason}{hint}",
+                    crate::io::show_number(value)
+                )
             }
             other => other.into(),
         })?;
@@ -147,18 +204,41 @@ mod tests {
 
     #[test]
     fn frequency_flags_share_the_grid_cap_of_files() {
-        let a = |f_min, f_max, f_step| FrequencyArgs { f_min, f_max, f_step };
+        let a = |f_min, f_max, f_step| FrequencyArgs {
+            f_min,
+            f_max,
+            f_step,
+        };
         assert_eq!(a(0.25, 20.0, 0.25).grid().unwrap().len, 80);
         // 0.25–20 Hz by 1e-7 Hz: 1.975e8 points, over io::range::MAX_GRID_POINTS = 100 000.
         let e = a(0.25, 20.0, 1e-7).grid().unwrap_err().to_string();
-        for part in ["--f-step", "1e-7 Hz", "more than the 100000 allowed", "use a step of at least"] {
+        for part in [
+            "--f-step",
+            "1e-7 Hz",
+            "more than the 100000 allowed",
+            "use a step of at least",
+        ] {
             assert!(e.contains(part), "{part}: {e}");
         }
         assert_eq!(limits::MAX_FREQUENCIES, crate::io::range::MAX_GRID_POINTS);
-        assert!(a(0.25, 20.0, -1.0).grid().unwrap_err().to_string().contains("must be positive"));
-        assert!(a(5.0, 2.0, 0.1).grid().unwrap_err().to_string().contains("below --f-min"));
+        assert!(a(0.25, 20.0, -1.0)
+            .grid()
+            .unwrap_err()
+            .to_string()
+            .contains("must be positive"));
+        assert!(a(5.0, 2.0, 0.1)
+            .grid()
+            .unwrap_err()
+            .to_string()
+            .contains("below --f-min"));
         // The same range test as files: open below, closed above.
-        assert!(check_range("--x", 0.0, 0.0, 1.0, false, "").is_err() && check_range("--x", 0.0, 0.0, 1.0, true, "").is_ok());
-        assert!(check_range("--x", 1.0, 0.0, 1.0, false, "").is_ok() && check_range("--x", f64::NAN, 0.0, 1.0, true, "").is_err());
+        assert!(
+            check_range("--x", 0.0, 0.0, 1.0, false, "").is_err()
+                && check_range("--x", 0.0, 0.0, 1.0, true, "").is_ok()
+        );
+        assert!(
+            check_range("--x", 1.0, 0.0, 1.0, false, "").is_ok()
+                && check_range("--x", f64::NAN, 0.0, 1.0, true, "").is_err()
+        );
     }
 }

@@ -3,10 +3,10 @@
 //! data from a CSV file (paper §2.1), prints the parameters, the RMS error and
 //! a fit-quality table, and optionally plots data and fit.
 
-use crate::io::measured_csv::load_measured_csv;
 use crate::body::{fit, Axis, BodyModel, FitResult, FitSpec, FitStatus, MeasuredData};
 use crate::cli::common::{check_count, check_range, limits};
 use crate::cli::output::{Console, OutputTarget};
+use crate::io::measured_csv::load_measured_csv;
 use crate::report::svg::{line_chart, Series};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -41,7 +41,12 @@ pub struct Args {
     /// Fixed masses `m1,m2[,m3]` in kg (m2 rigid with the seat). Default from
     /// Table 1: z 45.6,6.0 (with --moving 2: 45.6,6.0,11.5); x/y 45.6,6.0
     /// (with --moving 2: 22.8,6.0,22.8).
-    #[arg(long, value_delimiter = ',', value_name = "M1,M2[,M3]", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "M1,M2[,M3]",
+        allow_negative_numbers = true
+    )]
     pub masses: Option<Vec<f64>>,
     /// Fit modulus and phase together (needs a phase_deg column).
     #[arg(long)]
@@ -101,13 +106,28 @@ fn validate(args: Args) -> anyhow::Result<Config> {
     }
     let masses = args.masses.unwrap_or_else(|| default_masses(axis, moving));
     if masses.len() != moving + 1 {
-        anyhow::bail!("--masses: {} values given; with --moving {moving} give {} (m1,m2{})", masses.len(), moving + 1, if moving == 2 { ",m3" } else { "" });
+        anyhow::bail!(
+            "--masses: {} values given; with --moving {moving} give {} (m1,m2{})",
+            masses.len(),
+            moving + 1,
+            if moving == 2 { ",m3" } else { "" }
+        );
     }
     for (name, m) in ["m1", "m2", "m3"].iter().zip(&masses) {
-        check_range(&format!("--masses: {name}"), *m, 0.0, MAX_MASS_KG, false, "kg")?;
+        check_range(
+            &format!("--masses: {name}"),
+            *m,
+            0.0,
+            MAX_MASS_KG,
+            false,
+            "kg",
+        )?;
     }
     check_count("--starts", args.starts, 1, limits::MAX_ITERATIONS)?;
-    let console = Console::new(&[("--plot", args.plot.as_ref()), ("--save-params", args.save_params.as_ref())])?;
+    let console = Console::new(&[
+        ("--plot", args.plot.as_ref()),
+        ("--save-params", args.save_params.as_ref()),
+    ])?;
     let mut moving_masses = vec![masses[0]];
     if moving == 2 {
         moving_masses.push(masses[2]);
@@ -124,7 +144,16 @@ fn validate(args: Args) -> anyhow::Result<Config> {
     if args.id.trim().is_empty() {
         anyhow::bail!("--id: must not be empty");
     }
-    Ok(Config { data_file: args.data, axis, spec, format: args.format, plot: args.plot, save_params: args.save_params, id: args.id.trim().to_string(), console })
+    Ok(Config {
+        data_file: args.data,
+        axis,
+        spec,
+        format: args.format,
+        plot: args.plot,
+        save_params: args.save_params,
+        id: args.id.trim().to_string(),
+        console,
+    })
 }
 
 /// Fitted parameters under Table 1's names.
@@ -182,13 +211,40 @@ fn text_report(cfg: &Config, r: &FitResult) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
     let m = &r.model;
-    let _ = writeln!(o, "fit of {} ({} axis): {} moving mass(es){}{}", cfg.data_file.display(), cfg.axis, m.moving.len(), if m.ground.is_some() { " + ground term" } else { "" }, if cfg.spec.with_phase { ", modulus and phase" } else { ", modulus" });
-    let _ = writeln!(o, "static mass {:.3} kg (m2 = {} kg rigid)", m.static_mass_kg(), m.rigid_mass_kg);
+    let _ = writeln!(
+        o,
+        "fit of {} ({} axis): {} moving mass(es){}{}",
+        cfg.data_file.display(),
+        cfg.axis,
+        m.moving.len(),
+        if m.ground.is_some() {
+            " + ground term"
+        } else {
+            ""
+        },
+        if cfg.spec.with_phase {
+            ", modulus and phase"
+        } else {
+            ", modulus"
+        }
+    );
+    let _ = writeln!(
+        o,
+        "static mass {:.3} kg (m2 = {} kg rigid)",
+        m.static_mass_kg(),
+        m.rigid_mass_kg
+    );
     for (k, mm) in m.moving.iter().enumerate() {
-        let (kn, cn) = if k == 0 { ("K_b", "C_b") } else { ("K_f", "C_f") };
+        let (kn, cn) = if k == 0 {
+            ("K_b", "C_b")
+        } else {
+            ("K_f", "C_f")
+        };
         let name = if k == 0 { "m1" } else { "m3" };
-        let _ = writeln!(o, 
-            "  {name} = {} kg: {kn} = {:.6e} N/m, {cn} = {:.6e} N s/m  (f_n = {:.3} Hz, zeta = {:.3})",
+        let _ = writeln!(
+            o,
+            "  {name} = {} kg: {kn} = {:.6e} N/m, {cn} = {:.6e} N s/m  \
+             (f_n = {:.3} Hz, zeta = {:.3})",
             mm.mass_kg,
             mm.stiffness_n_per_m,
             mm.damping_ns_per_m,
@@ -197,33 +253,89 @@ fn text_report(cfg: &Config, r: &FitResult) -> String {
         );
     }
     if let Some(g) = &m.ground {
-        let _ = writeln!(o, "  ground: K_g = {:.6e} N/m, C_g = {:.6e} N s/m", g.stiffness_n_per_m, g.damping_ns_per_m);
+        let _ = writeln!(
+            o,
+            "  ground: K_g = {:.6e} N/m, C_g = {:.6e} N s/m",
+            g.stiffness_n_per_m, g.damping_ns_per_m
+        );
     }
-    let _ = writeln!(o, "RMS modulus error {:.4} kg ({:.2} % of static mass), max {:.4} kg over {} points", r.rms_modulus_kg, 100.0 * r.rms_modulus_kg / m.static_mass_kg(), r.max_abs_error_kg, r.points.len());
+    let _ = writeln!(
+        o,
+        "RMS modulus error {:.4} kg ({:.2} % of static mass), max {:.4} kg over {} points",
+        r.rms_modulus_kg,
+        100.0 * r.rms_modulus_kg / m.static_mass_kg(),
+        r.max_abs_error_kg,
+        r.points.len()
+    );
     if let Some(c) = r.rms_complex_kg {
         let _ = writeln!(o, "RMS complex error {c:.4} kg");
     }
     let _ = match &r.status {
-        FitStatus::Converged => writeln!(o, "status: converged ({} starts, {} evaluations)", r.starts, r.evaluations),
-        FitStatus::Stopped(why) => writeln!(o, "status: stopped without meeting the convergence test: {why} ({} starts)", r.starts),
+        FitStatus::Converged => writeln!(
+            o,
+            "status: converged ({} starts, {} evaluations)",
+            r.starts, r.evaluations
+        ),
+        FitStatus::Stopped(why) => writeln!(
+            o,
+            "status: stopped without meeting the convergence test: {why} ({} starts)",
+            r.starts
+        ),
     };
     let _ = writeln!(o);
-    let _ = writeln!(o, "{:>8} {:>12} {:>12} {:>10} {:>12} {:>12}", "f_hz", "measured_kg", "model_kg", "error_kg", "meas_ph_deg", "model_ph_deg");
+    let _ = writeln!(
+        o,
+        "{:>8} {:>12} {:>12} {:>10} {:>12} {:>12}",
+        "f_hz", "measured_kg", "model_kg", "error_kg", "meas_ph_deg", "model_ph_deg"
+    );
     for p in &r.points {
-        let mp = p.measured_phase_deg.map(|v| format!("{v:.2}")).unwrap_or_else(|| "-".into());
-        let _ = writeln!(o, "{:>8.3} {:>12.4} {:>12.4} {:>10.4} {:>12} {:>12.2}", p.f_hz, p.measured_modulus_kg, p.model_modulus_kg, p.error_kg, mp, p.model_phase_deg);
+        let mp = p
+            .measured_phase_deg
+            .map(|v| format!("{v:.2}"))
+            .unwrap_or_else(|| "-".into());
+        let _ = writeln!(
+            o,
+            "{:>8.3} {:>12.4} {:>12.4} {:>10.4} {:>12} {:>12.2}",
+            p.f_hz, p.measured_modulus_kg, p.model_modulus_kg, p.error_kg, mp, p.model_phase_deg
+        );
     }
     o
 }
 
-fn plot(target: &OutputTarget, data: &MeasuredData, r: &FitResult, spec: &FitSpec) -> anyhow::Result<()> {
+fn plot(
+    target: &OutputTarget,
+    data: &MeasuredData,
+    r: &FitResult,
+    spec: &FitSpec,
+) -> anyhow::Result<()> {
     let (f0, f1) = (r.points[0].f_hz, r.points[r.points.len() - 1].f_hz);
     let n = 400;
-    let line: Vec<(f64, f64)> = (0..=n).map(|i| f0 + (f1 - f0) * i as f64 / n as f64).map(|f| (f, r.model.modulus_kg(f))).collect();
-    let pts: Vec<(f64, f64)> = data.f_hz.iter().zip(&data.modulus_kg).filter(|(f, _)| **f >= f0 - 1e-9 && **f <= f1 + 1e-9).map(|(f, m)| (*f, *m)).collect();
+    let line: Vec<(f64, f64)> = (0..=n)
+        .map(|i| f0 + (f1 - f0) * i as f64 / n as f64)
+        .map(|f| (f, r.model.modulus_kg(f)))
+        .collect();
+    let pts: Vec<(f64, f64)> = data
+        .f_hz
+        .iter()
+        .zip(&data.modulus_kg)
+        .filter(|(f, _)| **f >= f0 - 1e-9 && **f <= f1 + 1e-9)
+        .map(|(f, m)| (*f, *m))
+        .collect();
     let series = [
-        Series { label: "measured".into(), points: pts, markers: true },
-        Series { label: format!("fit ({} moving{})", spec.moving_masses_kg.len(), if spec.ground { " + ground" } else { "" }), points: line, markers: false },
+        Series {
+            label: "measured".into(),
+            points: pts,
+            markers: true,
+        },
+        Series {
+            label: format!(
+                "fit ({} moving{})",
+                spec.moving_masses_kg.len(),
+                if spec.ground { " + ground" } else { "" }
+            ),
+            points: line,
+            markers: false,
+        },
     ];
     let title = format!("Apparent-mass fit, RMS {:.3} kg", r.rms_modulus_kg);
     target.write_svg(|p| line_chart(p, &title, "frequency [Hz]", "|M| [kg]", &series))
@@ -245,8 +357,14 @@ fn param_file_text(cfg: &Config, m: &BodyModel) -> anyhow::Result<String> {
         (Some(m3), None) => s += &format!("m3_kg = {m3:?}\n"),
         _ => {}
     }
-    s += &format!("kb_n_per_m = {:?}\ncb_ns_per_m = {:?}\n", p.kb_n_per_m, p.cb_ns_per_m);
-    if let (Some(k), Some(c)) = (p.kf_n_per_m.or(p.kg_n_per_m), p.cf_ns_per_m.or(p.cg_ns_per_m)) {
+    s += &format!(
+        "kb_n_per_m = {:?}\ncb_ns_per_m = {:?}\n",
+        p.kb_n_per_m, p.cb_ns_per_m
+    );
+    if let (Some(k), Some(c)) = (
+        p.kf_n_per_m.or(p.kg_n_per_m),
+        p.cf_ns_per_m.or(p.cg_ns_per_m),
+    ) {
         s += &format!("kf_n_per_m = {k:?}\ncf_ns_per_m = {c:?}\n");
     }
     Ok(s)
@@ -256,20 +374,22 @@ fn param_file_text(cfg: &Config, m: &BodyModel) -> anyhow::Result<String> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = validate(args)?;
     let data = load_measured_csv(&cfg.data_file)?;
-    let r = fit(&data, &cfg.spec).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.data_file.display()))?;
+    let r =
+        fit(&data, &cfg.spec).map_err(|e| anyhow::anyhow!("{}: {e}", cfg.data_file.display()))?;
     let rep = Report {
-                data: cfg.data_file.display().to_string(),
-                axis: cfg.axis,
-                moving: cfg.spec.moving_masses_kg.len(),
-                ground: cfg.spec.ground,
-                with_phase: cfg.spec.with_phase,
-                static_mass_kg: r.model.static_mass_kg(),
-                parameters: Parameters::of(&r.model),
-                initial_parameters: Parameters::of(&r.initial),
-                result: &r,
-            };
+        data: cfg.data_file.display().to_string(),
+        axis: cfg.axis,
+        moving: cfg.spec.moving_masses_kg.len(),
+        ground: cfg.spec.ground,
+        with_phase: cfg.spec.with_phase,
+        static_mass_kg: r.model.static_mass_kg(),
+        parameters: Parameters::of(&r.model),
+        initial_parameters: Parameters::of(&r.initial),
+        result: &r,
+    };
     // The guard runs on every fit, whatever the format: no NaN reaches the text report either.
-    let json = crate::report::finite::to_json_string(&rep).map_err(|e| anyhow::anyhow!("{}: fit result: {e}", cfg.data_file.display()))?;
+    let json = crate::report::finite::to_json_string(&rep)
+        .map_err(|e| anyhow::anyhow!("{}: fit result: {e}", cfg.data_file.display()))?;
     match cfg.format {
         Format::Text => cfg.console.print(&text_report(&cfg, &r))?,
         Format::Json => cfg.console.print(&json)?,
@@ -282,7 +402,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("warning: the best start stopped without meeting the convergence test: {why}");
     }
     if !r.parameters_at_bound.is_empty() {
-        eprintln!("warning: {} ended on the bound of the fit (e^±40): the data do not determine them", r.parameters_at_bound.join(", "));
+        eprintln!(
+            "warning: {} ended on the bound of the fit (e^±40): the data do not determine them",
+            r.parameters_at_bound.join(", ")
+        );
     }
     if let Some(t) = &cfg.plot {
         plot(t, &data, &r, &cfg.spec)?;

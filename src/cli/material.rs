@@ -6,8 +6,12 @@ use super::output::{Console, OutputTarget};
 use crate::fitting::LmOptions;
 use crate::io::compression_csv::{load_compression_csv, SampleGeometry};
 use crate::io::material_writer::material_toml;
-use crate::materials::datasheet::{from_datasheet, Datasheet, DatasheetAssumptions, DatasheetConversion};
-use crate::materials::fit::{fit_analytic, fit_tabulated, viscosity_from_loss_factor, FitQuality, DEFAULT_TABLE_POINTS};
+use crate::materials::datasheet::{
+    from_datasheet, Datasheet, DatasheetAssumptions, DatasheetConversion,
+};
+use crate::materials::fit::{
+    fit_analytic, fit_tabulated, viscosity_from_loss_factor, FitQuality, DEFAULT_TABLE_POINTS,
+};
 use crate::materials::{Material, Source, StressStrainLaw};
 use crate::report::measure_plots::{datasheet_plot, fit_plot};
 use crate::report::svg::PlotError;
@@ -60,7 +64,11 @@ pub struct MaterialOutputs {
 impl MaterialOutputs {
     /// The console of the run, once it is checked that at most one output is `-`.
     fn console(&self) -> anyhow::Result<Console> {
-        Console::new(&[("--out", Some(&self.out)), ("--json", self.json.as_ref()), ("--plot", self.plot.as_ref())])
+        Console::new(&[
+            ("--out", Some(&self.out)),
+            ("--json", self.json.as_ref()),
+            ("--plot", self.plot.as_ref()),
+        ])
     }
 
     /// Prints `summary` on `console`, then writes the material file (`m`
@@ -102,19 +110,38 @@ pub struct FitArgs {
     #[arg(long)]
     pub name: String,
     /// Density ρ (kg/m³).
-    #[arg(long = "density-kg-m3", value_name = "R", allow_negative_numbers = true)]
+    #[arg(
+        long = "density-kg-m3",
+        value_name = "R",
+        allow_negative_numbers = true
+    )]
     pub density_kg_m3: f64,
     /// Viscosity η (Pa s) of the Voigt element.
-    #[arg(long = "viscosity-pa-s", value_name = "ETA", conflicts_with = "loss_factor", allow_negative_numbers = true)]
+    #[arg(
+        long = "viscosity-pa-s",
+        value_name = "ETA",
+        conflicts_with = "loss_factor",
+        allow_negative_numbers = true
+    )]
     pub viscosity_pa_s: Option<f64>,
     /// Loss factor tan δ measured at --at-hz; η = tan δ · E_t(--at-strain) / (2π f).
-    #[arg(long = "loss-factor", value_name = "TAN_D", requires = "at_hz", allow_negative_numbers = true)]
+    #[arg(
+        long = "loss-factor",
+        value_name = "TAN_D",
+        requires = "at_hz",
+        allow_negative_numbers = true
+    )]
     pub loss_factor: Option<f64>,
     /// Frequency of the loss factor (Hz).
     #[arg(long = "at-hz", value_name = "F", allow_negative_numbers = true)]
     pub at_hz: Option<f64>,
     /// Working strain at which the tangent modulus E_t is taken for the loss-factor conversion.
-    #[arg(long = "at-strain", value_name = "EPS", default_value_t = 0.4, allow_negative_numbers = true)]
+    #[arg(
+        long = "at-strain",
+        value_name = "EPS",
+        default_value_t = 0.4,
+        allow_negative_numbers = true
+    )]
     pub at_strain: f64,
     /// Law to write.
     #[arg(long, value_enum, default_value_t = LawArg::Analytic)]
@@ -123,7 +150,11 @@ pub struct FitArgs {
     #[arg(long, default_value_t = DEFAULT_TABLE_POINTS)]
     pub points: usize,
     /// Sample thickness (mm) (displacement_mm,force_n files).
-    #[arg(long = "thickness-mm", value_name = "MM", allow_negative_numbers = true)]
+    #[arg(
+        long = "thickness-mm",
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
     pub thickness_mm: Option<f64>,
     /// Loaded area (mm²) (displacement_mm,force_n files).
     #[arg(long = "area-mm2", value_name = "MM2", allow_negative_numbers = true)]
@@ -151,7 +182,11 @@ pub struct DatasheetArgs {
     #[arg(long)]
     pub name: String,
     /// Density ρ (kg/m³).
-    #[arg(long = "density-kg-m3", value_name = "R", allow_negative_numbers = true)]
+    #[arg(
+        long = "density-kg-m3",
+        value_name = "R",
+        allow_negative_numbers = true
+    )]
     pub density_kg_m3: f64,
     /// ISO 3386-1 compression stress value at 40 % (kPa).
     #[arg(long = "cld40-kpa", value_name = "KPA", allow_negative_numbers = true)]
@@ -166,13 +201,27 @@ pub struct DatasheetArgs {
     #[arg(long = "ild65-n", value_name = "N", allow_negative_numbers = true)]
     pub ild65_n: Option<f64>,
     /// Hysteresis loss (%) (gives the viscosity; otherwise the reference 2000 Pa s).
-    #[arg(long = "hysteresis-percent", value_name = "H", allow_negative_numbers = true)]
+    #[arg(
+        long = "hysteresis-percent",
+        value_name = "H",
+        allow_negative_numbers = true
+    )]
     pub hysteresis_percent: Option<f64>,
     /// Frequency at which the hysteresis is turned into a Voigt viscosity (Hz).
-    #[arg(long = "at-hz", value_name = "F", default_value_t = 3.0, allow_negative_numbers = true)]
+    #[arg(
+        long = "at-hz",
+        value_name = "F",
+        default_value_t = 3.0,
+        allow_negative_numbers = true
+    )]
     pub at_hz: f64,
     /// Tolerance of each reading (%) (widens the band).
-    #[arg(long = "tolerance-percent", value_name = "P", default_value_t = 15.0, allow_negative_numbers = true)]
+    #[arg(
+        long = "tolerance-percent",
+        value_name = "P",
+        default_value_t = 15.0,
+        allow_negative_numbers = true
+    )]
     pub tolerance_percent: f64,
     /// The material file, the plot and the JSON report.
     #[command(flatten)]
@@ -240,7 +289,10 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
     check_name(&a.name)?;
     let density = check_positive("--density-kg-m3", a.density_kg_m3)?;
     let geometry = match (a.thickness_mm, a.area_mm2) {
-        (Some(t), Some(ar)) => Some(SampleGeometry { thickness_mm: t, area_mm2: ar }),
+        (Some(t), Some(ar)) => Some(SampleGeometry {
+            thickness_mm: t,
+            area_mm2: ar,
+        }),
         (None, None) => None,
         _ => anyhow::bail!("--thickness-mm and --area-mm2 go together"),
     };
@@ -249,21 +301,42 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
     let file = a.data.display().to_string();
     let (law, quality, status, at_bound) = match a.law {
         LawArg::Analytic => {
-            let opts = LmOptions { starts: a.starts.max(1), ..LmOptions::default() };
+            let opts = LmOptions {
+                starts: a.starts.max(1),
+                ..LmOptions::default()
+            };
             let f = fit_analytic(&branch, &opts).map_err(|e| rec.curve_error(e))?;
-            (StressStrainLaw::Analytic(f.law), f.quality, serde_json::to_value(&f.status)?, f.at_bound)
+            (
+                StressStrainLaw::Analytic(f.law),
+                f.quality,
+                serde_json::to_value(&f.status)?,
+                f.at_bound,
+            )
         }
         LawArg::Tabulated => {
-            let t = fit_tabulated(&branch, a.points).map_err(|e| anyhow::anyhow!("--points: {e}"))?;
-            (StressStrainLaw::Tabulated(t.law), t.quality, serde_json::json!({"status": "resampled"}), Vec::new())
+            let t =
+                fit_tabulated(&branch, a.points).map_err(|e| anyhow::anyhow!("--points: {e}"))?;
+            (
+                StressStrainLaw::Tabulated(t.law),
+                t.quality,
+                serde_json::json!({"status": "resampled"}),
+                Vec::new(),
+            )
         }
     };
     let (viscosity, viscosity_from) = match (a.viscosity_pa_s, a.loss_factor) {
         (Some(v), _) => (check_positive("--viscosity-pa-s", v)?, "given".to_string()),
         (None, Some(td)) => {
             let f = a.at_hz.context("--loss-factor needs --at-hz")?;
-            let v = viscosity_from_loss_factor(&law, td, f, a.at_strain).map_err(|e| anyhow::anyhow!("--loss-factor/--at-hz/--at-strain: {e}"))?;
-            (v, format!("loss factor tan δ = {td} at {f} Hz, E_t at strain {}", a.at_strain))
+            let v = viscosity_from_loss_factor(&law, td, f, a.at_strain)
+                .map_err(|e| anyhow::anyhow!("--loss-factor/--at-hz/--at-strain: {e}"))?;
+            (
+                v,
+                format!(
+                    "loss factor tan δ = {td} at {f} Hz, E_t at strain {}",
+                    a.at_strain
+                ),
+            )
         }
         (None, None) => (
             crate::materials::datasheet::DEFAULT_VISCOSITY_PA_S,
@@ -289,7 +362,11 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
     if let Err(e) = m.law.check_monotone() {
         anyhow::bail!("{file}: the fitted law is not strictly increasing at strain {e:.3}; try --law tabulated");
     }
-    let kind = if matches!(law, StressStrainLaw::Analytic(_)) { "analytic" } else { "tabulated" };
+    let kind = if matches!(law, StressStrainLaw::Analytic(_)) {
+        "analytic"
+    } else {
+        "tabulated"
+    };
     let comment = vec![
         format!("{} law fitted by `cushion material fit` to {file}", kind),
         format!(
@@ -321,10 +398,16 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
         quality.rms_error_kpa, quality.max_error_kpa, quality.r_squared
     );
     if !at_bound.is_empty() {
-        text += &format!("  warning: parameters on a bound of the fit: {} (the data do not determine them)\n", at_bound.join(", "));
+        text += &format!(
+            "  warning: parameters on a bound of the fit: {} (the data do not determine them)\n",
+            at_bound.join(", ")
+        );
     }
     if status.get("status").and_then(|s| s.as_str()) == Some("stopped") {
-        text += &format!("  warning: the fit did not meet its convergence test ({})\n", status["reason"]);
+        text += &format!(
+            "  warning: the fit did not meet its convergence test ({})\n",
+            status["reason"]
+        );
     }
     let title = format!("{}: compression test and fitted {kind} law", a.name);
     a.outputs.write(
@@ -360,14 +443,24 @@ const BAND_STRAINS: [f64; 6] = [0.1, 0.25, 0.4, 0.5, 0.65, 0.8];
 
 fn datasheet_summary(name: &str, c: &DatasheetConversion) -> String {
     let l = &c.law;
-    let mut s = format!("{name}: analytic law from a datasheet ({} scenarios in the band)\n", c.band.scenarios);
+    let mut s = format!(
+        "{name}: analytic law from a datasheet ({} scenarios in the band)\n",
+        c.band.scenarios
+    );
     for p in &c.points {
-        s += &format!("  point {}: σ({:.2}) = {:.3} kPa\n", p.from, p.strain, p.stress_kpa);
+        s += &format!(
+            "  point {}: σ({:.2}) = {:.3} kPa\n",
+            p.from, p.strain, p.stress_kpa
+        );
     }
     s += &format!(
         "  effective indenter area factor k = {:.3} ({})\n",
         c.edge_factor,
-        if c.edge_factor_measured { "from ILD40/CLD40" } else { "assumed" }
+        if c.edge_factor_measured {
+            "from ILD40/CLD40"
+        } else {
+            "assumed"
+        }
     );
     if let Some(sag) = c.sag_factor {
         s += &format!("  SAG factor ILD65/ILD25 = {sag:.3}\n");
@@ -380,11 +473,25 @@ fn datasheet_summary(name: &str, c: &DatasheetConversion) -> String {
         l.b_pa / 1e3,
         l.n
     );
-    s += &format!("  viscosity {:.1} Pa s{}\n", c.viscosity_pa_s, c.loss_factor.map(|t| format!(" (tan δ = {t:.4})")).unwrap_or_default());
+    s += &format!(
+        "  viscosity {:.1} Pa s{}\n",
+        c.viscosity_pa_s,
+        c.loss_factor
+            .map(|t| format!(" (tan δ = {t:.4})"))
+            .unwrap_or_default()
+    );
     s += "  band (kPa):  strain   low      nominal  high\n";
     for e in BAND_STRAINS {
-        let k = c.band.strain.iter().position(|&x| (x - e).abs() < 1e-9).unwrap_or(0);
-        s += &format!("               {e:.2}   {:<8.3} {:<8.3} {:<8.3}\n", c.band.low_kpa[k], c.band.nominal_kpa[k], c.band.high_kpa[k]);
+        let k = c
+            .band
+            .strain
+            .iter()
+            .position(|&x| (x - e).abs() < 1e-9)
+            .unwrap_or(0);
+        s += &format!(
+            "               {e:.2}   {:<8.3} {:<8.3} {:<8.3}\n",
+            c.band.low_kpa[k], c.band.nominal_kpa[k], c.band.high_kpa[k]
+        );
     }
     for n in &c.notes {
         s += &format!("  note: {n}\n");
@@ -408,7 +515,11 @@ fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
         ild65_n: a.ild65_n,
         hysteresis_percent: a.hysteresis_percent,
     };
-    let assumptions = DatasheetAssumptions { tolerance: tol / 100.0, viscosity_at_hz: a.at_hz, ..Default::default() };
+    let assumptions = DatasheetAssumptions {
+        tolerance: tol / 100.0,
+        viscosity_at_hz: a.at_hz,
+        ..Default::default()
+    };
     let c = from_datasheet(&d, &assumptions).map_err(|e| {
         let msg = e.to_string();
         let flag = msg.split(' ').next().unwrap_or("").replace('_', "-");
@@ -416,7 +527,11 @@ fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
     })?;
     let readings = {
         let mut v = vec![format!("CLD40 {} kPa", a.cld40_kpa)];
-        for (n, x) in [("ILD25", a.ild25_n), ("ILD40", a.ild40_n), ("ILD65", a.ild65_n)] {
+        for (n, x) in [
+            ("ILD25", a.ild25_n),
+            ("ILD40", a.ild40_n),
+            ("ILD65", a.ild65_n),
+        ] {
             if let Some(x) = x {
                 v.push(format!("{n} {x} N"));
             }
@@ -426,7 +541,10 @@ fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
         }
         v.join(", ")
     };
-    let reference = a.reference.clone().unwrap_or_else(|| format!("datasheet: {readings}"));
+    let reference = a
+        .reference
+        .clone()
+        .unwrap_or_else(|| format!("datasheet: {readings}"));
     let m = Material {
         name: a.name.clone(),
         description: "converted from a datasheet (ISO 3386-1 / ISO 2439)".into(),
@@ -443,7 +561,10 @@ fn run_datasheet(a: DatasheetArgs) -> anyhow::Result<()> {
             c.band.low_kpa[9], c.band.high_kpa[9], c.band.low_kpa[79], c.band.high_kpa[79]
         ),
     ];
-    let title = format!("{}: datasheet points, nominal law and band (ε ≤ 0.75)", a.name);
+    let title = format!(
+        "{}: datasheet points, nominal law and band (ε ≤ 0.75)",
+        a.name
+    );
     a.outputs.write(
         &console,
         &datasheet_summary(&a.name, &c),

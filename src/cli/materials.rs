@@ -63,13 +63,19 @@ fn law_kind(m: &Material) -> &'static str {
 }
 
 fn samples(m: &Material) -> Vec<(f64, f64)> {
-    SAMPLE_STRAINS.iter().map(|&e| (e, m.law.stress(e) / 1e3)).collect()
+    SAMPLE_STRAINS
+        .iter()
+        .map(|&e| (e, m.law.stress(e) / 1e3))
+        .collect()
 }
 
 /// Runs `cushion materials`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.densification > 0.0 && args.densification < 1.0) {
-        anyhow::bail!("--densification: {} is out of range: it must lie strictly between 0 and 1", args.densification);
+        anyhow::bail!(
+            "--densification: {} is out of range: it must lie strictly between 0 and 1",
+            args.densification
+        );
     }
     let console = Console::new(&[("--plot", args.plot.as_ref())])?;
     let lib = library(args.materials.as_ref())?;
@@ -93,7 +99,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         Format::Table => {
             use std::fmt::Write as _;
-            let head: Vec<String> = SAMPLE_STRAINS.iter().map(|e| format!("σ({e:.2})")).collect();
+            let head: Vec<String> = SAMPLE_STRAINS
+                .iter()
+                .map(|e| format!("σ({e:.2})"))
+                .collect();
             let mut o = String::new();
             let _ = writeln!(
                 o,
@@ -105,14 +114,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 head.iter().map(|h| format!("{h:>8}")).collect::<String>()
             );
             for m in lib.materials() {
-                let s: String = samples(m).iter().map(|(_, s)| format!("{s:>8.2}")).collect();
-                let _ = writeln!(o, "{:<14} {:<9} {:>8.0} {:>8.0}  {s}   {}", m.name, law_kind(m), m.density_kg_m3, m.viscosity_pa_s, m.description);
+                let s: String = samples(m)
+                    .iter()
+                    .map(|(_, s)| format!("{s:>8.2}"))
+                    .collect();
+                let _ = writeln!(
+                    o,
+                    "{:<14} {:<9} {:>8.0} {:>8.0}  {s}   {}",
+                    m.name,
+                    law_kind(m),
+                    m.density_kg_m3,
+                    m.viscosity_pa_s,
+                    m.description
+                );
             }
             console.print(&o)?;
         }
     }
     if let Some(t) = &args.plot {
-        t.write_svg(|p| material_curves(p, "Material library: stress–strain curves σ(ε)", lib.materials(), args.densification))?;
+        t.write_svg(|p| {
+            material_curves(
+                p,
+                "Material library: stress–strain curves σ(ε)",
+                lib.materials(),
+                args.densification,
+            )
+        })?;
         t.note_written();
     }
     Ok(())

@@ -19,7 +19,9 @@
 //! its checkpoint); they are read from the first shard only, the others
 //! without them (their number and everything else still checked).
 
-use crate::cli::search::{check_threads, execute, read_checkpoint, read_checkpoint_without_families, Job};
+use crate::cli::search::{
+    check_threads, execute, read_checkpoint, read_checkpoint_without_families, Job,
+};
 use crate::search::checkpoint::CHECKPOINT_FILE;
 use crate::search::shard::{merge_shards, Phase, ShardState};
 use anyhow::Context;
@@ -51,14 +53,40 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     check_threads(a.threads)?;
     let out = a.out.dir("--out")?.to_path_buf();
     let shards = read_shards(&a.shards, a.threads)?;
-    let ShardState { label: first, state, .. } = &shards[0];
+    let ShardState {
+        label: first,
+        state,
+        ..
+    } = &shards[0];
     if a.screen && Phase::of(state) == Some(Phase::Sweeps) {
         anyhow::bail!("--screen: {first} is a sweep shard, whose search is already screened; merge the sweep shards without --screen");
     }
-    let lib = crate::cli::common::library(state.spec.materials_dir.as_ref().map(std::path::PathBuf::from).as_ref())?;
-    let spec = crate::io::search_spec_file::validate_spec(state.spec.clone(), &format!("{first}/{CHECKPOINT_FILE} (spec)"), &lib)?;
-    let job = Job { out, threads: a.threads, quiet: a.quiet, resuming: false, screen_only: a.screen };
-    execute(&job, &spec, move |setup| Ok(merge_shards(setup, shards)?), None)
+    let lib = crate::cli::common::library(
+        state
+            .spec
+            .materials_dir
+            .as_ref()
+            .map(std::path::PathBuf::from)
+            .as_ref(),
+    )?;
+    let spec = crate::io::search_spec_file::validate_spec(
+        state.spec.clone(),
+        &format!("{first}/{CHECKPOINT_FILE} (spec)"),
+        &lib,
+    )?;
+    let job = Job {
+        out,
+        threads: a.threads,
+        quiet: a.quiet,
+        resuming: false,
+        screen_only: a.screen,
+    };
+    execute(
+        &job,
+        &spec,
+        move |setup| Ok(merge_shards(setup, shards)?),
+        None,
+    )
 }
 
 /// Reads the shards' checkpoints, in parallel on `threads` threads. Sweep
@@ -70,10 +98,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
 fn read_shards(dirs: &[PathBuf], threads: Option<usize>) -> anyhow::Result<Vec<ShardState>> {
     use rayon::prelude::*;
     let what = "the shard's checkpoint";
-    let whole = |dir: &PathBuf| -> anyhow::Result<ShardState> { Ok(ShardState::whole(dir.display().to_string(), read_checkpoint(dir, what)?.1)) };
+    let whole = |dir: &PathBuf| -> anyhow::Result<ShardState> {
+        Ok(ShardState::whole(
+            dir.display().to_string(),
+            read_checkpoint(dir, what)?.1,
+        ))
+    };
     let without_families = |dir: &PathBuf| -> anyhow::Result<ShardState> {
         let (_, state, families) = read_checkpoint_without_families(dir, what)?;
-        Ok(ShardState { label: dir.display().to_string(), state, families })
+        Ok(ShardState {
+            label: dir.display().to_string(),
+            state,
+            families,
+        })
     };
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
@@ -81,9 +118,20 @@ fn read_shards(dirs: &[PathBuf], threads: Option<usize>) -> anyhow::Result<Vec<S
     }
     let pool = b.build().context("cannot start the worker threads")?;
     pool.install(|| {
-        let read: Vec<anyhow::Result<ShardState>> =
-            dirs.par_iter().enumerate().map(|(i, dir)| if i == 0 { whole(dir) } else { without_families(dir) }).collect();
-        let mut shards = read.into_iter().collect::<anyhow::Result<Vec<ShardState>>>()?;
+        let read: Vec<anyhow::Result<ShardState>> = dirs
+            .par_iter()
+            .enumerate()
+            .map(|(i, dir)| {
+                if i == 0 {
+                    whole(dir)
+                } else {
+                    without_families(dir)
+                }
+            })
+            .collect();
+        let mut shards = read
+            .into_iter()
+            .collect::<anyhow::Result<Vec<ShardState>>>()?;
         if Phase::of(&shards[0].state) != Some(Phase::Sweeps) {
             let rest: Vec<anyhow::Result<ShardState>> = dirs[1..].par_iter().map(whole).collect();
             shards.truncate(1);

@@ -8,25 +8,25 @@
 //! (an unknown flag, a missing argument, a value of the wrong type, two
 //! outputs on standard output).
 
-pub mod common;
 pub mod apparent_mass;
-pub mod check;
 pub mod calibrate;
+pub mod check;
 pub mod comfort;
+pub mod common;
 pub mod fit;
 pub mod material;
 pub mod materials;
+pub mod merge;
 pub mod output;
 pub mod population;
 pub mod population_eval;
 pub mod report;
-pub mod merge;
-pub mod sweep;
 pub mod search;
 pub mod search_out;
 pub mod simulate;
 pub mod smooth;
 pub mod spectrum;
+pub mod sweep;
 pub mod vibration;
 pub mod weighting;
 

@@ -54,7 +54,9 @@ impl fmt::Display for OutputTarget {
 pub fn emit_bytes(bytes: &[u8]) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     match out.write_all(bytes).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(anyhow::anyhow!("cannot write to standard output: {e}")),
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::anyhow!("cannot write to standard output: {e}"))
+        }
         _ => Ok(()),
     }
 }
@@ -72,9 +74,11 @@ pub fn write_file(path: &Path, text: &str) -> anyhow::Result<()> {
 /// Writes `bytes` to `path`, creating its parent directories.
 pub fn write_file_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     if let Some(parent) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", parent.display()))?;
+        std::fs::create_dir_all(parent)
+            .map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", parent.display()))?;
     }
-    std::fs::write(path, bytes).map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
+    std::fs::write(path, bytes)
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", path.display()))
 }
 
 impl OutputTarget {
@@ -99,7 +103,8 @@ impl OutputTarget {
     /// Writes `value` as pretty JSON after the finite-number guard; `flag`
     /// (e.g. `--json`) prefixes the error.
     pub fn write_json<T: Serialize + ?Sized>(&self, flag: &str, value: &T) -> anyhow::Result<()> {
-        let text = finite::to_json_string(value).map_err(|e| anyhow::anyhow!("{flag} {self}: {e}"))?;
+        let text =
+            finite::to_json_string(value).map_err(|e| anyhow::anyhow!("{flag} {self}: {e}"))?;
         self.write_str(&text)
     }
 
@@ -141,13 +146,18 @@ impl OutputTarget {
         match self {
             OutputTarget::File(p) => {
                 if let Some(parent) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(parent).map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", parent.display()))?;
+                    std::fs::create_dir_all(parent).map_err(|e| {
+                        anyhow::anyhow!("{}: cannot create directory: {e}", parent.display())
+                    })?;
                 }
                 draw(p)?;
                 Ok(())
             }
             OutputTarget::Stdout => {
-                let tmp = tempfile::Builder::new().prefix("cushion-").suffix(".svg").tempfile()?;
+                let tmp = tempfile::Builder::new()
+                    .prefix("cushion-")
+                    .suffix(".svg")
+                    .tempfile()?;
                 draw(tmp.path())?;
                 let bytes = std::fs::read(tmp.path())?;
                 emit_bytes(&bytes)
@@ -185,7 +195,10 @@ pub fn write_json_csv<T: Serialize>(
 
 /// Writes each SVG into the plot directory `dir` under its own file name,
 /// noting `wrote FILE` on standard error after each one.
-pub fn write_svgs_noted(dir: &Path, svgs: impl IntoIterator<Item = NamedSvg>) -> anyhow::Result<()> {
+pub fn write_svgs_noted(
+    dir: &Path,
+    svgs: impl IntoIterator<Item = NamedSvg>,
+) -> anyhow::Result<()> {
     for svg in svgs {
         let f = dir.join(&svg.file_name);
         write_file(&f, &svg.svg)?;
@@ -250,7 +263,10 @@ impl TableFormat {
 
 /// A usage error reported like clap's own (exit code 2).
 pub fn clap_usage(msg: &str) -> anyhow::Error {
-    anyhow::Error::new(clap::Error::raw(clap::error::ErrorKind::ArgumentConflict, format!("{msg}\n")))
+    anyhow::Error::new(clap::Error::raw(
+        clap::error::ErrorKind::ArgumentConflict,
+        format!("{msg}\n"),
+    ))
 }
 
 /// Where a command's terminal text goes: standard output, unless one output
@@ -265,7 +281,11 @@ impl Console {
     /// Checks that at most one of the `(flag, target)` outputs is `-` and
     /// returns the console. `(flag, None)` entries (option not given) are skipped.
     pub fn new(outputs: &[(&str, Option<&OutputTarget>)]) -> anyhow::Result<Console> {
-        let to_stdout: Vec<&str> = outputs.iter().filter(|(_, t)| t.is_some_and(|t| t.is_stdout())).map(|(f, _)| *f).collect();
+        let to_stdout: Vec<&str> = outputs
+            .iter()
+            .filter(|(_, t)| t.is_some_and(|t| t.is_stdout()))
+            .map(|(f, _)| *f)
+            .collect();
         if to_stdout.len() > 1 {
             let which = if to_stdout.len() == 2 { "both" } else { "all" };
             return Err(clap_usage(&format!(
@@ -273,7 +293,9 @@ impl Console {
                 to_stdout.join(" and ")
             )));
         }
-        Ok(Console { stdout_taken: !to_stdout.is_empty() })
+        Ok(Console {
+            stdout_taken: !to_stdout.is_empty(),
+        })
     }
 
     /// Prints `text` (a summary, a log, a table) on the console stream.
@@ -294,17 +316,32 @@ mod tests {
     #[test]
     fn dash_is_stdout() {
         assert_eq!("-".parse::<OutputTarget>().unwrap(), OutputTarget::Stdout);
-        assert_eq!("a/b.json".parse::<OutputTarget>().unwrap(), OutputTarget::File("a/b.json".into()));
+        assert_eq!(
+            "a/b.json".parse::<OutputTarget>().unwrap(),
+            OutputTarget::File("a/b.json".into())
+        );
         assert!("".parse::<OutputTarget>().is_err());
-        assert!(OutputTarget::Stdout.dir("--plot").unwrap_err().to_string().contains("--plot takes a directory"));
+        assert!(OutputTarget::Stdout
+            .dir("--plot")
+            .unwrap_err()
+            .to_string()
+            .contains("--plot takes a directory"));
     }
 
     #[test]
     fn at_most_one_stdout() {
         let s = OutputTarget::Stdout;
         let f = OutputTarget::File("x".into());
-        assert!(!Console::new(&[("--json", Some(&f)), ("--csv", None)]).unwrap().stdout_taken);
-        assert!(Console::new(&[("--json", Some(&s)), ("--csv", Some(&f))]).unwrap().stdout_taken);
+        assert!(
+            !Console::new(&[("--json", Some(&f)), ("--csv", None)])
+                .unwrap()
+                .stdout_taken
+        );
+        assert!(
+            Console::new(&[("--json", Some(&s)), ("--csv", Some(&f))])
+                .unwrap()
+                .stdout_taken
+        );
         let e = Console::new(&[("--json", Some(&s)), ("--csv", Some(&s))]).unwrap_err();
         assert!(e.downcast_ref::<clap::Error>().is_some());
         assert!(e.to_string().contains("--json and --csv"), "{e}");

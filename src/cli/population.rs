@@ -44,7 +44,14 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = SexArg::Any)]
     pub sex: SexArg,
     /// Percentile people to write, e.g. 5,50,95 (0–100).
-    #[arg(long, value_name = "P,P,...", value_delimiter = ',', allow_negative_numbers = true, conflicts_with = "sample", required_unless_present = "sample")]
+    #[arg(
+        long,
+        value_name = "P,P,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        conflicts_with = "sample",
+        required_unless_present = "sample"
+    )]
     pub percentiles: Option<Vec<f64>>,
     /// Number of people to draw with replacement from the survey.
     #[arg(long, value_name = "N")]
@@ -98,7 +105,9 @@ impl Config {
                 check_count("--percentiles", p.len(), 1, MAX_PERCENTILES)?;
                 for (k, &v) in p.iter().enumerate() {
                     if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
-                        anyhow::bail!("--percentiles: {v} is out of range: a percentile lies in 0 … 100");
+                        anyhow::bail!(
+                            "--percentiles: {v} is out of range: a percentile lies in 0 … 100"
+                        );
                     }
                     if p[..k].contains(&v) {
                         anyhow::bail!("--percentiles: {v} is listed twice; each percentile person needs its own label");
@@ -106,7 +115,10 @@ impl Config {
                 }
                 Selection::Percentiles(p.clone())
             }
-            (None, Some(n)) => Selection::Sample { n: check_count("--sample", n, 1, MAX_SAMPLE)?, seed: a.seed },
+            (None, Some(n)) => Selection::Sample {
+                n: check_count("--sample", n, 1, MAX_SAMPLE)?,
+                seed: a.seed,
+            },
             _ => anyhow::bail!("give either --percentiles P,P,... or --sample N"),
         };
         Ok(Config { groups, selection })
@@ -122,7 +134,12 @@ fn group_name(sex: Option<Sex>) -> &'static str {
 }
 
 /// The population `cfg` selects from `survey`; scaled from `reference`.
-pub fn build(survey: &Survey, cfg: &Config, name: Option<&str>, reference: &crate::occupant::Occupant) -> anyhow::Result<Population> {
+pub fn build(
+    survey: &Survey,
+    cfg: &Config,
+    name: Option<&str>,
+    reference: &crate::occupant::Occupant,
+) -> anyhow::Result<Population> {
     let mut people: Vec<(String, Anthropometry)> = Vec::new();
     for &sex in &cfg.groups {
         let chosen = match &cfg.selection {
@@ -130,33 +147,66 @@ pub fn build(survey: &Survey, cfg: &Config, name: Option<&str>, reference: &crat
             Selection::Sample { n, seed } => sample_people(survey, sex, *n, *seed).map(|v| {
                 // With several groups, the labels say the group.
                 if cfg.groups.len() > 1 {
-                    v.into_iter().map(|(l, a)| (format!("{}-{l}", sex.map_or("any", |s| s.as_str())), a)).collect()
+                    v.into_iter()
+                        .map(|(l, a)| (format!("{}-{l}", sex.map_or("any", |s| s.as_str())), a))
+                        .collect()
                 } else {
                     v
                 }
             }),
         };
-        let chosen = chosen.ok_or_else(|| anyhow::anyhow!("{}: --sex: the survey has no {}", survey.source, group_name(sex)))?;
+        let chosen = chosen.ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: --sex: the survey has no {}",
+                survey.source,
+                group_name(sex)
+            )
+        })?;
         people.extend(chosen);
     }
     let groups: Vec<&str> = cfg.groups.iter().map(|&s| group_name(s)).collect();
     let (what, default_name) = match &cfg.selection {
         Selection::Percentiles(p) => {
             let list: Vec<String> = p.iter().map(|v| v.to_string()).collect();
-            (format!("percentiles {} (matched marginal percentiles of body mass and hip breadth)", list.join(", ")), "percentiles".to_string())
+            (
+                format!(
+                    "percentiles {} (matched marginal percentiles of body mass and hip breadth)",
+                    list.join(", ")
+                ),
+                "percentiles".to_string(),
+            )
         }
-        Selection::Sample { n, seed } => (format!("{n} people resampled with replacement, seed {seed}"), format!("sample-{n}-seed-{seed}")),
+        Selection::Sample { n, seed } => (
+            format!("{n} people resampled with replacement, seed {seed}"),
+            format!("sample-{n}-seed-{seed}"),
+        ),
     };
-    let stem = std::path::Path::new(&survey.source).file_stem().and_then(|s| s.to_str()).unwrap_or("survey").to_string();
-    let name = name.map(str::to_string).unwrap_or_else(|| format!("{stem}-{default_name}"));
+    let stem = std::path::Path::new(&survey.source)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("survey")
+        .to_string();
+    let name = name
+        .map(str::to_string)
+        .unwrap_or_else(|| format!("{stem}-{default_name}"));
     let source = format!("{}: {what}, from {}", survey.source, groups.join(" and "));
-    Ok(Population::from_anthropometry(name, source, reference, people))
+    Ok(Population::from_anthropometry(
+        name, source, reference, people,
+    ))
 }
 
 /// The table printed after writing.
 pub fn summary(p: &Population) -> String {
-    let mut s = format!("population '{}': {} members\n  {}\n", p.name, p.len(), p.source);
-    s += &format!("  {:<28} {:>7} {:>10} {:>11} {:>11} {:>11}\n", "label", "sex", "mass_kg", "hip_mm", "stature_mm", "seated_kg");
+    let mut s = format!(
+        "population '{}': {} members\n  {}\n",
+        p.name,
+        p.len(),
+        p.source
+    );
+    s += &format!(
+        "  {:<28} {:>7} {:>10} {:>11} {:>11} {:>11}\n",
+        "label", "sex", "mass_kg", "hip_mm", "stature_mm", "seated_kg"
+    );
     for m in &p.members {
         let a = &m.anthropometry;
         s += &format!(
@@ -181,7 +231,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let p = build(&survey, &cfg, args.name.as_deref(), &reference)?;
     // The file says how it was made, so it can be regenerated.
     let command: Vec<String> = std::env::args().skip(1).collect();
-    args.out.write_str(&format!("# Written by: cushion {}\n{}", command.join(" "), population_to_toml(&p)))?;
+    args.out.write_str(&format!(
+        "# Written by: cushion {}\n{}",
+        command.join(" "),
+        population_to_toml(&p)
+    ))?;
     args.out.note_written();
     console.print(&summary(&p))?;
     Ok(())
@@ -203,8 +257,18 @@ mod tests {
         let c = cfg(&["--percentiles", "5,50,95", "--sex", "each"]).unwrap();
         assert_eq!(c.selection, Selection::Percentiles(vec![5.0, 50.0, 95.0]));
         assert_eq!(c.groups.len(), 2);
-        assert_eq!(cfg(&["--sample", "10"]).unwrap().selection, Selection::Sample { n: 10, seed: 1 });
-        for bad in [&["--percentiles", "101"][..], &["--percentiles", "-1"], &["--percentiles", "nan"], &["--sample", "0"], &["--sample", "100000"], &["--percentiles", "5,50,5"]] {
+        assert_eq!(
+            cfg(&["--sample", "10"]).unwrap().selection,
+            Selection::Sample { n: 10, seed: 1 }
+        );
+        for bad in [
+            &["--percentiles", "101"][..],
+            &["--percentiles", "-1"],
+            &["--percentiles", "nan"],
+            &["--sample", "0"],
+            &["--sample", "100000"],
+            &["--percentiles", "5,50,5"],
+        ] {
             let e = cfg(bad).unwrap_err().to_string();
             assert!(e.contains("--percentiles") || e.contains("--sample"), "{e}");
         }

@@ -23,7 +23,9 @@ use crate::io::search_output::{is_search_output, load_search_output, SearchOutpu
 use crate::materials::{Material, MaterialLibrary};
 use crate::occupant::Occupant;
 use crate::pressure::PressureMeasures;
-use crate::report::cutting_list::{cutting_list, cutting_list_csv, CutBlock, CuttingSpec, DEFAULT_CUSHION_DEPTH_MM};
+use crate::report::cutting_list::{
+    cutting_list, cutting_list_csv, CutBlock, CuttingSpec, DEFAULT_CUSHION_DEPTH_MM,
+};
 use crate::report::dxf_drawing::{design_drawing, drawing_to_string};
 use crate::report::html::{report_html, DesignResults, OccupantRow, ReportData};
 use anyhow::Context;
@@ -63,7 +65,11 @@ pub struct Args {
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub rank: usize,
     /// Cushion depth (fore-aft) of the cutting list and drawing [mm] (default: the search spec's space.depth_mm for a search folder, else 400).
-    #[arg(long = "cushion-depth-mm", value_name = "MM", allow_negative_numbers = true)]
+    #[arg(
+        long = "cushion-depth-mm",
+        value_name = "MM",
+        allow_negative_numbers = true
+    )]
     pub cushion_depth_mm: Option<f64>,
 }
 
@@ -76,7 +82,9 @@ impl Args {
             #[command(flatten)]
             args: Args,
         }
-        <Command as clap::Parser>::try_parse_from(["report", input]).expect("the defaults parse").args
+        <Command as clap::Parser>::try_parse_from(["report", input])
+            .expect("the defaults parse")
+            .args
     }
 }
 
@@ -111,26 +119,40 @@ impl Config {
         if a.out.is_none() && a.cutting_list.is_none() && a.dxf.is_none() {
             anyhow::bail!("nothing to write: give --out, --cutting-list or --dxf");
         }
-        let spectrum = Iso7096Class::parse(&a.spectrum).with_context(|| format!("--spectrum: '{}'", a.spectrum))?;
+        let spectrum = Iso7096Class::parse(&a.spectrum)
+            .with_context(|| format!("--spectrum: '{}'", a.spectrum))?;
         if let Some(d) = a.cushion_depth_mm {
             super::common::check_range("--cushion-depth-mm", d, 0.0, 10_000.0, false, "mm")?;
         }
         if a.rank == 0 {
             anyhow::bail!("--rank: ranks start at 1");
         }
-        Ok(Config { spectrum, nonlinear: a.nonlinear, cushion_depth_mm: a.cushion_depth_mm, rank: a.rank })
+        Ok(Config {
+            spectrum,
+            nonlinear: a.nonlinear,
+            cushion_depth_mm: a.cushion_depth_mm,
+            rank: a.rank,
+        })
     }
 
     /// The cutting spec and where its depth comes from: `--cushion-depth-mm`
     /// when given, else the search spec's `space.depth_mm` when the report
     /// is of a search folder that holds one, else [`DEFAULT_CUSHION_DEPTH_MM`].
     pub fn cutting_spec(&self, search: Option<&SearchOutput>) -> (CuttingSpec, &'static str) {
-        let (d, from) = match (self.cushion_depth_mm, search.and_then(|s| s.cushion_depth_mm)) {
+        let (d, from) = match (
+            self.cushion_depth_mm,
+            search.and_then(|s| s.cushion_depth_mm),
+        ) {
             (Some(d), _) => (d, "--cushion-depth-mm"),
             (None, Some(d)) => (d, "the search spec's space.depth_mm"),
             (None, None) => (DEFAULT_CUSHION_DEPTH_MM, "default"),
         };
-        (CuttingSpec { cushion_depth_mm: d }, from)
+        (
+            CuttingSpec {
+                cushion_depth_mm: d,
+            },
+            from,
+        )
     }
 }
 
@@ -194,7 +216,8 @@ impl Prepared {
 fn used_materials(d: Option<&Design>, lib: &MaterialLibrary) -> Vec<Material> {
     match d {
         Some(d) if !d.layers.is_empty() => {
-            let mut names: Vec<&String> = d.layers.iter().flat_map(|l| l.materials.iter()).collect();
+            let mut names: Vec<&String> =
+                d.layers.iter().flat_map(|l| l.materials.iter()).collect();
             names.sort();
             names.dedup();
             names.iter().filter_map(|n| lib.get(n).cloned()).collect()
@@ -216,7 +239,11 @@ pub fn prepare(
     title: String,
 ) -> anyhow::Result<Prepared> {
     let sim_cfg = SimConfig {
-        modes: Modes { static_eq: true, linear: true, nonlinear: cfg.nonlinear },
+        modes: Modes {
+            static_eq: true,
+            linear: true,
+            nonlinear: cfg.nonlinear,
+        },
         amplitude_ms2: 1.0,
         f_min_hz: 0.25,
         f_max_hz: 20.0,
@@ -225,24 +252,35 @@ pub fn prepare(
     };
     let (cutting_spec, depth_from) = cfg.cutting_spec(search.as_ref());
     let mut spec = Vec::new();
-    let (mut run, mut pressure, mut comfort, mut cutting, mut check_report) = (None, None, None, None, None);
+    let (mut run, mut pressure, mut comfort, mut cutting, mut check_report) =
+        (None, None, None, None, None);
     let mut population = Vec::new();
     if let Some((d, source)) = design {
         spec.push((format!("design ({source})"), design_to_toml(&d)));
         for (k, occ) in occupants.iter().enumerate() {
-            let c = check(&d, guidelines, &CheckContext::new(std::slice::from_ref(occ), lib))
-                .with_context(|| format!("{source}: guidelines"))?;
+            let c = check(
+                &d,
+                guidelines,
+                &CheckContext::new(std::slice::from_ref(occ), lib),
+            )
+            .with_context(|| format!("{source}: guidelines"))?;
             if occupants.len() > 1 {
                 let sys = crate::contact::ContactSystem::new(occ, &d, lib)?;
                 let st = crate::contact::statics::solve_static(&sys)?;
                 let rep = st.report(&sys, DEFAULT_DENSIFICATION_STRAIN);
-                let res = crate::contact::LinearModel::new(&sys, &st).contact_resonance(0.25, 20.0, 0.25)?;
+                let res = crate::contact::LinearModel::new(&sys, &st)
+                    .contact_resonance(0.25, 20.0, 0.25)?;
                 population.push(OccupantRow {
                     occupant: occ.name.clone(),
                     seated_mass_kg: occ.seated_mass_kg,
                     sink_mm: rep.sink_mm,
                     static_pmr: rep.pmr,
-                    peak_pressure_mmhg: PressureMeasures::from_forces(&rep.column_forces_n, sys.area_m2).ok().map(|m| m.peak_pressure_mmhg),
+                    peak_pressure_mmhg: PressureMeasures::from_forces(
+                        &rep.column_forces_n,
+                        sys.area_m2,
+                    )
+                    .ok()
+                    .map(|m| m.peak_pressure_mmhg),
                     resonance_hz: res.f_hz(),
                     peak_force_n_per_ms2: Some(res.peak()),
                     guidelines_failed: Some(c.failures().count()),
@@ -257,8 +295,14 @@ pub fn prepare(
         pressure = PressureMeasures::from_forces(&r.report.column_forces_n, r.system.area_m2).ok();
         let input = ComfortInput::Spectrum(InputSpectrum::Class(cfg.spectrum));
         comfort = Some(
-            assess(&r.system, &r.statics, &input, cfg.spectrum.name(), &ComfortOptions::default())
-                .with_context(|| format!("{source}: comfort"))?,
+            assess(
+                &r.system,
+                &r.statics,
+                &input,
+                cfg.spectrum.name(),
+                &ComfortOptions::default(),
+            )
+            .with_context(|| format!("{source}: comfort"))?,
         );
         cutting = Some(cutting_list(&r.design, occ, lib, &meta, &cutting_spec)?);
         run = Some(r);
@@ -275,7 +319,11 @@ pub fn prepare(
         cutting_spec.cushion_depth_mm,
         guidelines.name
     );
-    if let Some(summary) = search.as_ref().and_then(|s| s.ranking.as_ref()).and_then(|r| r.get("summary")) {
+    if let Some(summary) = search
+        .as_ref()
+        .and_then(|s| s.ranking.as_ref())
+        .and_then(|r| r.get("summary"))
+    {
         run_settings += &format!("search summary: {summary}\n");
     }
     spec.push(("report settings".into(), run_settings));
@@ -312,7 +360,10 @@ pub fn prepare_from_args(args: &Args, cfg: &Config) -> anyhow::Result<Prepared> 
     let occupants: Vec<Occupant> = if args.occupant.is_empty() {
         vec![crate::io::defaults::reference_occupant()]
     } else {
-        args.occupant.iter().map(|p| Ok(crate::io::occupant_file::load_occupant(p)?)).collect::<anyhow::Result<_>>()?
+        args.occupant
+            .iter()
+            .map(|p| Ok(crate::io::occupant_file::load_occupant(p)?))
+            .collect::<anyhow::Result<_>>()?
     };
     let guidelines = match &args.guidelines {
         Some(p) => load_guidelines(p)?,
@@ -331,13 +382,34 @@ pub fn prepare_from_args(args: &Args, cfg: &Config) -> anyhow::Result<Prepared> 
             None => anyhow::bail!("--rank {}: {} has no designs/{want}", cfg.rank, p.display()),
         };
         let title = format!("Cushion search report: {}", p.display());
-        prepare(design, Some(search), occupants, &lib, meta, &guidelines, cfg, title)
+        prepare(
+            design,
+            Some(search),
+            occupants,
+            &lib,
+            meta,
+            &guidelines,
+            cfg,
+            title,
+        )
     } else if p.is_dir() {
-        anyhow::bail!("{}: a folder without ranking.json is not a search output", p.display())
+        anyhow::bail!(
+            "{}: a folder without ranking.json is not a search output",
+            p.display()
+        )
     } else {
         let d = design(&args.input, &lib)?;
         let title = format!("Cushion design report: {}", d.name);
-        prepare(Some((d, args.input.clone())), None, occupants, &lib, meta, &guidelines, cfg, title)
+        prepare(
+            Some((d, args.input.clone())),
+            None,
+            occupants,
+            &lib,
+            meta,
+            &guidelines,
+            cfg,
+            title,
+        )
     }
 }
 
@@ -350,14 +422,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if args.cutting_list.is_some() || args.dxf.is_some() {
         let (Some(r), Some(blocks)) = (&prepared.run, &prepared.cutting) else {
-            anyhow::bail!("{}: no design to export (the search folder has no designs/rank-01.toml)", args.input);
+            anyhow::bail!(
+                "{}: no design to export (the search folder has no designs/rank-01.toml)",
+                args.input
+            );
         };
         if let Some(p) = &args.cutting_list {
-            write_out(p, &cutting_list_csv(&r.design.name, blocks).with_context(|| format!("{}: cannot format CSV", p.display()))?)?;
+            write_out(
+                p,
+                &cutting_list_csv(&r.design.name, blocks)
+                    .with_context(|| format!("{}: cannot format CSV", p.display()))?,
+            )?;
         }
         if let Some(p) = &args.dxf {
-            let drawing = design_drawing(&r.design, &prepared.occupants[0], blocks, &prepared.cutting_spec);
-            write_out(p, &drawing_to_string(&drawing).with_context(|| format!("{}: cannot write DXF", p.display()))?)?;
+            let drawing = design_drawing(
+                &r.design,
+                &prepared.occupants[0],
+                blocks,
+                &prepared.cutting_spec,
+            );
+            write_out(
+                p,
+                &drawing_to_string(&drawing)
+                    .with_context(|| format!("{}: cannot write DXF", p.display()))?,
+            )?;
         }
     }
     Ok(())
@@ -368,26 +456,51 @@ mod tests {
     use super::*;
 
     fn args(input: &str, depth: Option<f64>) -> Args {
-        Args { out: Some("-".into()), cushion_depth_mm: depth, ..Args::with_input(input) }
+        Args {
+            out: Some("-".into()),
+            cushion_depth_mm: depth,
+            ..Args::with_input(input)
+        }
     }
 
     #[test]
     fn with_input_gives_the_command_line_defaults() {
         let a = Args::with_input("shaped-3mat");
-        assert_eq!((a.input.as_str(), a.spectrum.as_str(), a.rank, a.nonlinear), ("shaped-3mat", "EM6", 1, false));
-        assert!(a.out.is_none() && a.cutting_list.is_none() && a.dxf.is_none() && a.cushion_depth_mm.is_none() && a.occupant.is_empty());
+        assert_eq!(
+            (a.input.as_str(), a.spectrum.as_str(), a.rank, a.nonlinear),
+            ("shaped-3mat", "EM6", 1, false)
+        );
+        assert!(
+            a.out.is_none()
+                && a.cutting_list.is_none()
+                && a.dxf.is_none()
+                && a.cushion_depth_mm.is_none()
+                && a.occupant.is_empty()
+        );
     }
 
     /// A search folder as `cushion search` leaves it: ranking, the top
     /// design, and the checkpoint holding the validated spec (depth 450 mm).
     fn search_folder(dir: &Path) {
         std::fs::create_dir_all(dir.join("designs")).unwrap();
-        std::fs::write(dir.join("ranking.json"), serde_json::json!({"ranking": []}).to_string()).unwrap();
-        let design = crate::io::defaults::REFERENCE_DESIGNS.iter().find(|(n, _)| *n == "shaped-3mat").unwrap().1;
+        std::fs::write(
+            dir.join("ranking.json"),
+            serde_json::json!({"ranking": []}).to_string(),
+        )
+        .unwrap();
+        let design = crate::io::defaults::REFERENCE_DESIGNS
+            .iter()
+            .find(|(n, _)| *n == "shaped-3mat")
+            .unwrap()
+            .1;
         std::fs::write(dir.join("designs/rank-01.toml"), design).unwrap();
         let spec = serde_json::to_value(crate::io::search_spec_file::default_spec()).unwrap();
         assert_eq!(spec["space"]["depth_mm"], 450.0);
-        std::fs::write(dir.join("checkpoint.json"), serde_json::json!({"spec": spec}).to_string()).unwrap();
+        std::fs::write(
+            dir.join("checkpoint.json"),
+            serde_json::json!({"spec": spec}).to_string(),
+        )
+        .unwrap();
     }
 
     #[test]
@@ -395,22 +508,47 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         search_folder(dir.path());
         let input = dir.path().display().to_string();
-        for (flag, want, from) in [(None, 450.0, "space.depth_mm"), (Some(300.0), 300.0, "--cushion-depth-mm")] {
+        for (flag, want, from) in [
+            (None, 450.0, "space.depth_mm"),
+            (Some(300.0), 300.0, "--cushion-depth-mm"),
+        ] {
             let a = args(&input, flag);
             let p = prepare_from_args(&a, &Config::from_args(&a).unwrap()).unwrap();
             assert_eq!(p.cutting_spec.cushion_depth_mm, want);
             let blocks = p.cutting.as_ref().unwrap();
-            assert!(blocks.iter().all(|b| b.block_depth_mm == want), "{:?}", blocks.iter().map(|b| b.block_depth_mm).collect::<Vec<_>>());
-            let settings = &p.spec.iter().find(|(k, _)| k == "report settings").unwrap().1;
-            assert!(settings.contains(&format!("cushion depth: {want} mm")) && settings.contains(from), "{settings}");
+            assert!(
+                blocks.iter().all(|b| b.block_depth_mm == want),
+                "{:?}",
+                blocks.iter().map(|b| b.block_depth_mm).collect::<Vec<_>>()
+            );
+            let settings = &p
+                .spec
+                .iter()
+                .find(|(k, _)| k == "report settings")
+                .unwrap()
+                .1;
+            assert!(
+                settings.contains(&format!("cushion depth: {want} mm")) && settings.contains(from),
+                "{settings}"
+            );
         }
         // A design file alone has no spec: the documented default, 400 mm.
         let a = args("shaped-3mat", None);
         let cfg = Config::from_args(&a).unwrap();
-        assert_eq!(cfg.cutting_spec(None), (CuttingSpec { cushion_depth_mm: DEFAULT_CUSHION_DEPTH_MM }, "default"));
+        assert_eq!(
+            cfg.cutting_spec(None),
+            (
+                CuttingSpec {
+                    cushion_depth_mm: DEFAULT_CUSHION_DEPTH_MM
+                },
+                "default"
+            )
+        );
         assert_eq!(DEFAULT_CUSHION_DEPTH_MM, 400.0);
         for bad in [0.0, -5.0, f64::NAN, 1e9] {
-            let e = Config::from_args(&args("shaped-3mat", Some(bad))).unwrap_err().to_string();
+            let e = Config::from_args(&args("shaped-3mat", Some(bad)))
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("--cushion-depth-mm"), "{e}");
         }
     }

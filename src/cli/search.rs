@@ -13,9 +13,11 @@
 
 use crate::cli::common;
 use crate::cli::search_out::OutDir;
+use crate::io::search_spec_file::{
+    parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,
+};
 use crate::search::checkpoint::{self, CHECKPOINT_FILE};
 use crate::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
-use crate::io::search_spec_file::{parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML};
 use crate::search::shard::{Phase, Shard};
 use crate::search::spec::ValidSpec;
 use crate::search::{run_search, Control, SearchObserver};
@@ -72,7 +74,14 @@ fn configure(a: Args) -> anyhow::Result<Config> {
         let shard = st.shard;
         let lib = common::library(st.spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
         let spec = validate_spec(st.spec.clone(), &format!("{} (spec)", path.display()), &lib)?;
-        return Ok(Config { spec, shard, out: dir.clone(), resume: Some(st), threads: a.threads, quiet: a.quiet });
+        return Ok(Config {
+            spec,
+            shard,
+            out: dir.clone(),
+            resume: Some(st),
+            threads: a.threads,
+            quiet: a.quiet,
+        });
     }
     let (text, file) = match &a.spec {
         Some(p) => (
@@ -106,7 +115,14 @@ fn configure(a: Args) -> anyhow::Result<Config> {
         Some(o) => o.dir("--out")?.to_path_buf(),
         None => PathBuf::from("out/search"),
     };
-    Ok(Config { spec, shard: a.shard, out, resume: None, threads: a.threads, quiet: a.quiet })
+    Ok(Config {
+        spec,
+        shard: a.shard,
+        out,
+        resume: None,
+        threads: a.threads,
+        quiet: a.quiet,
+    })
 }
 
 struct CliObserver {
@@ -123,15 +139,25 @@ impl SearchObserver for CliObserver {
             b.finish_and_clear();
         }
         if let Some((s, t)) = self.stage_clock.take() {
-            self.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
+            self.note(&format!(
+                "  ({} stage: {:.2} s)",
+                s.as_str(),
+                t.elapsed().as_secs_f64()
+            ));
         }
         self.stage_clock = Some((stage, std::time::Instant::now()));
-        let target = if self.quiet { ProgressDrawTarget::hidden() } else { ProgressDrawTarget::stderr() };
+        let target = if self.quiet {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
         let b = ProgressBar::with_draw_target(Some(total), target);
         b.set_style(
-            ProgressStyle::with_template("{prefix:>10} [{bar:32}] {pos}/{len} {per_sec} ETA {eta} {msg}")
-                .expect("valid template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{prefix:>10} [{bar:32}] {pos}/{len} {per_sec} ETA {eta} {msg}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
         );
         b.set_prefix(stage.as_str());
         self.bar = Some(b);
@@ -148,7 +174,8 @@ impl SearchObserver for CliObserver {
         }
     }
     fn checkpoint(&mut self, state: &SearchState) -> Result<(), String> {
-        crate::cli::search_out::write_atomic(&self.path, &checkpoint::to_json(state)).map_err(|e| e.to_string())
+        crate::cli::search_out::write_atomic(&self.path, &checkpoint::to_json(state))
+            .map_err(|e| e.to_string())
     }
     fn note(&mut self, text: &str) {
         match &self.bar {
@@ -163,16 +190,28 @@ impl SearchObserver for CliObserver {
 /// Runs `cushion search`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = configure(args)?;
-    let job = Job { out: cfg.out.clone(), threads: cfg.threads, quiet: cfg.quiet, resuming: cfg.resume.is_some(), screen_only: false };
+    let job = Job {
+        out: cfg.out.clone(),
+        threads: cfg.threads,
+        quiet: cfg.quiet,
+        resuming: cfg.resume.is_some(),
+        screen_only: false,
+    };
     let (spec, shard, resume) = (cfg.spec, cfg.shard, cfg.resume);
-    execute(&job, &spec, |setup| Ok(resume.clone().unwrap_or_else(|| setup.initial_state())), shard)
+    execute(
+        &job,
+        &spec,
+        |setup| Ok(resume.clone().unwrap_or_else(|| setup.initial_state())),
+        shard,
+    )
 }
 
 /// The state checkpointed in `dir` (its `checkpoint.json`), and the file's
 /// path for messages; `what` says whose checkpoint it should be.
 pub(crate) fn read_checkpoint(dir: &Path, what: &str) -> anyhow::Result<(PathBuf, SearchState)> {
     let path = dir.join(CHECKPOINT_FILE);
-    let text = std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    let text =
+        std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
     let state = checkpoint::from_json(&text, &path.display().to_string())?;
     Ok((path, state))
 }
@@ -180,10 +219,15 @@ pub(crate) fn read_checkpoint(dir: &Path, what: &str) -> anyhow::Result<(PathBuf
 /// [`read_checkpoint`] without the family records
 /// ([`checkpoint::from_json_without_families`]): the state with `families`
 /// empty, and how many records the file holds.
-pub(crate) fn read_checkpoint_without_families(dir: &Path, what: &str) -> anyhow::Result<(PathBuf, SearchState, usize)> {
+pub(crate) fn read_checkpoint_without_families(
+    dir: &Path,
+    what: &str,
+) -> anyhow::Result<(PathBuf, SearchState, usize)> {
     let path = dir.join(CHECKPOINT_FILE);
-    let text = std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
-    let (state, families) = checkpoint::from_json_without_families(&text, &path.display().to_string())?;
+    let text =
+        std::fs::read(&path).with_context(|| format!("{}: cannot read {what}", path.display()))?;
+    let (state, families) =
+        checkpoint::from_json_without_families(&text, &path.display().to_string())?;
     Ok((path, state, families))
 }
 
@@ -335,7 +379,15 @@ pub(crate) fn execute(
                 Some(d) => crate::io::material_meta::material_meta_dir(Path::new(d)),
                 None => crate::io::material_meta::embedded_material_meta(),
             };
-            crate::report::search_export::write_buildable_exports(&staging, &result, &occ, &lib, &meta, setup.spec.space.depth_mm, k)?;
+            crate::report::search_export::write_buildable_exports(
+                &staging,
+                &result,
+                &occ,
+                &lib,
+                &meta,
+                setup.spec.space.depth_mm,
+                k,
+            )?;
             if let Some(p) = &population {
                 crate::report::search_export::write_population_exports(&staging, p)?;
             }
@@ -351,10 +403,16 @@ pub(crate) fn execute(
 
 /// Writes `manifest` as `file` into the out directory (staged, then
 /// published like every result).
-fn publish_manifest(out: &OutDir, file: &str, manifest: &impl serde::Serialize) -> anyhow::Result<()> {
+fn publish_manifest(
+    out: &OutDir,
+    file: &str,
+    manifest: &impl serde::Serialize,
+) -> anyhow::Result<()> {
     let staging = out.staging()?;
-    let text = serde_json::to_string_pretty(manifest).with_context(|| format!("{file}: cannot serialise"))?;
-    crate::cli::search_out::write_atomic(&staging.join(file), &text).with_context(|| format!("{}: cannot write", staging.join(file).display()))?;
+    let text = serde_json::to_string_pretty(manifest)
+        .with_context(|| format!("{file}: cannot serialise"))?;
+    crate::cli::search_out::write_atomic(&staging.join(file), &text)
+        .with_context(|| format!("{}: cannot write", staging.join(file).display()))?;
     out.publish(&staging)
 }
 
@@ -416,7 +474,12 @@ impl ScreenManifest {
         ScreenManifest {
             spec_name: setup.spec.name.clone(),
             sweep_units: state.sweeps.len(),
-            targets: state.nonlinear_targets.iter().flatten().map(|c| c.family_label(&setup.evaluator.library)).collect(),
+            targets: state
+                .nonlinear_targets
+                .iter()
+                .flatten()
+                .map(|c| c.family_label(&setup.evaluator.library))
+                .collect(),
             fingerprint: setup.fingerprint.clone(),
         }
     }
@@ -440,7 +503,10 @@ fn print_population(p: &crate::search::population::PopulationOutcome, out: &Path
             b.family, b.aggregate_static_pmr, n.aggregate_static_pmr
         );
     }
-    println!("wrote {}/population.json, population.csv, plots/population.svg", out.display());
+    println!(
+        "wrote {}/population.json, population.csv, plots/population.svg",
+        out.display()
+    );
 }
 
 fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64) {
@@ -457,8 +523,16 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
         s.static_evaluations, s.linear_evaluations, s.nonlinear_attempted
     );
     if s.static_infeasible > 0 {
-        let v: Vec<String> = s.static_violations.iter().map(|(k, n)| format!("{k}: {n}")).collect();
-        println!("  {} candidates violated a constraint at full static fidelity: {}", s.static_infeasible, v.join(", "));
+        let v: Vec<String> = s
+            .static_violations
+            .iter()
+            .map(|(k, n)| format!("{k}: {n}"))
+            .collect();
+        println!(
+            "  {} candidates violated a constraint at full static fidelity: {}",
+            s.static_infeasible,
+            v.join(", ")
+        );
     }
     if s.nonlinear_failed > 0 {
         println!("  nonlinear sweep failed for {} of {} top designs: linear fidelity kept (see notes in ranking.json)", s.nonlinear_failed, s.nonlinear_attempted);
@@ -467,7 +541,12 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
     if let Some(best) = r.ranking.first() {
         let e = &best.evaluation;
         let (o, d) = (&e.objectives.statics, e.objectives.dynamics.as_ref());
-        println!("best design: {}, score {:.4} at {} fidelity", best.family, e.score, e.fidelity.as_str());
+        println!(
+            "best design: {}, score {:.4} at {} fidelity",
+            best.family,
+            e.score,
+            e.fidelity.as_str()
+        );
         println!(
             "  static PMR {:.3}, CV {:.3}, sink {:.1} mm, pelvis {:.1} mm above the plate, resonance {}, peak dynamic force {}",
             o.static_pmr,
@@ -477,10 +556,19 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
             d.map_or("-".into(), |d| format!("{:.2} Hz", d.resonance_hz)),
             d.map_or("-".into(), |d| format!("{:.2} N per m/s²", d.peak_force_n_per_ms2))
         );
-        let up: Vec<&str> = e.candidate.upper_materials.iter().map(|&m| names[m as usize].as_str()).collect();
+        let up: Vec<&str> = e
+            .candidate
+            .upper_materials
+            .iter()
+            .map(|&m| names[m as usize].as_str())
+            .collect();
         println!("  upper layer, columns 1..{}: {}", up.len(), up.join(" "));
         if let Some(l) = &e.candidate.lower {
-            let lo: Vec<&str> = l.materials.iter().map(|&m| names[m as usize].as_str()).collect();
+            let lo: Vec<&str> = l
+                .materials
+                .iter()
+                .map(|&m| names[m as usize].as_str())
+                .collect();
             println!("  lower layer, columns 1..{}: {}", lo.len(), lo.join(" "));
         }
         if let Some(sh) = r.references.iter().find(|(n, _)| n == "shaped-3mat") {
@@ -512,5 +600,8 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
             _ => {}
         }
     }
-    println!("wrote {}/ranking.json, ranking.csv, pareto.json, designs/, plots/, {CHECKPOINT_FILE}", out.display());
+    println!(
+        "wrote {}/ranking.json, ranking.csv, pareto.json, designs/, plots/, {CHECKPOINT_FILE}",
+        out.display()
+    );
 }

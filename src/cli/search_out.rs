@@ -17,7 +17,17 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 /// Result entries a search writes into its out directory.
-pub const RESULT_ENTRIES: &[&str] = &["ranking.json", "ranking.csv", "pareto.json", "designs", "plots", "shard.json", "screen.json", "population.json", "population.csv"];
+pub const RESULT_ENTRIES: &[&str] = &[
+    "ranking.json",
+    "ranking.csv",
+    "pareto.json",
+    "designs",
+    "plots",
+    "shard.json",
+    "screen.json",
+    "population.json",
+    "population.csv",
+];
 
 /// A locked out directory.
 #[derive(Debug)]
@@ -28,7 +38,10 @@ pub struct OutDir {
 
 /// Writes `text` to `path` atomically: a temporary file beside it, fsynced, renamed.
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
     std::io::Write::write_all(&mut tmp, text.as_bytes())?;
     tmp.as_file().sync_all()?;
@@ -49,22 +62,34 @@ impl OutDir {
     /// Creates and locks `dir`. A fresh run (`resuming` false) clears the
     /// previous results and checkpoint.
     pub fn lock(dir: &Path, resuming: bool) -> anyhow::Result<OutDir> {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create directory", dir.display()))?;
         let lock_path = dir.join(".lock");
-        let lock = File::create(&lock_path).with_context(|| format!("{}: cannot create the lock file", lock_path.display()))?;
+        let lock = File::create(&lock_path)
+            .with_context(|| format!("{}: cannot create the lock file", lock_path.display()))?;
         match lock.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 anyhow::bail!("{}: another search is writing into this folder; wait for it or choose another --out", dir.display())
             }
-            Err(std::fs::TryLockError::Error(e)) => return Err(e).with_context(|| format!("{}: cannot lock", lock_path.display())),
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(e).with_context(|| format!("{}: cannot lock", lock_path.display()))
+            }
         }
         if !resuming {
             for e in RESULT_ENTRIES.iter().chain([CHECKPOINT_FILE].iter()) {
-                remove_entry(&dir.join(e)).with_context(|| format!("{}: cannot remove the previous run's file", dir.join(e).display()))?;
+                remove_entry(&dir.join(e)).with_context(|| {
+                    format!(
+                        "{}: cannot remove the previous run's file",
+                        dir.join(e).display()
+                    )
+                })?;
             }
         }
-        Ok(OutDir { dir: dir.to_path_buf(), _lock: lock })
+        Ok(OutDir {
+            dir: dir.to_path_buf(),
+            _lock: lock,
+        })
     }
 
     /// A fresh staging folder inside the out directory.
@@ -81,13 +106,17 @@ impl OutDir {
     pub fn publish(&self, staging: &Path) -> anyhow::Result<()> {
         for e in RESULT_ENTRIES {
             let dst = self.dir.join(e);
-            remove_entry(&dst).with_context(|| format!("{}: cannot remove the previous result", dst.display()))?;
+            remove_entry(&dst)
+                .with_context(|| format!("{}: cannot remove the previous result", dst.display()))?;
             let src = staging.join(e);
             if src.exists() {
-                std::fs::rename(&src, &dst).with_context(|| format!("{}: cannot move the result into place", dst.display()))?;
+                std::fs::rename(&src, &dst).with_context(|| {
+                    format!("{}: cannot move the result into place", dst.display())
+                })?;
             }
         }
-        std::fs::remove_dir_all(staging).with_context(|| format!("{}: cannot remove the staging folder", staging.display()))?;
+        std::fs::remove_dir_all(staging)
+            .with_context(|| format!("{}: cannot remove the staging folder", staging.display()))?;
         if let Ok(d) = File::open(&self.dir) {
             let _ = d.sync_all();
         }

@@ -49,7 +49,12 @@ pub struct Args {
     #[arg(long)]
     pub nonlinear: bool,
     /// Seat acceleration amplitude `a` of the nonlinear sweep, in m/s².
-    #[arg(long, default_value_t = 1.0, value_name = "M/S2", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "M/S2",
+        allow_negative_numbers = true
+    )]
     pub amplitude: f64,
     /// Frequency grid `--f-min`, `--f-max`, `--f-step`, in Hz.
     #[command(flatten)]
@@ -106,17 +111,35 @@ impl Config {
     /// [`limits::MAX_NONLINEAR_FREQUENCIES`] for a nonlinear sweep) and a
     /// densification limit in (0, 1).
     pub fn from_args(a: &Args) -> anyhow::Result<Config> {
-        let amplitude_ms2 = check_range("--amplitude", a.amplitude, 0.0, limits::MAX_AMPLITUDE_MS2, false, "m/s²")?;
+        let amplitude_ms2 = check_range(
+            "--amplitude",
+            a.amplitude,
+            0.0,
+            limits::MAX_AMPLITUDE_MS2,
+            false,
+            "m/s²",
+        )?;
         let grid = a.freq.grid()?;
         let (f_min_hz, f_max_hz, f_step_hz) = (a.freq.f_min, a.freq.f_max, a.freq.f_step);
         if !(a.densification > 0.0 && a.densification < 1.0) {
-            anyhow::bail!("--densification: {} is out of range: it must lie strictly between 0 and 1", a.densification);
+            anyhow::bail!(
+                "--densification: {} is out of range: it must lie strictly between 0 and 1",
+                a.densification
+            );
         }
         let any = a.static_mode || a.linear || a.nonlinear;
         let modes = if any {
-            Modes { static_eq: a.static_mode, linear: a.linear, nonlinear: a.nonlinear }
+            Modes {
+                static_eq: a.static_mode,
+                linear: a.linear,
+                nonlinear: a.nonlinear,
+            }
         } else {
-            Modes { static_eq: true, linear: true, nonlinear: false }
+            Modes {
+                static_eq: true,
+                linear: true,
+                nonlinear: false,
+            }
         };
         if modes.nonlinear && grid.len > limits::MAX_NONLINEAR_FREQUENCIES {
             anyhow::bail!(
@@ -125,7 +148,14 @@ impl Config {
                 limits::MAX_NONLINEAR_FREQUENCIES
             );
         }
-        Ok(Config { modes, amplitude_ms2, f_min_hz, f_max_hz, f_step_hz, densification_strain: a.densification })
+        Ok(Config {
+            modes,
+            amplitude_ms2,
+            f_min_hz,
+            f_max_hz,
+            f_step_hz,
+            densification_strain: a.densification,
+        })
     }
 }
 
@@ -136,7 +166,9 @@ impl Config {
 pub fn at_band_edge(f_hz: f64, frequencies_hz: &[f64]) -> bool {
     let tol = 0.5 * crate::contact::linear::RESONANCE_RESOLUTION_HZ;
     match (frequencies_hz.first(), frequencies_hz.last()) {
-        (Some(&lo), Some(&hi)) if frequencies_hz.len() > 1 => (f_hz - lo).abs() <= tol || (f_hz - hi).abs() <= tol,
+        (Some(&lo), Some(&hi)) if frequencies_hz.len() > 1 => {
+            (f_hz - lo).abs() <= tol || (f_hz - hi).abs() <= tol
+        }
         _ => true,
     }
 }
@@ -157,7 +189,10 @@ fn mark_resonance(v: &mut serde_json::Value, section: &str, outside: bool) {
         if outside {
             obj.insert("resonance_hz".into(), serde_json::Value::Null);
         }
-        obj.insert("resonance_outside_band".into(), serde_json::Value::Bool(outside));
+        obj.insert(
+            "resonance_outside_band".into(),
+            serde_json::Value::Bool(outside),
+        );
     }
 }
 
@@ -198,20 +233,38 @@ pub struct DesignRun {
 }
 
 /// Solves one design under `cfg`; `source` names it in errors.
-pub fn run_design(occ: &Occupant, d: Design, lib: &crate::materials::MaterialLibrary, cfg: &Config, source: &str) -> anyhow::Result<DesignRun> {
-    let system = ContactSystem::new(occ, &d, lib).with_context(|| format!("{source}: design '{}'", d.name))?;
-    let statics = solve_static(&system).with_context(|| format!("{source}: design '{}'", d.name))?;
+pub fn run_design(
+    occ: &Occupant,
+    d: Design,
+    lib: &crate::materials::MaterialLibrary,
+    cfg: &Config,
+    source: &str,
+) -> anyhow::Result<DesignRun> {
+    let system = ContactSystem::new(occ, &d, lib)
+        .with_context(|| format!("{source}: design '{}'", d.name))?;
+    let statics =
+        solve_static(&system).with_context(|| format!("{source}: design '{}'", d.name))?;
     let report = statics.report(&system, cfg.densification_strain);
     let linear = cfg
         .modes
         .linear
-        .then(|| LinearModel::new(&system, &statics).sweep(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz))
+        .then(|| {
+            LinearModel::new(&system, &statics).sweep(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz)
+        })
         .transpose()
         .with_context(|| format!("{source}: design '{}': linearised sweep", d.name))?;
     let nonlinear = if cfg.modes.nonlinear {
         let freqs = frequency_grid(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz);
-        eprintln!("{}: nonlinear sweep over {} frequencies at a = {} m/s²…", d.name, freqs.len(), cfg.amplitude_ms2);
-        let opts = HarmonicOptions { amplitude_ms2: cfg.amplitude_ms2, ..HarmonicOptions::default() };
+        eprintln!(
+            "{}: nonlinear sweep over {} frequencies at a = {} m/s²…",
+            d.name,
+            freqs.len(),
+            cfg.amplitude_ms2
+        );
+        let opts = HarmonicOptions {
+            amplitude_ms2: cfg.amplitude_ms2,
+            ..HarmonicOptions::default()
+        };
         Some(
             nonlinear_sweep(&system, &statics, &freqs, &opts)
                 .with_context(|| format!("{source}: design '{}': nonlinear sweep", d.name))?,
@@ -219,13 +272,25 @@ pub fn run_design(occ: &Occupant, d: Design, lib: &crate::materials::MaterialLib
     } else {
         None
     };
-    Ok(DesignRun { design: d, system, statics, report, linear, nonlinear })
+    Ok(DesignRun {
+        design: d,
+        system,
+        statics,
+        report,
+        linear,
+        nonlinear,
+    })
 }
 
 impl DesignRun {
     /// The results the plots and the HTML report draw.
     pub fn view(&self) -> SimulatedDesign<'_> {
-        SimulatedDesign { design: &self.design, statics: &self.report, linear: self.linear.as_ref(), nonlinear: self.nonlinear.as_ref() }
+        SimulatedDesign {
+            design: &self.design,
+            statics: &self.report,
+            linear: self.linear.as_ref(),
+            nonlinear: self.nonlinear.as_ref(),
+        }
     }
 
     /// The JSON report of this run (only the sections `modes` asks for).
@@ -235,7 +300,10 @@ impl DesignRun {
             static_: modes.static_eq.then(|| self.report.clone()),
             interface_pressure: modes
                 .static_eq
-                .then(|| PressureMeasures::from_forces(&self.report.column_forces_n, self.system.area_m2).ok())
+                .then(|| {
+                    PressureMeasures::from_forces(&self.report.column_forces_n, self.system.area_m2)
+                        .ok()
+                })
                 .flatten(),
             linear: self.linear.clone(),
             nonlinear: self.nonlinear.clone(),
@@ -245,8 +313,14 @@ impl DesignRun {
     /// Which resonances of this run lie at the band edge.
     pub fn edges(&self) -> EdgeFlags {
         EdgeFlags {
-            linear: self.linear.as_ref().is_some_and(|l| at_band_edge(l.peak_frequency_hz, &l.frequencies_hz)),
-            nonlinear: self.nonlinear.as_ref().is_some_and(|n| at_band_edge(n.peak_frequency_hz, &n.frequencies_hz)),
+            linear: self
+                .linear
+                .as_ref()
+                .is_some_and(|l| at_band_edge(l.peak_frequency_hz, &l.frequencies_hz)),
+            nonlinear: self
+                .nonlinear
+                .as_ref()
+                .is_some_and(|n| at_band_edge(n.peak_frequency_hz, &n.frequencies_hz)),
         }
     }
 
@@ -255,7 +329,8 @@ impl DesignRun {
     /// `resonance_outside_band: true` for a resonance at the band edge.
     pub fn export(&self, modes: Modes) -> anyhow::Result<serde_json::Value> {
         let j = self.to_json(modes);
-        crate::report::finite::check_finite(&j).with_context(|| format!("design '{}'", self.design.name))?;
+        crate::report::finite::check_finite(&j)
+            .with_context(|| format!("design '{}'", self.design.name))?;
         let mut v = serde_json::to_value(&j)?;
         let e = self.edges();
         mark_resonance(&mut v, "linear", e.linear);
@@ -294,7 +369,8 @@ impl DesignRun {
         }
         s.push('\n');
         if modes.static_eq {
-            let strain = |v: Option<f64>| v.map(|e| format!("{e:.3}")).unwrap_or_else(|| "-".into());
+            let strain =
+                |v: Option<f64>| v.map(|e| format!("{e:.3}")).unwrap_or_else(|| "-".into());
             s.push_str(&format!(
                 "  static: sink {:.2} mm, peak {:.2} N ({:.1} kPa, {:.0} mmHg), PMR {:.3}, CV {:.3}, {} columns in contact, max strain upper {} lower {}\n",
                 r.sink_mm,
@@ -307,10 +383,21 @@ impl DesignRun {
                 strain(r.max_strain_upper),
                 strain(r.max_strain_lower)
             ));
-            let f: Vec<String> = r.column_forces_n.iter().map(|f| format!("{f:.2}")).collect();
+            let f: Vec<String> = r
+                .column_forces_n
+                .iter()
+                .map(|f| format!("{f:.2}"))
+                .collect();
             s.push_str(&format!("  column forces [N]: {}\n", f.join(" ")));
             let flags = r.flags.labels();
-            s.push_str(&format!("  flags: {}\n", if flags.is_empty() { "none".to_string() } else { flags.join(", ") }));
+            s.push_str(&format!(
+                "  flags: {}\n",
+                if flags.is_empty() {
+                    "none".to_string()
+                } else {
+                    flags.join(", ")
+                }
+            ));
         }
         let edges = self.edges();
         if let Some(l) = &self.linear {
@@ -339,7 +426,12 @@ impl DesignRun {
 /// Writes the plots of `runs` into `dir` (`amplitude_ms2`: the nonlinear
 /// sweep's seat amplitude, for the titles); returns the files written. The
 /// drawings come from [`crate::report::simulation_plots::simulation_plots`].
-pub fn write_plots(dir: &Path, occ: &Occupant, runs: &[DesignRun], amplitude_ms2: f64) -> anyhow::Result<Vec<PathBuf>> {
+pub fn write_plots(
+    dir: &Path,
+    occ: &Occupant,
+    runs: &[DesignRun],
+    amplitude_ms2: f64,
+) -> anyhow::Result<Vec<PathBuf>> {
     let views: Vec<SimulatedDesign> = runs.iter().map(DesignRun::view).collect();
     let mut out = Vec::new();
     for plot in simulation_plots(occ, &views, amplitude_ms2)? {
@@ -356,7 +448,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return super::population_eval::run_simulate(&args, p);
     }
     let cfg = Config::from_args(&args)?;
-    let console = Console::new(&[("--json", args.json.as_ref()), ("--csv", args.csv.as_ref()), ("--plot", args.plot.as_ref())])?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--csv", args.csv.as_ref()),
+        ("--plot", args.plot.as_ref()),
+    ])?;
     let plot_dir = args.plot.as_ref().map(|p| p.dir("--plot")).transpose()?;
     let lib = library(args.materials.as_ref())?;
     let occ = occupant(args.occupant.as_ref())?;
@@ -366,10 +462,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         runs.push(run_design(&occ, d, &lib, &cfg, arg)?);
     }
     // The guard runs on every report, written or not: no NaN reaches the summary either.
-    let reports: Vec<serde_json::Value> = runs.iter().map(|r| r.export(cfg.modes)).collect::<anyhow::Result<_>>()?;
+    let reports: Vec<serde_json::Value> = runs
+        .iter()
+        .map(|r| r.export(cfg.modes))
+        .collect::<anyhow::Result<_>>()?;
     let rows: Vec<_> = runs
         .iter()
-        .flat_map(|r| column_rows(&occ, &r.system, &r.statics, &r.report, r.linear.as_ref(), r.nonlinear.as_ref()))
+        .flat_map(|r| {
+            column_rows(
+                &occ,
+                &r.system,
+                &r.statics,
+                &r.report,
+                r.linear.as_ref(),
+                r.nonlinear.as_ref(),
+            )
+        })
         .collect();
     let csv_text = rows_to_csv(&rows).context("cannot format the CSV table")?;
     crate::report::finite::check_csv(&csv_text).context("the per-column table")?;
@@ -400,11 +508,33 @@ mod tests {
     #[test]
     fn default_modes_and_validation() {
         let c = cfg(&["stiff"]).unwrap();
-        assert_eq!(c.modes, Modes { static_eq: true, linear: true, nonlinear: false });
-        assert_eq!((c.f_min_hz, c.f_max_hz, c.f_step_hz, c.amplitude_ms2), (0.25, 20.0, 0.25, 1.0));
+        assert_eq!(
+            c.modes,
+            Modes {
+                static_eq: true,
+                linear: true,
+                nonlinear: false
+            }
+        );
+        assert_eq!(
+            (c.f_min_hz, c.f_max_hz, c.f_step_hz, c.amplitude_ms2),
+            (0.25, 20.0, 0.25, 1.0)
+        );
         let c = cfg(&["stiff", "--nonlinear"]).unwrap();
-        assert_eq!(c.modes, Modes { static_eq: false, linear: false, nonlinear: true });
-        for bad in [&["stiff", "--f-step", "0"][..], &["stiff", "--f-max", "0.1"], &["stiff", "--amplitude", "nan"], &["stiff", "--densification", "1.2"]] {
+        assert_eq!(
+            c.modes,
+            Modes {
+                static_eq: false,
+                linear: false,
+                nonlinear: true
+            }
+        );
+        for bad in [
+            &["stiff", "--f-step", "0"][..],
+            &["stiff", "--f-max", "0.1"],
+            &["stiff", "--amplitude", "nan"],
+            &["stiff", "--densification", "1.2"],
+        ] {
             let e = cfg(bad).unwrap_err().to_string();
             assert!(e.contains("--"), "{e}");
         }
@@ -415,6 +545,9 @@ mod tests {
         let f = [5.0, 6.0, 7.0];
         assert!(at_band_edge(5.0, &f) && at_band_edge(7.0, &f) && at_band_edge(6.996, &f));
         assert!(!at_band_edge(5.01, &f) && !at_band_edge(6.0, &f) && !at_band_edge(6.99, &f));
-        assert!(at_band_edge(5.0, &[5.0]), "a one-frequency sweep cannot locate a resonance");
+        assert!(
+            at_band_edge(5.0, &[5.0]),
+            "a one-frequency sweep cannot locate a resonance"
+        );
     }
 }

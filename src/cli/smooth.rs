@@ -24,19 +24,44 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub occupant: Option<PathBuf>,
     /// Smoothing weight λ, in N²/mm² (0 … 1e6).
-    #[arg(long, value_name = "X", default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 0.5,
+        allow_negative_numbers = true
+    )]
     pub lambda: f64,
     /// Smallest upper-layer thickness, in mm (1 … 300).
-    #[arg(long, value_name = "MM", default_value_t = 20.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 20.0,
+        allow_negative_numbers = true
+    )]
     pub min_thickness_mm: f64,
     /// Largest upper-layer thickness, in mm (1 … 300).
-    #[arg(long, value_name = "MM", default_value_t = 80.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 80.0,
+        allow_negative_numbers = true
+    )]
     pub max_thickness_mm: f64,
     /// Largest height change between neighbouring columns, in mm (0 … 300).
-    #[arg(long, value_name = "MM", default_value_t = 8.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 8.0,
+        allow_negative_numbers = true
+    )]
     pub slope_limit_mm: f64,
     /// Largest unloaded column height, in mm (0 … 600).
-    #[arg(long, value_name = "MM", default_value_t = 120.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 120.0,
+        allow_negative_numbers = true
+    )]
     pub max_height_mm: f64,
     /// Sequential-QP iterations at most (1 … 1000).
     #[arg(long, value_name = "N", default_value_t = 12)]
@@ -46,13 +71,43 @@ pub struct Args {
 /// Runs `cushion smooth`.
 pub fn run(a: Args) -> anyhow::Result<()> {
     check_range("--lambda", a.lambda, 0.0, 1e6, true, "N²/mm²")?;
-    check_range("--min-thickness-mm", a.min_thickness_mm, 1.0, 300.0, true, "mm")?;
-    check_range("--max-thickness-mm", a.max_thickness_mm, 1.0, 300.0, true, "mm")?;
-    check_range("--slope-limit-mm", a.slope_limit_mm, 0.0, 300.0, false, "mm")?;
+    check_range(
+        "--min-thickness-mm",
+        a.min_thickness_mm,
+        1.0,
+        300.0,
+        true,
+        "mm",
+    )?;
+    check_range(
+        "--max-thickness-mm",
+        a.max_thickness_mm,
+        1.0,
+        300.0,
+        true,
+        "mm",
+    )?;
+    check_range(
+        "--slope-limit-mm",
+        a.slope_limit_mm,
+        0.0,
+        300.0,
+        false,
+        "mm",
+    )?;
     check_range("--max-height-mm", a.max_height_mm, 0.0, 600.0, false, "mm")?;
-    check_count("--max-iterations", a.max_iterations, 1, limits::MAX_ITERATIONS)?;
+    check_count(
+        "--max-iterations",
+        a.max_iterations,
+        1,
+        limits::MAX_ITERATIONS,
+    )?;
     if a.max_thickness_mm < a.min_thickness_mm {
-        anyhow::bail!("--max-thickness-mm: {} mm is below --min-thickness-mm {} mm", a.max_thickness_mm, a.min_thickness_mm);
+        anyhow::bail!(
+            "--max-thickness-mm: {} mm is below --min-thickness-mm {} mm",
+            a.max_thickness_mm,
+            a.min_thickness_mm
+        );
     }
     let console = Console::new(&[("--out", a.out.as_ref())])?;
     let lib = common::library(a.materials.as_ref())?;
@@ -70,21 +125,42 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let res = smooth_design(&occ, &design, &lib, &opts)?;
     use std::fmt::Write as _;
     let mut log = String::new();
-    let _ = writeln!(log, "QP thickness stage on '{}' (λ = {} N²/mm², slope limit {} mm, thickness {}–{} mm)", design.name, a.lambda, a.slope_limit_mm, a.min_thickness_mm, a.max_thickness_mm);
+    let _ = writeln!(
+        log,
+        "QP thickness stage on '{}' (λ = {} N²/mm², slope limit {} mm, thickness {}–{} mm)",
+        design.name, a.lambda, a.slope_limit_mm, a.min_thickness_mm, a.max_thickness_mm
+    );
     for s in &res.steps {
-        let _ = writeln!(log, 
+        let _ = writeln!(
+            log,
             "  iter {:2}: QP {:?}, trust {:.3} mm, {}{}",
             s.iteration,
             s.qp_status,
             s.trust_mm,
             if s.accepted { "accepted" } else { "rejected" },
-            if s.accepted { format!(", PMR {:.4}, merit {:.4} N²", s.pmr, s.merit) } else { format!(" ({})", s.reason) }
+            if s.accepted {
+                format!(", PMR {:.4}, merit {:.4} N²", s.pmr, s.merit)
+            } else {
+                format!(" ({})", s.reason)
+            }
         );
     }
     let (i, f) = (&res.initial, &res.final_point);
     let _ = writeln!(log, "stopped: {:?}", res.stop);
-    let _ = writeln!(log, "  PMR {:.4} → {:.4}, CV {:.4} → {:.4}, roughness ‖D2 t‖ {:.3} → {:.3} mm", i.pmr, f.pmr, i.cv, f.cv, i.roughness_mm, f.roughness_mm);
-    let _ = writeln!(log, "  upper thickness [mm]: {}", f.thickness_mm.iter().map(|t| format!("{t:.2}")).collect::<Vec<_>>().join(" "));
+    let _ = writeln!(
+        log,
+        "  PMR {:.4} → {:.4}, CV {:.4} → {:.4}, roughness ‖D2 t‖ {:.3} → {:.3} mm",
+        i.pmr, f.pmr, i.cv, f.cv, i.roughness_mm, f.roughness_mm
+    );
+    let _ = writeln!(
+        log,
+        "  upper thickness [mm]: {}",
+        f.thickness_mm
+            .iter()
+            .map(|t| format!("{t:.2}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
     console.print(&log)?;
     let mut out_design = res.design.clone();
     out_design.name = format!("{}-smoothed", design.name);
@@ -92,11 +168,20 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         "{} smoothed by the QP stage (λ = {} N²/mm², slope ≤ {} mm): PMR {:.4} → {:.4} ({:?})",
         design.name, a.lambda, a.slope_limit_mm, i.pmr, f.pmr, res.stop
     );
-    let out = a.out.unwrap_or_else(|| OutputTarget::File(PathBuf::from(format!("out/smooth/{}-smoothed.toml", design.name))));
-    crate::report::finite::check_finite(&out_design).map_err(|e| anyhow::anyhow!("smoothed design '{}': {e}", out_design.name))?;
+    let out = a.out.unwrap_or_else(|| {
+        OutputTarget::File(PathBuf::from(format!(
+            "out/smooth/{}-smoothed.toml",
+            design.name
+        )))
+    });
+    crate::report::finite::check_finite(&out_design)
+        .map_err(|e| anyhow::anyhow!("smoothed design '{}': {e}", out_design.name))?;
     out.write_str(&design_to_toml(&out_design))?;
     out.note_written();
-    if matches!(res.stop, crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed) {
+    if matches!(
+        res.stop,
+        crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed
+    ) {
         anyhow::bail!("the QP was {:?}: the design cannot meet the bounds and slope limit from its current thicknesses", res.stop);
     }
     Ok(())

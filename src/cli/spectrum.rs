@@ -78,21 +78,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         band_rms_ms2: c.band_rms_ms2(),
         points: grid(args.f_min, args.f_max, args.df)?
             .into_iter()
-            .map(|f_hz| Point { f_hz, psd_m2s4_per_hz: c.psd(f_hz) })
+            .map(|f_hz| Point {
+                f_hz,
+                psd_m2s4_per_hz: c.psd(f_hz),
+            })
             .collect(),
     };
     let (lo, hi) = out.band_hz;
     let text = args.format.render(
         &out,
         || {
-            let mut s = format!("# spectrum {} band {lo}-{hi} Hz band_rms_ms2 {}\nf_hz,psd_m2s4_per_hz\n", out.spectrum, out.band_rms_ms2);
+            let mut s = format!(
+                "# spectrum {} band {lo}-{hi} Hz band_rms_ms2 {}\nf_hz,psd_m2s4_per_hz\n",
+                out.spectrum, out.band_rms_ms2
+            );
             for p in &out.points {
                 s += &format!("{},{}\n", p.f_hz, p.psd_m2s4_per_hz);
             }
             s
         },
         || {
-            let mut s = format!("{} (ISO 7096): r.m.s. over {lo}–{hi} Hz = {:.4} m/s²\n", out.spectrum, out.band_rms_ms2);
+            let mut s = format!(
+                "{} (ISO 7096): r.m.s. over {lo}–{hi} Hz = {:.4} m/s²\n",
+                out.spectrum, out.band_rms_ms2
+            );
             s += &format!("{:>10} {:>14}\n", "f [Hz]", "PSD [(m/s²)²/Hz]");
             for p in &out.points {
                 s += &format!("{:>10.3} {:>14.6}\n", p.f_hz, p.psd_m2s4_per_hz);

@@ -48,13 +48,40 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.screened.display()
         );
     }
-    let lib = crate::cli::common::library(state.spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
-    let spec = crate::io::search_spec_file::validate_spec(state.spec.clone(), &format!("{} (spec)", path.display()), &lib)?;
+    let lib = crate::cli::common::library(
+        state
+            .spec
+            .materials_dir
+            .as_ref()
+            .map(PathBuf::from)
+            .as_ref(),
+    )?;
+    let spec = crate::io::search_spec_file::validate_spec(
+        state.spec.clone(),
+        &format!("{} (spec)", path.display()),
+        &lib,
+    )?;
     let shard = a.shard;
-    let job = Job { out, threads: a.threads, quiet: a.quiet, resuming: false, screen_only: false };
-    execute(&job, &spec, |setup| {
-        let st = sweep_shard(&state, shard);
-        setup.check_state(&st).with_context(|| format!("{}: the inputs at the spec's paths have changed since the search was screened", path.display()))?;
-        Ok(st)
-    }, Some(shard))
+    let job = Job {
+        out,
+        threads: a.threads,
+        quiet: a.quiet,
+        resuming: false,
+        screen_only: false,
+    };
+    execute(
+        &job,
+        &spec,
+        |setup| {
+            let st = sweep_shard(&state, shard);
+            setup.check_state(&st).with_context(|| {
+                format!(
+                    "{}: the inputs at the spec's paths have changed since the search was screened",
+                    path.display()
+                )
+            })?;
+            Ok(st)
+        },
+        Some(shard),
+    )
 }

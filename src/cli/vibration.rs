@@ -21,14 +21,28 @@ pub struct Args {
     #[arg(long, value_name = "FLOOR.csv")]
     pub floor: Option<PathBuf>,
     /// Start of the analysis window (s) (default 0: the whole record).
-    #[arg(long, value_name = "S", default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub settle: f64,
     /// Welch segment length of the transmissibility (s).
-    #[arg(long = "welch-segment", value_name = "S", default_value_t = 8.0, allow_negative_numbers = true)]
+    #[arg(
+        long = "welch-segment",
+        value_name = "S",
+        default_value_t = 8.0,
+        allow_negative_numbers = true
+    )]
     pub welch_segment: f64,
     /// With --floor: write the transmissibility of the first seat axis as
     /// f_hz,modulus,phase_deg,coherence CSV (the input of `cushion calibrate`; - for standard output).
-    #[arg(long = "write-transmissibility", value_name = "FILE.csv", requires = "floor")]
+    #[arg(
+        long = "write-transmissibility",
+        value_name = "FILE.csv",
+        requires = "floor"
+    )]
     pub write_transmissibility: Option<OutputTarget>,
     /// Write the JSON report here (- for standard output).
     #[arg(long, value_name = "FILE")]
@@ -57,7 +71,11 @@ fn text(file: &str, ev: &RecordEvaluation) -> String {
             a.crest_factor,
             a.mtvv_ratio,
             a.vdv_ratio,
-            if a.basic_method_sufficient { "" } else { "  (basic method not sufficient)" }
+            if a.basic_method_sufficient {
+                ""
+            } else {
+                "  (basic method not sufficient)"
+            }
         );
     }
     s += &format!(
@@ -69,13 +87,20 @@ fn text(file: &str, ev: &RecordEvaluation) -> String {
     }
     if let Some(fl) = &ev.floor {
         for f in fl {
-            let peak = f.transmissibility.iter().max_by(|a, b| a.modulus.total_cmp(&b.modulus));
+            let peak = f
+                .transmissibility
+                .iter()
+                .max_by(|a, b| a.modulus.total_cmp(&b.modulus));
             s += &format!(
                 "  floor axis {}: a_w,floor {:.4} m/s², SEAT {:.2} %{}\n",
                 f.axis.name(),
                 f.floor_weighted_rms_ms2,
                 f.seat_percent,
-                peak.map(|p| format!(", |H1| peak {:.3} at {:.2} Hz (coherence {:.3})", p.modulus, p.f_hz, p.coherence)).unwrap_or_default()
+                peak.map(|p| format!(
+                    ", |H1| peak {:.3} at {:.2} Hz (coherence {:.3})",
+                    p.modulus, p.f_hz, p.coherence
+                ))
+                .unwrap_or_default()
             );
         }
     }
@@ -84,7 +109,13 @@ fn text(file: &str, ev: &RecordEvaluation) -> String {
 
 /// Runs `cushion vibration`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let console = Console::new(&[("--json", args.json.as_ref()), ("--write-transmissibility", args.write_transmissibility.as_ref())])?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        (
+            "--write-transmissibility",
+            args.write_transmissibility.as_ref(),
+        ),
+    ])?;
     let plot_dir = args.plot.as_ref().map(|d| d.dir("--plot")).transpose()?;
     let file = args.record.display().to_string();
     let seat = load_record_csv(&args.record)?;
@@ -99,7 +130,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         for s in &args.seat_axes {
             let a = SeatAxis::parse(s).context("--seat-axes")?;
             if seat.channel(a).is_none() {
-                anyhow::bail!("--seat-axes: {file} has no {} column for axis {}", a.column(), a.name());
+                anyhow::bail!(
+                    "--seat-axes: {file} has no {} column for axis {}",
+                    a.column(),
+                    a.name()
+                );
             }
             if !v.contains(&a) {
                 v.push(a);
@@ -112,7 +147,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let f = load_record_csv(p)?;
             for &a in &axes {
                 if f.channel(a).is_none() {
-                    anyhow::bail!("{}: field 'header': no {} column for axis {} of the seat record", p.display(), a.column(), a.name());
+                    anyhow::bail!(
+                        "{}: field 'header': no {} column for axis {} of the seat record",
+                        p.display(),
+                        a.column(),
+                        a.name()
+                    );
                 }
             }
             if (f.dt_s - seat.dt_s).abs() > 1e-6 * seat.dt_s || f.len() != seat.len() {
@@ -132,7 +172,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.welch_segment.is_finite() && args.welch_segment > 0.0) {
         anyhow::bail!("--welch-segment: {} s must be positive", args.welch_segment);
     }
-    let opts = RecordOptions { settle_s: args.settle, welch_segment_s: args.welch_segment, ..Default::default() };
+    let opts = RecordOptions {
+        settle_s: args.settle,
+        welch_segment_s: args.welch_segment,
+        ..Default::default()
+    };
     let ev = evaluate(&seat, &axes, floor.as_ref(), &opts).with_context(|| file.clone())?;
     console.print(&text(&file, &ev))?;
     if let (Some(p), Some(fl)) = (&args.write_transmissibility, &ev.floor) {
@@ -153,7 +197,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         p.note_written();
     }
     if let Some(dir) = plot_dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create directory", dir.display()))?;
         for f in vibration_plots(dir, &ev)? {
             eprintln!("wrote {}", f.display());
         }

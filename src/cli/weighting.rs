@@ -13,7 +13,12 @@ pub struct Args {
     /// The weighting: Wk (vertical, seat), Wd (horizontal), Wc (backrest x).
     pub weighting: String,
     /// Frequencies in Hz, comma-separated (at most 100000, each in (0, 1000] Hz).
-    #[arg(long = "f", value_name = "HZ,HZ,…", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long = "f",
+        value_name = "HZ,HZ,…",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     pub f: Vec<f64>,
     /// Output format on stdout.
     #[arg(long, default_value = "text", value_parser = TableFormat::parser(
@@ -53,15 +58,26 @@ pub fn third_octave_bands() -> Vec<f64> {
 /// [`limits::MAX_FREQUENCIES`] frequencies, each finite in (0, [`limits::MAX_FREQUENCY_HZ`]] Hz).
 pub fn evaluate(w: Weighting, f: &[f64]) -> anyhow::Result<Output> {
     if f.len() > limits::MAX_FREQUENCIES {
-        anyhow::bail!("--f: {} frequencies given, more than the {} allowed", f.len(), limits::MAX_FREQUENCIES);
+        anyhow::bail!(
+            "--f: {} frequencies given, more than the {} allowed",
+            f.len(),
+            limits::MAX_FREQUENCIES
+        );
     }
     let mut points = Vec::with_capacity(f.len());
     for &f_hz in f {
         check_range("--f", f_hz, 0.0, limits::MAX_FREQUENCY_HZ, false, "Hz")?;
         let r = w.response(f_hz);
-        points.push(Point { f_hz, magnitude: r.norm(), phase_deg: r.arg().to_degrees() });
+        points.push(Point {
+            f_hz,
+            magnitude: r.norm(),
+            phase_deg: r.arg().to_degrees(),
+        });
     }
-    Ok(Output { weighting: w.name().to_string(), points })
+    Ok(Output {
+        weighting: w.name().to_string(),
+        points,
+    })
 }
 
 pub use super::output::emit;
@@ -69,7 +85,11 @@ pub use super::output::emit;
 /// Runs `cushion weighting`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let w = Weighting::parse(&args.weighting)?;
-    let f = if args.f.is_empty() { third_octave_bands() } else { args.f };
+    let f = if args.f.is_empty() {
+        third_octave_bands()
+    } else {
+        args.f
+    };
     let out = evaluate(w, &f)?;
     let text = args.format.render(
         &out,
@@ -81,9 +101,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             s
         },
         || {
-            let mut s = format!("{} (ISO 2631-1)\n{:>10} {:>10} {:>10}\n", out.weighting, "f [Hz]", "|W|", "phase [°]");
+            let mut s = format!(
+                "{} (ISO 2631-1)\n{:>10} {:>10} {:>10}\n",
+                out.weighting, "f [Hz]", "|W|", "phase [°]"
+            );
             for p in &out.points {
-                s += &format!("{:>10.4} {:>10.4} {:>10.2}\n", p.f_hz, p.magnitude, p.phase_deg);
+                s += &format!(
+                    "{:>10.4} {:>10.4} {:>10.2}\n",
+                    p.f_hz, p.magnitude, p.phase_deg
+                );
             }
             s
         },

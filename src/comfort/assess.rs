@@ -12,10 +12,14 @@
 //! static equilibrium (a property of the design, not of the input). Time-domain
 //! measures use the digital weighting and skip the first `settle_s` seconds.
 
-use super::measures::{time_domain_measures, Quadrature, TimeDomainMeasures, WeightedInput, DEFAULT_QUADRATURE_POINTS};
+use super::measures::{
+    time_domain_measures, Quadrature, TimeDomainMeasures, WeightedInput, DEFAULT_QUADRATURE_POINTS,
+};
 use super::spectra::{InputSpectrum, TimeHistory};
 use super::synth::{synthesize, DEFAULT_SAMPLE_RATE_HZ};
-use super::transmissibility::{linear_time_response, log_grid, seat_transmissibility, transmissibility_peak};
+use super::transmissibility::{
+    linear_time_response, log_grid, seat_transmissibility, transmissibility_peak,
+};
 use super::weighting::Weighting;
 use super::welch::welch;
 use super::{ComfortError, BAND_HZ};
@@ -169,7 +173,10 @@ pub fn assess(
     let lin = LinearModel::new(sys, st);
     let (peak, peak_hz) = transmissibility_peak(&lin, BAND_HZ);
     let grid = log_grid(BAND_HZ.0, BAND_HZ.1, 300);
-    let h: Vec<f64> = grid.iter().map(|&f| seat_transmissibility(&lin, f).norm()).collect();
+    let h: Vec<f64> = grid
+        .iter()
+        .map(|&f| seat_transmissibility(&lin, f).norm())
+        .collect();
     let wm: Vec<f64> = grid.iter().map(|&f| opts.weighting.magnitude(f)).collect();
     let mut curves = ComfortCurves {
         weighted_transmissibility: h.iter().zip(&wm).map(|(a, b)| a * b).collect(),
@@ -205,16 +212,25 @@ pub fn assess(
             let seat = wi.seat_percent(|f| seat_transmissibility(&lin, f))?;
             out.seat_percent_frequency_domain = Some(seat);
             curves.input_psd = grid.iter().map(|&f| spec.psd(f)).collect();
-            curves.seat_psd = curves.input_psd.iter().zip(&h).map(|(g, h)| g * h * h).collect();
+            curves.seat_psd = curves
+                .input_psd
+                .iter()
+                .zip(&h)
+                .map(|(g, h)| g * h * h)
+                .collect();
             out.seed = Some(opts.seed);
             if opts.method == Method::Linear {
                 out.domain = "frequency".into();
                 out.input_rms_ms2 = wi.input_rms_ms2();
                 out.input_weighted_rms_ms2 = wi.input_weighted_rms_ms2();
-                out.seat_weighted_rms_ms2 = wi.output_weighted_rms_ms2(|f| seat_transmissibility(&lin, f));
+                out.seat_weighted_rms_ms2 =
+                    wi.output_weighted_rms_ms2(|f| seat_transmissibility(&lin, f));
                 out.seat_percent = seat;
             }
-            (synthesize(spec, opts.duration_s, opts.dt_s, BAND_HZ, opts.seed)?, true)
+            (
+                synthesize(spec, opts.duration_s, opts.dt_s, BAND_HZ, opts.seed)?,
+                true,
+            )
         }
         ComfortInput::Record(r) => (r.clone(), false),
     };
@@ -233,7 +249,8 @@ pub fn assess(
             r.pelvis_accel_ms2
         }
     };
-    let td: TimeDomainMeasures = time_domain_measures(&record, &seat_ms2, opts.weighting, opts.settle_s)?;
+    let td: TimeDomainMeasures =
+        time_domain_measures(&record, &seat_ms2, opts.weighting, opts.settle_s)?;
     out.seat_percent_time_domain = Some(td.seat_percent);
     out.vdv_ms175 = Some(td.vdv_ms175);
     out.crest_factor = Some(td.crest_factor);
@@ -247,8 +264,15 @@ pub fn assess(
     }
     let k0 = (td.settle_s / record.dt_s).round() as usize;
     let seg = ((WELCH_SEGMENT_S / record.dt_s).round() as usize).max(64);
-    let w = welch(&record.accel_ms2[k0..], Some(&seat_ms2[k0..]), record.dt_s, seg);
-    let keep: Vec<usize> = (0..w.f_hz.len()).filter(|&k| w.f_hz[k] >= BAND_HZ.0 && w.f_hz[k] <= BAND_HZ.1).collect();
+    let w = welch(
+        &record.accel_ms2[k0..],
+        Some(&seat_ms2[k0..]),
+        record.dt_s,
+        seg,
+    );
+    let keep: Vec<usize> = (0..w.f_hz.len())
+        .filter(|&k| w.f_hz[k] >= BAND_HZ.0 && w.f_hz[k] <= BAND_HZ.1)
+        .collect();
     curves.welch_f_hz = keep.iter().map(|&k| w.f_hz[k]).collect();
     curves.welch_input_psd = keep.iter().map(|&k| w.pxx[k]).collect();
     curves.welch_seat_psd = keep.iter().map(|&k| w.pyy[k]).collect();

@@ -73,9 +73,24 @@ pub struct WeightedInput {
 impl WeightedInput {
     /// Samples `spectrum` and `|W|²` on `quad`.
     pub fn new(spectrum: &InputSpectrum, weighting: Weighting, quad: &Quadrature) -> WeightedInput {
-        let power: Vec<f64> = quad.f_hz.iter().zip(&quad.weight_hz).map(|(&f, &w)| w * spectrum.psd(f)).collect();
-        let weighted = quad.f_hz.iter().zip(&power).map(|(&f, &p)| p * weighting.magnitude(f).powi(2)).collect();
-        WeightedInput { weighting, f_hz: quad.f_hz.clone(), power_m2s4: power, weighted_power_m2s4: weighted }
+        let power: Vec<f64> = quad
+            .f_hz
+            .iter()
+            .zip(&quad.weight_hz)
+            .map(|(&f, &w)| w * spectrum.psd(f))
+            .collect();
+        let weighted = quad
+            .f_hz
+            .iter()
+            .zip(&power)
+            .map(|(&f, &p)| p * weighting.magnitude(f).powi(2))
+            .collect();
+        WeightedInput {
+            weighting,
+            f_hz: quad.f_hz.clone(),
+            power_m2s4: power,
+            weighted_power_m2s4: weighted,
+        }
     }
 
     /// Unweighted input r.m.s. `(∫ G df)^½` \[m/s²\].
@@ -90,7 +105,12 @@ impl WeightedInput {
 
     /// Weighted output r.m.s. `(∫ |W|² |H|² G df)^½` \[m/s²\] for transmissibility `h`.
     pub fn output_weighted_rms_ms2(&self, h: impl Fn(f64) -> Complex64) -> f64 {
-        self.f_hz.iter().zip(&self.weighted_power_m2s4).map(|(&f, &p)| p * h(f).norm_sqr()).sum::<f64>().sqrt()
+        self.f_hz
+            .iter()
+            .zip(&self.weighted_power_m2s4)
+            .map(|(&f, &p)| p * h(f).norm_sqr())
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// SEAT \[%\] `= 100 a_w,seat / a_w,floor` for transmissibility `h`.
@@ -98,7 +118,9 @@ impl WeightedInput {
     pub fn seat_percent(&self, h: impl Fn(f64) -> Complex64) -> Result<f64, ComfortError> {
         let a_in = self.input_weighted_rms_ms2();
         if a_in.is_nan() || a_in <= 0.0 {
-            return Err(ComfortError::BadPsd("the input has no weighted power in the analysis band".into()));
+            return Err(ComfortError::BadPsd(
+                "the input has no weighted power in the analysis band".into(),
+            ));
         }
         Ok(100.0 * self.output_weighted_rms_ms2(h) / a_in)
     }
@@ -176,10 +198,15 @@ pub fn time_domain_measures(
         )));
     }
     if let Some(k) = seat_ms2.iter().position(|a| !a.is_finite()) {
-        return Err(ComfortError::BadSampling(format!("seat acceleration sample {} is not finite", k + 1)));
+        return Err(ComfortError::BadSampling(format!(
+            "seat acceleration sample {} is not finite",
+            k + 1
+        )));
     }
     if !(settle_s.is_finite() && settle_s >= 0.0) {
-        return Err(ComfortError::BadParameter(format!("settling time {settle_s} s must be ≥ 0")));
+        return Err(ComfortError::BadParameter(format!(
+            "settling time {settle_s} s must be ≥ 0"
+        )));
     }
     let k0 = (settle_s / input.dt_s).ceil() as usize;
     if k0 + 16 > seat_ms2.len() {
@@ -194,7 +221,9 @@ pub fn time_domain_measures(
     let a_in = rms(&wi[k0..]);
     let a_seat = rms(&ws[k0..]);
     if a_in.is_nan() || a_in <= 0.0 {
-        return Err(ComfortError::BadSampling("the floor record has no weighted motion in the analysis window".into()));
+        return Err(ComfortError::BadSampling(
+            "the floor record has no weighted motion in the analysis window".into(),
+        ));
     }
     Ok(TimeDomainMeasures {
         settle_s: k0 as f64 * input.dt_s,
@@ -217,7 +246,12 @@ mod tests {
     #[test]
     fn log_simpson_integrates_power_laws() {
         let q = Quadrature::log_simpson((0.5, 80.0), 301);
-        let i: f64 = q.f_hz.iter().zip(&q.weight_hz).map(|(f, w)| w * f * f).sum();
+        let i: f64 = q
+            .f_hz
+            .iter()
+            .zip(&q.weight_hz)
+            .map(|(f, w)| w * f * f)
+            .sum();
         let exact = (80.0f64.powi(3) - 0.5f64.powi(3)) / 3.0;
         assert!((i / exact - 1.0).abs() < 1e-7, "{i} vs {exact}");
     }
@@ -226,7 +260,9 @@ mod tests {
     fn vdv_and_crest_of_a_sine() {
         // a(t) = A sin ωt over whole periods: rms A/√2, crest √2, ∫a⁴ = 3A⁴T/8.
         let (a, dt, n) = (2.0, 1e-3, 10_000);
-        let x: Vec<f64> = (0..n).map(|k| a * (2.0 * std::f64::consts::PI * 5.0 * k as f64 * dt).sin()).collect();
+        let x: Vec<f64> = (0..n)
+            .map(|k| a * (2.0 * std::f64::consts::PI * 5.0 * k as f64 * dt).sin())
+            .collect();
         assert!((rms(&x) - a / 2f64.sqrt()).abs() < 1e-9);
         assert!((crest_factor(&x) - 2f64.sqrt()).abs() < 1e-6);
         let t = n as f64 * dt;

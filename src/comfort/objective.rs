@@ -23,7 +23,10 @@ pub fn weighted_class_input(class: &str) -> Result<&'static WeightedInput, Strin
     let c = Iso7096Class::parse(class).map_err(|e| e.to_string())?;
     let all = CLASSES.get_or_init(|| {
         let q = Quadrature::log_simpson(BAND_HZ, DEFAULT_QUADRATURE_POINTS);
-        Iso7096Class::ALL.iter().map(|&c| WeightedInput::new(&InputSpectrum::Class(c), Weighting::Wk, &q)).collect()
+        Iso7096Class::ALL
+            .iter()
+            .map(|&c| WeightedInput::new(&InputSpectrum::Class(c), Weighting::Wk, &q))
+            .collect()
     });
     Ok(&all[c as usize])
 }
@@ -33,7 +36,9 @@ pub fn weighted_class_input(class: &str) -> Result<&'static WeightedInput, Strin
 /// over weighted floor acceleration, × 100.
 pub fn seat_percent_linear(lin: &LinearModel, class: &str) -> Result<f64, String> {
     let input = weighted_class_input(class)?;
-    input.seat_percent(|f| seat_transmissibility(lin, f)).map_err(|e| e.to_string())
+    input
+        .seat_percent(|f| seat_transmissibility(lin, f))
+        .map_err(|e| e.to_string())
 }
 
 /// Weighted (Wk) r.m.s. seat-surface acceleration `a_w` \[m/s²\] for the class
@@ -48,9 +53,14 @@ pub fn seat_weighted_rms_linear(lin: &LinearModel, class: &str) -> Result<f64, S
 /// ([`vdv_gaussian_ms175`]).
 pub fn seat_vdv_linear(lin: &LinearModel, class: &str, duration_s: f64) -> Result<f64, String> {
     if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(format!("VDV duration {duration_s} s must be positive and finite"));
+        return Err(format!(
+            "VDV duration {duration_s} s must be positive and finite"
+        ));
     }
-    Ok(vdv_gaussian_ms175(seat_weighted_rms_linear(lin, class)?, duration_s))
+    Ok(vdv_gaussian_ms175(
+        seat_weighted_rms_linear(lin, class)?,
+        duration_s,
+    ))
 }
 
 #[cfg(test)]

@@ -72,7 +72,9 @@ impl SeatAxis {
         SeatAxis::ALL
             .into_iter()
             .find(|a| a.name().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| ComfortError::BadParameter(format!("unknown seat axis '{s}' (known: x, y, z)")))
+            .ok_or_else(|| {
+                ComfortError::BadParameter(format!("unknown seat axis '{s}' (known: x, y, z)"))
+            })
     }
     /// Seat-surface weighting: Wd for x and y, Wk for z.
     pub fn weighting(self) -> Weighting {
@@ -114,7 +116,10 @@ impl AccelRecord {
     }
     /// The samples of `axis`, if recorded.
     pub fn channel(&self, axis: SeatAxis) -> Option<&[f64]> {
-        self.channels.iter().find(|c| c.0 == axis).map(|c| c.1.as_slice())
+        self.channels
+            .iter()
+            .find(|c| c.0 == axis)
+            .map(|c| c.1.as_slice())
     }
 }
 
@@ -133,7 +138,12 @@ pub struct RecordOptions {
 
 impl Default for RecordOptions {
     fn default() -> Self {
-        RecordOptions { tau_s: 1.0, settle_s: 0.0, welch_segment_s: 8.0, band_hz: super::BAND_HZ }
+        RecordOptions {
+            tau_s: 1.0,
+            settle_s: 0.0,
+            welch_segment_s: 8.0,
+            band_hz: super::BAND_HZ,
+        }
     }
 }
 
@@ -277,15 +287,26 @@ pub fn weighted(axis: SeatAxis, x: &[f64], dt_s: f64) -> Result<Vec<f64>, Comfor
 
 fn check_record(r: &AccelRecord, what: &str) -> Result<(), ComfortError> {
     if !(r.dt_s.is_finite() && r.dt_s > 0.0) {
-        return Err(ComfortError::BadSampling(format!("{what}: sample interval {} s must be positive", r.dt_s)));
+        return Err(ComfortError::BadSampling(format!(
+            "{what}: sample interval {} s must be positive",
+            r.dt_s
+        )));
     }
     let n = r.len();
     for (a, v) in &r.channels {
         if v.len() != n {
-            return Err(ComfortError::BadSampling(format!("{what}: axis {} has {} samples, others {n}", a.name(), v.len())));
+            return Err(ComfortError::BadSampling(format!(
+                "{what}: axis {} has {} samples, others {n}",
+                a.name(),
+                v.len()
+            )));
         }
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-            return Err(ComfortError::BadSampling(format!("{what}: axis {} sample {} is not finite", a.name(), k + 1)));
+            return Err(ComfortError::BadSampling(format!(
+                "{what}: axis {} sample {} is not finite",
+                a.name(),
+                k + 1
+            )));
         }
     }
     Ok(())
@@ -295,16 +316,29 @@ fn check_record(r: &AccelRecord, what: &str) -> Result<(), ComfortError> {
 /// SEAT and transmissibility of each. Errors: an axis not in a record, a
 /// floor record of other sampling, a sample rate ≤ 200 Hz, a window shorter
 /// than 16 samples, or no weighted motion.
-pub fn evaluate(seat: &AccelRecord, axes: &[SeatAxis], floor: Option<&AccelRecord>, opts: &RecordOptions) -> Result<RecordEvaluation, ComfortError> {
+pub fn evaluate(
+    seat: &AccelRecord,
+    axes: &[SeatAxis],
+    floor: Option<&AccelRecord>,
+    opts: &RecordOptions,
+) -> Result<RecordEvaluation, ComfortError> {
     check_record(seat, "seat record")?;
     if axes.is_empty() {
-        return Err(ComfortError::BadParameter("no seat axis to evaluate".into()));
+        return Err(ComfortError::BadParameter(
+            "no seat axis to evaluate".into(),
+        ));
     }
     if !(opts.tau_s.is_finite() && opts.tau_s > 0.0) {
-        return Err(ComfortError::BadParameter(format!("running r.m.s. time constant {} s must be positive", opts.tau_s)));
+        return Err(ComfortError::BadParameter(format!(
+            "running r.m.s. time constant {} s must be positive",
+            opts.tau_s
+        )));
     }
     if !(opts.settle_s.is_finite() && opts.settle_s >= 0.0) {
-        return Err(ComfortError::BadParameter(format!("settling time {} s must be ≥ 0", opts.settle_s)));
+        return Err(ComfortError::BadParameter(format!(
+            "settling time {} s must be ≥ 0",
+            opts.settle_s
+        )));
     }
     let dt = seat.dt_s;
     let k0 = (opts.settle_s / dt).round() as usize;
@@ -333,13 +367,20 @@ pub fn evaluate(seat: &AccelRecord, axes: &[SeatAxis], floor: Option<&AccelRecor
     let mut floor_out = floor.map(|_| Vec::new());
     for &axis in axes {
         let x = seat.channel(axis).ok_or_else(|| {
-            ComfortError::BadParameter(format!("the seat record has no {} column for axis {}", axis.column(), axis.name()))
+            ComfortError::BadParameter(format!(
+                "the seat record has no {} column for axis {}",
+                axis.column(),
+                axis.name()
+            ))
         })?;
         let aw_all = weighted(axis, x, dt)?;
         let aw = &aw_all[k0..];
         let a = rms(aw);
         if a.is_nan() || a <= 0.0 {
-            return Err(ComfortError::BadSampling(format!("axis {}: no weighted motion in the analysis window", axis.name())));
+            return Err(ComfortError::BadSampling(format!(
+                "axis {}: no weighted motion in the analysis window",
+                axis.name()
+            )));
         }
         let lin = running_rms_linear(aw, dt, opts.tau_s);
         let exp = running_rms_exponential(aw, dt, opts.tau_s);
@@ -369,12 +410,19 @@ pub fn evaluate(seat: &AccelRecord, axes: &[SeatAxis], floor: Option<&AccelRecor
         });
         if let (Some(f), Some(list)) = (floor, floor_out.as_mut()) {
             let xf = f.channel(axis).ok_or_else(|| {
-                ComfortError::BadParameter(format!("the floor record has no {} column for axis {}", axis.column(), axis.name()))
+                ComfortError::BadParameter(format!(
+                    "the floor record has no {} column for axis {}",
+                    axis.column(),
+                    axis.name()
+                ))
             })?;
             let fw = weighted(axis, xf, dt)?;
             let af = rms(&fw[k0..]);
             if af.is_nan() || af <= 0.0 {
-                return Err(ComfortError::BadSampling(format!("floor axis {}: no weighted motion in the analysis window", axis.name())));
+                return Err(ComfortError::BadSampling(format!(
+                    "floor axis {}: no weighted motion in the analysis window",
+                    axis.name()
+                )));
             }
             let seg = ((opts.welch_segment_s / dt).round() as usize).max(16);
             let w = welch(&xf[k0..], Some(&x[k0..]), dt, seg);
@@ -383,17 +431,33 @@ pub fn evaluate(seat: &AccelRecord, axes: &[SeatAxis], floor: Option<&AccelRecor
                 .filter(|&k| w.pxx[k] > 0.0)
                 .map(|k| {
                     let h = w.h1[k];
-                    let coh = if w.pyy[k] > 0.0 { (h.norm_sqr() * w.pxx[k] / w.pyy[k]).min(1.0) } else { 0.0 };
-                    TransmissibilityPoint { f_hz: w.f_hz[k], modulus: h.norm(), phase_deg: h.arg().to_degrees(), coherence: coh }
+                    let coh = if w.pyy[k] > 0.0 {
+                        (h.norm_sqr() * w.pxx[k] / w.pyy[k]).min(1.0)
+                    } else {
+                        0.0
+                    };
+                    TransmissibilityPoint {
+                        f_hz: w.f_hz[k],
+                        modulus: h.norm(),
+                        phase_deg: h.arg().to_degrees(),
+                        coherence: coh,
+                    }
                 })
                 .collect();
-            list.push(FloorComparison { axis, floor_weighted_rms_ms2: af, seat_weighted_rms_ms2: a, seat_percent: 100.0 * a / af, transmissibility });
+            list.push(FloorComparison {
+                axis,
+                floor_weighted_rms_ms2: af,
+                seat_weighted_rms_ms2: a,
+                seat_percent: 100.0 * a / af,
+                transmissibility,
+            });
         }
         curves.weighted_ms2.push(aw.to_vec());
         curves.running_linear_ms2.push(lin);
         curves.running_exponential_ms2.push(exp);
     }
-    let vs = |f: fn(&AxisEvaluation) -> f64| out_axes.iter().map(|a| f(a).powi(2)).sum::<f64>().sqrt();
+    let vs =
+        |f: fn(&AxisEvaluation) -> f64| out_axes.iter().map(|a| f(a).powi(2)).sum::<f64>().sqrt();
     Ok(RecordEvaluation {
         sample_rate_hz: 1.0 / dt,
         duration_s: t_window,

@@ -79,7 +79,9 @@ impl Iso7096Class {
 
     /// Name (`"EM6"`).
     pub fn name(self) -> &'static str {
-        ["EM1", "EM2", "EM3", "EM4", "EM5", "EM6", "EM7", "EM8", "EM9"][self as usize]
+        [
+            "EM1", "EM2", "EM3", "EM4", "EM5", "EM6", "EM7", "EM8", "EM9",
+        ][self as usize]
     }
 
     /// Parses `"EM1"` … `"EM9"` (case-insensitive).
@@ -92,7 +94,13 @@ impl Iso7096Class {
 
     /// The class parameters (module table).
     pub fn params(self) -> ClassParams {
-        let p = |f_hp_hz, n_hp, f_lp_hz, n_lp, g0_m2s4_per_hz| ClassParams { f_hp_hz, n_hp, f_lp_hz, n_lp, g0_m2s4_per_hz };
+        let p = |f_hp_hz, n_hp, f_lp_hz, n_lp, g0_m2s4_per_hz| ClassParams {
+            f_hp_hz,
+            n_hp,
+            f_lp_hz,
+            n_lp,
+            g0_m2s4_per_hz,
+        };
         match self {
             Iso7096Class::EM1 => p(1.5, 4, 2.5, 4, 2.82),
             Iso7096Class::EM2 => p(1.5, 4, 3.0, 4, 2.72),
@@ -121,7 +129,9 @@ impl Iso7096Class {
     /// 0.89–11.22 Hz (EM1–EM4, EM7) or 0.89–17.78 Hz (EM5, EM6, EM8, EM9).
     pub fn rms_band_hz(self) -> (f64, f64) {
         match self {
-            Iso7096Class::EM5 | Iso7096Class::EM6 | Iso7096Class::EM8 | Iso7096Class::EM9 => (0.89, 17.78),
+            Iso7096Class::EM5 | Iso7096Class::EM6 | Iso7096Class::EM8 | Iso7096Class::EM9 => {
+                (0.89, 17.78)
+            }
             _ => (0.89, 11.22),
         }
     }
@@ -158,17 +168,30 @@ impl TabulatedPsd {
     /// finite, ≥ 0 and strictly increasing, values finite and ≥ 0.
     pub fn new(f_hz: Vec<f64>, psd_m2s4_per_hz: Vec<f64>) -> Result<Self, ComfortError> {
         if f_hz.len() != psd_m2s4_per_hz.len() {
-            return Err(ComfortError::BadPsd(format!("{} frequencies but {} values", f_hz.len(), psd_m2s4_per_hz.len())));
+            return Err(ComfortError::BadPsd(format!(
+                "{} frequencies but {} values",
+                f_hz.len(),
+                psd_m2s4_per_hz.len()
+            )));
         }
         if f_hz.len() < 2 {
-            return Err(ComfortError::BadPsd(format!("needs at least 2 points, found {}", f_hz.len())));
+            return Err(ComfortError::BadPsd(format!(
+                "needs at least 2 points, found {}",
+                f_hz.len()
+            )));
         }
         for (k, (&f, &g)) in f_hz.iter().zip(&psd_m2s4_per_hz).enumerate() {
             if !(f.is_finite() && f >= 0.0) {
-                return Err(ComfortError::BadPsd(format!("point {}: frequency {f} Hz must be finite and ≥ 0", k + 1)));
+                return Err(ComfortError::BadPsd(format!(
+                    "point {}: frequency {f} Hz must be finite and ≥ 0",
+                    k + 1
+                )));
             }
             if !(g.is_finite() && g >= 0.0) {
-                return Err(ComfortError::BadPsd(format!("point {}: PSD {g} must be finite and ≥ 0", k + 1)));
+                return Err(ComfortError::BadPsd(format!(
+                    "point {}: PSD {g} must be finite and ≥ 0",
+                    k + 1
+                )));
             }
             if k > 0 && f <= f_hz[k - 1] {
                 return Err(ComfortError::BadPsd(format!(
@@ -178,7 +201,10 @@ impl TabulatedPsd {
                 )));
             }
         }
-        Ok(TabulatedPsd { f_hz, psd_m2s4_per_hz })
+        Ok(TabulatedPsd {
+            f_hz,
+            psd_m2s4_per_hz,
+        })
     }
 
     /// `G(f)` by linear interpolation, 0 outside the table [(m/s²)²/Hz].
@@ -244,13 +270,21 @@ impl TimeHistory {
     /// samples, all finite.
     pub fn new(dt_s: f64, accel_ms2: Vec<f64>) -> Result<Self, ComfortError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(ComfortError::BadSampling(format!("sample interval {dt_s} s must be positive and finite")));
+            return Err(ComfortError::BadSampling(format!(
+                "sample interval {dt_s} s must be positive and finite"
+            )));
         }
         if accel_ms2.len() < 16 {
-            return Err(ComfortError::BadSampling(format!("needs at least 16 samples, found {}", accel_ms2.len())));
+            return Err(ComfortError::BadSampling(format!(
+                "needs at least 16 samples, found {}",
+                accel_ms2.len()
+            )));
         }
         if let Some(k) = accel_ms2.iter().position(|a| !a.is_finite()) {
-            return Err(ComfortError::BadSampling(format!("sample {} is not finite", k + 1)));
+            return Err(ComfortError::BadSampling(format!(
+                "sample {} is not finite",
+                k + 1
+            )));
         }
         Ok(TimeHistory { dt_s, accel_ms2 })
     }
@@ -285,7 +319,10 @@ mod tests {
         assert!((t.psd(3.0) - 2.0).abs() < 1e-15);
         assert_eq!(t.psd(5.0), 0.0);
         assert_eq!(t.psd(0.5), 0.0);
-        assert!(TabulatedPsd::new(vec![1.0, 1.0], vec![1.0, 1.0]).unwrap_err().to_string().contains("point 2"));
+        assert!(TabulatedPsd::new(vec![1.0, 1.0], vec![1.0, 1.0])
+            .unwrap_err()
+            .to_string()
+            .contains("point 2"));
         assert!(TabulatedPsd::new(vec![1.0, 2.0], vec![1.0, -1.0]).is_err());
         assert!(TabulatedPsd::new(vec![1.0], vec![1.0]).is_err());
     }

@@ -34,10 +34,14 @@ pub fn synthesize(
     seed: u64,
 ) -> Result<TimeHistory, ComfortError> {
     if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(ComfortError::BadParameter(format!("duration {duration_s} s must be positive and finite")));
+        return Err(ComfortError::BadParameter(format!(
+            "duration {duration_s} s must be positive and finite"
+        )));
     }
     if !(dt_s.is_finite() && dt_s > 0.0) {
-        return Err(ComfortError::BadSampling(format!("sample interval {dt_s} s must be positive and finite")));
+        return Err(ComfortError::BadSampling(format!(
+            "sample interval {dt_s} s must be positive and finite"
+        )));
     }
     let n = (duration_s / dt_s).round() as usize;
     if n < 16 {

@@ -35,7 +35,9 @@ pub fn cushion_apparent_mass(lin: &LinearModel, f_hz: f64) -> Complex64 {
 pub fn log_grid(f_lo: f64, f_hi: f64, n: usize) -> Vec<f64> {
     let n = n.max(2);
     let (a, b) = (f_lo.ln(), f_hi.ln());
-    (0..n).map(|k| (a + (b - a) * k as f64 / (n - 1) as f64).exp()).collect()
+    (0..n)
+        .map(|k| (a + (b - a) * k as f64 / (n - 1) as f64).exp())
+        .collect()
 }
 
 /// The largest `|H(f)|` in `band_hz` and its frequency: a 400-point log grid,
@@ -74,8 +76,16 @@ pub fn transmissibility_peak(lin: &LinearModel, band_hz: (f64, f64)) -> (f64, f6
 /// to at least twice its length, giving the response from rest.
 pub fn linear_time_response(lin: &LinearModel, input: &TimeHistory, periodic: bool) -> Vec<f64> {
     let n_in = input.accel_ms2.len();
-    let n = if periodic { n_in } else { (2 * n_in).next_power_of_two() };
-    let mut buf: Vec<Complex64> = input.accel_ms2.iter().map(|&a| Complex64::new(a, 0.0)).collect();
+    let n = if periodic {
+        n_in
+    } else {
+        (2 * n_in).next_power_of_two()
+    };
+    let mut buf: Vec<Complex64> = input
+        .accel_ms2
+        .iter()
+        .map(|&a| Complex64::new(a, 0.0))
+        .collect();
     buf.resize(n, Complex64::new(0.0, 0.0));
     let mut planner = FftPlanner::<f64>::new();
     planner.plan_fft_forward(n).process(&mut buf);

@@ -92,9 +92,24 @@ impl Weighting {
     /// The ISO 2631-1 parameters of this weighting (table in the module docs).
     pub fn params(self) -> WeightingParams {
         match self {
-            Weighting::Wk => WeightingParams { f3_hz: 12.5, f4_hz: 12.5, q4: 0.63, step: Some((2.37, 0.91, 3.35, 0.91)) },
-            Weighting::Wd => WeightingParams { f3_hz: 2.0, f4_hz: 2.0, q4: 0.63, step: None },
-            Weighting::Wc => WeightingParams { f3_hz: 8.0, f4_hz: 8.0, q4: 0.63, step: None },
+            Weighting::Wk => WeightingParams {
+                f3_hz: 12.5,
+                f4_hz: 12.5,
+                q4: 0.63,
+                step: Some((2.37, 0.91, 3.35, 0.91)),
+            },
+            Weighting::Wd => WeightingParams {
+                f3_hz: 2.0,
+                f4_hz: 2.0,
+                q4: 0.63,
+                step: None,
+            },
+            Weighting::Wc => WeightingParams {
+                f3_hz: 8.0,
+                f4_hz: 8.0,
+                q4: 0.63,
+                step: None,
+            },
         }
     }
 
@@ -144,10 +159,18 @@ enum StageKind {
 
 impl AnalogBiquad {
     fn high_pass(w: f64, q: f64) -> Self {
-        AnalogBiquad { b: [0.0, 0.0, 1.0], a: [w * w, w / q, 1.0], kind: StageKind::HighPass { w, q } }
+        AnalogBiquad {
+            b: [0.0, 0.0, 1.0],
+            a: [w * w, w / q, 1.0],
+            kind: StageKind::HighPass { w, q },
+        }
     }
     fn low_pass(w: f64, q: f64) -> Self {
-        AnalogBiquad { b: [w * w, 0.0, 0.0], a: [w * w, w / q, 1.0], kind: StageKind::LowPass { w, q } }
+        AnalogBiquad {
+            b: [w * w, 0.0, 0.0],
+            a: [w * w, w / q, 1.0],
+            kind: StageKind::LowPass { w, q },
+        }
     }
     fn transition(w3: f64, w4: f64, q4: f64) -> Self {
         AnalogBiquad {
@@ -187,7 +210,10 @@ impl AnalogBiquad {
         };
         let (b, a) = (map(self.b), map(self.a));
         let n = a[0];
-        Biquad { b: [b[0] / n, b[1] / n, b[2] / n], a: [a[1] / n, a[2] / n] }
+        Biquad {
+            b: [b[0] / n, b[1] / n, b[2] / n],
+            a: [a[1] / n, a[2] / n],
+        }
     }
 }
 
@@ -226,7 +252,9 @@ impl DigitalWeighting {
     /// below the Nyquist frequency.
     pub fn new(weighting: Weighting, dt_s: f64) -> Result<Self, ComfortError> {
         if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(ComfortError::BadSampling(format!("sample interval {dt_s} s must be positive and finite")));
+            return Err(ComfortError::BadSampling(format!(
+                "sample interval {dt_s} s must be positive and finite"
+            )));
         }
         let fs = 1.0 / dt_s;
         if fs <= 2.0 * F2_HZ {
@@ -236,13 +264,24 @@ impl DigitalWeighting {
                 2.0 * F2_HZ
             )));
         }
-        let sections = weighting.stages().iter().map(|st| st.prewarped(dt_s).bilinear(dt_s)).collect();
-        Ok(DigitalWeighting { weighting, dt_s, sections })
+        let sections = weighting
+            .stages()
+            .iter()
+            .map(|st| st.prewarped(dt_s).bilinear(dt_s))
+            .collect();
+        Ok(DigitalWeighting {
+            weighting,
+            dt_s,
+            sections,
+        })
     }
 
     /// Response of the digital filter at `f_hz`, `Π H_i(e^{j 2π f T})` [-].
     pub fn response(&self, f_hz: f64) -> Complex64 {
-        self.sections.iter().map(|s| s.response(f_hz, self.dt_s)).product()
+        self.sections
+            .iter()
+            .map(|s| s.response(f_hz, self.dt_s))
+            .product()
     }
 
     /// Filters `x` (from rest) through every section, direct form II transposed.
@@ -270,7 +309,10 @@ mod tests {
     fn parse_names() {
         assert_eq!(Weighting::parse("wk").unwrap(), Weighting::Wk);
         assert_eq!(Weighting::parse("Wc").unwrap(), Weighting::Wc);
-        assert!(Weighting::parse("Wb").unwrap_err().to_string().contains("Wb"));
+        assert!(Weighting::parse("Wb")
+            .unwrap_err()
+            .to_string()
+            .contains("Wb"));
     }
 
     #[test]

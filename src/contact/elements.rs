@@ -32,7 +32,11 @@ pub(crate) fn push_only(delta: f64, elastic: f64, k: f64, c: f64, rate: f64) -> 
     if f <= 0.0 {
         ElementForce::default()
     } else {
-        ElementForce { force_n: f, stiffness_n_per_m: k, damping_ns_per_m: c }
+        ElementForce {
+            force_n: f,
+            stiffness_n_per_m: k,
+            damping_ns_per_m: c,
+        }
     }
 }
 
@@ -48,7 +52,9 @@ pub fn tissue_force(column: &Column, delta_m: f64, rate_m_s: f64) -> ElementForc
 #[inline]
 pub fn foam_elastic(sys: &ContactSystem, piece: &Piece, delta_m: f64) -> (f64, f64) {
     let l = piece.thickness_m;
-    let (s, ds) = sys.materials[piece.material].law.stress_and_tangent(delta_m / l);
+    let (s, ds) = sys.materials[piece.material]
+        .law
+        .stress_and_tangent(delta_m / l);
     (sys.area_m2 * s, sys.area_m2 * ds / l)
 }
 
@@ -62,6 +68,13 @@ pub fn foam_force(sys: &ContactSystem, piece: &Piece, delta_m: f64, rate_m_s: f6
 /// Compression \[m\] at which a piece's elastic force equals `force_n` \[N\],
 /// or the root finder's failure when the law does not reach that force.
 #[inline]
-pub fn foam_compression_at(sys: &ContactSystem, piece: &Piece, force_n: f64) -> Result<f64, RootFailure> {
-    Ok(piece.thickness_m * sys.materials[piece.material].law.strain_at(force_n / sys.area_m2)?)
+pub fn foam_compression_at(
+    sys: &ContactSystem,
+    piece: &Piece,
+    force_n: f64,
+) -> Result<f64, RootFailure> {
+    Ok(piece.thickness_m
+        * sys.materials[piece.material]
+            .law
+            .strain_at(force_n / sys.area_m2)?)
 }

@@ -96,7 +96,11 @@ impl FastAnalytic {
     fn raw(&self, e: f64) -> (f64, f64) {
         let om = 1.0 - e;
         let om_m = self.pow_m.eval(om);
-        let om_m1 = if self.m == 0.0 { 0.0 } else { self.pow_m1.eval(om) };
+        let om_m1 = if self.m == 0.0 {
+            0.0
+        } else {
+            self.pow_m1.eval(om)
+        };
         let g = e * om_m;
         let dg = om_m - self.m * e * om_m1;
         let ex = (-self.k * g).exp();
@@ -115,7 +119,10 @@ impl FastAnalytic {
         } else if e <= ANALYTIC_LINEAR_FROM {
             self.raw(e)
         } else {
-            (self.lin.0 + self.lin.1 * (e - ANALYTIC_LINEAR_FROM), self.lin.1)
+            (
+                self.lin.0 + self.lin.1 * (e - ANALYTIC_LINEAR_FROM),
+                self.lin.1,
+            )
         }
     }
 }
@@ -199,7 +206,10 @@ impl FastTissue {
             let p = base.powf(-self.r);
             (self.f0 * (p - 1.0), self.f0 * self.r * p / base / self.t0)
         } else {
-            (self.f_lin + self.k_lin * (delta_m - TISSUE_LINEAR_FROM * self.t0), self.k_lin)
+            (
+                self.f_lin + self.k_lin * (delta_m - TISSUE_LINEAR_FROM * self.t0),
+                self.k_lin,
+            )
         }
     }
 
@@ -214,7 +224,10 @@ impl FastTissue {
             let q = 1.0 / self.pow_inv_r.eval(p);
             (self.t0 * (1.0 - q), self.f0 * self.r * p / q / self.t0)
         } else {
-            (TISSUE_LINEAR_FROM * self.t0 + (force_n - self.f_lin) / self.k_lin, self.k_lin)
+            (
+                TISSUE_LINEAR_FROM * self.t0 + (force_n - self.f_lin) / self.k_lin,
+                self.k_lin,
+            )
         }
     }
 }
@@ -233,14 +246,26 @@ mod tests {
                 let d = (k as f64 / 1000.0) * 1.1 * law.thickness_m - 0.01 * law.thickness_m;
                 let (f, kt) = law.force_and_tangent(d);
                 let (ff, fk) = fast.force_and_tangent(d);
-                assert!((f - ff).abs() <= 1e-12 * f.max(1.0) && (kt - fk).abs() <= 1e-12 * kt.max(1.0), "column {i} δ = {d}");
+                assert!(
+                    (f - ff).abs() <= 1e-12 * f.max(1.0) && (kt - fk).abs() <= 1e-12 * kt.max(1.0),
+                    "column {i} δ = {d}"
+                );
                 if f > 0.0 {
                     let (dd, kk) = fast.compression_and_tangent(f);
-                    assert!((dd - law.compression_at(f)).abs() <= 1e-12 * law.thickness_m, "column {i} F = {f}");
-                    assert!((kk - law.force_and_tangent(dd).1).abs() <= 1e-9 * kk, "column {i} F = {f}");
+                    assert!(
+                        (dd - law.compression_at(f)).abs() <= 1e-12 * law.thickness_m,
+                        "column {i} F = {f}"
+                    );
+                    assert!(
+                        (kk - law.force_and_tangent(dd).1).abs() <= 1e-9 * kk,
+                        "column {i} F = {f}"
+                    );
                 }
             }
-            assert_eq!(fast.compression_and_tangent(0.0), (0.0, law.force_and_tangent(1e-12).1));
+            assert_eq!(
+                fast.compression_and_tangent(0.0),
+                (0.0, law.force_and_tangent(1e-12).1)
+            );
         }
     }
 
@@ -254,21 +279,38 @@ mod tests {
                 let e = -0.05 + k as f64 * 6e-4;
                 let (s, ds) = m.law.stress_and_tangent(e);
                 let (fs, fds) = fast.stress_and_tangent(e);
-                assert!((s - fs).abs() <= 1e-13 * s.abs().max(1.0), "{} ε = {e}: {s} vs {fs}", m.name);
-                assert!((ds - fds).abs() <= 1e-13 * ds.abs().max(1.0), "{} ε = {e}: {ds} vs {fds}", m.name);
+                assert!(
+                    (s - fs).abs() <= 1e-13 * s.abs().max(1.0),
+                    "{} ε = {e}: {s} vs {fs}",
+                    m.name
+                );
+                assert!(
+                    (ds - fds).abs() <= 1e-13 * ds.abs().max(1.0),
+                    "{} ε = {e}: {ds} vs {fds}",
+                    m.name
+                );
             }
         }
     }
 
     #[test]
     fn general_exponents_fall_back_to_powf() {
-        let law = AnalyticLaw { a_m_pa: 20e3, e_pa: 150e3, m: 1.7, b_pa: 2e3, n: 3.3 };
+        let law = AnalyticLaw {
+            a_m_pa: 20e3,
+            e_pa: 150e3,
+            m: 1.7,
+            b_pa: 2e3,
+            n: 3.3,
+        };
         let lib = StressStrainLaw::Analytic(law);
         let fast = FastLaw::new(&lib);
         for &e in &[0.01, 0.3, 0.6, 0.89, 0.95] {
             let (s, ds) = lib.stress_and_tangent(e);
             let (fs, fds) = fast.stress_and_tangent(e);
-            assert!((s - fs).abs() <= 1e-12 * s && (ds - fds).abs() <= 1e-12 * ds.abs(), "ε = {e}");
+            assert!(
+                (s - fs).abs() <= 1e-12 * s && (ds - fds).abs() <= 1e-12 * ds.abs(),
+                "ε = {e}"
+            );
         }
     }
 
@@ -292,12 +334,23 @@ mod tests {
             for (i, col) in sys.columns.iter().enumerate() {
                 let f = st.column_forces_n[i];
                 let ft = tissue_force(col, st.tissue_compression_m[i], 0.0).force_n;
-                assert!((ft - f).abs() <= 1e-10 * w, "{} column {}: tissue {ft} vs {f}", d.name, i + 1);
+                assert!(
+                    (ft - f).abs() <= 1e-10 * w,
+                    "{} column {}: tissue {ft} vs {f}",
+                    d.name,
+                    i + 1
+                );
                 let mut load = f;
                 for (j, p) in col.pieces().iter().enumerate() {
                     load += p.mass_kg * GRAVITY;
                     let (fe, _) = foam_elastic(&sys, p, st.piece_strain[i][j] * p.thickness_m);
-                    assert!((fe - load).abs() <= 1e-10 * w, "{} column {} piece {}: {fe} vs {load}", d.name, i + 1, j + 1);
+                    assert!(
+                        (fe - load).abs() <= 1e-10 * w,
+                        "{} column {} piece {}: {fe} vs {load}",
+                        d.name,
+                        i + 1,
+                        j + 1
+                    );
                 }
             }
         }

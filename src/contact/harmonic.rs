@@ -32,9 +32,11 @@
 //! so the cycle is steady when both `Δ_k` and that estimate are within
 //! `steady_rtol` (or `Δ_k` is a thousand times smaller, the round-off floor).
 
-use super::elements::{foam_force, tissue_force};
 use super::dynamics_error::DynamicsError;
-use super::integrator::{static_positions, HarmonicInput, Snapshot, StepCounters, Stepper, BOTTOMING_RATIO, GAMMA};
+use super::elements::{foam_force, tissue_force};
+use super::integrator::{
+    static_positions, HarmonicInput, Snapshot, StepCounters, Stepper, BOTTOMING_RATIO, GAMMA,
+};
 use super::statics::StaticSolution;
 use super::system::ContactSystem;
 use num_complex::Complex64;
@@ -178,7 +180,11 @@ impl CycleStats {
         let (sng, csg) = (self.omega * sg.t_s).sin_cos();
         let (sn1, cs1) = (self.omega * s1.t_s).sin_cos();
         for i in 0..self.max.len() {
-            let (f0, fg, f1) = (s0.column_force_n[i], sg.column_force_n[i], s1.column_force_n[i]);
+            let (f0, fg, f1) = (
+                s0.column_force_n[i],
+                sg.column_force_n[i],
+                s1.column_force_n[i],
+            );
             self.sum[i] += w0 * f0 + wg * fg + w1 * f1;
             self.re[i] += w0 * f0 * cs0 + wg * fg * csg + w1 * f1 * cs1;
             self.im[i] -= w0 * f0 * sn0 + wg * fg * sng + w1 * f1 * sn1;
@@ -202,7 +208,11 @@ impl CycleStats {
             self.max[i] = self.max[i].max(hi);
             self.min[i] = self.min[i].min(lo);
         }
-        self.max_ratio = self.max_ratio.max(s0.max_tissue_ratio).max(sg.max_tissue_ratio).max(s1.max_tissue_ratio);
+        self.max_ratio = self
+            .max_ratio
+            .max(s0.max_tissue_ratio)
+            .max(sg.max_tissue_ratio)
+            .max(s1.max_tissue_ratio);
     }
 
     /// `(max, min, first harmonic, mean)` per column over a cycle of length `period`.
@@ -210,7 +220,12 @@ impl CycleStats {
         CycleSummary {
             max: self.max.clone(),
             min: self.min.clone(),
-            first: self.re.iter().zip(&self.im).map(|(r, i)| 2.0 / period * r.hypot(*i)).collect(),
+            first: self
+                .re
+                .iter()
+                .zip(&self.im)
+                .map(|(r, i)| 2.0 / period * r.hypot(*i))
+                .collect(),
             mean: self.sum.iter().map(|s| s / period).collect(),
             bottoming: self.max_ratio >= BOTTOMING_RATIO,
         }
@@ -251,16 +266,28 @@ fn check(f_hz: f64, opts: &HarmonicOptions) -> Result<(), DynamicsError> {
         return bad(format!("frequency {f_hz} Hz must be positive and finite"));
     }
     if !(opts.amplitude_ms2.is_finite() && opts.amplitude_ms2 >= 0.0) {
-        return bad(format!("amplitude_ms2 = {} must be non-negative and finite", opts.amplitude_ms2));
+        return bad(format!(
+            "amplitude_ms2 = {} must be non-negative and finite",
+            opts.amplitude_ms2
+        ));
     }
     if opts.steps_per_period < 8 {
-        return bad(format!("steps_per_period = {} must be at least 8", opts.steps_per_period));
+        return bad(format!(
+            "steps_per_period = {} must be at least 8",
+            opts.steps_per_period
+        ));
     }
     if !(opts.max_step_s.is_finite() && opts.max_step_s > 0.0) {
-        return bad(format!("max_step_s = {} must be positive and finite", opts.max_step_s));
+        return bad(format!(
+            "max_step_s = {} must be positive and finite",
+            opts.max_step_s
+        ));
     }
     if !(opts.steady_rtol.is_finite() && opts.steady_rtol > 0.0) {
-        return bad(format!("steady_rtol = {} must be positive and finite", opts.steady_rtol));
+        return bad(format!(
+            "steady_rtol = {} must be positive and finite",
+            opts.steady_rtol
+        ));
     }
     if opts.min_periods < 2 || opts.max_periods < opts.min_periods {
         return bad(format!(
@@ -270,7 +297,10 @@ fn check(f_hz: f64, opts: &HarmonicOptions) -> Result<(), DynamicsError> {
     }
     let grid = (1.0 / f_hz / opts.max_step_s).ceil();
     if grid > 1e7 {
-        return bad(format!("{f_hz} Hz with max_step_s = {} s needs {grid:.0} steps per period", opts.max_step_s));
+        return bad(format!(
+            "{f_hz} Hz with max_step_s = {} s needs {grid:.0} steps per period",
+            opts.max_step_s
+        ));
     }
     Ok(())
 }
@@ -365,7 +395,10 @@ pub fn run_harmonic(
     check(f_hz, opts)?;
     let omega = 2.0 * PI * f_hz;
     let a = opts.amplitude_ms2;
-    let input = HarmonicInput { amplitude_ms2: a, omega_rad_s: omega };
+    let input = HarmonicInput {
+        amplitude_ms2: a,
+        omega_rad_s: omega,
+    };
     let mut stepper = Stepper::new(sys);
     let n_dof = stepper.n_dof();
     let y0 = static_positions(sys, st, &stepper);
@@ -383,12 +416,17 @@ pub fn run_harmonic(
     };
     let mut cur = stepper.snapshot(0.0, &y_init, &v_init, &input);
     let period = 1.0 / f_hz;
-    let grid = opts.steps_per_period.max((period / opts.max_step_s).ceil() as usize);
+    let grid = opts
+        .steps_per_period
+        .max((period / opts.max_step_s).ceil() as usize);
     let n_cols = sys.n_columns();
     let mut stats = CycleStats::new(n_cols, omega);
     let mut prev: Option<CycleSummary> = None;
     let mut prev_change = f64::INFINITY;
-    let mut diag = HarmonicDiagnostics { grid_per_period: grid, ..Default::default() };
+    let mut diag = HarmonicDiagnostics {
+        grid_per_period: grid,
+        ..Default::default()
+    };
     let mut last = None;
     let mut steady = false;
     let mut periods = 0;
@@ -397,7 +435,9 @@ pub fn run_harmonic(
         for j in 0..grid {
             let t_end = period * (k as f64 + (j + 1) as f64 / grid as f64);
             stepper
-                .advance(&mut cur, t_end, &input, &mut |s0, sg, s1| stats.add(s0, sg, s1))
+                .advance(&mut cur, t_end, &input, &mut |s0, sg, s1| {
+                    stats.add(s0, sg, s1)
+                })
                 .map_err(|failure| DynamicsError::Integration { f_hz, failure })?;
         }
         periods = k + 1;
@@ -405,11 +445,18 @@ pub fn run_harmonic(
         if let Some(p) = &prev {
             let change = summary.change_from(p);
             let rho = change / prev_change;
-            let remaining = if prev_change.is_finite() && rho < 1.0 { change * rho / (1.0 - rho) } else { f64::INFINITY };
+            let remaining = if prev_change.is_finite() && rho < 1.0 {
+                change * rho / (1.0 - rho)
+            } else {
+                f64::INFINITY
+            };
             diag.last_change = change;
             diag.estimated_remaining = remaining;
             let tol = opts.steady_rtol;
-            if periods >= opts.min_periods && change <= tol && (remaining <= tol || change <= 1e-3 * tol) {
+            if periods >= opts.min_periods
+                && change <= tol
+                && (remaining <= tol || change <= 1e-3 * tol)
+            {
                 steady = true;
                 last = Some(summary);
                 break;
@@ -422,13 +469,24 @@ pub fn run_harmonic(
     diag.counters = stepper.counters;
     let s = last.expect("max_periods ≥ 2");
     let total_mean_n: f64 = s.mean.iter().sum();
-    for (what, v) in [("max", &s.max), ("min", &s.min), ("first harmonic", &s.first), ("mean", &s.mean)] {
+    for (what, v) in [
+        ("max", &s.max),
+        ("min", &s.min),
+        ("first harmonic", &s.first),
+        ("mean", &s.mean),
+    ] {
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(DynamicsError::NonFinite { f_hz: Some(f_hz), detail: format!("{what} force of column {} is {}", i + 1, v[i]) });
+            return Err(DynamicsError::NonFinite {
+                f_hz: Some(f_hz),
+                detail: format!("{what} force of column {} is {}", i + 1, v[i]),
+            });
         }
     }
     if !total_mean_n.is_finite() {
-        return Err(DynamicsError::NonFinite { f_hz: Some(f_hz), detail: format!("mean total force is {total_mean_n}") });
+        return Err(DynamicsError::NonFinite {
+            f_hz: Some(f_hz),
+            detail: format!("mean total force is {total_mean_n}"),
+        });
     }
     Ok((
         HarmonicResult {

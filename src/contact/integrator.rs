@@ -69,8 +69,8 @@
 use super::elements::{push_only, tissue_force, ElementForce};
 use super::fast_law::FastLaw;
 use super::statics::StaticSolution;
-use crate::numerics::root::{newton_bracketed, RootSettings};
 use super::system::{ContactSystem, MAX_LAYERS};
+use crate::numerics::root::{newton_bracketed, RootSettings};
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
 use std::f64::consts::SQRT_2;
@@ -355,8 +355,16 @@ impl<'a> Stepper<'a> {
         let col = &self.sys.columns[i];
         let n = col.n_pieces;
         let o = self.offset[i];
-        let (yu, vu) = if e == 0 { (y[1], v[1]) } else { (y[o + e - 1], v[o + e - 1]) };
-        let (yl, vl) = if e < n { (y[o + e], v[o + e]) } else { (0.0, 0.0) };
+        let (yu, vu) = if e == 0 {
+            (y[1], v[1])
+        } else {
+            (y[o + e - 1], v[o + e - 1])
+        };
+        let (yl, vl) = if e < n {
+            (y[o + e], v[o + e])
+        } else {
+            (0.0, 0.0)
+        };
         let clear = if e == 0 { col.clearance_m } else { 0.0 };
         (yl - yu - clear, vl - vu)
     }
@@ -366,7 +374,14 @@ impl<'a> Stepper<'a> {
     /// element at `|δ| ≤ EVENT_LANDING_M` that is closing (`δ̇ > 0`) is taken
     /// as just closed. Returns the largest tissue compression ratio.
     /// With `freeze`, the elements marked in `frozen` exert no force.
-    fn eval(&mut self, y: &[f64], v: &[f64], right_limit: bool, freeze: bool, col_force: &mut [f64]) -> f64 {
+    fn eval(
+        &mut self,
+        y: &[f64],
+        v: &[f64],
+        right_limit: bool,
+        freeze: bool,
+        col_force: &mut [f64],
+    ) -> f64 {
         let sys = self.sys;
         for x in self.fnet.iter_mut() {
             *x = 0.0;
@@ -388,7 +403,13 @@ impl<'a> Stepper<'a> {
                 } else {
                     let p = &col.pieces[e - 1];
                     let (sg, dsg) = self.laws[p.material].stress_and_tangent(d / p.thickness_m);
-                    push_only(d, sys.area_m2 * sg, sys.area_m2 * dsg / p.thickness_m, p.damping_ns_per_m, rate)
+                    push_only(
+                        d,
+                        sys.area_m2 * sg,
+                        sys.area_m2 * dsg / p.thickness_m,
+                        p.damping_ns_per_m,
+                        rate,
+                    )
                 };
                 self.fe[i][e] = ef.force_n;
                 self.ke[i][e] = ef.stiffness_n_per_m;
@@ -416,7 +437,13 @@ impl<'a> Stepper<'a> {
     pub fn refresh(&mut self, snap: &mut Snapshot, input: &impl SeatInput, right_limit: bool) {
         let as_t = input.accel_ms2(snap.t_s);
         snap.seat_accel_ms2 = as_t;
-        snap.max_tissue_ratio = self.eval(&snap.y_m, &snap.v_ms, right_limit, false, &mut snap.column_force_n);
+        snap.max_tissue_ratio = self.eval(
+            &snap.y_m,
+            &snap.v_ms,
+            right_limit,
+            false,
+            &mut snap.column_force_n,
+        );
         for k in 0..self.n_dof {
             snap.a_ms2[k] = self.fnet[k] / self.mass[k] - GRAVITY - as_t;
         }
@@ -424,7 +451,13 @@ impl<'a> Stepper<'a> {
 
     /// A snapshot at time `t_s` with the given positions and velocities
     /// (accelerations and forces computed).
-    pub fn snapshot(&mut self, t_s: f64, y_m: &[f64], v_ms: &[f64], input: &impl SeatInput) -> Snapshot {
+    pub fn snapshot(
+        &mut self,
+        t_s: f64,
+        y_m: &[f64],
+        v_ms: &[f64],
+        input: &impl SeatInput,
+    ) -> Snapshot {
         let mut s = Snapshot::zeros(self.n_dof, self.sys.n_columns());
         s.t_s = t_s;
         s.y_m.copy_from_slice(y_m);
@@ -646,12 +679,19 @@ impl<'a> Stepper<'a> {
                 return Err(IntegrationFailure::TooManySubsteps { t_s: cur.t_s });
             }
             let remaining = t_end - cur.t_s;
-            let (h, is_last) = if h_try >= remaining * (1.0 - 1e-12) { (remaining, true) } else { (h_try, false) };
+            let (h, is_last) = if h_try >= remaining * (1.0 - 1e-12) {
+                (remaining, true)
+            } else {
+                (h_try, false)
+            };
             if !self.try_step(cur, h, input) {
                 self.counters.newton_failures += 1;
                 h_try = 0.5 * h;
                 if h_try < MIN_STEP_S {
-                    return Err(IntegrationFailure::NewtonFailed { t_s: cur.t_s, step_s: h_try });
+                    return Err(IntegrationFailure::NewtonFailed {
+                        t_s: cur.t_s,
+                        step_s: h_try,
+                    });
                 }
                 continue;
             }
@@ -707,7 +747,15 @@ impl<'a> Stepper<'a> {
     /// not halved in two tries, to `|δ_end| ≤ EVENT_LANDING_M`. Any other
     /// status (or a failed trial step) returns false, and the caller retries
     /// with half the step.
-    fn locate(&mut self, s0: &Snapshot, h: f64, theta: f64, i: usize, e: usize, input: &impl SeatInput) -> bool {
+    fn locate(
+        &mut self,
+        s0: &Snapshot,
+        h: f64,
+        theta: f64,
+        i: usize,
+        e: usize,
+        input: &impl SeatInput,
+    ) -> bool {
         let (d_g, _) = self.delta(&self.s_g.y_m, &self.s_g.v_ms, i, e);
         let hi = if d_g > 0.0 { GAMMA * h } else { h };
         let settings = RootSettings {
@@ -734,7 +782,11 @@ impl<'a> Stepper<'a> {
 }
 
 /// Static state as a DOF vector `[x1, x2, pieces…]` (seat at 0, so relative = absolute at t = 0).
-pub(crate) fn static_positions(sys: &ContactSystem, st: &StaticSolution, stepper: &Stepper) -> Vec<f64> {
+pub(crate) fn static_positions(
+    sys: &ContactSystem,
+    st: &StaticSolution,
+    stepper: &Stepper,
+) -> Vec<f64> {
     let mut y = vec![0.0; stepper.n_dof()];
     y[0] = st.x1_m;
     y[1] = st.x2_m;
@@ -759,12 +811,22 @@ mod tests {
     #[test]
     fn sampled_input_is_linear_between_samples_and_held_after() {
         let s = [0.0, 2.0, -1.0];
-        let u = SampledInput { samples_ms2: &s, dt_s: 0.5 };
+        let u = SampledInput {
+            samples_ms2: &s,
+            dt_s: 0.5,
+        };
         assert_eq!(u.accel_ms2(0.0), 0.0);
         assert!((u.accel_ms2(0.25) - 1.0).abs() < 1e-15);
         assert!((u.accel_ms2(0.75) - 0.5).abs() < 1e-15);
         assert_eq!(u.accel_ms2(3.0), -1.0);
-        assert_eq!(SampledInput { samples_ms2: &[], dt_s: 1.0 }.accel_ms2(1.0), 0.0);
+        assert_eq!(
+            SampledInput {
+                samples_ms2: &[],
+                dt_s: 1.0
+            }
+            .accel_ms2(1.0),
+            0.0
+        );
     }
 
     /// From the static state under a constant seat acceleration `a0`, the
@@ -779,7 +841,10 @@ mod tests {
         let st = solve_static(&sys).unwrap();
         let a0 = 2.0;
         let samples = [a0; 2];
-        let input = SampledInput { samples_ms2: &samples, dt_s: 10.0 };
+        let input = SampledInput {
+            samples_ms2: &samples,
+            dt_s: 10.0,
+        };
         let mut stepper = Stepper::new(&sys);
         let mut y = vec![st.x1_m, st.x2_m];
         for p in &st.piece_position_m {
@@ -788,12 +853,18 @@ mod tests {
         let v = vec![0.0; y.len()];
         let mut cur = stepper.snapshot(0.0, &y, &v, &input);
         for k in 1..=2000 {
-            stepper.advance(&mut cur, k as f64 * 2e-3, &input, &mut |_, _, _| {}).unwrap();
+            stepper
+                .advance(&mut cur, k as f64 * 2e-3, &input, &mut |_, _, _| {})
+                .unwrap();
         }
         let expect = (sys.m_is1_kg + sys.m_is2_kg) * (GRAVITY + a0);
         // The cushion pieces' own inertia is carried below the contact, so the
         // contact force is the body's alone.
-        assert!((cur.total_force_n() - expect).abs() < 1e-6 * expect, "{} vs {expect}", cur.total_force_n());
+        assert!(
+            (cur.total_force_n() - expect).abs() < 1e-6 * expect,
+            "{} vs {expect}",
+            cur.total_force_n()
+        );
         assert!(stepper.counters.newton_failures == 0 && stepper.counters.steps >= 2000);
     }
 }

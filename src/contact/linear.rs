@@ -16,10 +16,10 @@
 //!
 //! closes the system. Cost: O(columns) complex operations per frequency.
 
-use super::statics::StaticSolution;
-use super::resonance::{BandEdge, Resonance};
-use super::system::{ContactError, ContactSystem, MAX_LAYERS};
 use super::elements::{foam_force, tissue_force};
+use super::resonance::{BandEdge, Resonance};
+use super::statics::StaticSolution;
+use super::system::{ContactError, ContactSystem, MAX_LAYERS};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -92,7 +92,12 @@ impl LinearModel {
             .iter()
             .enumerate()
             .map(|(i, col)| {
-                let mut lc = LinColumn { n: col.n_pieces, mass: [0.0; MAX_LAYERS], k: [0.0; 3], c: [0.0; 3] };
+                let mut lc = LinColumn {
+                    n: col.n_pieces,
+                    mass: [0.0; MAX_LAYERS],
+                    k: [0.0; 3],
+                    c: [0.0; 3],
+                };
                 let t = tissue_force(col, st.tissue_compression_m[i], 0.0);
                 if st.column_forces_n[i] > 0.0 && t.force_n > 0.0 {
                     lc.k[0] = t.stiffness_n_per_m;
@@ -107,7 +112,13 @@ impl LinearModel {
                 lc
             })
             .collect();
-        LinearModel { m1: sys.m_is1_kg, m2: sys.m_is2_kg, kb: sys.k_b_n_per_m, cb: sys.c_b_ns_per_m, columns }
+        LinearModel {
+            m1: sys.m_is1_kg,
+            m2: sys.m_is2_kg,
+            kb: sys.k_b_n_per_m,
+            cb: sys.c_b_ns_per_m,
+            columns,
+        }
     }
 
     /// Number of columns.
@@ -141,7 +152,11 @@ impl LinearModel {
 
     /// Pelvis displacement, upper/pelvis ratio and the per-column (α, β) at ω, unit seat acceleration.
     #[inline]
-    fn solve(&self, w: f64, ab: &mut [(Complex64, Complex64)]) -> (Complex64, Complex64, Complex64) {
+    fn solve(
+        &self,
+        w: f64,
+        ab: &mut [(Complex64, Complex64)],
+    ) -> (Complex64, Complex64, Complex64) {
         let xs = Complex64::new(-1.0 / (w * w), 0.0);
         let mut sa = Complex64::new(0.0, 0.0);
         let mut sb = Complex64::new(0.0, 0.0);
@@ -193,7 +208,11 @@ impl LinearModel {
             mx = mx.max(a);
         }
         // f64::max drops a NaN: report it instead, so callers can refuse it.
-        if finite { mx } else { f64::NAN }
+        if finite {
+            mx
+        } else {
+            f64::NAN
+        }
     }
 
     /// Largest column amplitude at `f_hz` [N per m/s²].
@@ -208,7 +227,12 @@ impl LinearModel {
     /// `f_min` or `f_max` is reported as [`Resonance::AtBandEdge`]: the response
     /// still rises there, so the resonance lies outside the band. A non-finite
     /// amplitude at any frequency is an error.
-    pub fn contact_resonance(&self, f_min: f64, f_max: f64, f_step: f64) -> Result<Resonance, ContactError> {
+    pub fn contact_resonance(
+        &self,
+        f_min: f64,
+        f_max: f64,
+        f_step: f64,
+    ) -> Result<Resonance, ContactError> {
         let grid = frequency_grid(f_min, f_max, f_step);
         let finite = |f: f64, p: f64| {
             if p.is_finite() {
@@ -240,7 +264,13 @@ impl LinearModel {
             }
         }
         let located = (fb / RESONANCE_RESOLUTION_HZ).round() * RESONANCE_RESOLUTION_HZ;
-        Ok(Resonance::classify(located, pb, f_min, f_max, 0.5 * RESONANCE_RESOLUTION_HZ))
+        Ok(Resonance::classify(
+            located,
+            pb,
+            f_min,
+            f_max,
+            0.5 * RESONANCE_RESOLUTION_HZ,
+        ))
     }
 
     /// Sweep over `[f_min, f_max]` by `f_step` with the located resonance
@@ -255,7 +285,12 @@ impl LinearModel {
                 if n <= 64 {
                     self.amplitudes_into(f, &mut v);
                 } else {
-                    v = self.response(f).column_force.iter().map(|c| c.norm()).collect();
+                    v = self
+                        .response(f)
+                        .column_force
+                        .iter()
+                        .map(|c| c.norm())
+                        .collect();
                 }
                 v
             })

@@ -21,8 +21,8 @@ pub use super::harmonic::{HarmonicOptions, HarmonicResult, HarmonicStart};
 use super::resonance::{BandEdge, Resonance};
 use super::statics::StaticSolution;
 use super::system::{ContactError, ContactSystem};
-use super::time_history::{run_time_history, TimeHistoryOptions};
 pub use super::time_history::TimeHistoryResult;
+use super::time_history::{run_time_history, TimeHistoryOptions};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -79,14 +79,19 @@ pub fn nonlinear_sweep(
     if frequencies_hz.is_empty() {
         return Err(DynamicsError::InvalidInput("empty frequency list".into()).into());
     }
-    let points: Vec<HarmonicResult> =
-        frequencies_hz.par_iter().map(|&f| harmonic_response(sys, st, f, opts)).collect::<Result<_, _>>()?;
+    let points: Vec<HarmonicResult> = frequencies_hz
+        .par_iter()
+        .map(|&f| harmonic_response(sys, st, f, opts))
+        .collect::<Result<_, _>>()?;
     let r = nonlinear_resonance(&points);
     Ok(NonlinearSweep {
         frequencies_hz: frequencies_hz.to_vec(),
         column_max_n: points.iter().map(|p| p.column_max_n.clone()).collect(),
         column_min_n: points.iter().map(|p| p.column_min_n.clone()).collect(),
-        column_first_harmonic_n: points.iter().map(|p| p.column_first_harmonic_n.clone()).collect(),
+        column_first_harmonic_n: points
+            .iter()
+            .map(|p| p.column_first_harmonic_n.clone())
+            .collect(),
         resonance_hz: r.f_hz(),
         resonance_band_edge: r.band_edge(),
         peak_frequency_hz: r.peak_frequency_hz(),
@@ -101,18 +106,38 @@ pub fn nonlinear_sweep(
 fn nonlinear_resonance(points: &[HarmonicResult]) -> Resonance {
     let (mut best, mut pk) = (0, f64::NEG_INFINITY);
     for (k, p) in points.iter().enumerate() {
-        let m = p.column_first_harmonic_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let m = p
+            .column_first_harmonic_n
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
         if m > pk {
             pk = m;
             best = k;
         }
     }
     let fb = points[best].f_hz;
-    let (lo, hi) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.f_hz), b.max(p.f_hz)));
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.f_hz), b.max(p.f_hz))
+        });
     if points.len() < 3 || fb <= lo {
-        Resonance::AtBandEdge { edge: if fb >= hi && points.len() > 1 { BandEdge::Upper } else { BandEdge::Lower }, edge_hz: fb, peak: pk }
+        Resonance::AtBandEdge {
+            edge: if fb >= hi && points.len() > 1 {
+                BandEdge::Upper
+            } else {
+                BandEdge::Lower
+            },
+            edge_hz: fb,
+            peak: pk,
+        }
     } else if fb >= hi {
-        Resonance::AtBandEdge { edge: BandEdge::Upper, edge_hz: fb, peak: pk }
+        Resonance::AtBandEdge {
+            edge: BandEdge::Upper,
+            edge_hz: fb,
+            peak: pk,
+        }
     } else {
         Resonance::Interior { f_hz: fb, peak: pk }
     }
@@ -129,5 +154,11 @@ pub fn time_history(
     accel_ms2: &[f64],
     dt_s: f64,
 ) -> Result<TimeHistoryResult, ContactError> {
-    Ok(run_time_history(sys, st, accel_ms2, dt_s, &TimeHistoryOptions::default())?)
+    Ok(run_time_history(
+        sys,
+        st,
+        accel_ms2,
+        dt_s,
+        &TimeHistoryOptions::default(),
+    )?)
 }

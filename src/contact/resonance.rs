@@ -44,13 +44,30 @@ pub enum Resonance {
 impl Resonance {
     /// Classifies the maximum `peak` found at `f_best_hz` in the band
     /// `[f_min_hz, f_max_hz]`: at an edge when within `tol_hz` of it.
-    pub fn classify(f_best_hz: f64, peak: f64, f_min_hz: f64, f_max_hz: f64, tol_hz: f64) -> Resonance {
+    pub fn classify(
+        f_best_hz: f64,
+        peak: f64,
+        f_min_hz: f64,
+        f_max_hz: f64,
+        tol_hz: f64,
+    ) -> Resonance {
         if f_best_hz - f_min_hz <= tol_hz {
-            Resonance::AtBandEdge { edge: BandEdge::Lower, edge_hz: f_best_hz, peak }
+            Resonance::AtBandEdge {
+                edge: BandEdge::Lower,
+                edge_hz: f_best_hz,
+                peak,
+            }
         } else if f_max_hz - f_best_hz <= tol_hz {
-            Resonance::AtBandEdge { edge: BandEdge::Upper, edge_hz: f_best_hz, peak }
+            Resonance::AtBandEdge {
+                edge: BandEdge::Upper,
+                edge_hz: f_best_hz,
+                peak,
+            }
         } else {
-            Resonance::Interior { f_hz: f_best_hz, peak }
+            Resonance::Interior {
+                f_hz: f_best_hz,
+                peak,
+            }
         }
     }
 
@@ -93,7 +110,14 @@ mod tests {
     #[test]
     fn edges_and_interior() {
         let r = Resonance::classify(5.0, 3.0, 5.0, 10.0, 0.005);
-        assert_eq!(r, Resonance::AtBandEdge { edge: BandEdge::Lower, edge_hz: 5.0, peak: 3.0 });
+        assert_eq!(
+            r,
+            Resonance::AtBandEdge {
+                edge: BandEdge::Lower,
+                edge_hz: 5.0,
+                peak: 3.0
+            }
+        );
         assert_eq!(r.f_hz(), None);
         assert_eq!(r.peak_frequency_hz(), 5.0);
         let r = Resonance::classify(10.0, 3.0, 5.0, 10.0, 0.005);

@@ -28,7 +28,9 @@
 //! in the forces (unit test in `statics_newton`). A result with a NaN or an
 //! infinity anywhere is refused as [`ContactError::NonFinite`].
 
-use super::statics_column::{drop_for_force, piece_loads, strain_near, Equilibrium, Prepared, Warm};
+use super::statics_column::{
+    drop_for_force, piece_loads, strain_near, Equilibrium, Prepared, Warm,
+};
 use super::system::{ContactError, ContactSystem, MAX_LAYERS};
 use super::uniformity::{Uniformity, CONTACT_THRESHOLD_N};
 use crate::occupant::tissue::TISSUE_LINEAR_FROM;
@@ -76,7 +78,9 @@ pub struct StaticFlags {
 impl StaticFlags {
     /// No flag raised.
     pub fn is_clear(&self) -> bool {
-        self.tissue_bottoming_out.is_empty() && self.foam_densified.is_empty() && self.foam_fully_compressed.is_empty()
+        self.tissue_bottoming_out.is_empty()
+            && self.foam_densified.is_empty()
+            && self.foam_fully_compressed.is_empty()
     }
     /// Flags as short strings for reports.
     pub fn labels(&self) -> Vec<String> {
@@ -105,15 +109,25 @@ impl TryFrom<Vec<String>> for StaticFlags {
     /// Parses [`StaticFlags::labels`] back.
     fn try_from(labels: Vec<String>) -> Result<Self, String> {
         let mut f = StaticFlags::default();
-        let num = |s: &str, prefix: &str| s.strip_prefix(prefix).and_then(|n| n.parse::<usize>().ok());
+        let num =
+            |s: &str, prefix: &str| s.strip_prefix(prefix).and_then(|n| n.parse::<usize>().ok());
         for l in &labels {
             let parts: Vec<&str> = l.split(':').collect();
             let bad = || format!("unknown static flag '{l}'");
             match parts.as_slice() {
-                ["tissue_bottoming_out", c] => f.tissue_bottoming_out.push(num(c, "column").ok_or_else(bad)?),
+                ["tissue_bottoming_out", c] => f
+                    .tissue_bottoming_out
+                    .push(num(c, "column").ok_or_else(bad)?),
                 [kind @ ("foam_densified" | "foam_fully_compressed"), layer, c] => {
-                    let v = (num(layer, "layer").ok_or_else(bad)?, num(c, "column").ok_or_else(bad)?);
-                    if *kind == "foam_densified" { f.foam_densified.push(v) } else { f.foam_fully_compressed.push(v) }
+                    let v = (
+                        num(layer, "layer").ok_or_else(bad)?,
+                        num(c, "column").ok_or_else(bad)?,
+                    );
+                    if *kind == "foam_densified" {
+                        f.foam_densified.push(v)
+                    } else {
+                        f.foam_fully_compressed.push(v)
+                    }
                 }
                 _ => return Err(bad()),
             }
@@ -174,7 +188,13 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
     let prep = Prepared::new(sys);
     let mut loads = Vec::with_capacity(n);
     let mut d0 = Vec::with_capacity(n);
-    let mut warm = vec![Warm { force: 0.0, strain: [0.0; MAX_LAYERS] }; n];
+    let mut warm = vec![
+        Warm {
+            force: 0.0,
+            strain: [0.0; MAX_LAYERS]
+        };
+        n
+    ];
     for (i, w) in warm.iter_mut().enumerate() {
         // Drop at first contact, strains under the cushion's own weight.
         let l = piece_loads(sys, i);
@@ -185,7 +205,14 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
     let first_contact = d0.iter().cloned().fold(f64::INFINITY, f64::min);
     let coupled = if fast {
         let self_strain: Vec<[f64; MAX_LAYERS]> = warm.iter().map(|w| w.strain).collect();
-        super::statics_newton::coupled_newton(sys, &prep, &loads, &d0, &self_strain, first_contact + 0.01)
+        super::statics_newton::coupled_newton(
+            sys,
+            &prep,
+            &loads,
+            &d0,
+            &self_strain,
+            first_contact + 0.01,
+        )
     } else {
         None
     };
@@ -201,7 +228,10 @@ fn solve_static_with(sys: &ContactSystem, fast: bool) -> Result<StaticSolution, 
 /// Every number of a static solution must be finite.
 fn check_finite(st: &StaticSolution) -> Result<(), ContactError> {
     let bad = |what: &str, i: usize, v: f64| {
-        Err(ContactError::NonFinite { solve: "static equilibrium", detail: format!("{what} of column {} is {v}", i + 1) })
+        Err(ContactError::NonFinite {
+            solve: "static equilibrium",
+            detail: format!("{what} of column {} is {v}", i + 1),
+        })
     };
     if !st.x1_m.is_finite() || !st.x2_m.is_finite() {
         return Err(ContactError::NonFinite {
@@ -216,7 +246,11 @@ fn check_finite(st: &StaticSolution) -> Result<(), ContactError> {
         if !st.tissue_compression_m[i].is_finite() {
             return bad("tissue compression", i, st.tissue_compression_m[i]);
         }
-        if let Some(v) = st.piece_strain[i].iter().chain(&st.piece_position_m[i]).find(|v| !v.is_finite()) {
+        if let Some(v) = st.piece_strain[i]
+            .iter()
+            .chain(&st.piece_position_m[i])
+            .find(|v| !v.is_finite())
+        {
             return bad("a piece strain or position", i, *v);
         }
     }
@@ -224,7 +258,12 @@ fn check_finite(st: &StaticSolution) -> Result<(), ContactError> {
 }
 
 /// Positions and strains of every piece once the drop and the forces are known.
-fn finish(sys: &ContactSystem, prep: &Prepared, eq: Equilibrium, loads: &[[f64; MAX_LAYERS]]) -> Result<StaticSolution, ContactError> {
+fn finish(
+    sys: &ContactSystem,
+    prep: &Prepared,
+    eq: Equilibrium,
+    loads: &[[f64; MAX_LAYERS]],
+) -> Result<StaticSolution, ContactError> {
     let n = sys.n_columns();
     let x2 = -eq.drop_m;
     let forces = eq.forces_n;
@@ -239,9 +278,17 @@ fn finish(sys: &ContactSystem, prep: &Prepared, eq: Equilibrium, loads: &[[f64; 
         let mut below = 0.0; // position of what is under piece j (seat at 0)
         for j in (0..np).rev() {
             let p = &col.pieces[j];
-            strain[j] = strain_near(&prep.laws[p.material], (forces[i] + loads[i][j]) / sys.area_m2, eq.strain[i][j])
-                .map_err(|failure| ContactError::StaticRoot { column: Some(i + 1), what: "foam strain of a piece", failure })?
-                .0;
+            strain[j] = strain_near(
+                &prep.laws[p.material],
+                (forces[i] + loads[i][j]) / sys.area_m2,
+                eq.strain[i][j],
+            )
+            .map_err(|failure| ContactError::StaticRoot {
+                column: Some(i + 1),
+                what: "foam strain of a piece",
+                failure,
+            })?
+            .0;
             pos[j] = below - p.thickness_m * strain[j];
             below = pos[j];
         }
@@ -292,19 +339,32 @@ impl StaticSolution {
         let u = self.uniformity();
         let a = sys.area_m2;
         let layer_max = |j: usize| {
-            (j < sys.n_layers).then(|| self.piece_strain.iter().map(|s| s[j]).fold(f64::NEG_INFINITY, f64::max))
+            (j < sys.n_layers).then(|| {
+                self.piece_strain
+                    .iter()
+                    .map(|s| s[j])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
         };
         StaticReport {
             sink_mm: -self.x2_m * 1e3,
             column_forces_n: self.column_forces_n.clone(),
             pressures_kpa: self.column_forces_n.iter().map(|f| f / a / 1e3).collect(),
-            pressures_mmhg: self.column_forces_n.iter().map(|f| f / a / PA_PER_MMHG).collect(),
+            pressures_mmhg: self
+                .column_forces_n
+                .iter()
+                .map(|f| f / a / PA_PER_MMHG)
+                .collect(),
             peak_n: u.peak_n,
             pmr: u.pmr,
             cv: u.cv,
             contact_columns: u.contact_columns,
             max_strain_upper: layer_max(0),
-            max_strain_lower: if sys.n_layers == 2 { layer_max(1) } else { None },
+            max_strain_lower: if sys.n_layers == 2 {
+                layer_max(1)
+            } else {
+                None
+            },
             tissue_compression: sys
                 .columns
                 .iter()

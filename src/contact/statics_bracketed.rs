@@ -60,7 +60,11 @@ fn force_at_drop(
         bisect_when_slow: true,
     };
     // Warm start from the last force, else from an even share of the weight.
-    let f0 = if warm.force > 0.0 && warm.force < cap { warm.force } else { sys.weight_n() / sys.n_columns() as f64 };
+    let f0 = if warm.force > 0.0 && warm.force < cap {
+        warm.force
+    } else {
+        sys.weight_n() / sys.n_columns() as f64
+    };
     let mut inner: Option<ContactError> = None;
     let r = newton_bracketed(
         |f| match drop_for_force(sys, prep, i, loads, f, warm) {
@@ -84,7 +88,13 @@ fn force_at_drop(
         warm.force = cap;
         return Ok((cap, 1.0 / dd));
     }
-    let f = r.into_result().map_err(|failure| ContactError::StaticRoot { column: Some(i + 1), what: "column force at a drop", failure })?;
+    let f = r
+        .into_result()
+        .map_err(|failure| ContactError::StaticRoot {
+            column: Some(i + 1),
+            what: "column force at a drop",
+            failure,
+        })?;
     warm.force = f;
     Ok((f, 1.0 / r.df))
 }
@@ -148,11 +158,30 @@ pub(crate) fn solve(
         // A collapsed bracket is accepted only with a small force residual.
         RootStatus::Converged { iterations } if r.f.abs() <= 1e-7 * weight => {
             let strain = warm.iter().map(|w| w.strain).collect();
-            Ok(Equilibrium { drop_m: r.x, forces_n: forces, strain, iterations })
+            Ok(Equilibrium {
+                drop_m: r.x,
+                forces_n: forces,
+                strain,
+                iterations,
+            })
         }
-        RootStatus::Converged { iterations } => Err(ContactError::StaticNotConverged { iterations, residual_n: r.f }),
-        RootStatus::IterationLimit => Err(ContactError::StaticNotConverged { iterations: settings.max_iterations, residual_n: r.f }),
-        status => Err(ContactError::StaticRoot { column: None, what: "pelvis drop", failure: RootFailure { status, x: r.x, f: r.f } }),
+        RootStatus::Converged { iterations } => Err(ContactError::StaticNotConverged {
+            iterations,
+            residual_n: r.f,
+        }),
+        RootStatus::IterationLimit => Err(ContactError::StaticNotConverged {
+            iterations: settings.max_iterations,
+            residual_n: r.f,
+        }),
+        status => Err(ContactError::StaticRoot {
+            column: None,
+            what: "pelvis drop",
+            failure: RootFailure {
+                status,
+                x: r.x,
+                f: r.f,
+            },
+        }),
     }
 }
 
@@ -166,11 +195,17 @@ mod tests {
     fn library_with_stiffer(k: f64) -> MaterialLibrary {
         let mut lib = crate::io::defaults::embedded_library();
         let base = lib.get("MAT3").unwrap().clone();
-        let StressStrainLaw::Analytic(mut a) = base.law else { panic!("MAT3 is analytic") };
+        let StressStrainLaw::Analytic(mut a) = base.law else {
+            panic!("MAT3 is analytic")
+        };
         a.a_m_pa *= k;
         a.e_pa *= k;
         a.b_pa *= k;
-        lib.insert(Material { name: "STIFFER".into(), law: StressStrainLaw::Analytic(a), ..base });
+        lib.insert(Material {
+            name: "STIFFER".into(),
+            law: StressStrainLaw::Analytic(a),
+            ..base
+        });
         lib
     }
 
@@ -178,17 +213,40 @@ mod tests {
     /// (tests/properties.rs) found: flat, one 38.55 mm layer, column 9 of
     /// MAT3 stiffened 6.95 times.
     fn property_case() -> (Design, MaterialLibrary) {
-        let mats = ["MAT1", "MAT1", "MAT2", "MAT2", "MAT2", "MAT2", "MAT2", "MAT3", "STIFFER", "MAT1", "MAT3", "MAT1", "MAT3"];
-        let mut d = Design::uniform("prop", Geometry::Flat, &[("MAT3", 0.038551483229092874)], 13);
+        let mats = [
+            "MAT1", "MAT1", "MAT2", "MAT2", "MAT2", "MAT2", "MAT2", "MAT3", "STIFFER", "MAT1",
+            "MAT3", "MAT1", "MAT3",
+        ];
+        let mut d = Design::uniform(
+            "prop",
+            Geometry::Flat,
+            &[("MAT3", 0.038551483229092874)],
+            13,
+        );
         d.layers[0].materials = mats.iter().map(|m| m.to_string()).collect();
         (d, library_with_stiffer(6.946621863919596))
     }
 
-    fn setup(d: &Design, lib: &MaterialLibrary) -> (ContactSystem, Prepared, Vec<[f64; MAX_LAYERS]>, Vec<f64>, Vec<Warm>) {
+    fn setup(
+        d: &Design,
+        lib: &MaterialLibrary,
+    ) -> (
+        ContactSystem,
+        Prepared,
+        Vec<[f64; MAX_LAYERS]>,
+        Vec<f64>,
+        Vec<Warm>,
+    ) {
         let sys = ContactSystem::new(&crate::io::defaults::reference_occupant(), d, lib).unwrap();
         let prep = Prepared::new(&sys);
         let n = sys.n_columns();
-        let mut warm = vec![Warm { force: 0.0, strain: [0.0; MAX_LAYERS] }; n];
+        let mut warm = vec![
+            Warm {
+                force: 0.0,
+                strain: [0.0; MAX_LAYERS]
+            };
+            n
+        ];
         let (mut loads, mut d0) = (vec![], vec![]);
         for (i, w) in warm.iter_mut().enumerate() {
             let l = crate::contact::statics_column::piece_loads(&sys, i);
@@ -212,8 +270,17 @@ mod tests {
     }
 
     /// Column force at drop `d` by bisection of `d_i(F) − d` alone (no Newton at this level).
-    fn force_by_bisection(sys: &ContactSystem, prep: &Prepared, i: usize, loads: &[f64; MAX_LAYERS], d: f64) -> f64 {
-        let mut w = Warm { force: 0.0, strain: [0.0; MAX_LAYERS] };
+    fn force_by_bisection(
+        sys: &ContactSystem,
+        prep: &Prepared,
+        i: usize,
+        loads: &[f64; MAX_LAYERS],
+        d: f64,
+    ) -> f64 {
+        let mut w = Warm {
+            force: 0.0,
+            strain: [0.0; MAX_LAYERS],
+        };
         let mut g = |f: f64| drop_for_force(sys, prep, i, loads, f, &mut w).unwrap().0 - d;
         let mut hi = 1.0;
         while g(hi) <= 0.0 {
@@ -234,13 +301,19 @@ mod tests {
         let (i, drop) = (8, 4.977995452576031e-2);
         let cap = FORCE_CAP_PER_WEIGHT * sys.weight_n();
         warm[i].force = 31.9594893183406441;
-        let (f, k) = force_at_drop(&sys, &prep, i, &loads[i], d0[i], drop, cap, &mut warm[i]).unwrap();
+        let (f, k) =
+            force_at_drop(&sys, &prep, i, &loads[i], d0[i], drop, cap, &mut warm[i]).unwrap();
         let want = force_by_bisection(&sys, &prep, i, &loads[i], drop);
-        assert!((f - want).abs() <= 1e-9 * want, "{f} N vs bisection {want} N");
+        assert!(
+            (f - want).abs() <= 1e-9 * want,
+            "{f} N vs bisection {want} N"
+        );
         assert!((f - 73.672).abs() < 1e-3, "{f}");
         // dF/dd against a central difference of the bisection values.
         let h = 1e-7;
-        let fd = (force_by_bisection(&sys, &prep, i, &loads[i], drop + h) - force_by_bisection(&sys, &prep, i, &loads[i], drop - h)) / (2.0 * h);
+        let fd = (force_by_bisection(&sys, &prep, i, &loads[i], drop + h)
+            - force_by_bisection(&sys, &prep, i, &loads[i], drop - h))
+            / (2.0 * h);
         assert!((k - fd).abs() <= 1e-4 * fd, "{k} vs {fd} N/m");
     }
 
@@ -251,11 +324,15 @@ mod tests {
         let (d, lib) = property_case();
         let (sys, prep, loads, d0, mut warm) = setup(&d, &lib);
         let cap = FORCE_CAP_PER_WEIGHT * sys.weight_n();
-        let (f, k) = force_at_drop(&sys, &prep, 0, &loads[0], d0[0], 1.0, cap, &mut warm[0]).unwrap();
+        let (f, k) =
+            force_at_drop(&sys, &prep, 0, &loads[0], d0[0], 1.0, cap, &mut warm[0]).unwrap();
         assert_eq!(f, cap);
         assert!(k.is_finite() && k > 0.0, "{k}");
         // At first contact and above it, no force.
-        assert_eq!(force_at_drop(&sys, &prep, 0, &loads[0], d0[0], d0[0], cap, &mut warm[0]).unwrap(), (0.0, 0.0));
+        assert_eq!(
+            force_at_drop(&sys, &prep, 0, &loads[0], d0[0], d0[0], cap, &mut warm[0]).unwrap(),
+            (0.0, 0.0)
+        );
     }
 
     #[test]
@@ -269,17 +346,35 @@ mod tests {
         let (sys, prep, loads, d0, _) = setup(&d, &lib);
         let w = sys.weight_n();
         let lo = d0.iter().cloned().fold(f64::INFINITY, f64::min);
-        let total = |x: f64| -> f64 { (0..sys.n_columns()).filter(|&i| x > d0[i]).map(|i| force_by_bisection(&sys, &prep, i, &loads[i], x)).sum() };
+        let total = |x: f64| -> f64 {
+            (0..sys.n_columns())
+                .filter(|&i| x > d0[i])
+                .map(|i| force_by_bisection(&sys, &prep, i, &loads[i], x))
+                .sum()
+        };
         let mut hi = lo + 1e-3;
         while total(hi) <= w {
             hi = lo + 2.0 * (hi - lo);
         }
         let drop = bisect(|x| total(x) - w, lo, hi);
         let st = crate::contact::statics::solve_static_bracketed(&sys).unwrap();
-        assert!((-st.x2_m - drop).abs() < 1e-10, "drop {} m vs bisection {drop} m", -st.x2_m);
+        assert!(
+            (-st.x2_m - drop).abs() < 1e-10,
+            "drop {} m vs bisection {drop} m",
+            -st.x2_m
+        );
         for i in 0..sys.n_columns() {
-            let want = if drop > d0[i] { force_by_bisection(&sys, &prep, i, &loads[i], drop) } else { 0.0 };
-            assert!((st.column_forces_n[i] - want).abs() < 1e-6, "column {}: {} vs {want} N", i + 1, st.column_forces_n[i]);
+            let want = if drop > d0[i] {
+                force_by_bisection(&sys, &prep, i, &loads[i], drop)
+            } else {
+                0.0
+            };
+            assert!(
+                (st.column_forces_n[i] - want).abs() < 1e-6,
+                "column {}: {} vs {want} N",
+                i + 1,
+                st.column_forces_n[i]
+            );
         }
         assert!((st.column_forces_n.iter().sum::<f64>() - w).abs() < 1e-7 * w);
         // The default path (coupled Newton, then this solve) gives the same.

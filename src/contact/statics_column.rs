@@ -33,7 +33,11 @@ impl Prepared {
     pub(crate) fn new(sys: &ContactSystem) -> Self {
         Prepared {
             laws: sys.materials.iter().map(|m| FastLaw::new(&m.law)).collect(),
-            tissue: sys.columns.iter().map(|c| FastTissue::new(&c.tissue)).collect(),
+            tissue: sys
+                .columns
+                .iter()
+                .map(|c| FastTissue::new(&c.tissue))
+                .collect(),
         }
     }
 }
@@ -71,13 +75,20 @@ pub(crate) fn piece_loads(sys: &ContactSystem, i: usize) -> [f64; MAX_LAYERS] {
 #[inline]
 fn foam_settings(stress: f64) -> RootSettings {
     // The library's inversion, to a tighter residual.
-    RootSettings { f_tol: 1e-13 * stress, ..crate::materials::law::inversion_settings(stress) }
+    RootSettings {
+        f_tol: 1e-13 * stress,
+        ..crate::materials::law::inversion_settings(stress)
+    }
 }
 
 /// Foam strain carrying `stress` \[Pa\], Newton from `guess` (cold start from
 /// the initial modulus when `guess ≤ 0`), and the tangent `dσ/dε` \[Pa\] there.
 #[inline]
-pub(crate) fn strain_near(law: &FastLaw, stress: f64, guess: f64) -> Result<(f64, f64), RootFailure> {
+pub(crate) fn strain_near(
+    law: &FastLaw,
+    stress: f64,
+    guess: f64,
+) -> Result<(f64, f64), RootFailure> {
     if stress <= 0.0 {
         return Ok((0.0, law.stress_and_tangent(0.0).1));
     }
@@ -86,7 +97,11 @@ pub(crate) fn strain_near(law: &FastLaw, stress: f64, guess: f64) -> Result<(f64
     } else {
         // σ ≈ E ε at small strain.
         let e_lin = stress / law.stress_and_tangent(1e-9).1;
-        if e_lin.is_finite() && e_lin > 0.0 { e_lin.min(0.5) } else { 0.05 }
+        if e_lin.is_finite() && e_lin > 0.0 {
+            e_lin.min(0.5)
+        } else {
+            0.05
+        }
     };
     let f = |e: f64| {
         let (s, ds) = law.stress_and_tangent(e);
@@ -112,8 +127,16 @@ pub(crate) fn drop_for_force(
     let mut d = col.clearance_m + tissue_delta;
     let mut dd = 1.0 / kt;
     for (j, p) in col.pieces().iter().enumerate() {
-        let (e, ds) = strain_near(&prep.laws[p.material], (force + loads[j]) / sys.area_m2, warm.strain[j])
-            .map_err(|failure| ContactError::StaticRoot { column: Some(i + 1), what: "foam strain of a piece", failure })?;
+        let (e, ds) = strain_near(
+            &prep.laws[p.material],
+            (force + loads[j]) / sys.area_m2,
+            warm.strain[j],
+        )
+        .map_err(|failure| ContactError::StaticRoot {
+            column: Some(i + 1),
+            what: "foam strain of a piece",
+            failure,
+        })?;
         warm.strain[j] = e;
         d += p.thickness_m * e;
         dd += p.thickness_m / (sys.area_m2 * ds);

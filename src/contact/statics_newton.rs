@@ -88,7 +88,12 @@ pub(crate) fn coupled_newton(
         }
         let residual = total - weight;
         if residual.abs() <= 1e-11 * weight && worst_col <= 1e-12 {
-            return Some(Equilibrium { drop_m: d, forces_n: f, strain: eps, iterations: it + 1 });
+            return Some(Equilibrium {
+                drop_m: d,
+                forces_n: f,
+                strain: eps,
+                iterations: it + 1,
+            });
         }
         if sum_inv_c <= 0.0 || !sum_inv_c.is_finite() {
             // Nothing in contact: move down to the first contact.
@@ -113,7 +118,11 @@ pub(crate) fn coupled_newton(
             for j in 0..col.n_pieces {
                 let next = eps[i][j] + (rho[i][j] + df / a) / slope[i][j];
                 // Keep the strain inside (0, 2): beyond it the step is not to be trusted.
-                eps[i][j] = if next > 0.0 && next < 2.0 { next } else { 0.5 * (eps[i][j] + next.clamp(1e-9, 2.0)) };
+                eps[i][j] = if next > 0.0 && next < 2.0 {
+                    next
+                } else {
+                    0.5 * (eps[i][j] + next.clamp(1e-9, 2.0))
+                };
             }
             f[i] = fnew;
         }
@@ -137,17 +146,38 @@ mod tests {
         let mut designs = reference_designs();
         // One-layer designs of every library material, and a flat stack of the softest.
         for m in lib.names() {
-            designs.push(crate::cushion::Design::uniform(&m, crate::cushion::Geometry::Flat, &[(&m, 0.05)], 13));
-            designs.push(crate::cushion::Design::uniform(&m, crate::cushion::Geometry::Shaped, &[(&m, 0.03), (&m, 0.03)], 13));
+            designs.push(crate::cushion::Design::uniform(
+                &m,
+                crate::cushion::Geometry::Flat,
+                &[(&m, 0.05)],
+                13,
+            ));
+            designs.push(crate::cushion::Design::uniform(
+                &m,
+                crate::cushion::Geometry::Shaped,
+                &[(&m, 0.03), (&m, 0.03)],
+                13,
+            ));
         }
         for d in designs {
             let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
             let fast = solve_static(&sys).unwrap();
             let slow = solve_static_bracketed(&sys).unwrap();
-            assert!((fast.x2_m - slow.x2_m).abs() <= 1e-10, "{}: {} vs {}", d.name, fast.x2_m, slow.x2_m);
+            assert!(
+                (fast.x2_m - slow.x2_m).abs() <= 1e-10,
+                "{}: {} vs {}",
+                d.name,
+                fast.x2_m,
+                slow.x2_m
+            );
             for i in 0..13 {
                 let (a, b) = (fast.column_forces_n[i], slow.column_forces_n[i]);
-                assert!((a - b).abs() <= 1e-8 * (1.0 + b), "{} column {}: {a} vs {b}", d.name, i + 1);
+                assert!(
+                    (a - b).abs() <= 1e-8 * (1.0 + b),
+                    "{} column {}: {a} vs {b}",
+                    d.name,
+                    i + 1
+                );
             }
             let total: f64 = fast.column_forces_n.iter().sum();
             assert!((total - sys.weight_n()).abs() <= 1e-9 * sys.weight_n());

@@ -1,10 +1,10 @@
 //! The assembled contact system of one occupant on one cushion design.
 
+use super::dynamics_error::DynamicsError;
 use crate::cushion::design::DesignProblem;
 use crate::cushion::Design;
 use crate::materials::{Material, MaterialLibrary};
 use crate::numerics::root::RootFailure;
-use super::dynamics_error::DynamicsError;
 use crate::occupant::{Occupant, TissueLaw, GRAVITY};
 use std::sync::Arc;
 
@@ -124,11 +124,20 @@ pub struct ContactSystem {
     pub materials: Vec<Arc<Material>>,
 }
 
-const EMPTY_PIECE: Piece = Piece { material: 0, thickness_m: 1.0, mass_kg: 0.0, damping_ns_per_m: 0.0 };
+const EMPTY_PIECE: Piece = Piece {
+    material: 0,
+    thickness_m: 1.0,
+    mass_kg: 0.0,
+    damping_ns_per_m: 0.0,
+};
 
 impl ContactSystem {
     /// Assembles an occupant on a design whose materials come from `library`.
-    pub fn new(occupant: &Occupant, design: &Design, library: &MaterialLibrary) -> Result<Self, ContactError> {
+    pub fn new(
+        occupant: &Occupant,
+        design: &Design,
+        library: &MaterialLibrary,
+    ) -> Result<Self, ContactError> {
         design.check(occupant)?;
         let mut mats: Vec<Arc<Material>> = Vec::new();
         let mut index = Vec::with_capacity(design.layers.len());
@@ -138,12 +147,14 @@ impl ContactSystem {
                 let pos = match mats.iter().position(|m| &m.name == name) {
                     Some(p) => p,
                     None => {
-                        let m = library.get(name).ok_or_else(|| ContactError::UnknownMaterial {
-                            layer: l + 1,
-                            column: i + 1,
-                            name: name.clone(),
-                            known: library.names().join(", "),
-                        })?;
+                        let m = library
+                            .get(name)
+                            .ok_or_else(|| ContactError::UnknownMaterial {
+                                layer: l + 1,
+                                column: i + 1,
+                                name: name.clone(),
+                                known: library.names().join(", "),
+                            })?;
                         mats.push(Arc::new(m.clone()));
                         mats.len() - 1
                     }
@@ -153,7 +164,14 @@ impl ContactSystem {
             index.push(idx);
         }
         let thick = design.thicknesses_m(occupant);
-        Self::from_parts(occupant, &design.name, &design.clearances_m(occupant), &thick, &index, mats)
+        Self::from_parts(
+            occupant,
+            &design.name,
+            &design.clearances_m(occupant),
+            &thick,
+            &index,
+            mats,
+        )
     }
 
     /// Assembles from resolved parts: per-layer thicknesses \[m\] and material
@@ -226,7 +244,11 @@ impl ContactSystem {
 
 fn check_occupant(o: &Occupant) -> Result<(), ContactError> {
     let pos = |v: f64| v.is_finite() && v > 0.0;
-    let bad = |what: &str, v: f64| Err(ContactError::Occupant(format!("{what} = {v} must be positive and finite")));
+    let bad = |what: &str, v: f64| {
+        Err(ContactError::Occupant(format!(
+            "{what} = {v} must be positive and finite"
+        )))
+    };
     for (what, v) in [
         ("seated_mass_kg", o.seated_mass_kg),
         ("strip_fraction", o.strip_fraction),
@@ -246,7 +268,10 @@ fn check_occupant(o: &Occupant) -> Result<(), ContactError> {
         return Err(ContactError::Occupant("no tissue columns".into()));
     }
     for (i, c) in o.columns.iter().enumerate() {
-        if !pos(c.thickness_m) || !pos(c.f0_n) || !(c.clearance_m.is_finite() && c.clearance_m >= 0.0) {
+        if !pos(c.thickness_m)
+            || !pos(c.f0_n)
+            || !(c.clearance_m.is_finite() && c.clearance_m >= 0.0)
+        {
             return Err(ContactError::Occupant(format!(
                 "column {}: thickness and F0 must be positive, clearance non-negative (got {} m, {} N, {} m)",
                 i + 1,

@@ -56,7 +56,9 @@ pub fn run_time_history(
 ) -> Result<TimeHistoryResult, DynamicsError> {
     let bad = |m: String| Err(DynamicsError::InvalidInput(m));
     if !(dt_s.is_finite() && dt_s > 0.0) {
-        return bad(format!("sample interval dt_s = {dt_s} must be positive and finite"));
+        return bad(format!(
+            "sample interval dt_s = {dt_s} must be positive and finite"
+        ));
     }
     if accel_ms2.is_empty() {
         return bad("no acceleration samples".into());
@@ -65,14 +67,22 @@ pub fn run_time_history(
         return bad(format!("acceleration sample {k} is {}", accel_ms2[k]));
     }
     if !(opts.max_step_s.is_finite() && opts.max_step_s > 0.0) {
-        return bad(format!("max_step_s = {} must be positive and finite", opts.max_step_s));
+        return bad(format!(
+            "max_step_s = {} must be positive and finite",
+            opts.max_step_s
+        ));
     }
     let sub = (dt_s / opts.max_step_s).ceil().max(1.0);
     if sub > 1e6 {
-        return bad(format!("dt_s / max_step_s = {sub:.0} substeps per sample is too many"));
+        return bad(format!(
+            "dt_s / max_step_s = {sub:.0} substeps per sample is too many"
+        ));
     }
     let sub = sub as usize;
-    let input = SampledInput { samples_ms2: accel_ms2, dt_s };
+    let input = SampledInput {
+        samples_ms2: accel_ms2,
+        dt_s,
+    };
     let mut stepper = Stepper::new(sys);
     let y = static_positions(sys, st, &stepper);
     let v = vec![0.0; y.len()];
@@ -95,9 +105,15 @@ pub fn run_time_history(
         pelvis.push(cur.pelvis_accel_ms2());
         total.push(cur.total_force_n());
     }
-    for (what, v) in [("pelvis acceleration", &pelvis), ("total contact force", &total)] {
+    for (what, v) in [
+        ("pelvis acceleration", &pelvis),
+        ("total contact force", &total),
+    ] {
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
-            return Err(DynamicsError::NonFinite { f_hz: None, detail: format!("{what} at sample {k} is {}", v[k]) });
+            return Err(DynamicsError::NonFinite {
+                f_hz: None,
+                detail: format!("{what} at sample {k} is {}", v[k]),
+            });
         }
     }
     Ok(TimeHistoryResult {

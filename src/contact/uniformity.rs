@@ -33,13 +33,20 @@ impl Uniformity {
         let n = forces_n.len() as f64;
         let mean = forces_n.iter().sum::<f64>() / n;
         let peak = forces_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let var = forces_n.iter().map(|f| (f - mean) * (f - mean)).sum::<f64>() / n;
+        let var = forces_n
+            .iter()
+            .map(|f| (f - mean) * (f - mean))
+            .sum::<f64>()
+            / n;
         Uniformity {
             peak_n: peak,
             mean_n: mean,
             pmr: peak / mean,
             cv: var.sqrt() / mean,
-            contact_columns: forces_n.iter().filter(|&&f| f > CONTACT_THRESHOLD_N).count(),
+            contact_columns: forces_n
+                .iter()
+                .filter(|&&f| f > CONTACT_THRESHOLD_N)
+                .count(),
         }
     }
 }

@@ -86,7 +86,12 @@ impl Design {
     }
 
     /// A design with uniform materials per layer and uniform base thickness.
-    pub fn uniform(name: &str, geometry: Geometry, layers: &[(&str, f64)], n_columns: usize) -> Design {
+    pub fn uniform(
+        name: &str,
+        geometry: Geometry,
+        layers: &[(&str, f64)],
+        n_columns: usize,
+    ) -> Design {
         Design {
             name: name.into(),
             description: String::new(),
@@ -110,12 +115,20 @@ impl Design {
         for (l, layer) in self.layers.iter().enumerate() {
             for len in [layer.materials.len(), layer.thickness_m.len()] {
                 if len != n {
-                    return Err(DesignProblem::ColumnCount { layer: l + 1, got: len, want: n });
+                    return Err(DesignProblem::ColumnCount {
+                        layer: l + 1,
+                        got: len,
+                        want: n,
+                    });
                 }
             }
             for (i, &t) in layer.thickness_m.iter().enumerate() {
                 if !(t.is_finite() && t > 0.0) {
-                    return Err(DesignProblem::BadThickness { layer: l + 1, column: i + 1, value_mm: t * 1e3 });
+                    return Err(DesignProblem::BadThickness {
+                        layer: l + 1,
+                        column: i + 1,
+                        value_mm: t * 1e3,
+                    });
                 }
             }
         }
@@ -162,7 +175,9 @@ impl Design {
     /// Total unloaded height per column \[m\].
     pub fn heights_m(&self, occupant: &Occupant) -> Vec<f64> {
         let th = self.thicknesses_m(occupant);
-        (0..occupant.n_columns()).map(|i| th.iter().map(|l| l[i]).sum()).collect()
+        (0..occupant.n_columns())
+            .map(|i| th.iter().map(|l| l[i]).sum())
+            .collect()
     }
 }
 
@@ -184,6 +199,9 @@ mod tests {
         let th = shaped.thicknesses_m(&o);
         assert!((th[0][0] - 0.054).abs() < 1e-15);
         assert!((th[1][0] - 0.040).abs() < 1e-15);
-        assert_eq!(Design::stiff().clearances_m(&o), o.columns.iter().map(|c| c.clearance_m).collect::<Vec<_>>());
+        assert_eq!(
+            Design::stiff().clearances_m(&o),
+            o.columns.iter().map(|c| c.clearance_m).collect::<Vec<_>>()
+        );
     }
 }

@@ -84,7 +84,11 @@ pub struct LmOptions {
 
 impl Default for LmOptions {
     fn default() -> Self {
-        LmOptions { starts: 12, seed: 1, spread: 0.7 }
+        LmOptions {
+            starts: 12,
+            seed: 1,
+            spread: 0.7,
+        }
     }
 }
 
@@ -129,7 +133,11 @@ impl<R: Residuals> Problem<'_, R> {
         if theta.iter().any(|t| !t.is_finite()) {
             return None;
         }
-        let p: Vec<f64> = theta.iter().zip(self.bounds).map(|(&t, b)| b.to_value(t)).collect();
+        let p: Vec<f64> = theta
+            .iter()
+            .zip(self.bounds)
+            .map(|(&t, b)| b.to_value(t))
+            .collect();
         let mut r = vec![0.0; self.model.len()];
         self.evals.set(self.evals.get() + 1);
         if !self.model.residuals(&p, &mut r) || r.iter().any(|v| !v.is_finite()) {
@@ -159,11 +167,18 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
         if self.theta.iter().any(|t| !t.is_finite()) {
             return None;
         }
-        let p: Vec<f64> = self.theta.iter().zip(self.bounds).map(|(&t, b)| b.to_value(t)).collect();
+        let p: Vec<f64> = self
+            .theta
+            .iter()
+            .zip(self.bounds)
+            .map(|(&t, b)| b.to_value(t))
+            .collect();
         let mut analytic = vec![0.0; m * n];
         if self.model.jacobian_log(&p, &mut analytic) {
             // Chain rule: ∂r/∂θ_j = ∂r/∂ln p_j · d ln p_j/dθ_j.
-            let jac = DMatrix::from_fn(m, n, |i, j| analytic[i * n + j] * self.bounds[j].dlog_dtheta(self.theta[j]));
+            let jac = DMatrix::from_fn(m, n, |i, j| {
+                analytic[i * n + j] * self.bounds[j].dlog_dtheta(self.theta[j])
+            });
             return jac.iter().all(|v| v.is_finite()).then_some(jac);
         }
         let mut jac = DMatrix::zeros(m, n);
@@ -186,18 +201,31 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
 /// (physical values; at least one) and random perturbations of them, and
 /// returns the best admissible start. `None` when every start failed to
 /// evaluate or ended inadmissible.
-pub fn fit_bounded<R: Residuals>(model: &R, bounds: &[Bound], initial: &[Vec<f64>], opts: &LmOptions) -> Option<BoundedFit> {
+pub fn fit_bounded<R: Residuals>(
+    model: &R,
+    bounds: &[Bound],
+    initial: &[Vec<f64>],
+    opts: &LmOptions,
+) -> Option<BoundedFit> {
     if initial.is_empty() || model.is_empty() {
         return None;
     }
-    let to_theta = |p: &[f64]| DVector::from_iterator(bounds.len(), p.iter().zip(bounds).map(|(&v, b)| b.to_theta(v)));
+    let to_theta = |p: &[f64]| {
+        DVector::from_iterator(
+            bounds.len(),
+            p.iter().zip(bounds).map(|(&v, b)| b.to_theta(v)),
+        )
+    };
     let mut starts: Vec<DVector<f64>> = initial.iter().map(|p| to_theta(p)).collect();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(opts.seed);
     let normal = Normal::new(0.0, opts.spread.max(1e-6)).expect("valid normal distribution");
     let mut k = 0;
     while starts.len() < opts.starts.max(1) {
         let base = &initial[k % initial.len()];
-        let p: Vec<f64> = base.iter().map(|v| v * normal.sample(&mut rng).exp()).collect();
+        let p: Vec<f64> = base
+            .iter()
+            .map(|v| v * normal.sample(&mut rng).exp())
+            .collect();
         starts.push(to_theta(&p));
         k += 1;
     }
@@ -205,11 +233,23 @@ pub fn fit_bounded<R: Residuals>(model: &R, bounds: &[Bound], initial: &[Vec<f64
     let mut best: Option<(f64, DVector<f64>, Status)> = None;
     let mut evaluations = 0;
     for theta in &starts {
-        let problem = Problem { model, bounds, theta: theta.clone(), evals: std::cell::Cell::new(0) };
+        let problem = Problem {
+            model,
+            bounds,
+            theta: theta.clone(),
+            evals: std::cell::Cell::new(0),
+        };
         let (problem, report) = lm.minimize(problem);
         evaluations += problem.evals.get();
-        let Some(r) = problem.eval_at(&problem.theta) else { continue };
-        let p_end: Vec<f64> = problem.theta.iter().zip(bounds).map(|(&t, b)| b.to_value(t)).collect();
+        let Some(r) = problem.eval_at(&problem.theta) else {
+            continue;
+        };
+        let p_end: Vec<f64> = problem
+            .theta
+            .iter()
+            .zip(bounds)
+            .map(|(&t, b)| b.to_value(t))
+            .collect();
         if !model.admissible(&p_end) {
             continue;
         }
@@ -224,11 +264,19 @@ pub fn fit_bounded<R: Residuals>(model: &R, bounds: &[Bound], initial: &[Vec<f64
         }
     }
     let (cost, theta, status) = best?;
-    let params: Vec<f64> = theta.iter().zip(bounds).map(|(&t, b)| b.to_value(t)).collect();
+    let params: Vec<f64> = theta
+        .iter()
+        .zip(bounds)
+        .map(|(&t, b)| b.to_value(t))
+        .collect();
     let mut residuals = vec![0.0; model.len()];
     model.residuals(&params, &mut residuals);
     Some(BoundedFit {
-        at_bound: params.iter().zip(bounds).map(|(&p, b)| b.at_bound(p)).collect(),
+        at_bound: params
+            .iter()
+            .zip(bounds)
+            .map(|(&p, b)| b.at_bound(p))
+            .collect(),
         params,
         rms: (cost / model.len() as f64).sqrt(),
         residuals,
@@ -266,12 +314,20 @@ mod tests {
         let m = Decay { x, y };
         let b = [Bound::new(1e-3, 1e3), Bound::new(1e-3, 1e2)];
         let f = fit_bounded(&m, &b, &[vec![1.0, 1.0]], &LmOptions::default()).unwrap();
-        assert!((f.params[0] - 3.0).abs() < 1e-8 && (f.params[1] - 0.7).abs() < 1e-8, "{:?}", f.params);
+        assert!(
+            (f.params[0] - 3.0).abs() < 1e-8 && (f.params[1] - 0.7).abs() < 1e-8,
+            "{:?}",
+            f.params
+        );
         assert!(f.rms < 1e-9 && f.at_bound == vec![false, false]);
         // With the decay rate capped at 0.5 the fit ends on that bound.
         let b = [Bound::new(1e-3, 1e3), Bound::new(1e-3, 0.5)];
         let f = fit_bounded(&m, &b, &[vec![1.0, 0.1]], &LmOptions::default()).unwrap();
-        assert!(f.at_bound[1] && (f.params[1] - 0.5).abs() < 1e-3, "{:?}", f.params);
+        assert!(
+            f.at_bound[1] && (f.params[1] - 0.5).abs() < 1e-3,
+            "{:?}",
+            f.params
+        );
     }
 
     /// The decay with its analytic Jacobian in ln p:
@@ -301,15 +357,35 @@ mod tests {
         let m = DecayAnalytic(Decay { x, y });
         let bounds = [Bound::new(1e-3, 1e3), Bound::new(1e-3, 1e2)];
         let theta = DVector::from_vec(vec![0.3, -0.4]);
-        let pr = Problem { model: &m, bounds: &bounds, theta: theta.clone(), evals: std::cell::Cell::new(0) };
+        let pr = Problem {
+            model: &m,
+            bounds: &bounds,
+            theta: theta.clone(),
+            evals: std::cell::Cell::new(0),
+        };
         let jac = pr.jacobian().unwrap();
-        assert_eq!(pr.evals.get(), 0, "no residual evaluation for an analytic Jacobian");
-        let fd = Problem { model: &m.0, bounds: &bounds, theta, evals: std::cell::Cell::new(0) }.jacobian().unwrap();
+        assert_eq!(
+            pr.evals.get(),
+            0,
+            "no residual evaluation for an analytic Jacobian"
+        );
+        let fd = Problem {
+            model: &m.0,
+            bounds: &bounds,
+            theta,
+            evals: std::cell::Cell::new(0),
+        }
+        .jacobian()
+        .unwrap();
         for (a, b) in jac.iter().zip(fd.iter()) {
             assert!((a - b).abs() <= 1e-6 * (1.0 + b.abs()), "{a} vs {b}");
         }
         let f = fit_bounded(&m, &bounds, &[vec![1.0, 1.0]], &LmOptions::default()).unwrap();
-        assert!((f.params[0] - 3.0).abs() < 1e-8 && (f.params[1] - 0.7).abs() < 1e-8, "{:?}", f.params);
+        assert!(
+            (f.params[0] - 3.0).abs() < 1e-8 && (f.params[1] - 0.7).abs() < 1e-8,
+            "{:?}",
+            f.params
+        );
     }
 
     #[test]

@@ -22,10 +22,12 @@ pub fn junit_xml(reports: &[CheckReport]) -> Result<String, quick_junit::Seriali
                 }
                 Outcome::Fail => {
                     let mut s = TestCaseStatus::non_success(NonSuccessKind::Failure);
-                    s.set_message(g.message.clone()).set_type("guideline").set_description(format!(
-                        "{}\nsource: {}\noccupant: {}",
-                        g.message, g.source, g.occupant
-                    ));
+                    s.set_message(g.message.clone())
+                        .set_type("guideline")
+                        .set_description(format!(
+                            "{}\nsource: {}\noccupant: {}",
+                            g.message, g.source, g.occupant
+                        ));
                     s
                 }
             };

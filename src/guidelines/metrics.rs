@@ -95,7 +95,9 @@ impl Metric {
     /// Unit suffix for messages (`" mmHg"`, empty for ratios).
     pub fn unit(self) -> &'static str {
         match self {
-            Metric::PeakPressureMmhg | Metric::MeanPressureMmhg | Metric::PeakPressureIndexMmhg => " mmHg",
+            Metric::PeakPressureMmhg | Metric::MeanPressureMmhg | Metric::PeakPressureIndexMmhg => {
+                " mmHg"
+            }
             Metric::ContactAreaCm2 => " cm²",
             Metric::SinkMm => " mm",
             Metric::ContactResonanceHz => " Hz",
@@ -108,7 +110,10 @@ impl Metric {
 
     /// Whether the metric needs the linearised model.
     pub fn needs_linear(self) -> bool {
-        matches!(self, Metric::ContactResonanceHz | Metric::PeakDynamicForceNPerMs2)
+        matches!(
+            self,
+            Metric::ContactResonanceHz | Metric::PeakDynamicForceNPerMs2
+        )
     }
 }
 
@@ -147,7 +152,9 @@ impl DesignMetrics {
         let pressure = PressureMeasures::from_forces(&statics.column_forces_n, sys.area_m2).ok();
         let resonance = if linear {
             let (a, b, c) = RESONANCE_SWEEP_HZ;
-            let r = LinearModel::new(&sys, &st).contact_resonance(a, b, c).map_err(|e| e.to_string())?;
+            let r = LinearModel::new(&sys, &st)
+                .contact_resonance(a, b, c)
+                .map_err(|e| e.to_string())?;
             Some((r.f_hz(), r.peak()))
         } else {
             None
@@ -155,10 +162,17 @@ impl DesignMetrics {
         let mut seat_percent = Vec::new();
         for &class in spectra {
             let input = ComfortInput::Spectrum(InputSpectrum::Class(class));
-            let a = assess(&sys, &st, &input, class.name(), &ComfortOptions::default()).map_err(|e| e.to_string())?;
+            let a = assess(&sys, &st, &input, class.name(), &ComfortOptions::default())
+                .map_err(|e| e.to_string())?;
             seat_percent.push((class, a.seat_percent));
         }
-        Ok(DesignMetrics { statics, pressure, resonance, seat_percent, has_foam: !design.layers.is_empty() })
+        Ok(DesignMetrics {
+            statics,
+            pressure,
+            resonance,
+            seat_percent,
+            has_foam: !design.layers.is_empty(),
+        })
     }
 
     /// The value of `metric`: `None` when it does not apply to the design,
@@ -180,16 +194,22 @@ impl DesignMetrics {
                 if !self.has_foam {
                     return None;
                 }
-                s.max_strain_upper.into_iter().chain(s.max_strain_lower).reduce(f64::max)
+                s.max_strain_upper
+                    .into_iter()
+                    .chain(s.max_strain_lower)
+                    .reduce(f64::max)
             }
             Metric::MaxTissueCompression => s.tissue_compression.iter().cloned().reduce(f64::max),
             Metric::TissueBottomingColumns => Some(s.flags.tissue_bottoming_out.len() as f64),
             Metric::SinkMm => Some(s.sink_mm),
             Metric::ContactResonanceHz => self.resonance.and_then(|r| r.0),
             Metric::PeakDynamicForceNPerMs2 => self.resonance.map(|r| r.1),
-            Metric::SeatPercent => {
-                spectrum.and_then(|c| self.seat_percent.iter().find(|(k, _)| *k == c).map(|(_, v)| *v))
-            }
+            Metric::SeatPercent => spectrum.and_then(|c| {
+                self.seat_percent
+                    .iter()
+                    .find(|(k, _)| *k == c)
+                    .map(|(_, v)| *v)
+            }),
         };
         Some(v.filter(|x| x.is_finite()))
     }

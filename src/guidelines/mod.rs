@@ -82,7 +82,11 @@ pub struct CheckContext<'a> {
 impl<'a> CheckContext<'a> {
     /// A context with the default densification strain (0.8).
     pub fn new(occupants: &'a [Occupant], library: &'a MaterialLibrary) -> Self {
-        CheckContext { occupants, library, densification_strain: DEFAULT_DENSIFICATION_STRAIN }
+        CheckContext {
+            occupants,
+            library,
+            densification_strain: DEFAULT_DENSIFICATION_STRAIN,
+        }
     }
 }
 
@@ -145,7 +149,9 @@ impl CheckReport {
     }
     /// One line per failure (empty when it passed).
     pub fn failures_text(&self) -> String {
-        self.failures().map(|r| format!("{}: {}\n", self.design, r.message)).collect()
+        self.failures()
+            .map(|r| format!("{}: {}\n", self.design, r.message))
+            .collect()
     }
 }
 
@@ -171,7 +177,10 @@ fn fmt(v: f64) -> String {
     if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
         format!("{v:.4e}")
     } else {
-        format!("{:.4}", v).trim_end_matches('0').trim_end_matches('.').to_string()
+        format!("{:.4}", v)
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
     }
 }
 
@@ -199,13 +208,24 @@ pub fn judge(g: &Guideline, per_occupant: &[(String, Option<Option<f64>>)]) -> G
     if let Some((occ, _)) = per_occupant.iter().find(|(_, v)| matches!(v, Some(None))) {
         result.occupant = occ.clone();
         result.outcome = Outcome::Fail;
-        result.message = format!("{}: {} could not be computed (occupant {occ}); required {bounds}", g.id, g.metric.name());
+        result.message = format!(
+            "{}: {} could not be computed (occupant {occ}); required {bounds}",
+            g.id,
+            g.metric.name()
+        );
         return result;
     }
-    let values: Vec<(&String, f64)> = per_occupant.iter().filter_map(|(o, v)| v.flatten().map(|x| (o, x))).collect();
+    let values: Vec<(&String, f64)> = per_occupant
+        .iter()
+        .filter_map(|(o, v)| v.flatten().map(|x| (o, x)))
+        .collect();
     if values.is_empty() {
         result.outcome = Outcome::NotApplicable;
-        result.message = format!("{}: {} does not apply to this design", g.id, g.metric.name());
+        result.message = format!(
+            "{}: {} does not apply to this design",
+            g.id,
+            g.metric.name()
+        );
         return result;
     }
     // Worst case: the value furthest outside (or closest to) the bounds.
@@ -226,7 +246,11 @@ pub fn judge(g: &Guideline, per_occupant: &[(String, Option<Option<f64>>)]) -> G
     result.occupant = occ.clone();
     let ok = g.min.is_none_or(|a| worst >= a) && g.max.is_none_or(|b| worst <= b);
     result.outcome = if ok { Outcome::Pass } else { Outcome::Fail };
-    let who = if per_occupant.len() > 1 { format!(" (worst occupant: {occ})") } else { String::new() };
+    let who = if per_occupant.len() > 1 {
+        format!(" (worst occupant: {occ})")
+    } else {
+        String::new()
+    };
     result.message = format!(
         "{}: {} = {}{unit}{who}, required {bounds}{}",
         g.id,
@@ -238,28 +262,52 @@ pub fn judge(g: &Guideline, per_occupant: &[(String, Option<Option<f64>>)]) -> G
 }
 
 /// Holds `design` to `guidelines` for every occupant of `ctx` (see the module docs).
-pub fn check(design: &Design, guidelines: &Guidelines, ctx: &CheckContext) -> Result<CheckReport, CheckError> {
+pub fn check(
+    design: &Design,
+    guidelines: &Guidelines,
+    ctx: &CheckContext,
+) -> Result<CheckReport, CheckError> {
     if ctx.occupants.is_empty() {
         return Err(CheckError::NoOccupant);
     }
     let spectra: Vec<Iso7096Class> = {
-        let mut v: Vec<Iso7096Class> = guidelines.guidelines.iter().filter_map(|g| g.spectrum).collect();
+        let mut v: Vec<Iso7096Class> = guidelines
+            .guidelines
+            .iter()
+            .filter_map(|g| g.spectrum)
+            .collect();
         v.dedup();
         v
     };
-    let need_linear = guidelines.guidelines.iter().any(|g| g.metric.needs_linear());
+    let need_linear = guidelines
+        .guidelines
+        .iter()
+        .any(|g| g.metric.needs_linear());
     let mut metrics = Vec::with_capacity(ctx.occupants.len());
     for occ in ctx.occupants {
-        let m = DesignMetrics::compute(design, occ, ctx.library, ctx.densification_strain, need_linear, &spectra)
-            .map_err(|reason| CheckError::Solve { design: design.name.clone(), occupant: occ.name.clone(), reason })?;
+        let m = DesignMetrics::compute(
+            design,
+            occ,
+            ctx.library,
+            ctx.densification_strain,
+            need_linear,
+            &spectra,
+        )
+        .map_err(|reason| CheckError::Solve {
+            design: design.name.clone(),
+            occupant: occ.name.clone(),
+            reason,
+        })?;
         metrics.push((occ.name.clone(), m));
     }
     let results = guidelines
         .guidelines
         .iter()
         .map(|g| {
-            let per: Vec<(String, Option<Option<f64>>)> =
-                metrics.iter().map(|(o, m)| (o.clone(), m.value(g.metric, g.spectrum))).collect();
+            let per: Vec<(String, Option<Option<f64>>)> = metrics
+                .iter()
+                .map(|(o, m)| (o.clone(), m.value(g.metric, g.spectrum)))
+                .collect();
             judge(g, &per)
         })
         .collect();
@@ -276,22 +324,41 @@ mod tests {
     use super::*;
 
     fn g(min: Option<f64>, max: Option<f64>) -> Guideline {
-        Guideline { id: "t".into(), metric: Metric::StaticPmr, min, max, spectrum: None, source: String::new() }
+        Guideline {
+            id: "t".into(),
+            metric: Metric::StaticPmr,
+            min,
+            max,
+            spectrum: None,
+            source: String::new(),
+        }
     }
 
     #[test]
     fn judge_takes_the_worst_occupant_and_names_the_threshold() {
-        let per = vec![("a".to_string(), Some(Some(1.2))), ("b".to_string(), Some(Some(1.6)))];
+        let per = vec![
+            ("a".to_string(), Some(Some(1.2))),
+            ("b".to_string(), Some(Some(1.6))),
+        ];
         let r = judge(&g(None, Some(1.5)), &per);
         assert_eq!(r.outcome, Outcome::Fail);
         assert_eq!(r.value, Some(1.6));
         assert_eq!(r.occupant, "b");
-        assert!(r.message.contains("1.6") && r.message.contains("≤ 1.5") && r.message.contains("worst occupant: b"), "{}", r.message);
+        assert!(
+            r.message.contains("1.6")
+                && r.message.contains("≤ 1.5")
+                && r.message.contains("worst occupant: b"),
+            "{}",
+            r.message
+        );
         let r = judge(&g(Some(1.3), None), &per);
         assert_eq!((r.outcome, r.value), (Outcome::Fail, Some(1.2)));
         assert_eq!(judge(&g(Some(1.0), Some(2.0)), &per).outcome, Outcome::Pass);
         let na = vec![("a".to_string(), None)];
-        assert_eq!(judge(&g(None, Some(1.0)), &na).outcome, Outcome::NotApplicable);
+        assert_eq!(
+            judge(&g(None, Some(1.0)), &na).outcome,
+            Outcome::NotApplicable
+        );
         let bad = vec![("a".to_string(), Some(None))];
         assert_eq!(judge(&g(None, Some(1.0)), &bad).outcome, Outcome::Fail);
     }

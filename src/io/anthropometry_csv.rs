@@ -12,7 +12,12 @@ use crate::population::{Anthropometry, Sex, Survey};
 use std::path::Path;
 
 /// The column names the reader needs (`stature_mm` is optional).
-pub const COLUMNS: [&str; 4] = ["sex", "body_mass_kg", "hip_breadth_sitting_mm", "stature_mm"];
+pub const COLUMNS: [&str; 4] = [
+    "sex",
+    "body_mass_kg",
+    "hip_breadth_sitting_mm",
+    "stature_mm",
+];
 
 /// Most rows a survey may have.
 pub const MAX_ROWS: usize = 1_000_000;
@@ -20,15 +25,30 @@ pub const MAX_ROWS: usize = 1_000_000;
 /// Parses a survey from CSV text; `file` names it in errors (and becomes the
 /// survey's source).
 pub fn parse_anthropometry_csv(text: &str, file: &str) -> Result<Survey, InputError> {
-    let parse_err = |reason: String| InputError::Parse { file: file.to_string(), reason };
-    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
-    let header: Vec<String> =
-        rdr.headers().map_err(|e| parse_err(format!("cannot read the header: {e}")))?.iter().map(String::from).collect();
+    let parse_err = |reason: String| InputError::Parse {
+        file: file.to_string(),
+        reason,
+    };
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| parse_err(format!("cannot read the header: {e}")))?
+        .iter()
+        .map(String::from)
+        .collect();
     let col = |name: &str| header.iter().position(|h| h == name);
     let mut idx = [0usize; 3];
     for (k, name) in COLUMNS[..3].iter().enumerate() {
         idx[k] = col(name).ok_or_else(|| {
-            parse_err(format!("the header has no column '{name}' (it needs {}; it has: {})", COLUMNS[..3].join(", "), header.join(", ")))
+            parse_err(format!(
+                "the header has no column '{name}' (it needs {}; it has: {})",
+                COLUMNS[..3].join(", "),
+                header.join(", ")
+            ))
         })?;
     }
     let stature = col(COLUMNS[3]);
@@ -41,10 +61,17 @@ pub fn parse_anthropometry_csv(text: &str, file: &str) -> Result<Survey, InputEr
             continue;
         }
         if rec.len() != header.len() {
-            return Err(parse_err(format!("line {line}: {} values for {} columns ({})", rec.len(), header.len(), header.join(", "))));
+            return Err(parse_err(format!(
+                "line {line}: {} values for {} columns ({})",
+                rec.len(),
+                header.len(),
+                header.join(", ")
+            )));
         }
         if people.len() >= MAX_ROWS {
-            return Err(parse_err(format!("line {line}: more than the {MAX_ROWS} rows allowed")));
+            return Err(parse_err(format!(
+                "line {line}: more than the {MAX_ROWS} rows allowed"
+            )));
         }
         let field = |j: usize| format!("line {line}, {}", header[j]);
         let number = |j: usize| -> Result<f64, InputError> {
@@ -66,12 +93,20 @@ pub fn parse_anthropometry_csv(text: &str, file: &str) -> Result<Survey, InputEr
             Some(j) if !rec[j].is_empty() => Some(STATURE_MM.check(file, &field(j), number(j)?)?),
             _ => None,
         };
-        people.push(Anthropometry { body_mass_kg, hip_breadth_mm, sex: Some(sex), stature_mm });
+        people.push(Anthropometry {
+            body_mass_kg,
+            hip_breadth_mm,
+            sex: Some(sex),
+            stature_mm,
+        });
     }
     if people.is_empty() {
         return Err(parse_err("no data rows".into()));
     }
-    Ok(Survey { source: file.to_string(), people })
+    Ok(Survey {
+        source: file.to_string(),
+        people,
+    })
 }
 
 /// Loads a survey CSV file (see [`parse_anthropometry_csv`]).
@@ -89,28 +124,79 @@ mod tests {
     fn reads_the_needed_columns() {
         let s = parse_anthropometry_csv(CSV, "a.csv").unwrap();
         assert_eq!(s.people.len(), 2);
-        assert_eq!(s.people[0], Anthropometry { body_mass_kg: 81.5, hip_breadth_mm: 366.0, sex: Some(Sex::Male), stature_mm: Some(1776.0) });
+        assert_eq!(
+            s.people[0],
+            Anthropometry {
+                body_mass_kg: 81.5,
+                hip_breadth_mm: 366.0,
+                sex: Some(Sex::Male),
+                stature_mm: Some(1776.0)
+            }
+        );
         assert_eq!(s.people[1].sex, Some(Sex::Female));
         let no_stature = "sex,body_mass_kg,hip_breadth_sitting_mm\nmale,81.5,366\n";
-        assert_eq!(parse_anthropometry_csv(no_stature, "b.csv").unwrap().people[0].stature_mm, None);
+        assert_eq!(
+            parse_anthropometry_csv(no_stature, "b.csv").unwrap().people[0].stature_mm,
+            None
+        );
     }
 
     #[test]
     fn errors_name_file_line_column_value_and_reason() {
         for (from, to, parts) in [
-            ("male,81.5", "male,815", &["a.csv: ", "'line 3, body_mass_kg'", "value 815", "30 ≤ x ≤ 250 kg"][..]),
-            ("390,2", "39,2", &["'line 5, hip_breadth_sitting_mm'", "value 39", "200 ≤ x ≤ 700 mm"]),
-            ("female,60.2", "woman,60.2", &["'line 5, sex'", "'woman'", "male or female"]),
-            ("81.5,1776", "81.5,tall", &["'line 3, stature_mm'", "'tall'", "not a number"]),
-            ("60.2,1650", "NaN,1650", &["'line 5, body_mass_kg'", "not a finite number"]),
+            (
+                "male,81.5",
+                "male,815",
+                &[
+                    "a.csv: ",
+                    "'line 3, body_mass_kg'",
+                    "value 815",
+                    "30 ≤ x ≤ 250 kg",
+                ][..],
+            ),
+            (
+                "390,2",
+                "39,2",
+                &[
+                    "'line 5, hip_breadth_sitting_mm'",
+                    "value 39",
+                    "200 ≤ x ≤ 700 mm",
+                ],
+            ),
+            (
+                "female,60.2",
+                "woman,60.2",
+                &["'line 5, sex'", "'woman'", "male or female"],
+            ),
+            (
+                "81.5,1776",
+                "81.5,tall",
+                &["'line 3, stature_mm'", "'tall'", "not a number"],
+            ),
+            (
+                "60.2,1650",
+                "NaN,1650",
+                &["'line 5, body_mass_kg'", "not a finite number"],
+            ),
             ("366,1", "366", &["line 3", "4 values for 5 columns"]),
-            ("hip_breadth_sitting_mm", "hip_mm", &["no column 'hip_breadth_sitting_mm'"]),
+            (
+                "hip_breadth_sitting_mm",
+                "hip_mm",
+                &["no column 'hip_breadth_sitting_mm'"],
+            ),
         ] {
-            let e = parse_anthropometry_csv(&CSV.replacen(from, to, 1), "a.csv").unwrap_err().to_string();
+            let e = parse_anthropometry_csv(&CSV.replacen(from, to, 1), "a.csv")
+                .unwrap_err()
+                .to_string();
             for p in parts {
                 assert!(e.contains(p), "{p}: {e}");
             }
         }
-        assert!(parse_anthropometry_csv("sex,body_mass_kg,hip_breadth_sitting_mm\n", "e.csv").unwrap_err().to_string().contains("no data rows"));
+        assert!(
+            parse_anthropometry_csv("sex,body_mass_kg,hip_breadth_sitting_mm\n", "e.csv")
+                .unwrap_err()
+                .to_string()
+                .contains("no data rows")
+        );
     }
 }

@@ -35,7 +35,9 @@ use std::path::Path;
 
 /// Whether TOML `text` is a catalogue (a top-level `material` array) rather than one material.
 pub fn is_toml_catalogue(text: &str) -> bool {
-    toml::from_str::<toml::Table>(text).map(|t| t.get("material").is_some_and(|m| m.is_array())).unwrap_or(false)
+    toml::from_str::<toml::Table>(text)
+        .map(|t| t.get("material").is_some_and(|m| m.is_array()))
+        .unwrap_or(false)
 }
 
 /// Parses a TOML catalogue; `file` names it in errors.
@@ -43,7 +45,11 @@ pub fn parse_toml_catalogue(text: &str, file: &str) -> Result<Vec<Material>, Inp
     let table: toml::Table = super::parse_toml(text, file)?;
     for k in table.keys() {
         if k != "material" {
-            return Err(field_err(file, k, "unknown top-level key in a catalogue (expected only [[material]] tables)"));
+            return Err(field_err(
+                file,
+                k,
+                "unknown top-level key in a catalogue (expected only [[material]] tables)",
+            ));
         }
     }
     let arr = table
@@ -54,12 +60,21 @@ pub fn parse_toml_catalogue(text: &str, file: &str) -> Result<Vec<Material>, Inp
     for (i, entry) in arr.iter().enumerate() {
         let name = entry.get("name").and_then(|n| n.as_str()).unwrap_or("?");
         let label = format!("{file}: material[{}] '{name}'", i + 1);
-        let tbl = entry.as_table().ok_or_else(|| field_err(file, &format!("material[{}]", i + 1), "must be a table"))?;
-        let text = toml::to_string(tbl).map_err(|e| InputError::Parse { file: label.clone(), reason: e.to_string() })?;
+        let tbl = entry
+            .as_table()
+            .ok_or_else(|| field_err(file, &format!("material[{}]", i + 1), "must be a table"))?;
+        let text = toml::to_string(tbl).map_err(|e| InputError::Parse {
+            file: label.clone(),
+            reason: e.to_string(),
+        })?;
         out.push(parse_material(&text, &label)?);
     }
     if out.is_empty() {
-        return Err(field_err(file, "material", "the catalogue holds no material"));
+        return Err(field_err(
+            file,
+            "material",
+            "the catalogue holds no material",
+        ));
     }
     Ok(out)
 }
@@ -83,11 +98,18 @@ const CSV_COLUMNS: [&str; 14] = [
 
 /// Parses a CSV catalogue (module docs); `file` names it in errors.
 pub fn parse_csv_catalogue(text: &str, file: &str) -> Result<Vec<Material>, InputError> {
-    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(text.as_bytes());
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
     let header = super::numeric_csv::csv_header(&mut rdr, file)?;
     for h in &header {
         if !CSV_COLUMNS.contains(&h.as_str()) {
-            return Err(field_err(file, h, format!("unknown column (known: {})", CSV_COLUMNS.join(", "))));
+            return Err(field_err(
+                file,
+                h,
+                format!("unknown column (known: {})", CSV_COLUMNS.join(", ")),
+            ));
         }
     }
     for req in ["name", "density_kg_m3", "viscosity_pa_s", "law"] {
@@ -98,14 +120,25 @@ pub fn parse_csv_catalogue(text: &str, file: &str) -> Result<Vec<Material>, Inpu
     let mut out = Vec::new();
     let mut lines = super::numeric_csv::LineCounter::new(text);
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| InputError::Parse { file: file.to_string(), reason: format!("malformed CSV: {e}") })?;
+        let rec = rec.map_err(|e| InputError::Parse {
+            file: file.to_string(),
+            reason: format!("malformed CSV: {e}"),
+        })?;
         let line = lines.line_of(rec.position());
-        let cell = |c: &str| header.iter().position(|h| h == c).and_then(|j| rec.get(j)).unwrap_or("");
+        let cell = |c: &str| {
+            header
+                .iter()
+                .position(|h| h == c)
+                .and_then(|j| rec.get(j))
+                .unwrap_or("")
+        };
         let name = cell("name");
         let label = format!("{file}: line {line} '{name}'");
         let number = |c: &str| -> Result<toml::Value, InputError> {
             let s = cell(c);
-            s.parse::<f64>().map(toml::Value::Float).map_err(|_| field_err(&label, c, format!("'{s}' is not a number")))
+            s.parse::<f64>()
+                .map(toml::Value::Float)
+                .map_err(|_| field_err(&label, c, format!("'{s}' is not a number")))
         };
         let mut t = toml::Table::new();
         t.insert("name".into(), toml::Value::String(name.into()));
@@ -129,17 +162,37 @@ pub fn parse_csv_catalogue(text: &str, file: &str) -> Result<Vec<Material>, Inpu
             "tabulated" => {
                 for c in ["strain", "stress_kpa"] {
                     let mut v = Vec::new();
-                    for (k, s) in cell(c).split(';').map(str::trim).filter(|s| !s.is_empty()).enumerate() {
-                        let x: f64 = s.parse().map_err(|_| field_err(&label, &format!("{c}[{}]", k + 1), format!("'{s}' is not a number")))?;
+                    for (k, s) in cell(c)
+                        .split(';')
+                        .map(str::trim)
+                        .filter(|s| !s.is_empty())
+                        .enumerate()
+                    {
+                        let x: f64 = s.parse().map_err(|_| {
+                            field_err(
+                                &label,
+                                &format!("{c}[{}]", k + 1),
+                                format!("'{s}' is not a number"),
+                            )
+                        })?;
                         v.push(toml::Value::Float(x));
                     }
                     law.insert(c.into(), toml::Value::Array(v));
                 }
             }
-            other => return Err(field_err(&label, "law", format!("'{other}' is not a law kind (analytic or tabulated)"))),
+            other => {
+                return Err(field_err(
+                    &label,
+                    "law",
+                    format!("'{other}' is not a law kind (analytic or tabulated)"),
+                ))
+            }
         }
         t.insert("law".into(), toml::Value::Table(law));
-        let text = toml::to_string(&t).map_err(|e| InputError::Parse { file: label.clone(), reason: e.to_string() })?;
+        let text = toml::to_string(&t).map_err(|e| InputError::Parse {
+            file: label.clone(),
+            reason: e.to_string(),
+        })?;
         out.push(parse_material(&text, &label)?);
     }
     if out.is_empty() {
@@ -153,7 +206,10 @@ pub fn parse_csv_catalogue(text: &str, file: &str) -> Result<Vec<Material>, Inpu
 pub fn load_file(path: &Path) -> Result<Vec<Material>, InputError> {
     let text = read_text(path)?;
     let file = path.display().to_string();
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv")) {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    {
         parse_csv_catalogue(&text, &file)
     } else if is_toml_catalogue(&text) {
         parse_toml_catalogue(&text, &file)
@@ -213,10 +269,20 @@ stress_kpa = [5, 10, 40]
         assert_eq!(v[0].source, Source::Datasheet);
         assert_eq!(v[1].source, Source::Representative);
         let bad = TOML_CAT.replace("e_kpa = 160", "e_kpa = -160");
-        let e = parse_toml_catalogue(&bad, "cat.toml").unwrap_err().to_string();
-        assert!(e.contains("cat.toml") && e.contains("material[1] 'A'") && e.contains("law.e_kpa") && e.contains("-160"), "{e}");
+        let e = parse_toml_catalogue(&bad, "cat.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("cat.toml")
+                && e.contains("material[1] 'A'")
+                && e.contains("law.e_kpa")
+                && e.contains("-160"),
+            "{e}"
+        );
         let bad = TOML_CAT.replace("source = \"datasheet\"", "source = \"guess\"");
-        let e = parse_toml_catalogue(&bad, "cat.toml").unwrap_err().to_string();
+        let e = parse_toml_catalogue(&bad, "cat.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("material[1] 'A'") && e.contains("guess"), "{e}");
     }
 
@@ -227,11 +293,27 @@ stress_kpa = [5, 10, 40]
                    B,,,45,1800,tabulated,,,,,,0.1;0.5;0.8,5;10;40\n";
         let v = parse_csv_catalogue(csv, "cat.csv").unwrap();
         assert_eq!(v.len(), 2);
-        assert_eq!((v[0].source, v[0].reference.as_str()), (Source::Measured, "bench 3"));
+        assert_eq!(
+            (v[0].source, v[0].reference.as_str()),
+            (Source::Measured, "bench 3")
+        );
         assert!((v[1].law.stress(0.5) - 10e3).abs() < 1e-9);
-        let e = parse_csv_catalogue(&csv.replace("45,1800,tabulated", "45,abc,tabulated"), "cat.csv").unwrap_err().to_string();
-        assert!(e.contains("cat.csv: line 3 'B'") && e.contains("viscosity_pa_s") && e.contains("abc"), "{e}");
-        let e = parse_csv_catalogue(&csv.replace("0.1;0.5;0.8", "0.1;0.5;0.4"), "cat.csv").unwrap_err().to_string();
-        assert!(e.contains("line 3 'B'") && e.contains("law.strain[3]"), "{e}");
+        let e = parse_csv_catalogue(
+            &csv.replace("45,1800,tabulated", "45,abc,tabulated"),
+            "cat.csv",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("cat.csv: line 3 'B'") && e.contains("viscosity_pa_s") && e.contains("abc"),
+            "{e}"
+        );
+        let e = parse_csv_catalogue(&csv.replace("0.1;0.5;0.8", "0.1;0.5;0.4"), "cat.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 3 'B'") && e.contains("law.strain[3]"),
+            "{e}"
+        );
     }
 }

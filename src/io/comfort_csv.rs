@@ -15,7 +15,10 @@
 //! [`RECORD_TIME_S`], uniformly spaced by an interval in
 //! [`RECORD_INTERVAL_S`]; accelerations in [`RECORD_ACCEL_MS2`].
 
-use super::limits::{MAX_RECORD_SAMPLES, PSD_FREQUENCY_HZ, PSD_M2S4_PER_HZ, RECORD_ACCEL_MS2, RECORD_INTERVAL_S, RECORD_TIME_S};
+use super::limits::{
+    MAX_RECORD_SAMPLES, PSD_FREQUENCY_HZ, PSD_M2S4_PER_HZ, RECORD_ACCEL_MS2, RECORD_INTERVAL_S,
+    RECORD_TIME_S,
+};
 use super::range::{Range, MAX_GRID_POINTS};
 use super::{read_text, show_number, InputError};
 use crate::comfort::spectra::{TabulatedPsd, TimeHistory};
@@ -31,13 +34,25 @@ pub const MIN_RECORD_SAMPLES: usize = 16;
 type Row = (u64, f64, f64);
 
 fn parse_err(file: &str, reason: impl Into<String>) -> InputError {
-    InputError::Parse { file: file.to_string(), reason: reason.into() }
+    InputError::Parse {
+        file: file.to_string(),
+        reason: reason.into(),
+    }
 }
 
 /// Reads a two-column CSV of numbers, checking each column against its
 /// range; returns the header names and the rows (at most `max_rows`).
-fn read_two_columns(text: &str, file: &str, ranges: [&Range; 2], max_rows: usize) -> Result<(Vec<String>, Vec<Row>), InputError> {
-    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).flexible(true).from_reader(text.as_bytes());
+fn read_two_columns(
+    text: &str,
+    file: &str,
+    ranges: [&Range; 2],
+    max_rows: usize,
+) -> Result<(Vec<String>, Vec<Row>), InputError> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
     let header: Vec<String> = rdr
         .headers()
         .map_err(|e| parse_err(file, format!("cannot read the header row: {e}")))?
@@ -45,12 +60,18 @@ fn read_two_columns(text: &str, file: &str, ranges: [&Range; 2], max_rows: usize
         .map(String::from)
         .collect();
     if header.len() < 2 || header.iter().take(2).any(|h| h.is_empty()) {
-        return Err(parse_err(file, format!("header: needs two named columns, found {:?}", header)));
+        return Err(parse_err(
+            file,
+            format!("header: needs two named columns, found {:?}", header),
+        ));
     }
     let mut rows = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
-            let line = e.position().map(|p| format!("line {}: ", p.line())).unwrap_or_default();
+            let line = e
+                .position()
+                .map(|p| format!("line {}: ", p.line()))
+                .unwrap_or_default();
             parse_err(file, format!("{line}malformed CSV: {e}"))
         })?;
         let line = rec.position().map(|p| p.line()).unwrap_or(0);
@@ -58,15 +79,31 @@ fn read_two_columns(text: &str, file: &str, ranges: [&Range; 2], max_rows: usize
             continue;
         }
         if rows.len() >= max_rows {
-            return Err(parse_err(file, format!("line {line}: more than {max_rows} data rows")));
+            return Err(parse_err(
+                file,
+                format!("line {line}: more than {max_rows} data rows"),
+            ));
         }
         if rec.len() < 2 {
-            return Err(parse_err(file, format!("line {line}: needs two values ({}, {}), found {}", header[0], header[1], rec.len())));
+            return Err(parse_err(
+                file,
+                format!(
+                    "line {line}: needs two values ({}, {}), found {}",
+                    header[0],
+                    header[1],
+                    rec.len()
+                ),
+            ));
         }
         let mut v = [0.0; 2];
         for (j, slot) in v.iter_mut().enumerate() {
             let s = &rec[j];
-            let x = s.parse::<f64>().map_err(|_| parse_err(file, format!("line {line}, column '{}': '{s}' is not a number", header[j])))?;
+            let x = s.parse::<f64>().map_err(|_| {
+                parse_err(
+                    file,
+                    format!("line {line}, column '{}': '{s}' is not a number", header[j]),
+                )
+            })?;
             *slot = ranges[j].check(file, &format!("line {line}, {}", header[j]), x)?;
         }
         rows.push((line, v[0], v[1]));
@@ -76,9 +113,17 @@ fn read_two_columns(text: &str, file: &str, ranges: [&Range; 2], max_rows: usize
 
 /// Parses a user PSD (`f_hz, psd_m2s4_per_hz`) from CSV `text`; `file` names it in errors.
 pub fn parse_psd(text: &str, file: &str) -> Result<TabulatedPsd, InputError> {
-    let (h, rows) = read_two_columns(text, file, [&PSD_FREQUENCY_HZ, &PSD_M2S4_PER_HZ], MAX_GRID_POINTS)?;
+    let (h, rows) = read_two_columns(
+        text,
+        file,
+        [&PSD_FREQUENCY_HZ, &PSD_M2S4_PER_HZ],
+        MAX_GRID_POINTS,
+    )?;
     if rows.len() < 2 {
-        return Err(parse_err(file, format!("needs at least 2 data rows, found {}", rows.len())));
+        return Err(parse_err(
+            file,
+            format!("needs at least 2 data rows, found {}", rows.len()),
+        ));
     }
     for w in rows.windows(2) {
         if w[1].1 <= w[0].1 {
@@ -86,21 +131,38 @@ pub fn parse_psd(text: &str, file: &str) -> Result<TabulatedPsd, InputError> {
                 file: file.into(),
                 field: format!("line {}, {}", w[1].0, h[0]),
                 value: w[1].1,
-                reason: format!("does not increase (previous {} Hz); frequencies must increase strictly", show_number(w[0].1)),
+                reason: format!(
+                    "does not increase (previous {} Hz); frequencies must increase strictly",
+                    show_number(w[0].1)
+                ),
                 hint: String::new(),
             });
         }
     }
-    TabulatedPsd::new(rows.iter().map(|r| r.1).collect(), rows.iter().map(|r| r.2).collect())
-        .map_err(|e| parse_err(file, e.to_string()))
+    TabulatedPsd::new(
+        rows.iter().map(|r| r.1).collect(),
+        rows.iter().map(|r| r.2).collect(),
+    )
+    .map_err(|e| parse_err(file, e.to_string()))
 }
 
 /// Parses a measured floor acceleration record (`t_s, accel_ms2`),
 /// uniformly sampled, from CSV `text`; `file` names it in errors.
 pub fn parse_time_history(text: &str, file: &str) -> Result<TimeHistory, InputError> {
-    let (h, rows) = read_two_columns(text, file, [&RECORD_TIME_S, &RECORD_ACCEL_MS2], MAX_RECORD_SAMPLES)?;
+    let (h, rows) = read_two_columns(
+        text,
+        file,
+        [&RECORD_TIME_S, &RECORD_ACCEL_MS2],
+        MAX_RECORD_SAMPLES,
+    )?;
     if rows.len() < MIN_RECORD_SAMPLES {
-        return Err(parse_err(file, format!("needs at least {MIN_RECORD_SAMPLES} samples, found {}", rows.len())));
+        return Err(parse_err(
+            file,
+            format!(
+                "needs at least {MIN_RECORD_SAMPLES} samples, found {}",
+                rows.len()
+            ),
+        ));
     }
     let n = rows.len();
     let dt = (rows[n - 1].1 - rows[0].1) / (n - 1) as f64;
@@ -109,7 +171,10 @@ pub fn parse_time_history(text: &str, file: &str) -> Result<TimeHistory, InputEr
             file: file.into(),
             field: format!("line {}, {}", rows[n - 1].0, h[0]),
             value: rows[n - 1].1,
-            reason: format!("times must increase (first sample at {} s)", show_number(rows[0].1)),
+            reason: format!(
+                "times must increase (first sample at {} s)",
+                show_number(rows[0].1)
+            ),
             hint: String::new(),
         });
     }
@@ -131,7 +196,8 @@ pub fn parse_time_history(text: &str, file: &str) -> Result<TimeHistory, InputEr
         }
     }
     RECORD_INTERVAL_S.check(file, &format!("{} (sample interval)", h[0]), dt)?;
-    TimeHistory::new(dt, rows.iter().map(|r| r.2).collect()).map_err(|e| parse_err(file, e.to_string()))
+    TimeHistory::new(dt, rows.iter().map(|r| r.2).collect())
+        .map_err(|e| parse_err(file, e.to_string()))
 }
 
 /// Reads a user PSD file (`f_hz, psd_m2s4_per_hz`).
@@ -160,12 +226,32 @@ mod tests {
     #[test]
     fn psd_reads_and_checks_ranges() {
         let p = parse_psd("# c\nf_hz,psd_m2s4_per_hz\n0.5,0.01\n1.0,0.2\n", "p.csv").unwrap();
-        assert_eq!((p.f_hz.clone(), p.psd_m2s4_per_hz.clone()), (vec![0.5, 1.0], vec![0.01, 0.2]));
+        assert_eq!(
+            (p.f_hz.clone(), p.psd_m2s4_per_hz.clone()),
+            (vec![0.5, 1.0], vec![0.01, 0.2])
+        );
         for (text, parts) in [
-            ("f_hz,psd_m2s4_per_hz\n1,0.1\n2,1e300\n", &["p.csv", "'line 3, psd_m2s4_per_hz'", "value 1e300", "0 ≤ x ≤ 10000"][..]),
-            ("f_hz,psd\n1,0.1\n2,abc\n", &["line 3", "'psd'", "'abc' is not a number"]),
-            ("f_hz,psd\n1,0.1\n3,0.2\n2,0.1\n", &["'line 4, f_hz'", "does not increase"]),
-            ("f_hz,psd\n1,0.1\n2,-0.2\n", &["'line 3, psd'", "value -0.2"]),
+            (
+                "f_hz,psd_m2s4_per_hz\n1,0.1\n2,1e300\n",
+                &[
+                    "p.csv",
+                    "'line 3, psd_m2s4_per_hz'",
+                    "value 1e300",
+                    "0 ≤ x ≤ 10000",
+                ][..],
+            ),
+            (
+                "f_hz,psd\n1,0.1\n2,abc\n",
+                &["line 3", "'psd'", "'abc' is not a number"],
+            ),
+            (
+                "f_hz,psd\n1,0.1\n3,0.2\n2,0.1\n",
+                &["'line 4, f_hz'", "does not increase"],
+            ),
+            (
+                "f_hz,psd\n1,0.1\n2,-0.2\n",
+                &["'line 3, psd'", "value -0.2"],
+            ),
             ("f_hz,psd\n1,0.1\n", &["at least 2"]),
             ("f_hz\n1\n", &["two named columns"]),
         ] {
@@ -178,15 +264,29 @@ mod tests {
 
     #[test]
     fn time_history_round_trips_and_checks_sampling() {
-        let th = TimeHistory::new(0.0025, (0..32).map(|k| (k as f64 * 0.3).sin()).collect()).unwrap();
+        let th =
+            TimeHistory::new(0.0025, (0..32).map(|k| (k as f64 * 0.3).sin()).collect()).unwrap();
         let back = parse_time_history(&time_history_csv(&th), "t.csv").unwrap();
         assert!((back.dt_s - 0.0025).abs() < 1e-12);
         assert_eq!(back.accel_ms2.len(), 32);
-        let slow: String = std::iter::once("t_s,accel_ms2\n".to_string()).chain((0..40).map(|k| format!("{},0\n", k as f64 * 0.01))).collect();
+        let slow: String = std::iter::once("t_s,accel_ms2\n".to_string())
+            .chain((0..40).map(|k| format!("{},0\n", k as f64 * 0.01)))
+            .collect();
         let e = parse_time_history(&slow, "t.csv").unwrap_err().to_string();
-        assert!(e.contains("t.csv") && e.contains("sample interval") && e.contains("200 Hz"), "{e}");
-        let big: String = std::iter::once("t_s,accel_ms2\n".to_string()).chain((0..40).map(|k| format!("{},{}\n", k as f64 * 0.0025, if k == 7 { 1e9 } else { 0.0 }))).collect();
+        assert!(
+            e.contains("t.csv") && e.contains("sample interval") && e.contains("200 Hz"),
+            "{e}"
+        );
+        let big: String = std::iter::once("t_s,accel_ms2\n".to_string())
+            .chain(
+                (0..40)
+                    .map(|k| format!("{},{}\n", k as f64 * 0.0025, if k == 7 { 1e9 } else { 0.0 })),
+            )
+            .collect();
         let e = parse_time_history(&big, "t.csv").unwrap_err().to_string();
-        assert!(e.contains("'line 9, accel_ms2'") && e.contains("value 1e9"), "{e}");
+        assert!(
+            e.contains("'line 9, accel_ms2'") && e.contains("value 1e9"),
+            "{e}"
+        );
     }
 }

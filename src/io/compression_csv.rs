@@ -48,49 +48,93 @@ impl CompressionRecord {
         let (se, ss) = self.columns;
         match e {
             CurveError::NotFinite { index, .. } => self.table.row_error(index, se, e.to_string()),
-            CurveError::StrainOutOfRange { index, .. } | CurveError::StrainNotIncreasing { index, .. } => {
+            CurveError::StrainOutOfRange { index, .. }
+            | CurveError::StrainNotIncreasing { index, .. } => {
                 self.table.row_error(index, se, e.to_string())
             }
-            CurveError::NegativeStress { index, .. } | CurveError::StressNotMonotone { index, .. } => {
+            CurveError::NegativeStress { index, .. }
+            | CurveError::StressNotMonotone { index, .. } => {
                 self.table.row_error(index, ss, e.to_string())
             }
-            other => InputError::Parse { file: self.table.file.clone(), reason: other.to_string() },
+            other => InputError::Parse {
+                file: self.table.file.clone(),
+                reason: other.to_string(),
+            },
         }
     }
 }
 
 /// Parses a compression-test CSV (module docs); `geometry` is required for
 /// displacement/force files.
-pub fn parse_compression_csv(text: &str, file: &str, geometry: Option<SampleGeometry>) -> Result<CompressionRecord, InputError> {
+pub fn parse_compression_csv(
+    text: &str,
+    file: &str,
+    geometry: Option<SampleGeometry>,
+) -> Result<CompressionRecord, InputError> {
     let table = parse_numeric_csv(text, file)?;
     if let (Some(je), Some(js)) = (table.column("strain"), table.column("stress_kpa")) {
         let strain = table.values(je);
         let stress_pa = table.values(js).iter().map(|s| s * 1e3).collect();
-        return Ok(CompressionRecord { strain, stress_pa, columns: ("strain", "stress_kpa"), table });
+        return Ok(CompressionRecord {
+            strain,
+            stress_pa,
+            columns: ("strain", "stress_kpa"),
+            table,
+        });
     }
     if let (Some(jd), Some(jf)) = (table.column("displacement_mm"), table.column("force_n")) {
         let g = geometry.ok_or_else(|| {
             field_err(file, "displacement_mm", "a displacement/force file needs --thickness-mm and --area-mm2 (sample thickness and loaded area)")
         })?;
-        for (name, v) in [("--thickness-mm", g.thickness_mm), ("--area-mm2", g.area_mm2)] {
+        for (name, v) in [
+            ("--thickness-mm", g.thickness_mm),
+            ("--area-mm2", g.area_mm2),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(field_err(file, name, format!("{v} must be a positive number")));
+                return Err(field_err(
+                    file,
+                    name,
+                    format!("{v} must be a positive number"),
+                ));
             }
         }
-        let strain = table.values(jd).iter().map(|d| d / g.thickness_mm).collect();
-        let stress_pa = table.values(jf).iter().map(|f| f / (g.area_mm2 * 1e-6)).collect();
-        return Ok(CompressionRecord { strain, stress_pa, columns: ("displacement_mm", "force_n"), table });
+        let strain = table
+            .values(jd)
+            .iter()
+            .map(|d| d / g.thickness_mm)
+            .collect();
+        let stress_pa = table
+            .values(jf)
+            .iter()
+            .map(|f| f / (g.area_mm2 * 1e-6))
+            .collect();
+        return Ok(CompressionRecord {
+            strain,
+            stress_pa,
+            columns: ("displacement_mm", "force_n"),
+            table,
+        });
     }
     Err(field_err(
         file,
         "header",
-        format!("columns '{}': expected strain,stress_kpa or displacement_mm,force_n", table.header.join(",")),
+        format!(
+            "columns '{}': expected strain,stress_kpa or displacement_mm,force_n",
+            table.header.join(",")
+        ),
     ))
 }
 
 /// Reads a compression-test CSV file.
-pub fn load_compression_csv(path: &std::path::Path, geometry: Option<SampleGeometry>) -> Result<CompressionRecord, InputError> {
-    parse_compression_csv(&super::read_text(path)?, &path.display().to_string(), geometry)
+pub fn load_compression_csv(
+    path: &std::path::Path,
+    geometry: Option<SampleGeometry>,
+) -> Result<CompressionRecord, InputError> {
+    parse_compression_csv(
+        &super::read_text(path)?,
+        &path.display().to_string(),
+        geometry,
+    )
 }
 
 #[cfg(test)]
@@ -99,13 +143,21 @@ mod tests {
 
     #[test]
     fn converts_displacement_and_force() {
-        let g = SampleGeometry { thickness_mm: 50.0, area_mm2: 10_000.0 };
-        let r = parse_compression_csv("displacement_mm,force_n\n5,10\n10,30\n", "c.csv", Some(g)).unwrap();
+        let g = SampleGeometry {
+            thickness_mm: 50.0,
+            area_mm2: 10_000.0,
+        };
+        let r = parse_compression_csv("displacement_mm,force_n\n5,10\n10,30\n", "c.csv", Some(g))
+            .unwrap();
         assert_eq!(r.strain, vec![0.1, 0.2]);
         assert!((r.stress_pa[1] - 3000.0).abs() < 1e-9);
-        let e = parse_compression_csv("displacement_mm,force_n\n5,10\n", "c.csv", None).unwrap_err().to_string();
+        let e = parse_compression_csv("displacement_mm,force_n\n5,10\n", "c.csv", None)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--thickness-mm"), "{e}");
-        let e = parse_compression_csv("x,y\n5,10\n", "c.csv", None).unwrap_err().to_string();
+        let e = parse_compression_csv("x,y\n5,10\n", "c.csv", None)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("strain,stress_kpa"), "{e}");
     }
 
@@ -114,6 +166,12 @@ mod tests {
         let text = "strain,stress_kpa\n0.1,1\n0.2,2\n0.3,-3\n0.4,4\n0.5,5\n";
         let r = parse_compression_csv(text, "c.csv", None).unwrap();
         let e = r.loading_branch().unwrap_err().to_string();
-        assert!(e.contains("c.csv") && e.contains("'stress_kpa'") && e.contains("line 4") && e.contains("-3"), "{e}");
+        assert!(
+            e.contains("c.csv")
+                && e.contains("'stress_kpa'")
+                && e.contains("line 4")
+                && e.contains("-3"),
+            "{e}"
+        );
     }
 }

@@ -34,20 +34,38 @@ pub const EMBEDDED_MATERIALS: &[(&str, &str)] = &[
     ("MAT3.toml", include_str!("../../materials/MAT3.toml")),
     ("PU-SOFT.toml", include_str!("../../materials/PU-SOFT.toml")),
     ("PU-FIRM.toml", include_str!("../../materials/PU-FIRM.toml")),
-    ("HR-TABULATED.toml", include_str!("../../materials/HR-TABULATED.toml")),
-    ("VISCO-MEMORY.toml", include_str!("../../materials/VISCO-MEMORY.toml")),
+    (
+        "HR-TABULATED.toml",
+        include_str!("../../materials/HR-TABULATED.toml"),
+    ),
+    (
+        "VISCO-MEMORY.toml",
+        include_str!("../../materials/VISCO-MEMORY.toml"),
+    ),
     ("GEL-PAD.toml", include_str!("../../materials/GEL-PAD.toml")),
 ];
 
 /// The seven reference cushions of MODEL.md §2.2, embedded: `(name, text)`.
 pub const REFERENCE_DESIGNS: &[(&str, &str)] = &[
     ("stiff", include_str!("../../designs/stiff.toml")),
-    ("flat-homogeneous", include_str!("../../designs/flat-homogeneous.toml")),
-    ("shaped-homogeneous", include_str!("../../designs/shaped-homogeneous.toml")),
+    (
+        "flat-homogeneous",
+        include_str!("../../designs/flat-homogeneous.toml"),
+    ),
+    (
+        "shaped-homogeneous",
+        include_str!("../../designs/shaped-homogeneous.toml"),
+    ),
     ("flat-2mat", include_str!("../../designs/flat-2mat.toml")),
-    ("shaped-2mat", include_str!("../../designs/shaped-2mat.toml")),
+    (
+        "shaped-2mat",
+        include_str!("../../designs/shaped-2mat.toml"),
+    ),
     ("flat-3mat", include_str!("../../designs/flat-3mat.toml")),
-    ("shaped-3mat", include_str!("../../designs/shaped-3mat.toml")),
+    (
+        "shaped-3mat",
+        include_str!("../../designs/shaped-3mat.toml"),
+    ),
 ];
 
 /// The embedded Table 1 data (TOML, 25 rows), the format of a user's
@@ -56,15 +74,21 @@ pub const TABLE1_TOML: &str = include_str!("../body/table1.toml");
 
 /// The reference occupant of MODEL.md §2.1 (`designs/occupants/reference.toml`).
 pub fn reference_occupant() -> Occupant {
-    parse_occupant(REFERENCE_OCCUPANT_TOML, "designs/occupants/reference.toml (embedded)")
-        .expect("embedded reference occupant is valid (checked by the unit tests)")
+    parse_occupant(
+        REFERENCE_OCCUPANT_TOML,
+        "designs/occupants/reference.toml (embedded)",
+    )
+    .expect("embedded reference occupant is valid (checked by the unit tests)")
 }
 
 /// The embedded material library (MAT1–MAT3 of MODEL.md §2.2 and the extra seat materials).
 pub fn embedded_library() -> MaterialLibrary {
     let mut lib = MaterialLibrary::new();
     for (f, text) in EMBEDDED_MATERIALS {
-        lib.insert(parse_material(text, &format!("materials/{f} (embedded)")).expect("embedded material is valid (checked by the unit tests)"));
+        lib.insert(
+            parse_material(text, &format!("materials/{f} (embedded)"))
+                .expect("embedded material is valid (checked by the unit tests)"),
+        );
     }
     lib
 }
@@ -76,14 +100,21 @@ pub fn reference_design_names() -> Vec<&'static str> {
 
 /// A reference design by name (`stiff`, `flat-homogeneous`, …), or `None`.
 pub fn reference_design(name: &str) -> Option<Design> {
-    REFERENCE_DESIGNS.iter().find(|(n, _)| *n == name).map(|(n, t)| {
-        parse_design(t, &format!("designs/{n}.toml (embedded)"), None).expect("embedded design is valid (checked by the unit tests)")
-    })
+    REFERENCE_DESIGNS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(n, t)| {
+            parse_design(t, &format!("designs/{n}.toml (embedded)"), None)
+                .expect("embedded design is valid (checked by the unit tests)")
+        })
 }
 
 /// All seven reference designs in MODEL.md order.
 pub fn reference_designs() -> Vec<Design> {
-    REFERENCE_DESIGNS.iter().filter_map(|(n, _)| reference_design(n)).collect()
+    REFERENCE_DESIGNS
+        .iter()
+        .filter_map(|(n, _)| reference_design(n))
+        .collect()
 }
 
 /// The 25 embedded condition sets of Table 1.
@@ -114,7 +145,10 @@ pub fn load_condition_sets(path: Option<&Path>) -> Result<ConditionSets, InputEr
 /// K_b = 45005.3 N/m, C_b = 1360 N s/m; seated mass 51.6 kg), the global
 /// model the local contact model's occupant derives from (MODEL.md §2.1).
 pub fn reference_z() -> ConditionSet {
-    conditions().get("reference", Axis::Z).expect("Table 1 has a Z reference row").clone()
+    conditions()
+        .get("reference", Axis::Z)
+        .expect("Table 1 has a Z reference row")
+        .clone()
 }
 
 #[cfg(test)]
@@ -129,7 +163,18 @@ mod tests {
         assert_eq!(lib.len(), EMBEDDED_MATERIALS.len());
         let designs = reference_designs();
         assert_eq!(designs.len(), 7);
-        assert_eq!(reference_design_names(), ["stiff", "flat-homogeneous", "shaped-homogeneous", "flat-2mat", "shaped-2mat", "flat-3mat", "shaped-3mat"]);
+        assert_eq!(
+            reference_design_names(),
+            [
+                "stiff",
+                "flat-homogeneous",
+                "shaped-homogeneous",
+                "flat-2mat",
+                "shaped-2mat",
+                "flat-3mat",
+                "shaped-3mat"
+            ]
+        );
         for (n, t) in REFERENCE_DESIGNS {
             parse_design(t, n, Some(&lib)).unwrap();
         }
@@ -144,7 +189,11 @@ mod tests {
         use crate::body::Condition;
         use crate::io::param_file::tests::ONE;
         let dir = tempfile::tempdir().unwrap();
-        let (add, same, only) = (dir.path().join("add.toml"), dir.path().join("same.toml"), dir.path().join("only.toml"));
+        let (add, same, only) = (
+            dir.path().join("add.toml"),
+            dir.path().join("same.toml"),
+            dir.path().join("only.toml"),
+        );
         std::fs::write(&add, ONE).unwrap();
         std::fs::write(&same, ONE.replace("\"me\"", "\"reference\"")).unwrap();
         std::fs::write(&only, format!("replace_defaults = true\n{ONE}")).unwrap();
@@ -154,11 +203,23 @@ mod tests {
         assert_eq!(all.get("me", Axis::Z).unwrap().condition, Condition::Custom);
         let all = load_condition_sets(Some(&same)).unwrap();
         assert_eq!(all.len(), 25);
-        assert_eq!(all.get("reference", Axis::Z).unwrap().m1_kg, 40.0, "the user's row replaces Table 1's 45.6 kg");
-        assert_eq!(all.get("reference", Axis::X).unwrap().m1_kg, conditions().get("reference", Axis::X).unwrap().m1_kg);
+        assert_eq!(
+            all.get("reference", Axis::Z).unwrap().m1_kg,
+            40.0,
+            "the user's row replaces Table 1's 45.6 kg"
+        );
+        assert_eq!(
+            all.get("reference", Axis::X).unwrap().m1_kg,
+            conditions().get("reference", Axis::X).unwrap().m1_kg
+        );
         let all = load_condition_sets(Some(&only)).unwrap();
         assert_eq!(all.ids(), ["me"]);
-        let e = load_condition_sets(Some(&dir.path().join("missing.toml"))).unwrap_err().to_string();
-        assert!(e.contains("missing.toml") && e.contains("cannot read"), "{e}");
+        let e = load_condition_sets(Some(&dir.path().join("missing.toml")))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("missing.toml") && e.contains("cannot read"),
+            "{e}"
+        );
     }
 }

@@ -48,7 +48,10 @@ impl<'de> Deserialize<'de> for Thickness {
                 let mut v = Vec::new();
                 while let Some(x) = seq.next_element::<f64>()? {
                     if v.len() > 10 * DESIGN_COLUMNS {
-                        return Err(de::Error::custom(format!("more than {} values; give 1 or {DESIGN_COLUMNS}", 10 * DESIGN_COLUMNS)));
+                        return Err(de::Error::custom(format!(
+                            "more than {} values; give 1 or {DESIGN_COLUMNS}",
+                            10 * DESIGN_COLUMNS
+                        )));
                     }
                     v.push(x);
                 }
@@ -90,14 +93,22 @@ pub const DESIGN_COLUMNS: usize = 13;
 /// Checks: 1 or 2 layers, or none with `stiff_seat = true` (the stiff seat
 /// plate); each thickness in [`LAYER_THICKNESS_MM`]; 1 or 13 thicknesses and
 /// materials per layer; known materials.
-pub fn parse_design(text: &str, file: &str, library: Option<&MaterialLibrary>) -> Result<Design, InputError> {
+pub fn parse_design(
+    text: &str,
+    file: &str,
+    library: Option<&MaterialLibrary>,
+) -> Result<Design, InputError> {
     let r: Raw = parse_toml(text, file)?;
     let n = DESIGN_COLUMNS;
     if r.name.trim().is_empty() {
         return Err(field_err(file, "name", "must not be empty"));
     }
     if r.layer.len() > MAX_LAYERS {
-        return Err(field_err(file, "layer", format!("at most {MAX_LAYERS} layers, found {}", r.layer.len())));
+        return Err(field_err(
+            file,
+            "layer",
+            format!("at most {MAX_LAYERS} layers, found {}", r.layer.len()),
+        ));
     }
     match (r.layer.is_empty(), r.stiff_seat) {
         (true, false) => {
@@ -122,7 +133,11 @@ pub fn parse_design(text: &str, file: &str, library: Option<&MaterialLibrary>) -
             }
             Thickness::Many(v) => {
                 if v.len() != n {
-                    return Err(field_err(file, &tag("thickness_mm"), format!("needs 1 or {n} values, found {}", v.len())));
+                    return Err(field_err(
+                        file,
+                        &tag("thickness_mm"),
+                        format!("needs 1 or {n} values, found {}", v.len()),
+                    ));
                 }
                 LAYER_THICKNESS_MM.check_all(file, &tag("thickness_mm"), &v)?;
                 v
@@ -132,12 +147,26 @@ pub fn parse_design(text: &str, file: &str, library: Option<&MaterialLibrary>) -
             (Some(m), None) => vec![m; n],
             (None, Some(v)) => v,
             (Some(_), Some(_)) => {
-                return Err(field_err(file, &tag("material"), "give either 'material' or 'materials', not both"))
+                return Err(field_err(
+                    file,
+                    &tag("material"),
+                    "give either 'material' or 'materials', not both",
+                ))
             }
-            (None, None) => return Err(field_err(file, &tag("materials"), "missing: give 'material' or 'materials'")),
+            (None, None) => {
+                return Err(field_err(
+                    file,
+                    &tag("materials"),
+                    "missing: give 'material' or 'materials'",
+                ))
+            }
         };
         if mats.len() != n {
-            return Err(field_err(file, &tag("materials"), format!("needs {n} names, found {}", mats.len())));
+            return Err(field_err(
+                file,
+                &tag("materials"),
+                format!("needs {n} names, found {}", mats.len()),
+            ));
         }
         if let Some(lib) = library {
             for (i, m) in mats.iter().enumerate() {
@@ -145,19 +174,35 @@ pub fn parse_design(text: &str, file: &str, library: Option<&MaterialLibrary>) -
                     return Err(field_err(
                         file,
                         &tag("materials"),
-                        format!("column {}: unknown material '{m}' (library has: {})", i + 1, lib.names().join(", ")),
+                        format!(
+                            "column {}: unknown material '{m}' (library has: {})",
+                            i + 1,
+                            lib.names().join(", ")
+                        ),
                     ));
                 }
             }
         }
-        layers.push(LayerSpec { materials: mats, thickness_m: th.iter().map(|t| t * 1e-3).collect() });
+        layers.push(LayerSpec {
+            materials: mats,
+            thickness_m: th.iter().map(|t| t * 1e-3).collect(),
+        });
     }
-    Ok(Design { name: r.name, description: r.description, geometry: r.geometry, layers })
+    Ok(Design {
+        name: r.name,
+        description: r.description,
+        geometry: r.geometry,
+        layers,
+    })
 }
 
 /// Loads a design file, checking its materials against `library`.
 pub fn load_design(path: &Path, library: &MaterialLibrary) -> Result<Design, InputError> {
-    parse_design(&read_text(path)?, &path.display().to_string(), Some(library))
+    parse_design(
+        &read_text(path)?,
+        &path.display().to_string(),
+        Some(library),
+    )
 }
 
 /// A TOML basic string for `s`, escaped as TOML requires.
@@ -177,9 +222,17 @@ pub fn design_to_toml(d: &Design) -> String {
         s.push_str("stiff_seat = true\n");
     }
     for layer in &d.layers {
-        let th: Vec<String> = layer.thickness_m.iter().map(|t| format!("{}", (t * 1e3 * 1e6).round() / 1e6)).collect();
+        let th: Vec<String> = layer
+            .thickness_m
+            .iter()
+            .map(|t| format!("{}", (t * 1e3 * 1e6).round() / 1e6))
+            .collect();
         let ms: Vec<String> = layer.materials.iter().map(|m| toml_string(m)).collect();
-        s.push_str(&format!("\n[[layer]]\nthickness_mm = [{}]\nmaterials = [{}]\n", th.join(", "), ms.join(", ")));
+        s.push_str(&format!(
+            "\n[[layer]]\nthickness_mm = [{}]\nmaterials = [{}]\n",
+            th.join(", "),
+            ms.join(", ")
+        ));
     }
     s
 }
@@ -214,34 +267,92 @@ mod tests {
     #[test]
     fn bad_designs_name_the_field() {
         let lib = embedded_library();
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=40\nmaterial='FOO'\n", "d.toml", Some(&lib)).unwrap_err();
-        assert!(e.to_string().contains("d.toml") && e.to_string().contains("unknown material 'FOO'"), "{e}");
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=[40,40]\nmaterial='MAT1'\n", "d.toml", Some(&lib)).unwrap_err();
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=40\nmaterial='FOO'\n",
+            "d.toml",
+            Some(&lib),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("d.toml") && e.to_string().contains("unknown material 'FOO'"),
+            "{e}"
+        );
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=[40,40]\nmaterial='MAT1'\n",
+            "d.toml",
+            Some(&lib),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("layer[1].thickness_mm"), "{e}");
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=-4\nmaterial='MAT1'\n", "d.toml", Some(&lib)).unwrap_err();
-        assert!(e.to_string().contains("value -4") && e.to_string().contains("1 ≤ x ≤ 300 mm"), "{e}");
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=-4\nmaterial='MAT1'\n",
+            "d.toml",
+            Some(&lib),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("value -4") && e.to_string().contains("1 ≤ x ≤ 300 mm"),
+            "{e}"
+        );
         let e = parse_design("name='x'\ngeometry='round'\n", "d.toml", Some(&lib)).unwrap_err();
-        assert!(e.to_string().contains("geometry") || e.to_string().contains("round"), "{e}");
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nmaterial='MAT1'\n", "d.toml", Some(&lib)).unwrap_err();
+        assert!(
+            e.to_string().contains("geometry") || e.to_string().contains("round"),
+            "{e}"
+        );
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nmaterial='MAT1'\n",
+            "d.toml",
+            Some(&lib),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("thickness_mm"), "{e}");
     }
 
     #[test]
     fn thickness_shapes_and_stiff_seat_rule() {
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm='40'\nmaterial='MAT1'\n", "d.toml", None).unwrap_err().to_string();
-        assert!(e.contains("field 'layer[1].thickness_mm'") && e.contains("a number such as 40) or a list of 13 numbers"), "{e}");
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm='40'\nmaterial='MAT1'\n",
+            "d.toml",
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("field 'layer[1].thickness_mm'")
+                && e.contains("a number such as 40) or a list of 13 numbers"),
+            "{e}"
+        );
         assert!(!e.contains("untagged"), "{e}");
-        let e = parse_design("name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=[40,'a']\nmaterial='MAT1'\n", "d.toml", None).unwrap_err().to_string();
+        let e = parse_design(
+            "name='x'\ngeometry='flat'\n[[layer]]\nthickness_mm=[40,'a']\nmaterial='MAT1'\n",
+            "d.toml",
+            None,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("field 'layer[1].thickness_mm[2]'"), "{e}");
-        let e = parse_design("name='x'\ngeometry='flat'\n", "d.toml", None).unwrap_err().to_string();
-        assert!(e.contains("no [[layer]] tables") && e.contains("stiff_seat = true"), "{e}");
-        let d = parse_design("name='plate'\ngeometry='flat'\nstiff_seat=true\n", "d.toml", None).unwrap();
+        let e = parse_design("name='x'\ngeometry='flat'\n", "d.toml", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no [[layer]] tables") && e.contains("stiff_seat = true"),
+            "{e}"
+        );
+        let d = parse_design(
+            "name='plate'\ngeometry='flat'\nstiff_seat=true\n",
+            "d.toml",
+            None,
+        )
+        .unwrap();
         assert!(d.layers.is_empty());
         assert_eq!(parse_design(&design_to_toml(&d), "rt", None).unwrap(), d);
         // Names with control characters and quotes survive the round trip.
         let mut odd = reference_design("flat-2mat").unwrap();
         odd.name = "a\u{1b}\"b\\".into();
         odd.description = "tab\there".into();
-        assert_eq!(parse_design(&design_to_toml(&odd), "rt", None).unwrap(), odd);
+        assert_eq!(
+            parse_design(&design_to_toml(&odd), "rt", None).unwrap(),
+            odd
+        );
     }
 }

@@ -138,11 +138,29 @@ pub const UPPER_BODY_ZETA: Range = Range::closed(
     "",
 );
 /// Lateral column pitch \[mm\].
-pub const COLUMN_PITCH_MM: Range = Range::closed(1.0, 50.0, "mm", "13 columns span the half width of the pelvis, 156 mm at 12 mm", "");
+pub const COLUMN_PITCH_MM: Range = Range::closed(
+    1.0,
+    50.0,
+    "mm",
+    "13 columns span the half width of the pelvis, 156 mm at 12 mm",
+    "",
+);
 /// Fore-aft depth of a column \[mm\].
-pub const COLUMN_DEPTH_MM: Range = Range::closed(5.0, 200.0, "mm", "the loaded strip under the ischial tuberosities is some 50 mm deep (paper: 48 mm)", "");
+pub const COLUMN_DEPTH_MM: Range = Range::closed(
+    5.0,
+    200.0,
+    "mm",
+    "the loaded strip under the ischial tuberosities is some 50 mm deep (paper: 48 mm)",
+    "",
+);
 /// Tissue exponent `r` of eq. (2).
-pub const TISSUE_EXPONENT_R: Range = Range::closed(0.01, 10.0, "", "the exponent of (1 − s)^(−r) (paper: 0.4)", "");
+pub const TISSUE_EXPONENT_R: Range = Range::closed(
+    0.01,
+    10.0,
+    "",
+    "the exponent of (1 − s)^(−r) (paper: 0.4)",
+    "",
+);
 /// Tissue damping `c` of eq. (3) [N s/m].
 pub const TISSUE_DAMPING_NS_PER_M: Range = Range::above(
     0.0,
@@ -168,7 +186,13 @@ pub const CLEARANCE_MM: Range = Range::closed(
     "lengths are in mm; the reference rises from 0 to 22 mm",
 );
 /// Tissue force constant `F0_i` \[N\].
-pub const TISSUE_F0_N: Range = Range::above(0.0, 1e4, "N", "F0 scales eq. (2); the reference has 10 and 50 N", "");
+pub const TISSUE_F0_N: Range = Range::above(
+    0.0,
+    1e4,
+    "N",
+    "F0 scales eq. (2); the reference has 10 and 50 N",
+    "",
+);
 /// Fewest and most tissue columns.
 pub const OCCUPANT_COLUMNS: (usize, usize) = (1, 100);
 
@@ -218,7 +242,8 @@ pub const MEASURED_MODULUS_KG: Range = Range::closed(
     "",
 );
 /// A measured phase \[deg\].
-pub const MEASURED_PHASE_DEG: Range = Range::closed(-360.0, 360.0, "deg", "a phase angle in degrees", "");
+pub const MEASURED_PHASE_DEG: Range =
+    Range::closed(-360.0, 360.0, "deg", "a phase angle in degrees", "");
 
 // ------------------------------------------------------- PSD / record CSVs
 
@@ -279,14 +304,34 @@ pub const TABLE: &[(&str, &str, Range)] = &[
     ("occupant", "column_pitch_mm", COLUMN_PITCH_MM),
     ("occupant", "column_depth_mm", COLUMN_DEPTH_MM),
     ("occupant", "tissue_exponent_r", TISSUE_EXPONENT_R),
-    ("occupant", "tissue_damping_ns_per_m", TISSUE_DAMPING_NS_PER_M),
+    (
+        "occupant",
+        "tissue_damping_ns_per_m",
+        TISSUE_DAMPING_NS_PER_M,
+    ),
     ("occupant", "thickness_mm[k]", TISSUE_THICKNESS_MM),
     ("occupant", "clearance_mm[k]", CLEARANCE_MM),
     ("occupant", "f0_n[k]", TISSUE_F0_N),
-    ("apparent-mass parameters", "m1_kg, m2_kg, m3_kg", BODY_MASS_KG),
-    ("apparent-mass parameters", "kb_n_per_m, kf_n_per_m", BODY_STIFFNESS_N_PER_M),
-    ("apparent-mass parameters", "cb_ns_per_m, cf_ns_per_m", BODY_DAMPING_NS_PER_M),
-    ("measured apparent mass", "frequency_hz", MEASURED_FREQUENCY_HZ),
+    (
+        "apparent-mass parameters",
+        "m1_kg, m2_kg, m3_kg",
+        BODY_MASS_KG,
+    ),
+    (
+        "apparent-mass parameters",
+        "kb_n_per_m, kf_n_per_m",
+        BODY_STIFFNESS_N_PER_M,
+    ),
+    (
+        "apparent-mass parameters",
+        "cb_ns_per_m, cf_ns_per_m",
+        BODY_DAMPING_NS_PER_M,
+    ),
+    (
+        "measured apparent mass",
+        "frequency_hz",
+        MEASURED_FREQUENCY_HZ,
+    ),
     ("measured apparent mass", "modulus_kg", MEASURED_MODULUS_KG),
     ("measured apparent mass", "phase_deg", MEASURED_PHASE_DEG),
     ("PSD", "f_hz", PSD_FREQUENCY_HZ),
@@ -306,8 +351,13 @@ mod tests {
         let doc = include_str!("../../docs/inputs.md");
         for (kind, field, r) in TABLE {
             let want = r.describe();
-            let row = doc.lines().find(|l| l.starts_with('|') && l.contains(&format!("`{field}`")) && l.contains(&want));
-            assert!(row.is_some(), "docs/inputs.md has no row for {kind} field `{field}` with range `{want}`");
+            let row = doc.lines().find(|l| {
+                l.starts_with('|') && l.contains(&format!("`{field}`")) && l.contains(&want)
+            });
+            assert!(
+                row.is_some(),
+                "docs/inputs.md has no row for {kind} field `{field}` with range `{want}`"
+            );
         }
     }
 }

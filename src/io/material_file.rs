@@ -21,7 +21,9 @@ use super::limits::*;
 use super::range::check_count;
 use super::{field_err, parse_toml, read_text, InputError};
 use crate::materials::tabulated::TableProblem;
-use crate::materials::{AnalyticLaw, Material, MaterialLibrary, Source, StressStrainLaw, TabulatedLaw};
+use crate::materials::{
+    AnalyticLaw, Material, MaterialLibrary, Source, StressStrainLaw, TabulatedLaw,
+};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -43,8 +45,17 @@ struct Raw {
 #[derive(Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 enum RawLaw {
-    Analytic { a_m_kpa: f64, e_kpa: f64, m: f64, b_kpa: f64, n: f64 },
-    Tabulated { strain: Vec<f64>, stress_kpa: Vec<f64> },
+    Analytic {
+        a_m_kpa: f64,
+        e_kpa: f64,
+        m: f64,
+        b_kpa: f64,
+        n: f64,
+    },
+    Tabulated {
+        strain: Vec<f64>,
+        stress_kpa: Vec<f64>,
+    },
 }
 
 /// Parses one material from TOML text; `file` names it in errors.
@@ -56,7 +67,13 @@ pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
     let density = DENSITY_KG_M3.check(file, "density_kg_m3", r.density_kg_m3)?;
     let viscosity = VISCOSITY_PA_S.check(file, "viscosity_pa_s", r.viscosity_pa_s)?;
     let law = match r.law {
-        RawLaw::Analytic { a_m_kpa, e_kpa, m, b_kpa, n } => {
+        RawLaw::Analytic {
+            a_m_kpa,
+            e_kpa,
+            m,
+            b_kpa,
+            n,
+        } => {
             let a = AnalyticLaw {
                 a_m_pa: PLATEAU_KPA.check(file, "law.a_m_kpa", a_m_kpa)? * 1e3,
                 e_pa: MODULUS_KPA.check(file, "law.e_kpa", e_kpa)? * 1e3,
@@ -71,11 +88,17 @@ pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
             let pa: Vec<f64> = stress_kpa.iter().map(|s| s * 1e3).collect();
             let t = TabulatedLaw::new(&strain, &pa).map_err(|p| {
                 let field = match p {
-                    TableProblem::StrainNotIncreasing(i) | TableProblem::NegativeStrain(i) => format!("law.strain[{}]", i + 1),
-                    TableProblem::NegativeStress(i) | TableProblem::StressDecreasing(i) => format!("law.stress_kpa[{}]", i + 1),
+                    TableProblem::StrainNotIncreasing(i) | TableProblem::NegativeStrain(i) => {
+                        format!("law.strain[{}]", i + 1)
+                    }
+                    TableProblem::NegativeStress(i) | TableProblem::StressDecreasing(i) => {
+                        format!("law.stress_kpa[{}]", i + 1)
+                    }
                     TableProblem::NotFinite(i) => format!("law[{}]", i + 1),
                     TableProblem::FlatEnd => "law.stress_kpa".to_string(),
-                    TableProblem::TooFewPoints | TableProblem::LengthMismatch => "law.strain".to_string(),
+                    TableProblem::TooFewPoints | TableProblem::LengthMismatch => {
+                        "law.strain".to_string()
+                    }
                 };
                 field_err(file, &field, p.to_string())
             })?;
@@ -121,13 +144,28 @@ fn check_table(file: &str, strain: &[f64], stress_kpa: &[f64]) -> Result<(), Inp
         return Err(field_err(
             file,
             "law.stress_kpa",
-            format!("has {} values but law.strain has {}", stress_kpa.len(), strain.len()),
+            format!(
+                "has {} values but law.strain has {}",
+                stress_kpa.len(),
+                strain.len()
+            ),
         ));
     }
     if strain.len() < TABLE_POINTS.0 {
-        return Err(field_err(file, "law.strain", "needs at least two (strain, stress) points"));
+        return Err(field_err(
+            file,
+            "law.strain",
+            "needs at least two (strain, stress) points",
+        ));
     }
-    check_count(file, "law.strain", strain.len(), TABLE_POINTS.0, TABLE_POINTS.1, "points")?;
+    check_count(
+        file,
+        "law.strain",
+        strain.len(),
+        TABLE_POINTS.0,
+        TABLE_POINTS.1,
+        "points",
+    )?;
     TABLE_STRAIN.check_all(file, "law.strain", strain)?;
     TABLE_STRESS_KPA.check_all(file, "law.stress_kpa", stress_kpa)?;
     Ok(())
@@ -144,15 +182,24 @@ pub fn load_material(path: &Path) -> Result<Material, InputError> {
 /// (a CSV catalogue, [`super::catalogue`]) in `dir`, sorted by file name,
 /// into a library. A material name defined twice is an error.
 pub fn load_library_dir(dir: &Path) -> Result<MaterialLibrary, InputError> {
-    let rd = std::fs::read_dir(dir)
-        .map_err(|e| InputError::Read { file: dir.display().to_string(), reason: e.to_string() })?;
+    let rd = std::fs::read_dir(dir).map_err(|e| InputError::Read {
+        file: dir.display().to_string(),
+        reason: e.to_string(),
+    })?;
     let mut paths: Vec<_> = rd
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().map(|x| x == "toml" || x == "csv").unwrap_or(false))
+        .filter(|p| {
+            p.extension()
+                .map(|x| x == "toml" || x == "csv")
+                .unwrap_or(false)
+        })
         .collect();
     paths.sort();
     if paths.is_empty() {
-        return Err(InputError::Read { file: dir.display().to_string(), reason: "no *.toml material files or *.csv catalogues".into() });
+        return Err(InputError::Read {
+            file: dir.display().to_string(),
+            reason: "no *.toml material files or *.csv catalogues".into(),
+        });
     }
     let mut lib = MaterialLibrary::new();
     for p in paths {
@@ -167,7 +214,11 @@ pub fn load_library_dir(dir: &Path) -> Result<MaterialLibrary, InputError> {
 /// error naming `file` and the field `name`.
 pub fn insert_new(lib: &mut MaterialLibrary, m: Material, file: &Path) -> Result<(), InputError> {
     if lib.get(&m.name).is_some() {
-        return Err(field_err(&file.display().to_string(), "name", format!("material '{}' is defined twice", m.name)));
+        return Err(field_err(
+            &file.display().to_string(),
+            "name",
+            format!("material '{}' is defined twice", m.name),
+        ));
     }
     lib.insert(m);
     Ok(())
@@ -187,7 +238,10 @@ mod tests {
         let m3 = lib.get("MAT3").unwrap();
         match &m3.law {
             StressStrainLaw::Analytic(a) => {
-                assert_eq!((a.a_m_pa, a.e_pa, a.m, a.b_pa, a.n), (24e3, 192e3, 2.0, 3.6e3, 2.5));
+                assert_eq!(
+                    (a.a_m_pa, a.e_pa, a.m, a.b_pa, a.n),
+                    (24e3, 192e3, 2.0, 3.6e3, 2.5)
+                );
             }
             _ => panic!("MAT3 is analytic"),
         }
@@ -197,32 +251,95 @@ mod tests {
     #[test]
     fn bad_material_files_name_field() {
         let base = "name = \"X\"\ndensity_kg_m3 = 50\nviscosity_pa_s = 2000\n[law]\nkind = \"tabulated\"\n";
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.15]\nstress_kpa = [1, 2, 3]\n"), "x.toml").unwrap_err();
-        assert!(e.to_string().contains("x.toml") && e.to_string().contains("strictly increasing"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2]\nstress_kpa = [-1, 2]\n"), "x.toml").unwrap_err();
-        assert!(e.to_string().contains("'law.stress_kpa[1]'") && e.to_string().contains("value -1"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 1.5]\nstress_kpa = [1, 2]\n"), "x.toml").unwrap_err();
-        assert!(e.to_string().contains("'law.strain[2]'") && e.to_string().contains("value 1.5") && e.to_string().contains("0 ≤ x < 1"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3, 2]\n"), "x.toml").unwrap_err();
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2, 0.15]\nstress_kpa = [1, 2, 3]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("x.toml") && e.to_string().contains("strictly increasing"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2]\nstress_kpa = [-1, 2]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("'law.stress_kpa[1]'") && e.to_string().contains("value -1"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 1.5]\nstress_kpa = [1, 2]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("'law.strain[2]'")
+                && e.to_string().contains("value 1.5")
+                && e.to_string().contains("0 ≤ x < 1"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3, 2]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("decreases"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, nan]\nstress_kpa = [1, 2]\n"), "x.toml").unwrap_err();
+        let e = parse_material(
+            &format!("{base}strain = [0.1, nan]\nstress_kpa = [1, 2]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("finite"), "{e}");
         let e = parse_material("name = \"X\"\nviscosity_pa_s = 2000\n[law]\nkind=\"tabulated\"\nstrain=[0.1,0.2]\nstress_kpa=[1,2]\n", "y.toml").unwrap_err();
-        assert!(e.to_string().contains("y.toml") && e.to_string().contains("density_kg_m3"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2]\nstress_kpa = [1, 2]\n").replace("50", "-5"), "z.toml").unwrap_err();
-        assert!(e.to_string().contains("density_kg_m3") && e.to_string().contains("value -5"), "{e}");
+        assert!(
+            e.to_string().contains("y.toml") && e.to_string().contains("density_kg_m3"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2]\nstress_kpa = [1, 2]\n").replace("50", "-5"),
+            "z.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("density_kg_m3") && e.to_string().contains("value -5"),
+            "{e}"
+        );
     }
 
     #[test]
     fn table_errors_name_the_list_and_point() {
         let base = "name = \"X\"\ndensity_kg_m3 = 50\nviscosity_pa_s = 2000\n[law]\nkind = \"tabulated\"\n";
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, nan, 3]\n"), "x.toml").unwrap_err();
-        assert!(e.to_string().contains("'law.stress_kpa[2]'") && e.to_string().contains("finite"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3]\n"), "x.toml").unwrap_err();
-        assert!(e.to_string().contains("has 2 values but law.strain has 3"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.3, 0.2]\nstress_kpa = [1, 2, 3]\n"), "x.toml").unwrap_err();
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, nan, 3]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("'law.stress_kpa[2]'") && e.to_string().contains("finite"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("has 2 values but law.strain has 3"),
+            "{e}"
+        );
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.3, 0.2]\nstress_kpa = [1, 2, 3]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("'law.strain[3]'"), "{e}");
-        let e = parse_material(&format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3, 2]\n"), "x.toml").unwrap_err();
+        let e = parse_material(
+            &format!("{base}strain = [0.1, 0.2, 0.3]\nstress_kpa = [1, 3, 2]\n"),
+            "x.toml",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("'law.stress_kpa[3]'"), "{e}");
         // An analytic law whose plateau falls faster than densification rises.
         let e = parse_material(
@@ -230,14 +347,23 @@ mod tests {
             "y.toml",
         )
         .unwrap_err();
-        assert!(e.to_string().contains("y.toml") && e.to_string().contains("'law'") && e.to_string().contains("raise b_kpa"), "{e}");
+        assert!(
+            e.to_string().contains("y.toml")
+                && e.to_string().contains("'law'")
+                && e.to_string().contains("raise b_kpa"),
+            "{e}"
+        );
     }
 
     #[test]
     fn library_materials_have_the_stated_character() {
         let lib = embedded_library();
         assert_eq!(lib.len(), EMBEDDED_MATERIALS.len());
-        assert_eq!(lib.len(), 8, "keep the embedded library small: the design search enumerates it");
+        assert_eq!(
+            lib.len(),
+            8,
+            "keep the embedded library small: the design search enumerates it"
+        );
         for m in lib.materials() {
             assert!(m.law.check_monotone().is_ok(), "{}", m.name);
             assert!(!m.description.is_empty(), "{}", m.name);
@@ -245,13 +371,22 @@ mod tests {
         let s = |n: &str, e: f64| lib.get(n).unwrap().law.stress(e);
         for k in 1..=95 {
             let e = k as f64 / 100.0;
-            assert!(s("PU-SOFT", e) < s("MAT2", e), "PU-SOFT softer than the softest reference foam at {e}");
-            assert!(s("PU-FIRM", e) > s("MAT1", e), "PU-FIRM firmer than the firmest reference foam at {e}");
+            assert!(
+                s("PU-SOFT", e) < s("MAT2", e),
+                "PU-SOFT softer than the softest reference foam at {e}"
+            );
+            assert!(
+                s("PU-FIRM", e) > s("MAT1", e),
+                "PU-FIRM firmer than the firmest reference foam at {e}"
+            );
         }
         // Tabulated curves pass through their points (kPa → Pa).
         assert!((s("HR-TABULATED", 0.5) - 23.6e3).abs() < 1e-6);
         assert!((s("GEL-PAD", 0.8) - 165e3).abs() < 1e-6);
-        assert!(matches!(lib.get("HR-TABULATED").unwrap().law, StressStrainLaw::Tabulated(_)));
+        assert!(matches!(
+            lib.get("HR-TABULATED").unwrap().law,
+            StressStrainLaw::Tabulated(_)
+        ));
         let reference_eta = lib.get("MAT3").unwrap().viscosity_pa_s;
         let visco = lib.get("VISCO-MEMORY").unwrap();
         assert!(visco.viscosity_pa_s >= 4.0 * reference_eta && visco.density_kg_m3 >= 70.0);

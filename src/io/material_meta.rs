@@ -28,13 +28,20 @@ pub struct MaterialMeta {
 }
 
 fn text_field(v: &toml::Value, key: &str) -> Option<String> {
-    let get = |t: &toml::Value| t.get(key).and_then(|x| x.as_str()).map(|s| s.trim().to_string()).filter(|s| !s.is_empty());
+    let get = |t: &toml::Value| {
+        t.get(key)
+            .and_then(|x| x.as_str())
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
     get(v).or_else(|| v.get("provenance").and_then(get))
 }
 
 fn number_field(v: &toml::Value, key: &str) -> Option<f64> {
     let get = |t: &toml::Value| {
-        t.get(key).and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64))).filter(|x| x.is_finite())
+        t.get(key)
+            .and_then(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+            .filter(|x| x.is_finite())
     };
     get(v).or_else(|| v.get("provenance").and_then(get))
 }
@@ -55,7 +62,10 @@ pub fn parse_material_meta(text: &str) -> Option<MaterialMeta> {
 
 /// The descriptive fields of the embedded material files.
 pub fn embedded_material_meta() -> Vec<MaterialMeta> {
-    super::defaults::EMBEDDED_MATERIALS.iter().filter_map(|(_, t)| parse_material_meta(t)).collect()
+    super::defaults::EMBEDDED_MATERIALS
+        .iter()
+        .filter_map(|(_, t)| parse_material_meta(t))
+        .collect()
 }
 
 /// The descriptive fields of the `*.toml` files in `dir` (unreadable files are skipped).
@@ -68,7 +78,11 @@ pub fn material_meta_dir(dir: &Path) -> Vec<MaterialMeta> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    files.iter().filter_map(|p| std::fs::read_to_string(p).ok()).filter_map(|t| parse_material_meta(&t)).collect()
+    files
+        .iter()
+        .filter_map(|p| std::fs::read_to_string(p).ok())
+        .filter_map(|t| parse_material_meta(&t))
+        .collect()
 }
 
 /// One entry per material of `library`, from `meta` where a file matched its
@@ -78,11 +92,14 @@ pub fn meta_for_library(library: &MaterialLibrary, meta: &[MaterialMeta]) -> Vec
         .materials()
         .iter()
         .map(|m| {
-            meta.iter().find(|x| x.name == m.name).cloned().unwrap_or_else(|| MaterialMeta {
-                name: m.name.clone(),
-                density_kg_m3: Some(m.density_kg_m3),
-                ..Default::default()
-            })
+            meta.iter()
+                .find(|x| x.name == m.name)
+                .cloned()
+                .unwrap_or_else(|| MaterialMeta {
+                    name: m.name.clone(),
+                    density_kg_m3: Some(m.density_kg_m3),
+                    ..Default::default()
+                })
         })
         .collect()
 }
@@ -98,9 +115,13 @@ mod tests {
         assert_eq!(m.source.as_deref(), Some("datasheet"));
         assert_eq!(m.reference.as_deref(), Some("doi:1"));
         assert_eq!(m.price_per_m3, Some(120.0));
-        let m = parse_material_meta("name = \"Y\"\nprice_per_m3 = \"cheap\"\nsource = 3\n").unwrap();
+        let m =
+            parse_material_meta("name = \"Y\"\nprice_per_m3 = \"cheap\"\nsource = 3\n").unwrap();
         assert_eq!((m.price_per_m3, m.source), (None, None));
         assert!(parse_material_meta("not toml [").is_none());
-        assert_eq!(embedded_material_meta().len(), crate::io::defaults::EMBEDDED_MATERIALS.len());
+        assert_eq!(
+            embedded_material_meta().len(),
+            crate::io::defaults::EMBEDDED_MATERIALS.len()
+        );
     }
 }

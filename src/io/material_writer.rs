@@ -19,7 +19,10 @@ fn num(v: f64) -> String {
 }
 
 fn list(v: &[f64]) -> String {
-    format!("[{}]", v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", "))
+    format!(
+        "[{}]",
+        v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")
+    )
 }
 
 /// The material file text of `m`, preceded by `comment` lines (each
@@ -74,7 +77,11 @@ mod tests {
             assert_eq!(back.source, m.source);
             for k in 1..95 {
                 let e = k as f64 / 100.0;
-                assert!((back.law.stress(e) / m.law.stress(e) - 1.0).abs() < 1e-12, "{} at {e}", m.name);
+                assert!(
+                    (back.law.stress(e) / m.law.stress(e) - 1.0).abs() < 1e-12,
+                    "{} at {e}",
+                    m.name
+                );
             }
         }
     }

@@ -12,21 +12,46 @@ use crate::body::MeasuredData;
 use std::path::Path;
 
 fn parse_err(file: &str, reason: impl Into<String>) -> InputError {
-    InputError::Parse { file: file.to_string(), reason: reason.into() }
+    InputError::Parse {
+        file: file.to_string(),
+        reason: reason.into(),
+    }
 }
 
 /// Parses measured data from CSV `text`; `file` names it in errors, which
 /// give the line and column of the bad cell and the reason.
 pub fn parse_measured_csv(text: &str, file: &str) -> Result<MeasuredData, InputError> {
     let expected = "expected a header row 'frequency_hz,modulus_kg[,phase_deg]'";
-    let mut rdr = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
-    let headers = rdr.headers().map_err(|e| parse_err(file, format!("cannot read the header row: {e}")))?.clone();
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let headers = rdr
+        .headers()
+        .map_err(|e| parse_err(file, format!("cannot read the header row: {e}")))?
+        .clone();
     if headers.iter().all(|h| h.is_empty()) {
         return Err(parse_err(file, format!("the file is empty: {expected}")));
     }
     let col = |name: &str| headers.iter().position(|h| h.eq_ignore_ascii_case(name));
-    let fc = col("frequency_hz").or_else(|| col("f_hz")).ok_or_else(|| parse_err(file, format!("line 1: no column 'frequency_hz' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
-    let mc = col("modulus_kg").ok_or_else(|| parse_err(file, format!("line 1: no column 'modulus_kg' in the header ({}); {expected}", headers.iter().collect::<Vec<_>>().join(","))))?;
+    let fc = col("frequency_hz").or_else(|| col("f_hz")).ok_or_else(|| {
+        parse_err(
+            file,
+            format!(
+                "line 1: no column 'frequency_hz' in the header ({}); {expected}",
+                headers.iter().collect::<Vec<_>>().join(",")
+            ),
+        )
+    })?;
+    let mc = col("modulus_kg").ok_or_else(|| {
+        parse_err(
+            file,
+            format!(
+                "line 1: no column 'modulus_kg' in the header ({}); {expected}",
+                headers.iter().collect::<Vec<_>>().join(",")
+            ),
+        )
+    })?;
     let pc = col("phase_deg");
 
     let mut f_hz = Vec::new();
@@ -34,19 +59,33 @@ pub fn parse_measured_csv(text: &str, file: &str) -> Result<MeasuredData, InputE
     let mut phase_deg = pc.map(|_| Vec::new());
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
-            let line = e.position().map(|p| format!("line {}: ", p.line())).unwrap_or_default();
+            let line = e
+                .position()
+                .map(|p| format!("line {}: ", p.line()))
+                .unwrap_or_default();
             parse_err(file, format!("{line}{}", csv_reason(&e)))
         })?;
         let line = rec.position().map(|p| p.line()).unwrap_or(0);
         if f_hz.len() >= MAX_GRID_POINTS {
-            return Err(parse_err(file, format!("line {line}: more than {MAX_GRID_POINTS} data rows")));
+            return Err(parse_err(
+                file,
+                format!("line {line}: more than {MAX_GRID_POINTS} data rows"),
+            ));
         }
         let cell = |c: usize, name: &str, range: &Range| -> Result<f64, InputError> {
             let s = rec.get(c).unwrap_or("");
             if s.is_empty() {
-                return Err(parse_err(file, format!("line {line}, column '{name}': empty cell")));
+                return Err(parse_err(
+                    file,
+                    format!("line {line}, column '{name}': empty cell"),
+                ));
             }
-            let v: f64 = s.parse().map_err(|_| parse_err(file, format!("line {line}, column '{name}': '{s}' is not a number")))?;
+            let v: f64 = s.parse().map_err(|_| {
+                parse_err(
+                    file,
+                    format!("line {line}, column '{name}': '{s}' is not a number"),
+                )
+            })?;
             range.check(file, &format!("line {line}, {name}"), v)
         };
         let f = cell(fc, "frequency_hz", &MEASURED_FREQUENCY_HZ)?;
@@ -76,7 +115,9 @@ pub fn parse_measured_csv(text: &str, file: &str) -> Result<MeasuredData, InputE
 
 fn csv_reason(e: &csv::Error) -> String {
     match e.kind() {
-        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => format!("{len} cells, but the header has {expected_len}"),
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("{len} cells, but the header has {expected_len}"),
         csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_string(),
         _ => e.to_string(),
     }
@@ -100,7 +141,11 @@ mod tests {
         let am = parse_measured_csv("condition,axis,f_hz,modulus_kg,phase_deg,normalized\nreference,z,0.25,51.7,-0.01,1.0\nreference,z,0.5,52.1,-0.05,1.01\n", "am.csv").unwrap();
         assert_eq!(am.f_hz, vec![0.25, 0.5]);
         assert_eq!(am.modulus_kg, vec![51.7, 52.1]);
-        let d = parse_measured_csv("# comment\nfrequency_hz, modulus_kg, phase_deg\n0.5, 50, -1\n1.0, 52.5, -3\n", "d.csv").unwrap();
+        let d = parse_measured_csv(
+            "# comment\nfrequency_hz, modulus_kg, phase_deg\n0.5, 50, -1\n1.0, 52.5, -3\n",
+            "d.csv",
+        )
+        .unwrap();
         assert_eq!(d.phase_deg, Some(vec![-1.0, -3.0]));
     }
 

@@ -43,12 +43,10 @@ pub mod compression_csv;
 pub mod defaults;
 pub mod design_file;
 mod error;
-pub mod limits;
 pub mod guideline_file;
-pub mod material_meta;
-pub mod search_output;
-pub mod search_spec_file;
+pub mod limits;
 pub mod material_file;
+pub mod material_meta;
 pub mod material_writer;
 pub mod measured_csv;
 pub mod numeric_csv;
@@ -57,6 +55,8 @@ pub mod param_file;
 pub mod population_file;
 pub mod range;
 pub mod record_csv;
+pub mod search_output;
+pub mod search_spec_file;
 pub mod transmissibility_csv;
 
 pub use error::{show_number, InputError};
@@ -65,7 +65,10 @@ use std::path::Path;
 
 /// Reads a file to a string, mapping the error.
 pub fn read_text(path: &Path) -> Result<String, InputError> {
-    std::fs::read_to_string(path).map_err(|e| InputError::Read { file: path.display().to_string(), reason: e.to_string() })
+    std::fs::read_to_string(path).map_err(|e| InputError::Read {
+        file: path.display().to_string(),
+        reason: e.to_string(),
+    })
 }
 
 /// Parses TOML into `T`. A failure is an [`InputError::Parse`] whose reason
@@ -117,12 +120,23 @@ fn toml_error(text: &str, file: &str, e: &toml::de::Error, path: Option<String>)
         parts.push(format!("field '{p}'"));
     }
     let msg = e.message().trim_end().to_string();
-    let reason = if parts.is_empty() { msg } else { format!("{}: {msg}", parts.join(", ")) };
-    InputError::Parse { file: file.to_string(), reason }
+    let reason = if parts.is_empty() {
+        msg
+    } else {
+        format!("{}: {msg}", parts.join(", "))
+    };
+    InputError::Parse {
+        file: file.to_string(),
+        reason,
+    }
 }
 
 pub(crate) fn field_err(file: &str, field: &str, reason: impl Into<String>) -> InputError {
-    InputError::Field { file: file.to_string(), field: field.to_string(), reason: reason.into() }
+    InputError::Field {
+        file: file.to_string(),
+        field: field.to_string(),
+        reason: reason.into(),
+    }
 }
 
 #[cfg(test)]
@@ -143,11 +157,25 @@ mod tests {
 
     #[test]
     fn toml_errors_give_line_and_one_based_field_path() {
-        let e = parse_toml::<Outer>("a = 1\n[[item]]\nn = 2\n[[item]]\nn = [1, 2]\n", "f.toml").unwrap_err().to_string();
-        assert!(e.starts_with("f.toml: line 5, field 'item[2].n': invalid type: sequence, expected usize"), "{e}");
-        let e = parse_toml::<Outer>("a = 'x'\n", "f.toml").unwrap_err().to_string();
-        assert!(e.contains("line 1") && e.contains("field 'a'") && e.contains("expected f64"), "{e}");
-        let e = parse_toml::<Outer>("a = \n", "f.toml").unwrap_err().to_string();
+        let e = parse_toml::<Outer>("a = 1\n[[item]]\nn = 2\n[[item]]\nn = [1, 2]\n", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(
+                "f.toml: line 5, field 'item[2].n': invalid type: sequence, expected usize"
+            ),
+            "{e}"
+        );
+        let e = parse_toml::<Outer>("a = 'x'\n", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 1") && e.contains("field 'a'") && e.contains("expected f64"),
+            "{e}"
+        );
+        let e = parse_toml::<Outer>("a = \n", "f.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("f.toml: line 1"), "{e}");
     }
 }

@@ -34,7 +34,11 @@ impl NumericTable {
 
     /// An error on row `i`, column `column`: `FILE: field 'COLUMN': line L: REASON`.
     pub fn row_error(&self, i: usize, column: &str, reason: impl std::fmt::Display) -> InputError {
-        field_err(&self.file, column, format!("line {}: {reason}", self.line(i)))
+        field_err(
+            &self.file,
+            column,
+            format!("line {}: {reason}", self.line(i)),
+        )
     }
 }
 
@@ -51,7 +55,11 @@ pub(crate) struct LineCounter<'a> {
 impl<'a> LineCounter<'a> {
     /// A counter at the start of `text`.
     pub(crate) fn new(text: &'a str) -> Self {
-        LineCounter { bytes: text.as_bytes(), byte: 0, line: 1 }
+        LineCounter {
+            bytes: text.as_bytes(),
+            byte: 0,
+            line: 1,
+        }
     }
 
     /// The line of the record at `pos`.
@@ -59,7 +67,10 @@ impl<'a> LineCounter<'a> {
         let Some(p) = pos else { return 0 };
         let bytes = self.bytes;
         let target = (p.byte() as usize).min(bytes.len()).max(self.byte);
-        self.line += bytes[self.byte..target].iter().filter(|&&c| c == b'\n').count() as u64;
+        self.line += bytes[self.byte..target]
+            .iter()
+            .filter(|&&c| c == b'\n')
+            .count() as u64;
         self.byte = target;
         let (mut b, mut line) = (target, self.line);
         while b < bytes.len() {
@@ -85,10 +96,16 @@ impl<'a> LineCounter<'a> {
 
 /// The header row of a CSV reader as strings; a header the reader cannot
 /// read is an [`InputError::Parse`] naming `file`.
-pub(crate) fn csv_header<R: std::io::Read>(rdr: &mut csv::Reader<R>, file: &str) -> Result<Vec<String>, InputError> {
+pub(crate) fn csv_header<R: std::io::Read>(
+    rdr: &mut csv::Reader<R>,
+    file: &str,
+) -> Result<Vec<String>, InputError> {
     Ok(rdr
         .headers()
-        .map_err(|e| InputError::Parse { file: file.to_string(), reason: format!("cannot read the header: {e}") })?
+        .map_err(|e| InputError::Parse {
+            file: file.to_string(),
+            reason: format!("cannot read the header: {e}"),
+        })?
         .iter()
         .map(String::from)
         .collect())
@@ -104,12 +121,18 @@ pub fn parse_numeric_csv(text: &str, file: &str) -> Result<NumericTable, InputEr
         .from_reader(text.as_bytes());
     let header = csv_header(&mut rdr, file)?;
     if header.is_empty() || header.iter().all(|h| h.is_empty()) {
-        return Err(InputError::Parse { file: file.to_string(), reason: "empty file: a header line is needed".into() });
+        return Err(InputError::Parse {
+            file: file.to_string(),
+            reason: "empty file: a header line is needed".into(),
+        });
     }
     let mut rows = Vec::new();
     let mut lines = LineCounter::new(text);
     for rec in rdr.records() {
-        let rec = rec.map_err(|e| InputError::Parse { file: file.to_string(), reason: format!("malformed CSV: {e}") })?;
+        let rec = rec.map_err(|e| InputError::Parse {
+            file: file.to_string(),
+            reason: format!("malformed CSV: {e}"),
+        })?;
         let line = lines.line_of(rec.position());
         if rec.iter().all(|s| s.is_empty()) {
             continue;
@@ -117,20 +140,39 @@ pub fn parse_numeric_csv(text: &str, file: &str) -> Result<NumericTable, InputEr
         if rec.len() != header.len() {
             return Err(InputError::Parse {
                 file: file.to_string(),
-                reason: format!("line {line}: {} values for {} columns ({})", rec.len(), header.len(), header.join(", ")),
+                reason: format!(
+                    "line {line}: {} values for {} columns ({})",
+                    rec.len(),
+                    header.len(),
+                    header.join(", ")
+                ),
             });
         }
         let mut v = Vec::with_capacity(header.len());
         for (j, s) in rec.iter().enumerate() {
-            let x: f64 = s.parse().map_err(|_| field_err(file, &header[j], format!("line {line}: '{s}' is not a number")))?;
+            let x: f64 = s.parse().map_err(|_| {
+                field_err(
+                    file,
+                    &header[j],
+                    format!("line {line}: '{s}' is not a number"),
+                )
+            })?;
             if !x.is_finite() {
-                return Err(field_err(file, &header[j], format!("line {line}: {s} is not a finite number")));
+                return Err(field_err(
+                    file,
+                    &header[j],
+                    format!("line {line}: {s} is not a finite number"),
+                ));
             }
             v.push(x);
         }
         rows.push((line, v));
     }
-    Ok(NumericTable { file: file.to_string(), header, rows })
+    Ok(NumericTable {
+        file: file.to_string(),
+        header,
+        rows,
+    })
 }
 
 /// Reads and parses a numeric CSV file.
@@ -148,11 +190,23 @@ mod tests {
         assert_eq!(t.header, vec!["a", "b"]);
         assert_eq!(t.values(1), vec![2.0, 4.0]);
         assert_eq!(t.line(1), 5);
-        let e = parse_numeric_csv("a,b\n1,x\n", "t.csv").unwrap_err().to_string();
-        assert!(e.contains("t.csv") && e.contains("'b'") && e.contains("line 2") && e.contains("'x'"), "{e}");
-        let e = parse_numeric_csv("a,b\n1,inf\n", "t.csv").unwrap_err().to_string();
+        let e = parse_numeric_csv("a,b\n1,x\n", "t.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("t.csv") && e.contains("'b'") && e.contains("line 2") && e.contains("'x'"),
+            "{e}"
+        );
+        let e = parse_numeric_csv("a,b\n1,inf\n", "t.csv")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("finite"), "{e}");
-        let e = parse_numeric_csv("a,b\n1\n", "t.csv").unwrap_err().to_string();
-        assert!(e.contains("line 2") && e.contains("1 values for 2 columns"), "{e}");
+        let e = parse_numeric_csv("a,b\n1\n", "t.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 2") && e.contains("1 values for 2 columns"),
+            "{e}"
+        );
     }
 }

@@ -68,18 +68,46 @@ impl Ctx<'_> {
         self.text[..pos.min(self.text.len())].matches('\n').count() + 1
     }
 
-    fn err(&self, set: &str, field: &str, pos: usize, reason: impl std::fmt::Display) -> InputError {
-        InputError::Field { file: self.file.to_string(), field: format!("{set}.{field}"), reason: format!("line {}: {reason}", self.line(pos)) }
+    fn err(
+        &self,
+        set: &str,
+        field: &str,
+        pos: usize,
+        reason: impl std::fmt::Display,
+    ) -> InputError {
+        InputError::Field {
+            file: self.file.to_string(),
+            field: format!("{set}.{field}"),
+            reason: format!("line {}: {reason}", self.line(pos)),
+        }
     }
 
     /// `v` checked against `range`; the error names the set, the field and the line.
-    fn checked(&self, set: &str, field: &str, v: &Spanned<f64>, range: &Range) -> Result<f64, InputError> {
-        range.check(self.file, &format!("{set}.{field}"), *v.get_ref()).map_err(|e| match e {
-            InputError::Value { file, field, value, reason, hint } => {
-                InputError::Value { file, field, value, reason: format!("{reason} (line {})", self.line(v.span().start)), hint }
-            }
-            other => other,
-        })
+    fn checked(
+        &self,
+        set: &str,
+        field: &str,
+        v: &Spanned<f64>,
+        range: &Range,
+    ) -> Result<f64, InputError> {
+        range
+            .check(self.file, &format!("{set}.{field}"), *v.get_ref())
+            .map_err(|e| match e {
+                InputError::Value {
+                    file,
+                    field,
+                    value,
+                    reason,
+                    hint,
+                } => InputError::Value {
+                    file,
+                    field,
+                    value,
+                    reason: format!("{reason} (line {})", self.line(v.span().start)),
+                    hint,
+                },
+                other => other,
+            })
     }
 
     fn mass(&self, set: &str, field: &str, v: &Spanned<f64>) -> Result<f64, InputError> {
@@ -105,7 +133,10 @@ pub fn parse_param_file(text: &str, file: &str) -> Result<ParamFile, InputError>
     let raw: RawFile = parse_toml(text, file)?;
     let ctx = Ctx { text, file };
     if raw.set.is_empty() {
-        return Err(InputError::Parse { file: file.to_string(), reason: "defines no parameter sets (expected [[set]] tables)".into() });
+        return Err(InputError::Parse {
+            file: file.to_string(),
+            reason: "defines no parameter sets (expected [[set]] tables)".into(),
+        });
     }
     let mut sets: Vec<ConditionSet> = Vec::with_capacity(raw.set.len());
     for (i, r) in raw.set.iter().enumerate() {
@@ -116,22 +147,61 @@ pub fn parse_param_file(text: &str, file: &str) -> Result<ParamFile, InputError>
         }
         let name = format!("set[{}] '{}' ({})", i + 1, id, r.axis);
         if sets.iter().any(|s| s.id == id && s.axis == r.axis) {
-            return Err(ctx.err(&name, "id", r.id.span().start, format!("a set '{id}' for axis {} is already defined in this file", r.axis)));
+            return Err(ctx.err(
+                &name,
+                "id",
+                r.id.span().start,
+                format!(
+                    "a set '{id}' for axis {} is already defined in this file",
+                    r.axis
+                ),
+            ));
         }
         let m1 = ctx.mass(&name, "m1_kg", &r.m1_kg)?;
         let m2 = ctx.mass(&name, "m2_kg", &r.m2_kg)?;
-        let m3 = r.m3_kg.as_ref().map(|v| ctx.mass(&name, "m3_kg", v)).transpose()?;
+        let m3 = r
+            .m3_kg
+            .as_ref()
+            .map(|v| ctx.mass(&name, "m3_kg", v))
+            .transpose()?;
         let kb = ctx.stiffness(&name, "kb_n_per_m", &r.kb_n_per_m)?;
         let cb = ctx.damping(&name, "cb_ns_per_m", &r.cb_ns_per_m)?;
         if kb == 0.0 && cb == 0.0 {
-            return Err(ctx.err(&name, "kb_n_per_m", r.kb_n_per_m.span().start, "kb_n_per_m and cb_ns_per_m are both zero: m1 would be disconnected from the seat"));
+            return Err(ctx.err(
+                &name,
+                "kb_n_per_m",
+                r.kb_n_per_m.span().start,
+                "kb_n_per_m and cb_ns_per_m are both zero: m1 would be disconnected from the seat",
+            ));
         }
-        let kf = r.kf_n_per_m.as_ref().map(|v| ctx.stiffness(&name, "kf_n_per_m", v)).transpose()?;
-        let cf = r.cf_ns_per_m.as_ref().map(|v| ctx.damping(&name, "cf_ns_per_m", v)).transpose()?;
+        let kf = r
+            .kf_n_per_m
+            .as_ref()
+            .map(|v| ctx.stiffness(&name, "kf_n_per_m", v))
+            .transpose()?;
+        let cf = r
+            .cf_ns_per_m
+            .as_ref()
+            .map(|v| ctx.damping(&name, "cf_ns_per_m", v))
+            .transpose()?;
         let id_pos = r.id.span().start;
         match (kf, cf) {
-            (Some(_), None) => return Err(ctx.err(&name, "cf_ns_per_m", id_pos, "missing: kf_n_per_m is given, so cf_ns_per_m is needed too")),
-            (None, Some(_)) => return Err(ctx.err(&name, "kf_n_per_m", id_pos, "missing: cf_ns_per_m is given, so kf_n_per_m is needed too")),
+            (Some(_), None) => {
+                return Err(ctx.err(
+                    &name,
+                    "cf_ns_per_m",
+                    id_pos,
+                    "missing: kf_n_per_m is given, so cf_ns_per_m is needed too",
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(ctx.err(
+                    &name,
+                    "kf_n_per_m",
+                    id_pos,
+                    "missing: cf_ns_per_m is given, so kf_n_per_m is needed too",
+                ))
+            }
             _ => {}
         }
         if let Some(pos) = r.m3_kg.as_ref().map(|v| v.span().start) {
@@ -158,7 +228,10 @@ pub fn parse_param_file(text: &str, file: &str) -> Result<ParamFile, InputError>
             flag: r.flag.clone(),
         });
     }
-    Ok(ParamFile { replace_defaults: raw.replace_defaults, sets: ConditionSets::new(sets) })
+    Ok(ParamFile {
+        replace_defaults: raw.replace_defaults,
+        sets: ConditionSets::new(sets),
+    })
 }
 
 /// Loads a parameter file.
@@ -193,26 +266,54 @@ cb_ns_per_m = 1200.0
     fn missing_field_names_file_field_and_line() {
         let text = ONE.replace("m2_kg = 8.0\n", "");
         let e = parse_param_file(&text, "u.toml").unwrap_err().to_string();
-        assert!(e.starts_with("u.toml:") && e.contains("m2_kg") && e.contains("line"), "{e}");
+        assert!(
+            e.starts_with("u.toml:") && e.contains("m2_kg") && e.contains("line"),
+            "{e}"
+        );
     }
 
     #[test]
     fn non_positive_mass_names_set_field_line_reason() {
         let text = ONE.replace("m1_kg = 40.0", "m1_kg = -40.0");
         let e = parse_param_file(&text, "u.toml").unwrap_err().to_string();
-        assert!(e.contains("u.toml") && e.contains("m1_kg") && e.contains("line 5") && e.contains("value -40") && e.contains("0 < x ≤ 250 kg"), "{e}");
+        assert!(
+            e.contains("u.toml")
+                && e.contains("m1_kg")
+                && e.contains("line 5")
+                && e.contains("value -40")
+                && e.contains("0 < x ≤ 250 kg"),
+            "{e}"
+        );
         let text = ONE.replace("m2_kg = 8.0", "m2_kg = 0.0");
-        assert!(parse_param_file(&text, "u.toml").unwrap_err().to_string().contains("m2_kg"));
+        assert!(parse_param_file(&text, "u.toml")
+            .unwrap_err()
+            .to_string()
+            .contains("m2_kg"));
     }
 
     #[test]
     fn other_bad_sets_are_errors() {
         for (bad, needle) in [
-            (ONE.replace("axis = \"z\"", "axis = \"w\""), "unknown variant"),
-            (ONE.replace("kb_n_per_m = 40000.0", "kb_n_per_m = -1.0"), "kb_n_per_m"),
-            (ONE.replace("cb_ns_per_m = 1200.0", "cb_ns_per_m = nan"), "not a finite"),
-            (ONE.replace("kb_n_per_m = 40000.0", "kb_n_per_m = 1e308"), "value 1e308"),
-            (ONE.replace("m1_kg = 40.0", "m1_kg = [40.0]"), "field 'set[1].m1_kg'"),
+            (
+                ONE.replace("axis = \"z\"", "axis = \"w\""),
+                "unknown variant",
+            ),
+            (
+                ONE.replace("kb_n_per_m = 40000.0", "kb_n_per_m = -1.0"),
+                "kb_n_per_m",
+            ),
+            (
+                ONE.replace("cb_ns_per_m = 1200.0", "cb_ns_per_m = nan"),
+                "not a finite",
+            ),
+            (
+                ONE.replace("kb_n_per_m = 40000.0", "kb_n_per_m = 1e308"),
+                "value 1e308",
+            ),
+            (
+                ONE.replace("m1_kg = 40.0", "m1_kg = [40.0]"),
+                "field 'set[1].m1_kg'",
+            ),
             (format!("{ONE}m3_kg = 10.0\n"), "kf_n_per_m"),
             (format!("{ONE}kf_n_per_m = 10.0\n"), "cf_ns_per_m"),
             (format!("{ONE}{ONE}"), "already defined"),

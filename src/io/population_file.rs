@@ -55,8 +55,11 @@ pub const STATURE_MM: Range = Range::closed(
 pub const MEMBERS: (usize, usize) = (1, 10_000);
 
 /// Every range of a population file: `(field, range)`, as `docs/occupants.md` lists them.
-pub const TABLE: &[(&str, Range)] =
-    &[("member[k].body_mass_kg", BODY_MASS_KG), ("member[k].hip_breadth_mm", HIP_BREADTH_MM), ("member[k].stature_mm", STATURE_MM)];
+pub const TABLE: &[(&str, Range)] = &[
+    ("member[k].body_mass_kg", BODY_MASS_KG),
+    ("member[k].hip_breadth_mm", HIP_BREADTH_MM),
+    ("member[k].stature_mm", STATURE_MM),
+];
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -82,8 +85,19 @@ struct RawMember {
 /// Checks one person's measures; `prefix` is the field path of the member
 /// (`member[3]`) or of a CSV row (`line 12`), `fields` the names of the
 /// mass, breadth and stature fields there.
-pub fn check_anthropometry(file: &str, prefix: &str, fields: [&str; 3], a: &Anthropometry) -> Result<(), InputError> {
-    let path = |f: &str| if prefix.is_empty() { f.to_string() } else { format!("{prefix}.{f}") };
+pub fn check_anthropometry(
+    file: &str,
+    prefix: &str,
+    fields: [&str; 3],
+    a: &Anthropometry,
+) -> Result<(), InputError> {
+    let path = |f: &str| {
+        if prefix.is_empty() {
+            f.to_string()
+        } else {
+            format!("{prefix}.{f}")
+        }
+    };
     BODY_MASS_KG.check(file, &path(fields[0]), a.body_mass_kg)?;
     HIP_BREADTH_MM.check(file, &path(fields[1]), a.hip_breadth_mm)?;
     if let Some(s) = a.stature_mm {
@@ -94,27 +108,61 @@ pub fn check_anthropometry(file: &str, prefix: &str, fields: [&str; 3], a: &Anth
 
 /// Parses a population from TOML text; `file` names it in errors. Every
 /// member's occupant is [`crate::population::scale_occupant`] of `reference`.
-pub fn parse_population(text: &str, file: &str, reference: &Occupant) -> Result<Population, InputError> {
+pub fn parse_population(
+    text: &str,
+    file: &str,
+    reference: &Occupant,
+) -> Result<Population, InputError> {
     let raw: RawFile = parse_toml(text, file)?;
     if raw.name.trim().is_empty() {
         return Err(field_err(file, "name", "must not be empty"));
     }
-    check_count(file, "member", raw.member.len(), MEMBERS.0, MEMBERS.1, "members")?;
+    check_count(
+        file,
+        "member",
+        raw.member.len(),
+        MEMBERS.0,
+        MEMBERS.1,
+        "members",
+    )?;
     let mut seen = HashSet::new();
     let mut people = Vec::with_capacity(raw.member.len());
     for (k, m) in raw.member.into_iter().enumerate() {
         let prefix = format!("member[{}]", k + 1);
         if m.label.trim().is_empty() {
-            return Err(field_err(file, &format!("{prefix}.label"), "must not be empty"));
+            return Err(field_err(
+                file,
+                &format!("{prefix}.label"),
+                "must not be empty",
+            ));
         }
         if !seen.insert(m.label.clone()) {
-            return Err(field_err(file, &format!("{prefix}.label"), format!("'{}' is used by an earlier member; labels must be unique", m.label)));
+            return Err(field_err(
+                file,
+                &format!("{prefix}.label"),
+                format!(
+                    "'{}' is used by an earlier member; labels must be unique",
+                    m.label
+                ),
+            ));
         }
-        let a = Anthropometry { body_mass_kg: m.body_mass_kg, hip_breadth_mm: m.hip_breadth_mm, sex: m.sex, stature_mm: m.stature_mm };
-        check_anthropometry(file, &prefix, ["body_mass_kg", "hip_breadth_mm", "stature_mm"], &a)?;
+        let a = Anthropometry {
+            body_mass_kg: m.body_mass_kg,
+            hip_breadth_mm: m.hip_breadth_mm,
+            sex: m.sex,
+            stature_mm: m.stature_mm,
+        };
+        check_anthropometry(
+            file,
+            &prefix,
+            ["body_mass_kg", "hip_breadth_mm", "stature_mm"],
+            &a,
+        )?;
         people.push((m.label, a));
     }
-    Ok(Population::from_anthropometry(raw.name, raw.source, reference, people))
+    Ok(Population::from_anthropometry(
+        raw.name, raw.source, reference, people,
+    ))
 }
 
 /// Loads a population file (see [`parse_population`]).
@@ -163,27 +211,67 @@ mod tests {
         assert_eq!(p.len(), 2);
         assert_eq!(p.members[0].anthropometry.sex, Some(Sex::Female));
         assert_eq!(p.members[1].anthropometry.stature_mm, Some(1891.0));
-        assert_eq!(parse_population(&population_to_toml(&p), "q.toml", &r).unwrap(), p);
+        assert_eq!(
+            parse_population(&population_to_toml(&p), "q.toml", &r).unwrap(),
+            p
+        );
     }
 
     #[test]
     fn bad_values_name_file_field_value_and_reason() {
         let r = reference_occupant();
         for (from, to, parts) in [
-            ("body_mass_kg = 110.7", "body_mass_kg = 1107", &["p.toml: ", "'member[2].body_mass_kg'", "value 1107", "30 ≤ x ≤ 250 kg"][..]),
-            ("hip_breadth_mm = 348", "hip_breadth_mm = 3.48", &["'member[1].hip_breadth_mm'", "value 3.48", "200 ≤ x ≤ 700 mm"]),
-            ("stature_mm = 1891", "stature_mm = 1.891", &["'member[2].stature_mm'", "value 1.891"]),
-            ("sex = \"female\"", "sex = \"F\"", &["member[1].sex", "unknown variant"]),
-            ("label = \"b\"", "label = \"a\"", &["'member[2].label'", "unique"]),
+            (
+                "body_mass_kg = 110.7",
+                "body_mass_kg = 1107",
+                &[
+                    "p.toml: ",
+                    "'member[2].body_mass_kg'",
+                    "value 1107",
+                    "30 ≤ x ≤ 250 kg",
+                ][..],
+            ),
+            (
+                "hip_breadth_mm = 348",
+                "hip_breadth_mm = 3.48",
+                &[
+                    "'member[1].hip_breadth_mm'",
+                    "value 3.48",
+                    "200 ≤ x ≤ 700 mm",
+                ],
+            ),
+            (
+                "stature_mm = 1891",
+                "stature_mm = 1.891",
+                &["'member[2].stature_mm'", "value 1.891"],
+            ),
+            (
+                "sex = \"female\"",
+                "sex = \"F\"",
+                &["member[1].sex", "unknown variant"],
+            ),
+            (
+                "label = \"b\"",
+                "label = \"a\"",
+                &["'member[2].label'", "unique"],
+            ),
             ("name = \"t\"", "name = \" \"", &["'name'", "empty"]),
-            ("hip_breadth_mm = 431", "hip_breadth_mm = 431\nwidth_mm = 3", &["width_mm"]),
+            (
+                "hip_breadth_mm = 431",
+                "hip_breadth_mm = 431\nwidth_mm = 3",
+                &["width_mm"],
+            ),
         ] {
-            let e = parse_population(&TEXT.replacen(from, to, 1), "p.toml", &r).unwrap_err().to_string();
+            let e = parse_population(&TEXT.replacen(from, to, 1), "p.toml", &r)
+                .unwrap_err()
+                .to_string();
             for p in parts {
                 assert!(e.contains(p), "{p}: {e}");
             }
         }
-        let e = parse_population("name = \"t\"\nmember = []\n", "p.toml", &r).unwrap_err().to_string();
+        let e = parse_population("name = \"t\"\nmember = []\n", "p.toml", &r)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("'member'") && e.contains("0 members"), "{e}");
     }
 
@@ -191,8 +279,14 @@ mod tests {
     fn docs_list_every_range() {
         let doc = include_str!("../../docs/occupants.md");
         for (field, r) in TABLE {
-            let row = doc.lines().find(|l| l.starts_with('|') && l.contains(&format!("`{field}`")) && l.contains(&r.describe()));
-            assert!(row.is_some(), "docs/occupants.md has no row for `{field}` with `{}`", r.describe());
+            let row = doc.lines().find(|l| {
+                l.starts_with('|') && l.contains(&format!("`{field}`")) && l.contains(&r.describe())
+            });
+            assert!(
+                row.is_some(),
+                "docs/occupants.md has no row for `{field}` with `{}`",
+                r.describe()
+            );
         }
     }
 }

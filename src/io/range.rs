@@ -44,33 +44,91 @@ pub struct Range {
 
 impl Range {
     /// `min ≤ x ≤ max`.
-    pub const fn closed(min: f64, max: f64, unit: &'static str, why: &'static str, hint: &'static str) -> Range {
-        Range { min, max, min_open: false, max_open: false, unit, why, hint }
+    pub const fn closed(
+        min: f64,
+        max: f64,
+        unit: &'static str,
+        why: &'static str,
+        hint: &'static str,
+    ) -> Range {
+        Range {
+            min,
+            max,
+            min_open: false,
+            max_open: false,
+            unit,
+            why,
+            hint,
+        }
     }
 
     /// `min < x ≤ max` (e.g. "positive, at most …").
-    pub const fn above(min: f64, max: f64, unit: &'static str, why: &'static str, hint: &'static str) -> Range {
-        Range { min, max, min_open: true, max_open: false, unit, why, hint }
+    pub const fn above(
+        min: f64,
+        max: f64,
+        unit: &'static str,
+        why: &'static str,
+        hint: &'static str,
+    ) -> Range {
+        Range {
+            min,
+            max,
+            min_open: true,
+            max_open: false,
+            unit,
+            why,
+            hint,
+        }
     }
 
     /// `min ≤ x < max` (e.g. strains in `[0, 1)`).
-    pub const fn below(min: f64, max: f64, unit: &'static str, why: &'static str, hint: &'static str) -> Range {
-        Range { min, max, min_open: false, max_open: true, unit, why, hint }
+    pub const fn below(
+        min: f64,
+        max: f64,
+        unit: &'static str,
+        why: &'static str,
+        hint: &'static str,
+    ) -> Range {
+        Range {
+            min,
+            max,
+            min_open: false,
+            max_open: true,
+            unit,
+            why,
+            hint,
+        }
     }
 
     /// Whether `v` lies in the range (never for NaN or ±inf).
     pub fn contains(&self, v: f64) -> bool {
         v.is_finite()
-            && (if self.min_open { v > self.min } else { v >= self.min })
-            && (if self.max_open { v < self.max } else { v <= self.max })
+            && (if self.min_open {
+                v > self.min
+            } else {
+                v >= self.min
+            })
+            && (if self.max_open {
+                v < self.max
+            } else {
+                v <= self.max
+            })
     }
 
     /// The interval as text, `1 ≤ x ≤ 300 mm`, `0 < x ≤ 1`.
     pub fn describe(&self) -> String {
         let lo = if self.min_open { "<" } else { "≤" };
         let hi = if self.max_open { "<" } else { "≤" };
-        let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
-        format!("{} {lo} x {hi} {}{unit}", super::show_number(self.min), super::show_number(self.max))
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!(
+            "{} {lo} x {hi} {}{unit}",
+            super::show_number(self.min),
+            super::show_number(self.max)
+        )
     }
 
     /// `Ok(v)` when `v` lies in the range, else an [`InputError::Value`]
@@ -79,16 +137,38 @@ impl Range {
         if self.contains(v) {
             return Ok(v);
         }
-        let below = if self.min_open { v <= self.min } else { v < self.min };
+        let below = if self.min_open {
+            v <= self.min
+        } else {
+            v < self.min
+        };
         let reason = if v.is_finite() && below && self.min == 0.0 {
-            let what = if self.min_open { "must be positive" } else { "must not be negative" };
-            format!("{what}; the allowed range is {}: {}", self.describe(), self.why)
+            let what = if self.min_open {
+                "must be positive"
+            } else {
+                "must not be negative"
+            };
+            format!(
+                "{what}; the allowed range is {}: {}",
+                self.describe(),
+                self.why
+            )
         } else if v.is_finite() {
-            format!("outside the allowed range {}: {}", self.describe(), self.why)
+            format!(
+                "outside the allowed range {}: {}",
+                self.describe(),
+                self.why
+            )
         } else {
             format!("not a finite number; allowed: {}", self.describe())
         };
-        Err(InputError::Value { file: file.into(), field: field.into(), value: v, reason, hint: self.hint.into() })
+        Err(InputError::Value {
+            file: file.into(),
+            field: field.into(),
+            value: v,
+            reason,
+            hint: self.hint.into(),
+        })
     }
 
     /// [`Range::check`] on every element, naming `field[k]` (1-based).
@@ -101,9 +181,20 @@ impl Range {
 }
 
 /// Checks a count (list length, number of rows) against `min..=max`.
-pub fn check_count(file: &str, field: &str, n: usize, min: usize, max: usize, what: &str) -> Result<usize, InputError> {
+pub fn check_count(
+    file: &str,
+    field: &str,
+    n: usize,
+    min: usize,
+    max: usize,
+    what: &str,
+) -> Result<usize, InputError> {
     if n < min || n > max {
-        let allowed = if min == max { format!("exactly {min}") } else { format!("{min} to {max}") };
+        let allowed = if min == max {
+            format!("exactly {min}")
+        } else {
+            format!("{min} to {max}")
+        };
         return Err(InputError::Field {
             file: file.into(),
             field: field.into(),
@@ -115,7 +206,12 @@ pub fn check_count(file: &str, field: &str, n: usize, min: usize, max: usize, wh
 
 /// Checks that `values` increase strictly; the error names `field[k]`
 /// (1-based) of the first value that does not.
-pub fn check_increasing(file: &str, field: &str, values: &[f64], unit: &str) -> Result<(), InputError> {
+pub fn check_increasing(
+    file: &str,
+    field: &str,
+    values: &[f64],
+    unit: &str,
+) -> Result<(), InputError> {
     for k in 1..values.len() {
         if !(values[k] > values[k - 1]) {
             return Err(InputError::Value {
@@ -133,8 +229,20 @@ pub fn check_increasing(file: &str, field: &str, values: &[f64], unit: &str) -> 
 /// The number of points of the grid `f_min, f_min + step, …, ≤ f_max` [Hz]
 /// after checking `0 < f_min ≤ f_max` (finite), `step > 0` and at most
 /// [`MAX_GRID_POINTS`] points. `fields` names `(f_min, f_max, step)` in errors.
-pub fn grid_points(file: &str, fields: (&str, &str, &str), f_min: f64, f_max: f64, step: f64) -> Result<usize, InputError> {
-    const F: Range = Range::above(0.0, 1e5, "Hz", "a seated body responds below 100 Hz; 1e5 Hz bounds every sensible sweep", "");
+pub fn grid_points(
+    file: &str,
+    fields: (&str, &str, &str),
+    f_min: f64,
+    f_max: f64,
+    step: f64,
+) -> Result<usize, InputError> {
+    const F: Range = Range::above(
+        0.0,
+        1e5,
+        "Hz",
+        "a seated body responds below 100 Hz; 1e5 Hz bounds every sensible sweep",
+        "",
+    );
     const STEP: Range = Range::above(0.0, 1e5, "Hz", "the step must be positive", "");
     F.check(file, fields.0, f_min)?;
     F.check(file, fields.1, f_max)?;
@@ -154,8 +262,14 @@ pub fn grid_points(file: &str, fields: (&str, &str, &str), f_min: f64, f_max: f6
             file: file.into(),
             field: fields.2.into(),
             value: step,
-            reason: format!("gives {} grid points, more than the {MAX_GRID_POINTS} allowed", super::show_number(n)),
-            hint: format!("use a step of at least {} Hz", super::show_number((f_max - f_min) / (MAX_GRID_POINTS - 1) as f64)),
+            reason: format!(
+                "gives {} grid points, more than the {MAX_GRID_POINTS} allowed",
+                super::show_number(n)
+            ),
+            hint: format!(
+                "use a step of at least {} Hz",
+                super::show_number((f_max - f_min) / (MAX_GRID_POINTS - 1) as f64)
+            ),
         });
     }
     Ok(n as usize)
@@ -184,23 +298,47 @@ mod tests {
         let e = R.check("f.toml", "layer[1].thickness_mm", 1e9).unwrap_err();
         assert!(matches!(&e, InputError::Value { value, .. } if *value == 1e9));
         let s = e.to_string();
-        for p in ["f.toml", "layer[1].thickness_mm", "1e9", "1 ≤ x ≤ 300 mm", "why", "hint: hint"] {
+        for p in [
+            "f.toml",
+            "layer[1].thickness_mm",
+            "1e9",
+            "1 ≤ x ≤ 300 mm",
+            "why",
+            "hint: hint",
+        ] {
             assert!(s.contains(p), "{p}: {s}");
         }
         let s = R.check("f.toml", "t", f64::NAN).unwrap_err().to_string();
         assert!(s.contains("not a finite number"), "{s}");
-        let s = R.check_all("f.toml", "t", &[2.0, 0.5]).unwrap_err().to_string();
+        let s = R
+            .check_all("f.toml", "t", &[2.0, 0.5])
+            .unwrap_err()
+            .to_string();
         assert!(s.contains("'t[2]'"), "{s}");
     }
 
     #[test]
     fn grids_are_capped() {
-        assert_eq!(grid_points("s", ("a", "b", "c"), 0.25, 20.0, 0.25).unwrap(), 80);
-        let s = grid_points("s", ("a", "b", "c"), 0.25, 20.0, 1e-9).unwrap_err().to_string();
-        assert!(s.contains("'c'") && s.contains("more than the 100000"), "{s}");
+        assert_eq!(
+            grid_points("s", ("a", "b", "c"), 0.25, 20.0, 0.25).unwrap(),
+            80
+        );
+        let s = grid_points("s", ("a", "b", "c"), 0.25, 20.0, 1e-9)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            s.contains("'c'") && s.contains("more than the 100000"),
+            "{s}"
+        );
         assert!(grid_points("s", ("a", "b", "c"), 0.25, 20.0, 1e-308).is_err());
-        assert!(grid_points("s", ("a", "b", "c"), 5.0, 2.0, 0.1).unwrap_err().to_string().contains("below"));
-        assert!(check_increasing("s", "f", &[1.0, 2.0, 2.0], "Hz").unwrap_err().to_string().contains("'f[3]'"));
+        assert!(grid_points("s", ("a", "b", "c"), 5.0, 2.0, 0.1)
+            .unwrap_err()
+            .to_string()
+            .contains("below"));
+        assert!(check_increasing("s", "f", &[1.0, 2.0, 2.0], "Hz")
+            .unwrap_err()
+            .to_string()
+            .contains("'f[3]'"));
         assert!(check_count("s", "rows", 0, 1, 10, "rows").is_err());
     }
 }

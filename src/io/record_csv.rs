@@ -25,10 +25,20 @@ pub fn parse_record_csv(text: &str, file: &str) -> Result<AccelRecord, InputErro
 
 fn record_from_table(t: &NumericTable) -> Result<AccelRecord, InputError> {
     let file = &t.file;
-    let jt = t.column("t_s").ok_or_else(|| field_err(file, "t_s", format!("missing time column (header: {})", t.header.join(","))))?;
+    let jt = t.column("t_s").ok_or_else(|| {
+        field_err(
+            file,
+            "t_s",
+            format!("missing time column (header: {})", t.header.join(",")),
+        )
+    })?;
     for h in &t.header {
         if h != "t_s" && !SeatAxis::ALL.iter().any(|a| a.column() == h) {
-            return Err(field_err(file, h, "unknown column (expected t_s, ax_ms2, ay_ms2, az_ms2)"));
+            return Err(field_err(
+                file,
+                h,
+                "unknown column (expected t_s, ax_ms2, ay_ms2, az_ms2)",
+            ));
         }
     }
     let mut channels = Vec::new();
@@ -38,12 +48,23 @@ fn record_from_table(t: &NumericTable) -> Result<AccelRecord, InputError> {
         }
     }
     if channels.is_empty() {
-        return Err(field_err(file, "header", format!("no acceleration column: expected any of ax_ms2, ay_ms2, az_ms2 (header: {})", t.header.join(","))));
+        return Err(field_err(
+            file,
+            "header",
+            format!(
+                "no acceleration column: expected any of ax_ms2, ay_ms2, az_ms2 (header: {})",
+                t.header.join(",")
+            ),
+        ));
     }
     let times = t.values(jt);
     let n = times.len();
     if n < 16 {
-        return Err(field_err(file, "t_s", format!("{n} samples; at least 16 are needed")));
+        return Err(field_err(
+            file,
+            "t_s",
+            format!("{n} samples; at least 16 are needed"),
+        ));
     }
     let dt = (times[n - 1] - times[0]) / (n - 1) as f64;
     if dt.is_nan() || dt <= 0.0 {
@@ -108,13 +129,20 @@ mod tests {
 
     #[test]
     fn errors_name_file_field_and_line() {
-        let e = parse_record_csv(&text(10, 0.002), "r.csv").unwrap_err().to_string();
-        assert!(e.contains("r.csv") && e.contains("'t_s'") && e.contains("16"), "{e}");
+        let e = parse_record_csv(&text(10, 0.002), "r.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("r.csv") && e.contains("'t_s'") && e.contains("16"),
+            "{e}"
+        );
         let mut s = text(40, 0.002);
         s = s.replace("\n0.01,", "\n0.0105,");
         let e = parse_record_csv(&s, "r.csv").unwrap_err().to_string();
         assert!(e.contains("line") && e.contains("uniformly"), "{e}");
-        let e = parse_record_csv("t_s\n0\n", "r.csv").unwrap_err().to_string();
+        let e = parse_record_csv("t_s\n0\n", "r.csv")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no acceleration column"), "{e}");
     }
 }

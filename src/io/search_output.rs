@@ -46,7 +46,11 @@ fn spec_in(v: &Value) -> Option<String> {
     for k in ["spec_toml", "spec"] {
         match v.get(k) {
             Some(Value::String(s)) if !s.trim().is_empty() => return Some(s.clone()),
-            Some(o @ Value::Object(_)) => return toml::to_string_pretty(o).ok().or_else(|| Some(o.to_string())),
+            Some(o @ Value::Object(_)) => {
+                return toml::to_string_pretty(o)
+                    .ok()
+                    .or_else(|| Some(o.to_string()))
+            }
             _ => {}
         }
     }
@@ -84,7 +88,9 @@ pub fn load_search_output(dir: &Path) -> SearchOutput {
         .or_else(|| ranking.as_ref().and_then(depth_in_json))
         .or_else(|| checkpoint.as_ref().and_then(depth_in_json))
         .filter(|d| d.is_finite() && *d > 0.0);
-    let spec_toml = spec_file.or_else(|| ranking.as_ref().and_then(spec_in)).or_else(|| checkpoint.as_ref().and_then(spec_in));
+    let spec_toml = spec_file
+        .or_else(|| ranking.as_ref().and_then(spec_in))
+        .or_else(|| checkpoint.as_ref().and_then(spec_in));
     let certificate = [ranking.as_ref(), pareto.as_ref()]
         .into_iter()
         .flatten()
@@ -96,10 +102,24 @@ pub fn load_search_output(dir: &Path) -> SearchOutput {
         .flatten()
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .filter_map(|p| Some((p.file_name()?.to_string_lossy().into_owned(), std::fs::read_to_string(&p).ok()?)))
+        .filter_map(|p| {
+            Some((
+                p.file_name()?.to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).ok()?,
+            ))
+        })
         .collect();
     design_files.sort();
-    SearchOutput { dir: dir.to_path_buf(), ranking, pareto, spec_toml, certificate, design_files, cushion_depth_mm, problems }
+    SearchOutput {
+        dir: dir.to_path_buf(),
+        ranking,
+        pareto,
+        spec_toml,
+        certificate,
+        design_files,
+        cushion_depth_mm,
+        problems,
+    }
 }
 
 /// The first value under `key` anywhere in `v` (depth first), so that a
@@ -107,7 +127,9 @@ pub fn load_search_output(dir: &Path) -> SearchOutput {
 /// object tomorrow is still found.
 pub fn find_key<'a>(v: &'a Value, key: &str) -> Option<&'a Value> {
     match v {
-        Value::Object(m) => m.get(key).or_else(|| m.values().find_map(|x| find_key(x, key))),
+        Value::Object(m) => m
+            .get(key)
+            .or_else(|| m.values().find_map(|x| find_key(x, key))),
         Value::Array(a) => a.iter().find_map(|x| find_key(x, key)),
         _ => None,
     }
@@ -115,7 +137,9 @@ pub fn find_key<'a>(v: &'a Value, key: &str) -> Option<&'a Value> {
 
 /// [`find_key`] as a finite number.
 pub fn find_number(v: &Value, key: &str) -> Option<f64> {
-    find_key(v, key).and_then(|x| x.as_f64()).filter(|x| x.is_finite())
+    find_key(v, key)
+        .and_then(|x| x.as_f64())
+        .filter(|x| x.is_finite())
 }
 
 #[cfg(test)]
@@ -131,7 +155,9 @@ mod tests {
         assert_eq!(find_number(&v, "rank"), Some(1.0));
         assert_eq!(find_number(&v, "missing"), None);
         let empty = load_search_output(Path::new("/nonexistent/dir"));
-        assert!(empty.ranking.is_none() && empty.design_files.is_empty() && empty.problems.is_empty());
+        assert!(
+            empty.ranking.is_none() && empty.design_files.is_empty() && empty.problems.is_empty()
+        );
     }
 
     #[test]
@@ -139,18 +165,34 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
         std::fs::write(d.join("ranking.json"), json!({"ranking": []}).to_string()).unwrap();
-        assert_eq!(load_search_output(d).cushion_depth_mm, None, "no spec: no depth");
+        assert_eq!(
+            load_search_output(d).cushion_depth_mm,
+            None,
+            "no spec: no depth"
+        );
         // The checkpoint holds the validated spec as JSON.
-        std::fs::write(d.join("checkpoint.json"), json!({"spec": {"space": {"depth_mm": 450.0}}}).to_string()).unwrap();
+        std::fs::write(
+            d.join("checkpoint.json"),
+            json!({"spec": {"space": {"depth_mm": 450.0}}}).to_string(),
+        )
+        .unwrap();
         assert_eq!(load_search_output(d).cushion_depth_mm, Some(450.0));
         // ranking.json before the checkpoint, spec.toml before both.
-        std::fs::write(d.join("ranking.json"), json!({"ranking": [], "spec": {"space": {"depth_mm": 420}}}).to_string()).unwrap();
+        std::fs::write(
+            d.join("ranking.json"),
+            json!({"ranking": [], "spec": {"space": {"depth_mm": 420}}}).to_string(),
+        )
+        .unwrap();
         assert_eq!(load_search_output(d).cushion_depth_mm, Some(420.0));
         std::fs::write(d.join("spec.toml"), "name = 'x'\n[space]\ndepth_mm = 500\n").unwrap();
         assert_eq!(load_search_output(d).cushion_depth_mm, Some(500.0));
         // A spec without a usable depth falls through to the next source.
         std::fs::write(d.join("spec.toml"), "[space]\ndepth_mm = -3\n").unwrap();
-        assert_eq!(load_search_output(d).cushion_depth_mm, None, "a non-positive depth is not used");
+        assert_eq!(
+            load_search_output(d).cushion_depth_mm,
+            None,
+            "a non-positive depth is not used"
+        );
         std::fs::write(d.join("spec.toml"), "name = 'x'\n").unwrap();
         assert_eq!(load_search_output(d).cushion_depth_mm, Some(420.0));
     }

@@ -10,7 +10,9 @@
 
 use super::{field_err, parse_toml, read_text, InputError};
 use crate::materials::MaterialLibrary;
-use crate::search::spec::{PopulationObjective, SearchSpec, ValidSpec, MAX_NONLINEAR_POINTS, PERCENTILE_RANGE};
+use crate::search::spec::{
+    PopulationObjective, SearchSpec, ValidSpec, MAX_NONLINEAR_POINTS, PERCENTILE_RANGE,
+};
 use std::path::Path;
 
 /// The embedded default spec (`designs/search-default.toml`).
@@ -43,10 +45,18 @@ pub fn parse_spec(text: &str, file: &str) -> Result<SearchSpec, InputError> {
                 table = node.and_then(|n| n.as_table());
             }
             if node.is_some() {
-                return Err(field_err(file, key, format!("is from an earlier spec version; {hint}")));
+                return Err(field_err(
+                    file,
+                    key,
+                    format!("is from an earlier spec version; {hint}"),
+                ));
             }
         }
-        if v.get("space").and_then(|s| s.get("assignment")).and_then(|a| a.as_str()) == Some("free") {
+        if v.get("space")
+            .and_then(|s| s.get("assignment"))
+            .and_then(|a| a.as_str())
+            == Some("free")
+        {
             return Err(field_err(
                 file,
                 "space.assignment",
@@ -71,7 +81,9 @@ pub fn default_spec() -> SearchSpec {
 /// `population.file`) relative to `spec_file`'s folder, as a spec file's
 /// paths are meant. Absolute paths are kept.
 pub fn resolve_paths(spec: &mut SearchSpec, spec_file: &Path) {
-    let Some(base) = spec_file.parent() else { return };
+    let Some(base) = spec_file.parent() else {
+        return;
+    };
     for field in [&mut spec.materials_dir, &mut spec.occupant] {
         if let Some(rel) = field.as_ref().filter(|p| Path::new(p).is_relative()) {
             *field = Some(base.join(rel).display().to_string());
@@ -86,16 +98,31 @@ fn err(file: &str, field: &str, reason: impl Into<String>) -> InputError {
     field_err(file, field, reason)
 }
 
-fn in_range(file: &str, field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), InputError> {
+fn in_range(
+    file: &str,
+    field: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<(), InputError> {
     if !(v.is_finite() && v >= lo && v <= hi) {
-        return Err(err(file, field, format!("{v} {unit} is outside the allowed range {lo}–{hi} {unit}")));
+        return Err(err(
+            file,
+            field,
+            format!("{v} {unit} is outside the allowed range {lo}–{hi} {unit}"),
+        ));
     }
     Ok(())
 }
 
 fn count_in(file: &str, field: &str, v: usize, lo: usize, hi: usize) -> Result<(), InputError> {
     if v < lo || v > hi {
-        return Err(err(file, field, format!("{v} is outside the allowed range {lo}–{hi}")));
+        return Err(err(
+            file,
+            field,
+            format!("{v} is outside the allowed range {lo}–{hi}"),
+        ));
     }
     Ok(())
 }
@@ -103,12 +130,30 @@ fn count_in(file: &str, field: &str, v: usize, lo: usize, hi: usize) -> Result<(
 /// Most points of the linear frequency grid.
 const MAX_GRID_POINTS: f64 = super::range::MAX_GRID_POINTS as f64;
 
-fn grid(file: &str, prefix: &str, min: f64, max: f64, step: f64, most: f64) -> Result<(), InputError> {
+fn grid(
+    file: &str,
+    prefix: &str,
+    min: f64,
+    max: f64,
+    step: f64,
+    most: f64,
+) -> Result<(), InputError> {
     in_range(file, &format!("{prefix}_f_min_hz"), min, 0.01, 1000.0, "Hz")?;
     in_range(file, &format!("{prefix}_f_max_hz"), max, 0.01, 1000.0, "Hz")?;
-    in_range(file, &format!("{prefix}_f_step_hz"), step, 1e-4, 100.0, "Hz")?;
+    in_range(
+        file,
+        &format!("{prefix}_f_step_hz"),
+        step,
+        1e-4,
+        100.0,
+        "Hz",
+    )?;
     if max < min {
-        return Err(err(file, &format!("{prefix}_f_max_hz"), format!("{max} Hz is below {prefix}_f_min_hz = {min} Hz")));
+        return Err(err(
+            file,
+            &format!("{prefix}_f_max_hz"),
+            format!("{max} Hz is below {prefix}_f_min_hz = {min} Hz"),
+        ));
     }
     let points = (max - min) / step + 1.0;
     if points > most {
@@ -124,7 +169,11 @@ fn grid(file: &str, prefix: &str, min: f64, max: f64, step: f64, most: f64) -> R
 /// Checks every value of `spec` against its documented range (docs/search.md,
 /// "Spec fields"; docs/inputs.md) and the material names against `library`,
 /// and returns the spec as a [`ValidSpec`]. `file` names the spec in errors.
-pub fn validate_spec(spec: SearchSpec, file: &str, library: &MaterialLibrary) -> Result<ValidSpec, InputError> {
+pub fn validate_spec(
+    spec: SearchSpec,
+    file: &str,
+    library: &MaterialLibrary,
+) -> Result<ValidSpec, InputError> {
     check(&spec, file, library)?;
     Ok(ValidSpec(spec))
 }
@@ -133,35 +182,64 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
     {
         let s = &spec.space;
         if s.geometry.is_empty() {
-            return Err(err(file, "space.geometry", "empty: give \"flat\" and/or \"shaped\""));
+            return Err(err(
+                file,
+                "space.geometry",
+                "empty: give \"flat\" and/or \"shaped\"",
+            ));
         }
         if s.layers.is_empty() || s.layers.iter().any(|&l| l != 1 && l != 2) {
-            return Err(err(file, "space.layers", format!("{:?}: each entry must be 1 or 2", s.layers)));
+            return Err(err(
+                file,
+                "space.layers",
+                format!("{:?}: each entry must be 1 or 2", s.layers),
+            ));
         }
         if s.set_sizes.is_empty() || s.set_sizes.iter().any(|&k| !(1..=3).contains(&k)) {
-            return Err(err(file, "space.set_sizes", format!("{:?}: each entry must be 1, 2 or 3", s.set_sizes)));
+            return Err(err(
+                file,
+                "space.set_sizes",
+                format!("{:?}: each entry must be 1, 2 or 3", s.set_sizes),
+            ));
         }
         for (i, m) in s.materials.iter().enumerate() {
             if library.get(m).is_none() {
                 return Err(err(
                     file,
                     &format!("space.materials[{i}]"),
-                    format!("unknown material '{m}' (library has: {})", library.names().join(", ")),
+                    format!(
+                        "unknown material '{m}' (library has: {})",
+                        library.names().join(", ")
+                    ),
                 ));
             }
         }
-        let n_mat = if s.materials.is_empty() { library.len() } else { s.materials.len() };
+        let n_mat = if s.materials.is_empty() {
+            library.len()
+        } else {
+            s.materials.len()
+        };
         if n_mat == 0 {
-            return Err(err(file, "space.materials", "the material library is empty"));
+            return Err(err(
+                file,
+                "space.materials",
+                "the material library is empty",
+            ));
         }
         if s.set_sizes.iter().all(|&k| k > n_mat) {
             return Err(err(
                 file,
                 "space.set_sizes",
-                format!("{:?}: no set of that size can be drawn from {n_mat} materials", s.set_sizes),
+                format!(
+                    "{:?}: no set of that size can be drawn from {n_mat} materials",
+                    s.set_sizes
+                ),
             ));
         }
-        for (field, v) in [("space.upper_thickness_mm", &s.upper_thickness_mm), ("space.lower_thickness_mm", &s.lower_thickness_mm)] {
+        for (field, v) in [
+            ("space.upper_thickness_mm", &s.upper_thickness_mm),
+            ("space.lower_thickness_mm", &s.lower_thickness_mm),
+        ] {
             if v.is_empty() {
                 return Err(err(file, field, "empty: give at least one thickness"));
             }
@@ -173,10 +251,28 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
         in_range(file, "space.depth_mm", s.depth_mm, 48.0, 1000.0, "mm")?;
         let c = &spec.constraints;
         if !(c.max_foam_strain.is_finite() && c.max_foam_strain > 0.0 && c.max_foam_strain < 1.0) {
-            return Err(err(file, "constraints.max_foam_strain", format!("{} must lie in (0, 1)", c.max_foam_strain)));
+            return Err(err(
+                file,
+                "constraints.max_foam_strain",
+                format!("{} must lie in (0, 1)", c.max_foam_strain),
+            ));
         }
-        in_range(file, "constraints.max_sink_mm", c.max_sink_mm, 1.0, 1000.0, "mm")?;
-        in_range(file, "constraints.max_total_height_mm", c.max_total_height_mm, 1.0, 1000.0, "mm")?;
+        in_range(
+            file,
+            "constraints.max_sink_mm",
+            c.max_sink_mm,
+            1.0,
+            1000.0,
+            "mm",
+        )?;
+        in_range(
+            file,
+            "constraints.max_total_height_mm",
+            c.max_total_height_mm,
+            1.0,
+            1000.0,
+            "mm",
+        )?;
         let o = &spec.objectives;
         for (f, v) in [
             ("objectives.static_pmr", o.static_pmr),
@@ -197,34 +293,109 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
             ));
         }
         if crate::comfort::spectra::Iso7096Class::parse(&o.seat_class).is_err() {
-            return Err(err(file, "objectives.seat_class", format!("'{}' is not an ISO 7096 input class; use EM1 … EM9", o.seat_class)));
+            return Err(err(
+                file,
+                "objectives.seat_class",
+                format!(
+                    "'{}' is not an ISO 7096 input class; use EM1 … EM9",
+                    o.seat_class
+                ),
+            ));
         }
         let fi = &spec.fidelity;
         count_in(file, "fidelity.candidates", fi.candidates, 1, 100_000)?;
-        in_range(file, "fidelity.candidate_tolerance_pmr", fi.candidate_tolerance_pmr, 0.0, 100.0, "")?;
-        grid(file, "fidelity.linear", fi.linear_f_min_hz, fi.linear_f_max_hz, fi.linear_f_step_hz, MAX_GRID_POINTS)?;
+        in_range(
+            file,
+            "fidelity.candidate_tolerance_pmr",
+            fi.candidate_tolerance_pmr,
+            0.0,
+            100.0,
+            "",
+        )?;
+        grid(
+            file,
+            "fidelity.linear",
+            fi.linear_f_min_hz,
+            fi.linear_f_max_hz,
+            fi.linear_f_step_hz,
+            MAX_GRID_POINTS,
+        )?;
         if fi.linear_f_max_hz <= fi.linear_f_min_hz {
-            return Err(err(file, "fidelity.linear_f_max_hz", "must exceed linear_f_min_hz"));
+            return Err(err(
+                file,
+                "fidelity.linear_f_max_hz",
+                "must exceed linear_f_min_hz",
+            ));
         }
-        grid(file, "fidelity.nonlinear", fi.nonlinear_f_min_hz, fi.nonlinear_f_max_hz, fi.nonlinear_f_step_hz, MAX_NONLINEAR_POINTS)?;
+        grid(
+            file,
+            "fidelity.nonlinear",
+            fi.nonlinear_f_min_hz,
+            fi.nonlinear_f_max_hz,
+            fi.nonlinear_f_step_hz,
+            MAX_NONLINEAR_POINTS,
+        )?;
         if fi.nonlinear_refine_hz != 0.0 {
-            in_range(file, "fidelity.nonlinear_refine_hz", fi.nonlinear_refine_hz, 0.001, fi.nonlinear_f_step_hz, "Hz")?;
+            in_range(
+                file,
+                "fidelity.nonlinear_refine_hz",
+                fi.nonlinear_refine_hz,
+                0.001,
+                fi.nonlinear_f_step_hz,
+                "Hz",
+            )?;
         }
         let sm = &spec.smooth;
         count_in(file, "smooth.top", sm.top, 0, 1000)?;
-        in_range(file, "smooth.lambda_n2_per_mm2", sm.lambda_n2_per_mm2, 0.0, 1e9, "N²/mm²")?;
-        in_range(file, "smooth.min_thickness_mm", sm.min_thickness_mm, 1.0, 300.0, "mm")?;
-        in_range(file, "smooth.max_thickness_mm", sm.max_thickness_mm, 1.0, 300.0, "mm")?;
-        in_range(file, "smooth.slope_limit_mm", sm.slope_limit_mm, 0.01, 300.0, "mm")?;
+        in_range(
+            file,
+            "smooth.lambda_n2_per_mm2",
+            sm.lambda_n2_per_mm2,
+            0.0,
+            1e9,
+            "N²/mm²",
+        )?;
+        in_range(
+            file,
+            "smooth.min_thickness_mm",
+            sm.min_thickness_mm,
+            1.0,
+            300.0,
+            "mm",
+        )?;
+        in_range(
+            file,
+            "smooth.max_thickness_mm",
+            sm.max_thickness_mm,
+            1.0,
+            300.0,
+            "mm",
+        )?;
+        in_range(
+            file,
+            "smooth.slope_limit_mm",
+            sm.slope_limit_mm,
+            0.01,
+            300.0,
+            "mm",
+        )?;
         count_in(file, "smooth.max_iterations", sm.max_iterations, 0, 1000)?;
         if sm.max_thickness_mm <= sm.min_thickness_mm {
-            return Err(err(file, "smooth.max_thickness_mm", "must exceed min_thickness_mm"));
+            return Err(err(
+                file,
+                "smooth.max_thickness_mm",
+                "must exceed min_thickness_mm",
+            ));
         }
         count_in(file, "top_k", spec.top_k, 1, 1000)?;
         count_in(file, "ranking_size", spec.ranking_size, spec.top_k, 100_000)?;
         if let Some(p) = &spec.population {
             if p.file.as_os_str().is_empty() {
-                return Err(err(file, "population.file", "empty: give the population file's path"));
+                return Err(err(
+                    file,
+                    "population.file",
+                    "empty: give the population file's path",
+                ));
             }
             if let PopulationObjective::Percentile(v) = p.objective {
                 let (lo, hi) = PERCENTILE_RANGE;
@@ -250,7 +421,9 @@ mod tests {
 
     fn invalid(text: &str) -> String {
         let lib = crate::io::defaults::embedded_library();
-        validate_spec(parse_spec(text, "s.toml").unwrap(), "s.toml", &lib).unwrap_err().to_string()
+        validate_spec(parse_spec(text, "s.toml").unwrap(), "s.toml", &lib)
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -267,13 +440,22 @@ mod tests {
         let e = invalid("[space]\nlayers = [3]\n");
         assert!(e.contains("s.toml") && e.contains("space.layers"), "{e}");
         assert!(invalid("[space]\nmaterials = ['FOAMX']\n").contains("unknown material 'FOAMX'"));
-        assert!(invalid("[constraints]\nmax_foam_strain = 1.5\n").contains("constraints.max_foam_strain"));
+        assert!(invalid("[constraints]\nmax_foam_strain = 1.5\n")
+            .contains("constraints.max_foam_strain"));
         let e = invalid("[objectives]\nseat_class = 'EM42'\n");
-        assert!(e.contains("s.toml") && e.contains("objectives.seat_class") && e.contains("EM42"), "{e}");
-        assert!(invalid("[fidelity]\nnonlinear_f_step_hz = 1e-9\n").contains("fidelity.nonlinear_f_step_hz"));
-        assert!(invalid("[fidelity]\nlinear_f_step_hz = 1e-308\n").contains("fidelity.linear_f_step_hz"));
+        assert!(
+            e.contains("s.toml") && e.contains("objectives.seat_class") && e.contains("EM42"),
+            "{e}"
+        );
+        assert!(invalid("[fidelity]\nnonlinear_f_step_hz = 1e-9\n")
+            .contains("fidelity.nonlinear_f_step_hz"));
+        assert!(invalid("[fidelity]\nlinear_f_step_hz = 1e-308\n")
+            .contains("fidelity.linear_f_step_hz"));
         let e = invalid("[space]\nlower_thickness_mm = [40, 1e9]\n");
-        assert!(e.contains("space.lower_thickness_mm[1]") && e.contains("1000000000"), "{e}");
+        assert!(
+            e.contains("space.lower_thickness_mm[1]") && e.contains("1000000000"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -282,14 +464,28 @@ mod tests {
         let lib = crate::io::defaults::embedded_library();
         let mut spec = default_spec();
         assert!(spec.population.is_none());
-        spec.population = Some(PopulationSpec { file: PathBuf::new(), objective: PopulationObjective::Mean });
-        let e = validate_spec(spec.clone(), "s.toml", &lib).unwrap_err().to_string();
-        assert!(e.contains("s.toml") && e.contains("population.file") && e.contains("empty"), "{e}");
-        spec.population = Some(PopulationSpec { file: "p.toml".into(), objective: PopulationObjective::Percentile(150.0) });
+        spec.population = Some(PopulationSpec {
+            file: PathBuf::new(),
+            objective: PopulationObjective::Mean,
+        });
+        let e = validate_spec(spec.clone(), "s.toml", &lib)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("s.toml") && e.contains("population.file") && e.contains("empty"),
+            "{e}"
+        );
+        spec.population = Some(PopulationSpec {
+            file: "p.toml".into(),
+            objective: PopulationObjective::Percentile(150.0),
+        });
         let e = validate_spec(spec.clone(), "s.toml", &lib).unwrap_err();
         assert_eq!(e.field(), Some("population.objective"));
         assert!(matches!(e, InputError::Value { value, .. } if value == 150.0));
-        spec.population = Some(PopulationSpec { file: "p.toml".into(), objective: PopulationObjective::Percentile(90.0) });
+        spec.population = Some(PopulationSpec {
+            file: "p.toml".into(),
+            objective: PopulationObjective::Percentile(90.0),
+        });
         assert!(validate_spec(spec, "s.toml", &lib).is_ok());
     }
 
@@ -302,9 +498,13 @@ mod tests {
 
     #[test]
     fn parse_errors_name_file_line_and_field() {
-        let e = parse_spec("[space]\nbogus = 1\n", "s.toml").unwrap_err().to_string();
+        let e = parse_spec("[space]\nbogus = 1\n", "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("s.toml") && e.contains("bogus"), "{e}");
-        let e = parse_spec("seed = 'x'\n", "s.toml").unwrap_err().to_string();
+        let e = parse_spec("seed = 'x'\n", "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 1"), "{e}");
     }
 
@@ -314,32 +514,80 @@ mod tests {
             ("[space]\nexhaustive_limit = 10\n", "space.exhaustive_limit"),
             ("[stochastic]\nchains = 2\n", "stochastic"),
             ("[space]\nassignment = 'free'\n", "space.assignment"),
-            ("[fidelity]\nexact_survivors = 10\n", "fidelity.exact_survivors"),
+            (
+                "[fidelity]\nexact_survivors = 10\n",
+                "fidelity.exact_survivors",
+            ),
         ] {
             let e = parse_spec(text, "old.toml").unwrap_err().to_string();
-            assert!(e.contains("old.toml") && e.contains(field) && e.contains("earlier spec version"), "{e}");
+            assert!(
+                e.contains("old.toml") && e.contains(field) && e.contains("earlier spec version"),
+                "{e}"
+            );
         }
     }
 
     #[test]
     fn population_section() {
-        let s = parse_spec("[population]\nfile = 'crew.toml'\nobjective = 'percentile:90'\n", "s.toml").unwrap();
+        let s = parse_spec(
+            "[population]\nfile = 'crew.toml'\nobjective = 'percentile:90'\n",
+            "s.toml",
+        )
+        .unwrap();
         let p = s.population.unwrap();
-        assert_eq!((p.file, p.objective), (PathBuf::from("crew.toml"), PopulationObjective::Percentile(90.0)));
+        assert_eq!(
+            (p.file, p.objective),
+            (
+                PathBuf::from("crew.toml"),
+                PopulationObjective::Percentile(90.0)
+            )
+        );
         let s = parse_spec("[population]\nfile = 'crew.toml'\n", "s.toml").unwrap();
-        assert_eq!(s.population.unwrap().objective, PopulationObjective::Worst, "the default objective");
-        let s = parse_spec("[population]\nfile = 'crew.toml'\nobjective = 'mean'\n", "s.toml").unwrap();
+        assert_eq!(
+            s.population.unwrap().objective,
+            PopulationObjective::Worst,
+            "the default objective"
+        );
+        let s = parse_spec(
+            "[population]\nfile = 'crew.toml'\nobjective = 'mean'\n",
+            "s.toml",
+        )
+        .unwrap();
         assert_eq!(s.population.unwrap().objective, PopulationObjective::Mean);
         // Bad values: the file, the line, the field path, the value and the reason.
-        let e = parse_spec("seed = 1\n[population]\nfile = 'crew.toml'\nobjective = 'percentile:150'\n", "s.toml").unwrap_err().to_string();
-        for part in ["s.toml", "line 4", "population.objective", "percentile:150", "outside 1–100"] {
+        let e = parse_spec(
+            "seed = 1\n[population]\nfile = 'crew.toml'\nobjective = 'percentile:150'\n",
+            "s.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        for part in [
+            "s.toml",
+            "line 4",
+            "population.objective",
+            "percentile:150",
+            "outside 1–100",
+        ] {
             assert!(e.contains(part), "{part}: {e}");
         }
-        let e = parse_spec("[population]\nfile = 'crew.toml'\nobjective = 'median'\n", "s.toml").unwrap_err().to_string();
-        assert!(e.contains("population.objective") && e.contains("'median' is not a population objective"), "{e}");
-        let e = parse_spec("[population]\nobjective = 'mean'\n", "s.toml").unwrap_err().to_string();
+        let e = parse_spec(
+            "[population]\nfile = 'crew.toml'\nobjective = 'median'\n",
+            "s.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("population.objective")
+                && e.contains("'median' is not a population objective"),
+            "{e}"
+        );
+        let e = parse_spec("[population]\nobjective = 'mean'\n", "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("population") && e.contains("file"), "{e}");
-        let e = parse_spec("[population]\nfile = 'a'\ncount = 3\n", "s.toml").unwrap_err().to_string();
+        let e = parse_spec("[population]\nfile = 'a'\ncount = 3\n", "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("count"), "{e}");
     }
 
@@ -351,14 +599,30 @@ mod tests {
         )
         .unwrap();
         resolve_paths(&mut s, Path::new("specs/s.toml"));
-        assert_eq!(s.materials_dir.as_deref(), Some(Path::new("specs").join("lib").display().to_string().as_str()));
+        assert_eq!(
+            s.materials_dir.as_deref(),
+            Some(
+                Path::new("specs")
+                    .join("lib")
+                    .display()
+                    .to_string()
+                    .as_str()
+            )
+        );
         assert_eq!(s.occupant.as_deref(), Some("/abs/occ.toml"));
-        assert_eq!(s.population.unwrap().file, Path::new("specs").join("crew/p.toml"));
+        assert_eq!(
+            s.population.unwrap().file,
+            Path::new("specs").join("crew/p.toml")
+        );
     }
 
     #[test]
     fn a_spec_round_trips_through_toml() {
-        let mut s = parse_spec("[population]\nfile = 'crew.toml'\nobjective = 'percentile:97.5'\n", "s.toml").unwrap();
+        let mut s = parse_spec(
+            "[population]\nfile = 'crew.toml'\nobjective = 'percentile:97.5'\n",
+            "s.toml",
+        )
+        .unwrap();
         let text = toml::to_string(&s).unwrap();
         assert_eq!(parse_spec(&text, "again.toml").unwrap(), s);
         s.population = None;

@@ -61,7 +61,13 @@ pub fn loop_modulus_pa(law: &StressStrainLaw, e_max: f64) -> f64 {
     let h = e_max / n as f64;
     let w: f64 = (0..=n)
         .map(|k| {
-            let c = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let c = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             c * law.stress(k as f64 * h)
         })
         .sum::<f64>()
@@ -194,39 +200,81 @@ fn check_positive(name: &str, v: f64) -> Result<f64, CurveError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(CurveError::BadParameter(format!("{name} = {v} must be a positive number")))
+        Err(CurveError::BadParameter(format!(
+            "{name} = {v} must be a positive number"
+        )))
     }
 }
 
 /// Fits one scenario: the points, the shape `(m, n, E/A_m)` and, with a
 /// single point, `B/A_m`.
-fn fit_scenario(points: &[(f64, f64)], m: f64, n: f64, e_over_a: f64, b_over_a: f64) -> Result<AnalyticLaw, CurveError> {
+fn fit_scenario(
+    points: &[(f64, f64)],
+    m: f64,
+    n: f64,
+    e_over_a: f64,
+    b_over_a: f64,
+) -> Result<AnalyticLaw, CurveError> {
     let strain: Vec<f64> = points.iter().map(|p| p.0).collect();
     let stress: Vec<f64> = points.iter().map(|p| p.1).collect();
     // Start: A_m from the 40 % point with B = b_over_a · A_m.
     let (e40, s40) = points[0];
-    let shape = AnalyticLaw { a_m_pa: 1.0, e_pa: e_over_a, m, b_pa: b_over_a, n };
+    let shape = AnalyticLaw {
+        a_m_pa: 1.0,
+        e_pa: e_over_a,
+        m,
+        b_pa: b_over_a,
+        n,
+    };
     let a0 = s40 / shape.stress_and_tangent(e40).0;
-    let fixed = AnalyticLaw { a_m_pa: a0, e_pa: a0 * e_over_a, m, b_pa: a0 * b_over_a, n };
+    let fixed = AnalyticLaw {
+        a_m_pa: a0,
+        e_pa: a0 * e_over_a,
+        m,
+        b_pa: a0 * b_over_a,
+        n,
+    };
     if points.len() == 1 {
         return Ok(fixed);
     }
-    let freedom = AnalyticFreedom { free: [true, false, false, true, false], fixed, tie_e_to_a_m: true };
-    let start = [[a0, a0 * e_over_a, m, a0 * b_over_a, n], [a0, a0 * e_over_a, m, a0 * b_over_a * 3.0, n]];
-    let opts = LmOptions { starts: 4, seed: 1, spread: 0.5 };
+    let freedom = AnalyticFreedom {
+        free: [true, false, false, true, false],
+        fixed,
+        tie_e_to_a_m: true,
+    };
+    let start = [
+        [a0, a0 * e_over_a, m, a0 * b_over_a, n],
+        [a0, a0 * e_over_a, m, a0 * b_over_a * 3.0, n],
+    ];
+    let opts = LmOptions {
+        starts: 4,
+        seed: 1,
+        spread: 0.5,
+    };
     Ok(fit_analytic_with(&strain, &stress, freedom, Some(&start), &opts)?.law)
 }
 
 /// Converts a datasheet into a law, its band and a viscosity (module docs).
-pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<DatasheetConversion, CurveError> {
+pub fn from_datasheet(
+    d: &Datasheet,
+    a: &DatasheetAssumptions,
+) -> Result<DatasheetConversion, CurveError> {
     check_positive("density_kg_m3", d.density_kg_m3)?;
     let cld = check_positive("cld40_kpa", d.cld40_kpa)? * 1e3;
-    for (name, v) in [("ild25_n", d.ild25_n), ("ild40_n", d.ild40_n), ("ild65_n", d.ild65_n)] {
+    for (name, v) in [
+        ("ild25_n", d.ild25_n),
+        ("ild40_n", d.ild40_n),
+        ("ild65_n", d.ild65_n),
+    ] {
         if let Some(v) = v {
             check_positive(name, v)?;
         }
     }
-    let ilds = [("ild25_n", d.ild25_n), ("ild40_n", d.ild40_n), ("ild65_n", d.ild65_n)];
+    let ilds = [
+        ("ild25_n", d.ild25_n),
+        ("ild40_n", d.ild40_n),
+        ("ild65_n", d.ild65_n),
+    ];
     for i in 0..3 {
         for j in i + 1..3 {
             if let ((lo_name, Some(lo)), (hi_name, Some(hi))) = (ilds[i], ilds[j]) {
@@ -240,7 +288,9 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
     }
     if let Some(h) = d.hysteresis_percent {
         if !(h.is_finite() && h > 0.0 && h < 100.0) {
-            return Err(CurveError::BadParameter(format!("hysteresis_percent = {h} must lie strictly between 0 and 100")));
+            return Err(CurveError::BadParameter(format!(
+                "hysteresis_percent = {h} must lie strictly between 0 and 100"
+            )));
         }
     }
     let area = indenter_area_m2();
@@ -263,7 +313,11 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
             (a.edge_factor.1, false)
         }
     };
-    let ks: Vec<f64> = if k_measured { vec![k_nom] } else { vec![a.edge_factor.0, a.edge_factor.1, a.edge_factor.2] };
+    let ks: Vec<f64> = if k_measured {
+        vec![k_nom]
+    } else {
+        vec![a.edge_factor.0, a.edge_factor.1, a.edge_factor.2]
+    };
     // Points for a given k and reading factors (cld, ild25, ild65).
     let make_points = |k: f64, f: [f64; 3]| -> Vec<(f64, f64)> {
         let mut p = vec![(0.40, cld * f[0])];
@@ -278,22 +332,36 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
     let nominal_pts = make_points(k_nom, [1.0; 3]);
     let single = nominal_pts.len() == 1;
     if single {
-        notes.push(format!("CLD40 only: B/A_m = {} assumed (band {}–{})", a.b_over_a_m.1, a.b_over_a_m.0, a.b_over_a_m.2));
+        notes.push(format!(
+            "CLD40 only: B/A_m = {} assumed (band {}–{})",
+            a.b_over_a_m.1, a.b_over_a_m.0, a.b_over_a_m.2
+        ));
     }
     let law = fit_scenario(&nominal_pts, a.m.1, a.n.1, a.e_over_a_m.1, a.b_over_a_m.1)?;
 
     // Band over the corners of the assumption box.
     let strain: Vec<f64> = (1..=90).map(|k| k as f64 * 0.01).collect();
-    let nominal_kpa: Vec<f64> = strain.iter().map(|&e| law.stress_and_tangent(e).0 / 1e3).collect();
+    let nominal_kpa: Vec<f64> = strain
+        .iter()
+        .map(|&e| law.stress_and_tangent(e).0 / 1e3)
+        .collect();
     let (mut low, mut high) = (nominal_kpa.clone(), nominal_kpa.clone());
     let t = a.tolerance;
     let tol_set = [1.0 - t, 1.0 + t];
-    let bs: Vec<f64> = if single { vec![a.b_over_a_m.0, a.b_over_a_m.2] } else { vec![a.b_over_a_m.1] };
+    let bs: Vec<f64> = if single {
+        vec![a.b_over_a_m.0, a.b_over_a_m.2]
+    } else {
+        vec![a.b_over_a_m.1]
+    };
     let mut factors: Vec<[f64; 3]> = Vec::new();
     for &f0 in &tol_set {
         for &f1 in &tol_set {
             for &f2 in &tol_set {
-                let f = [f0, if d.ild25_n.is_some() { f1 } else { 1.0 }, if d.ild65_n.is_some() { f2 } else { 1.0 }];
+                let f = [
+                    f0,
+                    if d.ild25_n.is_some() { f1 } else { 1.0 },
+                    if d.ild65_n.is_some() { f2 } else { 1.0 },
+                ];
                 if !factors.contains(&f) {
                     factors.push(f);
                 }
@@ -336,7 +404,9 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
     };
     if let Some(s) = sag_factor {
         if !(1.2..=4.0).contains(&s) {
-            notes.push(format!("SAG factor {s:.2} lies outside the usual 1.2–4.0 of flexible PU foams"));
+            notes.push(format!(
+                "SAG factor {s:.2} lies outside the usual 1.2–4.0 of flexible PU foams"
+            ));
         }
     }
     let full = StressStrainLaw::Analytic(law);
@@ -345,7 +415,10 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
             let h = hp / 100.0;
             let td = 4.0 * h / (std::f64::consts::PI * (2.0 - h));
             let e_loop = loop_modulus_pa(&full, HYSTERESIS_LOOP_STRAIN);
-            (Some(td), td * e_loop / (2.0 * std::f64::consts::PI * a.viscosity_at_hz))
+            (
+                Some(td),
+                td * e_loop / (2.0 * std::f64::consts::PI * a.viscosity_at_hz),
+            )
         }
         None => {
             notes.push(format!("no hysteresis: viscosity {DEFAULT_VISCOSITY_PA_S} Pa s of the reference foams (MODEL.md §2.2) assumed"));
@@ -363,7 +436,15 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
             }
             v
         };
-        nominal_pts.iter().zip(names).map(|(&(e, s), n)| DatasheetPoint { strain: e, stress_kpa: s / 1e3, from: n.to_string() }).collect()
+        nominal_pts
+            .iter()
+            .zip(names)
+            .map(|(&(e, s), n)| DatasheetPoint {
+                strain: e,
+                stress_kpa: s / 1e3,
+                from: n.to_string(),
+            })
+            .collect()
     };
     Ok(DatasheetConversion {
         law,
@@ -373,7 +454,13 @@ pub fn from_datasheet(d: &Datasheet, a: &DatasheetAssumptions) -> Result<Datashe
         sag_factor,
         loss_factor,
         viscosity_pa_s,
-        band: LawBand { strain, nominal_kpa, low_kpa: low, high_kpa: high, scenarios },
+        band: LawBand {
+            strain,
+            nominal_kpa,
+            low_kpa: low,
+            high_kpa: high,
+            scenarios,
+        },
         assumptions: *a,
         notes,
     })
@@ -398,7 +485,13 @@ mod tests {
     use super::*;
 
     fn mat3() -> StressStrainLaw {
-        StressStrainLaw::Analytic(AnalyticLaw { a_m_pa: 24e3, e_pa: 192e3, m: 2.0, b_pa: 3.6e3, n: 2.5 })
+        StressStrainLaw::Analytic(AnalyticLaw {
+            a_m_pa: 24e3,
+            e_pa: 192e3,
+            m: 2.0,
+            b_pa: 3.6e3,
+            n: 2.5,
+        })
     }
 
     #[test]
@@ -406,7 +499,11 @@ mod tests {
         let d = datasheet_of(&mat3(), 50.0, 1.15);
         let c = from_datasheet(&d, &DatasheetAssumptions::default()).unwrap();
         assert!(c.edge_factor_measured && (c.edge_factor - 1.15).abs() < 1e-12);
-        assert!((c.law.a_m_pa / 24e3 - 1.0).abs() < 1e-6 && (c.law.b_pa / 3.6e3 - 1.0).abs() < 1e-5, "{:?}", c.law);
+        assert!(
+            (c.law.a_m_pa / 24e3 - 1.0).abs() < 1e-6 && (c.law.b_pa / 3.6e3 - 1.0).abs() < 1e-5,
+            "{:?}",
+            c.law
+        );
         assert!(c.band.contains(&mat3(), 0.01, 0.9));
         let sag = mat3().stress(0.65) / mat3().stress(0.25);
         assert!((c.sag_factor.unwrap() - sag).abs() < 1e-12);
@@ -415,8 +512,21 @@ mod tests {
     #[test]
     fn cld_alone_scales_the_reference_shape() {
         // MAT1 = (5/3) MAT3 in every constant, so CLD40 alone gives MAT1 exactly.
-        let mat1 = StressStrainLaw::Analytic(AnalyticLaw { a_m_pa: 40e3, e_pa: 320e3, m: 2.0, b_pa: 6e3, n: 2.5 });
-        let d = Datasheet { density_kg_m3: 50.0, cld40_kpa: mat1.stress(0.4) / 1e3, ild25_n: None, ild40_n: None, ild65_n: None, hysteresis_percent: None };
+        let mat1 = StressStrainLaw::Analytic(AnalyticLaw {
+            a_m_pa: 40e3,
+            e_pa: 320e3,
+            m: 2.0,
+            b_pa: 6e3,
+            n: 2.5,
+        });
+        let d = Datasheet {
+            density_kg_m3: 50.0,
+            cld40_kpa: mat1.stress(0.4) / 1e3,
+            ild25_n: None,
+            ild40_n: None,
+            ild65_n: None,
+            hysteresis_percent: None,
+        };
         let c = from_datasheet(&d, &DatasheetAssumptions::default()).unwrap();
         assert!((c.law.a_m_pa / 40e3 - 1.0).abs() < 1e-9, "{:?}", c.law);
         assert_eq!(c.viscosity_pa_s, DEFAULT_VISCOSITY_PA_S);
@@ -440,7 +550,9 @@ mod tests {
 
     #[test]
     fn loop_modulus_of_a_linear_law_is_its_modulus() {
-        let lin = StressStrainLaw::Tabulated(crate::materials::TabulatedLaw::new(&[0.5, 0.9], &[50e3, 90e3]).unwrap());
+        let lin = StressStrainLaw::Tabulated(
+            crate::materials::TabulatedLaw::new(&[0.5, 0.9], &[50e3, 90e3]).unwrap(),
+        );
         assert!((loop_modulus_pa(&lin, 0.7) / 100e3 - 1.0).abs() < 1e-9);
     }
 
@@ -448,12 +560,21 @@ mod tests {
     fn bad_readings_are_refused() {
         let mut d = datasheet_of(&mat3(), 50.0, 1.15);
         d.ild65_n = Some(1.0);
-        assert!(from_datasheet(&d, &DatasheetAssumptions::default()).unwrap_err().to_string().contains("ild65_n"));
+        assert!(from_datasheet(&d, &DatasheetAssumptions::default())
+            .unwrap_err()
+            .to_string()
+            .contains("ild65_n"));
         d = datasheet_of(&mat3(), 50.0, 1.15);
         d.ild40_n = Some(d.ild65_n.unwrap() * 1.1);
-        assert!(from_datasheet(&d, &DatasheetAssumptions::default()).unwrap_err().to_string().contains("ild65_n"));
+        assert!(from_datasheet(&d, &DatasheetAssumptions::default())
+            .unwrap_err()
+            .to_string()
+            .contains("ild65_n"));
         d = datasheet_of(&mat3(), 50.0, 1.15);
         d.cld40_kpa = -3.0;
-        assert!(from_datasheet(&d, &DatasheetAssumptions::default()).unwrap_err().to_string().contains("cld40_kpa"));
+        assert!(from_datasheet(&d, &DatasheetAssumptions::default())
+            .unwrap_err()
+            .to_string()
+            .contains("cld40_kpa"));
     }
 }

@@ -117,7 +117,9 @@ pub enum CurveError {
         peak_kpa: f64,
     },
     /// No start of the fit gave a usable (monotone, finite) law.
-    #[error("the analytic fit found no strictly increasing law that fits the data; try --law tabulated")]
+    #[error(
+        "the analytic fit found no strictly increasing law that fits the data; try --law tabulated"
+    )]
     NoAdmissibleFit,
     /// A parameter of the fit is unusable.
     #[error("{0}")]
@@ -148,17 +150,27 @@ pub fn loading_branch(strain: &[f64], stress_pa: &[f64]) -> Result<LoadingBranch
             }
         }
         if !(0.0..1.0).contains(&strain[i]) {
-            return Err(CurveError::StrainOutOfRange { index: i, value: strain[i] });
+            return Err(CurveError::StrainOutOfRange {
+                index: i,
+                value: strain[i],
+            });
         }
         if stress_pa[i] < 0.0 {
-            return Err(CurveError::NegativeStress { index: i, value_kpa: stress_pa[i] / 1e3 });
+            return Err(CurveError::NegativeStress {
+                index: i,
+                value_kpa: stress_pa[i] / 1e3,
+            });
         }
     }
     if n < MIN_POINTS {
         return Err(CurveError::TooFewPoints { found: n });
     }
     // Turning points with hysteresis: runs[k] = (start index, end index) of loading run k.
-    let (lo, hi) = strain[..n].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| (a.min(e), b.max(e)));
+    let (lo, hi) = strain[..n]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| {
+            (a.min(e), b.max(e))
+        });
     let h = TURNING_HYSTERESIS * (hi - lo);
     let mut runs: Vec<(usize, usize)> = Vec::new();
     let (mut up, mut ext, mut run_start) = (true, 0usize, 0usize);
@@ -185,7 +197,11 @@ pub fn loading_branch(strain: &[f64], stress_pa: &[f64]) -> Result<LoadingBranch
         runs.push((run_start, ext));
     }
     let reach = lo + 0.9 * (hi - lo);
-    let &(a, b) = runs.iter().rev().find(|(_, e)| strain[*e] >= reach).unwrap_or(runs.last().expect("at least one run"));
+    let &(a, b) = runs
+        .iter()
+        .rev()
+        .find(|(_, e)| strain[*e] >= reach)
+        .unwrap_or(runs.last().expect("at least one run"));
     let (e, s) = (&strain[a..=b], &stress_pa[a..=b]);
     if e.len() < MIN_POINTS {
         return Err(CurveError::TooFewPoints { found: e.len() });
@@ -194,14 +210,27 @@ pub fn loading_branch(strain: &[f64], stress_pa: &[f64]) -> Result<LoadingBranch
     let mut peak = s[0];
     for k in 1..e.len() {
         if e[k] <= e[k - 1] {
-            return Err(CurveError::StrainNotIncreasing { index: a + k, value: e[k], previous: e[k - 1] });
+            return Err(CurveError::StrainNotIncreasing {
+                index: a + k,
+                value: e[k],
+                previous: e[k - 1],
+            });
         }
         if s[k] < peak - STRESS_DROP_TOLERANCE * smax {
-            return Err(CurveError::StressNotMonotone { index: a + k, value_kpa: s[k] / 1e3, peak_kpa: peak / 1e3 });
+            return Err(CurveError::StressNotMonotone {
+                index: a + k,
+                value_kpa: s[k] / 1e3,
+                peak_kpa: peak / 1e3,
+            });
         }
         peak = peak.max(s[k]);
     }
-    Ok(LoadingBranch { strain: e.to_vec(), stress_pa: s.to_vec(), first_index: a, cycles: runs.len() })
+    Ok(LoadingBranch {
+        strain: e.to_vec(),
+        stress_pa: s.to_vec(),
+        first_index: a,
+        cycles: runs.len(),
+    })
 }
 
 /// How well a law matches the branch (module docs).
@@ -231,13 +260,23 @@ pub fn quality(law: &StressStrainLaw, strain: &[f64], stress_pa: &[f64]) -> FitQ
     FitQuality {
         rms_error_kpa: (ss_res / n).sqrt() / 1e3,
         max_error_kpa: max / 1e3,
-        r_squared: if ss_tot > 0.0 { 1.0 - ss_res / ss_tot } else { 0.0 },
+        r_squared: if ss_tot > 0.0 {
+            1.0 - ss_res / ss_tot
+        } else {
+            0.0
+        },
         points: strain.len(),
     }
 }
 
 /// Bounds of the analytic fit, `(A_m [Pa], E [Pa], m, B [Pa], n)`.
-pub const ANALYTIC_BOUNDS: [(f64, f64); 5] = [(10.0, 1e7), (100.0, 1e9), (0.05, 8.0), (1e-3, 1e8), (0.2, 8.0)];
+pub const ANALYTIC_BOUNDS: [(f64, f64); 5] = [
+    (10.0, 1e7),
+    (100.0, 1e9),
+    (0.05, 8.0),
+    (1e-3, 1e8),
+    (0.2, 8.0),
+];
 
 /// An analytic fit and how it went.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -274,7 +313,13 @@ struct CurveProblem<'a> {
 impl CurveProblem<'_> {
     fn law(&self, p: &[f64]) -> AnalyticLaw {
         let f = &self.freedom;
-        let mut v = [f.fixed.a_m_pa, f.fixed.e_pa, f.fixed.m, f.fixed.b_pa, f.fixed.n];
+        let mut v = [
+            f.fixed.a_m_pa,
+            f.fixed.e_pa,
+            f.fixed.m,
+            f.fixed.b_pa,
+            f.fixed.n,
+        ];
         let mut k = 0;
         for (j, slot) in v.iter_mut().enumerate() {
             if f.free[j] && !(j == 1 && f.tie_e_to_a_m) {
@@ -285,10 +330,18 @@ impl CurveProblem<'_> {
         if f.tie_e_to_a_m {
             v[1] = v[0] * f.fixed.e_pa / f.fixed.a_m_pa;
         }
-        AnalyticLaw { a_m_pa: v[0], e_pa: v[1], m: v[2], b_pa: v[3], n: v[4] }
+        AnalyticLaw {
+            a_m_pa: v[0],
+            e_pa: v[1],
+            m: v[2],
+            b_pa: v[3],
+            n: v[4],
+        }
     }
     fn free_indices(&self) -> Vec<usize> {
-        (0..5).filter(|&j| self.freedom.free[j] && !(j == 1 && self.freedom.tie_e_to_a_m)).collect()
+        (0..5)
+            .filter(|&j| self.freedom.free[j] && !(j == 1 && self.freedom.tie_e_to_a_m))
+            .collect()
     }
 }
 
@@ -304,7 +357,9 @@ impl Residuals for CurveProblem<'_> {
         true
     }
     fn admissible(&self, p: &[f64]) -> bool {
-        StressStrainLaw::Analytic(self.law(p)).check_monotone().is_ok()
+        StressStrainLaw::Analytic(self.law(p))
+            .check_monotone()
+            .is_ok()
     }
 }
 
@@ -322,11 +377,17 @@ fn interp(x: &[f64], y: &[f64], at: f64) -> f64 {
 
 /// Data-based initial values `[A_m, E, m, B, n]` (module docs).
 fn initial_guesses(strain: &[f64], stress_pa: &[f64]) -> Vec<[f64; 5]> {
-    let small: Vec<usize> = (0..strain.len()).filter(|&i| strain[i] <= 0.05_f64.max(strain[2.min(strain.len() - 1)])).collect();
-    let (sx, sxy) = small.iter().fold((0.0, 0.0), |(a, b), &i| (a + strain[i] * strain[i], b + strain[i] * stress_pa[i]));
+    let small: Vec<usize> = (0..strain.len())
+        .filter(|&i| strain[i] <= 0.05_f64.max(strain[2.min(strain.len() - 1)]))
+        .collect();
+    let (sx, sxy) = small.iter().fold((0.0, 0.0), |(a, b), &i| {
+        (a + strain[i] * strain[i], b + strain[i] * stress_pa[i])
+    });
     let e0 = if sx > 0.0 { (sxy / sx).max(1e3) } else { 1e5 };
     let smax = stress_pa.iter().cloned().fold(0.0, f64::max).max(1.0);
-    let a0 = interp(strain, stress_pa, 0.4).clamp(0.05 * smax, smax).max(20.0);
+    let a0 = interp(strain, stress_pa, 0.4)
+        .clamp(0.05 * smax, smax)
+        .max(20.0);
     let emax = strain[strain.len() - 1];
     let mut out = Vec::new();
     for (m, n) in [(2.0, 2.5), (1.0, 1.5), (3.0, 3.5)] {
@@ -349,9 +410,15 @@ pub fn fit_analytic_with(
     opts: &LmOptions,
 ) -> Result<AnalyticFit, CurveError> {
     if strain.len() != stress_pa.len() || strain.is_empty() {
-        return Err(CurveError::BadParameter("strain and stress lists must be non-empty and of equal length".into()));
+        return Err(CurveError::BadParameter(
+            "strain and stress lists must be non-empty and of equal length".into(),
+        ));
     }
-    let problem = CurveProblem { strain, stress_kpa: stress_pa.iter().map(|s| s / 1e3).collect(), freedom };
+    let problem = CurveProblem {
+        strain,
+        stress_kpa: stress_pa.iter().map(|s| s / 1e3).collect(),
+        freedom,
+    };
     let idx = problem.free_indices();
     if idx.is_empty() {
         return Err(CurveError::BadParameter("no parameter is free".into()));
@@ -371,11 +438,19 @@ pub fn fit_analytic_with(
                 .collect()
         })
         .collect();
-    let bounds: Vec<Bound> = idx.iter().map(|&j| Bound::new(ANALYTIC_BOUNDS[j].0, ANALYTIC_BOUNDS[j].1)).collect();
+    let bounds: Vec<Bound> = idx
+        .iter()
+        .map(|&j| Bound::new(ANALYTIC_BOUNDS[j].0, ANALYTIC_BOUNDS[j].1))
+        .collect();
     let fit = fit_bounded(&problem, &bounds, &starts, opts).ok_or(CurveError::NoAdmissibleFit)?;
     let law = problem.law(&fit.params);
     const NAMES: [&str; 5] = ["a_m_kpa", "e_kpa", "m", "b_kpa", "n"];
-    let at_bound = idx.iter().zip(&fit.at_bound).filter(|(_, &b)| b).map(|(&j, _)| NAMES[j]).collect();
+    let at_bound = idx
+        .iter()
+        .zip(&fit.at_bound)
+        .filter(|(_, &b)| b)
+        .map(|(&j, _)| NAMES[j])
+        .collect();
     Ok(AnalyticFit {
         quality: quality(&StressStrainLaw::Analytic(law), strain, stress_pa),
         law,
@@ -387,8 +462,18 @@ pub fn fit_analytic_with(
 
 /// Fits all five parameters of the analytic law to a loading branch.
 pub fn fit_analytic(branch: &LoadingBranch, opts: &LmOptions) -> Result<AnalyticFit, CurveError> {
-    let fixed = AnalyticLaw { a_m_pa: 1e4, e_pa: 1e5, m: 2.0, b_pa: 1e3, n: 2.5 };
-    let freedom = AnalyticFreedom { free: [true; 5], fixed, tie_e_to_a_m: false };
+    let fixed = AnalyticLaw {
+        a_m_pa: 1e4,
+        e_pa: 1e5,
+        m: 2.0,
+        b_pa: 1e3,
+        n: 2.5,
+    };
+    let freedom = AnalyticFreedom {
+        free: [true; 5],
+        fixed,
+        tie_e_to_a_m: false,
+    };
     fit_analytic_with(&branch.strain, &branch.stress_pa, freedom, None, opts)
 }
 
@@ -408,7 +493,10 @@ pub fn isotonic(y: &[f64]) -> Vec<f64> {
             blocks[last] = ((a * na as f64 + b * nb as f64) / (na + nb) as f64, na + nb);
         }
     }
-    blocks.iter().flat_map(|&(v, n)| std::iter::repeat_n(v, n)).collect()
+    blocks
+        .iter()
+        .flat_map(|&(v, n)| std::iter::repeat_n(v, n))
+        .collect()
 }
 
 /// A tabulated law resampled from a loading branch, with its quality.
@@ -424,7 +512,9 @@ pub struct TabulatedFit {
 /// monotone tabulated law (module docs).
 pub fn fit_tabulated(branch: &LoadingBranch, points: usize) -> Result<TabulatedFit, CurveError> {
     if points < 3 {
-        return Err(CurveError::BadParameter(format!("a tabulated law needs at least 3 points, asked for {points}")));
+        return Err(CurveError::BadParameter(format!(
+            "a tabulated law needs at least 3 points, asked for {points}"
+        )));
     }
     let (x, y) = (&branch.strain, isotonic(&branch.stress_pa));
     let (e0, e1) = (x[0], x[x.len() - 1]);
@@ -442,22 +532,38 @@ pub fn fit_tabulated(branch: &LoadingBranch, points: usize) -> Result<TabulatedF
         es.push(e);
         ss.push(s);
     }
-    let law = TabulatedLaw::new(&es, &ss).map_err(|p| CurveError::BadParameter(format!("resampled table: {p}")))?;
-    let q = quality(&StressStrainLaw::Tabulated(law.clone()), &branch.strain, &branch.stress_pa);
+    let law = TabulatedLaw::new(&es, &ss)
+        .map_err(|p| CurveError::BadParameter(format!("resampled table: {p}")))?;
+    let q = quality(
+        &StressStrainLaw::Tabulated(law.clone()),
+        &branch.strain,
+        &branch.stress_pa,
+    );
     Ok(TabulatedFit { law, quality: q })
 }
 
 /// `η = tan δ · E_t(ε₀) / (2π f)` \[Pa s\] (module docs): the Voigt viscosity
 /// whose loss factor at `f_hz` about strain `strain` is `tan_delta`.
-pub fn viscosity_from_loss_factor(law: &StressStrainLaw, tan_delta: f64, f_hz: f64, strain: f64) -> Result<f64, CurveError> {
+pub fn viscosity_from_loss_factor(
+    law: &StressStrainLaw,
+    tan_delta: f64,
+    f_hz: f64,
+    strain: f64,
+) -> Result<f64, CurveError> {
     if !(tan_delta.is_finite() && tan_delta > 0.0) {
-        return Err(CurveError::BadParameter(format!("loss factor tan δ = {tan_delta} must be a positive number")));
+        return Err(CurveError::BadParameter(format!(
+            "loss factor tan δ = {tan_delta} must be a positive number"
+        )));
     }
     if !(f_hz.is_finite() && f_hz > 0.0) {
-        return Err(CurveError::BadParameter(format!("frequency {f_hz} Hz must be a positive number")));
+        return Err(CurveError::BadParameter(format!(
+            "frequency {f_hz} Hz must be a positive number"
+        )));
     }
     if !(strain.is_finite() && strain > 0.0 && strain < 0.95) {
-        return Err(CurveError::BadParameter(format!("working strain {strain} must lie in (0, 0.95)")));
+        return Err(CurveError::BadParameter(format!(
+            "working strain {strain} must lie in (0, 0.95)"
+        )));
     }
     let et = law.stress_and_tangent(strain).1;
     Ok(tan_delta * et / (2.0 * std::f64::consts::PI * f_hz))
@@ -470,7 +576,13 @@ mod tests {
     use rand_distr::{Distribution, Normal};
 
     fn mat3() -> AnalyticLaw {
-        AnalyticLaw { a_m_pa: 24e3, e_pa: 192e3, m: 2.0, b_pa: 3.6e3, n: 2.5 }
+        AnalyticLaw {
+            a_m_pa: 24e3,
+            e_pa: 192e3,
+            m: 2.0,
+            b_pa: 3.6e3,
+            n: 2.5,
+        }
     }
 
     fn sample(law: &AnalyticLaw, n: usize, e_max: f64) -> (Vec<f64>, Vec<f64>) {
@@ -485,10 +597,20 @@ mod tests {
         let b = loading_branch(&e, &s).unwrap();
         let f = fit_analytic(&b, &LmOptions::default()).unwrap();
         let l = f.law;
-        for (got, want) in [(l.a_m_pa, 24e3), (l.e_pa, 192e3), (l.m, 2.0), (l.b_pa, 3.6e3), (l.n, 2.5)] {
+        for (got, want) in [
+            (l.a_m_pa, 24e3),
+            (l.e_pa, 192e3),
+            (l.m, 2.0),
+            (l.b_pa, 3.6e3),
+            (l.n, 2.5),
+        ] {
             assert!((got / want - 1.0).abs() < 1e-4, "{l:?}");
         }
-        assert!(f.quality.rms_error_kpa < 1e-4 && f.quality.r_squared > 0.999_999_9, "{:?}", f.quality);
+        assert!(
+            f.quality.rms_error_kpa < 1e-4 && f.quality.r_squared > 0.999_999_9,
+            "{:?}",
+            f.quality
+        );
     }
 
     #[test]
@@ -508,9 +630,17 @@ mod tests {
         for k in 1..=80 {
             let x = 0.01 * k as f64;
             let want = truth.stress_and_tangent(x).0;
-            assert!((fitted.stress(x) / want - 1.0).abs() < 0.02, "ε = {x}: {} vs {want}", fitted.stress(x));
+            assert!(
+                (fitted.stress(x) / want - 1.0).abs() < 0.02,
+                "ε = {x}: {} vs {want}",
+                fitted.stress(x)
+            );
         }
-        assert!((f.law.a_m_pa / 24e3 - 1.0).abs() < 0.05 && (f.law.e_pa / 192e3 - 1.0).abs() < 0.1, "{:?}", f.law);
+        assert!(
+            (f.law.a_m_pa / 24e3 - 1.0).abs() < 0.05 && (f.law.e_pa / 192e3 - 1.0).abs() < 0.1,
+            "{:?}",
+            f.law
+        );
         assert!(f.quality.r_squared > 0.99);
     }
 
@@ -542,19 +672,34 @@ mod tests {
     fn unusable_data_are_refused() {
         let e = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
         let s = [1e3, 2e3, 3e3, 4e3, 5e3, 6e3];
-        assert!(matches!(loading_branch(&e[..4], &s[..4]), Err(CurveError::TooFewPoints { found: 4 })));
+        assert!(matches!(
+            loading_branch(&e[..4], &s[..4]),
+            Err(CurveError::TooFewPoints { found: 4 })
+        ));
         let mut bad = e;
         bad[3] = 1.0;
-        assert!(matches!(loading_branch(&bad, &s), Err(CurveError::StrainOutOfRange { index: 3, .. })));
+        assert!(matches!(
+            loading_branch(&bad, &s),
+            Err(CurveError::StrainOutOfRange { index: 3, .. })
+        ));
         let mut neg = s;
         neg[2] = -10.0;
-        assert!(matches!(loading_branch(&e, &neg), Err(CurveError::NegativeStress { index: 2, .. })));
+        assert!(matches!(
+            loading_branch(&e, &neg),
+            Err(CurveError::NegativeStress { index: 2, .. })
+        ));
         let mut drop = s;
         drop[4] = 1e3;
-        assert!(matches!(loading_branch(&e, &drop), Err(CurveError::StressNotMonotone { index: 4, .. })));
+        assert!(matches!(
+            loading_branch(&e, &drop),
+            Err(CurveError::StressNotMonotone { index: 4, .. })
+        ));
         let mut rev = e;
         rev[4] = 0.395;
-        assert!(matches!(loading_branch(&rev, &s), Err(CurveError::StrainNotIncreasing { index: 4, .. })));
+        assert!(matches!(
+            loading_branch(&rev, &s),
+            Err(CurveError::StrainNotIncreasing { index: 4, .. })
+        ));
     }
 
     #[test]
@@ -571,13 +716,18 @@ mod tests {
         let law = StressStrainLaw::Tabulated(t.law);
         assert!(law.check_monotone().is_ok());
         // PCHIP on 24 points of a smooth curve: within 3 % of the peak stress everywhere.
-        assert!(t.quality.max_error_kpa < 0.03 * s[59] / 1e3, "{:?}", t.quality);
+        assert!(
+            t.quality.max_error_kpa < 0.03 * s[59] / 1e3,
+            "{:?}",
+            t.quality
+        );
     }
 
     #[test]
     fn loss_factor_conversion_by_hand() {
         // Linear law σ = E ε (tabulated): E_t = E, so η = tanδ E/(2πf).
-        let law = StressStrainLaw::Tabulated(TabulatedLaw::new(&[0.5, 0.9], &[50e3, 90e3]).unwrap());
+        let law =
+            StressStrainLaw::Tabulated(TabulatedLaw::new(&[0.5, 0.9], &[50e3, 90e3]).unwrap());
         let eta = viscosity_from_loss_factor(&law, 0.2, 3.0, 0.4).unwrap();
         assert!((eta - 0.2 * 100e3 / (2.0 * std::f64::consts::PI * 3.0)).abs() < 1e-6);
         assert!(viscosity_from_loss_factor(&law, -1.0, 3.0, 0.4).is_err());

@@ -131,7 +131,14 @@ impl StressStrainLaw {
             (s - stress_pa, ds)
         };
         let x0 = if below > 0.0 { below } else { 0.25 };
-        newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa)).into_result()
+        newton_bracketed(
+            f,
+            x0,
+            below.max(0.0),
+            f64::INFINITY,
+            &inversion_settings(stress_pa),
+        )
+        .into_result()
     }
 
     /// Checks that the law is strictly increasing and finite on `0 < ε ≤ 0.95`,
@@ -155,7 +162,13 @@ mod tests {
     use super::*;
 
     fn mat3() -> AnalyticLaw {
-        AnalyticLaw { a_m_pa: 24e3, e_pa: 192e3, m: 2.0, b_pa: 3.6e3, n: 2.5 }
+        AnalyticLaw {
+            a_m_pa: 24e3,
+            e_pa: 192e3,
+            m: 2.0,
+            b_pa: 3.6e3,
+            n: 2.5,
+        }
     }
 
     #[test]
@@ -195,7 +208,11 @@ mod tests {
     fn unreachable_stress_is_an_error_not_a_number() {
         // A law that saturates, σ = A_m(1 − exp(−Eε/A_m)) (m = 0, B = 0), continued
         // linearly beyond ε = 0.9 with its small tangent there.
-        let sat = StressStrainLaw::Analytic(AnalyticLaw { b_pa: 0.0, m: 0.0, ..mat3() });
+        let sat = StressStrainLaw::Analytic(AnalyticLaw {
+            b_pa: 0.0,
+            m: 0.0,
+            ..mat3()
+        });
         let (s9, k9) = sat.stress_and_tangent(0.9);
         // σ(10⁶) = s9 + k9 (10⁶ − 0.9): ask for more.
         let beyond = s9 + k9 * 1e6 * 2.0 + 1.0;

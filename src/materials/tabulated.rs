@@ -97,7 +97,9 @@ impl TabulatedLaw {
         if y[n - 1] <= y[n - 2] {
             return Err(TableProblem::FlatEnd);
         }
-        let d: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / (x[i + 1] - x[i])).collect();
+        let d: Vec<f64> = (0..n - 1)
+            .map(|i| (y[i + 1] - y[i]) / (x[i + 1] - x[i]))
+            .collect();
         let mut m = vec![0.0; n];
         m[0] = d[0];
         m[n - 1] = d[n - 2];
@@ -113,7 +115,11 @@ impl TabulatedLaw {
                 m[i] = (w1 + w2) / (w1 / d[i - 1] + w2 / d[i]);
             }
         }
-        Ok(TabulatedLaw { strain: x, stress_pa: y, slope_pa: m })
+        Ok(TabulatedLaw {
+            strain: x,
+            stress_pa: y,
+            slope_pa: m,
+        })
     }
 
     /// The table's strains (with the implied origin).
@@ -184,11 +190,29 @@ mod tests {
 
     #[test]
     fn rejects_bad_tables() {
-        assert_eq!(TabulatedLaw::new(&[0.1, 0.1], &[1.0, 2.0]), Err(TableProblem::StrainNotIncreasing(1)));
-        assert_eq!(TabulatedLaw::new(&[0.1, 0.2], &[2.0, 1.0]), Err(TableProblem::StressDecreasing(1)));
-        assert_eq!(TabulatedLaw::new(&[0.1, 0.2], &[-2.0, 1.0]), Err(TableProblem::NegativeStress(0)));
-        assert_eq!(TabulatedLaw::new(&[0.1, f64::NAN], &[1.0, 2.0]), Err(TableProblem::NotFinite(1)));
-        assert_eq!(TabulatedLaw::new(&[0.1], &[1.0]), Err(TableProblem::TooFewPoints));
-        assert_eq!(TabulatedLaw::new(&[0.1, 0.2, 0.3], &[1.0, 2.0, 2.0]), Err(TableProblem::FlatEnd));
+        assert_eq!(
+            TabulatedLaw::new(&[0.1, 0.1], &[1.0, 2.0]),
+            Err(TableProblem::StrainNotIncreasing(1))
+        );
+        assert_eq!(
+            TabulatedLaw::new(&[0.1, 0.2], &[2.0, 1.0]),
+            Err(TableProblem::StressDecreasing(1))
+        );
+        assert_eq!(
+            TabulatedLaw::new(&[0.1, 0.2], &[-2.0, 1.0]),
+            Err(TableProblem::NegativeStress(0))
+        );
+        assert_eq!(
+            TabulatedLaw::new(&[0.1, f64::NAN], &[1.0, 2.0]),
+            Err(TableProblem::NotFinite(1))
+        );
+        assert_eq!(
+            TabulatedLaw::new(&[0.1], &[1.0]),
+            Err(TableProblem::TooFewPoints)
+        );
+        assert_eq!(
+            TabulatedLaw::new(&[0.1, 0.2, 0.3], &[1.0, 2.0, 2.0]),
+            Err(TableProblem::FlatEnd)
+        );
     }
 }

@@ -32,7 +32,10 @@ pub fn with_stiffer_variants(base: &MaterialLibrary, n: usize) -> MaterialLibrar
             }
             StressStrainLaw::Tabulated(t) => {
                 let s: Vec<f64> = t.stresses_pa().iter().map(|x| x * f).collect();
-                StressStrainLaw::Tabulated(TabulatedLaw::new(t.strains(), &s).expect("a scaled monotone table stays monotone"))
+                StressStrainLaw::Tabulated(
+                    TabulatedLaw::new(t.strains(), &s)
+                        .expect("a scaled monotone table stays monotone"),
+                )
             }
         };
         out.insert(Material {
@@ -58,7 +61,9 @@ mod tests {
             let b = &base.materials()[j % base.len()];
             let f = 1.0 + 0.15 * (j / base.len()) as f64;
             for e in [0.1, 0.4, 0.7] {
-                assert!((m.law.stress(e) - f * b.law.stress(e)).abs() <= 1e-9 * f * b.law.stress(e));
+                assert!(
+                    (m.law.stress(e) - f * b.law.stress(e)).abs() <= 1e-9 * f * b.law.stress(e)
+                );
             }
         }
     }

@@ -58,7 +58,9 @@ pub enum RootStatus {
 impl std::fmt::Display for RootStatus {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RootStatus::Converged { iterations } => write!(f, "converged in {iterations} iterations"),
+            RootStatus::Converged { iterations } => {
+                write!(f, "converged in {iterations} iterations")
+            }
             RootStatus::IterationLimit => write!(f, "iteration limit reached"),
             RootStatus::NoBracket => write!(f, "no sign change in the bracket"),
             RootStatus::NonFinite => write!(f, "non-finite function value"),
@@ -137,7 +139,11 @@ impl Root {
         if self.converged() {
             Ok(self.x)
         } else {
-            Err(RootFailure { status: self.status, x: self.x, f: self.f })
+            Err(RootFailure {
+                status: self.status,
+                x: self.x,
+                f: self.f,
+            })
         }
     }
 }
@@ -162,10 +168,20 @@ where
     };
     let (mut seen_neg, mut seen_pos) = (false, false);
     let mut widths = [hi - lo; 2];
-    let mut last = Root { x, f: f64::NAN, df: f64::NAN, status: RootStatus::IterationLimit };
+    let mut last = Root {
+        x,
+        f: f64::NAN,
+        df: f64::NAN,
+        status: RootStatus::IterationLimit,
+    };
     for it in 0..s.max_iterations {
         let (f, df) = eval(x);
-        last = Root { x, f, df, status: RootStatus::IterationLimit };
+        last = Root {
+            x,
+            f,
+            df,
+            status: RootStatus::IterationLimit,
+        };
         if !f.is_finite() {
             last.status = RootStatus::NonFinite;
             return last;
@@ -226,13 +242,21 @@ mod tests {
     use super::*;
 
     fn settings() -> RootSettings {
-        RootSettings { f_tol: 1e-14, x_tol: 1e-15, ..Default::default() }
+        RootSettings {
+            f_tol: 1e-14,
+            x_tol: 1e-15,
+            ..Default::default()
+        }
     }
 
     #[test]
     fn square_root_of_two_analytic() {
         let r = newton_bracketed(|x| (x * x - 2.0, 2.0 * x), 1.0, 0.0, 2.0, &settings());
-        assert!(matches!(r.status, RootStatus::Converged { iterations } if iterations <= 8), "{:?}", r.status);
+        assert!(
+            matches!(r.status, RootStatus::Converged { iterations } if iterations <= 8),
+            "{:?}",
+            r.status
+        );
         assert!((r.x - std::f64::consts::SQRT_2).abs() < 1e-15);
     }
 
@@ -258,7 +282,13 @@ mod tests {
     #[test]
     fn zero_derivative_falls_back_to_bisection() {
         // f = x³ − 1/8 with f'(0) = 0 at the start: root 0.5.
-        let r = newton_bracketed(|x| (x * x * x - 0.125, 3.0 * x * x), 0.0, -1.0, 1.0, &settings());
+        let r = newton_bracketed(
+            |x| (x * x * x - 0.125, 3.0 * x * x),
+            0.0,
+            -1.0,
+            1.0,
+            &settings(),
+        );
         assert!(r.converged());
         assert!((r.x - 0.5).abs() < 1e-14);
     }
@@ -269,27 +299,54 @@ mod tests {
         let r = newton_bracketed(|x| (x * x + 1.0, 2.0 * x), 0.5, 0.0, 1.0, &settings());
         assert_eq!(r.status, RootStatus::NoBracket);
         // Bounded function on an unbounded bracket: expansion passes x_max.
-        let s = RootSettings { x_max: 1e12, ..settings() };
-        let r = newton_bracketed(|x| (x.atan() - 2.0, 1.0 / (1.0 + x * x)), 1.0, 0.0, f64::INFINITY, &s);
+        let s = RootSettings {
+            x_max: 1e12,
+            ..settings()
+        };
+        let r = newton_bracketed(
+            |x| (x.atan() - 2.0, 1.0 / (1.0 + x * x)),
+            1.0,
+            0.0,
+            f64::INFINITY,
+            &s,
+        );
         assert_eq!(r.status, RootStatus::NoBracket);
         assert!(r.into_result().is_err());
     }
 
     #[test]
     fn iteration_limit_and_non_finite_are_reported() {
-        let s = RootSettings { max_iterations: 2, ..settings() };
+        let s = RootSettings {
+            max_iterations: 2,
+            ..settings()
+        };
         let r = newton_bracketed(|x| (x.powi(3) - 2.0, 3.0 * x * x), 0.1, 0.0, 10.0, &s);
         assert_eq!(r.status, RootStatus::IterationLimit);
         let e = r.into_result().unwrap_err();
         assert!(e.to_string().contains("iteration limit"), "{e}");
-        let r = newton_bracketed(|x| (if x > 0.3 { f64::NAN } else { x - 1.0 }, 1.0), 0.5, 0.0, 1.0, &settings());
+        let r = newton_bracketed(
+            |x| (if x > 0.3 { f64::NAN } else { x - 1.0 }, 1.0),
+            0.5,
+            0.0,
+            1.0,
+            &settings(),
+        );
         assert_eq!(r.status, RootStatus::NonFinite);
     }
 
     #[test]
     fn root_on_the_lower_end_is_converged() {
         // f(x) = x on [0, 1]: f(lo) = 0 exactly.
-        let r = newton_bracketed(|x| (x, 1.0), 0.7, 0.0, 1.0, &RootSettings { f_tol: 0.0, ..settings() });
+        let r = newton_bracketed(
+            |x| (x, 1.0),
+            0.7,
+            0.0,
+            1.0,
+            &RootSettings {
+                f_tol: 0.0,
+                ..settings()
+            },
+        );
         assert!(r.converged(), "{:?}", r.status);
         assert!(r.x.abs() < 2e-15);
     }
@@ -301,7 +358,9 @@ mod tests {
         // bisections of the sign-change cell.
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..200 {
@@ -310,7 +369,9 @@ mod tests {
             let t = p(2.0) * (0.01 + 0.98 * rnd());
             let f = |x: f64| (p(x) - t, a + 3.0 * b * x * x + 5.0 * c * x.powi(4));
             let n = 200_000;
-            let k = (0..n).find(|&k| f((k + 1) as f64 * 2.0 / n as f64).0 > 0.0).unwrap();
+            let k = (0..n)
+                .find(|&k| f((k + 1) as f64 * 2.0 / n as f64).0 > 0.0)
+                .unwrap();
             let (mut l, mut h) = (k as f64 * 2.0 / n as f64, (k + 1) as f64 * 2.0 / n as f64);
             for _ in 0..60 {
                 let m = 0.5 * (l + h);
@@ -320,9 +381,23 @@ mod tests {
                     l = m
                 }
             }
-            let r = newton_bracketed(f, 2.0 * rnd(), 0.0, 2.0, &RootSettings { f_tol: 0.0, ..settings() });
+            let r = newton_bracketed(
+                f,
+                2.0 * rnd(),
+                0.0,
+                2.0,
+                &RootSettings {
+                    f_tol: 0.0,
+                    ..settings()
+                },
+            );
             assert!(r.converged(), "{:?}", r.status);
-            assert!((r.x - 0.5 * (l + h)).abs() < 1e-12, "{} vs {}", r.x, 0.5 * (l + h));
+            assert!(
+                (r.x - 0.5 * (l + h)).abs() < 1e-12,
+                "{} vs {}",
+                r.x,
+                0.5 * (l + h)
+            );
         }
     }
 
@@ -334,9 +409,15 @@ mod tests {
         let f = |x: f64| (x - 0.3, 10.0);
         let plain = newton_bracketed(f, 0.9, 0.0, 1.0, &settings());
         assert_eq!(plain.status, RootStatus::IterationLimit);
-        let guarded = RootSettings { bisect_when_slow: true, ..settings() };
+        let guarded = RootSettings {
+            bisect_when_slow: true,
+            ..settings()
+        };
         let r = newton_bracketed(f, 0.9, 0.0, 1.0, &guarded);
-        assert!(matches!(r.status, RootStatus::Converged { iterations } if iterations <= 150), "{r:?}");
+        assert!(
+            matches!(r.status, RootStatus::Converged { iterations } if iterations <= 150),
+            "{r:?}"
+        );
         assert!((r.x - 0.3).abs() <= 2e-14, "{r:?}");
     }
 }

@@ -76,7 +76,11 @@ mod tests {
     use super::*;
 
     fn law() -> TissueLaw {
-        TissueLaw { thickness_m: 0.013, f0_n: 50.0, exponent_r: 0.4 }
+        TissueLaw {
+            thickness_m: 0.013,
+            f0_n: 50.0,
+            exponent_r: 0.4,
+        }
     }
 
     #[test]

@@ -68,11 +68,22 @@ pub struct ComfortEvaluation {
     pub worst: ComfortWorstCase,
 }
 
-fn largest(members: &[ComfortMemberResult], v: impl Fn(&ComfortMemberResult) -> Option<f64>) -> Option<Extreme> {
-    members.iter().filter_map(|m| v(m).map(|x| Extreme { label: m.label.clone(), value: x })).fold(None, |best, e| match best {
-        Some(b) if b.value >= e.value => Some(b),
-        _ => Some(e),
-    })
+fn largest(
+    members: &[ComfortMemberResult],
+    v: impl Fn(&ComfortMemberResult) -> Option<f64>,
+) -> Option<Extreme> {
+    members
+        .iter()
+        .filter_map(|m| {
+            v(m).map(|x| Extreme {
+                label: m.label.clone(),
+                value: x,
+            })
+        })
+        .fold(None, |best, e| match best {
+            Some(b) if b.value >= e.value => Some(b),
+            _ => Some(e),
+        })
 }
 
 /// Assesses `design` under `input` for every member of `population`; an error
@@ -105,12 +116,24 @@ pub fn evaluate_comfort(
             tissue_bottoming_out: a.tissue_bottoming_out,
         });
     }
-    let empty = || (String::new(), ComfortError::Contact(crate::contact::ContactError::Occupant("the population has no member".into())));
+    let empty = || {
+        (
+            String::new(),
+            ComfortError::Contact(crate::contact::ContactError::Occupant(
+                "the population has no member".into(),
+            )),
+        )
+    };
     let worst = ComfortWorstCase {
         seat_percent: largest(&members, |m| Some(m.seat_percent)).ok_or_else(empty)?,
-        seat_weighted_rms_ms2: largest(&members, |m| Some(m.seat_weighted_rms_ms2)).ok_or_else(empty)?,
+        seat_weighted_rms_ms2: largest(&members, |m| Some(m.seat_weighted_rms_ms2))
+            .ok_or_else(empty)?,
         vdv_ms175: largest(&members, |m| m.vdv_ms175),
-        tissue_bottoming_out: members.iter().filter(|m| m.tissue_bottoming_out == Some(true)).map(|m| m.label.clone()).collect(),
+        tissue_bottoming_out: members
+            .iter()
+            .filter(|m| m.tissue_bottoming_out == Some(true))
+            .map(|m| m.label.clone())
+            .collect(),
     };
     Ok(ComfortEvaluation {
         design: design.name.clone(),

@@ -30,7 +30,11 @@ pub struct Band {
 impl Default for Band {
     /// MODEL.md's sweep, 0.25–20 Hz by 0.25 Hz.
     fn default() -> Self {
-        Band { f_min_hz: 0.25, f_max_hz: 20.0, f_step_hz: 0.25 }
+        Band {
+            f_min_hz: 0.25,
+            f_max_hz: 20.0,
+            f_step_hz: 0.25,
+        }
     }
 }
 
@@ -88,7 +92,11 @@ pub fn evaluate_member(
     let sys = ContactSystem::new(&member.occupant, design, library)?;
     let st = solve_static(&sys)?;
     let rep = st.report(&sys, densification_strain);
-    let res = LinearModel::new(&sys, &st).contact_resonance(band.f_min_hz, band.f_max_hz, band.f_step_hz)?;
+    let res = LinearModel::new(&sys, &st).contact_resonance(
+        band.f_min_hz,
+        band.f_max_hz,
+        band.f_step_hz,
+    )?;
     let a = &member.anthropometry;
     Ok(MemberResult {
         label: member.label.clone(),
@@ -140,13 +148,22 @@ pub struct WorstCase {
     pub flagged: Vec<String>,
 }
 
-fn extreme(results: &[MemberResult], value: impl Fn(&MemberResult) -> Option<f64>, largest: bool) -> Option<Extreme> {
+fn extreme(
+    results: &[MemberResult],
+    value: impl Fn(&MemberResult) -> Option<f64>,
+    largest: bool,
+) -> Option<Extreme> {
     let mut best: Option<Extreme> = None;
     for r in results {
         if let Some(v) = value(r) {
-            let better = best.as_ref().is_none_or(|b| if largest { v > b.value } else { v < b.value });
+            let better = best
+                .as_ref()
+                .is_none_or(|b| if largest { v > b.value } else { v < b.value });
             if better {
-                best = Some(Extreme { label: r.label.clone(), value: v });
+                best = Some(Extreme {
+                    label: r.label.clone(),
+                    value: v,
+                });
             }
         }
     }
@@ -159,11 +176,23 @@ impl WorstCase {
         Some(WorstCase {
             pmr: extreme(results, |r| Some(r.pmr), true)?,
             sink_mm: extreme(results, |r| Some(r.sink_mm), true)?,
-            peak_dynamic_force_n_per_ms2: extreme(results, |r| Some(r.peak_dynamic_force_n_per_ms2), true)?,
+            peak_dynamic_force_n_per_ms2: extreme(
+                results,
+                |r| Some(r.peak_dynamic_force_n_per_ms2),
+                true,
+            )?,
             resonance_hz: extreme(results, |r| r.resonance_hz, true),
             lowest_resonance_hz: extreme(results, |r| r.resonance_hz, false),
-            resonance_outside_band: results.iter().filter(|r| r.resonance_outside_band).map(|r| r.label.clone()).collect(),
-            flagged: results.iter().filter(|r| !r.flags.is_empty()).map(|r| r.label.clone()).collect(),
+            resonance_outside_band: results
+                .iter()
+                .filter(|r| r.resonance_outside_band)
+                .map(|r| r.label.clone())
+                .collect(),
+            flagged: results
+                .iter()
+                .filter(|r| !r.flags.is_empty())
+                .map(|r| r.label.clone())
+                .collect(),
         })
     }
 }
@@ -211,12 +240,21 @@ pub fn evaluate_population(
         .members
         .iter()
         .map(|m| {
-            evaluate_member(m, design, library, band, densification_strain)
-                .map_err(|source| PopulationError::Member { label: m.label.clone(), source })
+            evaluate_member(m, design, library, band, densification_strain).map_err(|source| {
+                PopulationError::Member {
+                    label: m.label.clone(),
+                    source,
+                }
+            })
         })
         .collect::<Result<Vec<_>, _>>()?;
     let worst = WorstCase::of(&members).ok_or(PopulationError::Empty)?;
-    Ok(PopulationEvaluation { design: design.name.clone(), population: population.name.clone(), members, worst })
+    Ok(PopulationEvaluation {
+        design: design.name.clone(),
+        population: population.name.clone(),
+        members,
+        worst,
+    })
 }
 
 #[cfg(test)]
@@ -242,13 +280,21 @@ mod tests {
             resonance_hz: f,
             resonance_outside_band: f.is_none(),
             peak_dynamic_force_n_per_ms2: pmr * 10.0,
-            flags: if sink > 30.0 { vec!["tissue_bottoming_out:column6".into()] } else { vec![] },
+            flags: if sink > 30.0 {
+                vec!["tissue_bottoming_out:column6".into()]
+            } else {
+                vec![]
+            },
         }
     }
 
     #[test]
     fn worst_case_picks_each_extreme() {
-        let r = [result("a", 1.5, 20.0, Some(2.0)), result("b", 1.2, 35.0, Some(3.0)), result("c", 1.3, 10.0, None)];
+        let r = [
+            result("a", 1.5, 20.0, Some(2.0)),
+            result("b", 1.2, 35.0, Some(3.0)),
+            result("c", 1.3, 10.0, None),
+        ];
         let w = WorstCase::of(&r).unwrap();
         assert_eq!((w.pmr.label.as_str(), w.pmr.value), ("a", 1.5));
         assert_eq!((w.sink_mm.label.as_str(), w.sink_mm.value), ("b", 35.0));

@@ -35,7 +35,9 @@ pub mod sampling;
 pub mod scaling;
 pub mod survey;
 
-pub use anthropometry::{Anthropometry, Sex, REFERENCE_HIP_BREADTH_MM, REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION};
+pub use anthropometry::{
+    Anthropometry, Sex, REFERENCE_HIP_BREADTH_MM, REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION,
+};
 pub use scaling::{scale_occupant, scale_occupant_with, ScaleFactors, TissueRule};
 pub use survey::Survey;
 
@@ -81,10 +83,18 @@ impl Population {
             .map(|(label, anthropometry)| {
                 let mut occupant = scale_occupant(reference, &anthropometry);
                 occupant.name = label.clone();
-                Member { label, anthropometry, occupant }
+                Member {
+                    label,
+                    anthropometry,
+                    occupant,
+                }
             })
             .collect();
-        Population { name: name.into(), source: source.into(), members }
+        Population {
+            name: name.into(),
+            source: source.into(),
+            members,
+        }
     }
 
     /// Number of members.
@@ -110,10 +120,29 @@ mod tests {
     #[test]
     fn members_are_scaled_and_named() {
         let r = crate::io::defaults::reference_occupant();
-        let big = Anthropometry { body_mass_kg: 100.0, hip_breadth_mm: 420.0, sex: Some(Sex::Male), stature_mm: None };
-        let p = Population::from_anthropometry("p", "test", &r, vec![("ref".into(), Anthropometry::reference()), ("big".into(), big)]);
+        let big = Anthropometry {
+            body_mass_kg: 100.0,
+            hip_breadth_mm: 420.0,
+            sex: Some(Sex::Male),
+            stature_mm: None,
+        };
+        let p = Population::from_anthropometry(
+            "p",
+            "test",
+            &r,
+            vec![
+                ("ref".into(), Anthropometry::reference()),
+                ("big".into(), big),
+            ],
+        );
         assert_eq!(p.len(), 2);
-        assert_eq!(p.members[0].occupant, Occupant { name: "ref".into(), ..r.clone() });
+        assert_eq!(
+            p.members[0].occupant,
+            Occupant {
+                name: "ref".into(),
+                ..r.clone()
+            }
+        );
         assert_eq!(p.members[1].occupant.name, "big");
         assert!((p.members[1].occupant.seated_mass_kg - 75.0).abs() < 1e-12);
     }

@@ -28,7 +28,11 @@ pub fn percentile(values: &[f64], p: f64) -> Option<f64> {
 
 /// The label of the `p`-th percentile person of `sex`: `male-p05`, `female-p95`, `p50`.
 pub fn percentile_label(sex: Option<Sex>, p: f64) -> String {
-    let pct = if p.fract() == 0.0 { format!("p{:02}", p as u32) } else { format!("p{p}") };
+    let pct = if p.fract() == 0.0 {
+        format!("p{:02}", p as u32)
+    } else {
+        format!("p{p}")
+    };
     match sex {
         Some(s) => format!("{s}-{pct}"),
         None => pct,
@@ -38,7 +42,11 @@ pub fn percentile_label(sex: Option<Sex>, p: f64) -> String {
 /// The percentile people of `survey` for every `p` of `percentiles`, among
 /// the people of `sex` (`None`: everyone), each with its label; `None` when
 /// no one is selected or a percentile is outside 0–100.
-pub fn percentile_people(survey: &Survey, sex: Option<Sex>, percentiles: &[f64]) -> Option<Vec<(String, Anthropometry)>> {
+pub fn percentile_people(
+    survey: &Survey,
+    sex: Option<Sex>,
+    percentiles: &[f64],
+) -> Option<Vec<(String, Anthropometry)>> {
     let people: Vec<Anthropometry> = survey.select(sex).into_iter().map(|(_, p)| p).collect();
     if people.is_empty() {
         return None;

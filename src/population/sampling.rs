@@ -13,7 +13,12 @@ use rand_chacha::ChaCha8Rng;
 /// (`None`: everyone) of `survey`, labelled `sample-0001-record-1234` (the
 /// draw number and the person's 1-based record in the survey); `None` when
 /// no one is selected.
-pub fn sample_people(survey: &Survey, sex: Option<Sex>, n: usize, seed: u64) -> Option<Vec<(String, Anthropometry)>> {
+pub fn sample_people(
+    survey: &Survey,
+    sex: Option<Sex>,
+    n: usize,
+    seed: u64,
+) -> Option<Vec<(String, Anthropometry)>> {
     let pool = survey.select(sex);
     if pool.is_empty() {
         return None;
@@ -24,7 +29,10 @@ pub fn sample_people(survey: &Survey, sex: Option<Sex>, n: usize, seed: u64) -> 
         (0..n)
             .map(|k| {
                 let (record, person) = pool[rng.random_range(0..pool.len())];
-                (format!("sample-{:0width$}-record-{}", k + 1, record + 1), person)
+                (
+                    format!("sample-{:0width$}-record-{}", k + 1, record + 1),
+                    person,
+                )
             })
             .collect(),
     )
@@ -35,8 +43,20 @@ mod tests {
     use super::*;
 
     fn survey() -> Survey {
-        let p = |m: f64, b: f64, s: Sex| Anthropometry { body_mass_kg: m, hip_breadth_mm: b, sex: Some(s), stature_mm: None };
-        Survey { source: "t".into(), people: vec![p(60.0, 340.0, Sex::Male), p(70.0, 380.0, Sex::Female), p(90.0, 400.0, Sex::Male)] }
+        let p = |m: f64, b: f64, s: Sex| Anthropometry {
+            body_mass_kg: m,
+            hip_breadth_mm: b,
+            sex: Some(s),
+            stature_mm: None,
+        };
+        Survey {
+            source: "t".into(),
+            people: vec![
+                p(60.0, 340.0, Sex::Male),
+                p(70.0, 380.0, Sex::Female),
+                p(90.0, 400.0, Sex::Male),
+            ],
+        }
     }
 
     #[test]
@@ -50,6 +70,15 @@ mod tests {
             assert_eq!(*p, s.people[record - 1], "{label}");
             assert_eq!(p.sex, Some(Sex::Male));
         }
-        assert!(sample_people(&Survey { source: "e".into(), people: vec![] }, None, 3, 1).is_none());
+        assert!(sample_people(
+            &Survey {
+                source: "e".into(),
+                people: vec![]
+            },
+            None,
+            3,
+            1
+        )
+        .is_none());
     }
 }

@@ -79,7 +79,11 @@ impl ScaleFactors {
     pub fn of(reference: &Occupant, a: &Anthropometry, rule: TissueRule) -> ScaleFactors {
         let mass = a.body_mass_kg / (reference.seated_mass_kg / SEATED_MASS_FRACTION);
         let lateral = a.hip_breadth_mm / REFERENCE_HIP_BREADTH_MM;
-        ScaleFactors { mass, lateral, tissue: rule.factor(mass, lateral) }
+        ScaleFactors {
+            mass,
+            lateral,
+            tissue: rule.factor(mass, lateral),
+        }
     }
 }
 
@@ -114,7 +118,11 @@ pub fn scale_occupant_with(reference: &Occupant, a: &Anthropometry, rule: Tissue
             }
         })
         .collect();
-    Occupant { seated_mass_kg: reference.seated_mass_kg * f.mass, columns, ..reference.clone() }
+    Occupant {
+        seated_mass_kg: reference.seated_mass_kg * f.mass,
+        columns,
+        ..reference.clone()
+    }
 }
 
 /// The piecewise-linear interpolant through `(xs[k], vs[k])` at `x ≥ 0`:
@@ -127,7 +135,11 @@ fn interpolate(xs: &[f64], vs: &[f64], x: f64, extrapolate: bool) -> f64 {
     }
     let last = n - 1;
     if x >= xs[last] {
-        let slope = if extrapolate { (vs[last] - vs[last - 1]) / (xs[last] - xs[last - 1]) } else { 0.0 };
+        let slope = if extrapolate {
+            (vs[last] - vs[last - 1]) / (xs[last] - xs[last - 1])
+        } else {
+            0.0
+        };
         return vs[last] + slope * (x - xs[last]);
     }
     let k = xs.partition_point(|&c| c <= x) - 1;
@@ -165,15 +177,26 @@ mod tests {
     fn identity_is_bit_exact() {
         let r = reference();
         assert_eq!(scale_occupant(&r, &Anthropometry::reference()), r);
-        for rule in [TissueRule::Isometric, TissueRule::Fixed, TissueRule::BreadthNormalised] {
-            assert_eq!(scale_occupant_with(&r, &Anthropometry::reference(), rule), r, "{rule:?}");
+        for rule in [
+            TissueRule::Isometric,
+            TissueRule::Fixed,
+            TissueRule::BreadthNormalised,
+        ] {
+            assert_eq!(
+                scale_occupant_with(&r, &Anthropometry::reference(), rule),
+                r,
+                "{rule:?}"
+            );
         }
     }
 
     #[test]
     fn masses_scale_with_body_mass_and_keep_the_natural_frequency() {
         let r = reference();
-        let a = Anthropometry { body_mass_kg: 2.0 * 68.8, ..Anthropometry::reference() };
+        let a = Anthropometry {
+            body_mass_kg: 2.0 * 68.8,
+            ..Anthropometry::reference()
+        };
         let o = scale_occupant(&r, &a);
         // 0.75 · 137.6 kg = 103.2 kg on the seat; half strip 0.3 · 103.2 kg.
         assert!((o.seated_mass_kg - 103.2).abs() < 1e-9);
@@ -196,7 +219,10 @@ mod tests {
     fn a_wider_pelvis_moves_the_profile_outward() {
         let r = reference();
         // s = 2: column i at y_i samples the reference at y_i/2.
-        let a = Anthropometry { hip_breadth_mm: 2.0 * REFERENCE_HIP_BREADTH_MM, ..Anthropometry::reference() };
+        let a = Anthropometry {
+            hip_breadth_mm: 2.0 * REFERENCE_HIP_BREADTH_MM,
+            ..Anthropometry::reference()
+        };
         let o = scale_occupant_with(&r, &a, TissueRule::Fixed);
         // Column 12 (y = 138 mm) samples y = 69 mm: between reference columns 6 (66 mm,
         // 13 mm) and 7 (78 mm, 13.5 mm), a quarter of the way: 13.125 mm.
@@ -214,7 +240,10 @@ mod tests {
     #[test]
     fn a_narrower_pelvis_continues_the_edge() {
         let r = reference();
-        let a = Anthropometry { hip_breadth_mm: 0.5 * REFERENCE_HIP_BREADTH_MM, ..Anthropometry::reference() };
+        let a = Anthropometry {
+            hip_breadth_mm: 0.5 * REFERENCE_HIP_BREADTH_MM,
+            ..Anthropometry::reference()
+        };
         let o = scale_occupant_with(&r, &a, TissueRule::Fixed);
         // Column 13 (150 mm) samples 300 mm: 150 mm past the last centre; the
         // clearance rises at the edge slope (22 − 16)/12 = 0.5: 22 + 75 = 97 mm.

@@ -75,12 +75,25 @@ impl PressureMeasures {
         if area_m2 <= 0.0 {
             return Err(PressureError::NoContact);
         }
-        let p_kpa: Vec<f64> = forces_n.iter().map(|f| f.max(0.0) / area_m2 / 1e3).collect();
-        let loaded: Vec<usize> = (0..forces_n.len()).filter(|&i| forces_n[i] > CONTACT_THRESHOLD_N).collect();
+        let p_kpa: Vec<f64> = forces_n
+            .iter()
+            .map(|f| f.max(0.0) / area_m2 / 1e3)
+            .collect();
+        let loaded: Vec<usize> = (0..forces_n.len())
+            .filter(|&i| forces_n[i] > CONTACT_THRESHOLD_N)
+            .collect();
         if loaded.is_empty() {
             return Err(PressureError::NoContact);
         }
-        let (i_max, peak) = p_kpa.iter().cloned().enumerate().fold((0, f64::NEG_INFINITY), |b, (i, p)| if p > b.1 { (i, p) } else { b });
+        let (i_max, peak) =
+            p_kpa
+                .iter()
+                .cloned()
+                .enumerate()
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |b, (i, p)| if p > b.1 { (i, p) } else { b },
+                );
         let mean = loaded.iter().map(|&i| p_kpa[i]).sum::<f64>() / loaded.len() as f64;
         let lo = i_max.saturating_sub(IT_REGION_HALF_WIDTH_COLUMNS);
         let hi = (i_max + IT_REGION_HALF_WIDTH_COLUMNS).min(p_kpa.len() - 1);
@@ -134,7 +147,13 @@ mod tests {
         assert_eq!(m.it_region_columns, [1, 3]);
         assert!((m.dispersion_index - 0.3).abs() < 1e-12);
         assert!((m.peak_concentration_index - 1.0).abs() < 1e-12);
-        assert_eq!(PressureMeasures::from_forces(&[0.0; 4], 1e-4), Err(PressureError::NoContact));
-        assert_eq!(PressureMeasures::from_forces(&[f64::NAN; 4], 1e-4), Err(PressureError::NotFinite));
+        assert_eq!(
+            PressureMeasures::from_forces(&[0.0; 4], 1e-4),
+            Err(PressureError::NoContact)
+        );
+        assert_eq!(
+            PressureMeasures::from_forces(&[f64::NAN; 4], 1e-4),
+            Err(PressureError::NotFinite)
+        );
     }
 }

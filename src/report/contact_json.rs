@@ -124,7 +124,8 @@ pub fn column_rows(
                 local_dynamic_ratio: lin_max.and_then(|a| (f > 1e-6).then(|| a / (f / g))),
                 nonlinear_max_n: nonlinear.map(|n| column_extreme(&n.column_max_n, i, true)),
                 nonlinear_min_n: nonlinear.map(|n| column_extreme(&n.column_min_n, i, false)),
-                nonlinear_max_first_harmonic_n: nonlinear.map(|n| column_extreme(&n.column_first_harmonic_n, i, true)),
+                nonlinear_max_first_harmonic_n: nonlinear
+                    .map(|n| column_extreme(&n.column_first_harmonic_n, i, true)),
             }
         })
         .collect()
@@ -142,11 +143,19 @@ mod tests {
 
     #[test]
     fn json_has_the_issue_fields_and_csv_a_row_per_column() {
-        let Flat2Mat { o, d, sys, st, rep, lin } = flat_2mat(5.0);
+        let Flat2Mat {
+            o,
+            d,
+            sys,
+            st,
+            rep,
+            lin,
+        } = flat_2mat(5.0);
         let j = SimulationJson {
             design: d.name.clone(),
             static_: Some(rep.clone()),
-            interface_pressure: PressureMeasures::from_forces(&rep.column_forces_n, sys.area_m2).ok(),
+            interface_pressure: PressureMeasures::from_forces(&rep.column_forces_n, sys.area_m2)
+                .ok(),
             linear: Some(lin.clone()),
             nonlinear: None,
         };
@@ -157,14 +166,35 @@ mod tests {
         assert_eq!(
             keys,
             [
-                "column_forces_n", "contact_columns", "cv", "flags", "max_strain_lower", "max_strain_upper", "peak_n",
-                "pmr", "pressures_kpa", "pressures_mmhg", "sink_mm", "tissue_compression", "total_force_n", "weight_n"
+                "column_forces_n",
+                "contact_columns",
+                "cv",
+                "flags",
+                "max_strain_lower",
+                "max_strain_upper",
+                "peak_n",
+                "pmr",
+                "pressures_kpa",
+                "pressures_mmhg",
+                "sink_mm",
+                "tissue_compression",
+                "total_force_n",
+                "weight_n"
             ]
         );
         assert!(v["static"]["flags"].as_array().unwrap().is_empty());
-        assert_eq!(v["interface_pressure"]["peak_pressure_kpa"].as_f64(), Some(rep.pressures_kpa.iter().cloned().fold(0.0, f64::max)));
+        assert_eq!(
+            v["interface_pressure"]["peak_pressure_kpa"].as_f64(),
+            Some(rep.pressures_kpa.iter().cloned().fold(0.0, f64::max))
+        );
         assert!(v.get("nonlinear").is_none());
-        assert_eq!(v["linear"]["column_amplitude_n_per_ms2"].as_array().unwrap().len(), 5);
+        assert_eq!(
+            v["linear"]["column_amplitude_n_per_ms2"]
+                .as_array()
+                .unwrap()
+                .len(),
+            5
+        );
         let back: SimulationJson = serde_json::from_value(v).unwrap();
         assert_eq!(back, j);
 
@@ -172,8 +202,14 @@ mod tests {
         let text = rows_to_csv(&rows).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 14);
-        assert!(lines[0].starts_with("design,column,centre_mm,force_n,pressure_kpa,pressure_mmhg,tissue_compression"));
-        assert!(lines[1].starts_with("flat-2mat,1,6.0,") && lines[2].starts_with("flat-2mat,2,18.0,"), "{}", lines[2]);
+        assert!(lines[0].starts_with(
+            "design,column,centre_mm,force_n,pressure_kpa,pressure_mmhg,tissue_compression"
+        ));
+        assert!(
+            lines[1].starts_with("flat-2mat,1,6.0,") && lines[2].starts_with("flat-2mat,2,18.0,"),
+            "{}",
+            lines[2]
+        );
         // The pressure column is the force over A = 12 mm × 48 mm.
         assert!((rows[5].pressure_kpa - rows[5].force_n / 576e-6 / 1e3).abs() < 1e-9);
         assert!(rows[0].nonlinear_max_n.is_none() && rows[0].strain_lower.is_some());

@@ -51,7 +51,9 @@ fn err(path: &str) -> impl Fn(DrawingAreaErrorKind<std::io::Error>) -> PlotError
 
 /// Column centres `(i − 0.5)·pitch` \[mm\] of the occupant.
 pub fn column_centres_mm(occupant: &Occupant) -> Vec<f64> {
-    (0..occupant.n_columns()).map(|i| occupant.column_centre_m(i) * 1e3).collect()
+    (0..occupant.n_columns())
+        .map(|i| occupant.column_centre_m(i) * 1e3)
+        .collect()
 }
 
 /// Static force distribution (paper Fig. 5): force \[N\] against the lateral
@@ -72,16 +74,26 @@ pub fn force_distribution_svg(
         if f.len() != n {
             return Err(PlotError::new(
                 path,
-                format!("series '{label}' has {} forces, the occupant {n} columns", f.len()),
+                format!(
+                    "series '{label}' has {} forces, the occupant {n} columns",
+                    f.len()
+                ),
             ));
         }
         if f.iter().any(|v| !v.is_finite()) {
-            return Err(PlotError::new(path, format!("series '{label}' has a non-finite force")));
+            return Err(PlotError::new(
+                path,
+                format!("series '{label}' has a non-finite force"),
+            ));
         }
     }
     let x = column_centres_mm(occupant);
     let pitch = occupant.column_pitch_m * 1e3;
-    let fmax = series.iter().flat_map(|(_, f)| f.iter()).cloned().fold(0.0f64, f64::max);
+    let fmax = series
+        .iter()
+        .flat_map(|(_, f)| f.iter())
+        .cloned()
+        .fold(0.0f64, f64::max);
     let ymax = nice_ceiling(fmax * 1.08).max(1e-6);
     let mut buf = String::new();
     {
@@ -118,7 +130,9 @@ pub fn force_distribution_svg(
                         + PathElement::new(vec![(0, 0), (22, 0)], c.stroke_width(2))
                         + Circle::new((11, 0), 4, c.filled())
                 });
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(err(path))?;
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                .map_err(err(path))?;
         }
         chart
             .configure_series_labels()
@@ -169,7 +183,11 @@ pub fn heat_colour(t: f64) -> RGBColor {
         (122.0, 209.0, 81.0),
         (253.0, 231.0, 37.0),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let s = t * (STOPS.len() - 1) as f64;
     let i = (s.floor() as usize).min(STOPS.len() - 2);
     let u = s - i as f64;
@@ -192,19 +210,37 @@ pub fn frequency_map_svg(
     let path = title;
     let n = occupant.n_columns();
     if frequencies_hz.is_empty() || values.len() != frequencies_hz.len() {
-        return Err(PlotError::new(path, "one row of column values per frequency is needed"));
+        return Err(PlotError::new(
+            path,
+            "one row of column values per frequency is needed",
+        ));
     }
     if values.iter().any(|r| r.len() != n) {
-        return Err(PlotError::new(path, format!("every row needs {n} column values")));
+        return Err(PlotError::new(
+            path,
+            format!("every row needs {n} column values"),
+        ));
     }
-    let vmax = values.iter().flatten().cloned().filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+    let vmax = values
+        .iter()
+        .flatten()
+        .cloned()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
     let vmax = if vmax > 0.0 { vmax } else { 1.0 };
     // Cell edges: half-way between frequencies.
     let nf = frequencies_hz.len();
-    let step = if nf > 1 { frequencies_hz[1] - frequencies_hz[0] } else { 1.0 };
+    let step = if nf > 1 {
+        frequencies_hz[1] - frequencies_hz[0]
+    } else {
+        1.0
+    };
     let edge = |k: usize| -> (f64, f64) {
-        let lo =
-            if k == 0 { frequencies_hz[0] - 0.5 * step } else { 0.5 * (frequencies_hz[k - 1] + frequencies_hz[k]) };
+        let lo = if k == 0 {
+            frequencies_hz[0] - 0.5 * step
+        } else {
+            0.5 * (frequencies_hz[k - 1] + frequencies_hz[k])
+        };
         let hi = if k + 1 == nf {
             frequencies_hz[k] + 0.5 * step
         } else {
@@ -254,7 +290,10 @@ pub fn frequency_map_svg(
                     })
                     .map(|(k, i, lo, hi)| {
                         let v = values[k][i];
-                        Rectangle::new([(lo, i as f64 + 0.5), (hi, i as f64 + 1.5)], heat_colour(v / vmax).filled())
+                        Rectangle::new(
+                            [(lo, i as f64 + 0.5), (hi, i as f64 + 1.5)],
+                            heat_colour(v / vmax).filled(),
+                        )
                     }),
             )
             .map_err(err(path))?;
@@ -280,12 +319,17 @@ pub fn frequency_map_svg(
         cb.draw_series((0..steps).map(|s| {
             let a = s as f64 / steps as f64 * vmax;
             let b = (s + 1) as f64 / steps as f64 * vmax;
-            Rectangle::new([(0.0, a), (1.0, b)], heat_colour((s as f64 + 0.5) / steps as f64).filled())
+            Rectangle::new(
+                [(0.0, a), (1.0, b)],
+                heat_colour((s as f64 + 0.5) / steps as f64).filled(),
+            )
         }))
         .map_err(err(path))?;
-        let unit_style =
-            TextStyle::from((FONT_FAMILY, 13).into_font()).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Bottom));
-        bar.draw(&Text::new(unit.to_string(), (52, 52), unit_style)).map_err(err(path))?;
+        let unit_style = TextStyle::from((FONT_FAMILY, 13).into_font())
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Bottom));
+        bar.draw(&Text::new(unit.to_string(), (52, 52), unit_style))
+            .map_err(err(path))?;
         root.present().map_err(err(path))?;
     }
     Ok(buf)
@@ -307,22 +351,38 @@ pub fn layout_svg(
     ensure_font();
     let path = title;
     let n = occupant.n_columns();
-    design.check(occupant).map_err(|e| PlotError::new(path, e))?;
+    design
+        .check(occupant)
+        .map_err(|e| PlotError::new(path, e))?;
     if let Some(f) = forces_n {
         if f.len() != n {
-            return Err(PlotError::new(path, format!("{} forces given, the occupant has {n} columns", f.len())));
+            return Err(PlotError::new(
+                path,
+                format!("{} forces given, the occupant has {n} columns", f.len()),
+            ));
         }
         if f.iter().any(|v| !v.is_finite()) {
             return Err(PlotError::new(path, "a force is not finite"));
         }
     }
     let pitch = occupant.column_pitch_m * 1e3;
-    let thick_mm: Vec<Vec<f64>> =
-        design.thicknesses_m(occupant).iter().map(|l| l.iter().map(|t| t * 1e3).collect()).collect();
-    let clear_mm: Vec<f64> = design.clearances_m(occupant).iter().map(|d| d * 1e3).collect();
-    let height_mm: Vec<f64> = (0..n).map(|i| thick_mm.iter().map(|l| l[i]).sum()).collect();
+    let thick_mm: Vec<Vec<f64>> = design
+        .thicknesses_m(occupant)
+        .iter()
+        .map(|l| l.iter().map(|t| t * 1e3).collect())
+        .collect();
+    let clear_mm: Vec<f64> = design
+        .clearances_m(occupant)
+        .iter()
+        .map(|d| d * 1e3)
+        .collect();
+    let height_mm: Vec<f64> = (0..n)
+        .map(|i| thick_mm.iter().map(|l| l[i]).sum())
+        .collect();
     let tissue_lo: Vec<f64> = (0..n).map(|i| height_mm[i] + clear_mm[i]).collect();
-    let tissue_hi: Vec<f64> = (0..n).map(|i| tissue_lo[i] + occupant.columns[i].thickness_m * 1e3).collect();
+    let tissue_hi: Vec<f64> = (0..n)
+        .map(|i| tissue_lo[i] + occupant.columns[i].thickness_m * 1e3)
+        .collect();
     let top = tissue_hi.iter().cloned().fold(0.0f64, f64::max);
     let half_w = n as f64 * pitch;
     let plate = 6.0;
@@ -340,12 +400,16 @@ pub fn layout_svg(
             }
         }
     }
-    let legend_rows = legend_layout(&legend_labels(&names), plot_w as i32 + 30).last().map(|e| e.1 + 1).unwrap_or(1);
+    let legend_rows = legend_layout(&legend_labels(&names), plot_w as i32 + 30)
+        .last()
+        .map(|e| e.1 + 1)
+        .unwrap_or(1);
     let legend_h = 22 + 26 * legend_rows as u32;
     let width = plot_w as u32 + 100;
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(&mut buf, (width, section_h + bars_h + legend_h)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut buf, (width, section_h + bars_h + legend_h))
+            .into_drawing_area();
         root.fill(&WHITE).map_err(err(path))?;
         let (upper, lower) = root.split_vertically(section_h);
         let (bars_area, legend_area) = lower.split_vertically(bars_h);
@@ -373,10 +437,14 @@ pub fn layout_svg(
 
         // Seat plate.
         chart
-            .draw_series(std::iter::once(Rectangle::new([(-half_w, -plate), (half_w, 0.0)], PLATE_FILL.filled())))
+            .draw_series(std::iter::once(Rectangle::new(
+                [(-half_w, -plate), (half_w, 0.0)],
+                PLATE_FILL.filled(),
+            )))
             .map_err(err(path))?;
         // Cushion columns, bottom layer first; mirrored.
-        let colour_of = |m: &str| material_colour(m, names.iter().position(|x| x == m).unwrap_or(0));
+        let colour_of =
+            |m: &str| material_colour(m, names.iter().position(|x| x == m).unwrap_or(0));
         let n_layers = design.layers.len();
         let mut base = vec![0.0; n];
         for l in (0..n_layers).rev() {
@@ -387,7 +455,10 @@ pub fn layout_svg(
                 for s in [-1.0, 1.0] {
                     let (xa, xb) = (s * i as f64 * pitch, s * (i + 1) as f64 * pitch);
                     rects.push(Rectangle::new([(xa, a), (xb, b)], c.filled()));
-                    rects.push(Rectangle::new([(xa, a), (xb, b)], WHITE.mix(0.9).stroke_width(1)));
+                    rects.push(Rectangle::new(
+                        [(xa, a), (xb, b)],
+                        WHITE.mix(0.9).stroke_width(1),
+                    ));
                 }
                 base[i] = b;
             }
@@ -399,9 +470,13 @@ pub fn layout_svg(
                 if i == n || mats[i] != mats[start] {
                     let run = (i - start) as f64 * pitch;
                     let lo = if l + 1 < n_layers {
-                        (start..i).map(|k| base[k] - thick_mm[l][k]).fold(f64::NEG_INFINITY, f64::max)
+                        (start..i)
+                            .map(|k| base[k] - thick_mm[l][k])
+                            .fold(f64::NEG_INFINITY, f64::max)
                     } else {
-                        (start..i).map(|k| base[k] - thick_mm[l][k]).fold(f64::NEG_INFINITY, f64::max)
+                        (start..i)
+                            .map(|k| base[k] - thick_mm[l][k])
+                            .fold(f64::NEG_INFINITY, f64::max)
                     };
                     let hi = (start..i).map(|k| base[k]).fold(f64::INFINITY, f64::min);
                     let text_px = mats[start].chars().count() as f64 * 7.2 + 6.0;
@@ -432,8 +507,14 @@ pub fn layout_svg(
         for i in 0..n {
             for s in [-1.0, 1.0] {
                 let (xa, xb) = (s * i as f64 * pitch, s * (i + 1) as f64 * pitch);
-                tissue.push(Rectangle::new([(xa, tissue_lo[i]), (xb, tissue_hi[i])], TISSUE_FILL.filled()));
-                bone.push(Rectangle::new([(xa, tissue_hi[i]), (xb, y1)], BONE_FILL.filled()));
+                tissue.push(Rectangle::new(
+                    [(xa, tissue_lo[i]), (xb, tissue_hi[i])],
+                    TISSUE_FILL.filled(),
+                ));
+                bone.push(Rectangle::new(
+                    [(xa, tissue_hi[i]), (xb, y1)],
+                    BONE_FILL.filled(),
+                ));
             }
         }
         chart.draw_series(bone).map_err(err(path))?;
@@ -451,15 +532,35 @@ pub fn layout_svg(
             }
             v
         };
-        chart.draw_series(LineSeries::new(contour(&tissue_lo), TISSUE_EDGE.stroke_width(2))).map_err(err(path))?;
-        chart.draw_series(LineSeries::new(contour(&tissue_hi), BONE_EDGE.stroke_width(2))).map_err(err(path))?;
         chart
-            .draw_series(DashedLineSeries::new(vec![(0.0, y0), (0.0, y1)], 6, 4, BLACK.mix(0.6).stroke_width(1)))
+            .draw_series(LineSeries::new(
+                contour(&tissue_lo),
+                TISSUE_EDGE.stroke_width(2),
+            ))
             .map_err(err(path))?;
-        let note =
-            TextStyle::from((FONT_FAMILY, 12).into_font()).color(&BONE_EDGE).pos(Pos::new(HPos::Left, VPos::Top));
         chart
-            .draw_series(std::iter::once(Text::new("pelvis".to_string(), (-half_w + 3.0, y1 - 2.0), note)))
+            .draw_series(LineSeries::new(
+                contour(&tissue_hi),
+                BONE_EDGE.stroke_width(2),
+            ))
+            .map_err(err(path))?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(0.0, y0), (0.0, y1)],
+                6,
+                4,
+                BLACK.mix(0.6).stroke_width(1),
+            ))
+            .map_err(err(path))?;
+        let note = TextStyle::from((FONT_FAMILY, 12).into_font())
+            .color(&BONE_EDGE)
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        chart
+            .draw_series(std::iter::once(Text::new(
+                "pelvis".to_string(),
+                (-half_w + 3.0, y1 - 2.0),
+                note,
+            )))
             .map_err(err(path))?;
 
         if let Some(f) = forces_n {
@@ -524,15 +625,25 @@ fn draw_force_bars(
         }
     }
     chart.draw_series(bars).map_err(err(path))?;
-    let style = TextStyle::from((FONT_FAMILY, 10).into_font()).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Bottom));
+    let style = TextStyle::from((FONT_FAMILY, 10).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Center, VPos::Bottom));
     chart
-        .draw_series(
-            (0..n)
-                .map(|i| Text::new(format_force(f[i]), ((i as f64 + 0.5) * pitch, f[i] + 0.01 * fmax), style.clone())),
-        )
+        .draw_series((0..n).map(|i| {
+            Text::new(
+                format_force(f[i]),
+                ((i as f64 + 0.5) * pitch, f[i] + 0.01 * fmax),
+                style.clone(),
+            )
+        }))
         .map_err(err(path))?;
     chart
-        .draw_series(DashedLineSeries::new(vec![(0.0, 0.0), (0.0, fmax)], 6, 4, BLACK.mix(0.6).stroke_width(1)))
+        .draw_series(DashedLineSeries::new(
+            vec![(0.0, 0.0), (0.0, fmax)],
+            6,
+            4,
+            BLACK.mix(0.6).stroke_width(1),
+        ))
         .map_err(err(path))?;
     Ok(())
 }
@@ -550,7 +661,11 @@ fn format_force(f: f64) -> String {
 /// Legend labels: the materials, then the tissue, the pelvis and the plate.
 fn legend_labels(names: &[String]) -> Vec<String> {
     let mut v: Vec<String> = names.to_vec();
-    v.extend(["soft tissue (unloaded)", "pelvis", "seat plate"].iter().map(|s| s.to_string()));
+    v.extend(
+        ["soft tissue (unloaded)", "pelvis", "seat plate"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
     v
 }
 
@@ -576,17 +691,28 @@ fn draw_legend(
     names: &[String],
     colour_of: &dyn Fn(&str) -> RGBColor,
 ) -> Result<(), PlotError> {
-    let font = TextStyle::from((FONT_FAMILY, 13).into_font()).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+    let font = TextStyle::from((FONT_FAMILY, 13).into_font())
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
     let labels = legend_labels(names);
     let width = area.dim_in_pixel().0 as i32 - 20;
     let fixed = [TISSUE_FILL, BONE_FILL, PLATE_FILL];
     for (k, (label, (x, row))) in labels.iter().zip(legend_layout(&labels, width)).enumerate() {
-        let c = if k < names.len() { colour_of(label) } else { fixed[k - names.len()] };
+        let c = if k < names.len() {
+            colour_of(label)
+        } else {
+            fixed[k - names.len()]
+        };
         let y = 20 + 26 * row as i32;
-        area.draw(&Rectangle::new([(x, y - 8), (x + 18, y + 8)], c.filled())).map_err(err(path))?;
-        area.draw(&Rectangle::new([(x, y - 8), (x + 18, y + 8)], RGBColor(120, 120, 120).stroke_width(1)))
+        area.draw(&Rectangle::new([(x, y - 8), (x + 18, y + 8)], c.filled()))
             .map_err(err(path))?;
-        area.draw(&Text::new(label.clone(), (x + 24, y), font.clone())).map_err(err(path))?;
+        area.draw(&Rectangle::new(
+            [(x, y - 8), (x + 18, y + 8)],
+            RGBColor(120, 120, 120).stroke_width(1),
+        ))
+        .map_err(err(path))?;
+        area.draw(&Text::new(label.clone(), (x + 24, y), font.clone()))
+            .map_err(err(path))?;
     }
     Ok(())
 }
@@ -602,12 +728,19 @@ mod tests {
         let d = reference_design("shaped-3mat").unwrap();
         let f: Vec<f64> = (0..13).map(|i| 10.0 + i as f64).collect();
         let text = layout_svg("shaped-3mat", &o, &d, Some(&f)).unwrap();
-        assert!(text.starts_with("<svg") && text.contains("MAT2") && text.trim_end().ends_with("</svg>"));
-        let dist = force_distribution_svg("t", &o, &[("a".into(), f.clone()), ("b".into(), f.clone())]).unwrap();
+        assert!(
+            text.starts_with("<svg")
+                && text.contains("MAT2")
+                && text.trim_end().ends_with("</svg>")
+        );
+        let dist =
+            force_distribution_svg("t", &o, &[("a".into(), f.clone()), ("b".into(), f.clone())])
+                .unwrap();
         assert!(dist.contains("</svg>"));
         assert!(force_distribution_svg("t", &o, &[("a".into(), vec![1.0; 3])]).is_err());
         assert!(layout_svg("x", &o, &d, Some(&[f64::NAN; 13])).is_err());
-        let map = frequency_map_svg("m", &o, &[1.0, 2.0], &[vec![1.0; 13], vec![2.0; 13]], "N").unwrap();
+        let map =
+            frequency_map_svg("m", &o, &[1.0, 2.0], &[vec![1.0; 13], vec![2.0; 13]], "N").unwrap();
         assert!(map.contains("</svg>"));
     }
 

@@ -34,10 +34,24 @@ mod tests {
 
     #[test]
     fn header_from_field_names_and_one_line_per_row() {
-        let rows = [Row { f_hz: 1.5, label: "a,b", value: None }, Row { f_hz: 2.0, label: "c", value: Some(-3.25) }];
+        let rows = [
+            Row {
+                f_hz: 1.5,
+                label: "a,b",
+                value: None,
+            },
+            Row {
+                f_hz: 2.0,
+                label: "c",
+                value: Some(-3.25),
+            },
+        ];
         // Written by hand: RFC 4180 quotes a field holding a comma, `None` is an
         // empty field, and the header comes with the first row (none without rows).
-        assert_eq!(rows_text(&rows).unwrap(), "f_hz,label,value\n1.5,\"a,b\",\n2.0,c,-3.25\n");
+        assert_eq!(
+            rows_text(&rows).unwrap(),
+            "f_hz,label,value\n1.5,\"a,b\",\n2.0,c,-3.25\n"
+        );
         assert_eq!(rows_text::<Row>(&[]).unwrap(), "");
     }
 }

@@ -36,7 +36,9 @@ pub struct CuttingSpec {
 
 impl Default for CuttingSpec {
     fn default() -> Self {
-        CuttingSpec { cushion_depth_mm: DEFAULT_CUSHION_DEPTH_MM }
+        CuttingSpec {
+            cushion_depth_mm: DEFAULT_CUSHION_DEPTH_MM,
+        }
     }
 }
 
@@ -125,7 +127,9 @@ pub fn cutting_list(
     if !(depth.is_finite() && depth > 0.0) {
         return Err(CuttingError::Depth(depth));
     }
-    design.check(occupant).map_err(|e| CuttingError::Design(design.name.clone(), e.to_string()))?;
+    design
+        .check(occupant)
+        .map_err(|e| CuttingError::Design(design.name.clone(), e.to_string()))?;
     let pitch_mm = occupant.column_pitch_m * 1e3;
     let th = design.thicknesses_m(occupant);
     let n = occupant.n_columns();
@@ -141,7 +145,10 @@ pub fn cutting_list(
             let name = &layer.materials[start];
             let mat = library
                 .get(name)
-                .ok_or_else(|| CuttingError::UnknownMaterial { design: design.name.clone(), material: name.clone() })?;
+                .ok_or_else(|| CuttingError::UnknownMaterial {
+                    design: design.name.clone(),
+                    material: name.clone(),
+                })?;
             let profile: Vec<f64> = (start..i).map(|k| (th[l][k] * 1e9).round() / 1e6).collect();
             let centre = start == 0;
             let halves = if centre { 2.0 } else { 1.0 };
@@ -156,7 +163,11 @@ pub fn cutting_list(
                 material: name.clone(),
                 first_column: start + 1,
                 last_column: i,
-                mirroring: if centre { Mirroring::CentrePiece } else { Mirroring::MirroredPair },
+                mirroring: if centre {
+                    Mirroring::CentrePiece
+                } else {
+                    Mirroring::MirroredPair
+                },
                 count,
                 block_width_mm: halves * (i - start) as f64 * pitch_mm,
                 block_depth_mm: depth,
@@ -181,7 +192,12 @@ pub fn cutting_list(
 /// `2 D p Σ_l Σ_i t_{l,i}`.
 pub fn design_volume_cm3(design: &Design, occupant: &Occupant, depth_mm: f64) -> f64 {
     let pitch_mm = occupant.column_pitch_m * 1e3;
-    let sum_mm: f64 = design.thicknesses_m(occupant).iter().flatten().map(|t| t * 1e3).sum();
+    let sum_mm: f64 = design
+        .thicknesses_m(occupant)
+        .iter()
+        .flatten()
+        .map(|t| t * 1e3)
+        .sum();
     2.0 * depth_mm * pitch_mm * sum_mm / 1e3
 }
 
@@ -212,7 +228,11 @@ pub fn cutting_list_csv(design: &str, blocks: &[CutBlock]) -> Result<String, csv
     ])?;
     let f = |v: f64| format!("{v:.3}");
     for b in blocks {
-        let profile: Vec<String> = b.thickness_profile_mm.iter().map(|t| format!("{t}")).collect();
+        let profile: Vec<String> = b
+            .thickness_profile_mm
+            .iter()
+            .map(|t| format!("{t}"))
+            .collect();
         w.write_record([
             design.to_string(),
             b.layer.to_string(),
@@ -269,9 +289,27 @@ mod tests {
         let spec = CuttingSpec::default();
         let b = cutting_list(&d, &o, &lib, &embedded_material_meta(), &spec).unwrap();
         // Top layer: MAT1 c1-4 (centre piece), MAT2 c5-8, MAT1 c9-13; bottom: MAT3 c1-13.
-        let zones: Vec<(usize, &str, usize, usize, usize)> =
-            b.iter().map(|b| (b.layer, b.material.as_str(), b.first_column, b.last_column, b.count)).collect();
-        assert_eq!(zones, [(1, "MAT1", 1, 4, 1), (1, "MAT2", 5, 8, 2), (1, "MAT1", 9, 13, 2), (2, "MAT3", 1, 13, 1)]);
+        let zones: Vec<(usize, &str, usize, usize, usize)> = b
+            .iter()
+            .map(|b| {
+                (
+                    b.layer,
+                    b.material.as_str(),
+                    b.first_column,
+                    b.last_column,
+                    b.count,
+                )
+            })
+            .collect();
+        assert_eq!(
+            zones,
+            [
+                (1, "MAT1", 1, 4, 1),
+                (1, "MAT2", 5, 8, 2),
+                (1, "MAT1", 9, 13, 2),
+                (2, "MAT3", 1, 13, 1)
+            ]
+        );
         // Centre block of the top layer: 2 × 4 × 12 mm wide; thicknesses 40 + D_i⁰ (MODEL.md §2.1: 14, 10, 6, 3 mm).
         assert_eq!(b[0].block_width_mm, 96.0);
         assert_eq!(b[0].thickness_profile_mm, vec![54.0, 50.0, 46.0, 43.0]);
@@ -288,7 +326,20 @@ mod tests {
         let csv = cutting_list_csv(&d.name, &b).unwrap();
         assert_eq!(csv.lines().count(), 6);
         assert!(csv.lines().nth(1).unwrap().contains("54;50;46;43"));
-        assert!(cutting_list(&d, &o, &lib, &[], &CuttingSpec { cushion_depth_mm: -1.0 }).is_err());
-        assert!(cutting_list(&reference_design("stiff").unwrap(), &o, &lib, &[], &spec).unwrap().is_empty());
+        assert!(cutting_list(
+            &d,
+            &o,
+            &lib,
+            &[],
+            &CuttingSpec {
+                cushion_depth_mm: -1.0
+            }
+        )
+        .is_err());
+        assert!(
+            cutting_list(&reference_design("stiff").unwrap(), &o, &lib, &[], &spec)
+                .unwrap()
+                .is_empty()
+        );
     }
 }

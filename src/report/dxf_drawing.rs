@@ -49,7 +49,14 @@ fn outline(cells: &[Cell]) -> Vec<(f64, f64)> {
 
 fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
     let mut p = LwPolyline::default();
-    p.vertices = points.iter().map(|&(x, y)| LwPolylineVertex { x, y, ..Default::default() }).collect();
+    p.vertices = points
+        .iter()
+        .map(|&(x, y)| LwPolylineVertex {
+            x,
+            y,
+            ..Default::default()
+        })
+        .collect();
     p.set_is_closed(closed);
     let mut e = Entity::new(EntityType::LwPolyline(p));
     e.common.layer = layer.to_string();
@@ -57,7 +64,12 @@ fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
 }
 
 fn label(text: &str, x: f64, y: f64, height: f64, layer: &str) -> Entity {
-    let t = Text { location: Point::new(x, y, 0.0), text_height: height, value: text.to_string(), ..Default::default() };
+    let t = Text {
+        location: Point::new(x, y, 0.0),
+        text_height: height,
+        value: text.to_string(),
+        ..Default::default()
+    };
     let mut e = Entity::new(EntityType::Text(t));
     e.common.layer = layer.to_string();
     e
@@ -67,21 +79,35 @@ fn label(text: &str, x: f64, y: f64, height: f64, layer: &str) -> Entity {
 /// centres, from the outermost left column to the outermost right one.
 pub fn top_profile_mm(design: &Design, occupant: &Occupant) -> Vec<(f64, f64)> {
     let h: Vec<f64> = design.heights_m(occupant).iter().map(|m| m * 1e3).collect();
-    let x: Vec<f64> = (0..occupant.n_columns()).map(|i| occupant.column_centre_m(i) * 1e3).collect();
+    let x: Vec<f64> = (0..occupant.n_columns())
+        .map(|i| occupant.column_centre_m(i) * 1e3)
+        .collect();
     let mut v: Vec<(f64, f64)> = x.iter().zip(&h).rev().map(|(&x, &y)| (-x, y)).collect();
     v.extend(x.iter().zip(&h).map(|(&x, &y)| (x, y)));
     v
 }
 
 /// The drawing of `design` with its cutting-list `blocks` (see the module docs).
-pub fn design_drawing(design: &Design, occupant: &Occupant, blocks: &[CutBlock], spec: &CuttingSpec) -> Drawing {
+pub fn design_drawing(
+    design: &Design,
+    occupant: &Occupant,
+    blocks: &[CutBlock],
+    spec: &CuttingSpec,
+) -> Drawing {
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
     for name in [LAYER_CROSS_SECTION, LAYER_PROFILE, LAYER_TOP_VIEW] {
-        d.add_layer(Layer { name: name.to_string(), ..Default::default() });
+        d.add_layer(Layer {
+            name: name.to_string(),
+            ..Default::default()
+        });
     }
     let pitch = occupant.column_pitch_m * 1e3;
-    let th: Vec<Vec<f64>> = design.thicknesses_m(occupant).iter().map(|l| l.iter().map(|t| t * 1e3).collect()).collect();
+    let th: Vec<Vec<f64>> = design
+        .thicknesses_m(occupant)
+        .iter()
+        .map(|l| l.iter().map(|t| t * 1e3).collect())
+        .collect();
     let n_layers = th.len();
     // Base height of each layer per column: the layers below it.
     let base = |l: usize, i: usize| -> f64 { (l + 1..n_layers).map(|k| th[k][i]).sum() };
@@ -89,23 +115,52 @@ pub fn design_drawing(design: &Design, occupant: &Occupant, blocks: &[CutBlock],
         let l = b.layer - 1;
         let cols: Vec<usize> = (b.first_column - 1..b.last_column).collect();
         // Cells (x_left, x_right, bottom, top) of the right half, and of the mirrored left half, left to right.
-        let right: Vec<Cell> =
-            cols.iter().map(|&i| (i as f64 * pitch, (i + 1) as f64 * pitch, base(l, i), base(l, i) + th[l][i])).collect();
-        let left: Vec<Cell> = right.iter().rev().map(|&(a, c, lo, hi)| (-c, -a, lo, hi)).collect();
-        let mid_y = cols.iter().map(|&i| base(l, i) + 0.5 * th[l][i]).sum::<f64>() / cols.len() as f64;
+        let right: Vec<Cell> = cols
+            .iter()
+            .map(|&i| {
+                (
+                    i as f64 * pitch,
+                    (i + 1) as f64 * pitch,
+                    base(l, i),
+                    base(l, i) + th[l][i],
+                )
+            })
+            .collect();
+        let left: Vec<Cell> = right
+            .iter()
+            .rev()
+            .map(|&(a, c, lo, hi)| (-c, -a, lo, hi))
+            .collect();
+        let mid_y = cols
+            .iter()
+            .map(|&i| base(l, i) + 0.5 * th[l][i])
+            .sum::<f64>()
+            / cols.len() as f64;
         let x0 = (b.first_column - 1) as f64 * pitch;
         let x1 = b.last_column as f64 * pitch;
         match b.mirroring {
             Mirroring::CentrePiece => {
                 let whole: Vec<Cell> = left.iter().chain(&right).cloned().collect();
                 d.add_entity(polyline(&outline(&whole), true, LAYER_CROSS_SECTION));
-                d.add_entity(label(&b.material, -0.4 * x1, mid_y, 4.0, LAYER_CROSS_SECTION));
+                d.add_entity(label(
+                    &b.material,
+                    -0.4 * x1,
+                    mid_y,
+                    4.0,
+                    LAYER_CROSS_SECTION,
+                ));
             }
             Mirroring::MirroredPair => {
                 d.add_entity(polyline(&outline(&right), true, LAYER_CROSS_SECTION));
                 d.add_entity(polyline(&outline(&left), true, LAYER_CROSS_SECTION));
                 for s in [-1.0, 1.0] {
-                    d.add_entity(label(&b.material, s * 0.5 * (x0 + x1) - 8.0, mid_y, 4.0, LAYER_CROSS_SECTION));
+                    d.add_entity(label(
+                        &b.material,
+                        s * 0.5 * (x0 + x1) - 8.0,
+                        mid_y,
+                        4.0,
+                        LAYER_CROSS_SECTION,
+                    ));
                 }
             }
         }
@@ -114,7 +169,9 @@ pub fn design_drawing(design: &Design, occupant: &Occupant, blocks: &[CutBlock],
             let y1 = y0 + spec.cushion_depth_mm;
             let rect = |a: f64, c: f64| vec![(a, y0), (c, y0), (c, y1), (a, y1)];
             match b.mirroring {
-                Mirroring::CentrePiece => d.add_entity(polyline(&rect(-x1, x1), true, LAYER_TOP_VIEW)),
+                Mirroring::CentrePiece => {
+                    d.add_entity(polyline(&rect(-x1, x1), true, LAYER_TOP_VIEW))
+                }
                 Mirroring::MirroredPair => {
                     d.add_entity(polyline(&rect(x0, x1), true, LAYER_TOP_VIEW));
                     d.add_entity(polyline(&rect(-x1, -x0), true, LAYER_TOP_VIEW))
@@ -123,11 +180,29 @@ pub fn design_drawing(design: &Design, occupant: &Occupant, blocks: &[CutBlock],
         }
     }
     if !design.layers.is_empty() {
-        d.add_entity(polyline(&top_profile_mm(design, occupant), false, LAYER_PROFILE));
+        d.add_entity(polyline(
+            &top_profile_mm(design, occupant),
+            false,
+            LAYER_PROFILE,
+        ));
     }
-    let title = format!("{}: cross-section (mm), top view below; depth {} mm", design.name, spec.cushion_depth_mm);
-    let top = design.heights_m(occupant).iter().cloned().fold(0.0, f64::max) * 1e3;
-    d.add_entity(label(&title, -(occupant.n_columns() as f64) * pitch, top + 15.0, 5.0, LAYER_CROSS_SECTION));
+    let title = format!(
+        "{}: cross-section (mm), top view below; depth {} mm",
+        design.name, spec.cushion_depth_mm
+    );
+    let top = design
+        .heights_m(occupant)
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max)
+        * 1e3;
+    d.add_entity(label(
+        &title,
+        -(occupant.n_columns() as f64) * pitch,
+        top + 15.0,
+        5.0,
+        LAYER_CROSS_SECTION,
+    ));
     d
 }
 
@@ -163,8 +238,12 @@ fn reproducible(text: &str) -> String {
             }
         }
         match line.trim() {
-            "$TDCREATE" | "$TDUCREATE" | "$TDUPDATE" | "$TDUUPDATE" => replace_at = Some((i + 2, FIXED_JULIAN_DATE)),
-            "$FINGERPRINTGUID" | "$VERSIONGUID" => replace_at = Some((i + 2, "00000000-0000-0000-0000-000000000000")),
+            "$TDCREATE" | "$TDUCREATE" | "$TDUPDATE" | "$TDUUPDATE" => {
+                replace_at = Some((i + 2, FIXED_JULIAN_DATE))
+            }
+            "$FINGERPRINTGUID" | "$VERSIONGUID" => {
+                replace_at = Some((i + 2, "00000000-0000-0000-0000-000000000000"))
+            }
             _ => {}
         }
         out.push_str(line);
@@ -190,7 +269,10 @@ mod tests {
 
     fn area(p: &[(f64, f64)]) -> f64 {
         let n = p.len();
-        0.5 * (0..n).map(|k| p[k].0 * p[(k + 1) % n].1 - p[(k + 1) % n].0 * p[k].1).sum::<f64>().abs()
+        0.5 * (0..n)
+            .map(|k| p[k].0 * p[(k + 1) % n].1 - p[(k + 1) % n].0 * p[k].1)
+            .sum::<f64>()
+            .abs()
     }
 
     /// The same design drawn twice, a moment apart, gives the same text,
@@ -202,9 +284,17 @@ mod tests {
         std::thread::sleep(std::time::Duration::from_millis(20));
         let b = drawing_to_string(&design_drawing(&d, &o, &blocks, &spec)).unwrap();
         assert_eq!(a, b);
-        assert!(a.contains(FIXED_JULIAN_DATE) && a.contains("00000000-0000-0000-0000-000000000000"));
+        assert!(
+            a.contains(FIXED_JULIAN_DATE) && a.contains("00000000-0000-0000-0000-000000000000")
+        );
         let back = Drawing::load(&mut a.as_bytes()).unwrap();
-        assert_eq!(back.header.creation_date_universal.format("%Y-%m-%d").to_string(), "2000-01-01");
+        assert_eq!(
+            back.header
+                .creation_date_universal
+                .format("%Y-%m-%d")
+                .to_string(),
+            "2000-01-01"
+        );
     }
 
     /// Written, read back with the crate's reader: the profile polyline holds
@@ -221,16 +311,22 @@ mod tests {
                 _ => None,
             })
             .collect();
-        let profile: Vec<&LwPolyline> = polys.iter().filter(|(l, _)| *l == LAYER_PROFILE).map(|p| p.1).collect();
+        let profile: Vec<&LwPolyline> = polys
+            .iter()
+            .filter(|(l, _)| *l == LAYER_PROFILE)
+            .map(|p| p.1)
+            .collect();
         assert_eq!(profile.len(), 1);
         assert_eq!(profile[0].vertices.len(), 26);
         // Column 1 centre at ±6 mm, height 40 + 14 + 40 = 94 mm (MODEL.md §2.1–2.2).
         let v = &profile[0].vertices;
         assert!((v[13].x - 6.0).abs() < 1e-9 && (v[13].y - 94.0).abs() < 1e-9);
         assert!((v[12].x + 6.0).abs() < 1e-9 && (v[12].y - 94.0).abs() < 1e-9);
-        let section: f64 = polys.iter().filter(|(l, _)| *l == LAYER_CROSS_SECTION).map(|(_, p)| {
-            area(&p.vertices.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>())
-        }).sum();
+        let section: f64 = polys
+            .iter()
+            .filter(|(l, _)| *l == LAYER_CROSS_SECTION)
+            .map(|(_, p)| area(&p.vertices.iter().map(|v| (v.x, v.y)).collect::<Vec<_>>()))
+            .sum();
         // Both halves: 2 × 12 mm × Σ column heights (520 + 96.5 + 520 mm).
         let by_hand = 2.0 * 12.0 * (520.0 + 96.5 + 520.0);
         assert!((section - by_hand).abs() < 1e-6, "{section} vs {by_hand}");

@@ -123,7 +123,10 @@ pub fn esc(s: &str) -> String {
 fn resonance_text(resonance_hz: Option<f64>, peak_frequency_hz: f64) -> String {
     match resonance_hz {
         Some(f) => format!("{} Hz", num(f, 2)),
-        None => format!("outside the band (largest response at the edge, {} Hz)", num(peak_frequency_hz, 2)),
+        None => format!(
+            "outside the band (largest response at the edge, {} Hz)",
+            num(peak_frequency_hz, 2)
+        ),
     }
 }
 
@@ -150,14 +153,21 @@ fn na_because(why: &str) -> String {
 /// Makes plotters' SVG scale with the page: adds a `viewBox` from its size.
 fn inline_svg(svg: &str) -> String {
     let body = svg.trim_start_matches(|c| c != '<');
-    let body = if body.starts_with("<?xml") { body.split_once("?>").map_or(body, |x| x.1).trim_start() } else { body };
+    let body = if body.starts_with("<?xml") {
+        body.split_once("?>").map_or(body, |x| x.1).trim_start()
+    } else {
+        body
+    };
     let dims = |attr: &str| -> Option<String> {
         let head = &body[..body.find('>')?];
         let i = head.find(&format!(" {attr}=\""))? + attr.len() + 3;
         Some(head[i..].split('"').next()?.to_string())
     };
     match (dims("width"), dims("height"), body.contains("viewBox")) {
-        (Some(w), Some(h), false) => format!("<div class=\"fig\">{}</div>\n", body.replacen("<svg", &format!("<svg viewBox=\"0 0 {w} {h}\""), 1)),
+        (Some(w), Some(h), false) => format!(
+            "<div class=\"fig\">{}</div>\n",
+            body.replacen("<svg", &format!("<svg viewBox=\"0 0 {w} {h}\""), 1)
+        ),
         _ => format!("<div class=\"fig\">{body}</div>\n"),
     }
 }
@@ -204,11 +214,16 @@ fn sortable(id: &str, head: &[&str], rows: &[Vec<(String, Option<f64>)>]) -> Str
 }
 
 fn section(id: &str, title: &str, body: &str) -> String {
-    format!("<section id=\"{id}\">\n<h2>{}</h2>\n{body}</section>\n", esc(title))
+    format!(
+        "<section id=\"{id}\">\n<h2>{}</h2>\n{body}</section>\n",
+        esc(title)
+    )
 }
 
 fn layout_section(d: &ReportData) -> String {
-    let Some(r) = &d.design else { return na_because("no design") };
+    let Some(r) = &d.design else {
+        return na_because("no design");
+    };
     let des = r.sim.design;
     let mut s = String::new();
     if !des.description.is_empty() {
@@ -221,43 +236,108 @@ fn layout_section(d: &ReportData) -> String {
         .map(|(l, layer)| {
             let mut mats: Vec<&str> = layer.materials.iter().map(|m| m.as_str()).collect();
             mats.dedup();
-            format!("layer {} ({}): {}", l + 1, if l == 0 { "top" } else { "bottom" }, mats.join(" / "))
+            format!(
+                "layer {} ({}): {}",
+                l + 1,
+                if l == 0 { "top" } else { "bottom" },
+                mats.join(" / ")
+            )
         })
         .collect();
     let _ = writeln!(
         s,
         "<p>{} geometry; {}.</p>",
         des.geometry.as_str(),
-        if layers.is_empty() { "no cushion (stiff seat)".to_string() } else { esc(&layers.join("; ")) }
+        if layers.is_empty() {
+            "no cushion (stiff seat)".to_string()
+        } else {
+            esc(&layers.join("; "))
+        }
     );
     let title = format!("{}: cross-section and static contact forces", des.name);
-    s += &figure(layout_svg(&title, d.occupant, des, Some(&r.sim.statics.column_forces_n)));
+    s += &figure(layout_svg(
+        &title,
+        d.occupant,
+        des,
+        Some(&r.sim.statics.column_forces_n),
+    ));
     s
 }
 
 fn pressure_section(d: &ReportData) -> String {
-    let Some(r) = &d.design else { return na_because("no design") };
+    let Some(r) = &d.design else {
+        return na_because("no design");
+    };
     let st = r.sim.statics;
     let mut s = String::new();
     s += &kv_table(&[
         ("sink", format!("{} mm", num(st.sink_mm, 2))),
         ("static PMR (max F / mean F)", num(st.pmr, 3)),
         ("static CV", num(st.cv, 3)),
-        ("columns in contact (half strip)", st.contact_columns.to_string()),
-        ("largest foam strain, top / bottom layer", format!("{} / {}", opt(st.max_strain_upper, 3), opt(st.max_strain_lower, 3))),
-        ("flags", if st.flags.is_clear() { "none".into() } else { st.flags.labels().join(", ") }),
+        (
+            "columns in contact (half strip)",
+            st.contact_columns.to_string(),
+        ),
+        (
+            "largest foam strain, top / bottom layer",
+            format!(
+                "{} / {}",
+                opt(st.max_strain_upper, 3),
+                opt(st.max_strain_lower, 3)
+            ),
+        ),
+        (
+            "flags",
+            if st.flags.is_clear() {
+                "none".into()
+            } else {
+                st.flags.labels().join(", ")
+            },
+        ),
     ]);
     s.push_str("<h3>Interface-pressure measures</h3>\n");
     match r.pressure {
         Some(p) => {
             s += &kv_table(&[
-                ("peak pressure", format!("{} mmHg ({} kPa)", num(p.peak_pressure_mmhg, 1), num(p.peak_pressure_kpa, 2))),
-                ("mean pressure (loaded columns)", format!("{} mmHg ({} kPa)", num(p.mean_pressure_mmhg, 1), num(p.mean_pressure_kpa, 2))),
-                ("contact area (whole strip)", format!("{} cm²", num(p.contact_area_cm2, 1))),
-                ("dispersion index (share under the ischial tuberosities)", num(p.dispersion_index, 3)),
-                ("peak-concentration index (peak / mean)", num(p.peak_concentration_index, 3)),
-                ("peak pressure index (≈10 cm² around the peak)", format!("{} mmHg", num(p.peak_pressure_index_mmhg, 1))),
-                ("ischial-tuberosity region", format!("columns {}–{}", p.it_region_columns[0], p.it_region_columns[1])),
+                (
+                    "peak pressure",
+                    format!(
+                        "{} mmHg ({} kPa)",
+                        num(p.peak_pressure_mmhg, 1),
+                        num(p.peak_pressure_kpa, 2)
+                    ),
+                ),
+                (
+                    "mean pressure (loaded columns)",
+                    format!(
+                        "{} mmHg ({} kPa)",
+                        num(p.mean_pressure_mmhg, 1),
+                        num(p.mean_pressure_kpa, 2)
+                    ),
+                ),
+                (
+                    "contact area (whole strip)",
+                    format!("{} cm²", num(p.contact_area_cm2, 1)),
+                ),
+                (
+                    "dispersion index (share under the ischial tuberosities)",
+                    num(p.dispersion_index, 3),
+                ),
+                (
+                    "peak-concentration index (peak / mean)",
+                    num(p.peak_concentration_index, 3),
+                ),
+                (
+                    "peak pressure index (≈10 cm² around the peak)",
+                    format!("{} mmHg", num(p.peak_pressure_index_mmhg, 1)),
+                ),
+                (
+                    "ischial-tuberosity region",
+                    format!(
+                        "columns {}–{}",
+                        p.it_region_columns[0], p.it_region_columns[1]
+                    ),
+                ),
             ]);
         }
         None => s += &na_because("no column in contact"),
@@ -278,24 +358,58 @@ fn pressure_section(d: &ReportData) -> String {
         .collect();
     s += &sortable(
         "column-table",
-        &["column", "centre [mm]", "force [N]", "pressure [kPa]", "pressure [mmHg]", "tissue compression [-]"],
+        &[
+            "column",
+            "centre [mm]",
+            "force [N]",
+            "pressure [kPa]",
+            "pressure [mmHg]",
+            "tissue compression [-]",
+        ],
         &rows,
     );
     let series = vec![(r.sim.design.name.clone(), st.column_forces_n.clone())];
-    s += &figure(force_distribution_svg("Static contact force distribution (cf. paper Fig. 5)", d.occupant, &series));
+    s += &figure(force_distribution_svg(
+        "Static contact force distribution (cf. paper Fig. 5)",
+        d.occupant,
+        &series,
+    ));
     s
 }
 
 fn linear_section(d: &ReportData) -> String {
-    let Some(l) = d.design.and_then(|r| r.sim.linear) else { return na_because("the linearised sweep was not run") };
-    let name = &d.design.map(|r| r.sim.design.name.clone()).unwrap_or_default();
+    let Some(l) = d.design.and_then(|r| r.sim.linear) else {
+        return na_because("the linearised sweep was not run");
+    };
+    let name = &d
+        .design
+        .map(|r| r.sim.design.name.clone())
+        .unwrap_or_default();
     let mut s = kv_table(&[
-        ("contact resonance", resonance_text(l.resonance_hz, l.peak_frequency_hz)),
-        ("peak column force at resonance", format!("{} N per m/s²", num(l.peak_amplitude_n_per_ms2, 2))),
+        (
+            "contact resonance",
+            resonance_text(l.resonance_hz, l.peak_frequency_hz),
+        ),
+        (
+            "peak column force at resonance",
+            format!("{} N per m/s²", num(l.peak_amplitude_n_per_ms2, 2)),
+        ),
     ]);
-    s += &figure(linear_peak_svg(&[d.design.expect("checked").sim]).and_then(|o| o.ok_or_else(|| super::svg::PlotError::new("linear", "no sweep"))));
-    let title = format!("{name}: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)", l.peak_frequency_hz);
-    s += &figure(frequency_map_svg(&title, d.occupant, &l.frequencies_hz, &l.column_amplitude_n_per_ms2, "|F̂ᵢ| [N per m/s²]"));
+    s += &figure(
+        linear_peak_svg(&[d.design.expect("checked").sim])
+            .and_then(|o| o.ok_or_else(|| super::svg::PlotError::new("linear", "no sweep"))),
+    );
+    let title = format!(
+        "{name}: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)",
+        l.peak_frequency_hz
+    );
+    s += &figure(frequency_map_svg(
+        &title,
+        d.occupant,
+        &l.frequencies_hz,
+        &l.column_amplitude_n_per_ms2,
+        "|F̂ᵢ| [N per m/s²]",
+    ));
     s
 }
 
@@ -303,26 +417,69 @@ fn nonlinear_section(d: &ReportData) -> String {
     let Some(n) = d.design.and_then(|r| r.sim.nonlinear) else {
         return na_because("the nonlinear sweep was not run (cushion report … --nonlinear)");
     };
-    let name = &d.design.map(|r| r.sim.design.name.clone()).unwrap_or_default();
+    let name = &d
+        .design
+        .map(|r| r.sim.design.name.clone())
+        .unwrap_or_default();
     let unsteady = n.points.iter().filter(|p| !p.steady).count();
     let mut s = kv_table(&[
-        ("nonlinear resonance", resonance_text(n.resonance_hz, n.peak_frequency_hz)),
-        ("peak first-harmonic column force", format!("{} N", num(n.peak_first_harmonic_n, 2))),
-        ("frequencies without steady state", format!("{unsteady} of {}", n.frequencies_hz.len())),
+        (
+            "nonlinear resonance",
+            resonance_text(n.resonance_hz, n.peak_frequency_hz),
+        ),
+        (
+            "peak first-harmonic column force",
+            format!("{} N", num(n.peak_first_harmonic_n, 2)),
+        ),
+        (
+            "frequencies without steady state",
+            format!("{unsteady} of {}", n.frequencies_hz.len()),
+        ),
     ]);
-    s += &figure(nonlinear_peak_svg(&[d.design.expect("checked").sim]).and_then(|o| o.ok_or_else(|| super::svg::PlotError::new("nonlinear", "no sweep"))));
+    s += &figure(
+        nonlinear_peak_svg(&[d.design.expect("checked").sim])
+            .and_then(|o| o.ok_or_else(|| super::svg::PlotError::new("nonlinear", "no sweep"))),
+    );
     let title = format!("{name}: nonlinear first-harmonic contact force");
-    s += &figure(frequency_map_svg(&title, d.occupant, &n.frequencies_hz, &n.column_first_harmonic_n, "first harmonic [N]"));
+    s += &figure(frequency_map_svg(
+        &title,
+        d.occupant,
+        &n.frequencies_hz,
+        &n.column_first_harmonic_n,
+        "first harmonic [N]",
+    ));
     s
 }
 
 fn comfort_section(d: &ReportData) -> String {
-    let Some(a) = d.design.and_then(|r| r.comfort) else { return na_because("no comfort assessment") };
+    let Some(a) = d.design.and_then(|r| r.comfort) else {
+        return na_because("no comfort assessment");
+    };
     let mut s = kv_table(&[
-        ("input", format!("{} ({} method, {} domain, {} weighting)", a.spectrum, a.method, a.domain, a.weighting)),
+        (
+            "input",
+            format!(
+                "{} ({} method, {} domain, {} weighting)",
+                a.spectrum, a.method, a.domain, a.weighting
+            ),
+        ),
         ("SEAT", format!("{} %", num(a.seat_percent, 1))),
-        ("weighted r.m.s., floor / seat", format!("{} / {} m/s²", num(a.input_weighted_rms_ms2, 4), num(a.seat_weighted_rms_ms2, 4))),
-        ("transmissibility peak", format!("{} at {} Hz", num(a.transmissibility_peak, 3), num(a.transmissibility_peak_hz, 2))),
+        (
+            "weighted r.m.s., floor / seat",
+            format!(
+                "{} / {} m/s²",
+                num(a.input_weighted_rms_ms2, 4),
+                num(a.seat_weighted_rms_ms2, 4)
+            ),
+        ),
+        (
+            "transmissibility peak",
+            format!(
+                "{} at {} Hz",
+                num(a.transmissibility_peak, 3),
+                num(a.transmissibility_peak_hz, 2)
+            ),
+        ),
     ]);
     s += &figure(transmissibility_svg(a));
     s
@@ -363,13 +520,20 @@ fn ranking_rows(search: &SearchOutput) -> Vec<&Value> {
 }
 
 fn ranking_section(d: &ReportData) -> String {
-    let Some(search) = d.search else { return na_because("the report is of a single design, not a search") };
+    let Some(search) = d.search else {
+        return na_because("the report is of a single design, not a search");
+    };
     let rows = ranking_rows(search);
     if rows.is_empty() {
         return na_because("ranking.json is missing or has no rows");
     }
     let mut s = String::new();
-    if let Some(def) = search.ranking.as_ref().and_then(|r| r.get("score_definition")).and_then(|x| x.as_str()) {
+    if let Some(def) = search
+        .ranking
+        .as_ref()
+        .and_then(|r| r.get("score_definition"))
+        .and_then(|x| x.as_str())
+    {
         let _ = writeln!(s, "<p class=\"small\">Score: {}</p>", esc(def));
     }
     let mut head: Vec<&str> = RANKING_COLUMNS.iter().map(|c| c.0).collect();
@@ -388,23 +552,33 @@ fn ranking_section(d: &ReportData) -> String {
             cells
         })
         .collect();
-    let _ = writeln!(s, "<p>{} ranked designs; click a column heading to sort.</p>", rows.len());
+    let _ = writeln!(
+        s,
+        "<p>{} ranked designs; click a column heading to sort.</p>",
+        rows.len()
+    );
     s += &sortable("ranking-table", &head, &table);
     s
 }
 
 fn points(rows: &[&Value], x: &str, y: &str) -> Vec<(f64, f64)> {
-    rows.iter().filter_map(|r| Some((find_number(r, x)?, find_number(r, y)?))).collect()
+    rows.iter()
+        .filter_map(|r| Some((find_number(r, x)?, find_number(r, y)?)))
+        .collect()
 }
 
 fn pareto_section(d: &ReportData) -> String {
-    let Some(search) = d.search else { return na_because("the report is of a single design, not a search") };
+    let Some(search) = d.search else {
+        return na_because("the report is of a single design, not a search");
+    };
     let mut s = String::from("<h3>Certificate</h3>\n");
     let cert = search.certificate.as_ref();
     let field = |k: &str| -> String {
         match cert.and_then(|c| c.get(k)) {
             Some(Value::String(t)) => t.clone(),
-            Some(Value::Number(n)) => n.as_f64().map_or_else(|| n.to_string(), |x| format!("{}", (x * 1e6).round() / 1e6)),
+            Some(Value::Number(n)) => n
+                .as_f64()
+                .map_or_else(|| n.to_string(), |x| format!("{}", (x * 1e6).round() / 1e6)),
             Some(Value::Null) | None => NOT_AVAILABLE.into(),
             Some(x) => x.to_string(),
         }
@@ -433,24 +607,43 @@ fn pareto_section(d: &ReportData) -> String {
         .unwrap_or_default();
     s.push_str("<h3>Pareto front</h3>\n");
     let mut series = Vec::new();
-    for (label, src) in [("ranked designs", &rows), ("Pareto front", &front), ("paper's reference cushions", &refs)] {
+    for (label, src) in [
+        ("ranked designs", &rows),
+        ("Pareto front", &front),
+        ("paper's reference cushions", &refs),
+    ] {
         let p = points(src, "static_pmr", "peak_force_n_per_ms2");
         if !p.is_empty() {
-            series.push(Series { label: label.into(), points: p, markers: true });
+            series.push(Series {
+                label: label.into(),
+                points: p,
+                markers: true,
+            });
         }
     }
     if series.is_empty() {
         s += &na_because("no point has both static_pmr and peak_force_n_per_ms2");
     } else {
         let title = "Pareto front: static PMR against peak dynamic force";
-        s += &figure(line_chart_svg(title, "static PMR [-]", "peak dynamic column force [N per m/s²]", &series));
+        s += &figure(line_chart_svg(
+            title,
+            "static PMR [-]",
+            "peak dynamic column force [N per m/s²]",
+            &series,
+        ));
     }
     let _ = writeln!(s, "<p>{} designs on the front.</p>", front.len());
     s.push_str("<h3>Reference cushions (stiff seat and the paper's six)</h3>\n");
     if refs.is_empty() {
         s += &na();
     } else {
-        let cols = [("static PMR", "static_pmr", 3), ("resonance [Hz]", "resonance_hz", 2), ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2), ("SEAT [%]", "seat_percent", 1), ("score", "score", 4)];
+        let cols = [
+            ("static PMR", "static_pmr", 3),
+            ("resonance [Hz]", "resonance_hz", 2),
+            ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2),
+            ("SEAT [%]", "seat_percent", 1),
+            ("score", "score", 4),
+        ];
         let mut head = vec!["name"];
         head.extend(cols.iter().map(|c| c.0));
         let table: Vec<Vec<(String, Option<f64>)>> = refs
@@ -470,14 +663,20 @@ fn pareto_section(d: &ReportData) -> String {
 }
 
 fn guidelines_section(d: &ReportData) -> String {
-    let Some(c) = d.design.and_then(|r| r.check) else { return na_because("no guidelines were checked") };
+    let Some(c) = d.design.and_then(|r| r.check) else {
+        return na_because("no guidelines were checked");
+    };
     let failed = c.failures().count();
     let mut s = format!(
         "<p>Guideline set <b>{}</b>: {} of {} {}.</p>\n",
         esc(&c.guidelines),
         c.results.len() - failed,
         c.results.len(),
-        if failed == 0 { "pass" } else { "pass; the failures are marked" }
+        if failed == 0 {
+            "pass"
+        } else {
+            "pass; the failures are marked"
+        }
     );
     s.push_str("<table><thead><tr><th>guideline</th><th>metric</th><th>value</th><th>min</th><th>max</th><th>result</th><th>source</th></tr></thead><tbody>\n");
     for r in &c.results {
@@ -502,7 +701,9 @@ fn guidelines_section(d: &ReportData) -> String {
 }
 
 fn cutting_section(d: &ReportData) -> String {
-    let Some((blocks, spec)) = d.design.and_then(|r| r.cutting) else { return na_because("no cutting list") };
+    let Some((blocks, spec)) = d.design.and_then(|r| r.cutting) else {
+        return na_because("no cutting list");
+    };
     if blocks.is_empty() {
         return na_because("the design has no foam (stiff seat)");
     }
@@ -514,26 +715,55 @@ fn cutting_section(d: &ReportData) -> String {
         .iter()
         .map(|b| {
             let c = |v: f64, k: usize| (num(v, k), Some(v));
-            let profile: Vec<String> = b.thickness_profile_mm.iter().map(|t| format!("{t}")).collect();
+            let profile: Vec<String> = b
+                .thickness_profile_mm
+                .iter()
+                .map(|t| format!("{t}"))
+                .collect();
             vec![
                 c(b.layer as f64, 0),
                 c(b.zone as f64, 0),
                 (b.material.clone(), None),
                 (format!("{}–{}", b.first_column, b.last_column), None),
-                (match b.mirroring { Mirroring::CentrePiece => "centre piece".into(), Mirroring::MirroredPair => "mirrored pair".into() }, None),
+                (
+                    match b.mirroring {
+                        Mirroring::CentrePiece => "centre piece".into(),
+                        Mirroring::MirroredPair => "mirrored pair".into(),
+                    },
+                    None,
+                ),
                 c(b.count as f64, 0),
                 c(b.block_width_mm, 1),
                 c(b.block_depth_mm, 0),
                 (profile.join(" "), None),
                 c(b.total_volume_cm3, 1),
                 c(b.total_mass_kg, 3),
-                (b.total_cost.map_or_else(|| NOT_AVAILABLE.into(), |x| format!("{x:.2} {}", b.currency.clone().unwrap_or_default())), b.total_cost),
+                (
+                    b.total_cost.map_or_else(
+                        || NOT_AVAILABLE.into(),
+                        |x| format!("{x:.2} {}", b.currency.clone().unwrap_or_default()),
+                    ),
+                    b.total_cost,
+                ),
             ]
         })
         .collect();
     s += &sortable(
         "cutting-table",
-        &["layer", "zone", "material", "columns", "cut as", "count", "block width [mm]", "depth [mm]", "thickness profile [mm]", "volume [cm³]", "mass [kg]", "cost"],
+        &[
+            "layer",
+            "zone",
+            "material",
+            "columns",
+            "cut as",
+            "count",
+            "block width [mm]",
+            "depth [mm]",
+            "thickness profile [mm]",
+            "volume [cm³]",
+            "mass [kg]",
+            "cost",
+        ],
         &rows,
     );
     let vol: f64 = blocks.iter().map(|b| b.total_volume_cm3).sum();
@@ -542,7 +772,13 @@ fn cutting_section(d: &ReportData) -> String {
     s += &kv_table(&[
         ("total volume", format!("{} cm³", num(vol, 1))),
         ("total mass", format!("{} kg", num(mass, 3))),
-        ("total material cost", cost.map_or_else(|| format!("{NOT_AVAILABLE} (a material file gives no price_per_m3)"), |c| format!("{c:.2}"))),
+        (
+            "total material cost",
+            cost.map_or_else(
+                || format!("{NOT_AVAILABLE} (a material file gives no price_per_m3)"),
+                |c| format!("{c:.2}"),
+            ),
+        ),
     ]);
     s
 }
@@ -570,7 +806,11 @@ fn materials_section(d: &ReportData) -> String {
     }
     s.push_str("</tbody></table>\n");
     let owned: Vec<Material> = d.materials.iter().map(|m| (*m).clone()).collect();
-    s += &figure(material_curves_svg("Stress–strain curves of the materials", &owned, crate::contact::statics::DEFAULT_DENSIFICATION_STRAIN));
+    s += &figure(material_curves_svg(
+        "Stress–strain curves of the materials",
+        &owned,
+        crate::contact::statics::DEFAULT_DENSIFICATION_STRAIN,
+    ));
     s
 }
 
@@ -614,7 +854,16 @@ fn population_section(d: &ReportData) -> String {
             .collect();
         s += &sortable(
             "population-table",
-            &["occupant", "seated mass [kg]", "sink [mm]", "static PMR", "peak pressure [mmHg]", "resonance [Hz]", "peak force [N per m/s²]", "guidelines failed"],
+            &[
+                "occupant",
+                "seated mass [kg]",
+                "sink [mm]",
+                "static PMR",
+                "peak pressure [mmHg]",
+                "resonance [Hz]",
+                "peak force [N per m/s²]",
+                "guidelines failed",
+            ],
             &rows,
         );
     }
@@ -633,7 +882,13 @@ fn population_section(d: &ReportData) -> String {
             .map(|r| {
                 keys.iter()
                     .map(|k| match r.get(k) {
-                        Some(Value::Number(n)) => (n.as_f64().map_or_else(|| n.to_string(), |x| format!("{}", (x * 1e4).round() / 1e4)), n.as_f64()),
+                        Some(Value::Number(n)) => (
+                            n.as_f64().map_or_else(
+                                || n.to_string(),
+                                |x| format!("{}", (x * 1e4).round() / 1e4),
+                            ),
+                            n.as_f64(),
+                        ),
                         Some(Value::String(t)) => (t.clone(), None),
                         Some(Value::Null) | None => (NOT_AVAILABLE.into(), None),
                         Some(x) => (x.to_string(), None),
@@ -773,7 +1028,10 @@ pub fn report_html(d: &ReportData) -> String {
     for ((id, t), b) in SECTION_IDS.iter().zip(titles).zip(bodies) {
         page += &section(id, t, &b);
     }
-    let _ = write!(page, "</main>\n<script>{SCRIPT_BODY}</script>\n</body>\n</html>\n");
+    let _ = write!(
+        page,
+        "</main>\n<script>{SCRIPT_BODY}</script>\n</body>\n</html>\n"
+    );
     page
 }
 
@@ -799,14 +1057,22 @@ mod tests {
         for id in SECTION_IDS {
             assert!(html.contains(&format!("<section id=\"{id}\">")), "{id}");
         }
-        assert_eq!(html.matches("<p class=\"na\">not available").count(), SECTION_IDS.len());
+        assert_eq!(
+            html.matches("<p class=\"na\">not available").count(),
+            SECTION_IDS.len()
+        );
         assert!(html.contains("<title>t &lt;x&gt;</title>"));
         assert!(!html.contains("http://") || !html.contains("src=\"http"));
     }
 
     #[test]
     fn inline_svg_gets_a_viewbox() {
-        let s = inline_svg("<svg width=\"900\" height=\"560\" xmlns=\"http://www.w3.org/2000/svg\"><rect/></svg>");
-        assert!(s.contains("<svg viewBox=\"0 0 900 560\" width=\"900\""), "{s}");
+        let s = inline_svg(
+            "<svg width=\"900\" height=\"560\" xmlns=\"http://www.w3.org/2000/svg\"><rect/></svg>",
+        );
+        assert!(
+            s.contains("<svg viewBox=\"0 0 900 560\" width=\"900\""),
+            "{s}"
+        );
     }
 }

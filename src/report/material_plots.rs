@@ -5,8 +5,8 @@
 use super::contact_plots::tick_label;
 use super::svg::{ensure_font, palette, PlotError, FONT_FAMILY};
 use crate::materials::Material;
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
@@ -35,7 +35,10 @@ pub fn material_curves(
     materials: &[Material],
     densification_strain: f64,
 ) -> Result<(), PlotError> {
-    super::svg::write_svg(path, &material_curves_svg(title, materials, densification_strain)?)
+    super::svg::write_svg(
+        path,
+        &material_curves_svg(title, materials, densification_strain)?,
+    )
 }
 
 /// Draws the grid and the axes of one panel: strain ε \[-\] across, stress
@@ -74,7 +77,10 @@ pub fn material_curves_svg(
         return Err(PlotError::new(path, "no materials to plot"));
     }
     let e = |x| PlotError::new(path, x);
-    let curves: Vec<Vec<(f64, f64)>> = materials.iter().map(|m| sample_curve_kpa(m, PLOT_MAX_STRAIN, 380)).collect();
+    let curves: Vec<Vec<(f64, f64)>> = materials
+        .iter()
+        .map(|m| sample_curve_kpa(m, PLOT_MAX_STRAIN, 380))
+        .collect();
     if curves.iter().flatten().any(|p| !p.1.is_finite()) {
         return Err(PlotError::new(path, "a stress–strain curve is not finite"));
     }
@@ -105,32 +111,46 @@ pub fn material_curves_svg(
         draw_stress_mesh(&mut log).map_err(e)?;
         for (k, (m, pts)) in materials.iter().zip(&curves).enumerate() {
             let c = palette(k);
-            let clipped: Vec<(f64, f64)> =
-                pts.iter().cloned().take_while(|p| p.1 <= LINEAR_PANEL_MAX_KPA * 1.5).collect();
+            let clipped: Vec<(f64, f64)> = pts
+                .iter()
+                .cloned()
+                .take_while(|p| p.1 <= LINEAR_PANEL_MAX_KPA * 1.5)
+                .collect();
             lin.draw_series(LineSeries::new(clipped, c.stroke_width(2)))
                 .map_err(e)?
                 .label(m.name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(3))
+                });
             let positive: Vec<(f64, f64)> = pts.iter().cloned().filter(|p| p.1 >= 0.1).collect();
-            log.draw_series(LineSeries::new(positive, c.stroke_width(2))).map_err(e)?;
+            log.draw_series(LineSeries::new(positive, c.stroke_width(2)))
+                .map_err(e)?;
         }
         let dash = BLACK.mix(0.55).stroke_width(1);
         lin.draw_series(DashedLineSeries::new(
-            vec![(densification_strain, 0.0), (densification_strain, LINEAR_PANEL_MAX_KPA)],
+            vec![
+                (densification_strain, 0.0),
+                (densification_strain, LINEAR_PANEL_MAX_KPA),
+            ],
             6,
             4,
             dash,
         ))
         .map_err(e)?;
         log.draw_series(DashedLineSeries::new(
-            vec![(densification_strain, 0.1), (densification_strain, ymax_log)],
+            vec![
+                (densification_strain, 0.1),
+                (densification_strain, ymax_log),
+            ],
             6,
             4,
             dash,
         ))
         .map_err(e)?;
         let grey = RGBColor(90, 90, 90);
-        let note = TextStyle::from((FONT_FAMILY, 12).into_font()).color(&grey).pos(Pos::new(HPos::Right, VPos::Top));
+        let note = TextStyle::from((FONT_FAMILY, 12).into_font())
+            .color(&grey)
+            .pos(Pos::new(HPos::Right, VPos::Top));
         lin.draw_series(std::iter::once(Text::new(
             format!("densification limit ε = {densification_strain}"),
             (densification_strain - 0.03, LINEAR_PANEL_MAX_KPA * 0.985),

@@ -13,15 +13,42 @@ use std::path::{Path, PathBuf};
 pub const MAX_TIME_POINTS: usize = 4000;
 
 fn law_series(label: &str, law: &StressStrainLaw, e_max: f64) -> Series {
-    let points = (0..=200).map(|k| e_max * k as f64 / 200.0).map(|e| (e, law.stress(e) / 1e3)).collect();
-    Series { label: label.into(), points, markers: false }
+    let points = (0..=200)
+        .map(|k| e_max * k as f64 / 200.0)
+        .map(|e| (e, law.stress(e) / 1e3))
+        .collect();
+    Series {
+        label: label.into(),
+        points,
+        markers: false,
+    }
 }
 
 /// Measured points (strain, stress \[Pa\]) and the fitted law, stress in kPa.
-pub fn fit_plot(path: &Path, title: &str, strain: &[f64], stress_pa: &[f64], law: &StressStrainLaw) -> Result<(), PlotError> {
+pub fn fit_plot(
+    path: &Path,
+    title: &str,
+    strain: &[f64],
+    stress_pa: &[f64],
+    law: &StressStrainLaw,
+) -> Result<(), PlotError> {
     let e_max = strain.iter().cloned().fold(0.0, f64::max).max(0.05);
-    let data = Series { label: "loading branch (measured)".into(), points: strain.iter().zip(stress_pa).map(|(&e, &s)| (e, s / 1e3)).collect(), markers: true };
-    line_chart(path, title, "strain ε [-]", "stress σ [kPa]", &[data, law_series("fitted law", law, e_max)])
+    let data = Series {
+        label: "loading branch (measured)".into(),
+        points: strain
+            .iter()
+            .zip(stress_pa)
+            .map(|(&e, &s)| (e, s / 1e3))
+            .collect(),
+        markers: true,
+    };
+    line_chart(
+        path,
+        title,
+        "strain ε [-]",
+        "stress σ [kPa]",
+        &[data, law_series("fitted law", law, e_max)],
+    )
 }
 
 /// Largest strain drawn by [`datasheet_plot`]: beyond it the band widens so
@@ -32,12 +59,35 @@ pub const DATASHEET_PLOT_MAX_STRAIN: f64 = 0.75;
 /// `0 < ε ≤` [`DATASHEET_PLOT_MAX_STRAIN`].
 pub fn datasheet_plot(path: &Path, title: &str, c: &DatasheetConversion) -> Result<(), PlotError> {
     let b = &c.band;
-    let pts = |v: &[f64]| b.strain.iter().zip(v).filter(|(&e, _)| e <= DATASHEET_PLOT_MAX_STRAIN + 1e-9).map(|(&e, &s)| (e, s)).collect::<Vec<_>>();
+    let pts = |v: &[f64]| {
+        b.strain
+            .iter()
+            .zip(v)
+            .filter(|(&e, _)| e <= DATASHEET_PLOT_MAX_STRAIN + 1e-9)
+            .map(|(&e, &s)| (e, s))
+            .collect::<Vec<_>>()
+    };
     let series = [
-        Series { label: "nominal law".into(), points: pts(&b.nominal_kpa), markers: false },
-        Series { label: "band: lowest".into(), points: pts(&b.low_kpa), markers: false },
-        Series { label: "band: highest".into(), points: pts(&b.high_kpa), markers: false },
-        Series { label: "datasheet points".into(), points: c.points.iter().map(|p| (p.strain, p.stress_kpa)).collect(), markers: true },
+        Series {
+            label: "nominal law".into(),
+            points: pts(&b.nominal_kpa),
+            markers: false,
+        },
+        Series {
+            label: "band: lowest".into(),
+            points: pts(&b.low_kpa),
+            markers: false,
+        },
+        Series {
+            label: "band: highest".into(),
+            points: pts(&b.high_kpa),
+            markers: false,
+        },
+        Series {
+            label: "datasheet points".into(),
+            points: c.points.iter().map(|p| (p.strain, p.stress_kpa)).collect(),
+            markers: true,
+        },
     ];
     line_chart(path, title, "strain ε [-]", "stress σ [kPa]", &series)
 }
@@ -46,14 +96,27 @@ pub fn datasheet_plot(path: &Path, title: &str, c: &DatasheetConversion) -> Resu
 fn time_points(v: &[f64], dt: f64, t0: f64) -> Vec<(f64, f64)> {
     let n = v.len();
     if n <= MAX_TIME_POINTS {
-        return v.iter().enumerate().map(|(k, &x)| (t0 + k as f64 * dt, x)).collect();
+        return v
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| (t0 + k as f64 * dt, x))
+            .collect();
     }
     let per = n.div_ceil(MAX_TIME_POINTS / 2);
     let mut out = Vec::with_capacity(MAX_TIME_POINTS + 2);
     for (b, chunk) in v.chunks(per).enumerate() {
-        let (imin, imax) = (0..chunk.len()).fold((0, 0), |(a, c), i| (if chunk[i] < chunk[a] { i } else { a }, if chunk[i] > chunk[c] { i } else { c }));
+        let (imin, imax) = (0..chunk.len()).fold((0, 0), |(a, c), i| {
+            (
+                if chunk[i] < chunk[a] { i } else { a },
+                if chunk[i] > chunk[c] { i } else { c },
+            )
+        });
         let base = b * per;
-        for i in if imin < imax { [imin, imax] } else { [imax, imin] } {
+        for i in if imin < imax {
+            [imin, imax]
+        } else {
+            [imax, imin]
+        } {
             out.push((t0 + (base + i) as f64 * dt, chunk[i]));
         }
     }
@@ -69,21 +132,64 @@ pub fn vibration_plots(dir: &Path, ev: &RecordEvaluation) -> Result<Vec<PathBuf>
         let p = dir.join(format!("weighted_{}.svg", a.axis.name()));
         let c = &ev.curves;
         let series = [
-            Series { label: format!("a_w(t), {}", a.weighting), points: time_points(&c.weighted_ms2[k], ev.dt_s, ev.settle_s), markers: false },
-            Series { label: "running r.m.s., linear τ = 1 s".into(), points: time_points(&c.running_linear_ms2[k], ev.dt_s, ev.settle_s), markers: false },
-            Series { label: "running r.m.s., exponential τ = 1 s".into(), points: time_points(&c.running_exponential_ms2[k], ev.dt_s, ev.settle_s), markers: false },
+            Series {
+                label: format!("a_w(t), {}", a.weighting),
+                points: time_points(&c.weighted_ms2[k], ev.dt_s, ev.settle_s),
+                markers: false,
+            },
+            Series {
+                label: "running r.m.s., linear τ = 1 s".into(),
+                points: time_points(&c.running_linear_ms2[k], ev.dt_s, ev.settle_s),
+                markers: false,
+            },
+            Series {
+                label: "running r.m.s., exponential τ = 1 s".into(),
+                points: time_points(&c.running_exponential_ms2[k], ev.dt_s, ev.settle_s),
+                markers: false,
+            },
         ];
-        line_chart(&p, &format!("Seat axis {}: weighted acceleration", a.axis.name()), "time [s]", "acceleration [m/s²]", &series)?;
+        line_chart(
+            &p,
+            &format!("Seat axis {}: weighted acceleration", a.axis.name()),
+            "time [s]",
+            "acceleration [m/s²]",
+            &series,
+        )?;
         files.push(p);
     }
     if let Some(fl) = &ev.floor {
         for f in fl {
             let p = dir.join(format!("transmissibility_{}.svg", f.axis.name()));
             let series = [
-                Series { label: "|H1| seat/floor".into(), points: f.transmissibility.iter().map(|t| (t.f_hz, t.modulus)).collect(), markers: false },
-                Series { label: "coherence γ²".into(), points: f.transmissibility.iter().map(|t| (t.f_hz, t.coherence)).collect(), markers: false },
+                Series {
+                    label: "|H1| seat/floor".into(),
+                    points: f
+                        .transmissibility
+                        .iter()
+                        .map(|t| (t.f_hz, t.modulus))
+                        .collect(),
+                    markers: false,
+                },
+                Series {
+                    label: "coherence γ²".into(),
+                    points: f
+                        .transmissibility
+                        .iter()
+                        .map(|t| (t.f_hz, t.coherence))
+                        .collect(),
+                    markers: false,
+                },
             ];
-            line_chart(&p, &format!("Axis {}: transmissibility (Welch H1) and coherence", f.axis.name()), "frequency [Hz]", "[-]", &series)?;
+            line_chart(
+                &p,
+                &format!(
+                    "Axis {}: transmissibility (Welch H1) and coherence",
+                    f.axis.name()
+                ),
+                "frequency [Hz]",
+                "[-]",
+                &series,
+            )?;
             files.push(p);
         }
     }
@@ -92,12 +198,17 @@ pub fn vibration_plots(dir: &Path, ev: &RecordEvaluation) -> Result<Vec<PathBuf>
 
 /// Measured, initial-model and fitted-model `|H(f)|`.
 pub fn calibration_plot(path: &Path, title: &str, c: &Calibration) -> Result<(), PlotError> {
-    let s = |label: &str, f: fn(&crate::calibrate::CalibrationPoint) -> f64, markers: bool| Series {
-        label: label.into(),
-        points: c.points.iter().map(|p| (p.f_hz, f(p))).collect(),
-        markers,
-    };
-    let series = [s("measured", |p| p.measured_modulus, true), s("model before", |p| p.initial_modulus, false), s("model fitted", |p| p.model_modulus, false)];
+    let s =
+        |label: &str, f: fn(&crate::calibrate::CalibrationPoint) -> f64, markers: bool| Series {
+            label: label.into(),
+            points: c.points.iter().map(|p| (p.f_hz, f(p))).collect(),
+            markers,
+        };
+    let series = [
+        s("measured", |p| p.measured_modulus, true),
+        s("model before", |p| p.initial_modulus, false),
+        s("model fitted", |p| p.model_modulus, false),
+    ];
     line_chart(path, title, "frequency [Hz]", "|H| = |ẍ2/ẍ_s| [-]", &series)
 }
 
@@ -107,7 +218,15 @@ mod tests {
 
     #[test]
     fn decimation_keeps_extremes() {
-        let v: Vec<f64> = (0..100_000).map(|k| if k == 54_321 { 9.0 } else { (k as f64 * 0.01).sin() }).collect();
+        let v: Vec<f64> = (0..100_000)
+            .map(|k| {
+                if k == 54_321 {
+                    9.0
+                } else {
+                    (k as f64 * 0.01).sin()
+                }
+            })
+            .collect();
         let p = time_points(&v, 1e-3, 0.0);
         assert!(p.len() <= MAX_TIME_POINTS + 2);
         assert!(p.iter().any(|&(_, y)| y == 9.0));

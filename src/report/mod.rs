@@ -20,11 +20,11 @@
 
 pub mod comfort_plots;
 pub mod contact_json;
-pub mod csv_text;
-pub mod finite;
 pub mod contact_plots;
+pub mod csv_text;
 pub mod cutting_list;
 pub mod dxf_drawing;
+pub mod finite;
 pub mod html;
 pub mod material_plots;
 pub mod measure_plots;

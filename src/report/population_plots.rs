@@ -7,7 +7,9 @@
 
 use crate::population::comfort::ComfortEvaluation;
 use crate::population::evaluate::PopulationEvaluation;
-use crate::report::svg::{draw_series_with_legend, ensure_font, finite_ranges, NamedSvg, PlotError, Series, FONT_FAMILY};
+use crate::report::svg::{
+    draw_series_with_legend, ensure_font, finite_ranges, NamedSvg, PlotError, Series, FONT_FAMILY,
+};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -25,7 +27,9 @@ fn panels_svg(title: &str, panels: Vec<Panel>) -> Result<String, PlotError> {
         let h = 80 + 360 * panels.len() as u32;
         let root = SVGBackend::with_string(&mut buf, (900, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| PlotError::new(title, e))?;
-        let root = root.titled(title, (FONT_FAMILY, 22)).map_err(|e| PlotError::new(title, e))?;
+        let root = root
+            .titled(title, (FONT_FAMILY, 22))
+            .map_err(|e| PlotError::new(title, e))?;
         let areas = root.split_evenly((panels.len(), 1));
         for (area, mut panel) in areas.iter().zip(panels) {
             let Some(((x0, x1), (y0, y1))) = finite_ranges(&mut panel.series, false, false) else {
@@ -48,15 +52,33 @@ fn panels_svg(title: &str, panels: Vec<Panel>) -> Result<String, PlotError> {
                 .label_style((FONT_FAMILY, 14))
                 .draw()
                 .map_err(|e| PlotError::new(title, e))?;
-            draw_series_with_legend(&mut chart, &panel.series, Path::new(title), 4, Some(SeriesLabelPosition::UpperLeft))?;
+            draw_series_with_legend(
+                &mut chart,
+                &panel.series,
+                Path::new(title),
+                4,
+                Some(SeriesLabelPosition::UpperLeft),
+            )?;
         }
         root.present().map_err(|e| PlotError::new(title, e))?;
     }
     Ok(buf)
 }
 
-fn series<T>(label: &str, members: &[T], mass: impl Fn(&T) -> f64, y: impl Fn(&T) -> Option<f64>) -> Series {
-    Series { label: label.to_string(), points: members.iter().filter_map(|m| y(m).map(|v| (mass(m), v))).collect(), markers: true }
+fn series<T>(
+    label: &str,
+    members: &[T],
+    mass: impl Fn(&T) -> f64,
+    y: impl Fn(&T) -> Option<f64>,
+) -> Series {
+    Series {
+        label: label.to_string(),
+        points: members
+            .iter()
+            .filter_map(|m| y(m).map(|v| (mass(m), v)))
+            .collect(),
+        markers: true,
+    }
 }
 
 /// `population.svg`: PMR, sink and contact resonance against body mass, one
@@ -67,10 +89,16 @@ pub fn population_svg(evals: &[PopulationEvaluation]) -> Result<NamedSvg, PlotEr
         Some(e) => format!("Designs over the population '{}'", e.population),
         None => return Err(PlotError::new("population.svg", "no design to plot")),
     };
-    let panel = |y_label: &str, y: &dyn Fn(&crate::population::evaluate::MemberResult) -> Option<f64>| Panel {
-        y_label: y_label.to_string(),
-        series: evals.iter().map(|e| series(&e.design, &e.members, |m| m.body_mass_kg, y)).collect(),
-    };
+    let panel =
+        |y_label: &str, y: &dyn Fn(&crate::population::evaluate::MemberResult) -> Option<f64>| {
+            Panel {
+                y_label: y_label.to_string(),
+                series: evals
+                    .iter()
+                    .map(|e| series(&e.design, &e.members, |m| m.body_mass_kg, y))
+                    .collect(),
+            }
+        };
     let panels = vec![
         panel("static PMR [-]", &|m| Some(m.pmr)),
         panel("static sink [mm]", &|m| Some(m.sink_mm)),
@@ -82,13 +110,32 @@ pub fn population_svg(evals: &[PopulationEvaluation]) -> Result<NamedSvg, PlotEr
 /// `population-comfort.svg`: SEAT and transmissibility peak frequency
 /// against body mass.
 pub fn comfort_population_svg(eval: &ComfortEvaluation) -> Result<NamedSvg, PlotError> {
-    let title = format!("Comfort of {} over the population '{}' ({})", eval.design, eval.population, eval.input);
+    let title = format!(
+        "Comfort of {} over the population '{}' ({})",
+        eval.design, eval.population, eval.input
+    );
     let panels = vec![
-        Panel { y_label: "SEAT [%]".into(), series: vec![series(&eval.design, &eval.members, |m| m.body_mass_kg, |m| Some(m.seat_percent))] },
+        Panel {
+            y_label: "SEAT [%]".into(),
+            series: vec![series(
+                &eval.design,
+                &eval.members,
+                |m| m.body_mass_kg,
+                |m| Some(m.seat_percent),
+            )],
+        },
         Panel {
             y_label: "transmissibility peak [Hz]".into(),
-            series: vec![series(&eval.design, &eval.members, |m| m.body_mass_kg, |m| Some(m.transmissibility_peak_hz))],
+            series: vec![series(
+                &eval.design,
+                &eval.members,
+                |m| m.body_mass_kg,
+                |m| Some(m.transmissibility_peak_hz),
+            )],
         },
     ];
-    Ok(NamedSvg::new("population-comfort.svg", panels_svg(&title, panels)?))
+    Ok(NamedSvg::new(
+        "population-comfort.svg",
+        panels_svg(&title, panels)?,
+    ))
 }

@@ -23,7 +23,10 @@ pub struct ExportError {
 }
 
 fn ioerr(p: &Path, e: impl std::fmt::Display) -> ExportError {
-    ExportError { file: p.display().to_string(), reason: e.to_string() }
+    ExportError {
+        file: p.display().to_string(),
+        reason: e.to_string(),
+    }
 }
 
 fn write(p: &Path, text: &str) -> Result<(), ExportError> {
@@ -83,18 +86,36 @@ pub fn layout(e: &Evaluation, occ: &Occupant, lib: &MaterialLibrary) -> LayoutRo
     let c = &e.candidate;
     let shaped = c.shaped;
     LayoutRow {
-        geometry: if shaped { "shaped".into() } else { "flat".into() },
-        upper_materials: c.upper_materials.iter().map(|&m| names[m as usize].clone()).collect(),
+        geometry: if shaped {
+            "shaped".into()
+        } else {
+            "flat".into()
+        },
+        upper_materials: c
+            .upper_materials
+            .iter()
+            .map(|&m| names[m as usize].clone())
+            .collect(),
         upper_thickness_mm: c
             .upper_thickness_um
             .iter()
             .enumerate()
             .map(|(i, &t)| {
-                let v = t as f64 * 1e-3 + if shaped { occ.columns[i].clearance_m * 1e3 } else { 0.0 };
+                let v = t as f64 * 1e-3
+                    + if shaped {
+                        occ.columns[i].clearance_m * 1e3
+                    } else {
+                        0.0
+                    };
                 (v * 1e6).round() / 1e6
             })
             .collect(),
-        lower_materials: c.lower.as_ref().map(|l| l.materials.iter().map(|&m| names[m as usize].clone()).collect()),
+        lower_materials: c.lower.as_ref().map(|l| {
+            l.materials
+                .iter()
+                .map(|&m| names[m as usize].clone())
+                .collect()
+        }),
         lower_thickness_mm: c.lower.as_ref().map(|l| l.thickness_um as f64 * 1e-3),
     }
 }
@@ -131,7 +152,11 @@ pub fn write_search_exports(
         write(&p, &design_to_toml(&d))?;
         files.push(p);
     }
-    let rows: Vec<RankingRow> = result.ranking.iter().map(|r| row(r, occ, lib, top_k)).collect();
+    let rows: Vec<RankingRow> = result
+        .ranking
+        .iter()
+        .map(|r| row(r, occ, lib, top_k))
+        .collect();
     let refs: Vec<serde_json::Value> = result
         .references
         .iter()
@@ -165,7 +190,10 @@ pub fn write_search_exports(
         "smooth": result.smooth,
     });
     let p = dir.join("ranking.json");
-    write(&p, &crate::report::finite::to_json_string(&json).map_err(|e| ioerr(&p, e))?)?;
+    write(
+        &p,
+        &crate::report::finite::to_json_string(&json).map_err(|e| ioerr(&p, e))?,
+    )?;
     files.push(p);
     let p = dir.join("ranking.csv");
     let csv = ranking_csv(&result.ranking, occ, lib).map_err(|e| ioerr(&p, e))?;
@@ -201,7 +229,12 @@ pub fn write_search_exports(
     Ok(files)
 }
 
-fn row<'a>(r: &'a RankedDesign, occ: &Occupant, lib: &MaterialLibrary, top_k: usize) -> RankingRow<'a> {
+fn row<'a>(
+    r: &'a RankedDesign,
+    occ: &Occupant,
+    lib: &MaterialLibrary,
+    top_k: usize,
+) -> RankingRow<'a> {
     let e = &r.evaluation;
     RankingRow {
         rank: r.rank,
@@ -219,13 +252,35 @@ fn row<'a>(r: &'a RankedDesign, occ: &Occupant, lib: &MaterialLibrary, top_k: us
 }
 
 /// The ranking as CSV text (units in the column names).
-pub fn ranking_csv(ranking: &[RankedDesign], occ: &Occupant, lib: &MaterialLibrary) -> Result<String, csv::Error> {
+pub fn ranking_csv(
+    ranking: &[RankedDesign],
+    occ: &Occupant,
+    lib: &MaterialLibrary,
+) -> Result<String, csv::Error> {
     let n = occ.n_columns();
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut head: Vec<String> = [
-        "rank", "score", "fidelity", "family", "origin", "geometry", "layers", "static_pmr", "static_cv", "sink_mm",
-        "dynamic_pmr", "resonance_hz", "peak_force_n_per_ms2", "resonance_ratio", "peak_force_ratio", "seat_percent",
-        "max_strain_upper", "max_strain_lower", "max_height_mm", "pelvis_height_mm", "lower_thickness_mm",
+        "rank",
+        "score",
+        "fidelity",
+        "family",
+        "origin",
+        "geometry",
+        "layers",
+        "static_pmr",
+        "static_cv",
+        "sink_mm",
+        "dynamic_pmr",
+        "resonance_hz",
+        "peak_force_n_per_ms2",
+        "resonance_ratio",
+        "peak_force_ratio",
+        "seat_percent",
+        "max_strain_upper",
+        "max_strain_lower",
+        "max_height_mm",
+        "pelvis_height_mm",
+        "lower_thickness_mm",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -261,11 +316,16 @@ pub fn ranking_csv(ranking: &[RankedDesign], occ: &Occupant, lib: &MaterialLibra
             f(o.max_strain_lower),
             format!("{:.3}", o.max_height_mm),
             format!("{:.4}", o.pelvis_height_mm),
-            l.lower_thickness_mm.map_or(String::new(), |t| format!("{t}")),
+            l.lower_thickness_mm
+                .map_or(String::new(), |t| format!("{t}")),
         ];
         rec.extend(l.upper_materials.iter().cloned());
         rec.extend(l.upper_thickness_mm.iter().map(|t| format!("{t}")));
-        rec.extend((0..n).map(|i| l.lower_materials.as_ref().map_or(String::new(), |m| m[i].clone())));
+        rec.extend((0..n).map(|i| {
+            l.lower_materials
+                .as_ref()
+                .map_or(String::new(), |m| m[i].clone())
+        }));
         rec.extend(e.column_forces_n.iter().map(|x| format!("{x:.4}")));
         w.write_record(&rec)?;
     }
@@ -297,12 +357,20 @@ struct PopulationRow<'a> {
 /// per design and member, the nominal design last) and
 /// `plots/population.svg` (static PMR per member against body mass, the
 /// best robust design against the nominal one) into `dir`.
-pub fn write_population_exports(dir: &Path, out: &crate::search::population::PopulationOutcome) -> anyhow::Result<()> {
+pub fn write_population_exports(
+    dir: &Path,
+    out: &crate::search::population::PopulationOutcome,
+) -> anyhow::Result<()> {
     use anyhow::Context;
     let json = crate::report::finite::to_json_string(out)?;
     write(&dir.join(POPULATION_FILES[0]), &json)?;
     let mut w = csv::Writer::from_writer(Vec::new());
-    let rows = out.ranking.iter().enumerate().map(|(i, d)| (format!("{}", i + 1), d)).chain(out.nominal.iter().map(|d| ("nominal".to_string(), d)));
+    let rows = out
+        .ranking
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (format!("{}", i + 1), d))
+        .chain(out.nominal.iter().map(|d| ("nominal".to_string(), d)));
     for (label, d) in rows {
         for m in &d.members {
             w.serialize(PopulationRow {
@@ -320,13 +388,22 @@ pub fn write_population_exports(dir: &Path, out: &crate::search::population::Pop
             })?;
         }
     }
-    let text = String::from_utf8(w.into_inner().context("population.csv")?).context("population.csv")?;
+    let text =
+        String::from_utf8(w.into_inner().context("population.csv")?).context("population.csv")?;
     crate::report::finite::check_csv(&text)?;
     write(&dir.join(POPULATION_FILES[1]), &text)?;
     let series = |name: &str, d: &crate::search::population::RobustDesign| {
-        let mut pts: Vec<(f64, f64)> = d.members.iter().filter_map(|m| m.static_pmr.map(|p| (m.body_mass_kg, p))).collect();
+        let mut pts: Vec<(f64, f64)> = d
+            .members
+            .iter()
+            .filter_map(|m| m.static_pmr.map(|p| (m.body_mass_kg, p)))
+            .collect();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        crate::report::svg::Series { label: name.into(), points: pts, markers: true }
+        crate::report::svg::Series {
+            label: name.into(),
+            points: pts,
+            markers: true,
+        }
     };
     let mut s = Vec::new();
     if let Some(b) = out.ranking.first() {
@@ -364,7 +441,9 @@ pub fn write_buildable_exports(
 ) -> anyhow::Result<Vec<PathBuf>> {
     use crate::report::cutting_list::{cutting_list, cutting_list_csv, CuttingSpec};
     use crate::report::dxf_drawing::{design_drawing, drawing_to_string};
-    let spec = CuttingSpec { cushion_depth_mm: depth_mm };
+    let spec = CuttingSpec {
+        cushion_depth_mm: depth_mm,
+    };
     let mut files = Vec::new();
     for r in result.ranking.iter().take(top_k) {
         let name = format!("{}-rank-{:02}", result.name, r.rank);
@@ -374,7 +453,8 @@ pub fn write_buildable_exports(
         let p = dir.join(format!("designs/rank-{:02}-cutting-list.csv", r.rank));
         write(&p, &csv)?;
         files.push(p);
-        let dxf = drawing_to_string(&design_drawing(&d, occ, &blocks, &spec)).map_err(|e| anyhow::anyhow!("{name}: DXF drawing: {e}"))?;
+        let dxf = drawing_to_string(&design_drawing(&d, occ, &blocks, &spec))
+            .map_err(|e| anyhow::anyhow!("{name}: DXF drawing: {e}"))?;
         let p = dir.join(format!("designs/rank-{:02}.dxf", r.rank));
         write(&p, &dxf)?;
         files.push(p);

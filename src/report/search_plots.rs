@@ -24,11 +24,18 @@ pub fn write_search_plots(
         .ranking
         .iter()
         .filter_map(|r| {
-            let (s, d) = (&r.evaluation.objectives.statics, r.evaluation.objectives.dynamics.as_ref()?);
+            let (s, d) = (
+                &r.evaluation.objectives.statics,
+                r.evaluation.objectives.dynamics.as_ref()?,
+            );
             Some((s.static_pmr, d.peak_force_n_per_ms2, d.resonance_hz))
         })
         .collect();
-    let front: Vec<(f64, f64, f64)> = result.pareto.iter().map(|p| (p.static_pmr, p.peak_force_n_per_ms2, p.resonance_hz)).collect();
+    let front: Vec<(f64, f64, f64)> = result
+        .pareto
+        .iter()
+        .map(|p| (p.static_pmr, p.peak_force_n_per_ms2, p.resonance_hz))
+        .collect();
     let refs: Vec<(f64, f64, f64)> = result
         .references
         .iter()
@@ -38,23 +45,52 @@ pub fn write_search_plots(
         })
         .collect();
     for (file, ylabel, pick) in [
-        ("pareto.svg", "peak dynamic column force [N per m/s²]", 1usize),
+        (
+            "pareto.svg",
+            "peak dynamic column force [N per m/s²]",
+            1usize,
+        ),
         ("pareto-resonance.svg", "contact resonance [Hz]", 2usize),
     ] {
-        let sel = |v: &[(f64, f64, f64)]| -> Vec<(f64, f64)> { v.iter().map(|p| (p.0, if pick == 1 { p.1 } else { p.2 })).collect() };
+        let sel = |v: &[(f64, f64, f64)]| -> Vec<(f64, f64)> {
+            v.iter()
+                .map(|p| (p.0, if pick == 1 { p.1 } else { p.2 }))
+                .collect()
+        };
         let mut fr = sel(&front);
         fr.sort_by(|a, b| a.0.total_cmp(&b.0));
         let series = vec![
-            Series { label: "ranked designs".into(), points: sel(&ranked), markers: true },
-            Series { label: "Pareto front (PMR, resonance, peak force)".into(), points: fr, markers: true },
-            Series { label: "paper's reference cushions".into(), points: sel(&refs), markers: true },
+            Series {
+                label: "ranked designs".into(),
+                points: sel(&ranked),
+                markers: true,
+            },
+            Series {
+                label: "Pareto front (PMR, resonance, peak force)".into(),
+                points: fr,
+                markers: true,
+            },
+            Series {
+                label: "paper's reference cushions".into(),
+                points: sel(&refs),
+                markers: true,
+            },
         ];
         let p = plots.join(file);
-        line_chart(&p, &format!("Search '{}': Pareto front", result.name), "static PMR [-]", ylabel, &series)?;
+        line_chart(
+            &p,
+            &format!("Search '{}': Pareto front", result.name),
+            "static PMR [-]",
+            ylabel,
+            &series,
+        )?;
         files.push(p);
     }
     for r in result.ranking.iter().take(top_k) {
-        let d = r.evaluation.candidate.to_design(&format!("rank {}", r.rank), "", lib);
+        let d = r
+            .evaluation
+            .candidate
+            .to_design(&format!("rank {}", r.rank), "", lib);
         let p = plots.join(format!("rank-{:02}.svg", r.rank));
         let title = format!(
             "rank {}: {}, PMR {:.3}, score {:.3} ({})",
@@ -64,7 +100,13 @@ pub fn write_search_plots(
             r.evaluation.score,
             r.evaluation.fidelity.as_str()
         );
-        crate::report::contact_plots::layout_drawing(&p, &title, occ, &d, Some(&r.evaluation.column_forces_n))?;
+        crate::report::contact_plots::layout_drawing(
+            &p,
+            &title,
+            occ,
+            &d,
+            Some(&r.evaluation.column_forces_n),
+        )?;
         files.push(p);
     }
     Ok(files)

@@ -25,8 +25,16 @@ pub struct SimulatedDesign<'a> {
 
 /// A file-name-safe form of a design name.
 pub fn file_stem(name: &str) -> String {
-    let s: String =
-        name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
     if s.is_empty() {
         "design".into()
     } else {
@@ -36,7 +44,10 @@ pub fn file_stem(name: &str) -> String {
 
 /// Largest value of each row (`max_i` over the columns at each frequency).
 fn row_max(f: &[f64], rows: &[Vec<f64>]) -> Vec<(f64, f64)> {
-    f.iter().zip(rows).map(|(&f, row)| (f, row.iter().cloned().fold(0.0, f64::max))).collect()
+    f.iter()
+        .zip(rows)
+        .map(|(&f, row)| (f, row.iter().cloned().fold(0.0, f64::max)))
+        .collect()
 }
 
 /// The largest column response against frequency, one line per design that
@@ -70,7 +81,15 @@ fn peak_svg<'a>(
 pub fn linear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotError> {
     peak_svg(
         runs,
-        |r| r.linear.map(|l| (l.peak_frequency_hz, &l.frequencies_hz[..], &l.column_amplitude_n_per_ms2[..])),
+        |r| {
+            r.linear.map(|l| {
+                (
+                    l.peak_frequency_hz,
+                    &l.frequencies_hz[..],
+                    &l.column_amplitude_n_per_ms2[..],
+                )
+            })
+        },
         "Largest linearised column force per unit seat acceleration",
         "max over columns |F̂ᵢ| [N per m/s²]",
     )
@@ -81,7 +100,15 @@ pub fn linear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotE
 pub fn nonlinear_peak_svg(runs: &[SimulatedDesign]) -> Result<Option<String>, PlotError> {
     peak_svg(
         runs,
-        |r| r.nonlinear.map(|n| (n.peak_frequency_hz, &n.frequencies_hz[..], &n.column_first_harmonic_n[..])),
+        |r| {
+            r.nonlinear.map(|n| {
+                (
+                    n.peak_frequency_hz,
+                    &n.frequencies_hz[..],
+                    &n.column_first_harmonic_n[..],
+                )
+            })
+        },
         "Largest nonlinear first-harmonic column force",
         "max over columns first harmonic [N]",
     )
@@ -115,26 +142,59 @@ pub fn simulation_plots(
             layout_svg(&title, occ, run.design, Some(&run.statics.column_forces_n))?,
         ));
         if let Some(l) = run.linear {
-            let title = format!("{name}: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)", l.peak_frequency_hz);
-            let svg =
-                frequency_map_svg(&title, occ, &l.frequencies_hz, &l.column_amplitude_n_per_ms2, "|F̂ᵢ| [N per m/s²]")?;
+            let title = format!(
+                "{name}: linearised dynamic force |F̂ᵢ(f)| (resonance {:.2} Hz)",
+                l.peak_frequency_hz
+            );
+            let svg = frequency_map_svg(
+                &title,
+                occ,
+                &l.frequencies_hz,
+                &l.column_amplitude_n_per_ms2,
+                "|F̂ᵢ| [N per m/s²]",
+            )?;
             out.push(NamedSvg::new(format!("{stem}-linear-map.svg"), svg));
         }
         if let Some(n) = run.nonlinear {
-            let title = format!("{name}: nonlinear max contact force (resonance {:.2} Hz)", n.peak_frequency_hz);
-            let svg = frequency_map_svg(&title, occ, &n.frequencies_hz, &n.column_max_n, "max force [N]")?;
+            let title = format!(
+                "{name}: nonlinear max contact force (resonance {:.2} Hz)",
+                n.peak_frequency_hz
+            );
+            let svg = frequency_map_svg(
+                &title,
+                occ,
+                &n.frequencies_hz,
+                &n.column_max_n,
+                "max force [N]",
+            )?;
             out.push(NamedSvg::new(format!("{stem}-nonlinear-map.svg"), svg));
-            let title = format!("{name}: nonlinear first-harmonic contact force at a = {amplitude_ms2} m/s²");
-            let svg =
-                frequency_map_svg(&title, occ, &n.frequencies_hz, &n.column_first_harmonic_n, "first harmonic [N]")?;
-            out.push(NamedSvg::new(format!("{stem}-nonlinear-harmonic-map.svg"), svg));
+            let title = format!(
+                "{name}: nonlinear first-harmonic contact force at a = {amplitude_ms2} m/s²"
+            );
+            let svg = frequency_map_svg(
+                &title,
+                occ,
+                &n.frequencies_hz,
+                &n.column_first_harmonic_n,
+                "first harmonic [N]",
+            )?;
+            out.push(NamedSvg::new(
+                format!("{stem}-nonlinear-harmonic-map.svg"),
+                svg,
+            ));
         }
     }
-    let series: Vec<(String, Vec<f64>)> =
-        runs.iter().map(|r| (r.design.name.clone(), r.statics.column_forces_n.clone())).collect();
+    let series: Vec<(String, Vec<f64>)> = runs
+        .iter()
+        .map(|r| (r.design.name.clone(), r.statics.column_forces_n.clone()))
+        .collect();
     out.push(NamedSvg::new(
         "force-distribution.svg",
-        force_distribution_svg("Static contact force distribution (cf. paper Fig. 5)", occ, &series)?,
+        force_distribution_svg(
+            "Static contact force distribution (cf. paper Fig. 5)",
+            occ,
+            &series,
+        )?,
     ));
     if let Some(svg) = linear_peak_svg(runs)? {
         out.push(NamedSvg::new("linear-peak.svg", svg));
@@ -153,7 +213,12 @@ mod tests {
     #[test]
     fn names_files_uniquely_and_draws_each_sweep() {
         let Flat2Mat { o, d, rep, lin, .. } = flat_2mat(6.0);
-        let a = SimulatedDesign { design: &d, statics: &rep, linear: Some(&lin), nonlinear: None };
+        let a = SimulatedDesign {
+            design: &d,
+            statics: &rep,
+            linear: Some(&lin),
+            nonlinear: None,
+        };
         let b = SimulatedDesign { linear: None, ..a };
         let plots = simulation_plots(&o, &[a, b], 1.0).unwrap();
         let names: Vec<&str> = plots.iter().map(|p| p.file_name.as_str()).collect();
@@ -167,7 +232,9 @@ mod tests {
                 "linear-peak.svg"
             ]
         );
-        assert!(plots.iter().all(|p| p.svg.starts_with("<svg") && p.svg.trim_end().ends_with("</svg>")));
+        assert!(plots
+            .iter()
+            .all(|p| p.svg.starts_with("<svg") && p.svg.trim_end().ends_with("</svg>")));
         assert_eq!(file_stem("a b/c"), "a_b_c");
         assert_eq!(file_stem(""), "design");
     }

@@ -31,7 +31,10 @@ pub struct PlotError {
 impl PlotError {
     /// Wraps any displayable drawing error for `plot` (a title or a file path).
     pub fn new(plot: impl AsRef<Path>, e: impl std::fmt::Display) -> Self {
-        PlotError { plot: plot.as_ref().display().to_string(), reason: e.to_string() }
+        PlotError {
+            plot: plot.as_ref().display().to_string(),
+            reason: e.to_string(),
+        }
     }
 }
 
@@ -47,7 +50,10 @@ pub struct NamedSvg {
 impl NamedSvg {
     /// Pairs a file name with its SVG text.
     pub fn new(file_name: impl Into<String>, svg: String) -> Self {
-        NamedSvg { file_name: file_name.into(), svg }
+        NamedSvg {
+            file_name: file_name.into(),
+            svg,
+        }
     }
 }
 
@@ -59,11 +65,21 @@ pub fn write_svg(path: &Path, svg: &str) -> Result<(), PlotError> {
 /// Data ranges `((x0, x1), (y0, y1))` of the finite points of `series`
 /// (`None`: no finite point). With `positive_x`/`positive_y`, points with a
 /// non-positive coordinate are dropped from `series` first (log axes).
-pub fn finite_ranges(series: &mut [Series], positive_x: bool, positive_y: bool) -> Option<((f64, f64), (f64, f64))> {
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+pub fn finite_ranges(
+    series: &mut [Series],
+    positive_x: bool,
+    positive_y: bool,
+) -> Option<((f64, f64), (f64, f64))> {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for s in series.iter_mut() {
-        s.points
-            .retain(|&(x, y)| x.is_finite() && y.is_finite() && (!positive_x || x > 0.0) && (!positive_y || y > 0.0));
+        s.points.retain(|&(x, y)| {
+            x.is_finite() && y.is_finite() && (!positive_x || x > 0.0) && (!positive_y || y > 0.0)
+        });
         for &(x, y) in &s.points {
             x0 = x0.min(x);
             x1 = x1.max(x);
@@ -104,7 +120,11 @@ pub fn chart_svg(
         let root = SVGBackend::with_string(&mut buf, (900, 560)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| PlotError::new(title, e))?;
         let mut builder = ChartBuilder::on(&root);
-        builder.caption(title, (FONT_FAMILY, 22)).margin(15).x_label_area_size(45).y_label_area_size(75);
+        builder
+            .caption(title, (FONT_FAMILY, 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(75);
         let (x0, x1) = axes.x;
         let (y0, y1) = axes.y;
         let fmt_log_x = |v: &f64| format!("{v}");
@@ -115,20 +135,30 @@ pub fn chart_svg(
             ($chart:expr) => {{
                 let mut chart = $chart.map_err(|e| PlotError::new(title, e))?;
                 let mut mesh = chart.configure_mesh();
-                mesh.x_desc(x_label).y_desc(y_label).label_style((FONT_FAMILY, 14));
+                mesh.x_desc(x_label)
+                    .y_desc(y_label)
+                    .label_style((FONT_FAMILY, 14));
                 if axes.log_x {
                     mesh.x_label_formatter(&fmt_log_x);
                     mesh.y_label_formatter(if axes.log_y { &fmt_log_y } else { &fmt_lin_y });
                 }
                 mesh.draw().map_err(|e| PlotError::new(title, e))?;
-                draw_series_with_legend(&mut chart, series, Path::new(title), if axes.log_x { 2 } else { 3 }, legend)?;
+                draw_series_with_legend(
+                    &mut chart,
+                    series,
+                    Path::new(title),
+                    if axes.log_x { 2 } else { 3 },
+                    legend,
+                )?;
             }};
         }
         match (axes.log_x, axes.log_y) {
             (false, false) => finish!(builder.build_cartesian_2d(x0..x1, y0..y1)),
             (true, false) => finish!(builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)),
             (false, true) => finish!(builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())),
-            (true, true) => finish!(builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())),
+            (true, true) => {
+                finish!(builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale()))
+            }
         }
         root.present().map_err(|e| PlotError::new(title, e))?;
     }
@@ -182,16 +212,25 @@ where
         let color = palette(i);
         if s.markers {
             chart
-                .draw_series(s.points.iter().map(|&p| Circle::new(p, marker_px, color.filled())))
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&p| Circle::new(p, marker_px, color.filled())),
+                )
                 .map_err(|e| PlotError::new(path, e))?
                 .label(s.label.clone())
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
         } else {
             chart
-                .draw_series(LineSeries::new(s.points.iter().cloned(), color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    s.points.iter().cloned(),
+                    color.stroke_width(2),
+                ))
                 .map_err(|e| PlotError::new(path, e))?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
     }
     let mut labels = chart.configure_series_labels();
@@ -207,21 +246,37 @@ where
 }
 
 /// A line chart of `series` on linear axes (y from 0 or below), as SVG text.
-pub fn line_chart_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<String, PlotError> {
+pub fn line_chart_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<String, PlotError> {
     let mut series = series.to_vec();
-    let ((x0, mut x1), (y0, y1)) =
-        finite_ranges(&mut series, false, false).ok_or_else(|| PlotError::new(title, "no finite points to plot"))?;
+    let ((x0, mut x1), (y0, y1)) = finite_ranges(&mut series, false, false)
+        .ok_or_else(|| PlotError::new(title, "no finite points to plot"))?;
     if x1 <= x0 {
         x1 = x0 + 1.0;
     }
     let pad = ((y1 - y0) * 0.05).max(1e-9);
     let (y0, y1) = (y0.min(0.0).min(y0 - pad), y1 + pad);
-    let axes = Axes { x: (x0, x1), y: (y0, y1), log_x: false, log_y: false };
+    let axes = Axes {
+        x: (x0, x1),
+        y: (y0, y1),
+        log_x: false,
+        log_y: false,
+    };
     chart_svg(title, x_label, y_label, &series, axes, None)
 }
 
 /// Writes [`line_chart_svg`] to the file `path` (for callers that draw one file).
-pub fn line_chart(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series]) -> Result<(), PlotError> {
+pub fn line_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), PlotError> {
     write_svg(path, &line_chart_svg(title, x_label, y_label, series)?)
 }
 
@@ -233,12 +288,21 @@ mod tests {
     fn draws_a_line_chart_with_text() {
         let s = Series {
             label: "sin".into(),
-            points: (0..50).map(|i| (i as f64, (i as f64 / 5.0).sin())).collect(),
+            points: (0..50)
+                .map(|i| (i as f64, (i as f64 / 5.0).sin()))
+                .collect(),
             markers: false,
         };
         let text = line_chart_svg("title", "x [s]", "y [-]", &[s]).unwrap();
         assert!(text.contains("<svg") && text.contains("title"));
-        let none = Series { label: "nan".into(), points: vec![(f64::NAN, 1.0)], markers: false };
-        assert!(line_chart_svg("empty", "x", "y", &[none]).unwrap_err().to_string().starts_with("empty:"));
+        let none = Series {
+            label: "nan".into(),
+            points: vec![(f64::NAN, 1.0)],
+            markers: false,
+        };
+        assert!(line_chart_svg("empty", "x", "y", &[none])
+            .unwrap_err()
+            .to_string()
+            .starts_with("empty:"));
     }
 }

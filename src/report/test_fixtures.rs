@@ -26,6 +26,15 @@ pub(crate) fn flat_2mat(f_max_hz: f64) -> Flat2Mat {
     let sys = ContactSystem::new(&o, &d, &lib).unwrap();
     let st = solve_static(&sys).unwrap();
     let rep = st.report(&sys, 0.8);
-    let lin = LinearModel::new(&sys, &st).sweep(1.0, f_max_hz, 1.0).unwrap();
-    Flat2Mat { o, d, sys, st, rep, lin }
+    let lin = LinearModel::new(&sys, &st)
+        .sweep(1.0, f_max_hz, 1.0)
+        .unwrap();
+    Flat2Mat {
+        o,
+        d,
+        sys,
+        st,
+        rep,
+        lin,
+    }
 }

@@ -53,9 +53,11 @@
 //! written for speed, with the reasons in its documentation, and checked
 //! bit for bit against the direct evaluation of its definition.
 
-use super::chain::{piece_strains, piece_strains_completed, tissue_table, Chain, ForceGrid, StrainTable};
-use crate::contact::fast_law::{FastLaw, FastTissue};
+use super::chain::{
+    piece_strains, piece_strains_completed, tissue_table, Chain, ForceGrid, StrainTable,
+};
 use super::space::{Candidate, Context, Family, RuleMachine};
+use crate::contact::fast_law::{FastLaw, FastTissue};
 use crate::contact::{ContactError, ContactSystem};
 use crate::materials::{Material, MaterialLibrary};
 use crate::occupant::Occupant;
@@ -139,7 +141,12 @@ struct PieceTables(Mutex<HashMap<(usize, u64), PieceTable>>);
 
 impl Clone for PieceTables {
     fn clone(&self) -> PieceTables {
-        PieceTables(Mutex::new(self.0.lock().unwrap_or_else(PoisonError::into_inner).clone()))
+        PieceTables(Mutex::new(
+            self.0
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .clone(),
+        ))
     }
 }
 
@@ -147,15 +154,30 @@ impl PieceTables {
     /// The table of a piece of `law` carrying `load_n` \[N\] above it.
     /// `rows` below the grid's length: at least the first `rows` entries
     /// (the whole table if it exists already).
-    fn get(&self, law: &Arc<FastLaw>, load_n: f64, area_m2: f64, grid: &ForceGrid, rows: usize) -> StrainTable {
+    fn get(
+        &self,
+        law: &Arc<FastLaw>,
+        load_n: f64,
+        area_m2: f64,
+        grid: &ForceGrid,
+        rows: usize,
+    ) -> StrainTable {
         let key = (Arc::as_ptr(law) as usize, load_n.to_bits());
-        let cell = self.0.lock().unwrap_or_else(PoisonError::into_inner).entry(key).or_default().clone();
+        let cell = self
+            .0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .entry(key)
+            .or_default()
+            .clone();
         let (head, whole) = &*cell;
         if rows < grid.forces_n.len() {
             if let Some(w) = whole.get() {
                 return w.clone();
             }
-            return head.get_or_init(|| piece_strains(law, load_n, area_m2, grid, rows)).clone();
+            return head
+                .get_or_init(|| piece_strains(law, load_n, area_m2, grid, rows))
+                .clone();
         }
         whole
             .get_or_init(|| match head.get() {
@@ -188,13 +210,22 @@ impl ContextChains {
         limits: &StaticLimits,
     ) -> Result<ContextChains, ContactError> {
         let n = occupant.n_columns();
-        let lib_materials: Vec<Arc<Material>> = library.materials().iter().map(|m| Arc::new(m.clone())).collect();
-        let laws: Vec<Arc<FastLaw>> = library.materials().iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
+        let lib_materials: Vec<Arc<Material>> = library
+            .materials()
+            .iter()
+            .map(|m| Arc::new(m.clone()))
+            .collect();
+        let laws: Vec<Arc<FastLaw>> = library
+            .materials()
+            .iter()
+            .map(|m| Arc::new(FastLaw::new(&m.law)))
+            .collect();
         let mm = materials.len();
         let layers = context.n_layers();
         let n_opt = if layers == 2 { mm * mm } else { mm };
         // Any stack works for the geometry and weight.
-        let probe = Candidate::new(context, &vec![materials[0]; n], &vec![materials[0]; n]).to_design("chain", "", library);
+        let probe = Candidate::new(context, &vec![materials[0]; n], &vec![materials[0]; n])
+            .to_design("chain", "", library);
         let clear = probe.clearances_m(occupant);
         let thick = probe.thicknesses_m(occupant);
         let weight_n = {
@@ -203,11 +234,26 @@ impl ContextChains {
         };
         // What can fail depends on the occupant and the layer count only, so
         // checking one option checks them all ([`ContextChains::option`]).
-        ContactSystem::from_parts(occupant, "chain", &clear, &thick, &vec![vec![materials[0] as usize; n]; layers], lib_materials.clone())?;
-        let grid = ForceGrid::new(3.0 * weight_n / n as f64, FINE_INTERVALS, weight_n, COARSE_INTERVALS);
-        let tissue_m: Vec<Vec<f64>> = (0..n).map(|i| tissue_table(&FastTissue::new(&occupant.tissue_law(i)), &grid)).collect();
+        ContactSystem::from_parts(
+            occupant,
+            "chain",
+            &clear,
+            &thick,
+            &vec![vec![materials[0] as usize; n]; layers],
+            lib_materials.clone(),
+        )?;
+        let grid = ForceGrid::new(
+            3.0 * weight_n / n as f64,
+            FINE_INTERVALS,
+            weight_n,
+            COARSE_INTERVALS,
+        );
+        let tissue_m: Vec<Vec<f64>> = (0..n)
+            .map(|i| tissue_table(&FastTissue::new(&occupant.tissue_law(i)), &grid))
+            .collect();
         let head_top = HEAD_PMR * weight_n / n as f64;
-        let head_rows = (grid.forces_n.partition_point(|&f| f < head_top) + 1).min(grid.forces_n.len());
+        let head_rows =
+            (grid.forces_n.partition_point(|&f| f < head_top) + 1).min(grid.forces_n.len());
         Ok(ContextChains {
             context: *context,
             materials: materials.to_vec(),
@@ -246,7 +292,19 @@ impl ContextChains {
                 .enumerate()
                 .map(|(i, c)| {
                     let rows = self.grid.forces_n.len();
-                    let strains = c.piece_keys().iter().map(|(law, load)| self.inputs.tables.get(law, *load, self.inputs.occupant.column_area_m2(), &self.grid, rows)).collect();
+                    let strains = c
+                        .piece_keys()
+                        .iter()
+                        .map(|(law, load)| {
+                            self.inputs.tables.get(
+                                law,
+                                *load,
+                                self.inputs.occupant.column_area_m2(),
+                                &self.grid,
+                                rows,
+                            )
+                        })
+                        .collect();
                     c.completed(&self.inputs.tissue_m[i], strains)
                 })
                 .collect(),
@@ -297,20 +355,41 @@ impl ContextChains {
         let inp = &self.inputs;
         let (n, mm) = (self.n_columns, self.materials.len());
         let layers = self.context.n_layers();
-        let (pu, pl) = if layers == 2 { (o / mm, o % mm) } else { (o, 0) };
+        let (pu, pl) = if layers == 2 {
+            (o / mm, o % mm)
+        } else {
+            (o, 0)
+        };
         let up = vec![self.materials[pu] as usize; n];
         let lo = vec![self.materials[pl] as usize; n];
         let idx: Vec<Vec<usize>> = if layers == 2 { vec![up, lo] } else { vec![up] };
-        let sys = ContactSystem::from_parts(&inp.occupant, "chain", &inp.clearances_m, &inp.thicknesses_m, &idx, inp.materials.clone())
-            .expect("ContextChains::build checked what from_parts can refuse (occupant, layer count)");
+        let sys = ContactSystem::from_parts(
+            &inp.occupant,
+            "chain",
+            &inp.clearances_m,
+            &inp.thicknesses_m,
+            &idx,
+            inp.materials.clone(),
+        )
+        .expect("ContextChains::build checked what from_parts can refuse (occupant, layer count)");
         let area = inp.occupant.column_area_m2();
         let lim = &inp.limits;
         sys.columns
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let mut ch = Chain::untabulated(c, &inp.laws, sys.area_m2, lim.max_foam_strain, lim.no_tissue_bottoming);
-                let tables: Vec<StrainTable> = ch.piece_keys().iter().map(|(law, load)| inp.tables.get(law, *load, area, &self.grid, rows)).collect();
+                let mut ch = Chain::untabulated(
+                    c,
+                    &inp.laws,
+                    sys.area_m2,
+                    lim.max_foam_strain,
+                    lim.no_tissue_bottoming,
+                );
+                let tables: Vec<StrainTable> = ch
+                    .piece_keys()
+                    .iter()
+                    .map(|(law, load)| inp.tables.get(law, *load, area, &self.grid, rows))
+                    .collect();
                 ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows);
                 ch
             })
@@ -410,7 +489,8 @@ impl FamilyOutcome {
     /// The proven lower bound \[N\].
     pub fn lower_bound_n(&self) -> f64 {
         match self {
-            FamilyOutcome::Solved { lower_bound_n, .. } | FamilyOutcome::Pruned { lower_bound_n } => *lower_bound_n,
+            FamilyOutcome::Solved { lower_bound_n, .. }
+            | FamilyOutcome::Pruned { lower_bound_n } => *lower_bound_n,
         }
     }
 }
@@ -419,7 +499,11 @@ impl<'a> FamilyProblem<'a> {
     /// The problem of `family` (its context must be `chains.context`; every
     /// set member must be among `chains.materials`). Tabulates the chains
     /// of the family's options if they are not yet.
-    pub fn new(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
+    pub fn new(
+        chains: &'a ContextChains,
+        family: &Family,
+        machine: RuleMachine,
+    ) -> FamilyProblem<'a> {
         Self::with_chains(chains, family, machine, false)
     }
 
@@ -430,38 +514,92 @@ impl<'a> FamilyProblem<'a> {
     /// exactly as the problem on whole tables. Beyond that limit it answers
     /// `true` (may be feasible), which is always rigorous; callers ask
     /// within it.
-    pub fn for_ordering(chains: &'a ContextChains, family: &Family, machine: RuleMachine) -> FamilyProblem<'a> {
+    pub fn for_ordering(
+        chains: &'a ContextChains,
+        family: &Family,
+        machine: RuleMachine,
+    ) -> FamilyProblem<'a> {
         Self::with_chains(chains, family, machine, true)
     }
 
-    fn with_chains(chains: &'a ContextChains, family: &Family, machine: RuleMachine, head: bool) -> FamilyProblem<'a> {
+    fn with_chains(
+        chains: &'a ContextChains,
+        family: &Family,
+        machine: RuleMachine,
+        head: bool,
+    ) -> FamilyProblem<'a> {
         let option_chains: Vec<&'a [Chain]> = Self::stack_options(chains, family, &machine)
             .into_iter()
-            .map(|o| if head { chains.option_head(o) } else { chains.option(o) })
+            .map(|o| {
+                if head {
+                    chains.option_head(o)
+                } else {
+                    chains.option(o)
+                }
+            })
             .collect();
         let option_materials = (0..machine.n_options())
             .map(|o| {
                 let (a, b) = machine.option(o);
-                if machine.layers == 2 { (family.set[a], family.set[b]) } else { (family.set[a], family.set[a]) }
+                if machine.layers == 2 {
+                    (family.set[a], family.set[b])
+                } else {
+                    (family.set[a], family.set[a])
+                }
             })
             .collect();
         let (n, no) = (chains.n_columns, machine.n_options());
-        let cap_index = (0..n * no).map(|k| option_chains[k % no][k / no].cap_index).collect();
-        let drops: Vec<&'a [f64]> = (0..n * no).map(|k| option_chains[k % no][k / no].drop_m.as_slice()).collect();
+        let cap_index = (0..n * no)
+            .map(|k| option_chains[k % no][k / no].cap_index)
+            .collect();
+        let drops: Vec<&'a [f64]> = (0..n * no)
+            .map(|k| option_chains[k % no][k / no].drop_m.as_slice())
+            .collect();
         let drop0 = drops.iter().map(|d| d[0]).collect();
-        let limit_n = if head { chains.head_force_n() } else { f64::INFINITY };
-        FamilyProblem { chains, option_chains, option_materials, cap_index, drops, drop0, machine, limit_n }
+        let limit_n = if head {
+            chains.head_force_n()
+        } else {
+            f64::INFINITY
+        };
+        FamilyProblem {
+            chains,
+            option_chains,
+            option_materials,
+            cap_index,
+            drops,
+            drop0,
+            machine,
+            limit_n,
+        }
     }
 
     /// The stack options of `chains` (indices for [`ContextChains::option`])
     /// that the problem of `family` uses, by rule option.
-    pub fn stack_options(chains: &ContextChains, family: &Family, machine: &RuleMachine) -> Vec<usize> {
+    pub fn stack_options(
+        chains: &ContextChains,
+        family: &Family,
+        machine: &RuleMachine,
+    ) -> Vec<usize> {
         let mm = chains.materials.len();
-        let pos: Vec<usize> = family.set.iter().map(|m| chains.materials.iter().position(|x| x == m).expect("set member is allowed")).collect();
+        let pos: Vec<usize> = family
+            .set
+            .iter()
+            .map(|m| {
+                chains
+                    .materials
+                    .iter()
+                    .position(|x| x == m)
+                    .expect("set member is allowed")
+            })
+            .collect();
         (0..machine.n_options())
             .map(|o| {
                 let (a, b) = machine.option(o);
-                if machine.layers == 2 { pos[a] * mm + pos[b] } else { pos[a] }
+                if machine.layers == 2 {
+                    pos[a] * mm + pos[b]
+                } else {
+                    pos[a]
+                }
             })
             .collect()
     }
@@ -504,7 +642,11 @@ impl<'a> FamilyProblem<'a> {
     ///   exceeds the column's best so far, by galloping from the previous
     ///   event's position rather than a fresh binary search.
     pub fn may_be_feasible(&self, t_n: f64) -> bool {
-        debug_assert!(t_n <= self.limit_n, "a relaxed test at {t_n} N beyond the head tables ({} N)", self.limit_n);
+        debug_assert!(
+            t_n <= self.limit_n,
+            "a relaxed test at {t_n} N beyond the head tables ({} N)",
+            self.limit_n
+        );
         if t_n > self.limit_n {
             return true;
         }
@@ -517,7 +659,14 @@ impl<'a> FamilyProblem<'a> {
         let forces = self.chains.grid.forces_n.as_slice();
         let ymax = self.chains.max_sink_m;
         let w = self.chains.weight_n;
-        let RelaxedScratch { tau, yhi, ys, ktau, ysat, at } = s;
+        let RelaxedScratch {
+            tau,
+            yhi,
+            ys,
+            ktau,
+            ysat,
+            at,
+        } = s;
         tau.clear();
         tau.resize(n * no, 0.0);
         yhi.clear();
@@ -699,7 +848,11 @@ impl<'a> FamilyProblem<'a> {
                     if yhi[k] == f64::NEG_INFINITY || (alive_only && y > yhi[k]) {
                         continue;
                     }
-                    let v = if forces { self.chain(o, i).force_upper_bound(y, grid).min(tau[k]) } else { tau[k] };
+                    let v = if forces {
+                        self.chain(o, i).force_upper_bound(y, grid).min(tau[k])
+                    } else {
+                        tau[k]
+                    };
                     best = best.max(v);
                 }
                 if best == f64::NEG_INFINITY {
@@ -880,9 +1033,15 @@ impl<'a> FamilyProblem<'a> {
         let n = self.chains.n_columns;
         let grid = &self.chains.grid;
         let w = self.chains.weight_n;
-        let total = |y: f64| (0..n).map(|i| self.chain(options[i], i).force_at(y, grid)).sum::<f64>();
+        let total = |y: f64| {
+            (0..n)
+                .map(|i| self.chain(options[i], i).force_at(y, grid))
+                .sum::<f64>()
+        };
         let mut hi = y_above;
-        let mut lo = (0..n).map(|i| self.chain(options[i], i).drop_m[0]).fold(f64::INFINITY, f64::min);
+        let mut lo = (0..n)
+            .map(|i| self.chain(options[i], i).drop_m[0])
+            .fold(f64::INFINITY, f64::min);
         let (mut flo, mut fhi) = (total(lo) - w, total(hi) - w);
         // Illinois regula falsi, bracketed.
         let mut side = 0i32;
@@ -890,7 +1049,11 @@ impl<'a> FamilyProblem<'a> {
             if hi - lo <= 1e-15 || fhi == 0.0 {
                 break;
             }
-            let y = if fhi > flo { (lo * fhi - hi * flo) / (fhi - flo) } else { 0.5 * (lo + hi) };
+            let y = if fhi > flo {
+                (lo * fhi - hi * flo) / (fhi - flo)
+            } else {
+                0.5 * (lo + hi)
+            };
             let y = if y > lo && y < hi { y } else { 0.5 * (lo + hi) };
             let r = total(y) - w;
             if r >= 0.0 {
@@ -912,24 +1075,44 @@ impl<'a> FamilyProblem<'a> {
                 break;
             }
         }
-        let forces: Vec<f64> = (0..n).map(|i| self.chain(options[i], i).force_at(hi, grid)).collect();
-        let upper: Vec<u16> = options.iter().map(|&o| self.option_materials[o].0).collect();
-        let lower: Vec<u16> = options.iter().map(|&o| self.option_materials[o].1).collect();
+        let forces: Vec<f64> = (0..n)
+            .map(|i| self.chain(options[i], i).force_at(hi, grid))
+            .collect();
+        let upper: Vec<u16> = options
+            .iter()
+            .map(|&o| self.option_materials[o].0)
+            .collect();
+        let lower: Vec<u16> = options
+            .iter()
+            .map(|&o| self.option_materials[o].1)
+            .collect();
         let max_force_n = forces.iter().cloned().fold(0.0, f64::max);
-        FoundDesign { candidate: Candidate::new(&self.chains.context, &upper, &lower), sink_m: hi, forces_n: forces, max_force_n }
+        FoundDesign {
+            candidate: Candidate::new(&self.chains.context, &upper, &lower),
+            sink_m: hi,
+            forces_n: forces,
+            max_force_n,
+        }
     }
 
     /// Narrows a bracket `[lo_n, hi_n]` of the family's minimum (`hi_n`
     /// attained by a design) to `tol_n` \[N\] by exact bisection. Returns the
     /// new lower bound and the designs found on the way.
     pub fn narrow(&self, lo: f64, hi: f64, tol_n: f64) -> (f64, Vec<FoundDesign>) {
-        self.narrow_below(lo, hi, tol_n, f64::INFINITY).expect("an infinite cap is never passed")
+        self.narrow_below(lo, hi, tol_n, f64::INFINITY)
+            .expect("an infinite cap is never passed")
     }
 
     /// [`Self::narrow`], given up (None) as soon as the lower bound passes
     /// `give_up_n`. The midpoints do not depend on `give_up_n`, so a bracket
     /// narrowed to the end is the same whatever it was.
-    fn narrow_below(&self, mut lo: f64, mut hi: f64, tol_n: f64, give_up_n: f64) -> Option<(f64, Vec<FoundDesign>)> {
+    fn narrow_below(
+        &self,
+        mut lo: f64,
+        mut hi: f64,
+        tol_n: f64,
+        give_up_n: f64,
+    ) -> Option<(f64, Vec<FoundDesign>)> {
         let mut found: Vec<FoundDesign> = Vec::new();
         while hi - lo > tol_n {
             let mid = 0.5 * (lo + hi);
@@ -963,11 +1146,15 @@ impl<'a> FamilyProblem<'a> {
         let w = c.weight_n;
         let cap = cap_n.min(w);
         if !self.may_be_feasible(cap) {
-            return FamilyOutcome::Pruned { lower_bound_n: cap_or_inf(cap, w, cap_n) };
+            return FamilyOutcome::Pruned {
+                lower_bound_n: cap_or_inf(cap, w, cap_n),
+            };
         }
         let Some(first) = self.feasible_design(w) else {
             // No design at all has every force within the weight.
-            return FamilyOutcome::Pruned { lower_bound_n: f64::INFINITY };
+            return FamilyOutcome::Pruned {
+                lower_bound_n: f64::INFINITY,
+            };
         };
         // PMR ≥ 1: the mean force is a lower bound.
         let mut lo = w / c.n_columns as f64;
@@ -997,8 +1184,15 @@ impl<'a> FamilyProblem<'a> {
                 found.push(f);
             }
         }
-        found.sort_by(|a, b| a.max_force_n.total_cmp(&b.max_force_n).then_with(|| a.candidate.cmp(&b.candidate)));
-        FamilyOutcome::Solved { lower_bound_n: lo, found }
+        found.sort_by(|a, b| {
+            a.max_force_n
+                .total_cmp(&b.max_force_n)
+                .then_with(|| a.candidate.cmp(&b.candidate))
+        });
+        FamilyOutcome::Solved {
+            lower_bound_n: lo,
+            found,
+        }
     }
 }
 
@@ -1046,33 +1240,65 @@ mod tests {
     fn lib3() -> (MaterialLibrary, Vec<u16>) {
         let lib = crate::io::defaults::embedded_library();
         let names = lib.names();
-        let ix: Vec<u16> = ["MAT1", "MAT2", "MAT3"].iter().map(|s| names.iter().position(|n| n == s).unwrap() as u16).collect();
+        let ix: Vec<u16> = ["MAT1", "MAT2", "MAT3"]
+            .iter()
+            .map(|s| names.iter().position(|n| n == s).unwrap() as u16)
+            .collect();
         (lib, ix)
     }
 
     /// Exact static PMR and feasibility of a candidate by the full solver.
-    fn exact_pmr(occ: &Occupant, lib: &MaterialLibrary, c: &Candidate, spec: &ConstraintSpec) -> Option<f64> {
+    fn exact_pmr(
+        occ: &Occupant,
+        lib: &MaterialLibrary,
+        c: &Candidate,
+        spec: &ConstraintSpec,
+    ) -> Option<f64> {
         let d = c.to_design("b", "", lib);
         let sys = ContactSystem::new(occ, &d, lib).ok()?;
         let st = solve_static(&sys).ok()?;
         let n = sys.n_columns();
-        let strain = st.piece_strain.iter().flat_map(|s| s.iter().take(sys.n_layers)).cloned().fold(0.0, f64::max);
+        let strain = st
+            .piece_strain
+            .iter()
+            .flat_map(|s| s.iter().take(sys.n_layers))
+            .cloned()
+            .fold(0.0, f64::max);
         let tissue = (0..n)
             .filter(|&i| st.column_forces_n[i] > 0.0)
             .map(|i| st.tissue_compression_m[i] / sys.columns[i].tissue.thickness_m)
             .fold(0.0, f64::max);
-        let m = StaticMeasures { max_foam_strain: strain, max_tissue_ratio: tissue, sink_mm: -st.x2_m * 1e3, max_height_mm: 0.0 };
+        let m = StaticMeasures {
+            max_foam_strain: strain,
+            max_tissue_ratio: tissue,
+            sink_mm: -st.x2_m * 1e3,
+            max_height_mm: 0.0,
+        };
         let mut v = Vec::new();
         (!constraints::check(spec, &m, &mut v)).then(|| st.uniformity().pmr)
     }
 
     /// Brute force over every design of a family with the full static solver,
     /// against the exact stage.
-    fn check_family(ctx: Context, set: Vec<u16>, rule: AssignmentRule, zones: usize, spec: ConstraintSpec, lib: &MaterialLibrary) {
+    fn check_family(
+        ctx: Context,
+        set: Vec<u16>,
+        rule: AssignmentRule,
+        zones: usize,
+        spec: ConstraintSpec,
+        lib: &MaterialLibrary,
+    ) {
         let occ = crate::io::defaults::reference_occupant();
-        let limits = StaticLimits { max_foam_strain: spec.max_foam_strain, no_tissue_bottoming: spec.no_tissue_bottoming, max_sink_mm: spec.max_sink_mm };
+        let limits = StaticLimits {
+            max_foam_strain: spec.max_foam_strain,
+            no_tissue_bottoming: spec.no_tissue_bottoming,
+            max_sink_mm: spec.max_sink_mm,
+        };
         let chains = ContextChains::build(&occ, lib, &ctx, &set, &limits).unwrap();
-        let fam = Family { context: ctx, set: set.clone() };
+        let fam = Family {
+            context: ctx,
+            set: set.clone(),
+        };
         let machine = RuleMachine::new(rule, zones, set.len(), ctx.n_layers());
         let prob = FamilyProblem::new(&chains, &fam, machine);
         let tol = chains.force_of(1e-7);
@@ -1080,7 +1306,13 @@ mod tests {
         // Enumerate: every option sequence the machine accepts (depth first).
         let n = occ.n_columns();
         let mut all: Vec<Vec<usize>> = Vec::new();
-        fn dfs(m: &RuleMachine, n: usize, state: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        fn dfs(
+            m: &RuleMachine,
+            n: usize,
+            state: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
             if cur.len() == n {
                 if m.mask_of(state) == m.full_mask() {
                     out.push(cur.clone());
@@ -1088,7 +1320,11 @@ mod tests {
                 return;
             }
             for o in 0..m.n_options() {
-                let next = if cur.is_empty() { Some(m.start(o)) } else { m.step(state, o) };
+                let next = if cur.is_empty() {
+                    Some(m.start(o))
+                } else {
+                    m.step(state, o)
+                };
                 if let Some(t) = next {
                     cur.push(o);
                     dfs(m, n, t, cur, out);
@@ -1108,11 +1344,25 @@ mod tests {
             })
             .min_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
         match (out, best) {
-            (FamilyOutcome::Solved { lower_bound_n, found }, Some((pmr, _))) => {
+            (
+                FamilyOutcome::Solved {
+                    lower_bound_n,
+                    found,
+                },
+                Some((pmr, _)),
+            ) => {
                 let found = &found[0];
-                let got = exact_pmr(&occ, lib, &found.candidate, &spec).expect("the found design is feasible");
-                assert!((got - pmr).abs() < 1e-6, "exact stage {got} vs brute force {pmr}");
-                assert!(chains.pmr_of(lower_bound_n) <= pmr + 1e-9, "lower bound {} above the optimum {pmr}", chains.pmr_of(lower_bound_n));
+                let got = exact_pmr(&occ, lib, &found.candidate, &spec)
+                    .expect("the found design is feasible");
+                assert!(
+                    (got - pmr).abs() < 1e-6,
+                    "exact stage {got} vs brute force {pmr}"
+                );
+                assert!(
+                    chains.pmr_of(lower_bound_n) <= pmr + 1e-9,
+                    "lower bound {} above the optimum {pmr}",
+                    chains.pmr_of(lower_bound_n)
+                );
                 assert!((chains.pmr_of(found.max_force_n) - got).abs() < 1e-6);
             }
             (FamilyOutcome::Pruned { lower_bound_n }, None) => assert!(lower_bound_n.is_infinite()),
@@ -1125,7 +1375,16 @@ mod tests {
     fn embedded() -> (Occupant, MaterialLibrary, Vec<u16>, StaticLimits) {
         let lib = crate::io::defaults::embedded_library();
         let all = (0..lib.materials().len() as u16).collect();
-        (crate::io::defaults::reference_occupant(), lib, all, StaticLimits { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0 })
+        (
+            crate::io::defaults::reference_occupant(),
+            lib,
+            all,
+            StaticLimits {
+                max_foam_strain: 0.8,
+                no_tissue_bottoming: true,
+                max_sink_mm: 80.0,
+            },
+        )
     }
 
     /// The fast relaxed test against its definition evaluated directly
@@ -1135,8 +1394,16 @@ mod tests {
     fn relaxed_test_matches_its_definition() {
         let (occ, lib, all, limits) = embedded();
         let contexts = [
-            Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(40_000) },
-            Context { shaped: false, upper_thickness_um: 60_000, lower_thickness_um: None },
+            Context {
+                shaped: true,
+                upper_thickness_um: 40_000,
+                lower_thickness_um: Some(40_000),
+            },
+            Context {
+                shaped: false,
+                upper_thickness_um: 60_000,
+                lower_thickness_um: None,
+            },
         ];
         let (mut tested, mut passed) = (0, 0);
         for ctx in contexts {
@@ -1144,18 +1411,48 @@ mod tests {
             // For the ordering's problems on head tables only: chains whose
             // options are never completed.
             let head_chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
-            let sets: Vec<Vec<u16>> = vec![vec![0], vec![1, 4], vec![0, 2, 5], vec![3, 6, 7], vec![2, 4, 6]];
+            let sets: Vec<Vec<u16>> = vec![
+                vec![0],
+                vec![1, 4],
+                vec![0, 2, 5],
+                vec![3, 6, 7],
+                vec![2, 4, 6],
+            ];
             for set in sets {
                 for (rule, zones) in [(AssignmentRule::PerColumn, 1), (AssignmentRule::Zones, 2)] {
-                    let fam = Family { context: ctx, set: set.clone() };
-                    let p = FamilyProblem::new(&chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
-                    let ph = FamilyProblem::for_ordering(&head_chains, &fam, RuleMachine::new(rule, zones, set.len(), ctx.n_layers()));
-                    assert!(ph.drops.iter().all(|d| d.len() < chains.grid.forces_n.len()));
+                    let fam = Family {
+                        context: ctx,
+                        set: set.clone(),
+                    };
+                    let p = FamilyProblem::new(
+                        &chains,
+                        &fam,
+                        RuleMachine::new(rule, zones, set.len(), ctx.n_layers()),
+                    );
+                    let ph = FamilyProblem::for_ordering(
+                        &head_chains,
+                        &fam,
+                        RuleMachine::new(rule, zones, set.len(), ctx.n_layers()),
+                    );
+                    assert!(ph
+                        .drops
+                        .iter()
+                        .all(|d| d.len() < chains.grid.forces_n.len()));
                     for j in 0..=120 {
                         let t = chains.force_of(0.9 + 0.02 * j as f64);
-                        assert_eq!(p.may_be_feasible(t), p.may_be_feasible_reference(t), "{ctx:?} {set:?} {rule:?} at PMR {}", chains.pmr_of(t));
+                        assert_eq!(
+                            p.may_be_feasible(t),
+                            p.may_be_feasible_reference(t),
+                            "{ctx:?} {set:?} {rule:?} at PMR {}",
+                            chains.pmr_of(t)
+                        );
                         if t <= head_chains.head_force_n() {
-                            assert_eq!(ph.may_be_feasible(t), p.may_be_feasible_reference(t), "head tables: {ctx:?} {set:?} {rule:?} at PMR {}", chains.pmr_of(t));
+                            assert_eq!(
+                                ph.may_be_feasible(t),
+                                p.may_be_feasible_reference(t),
+                                "head tables: {ctx:?} {set:?} {rule:?} at PMR {}",
+                                chains.pmr_of(t)
+                            );
                         }
                         tested += 1;
                         passed += p.may_be_feasible(t) as usize;
@@ -1177,21 +1474,43 @@ mod tests {
     #[test]
     fn lazy_chains_equal_eager_ones_and_only_touched_options_are_built() {
         let (occ, lib, all, limits) = embedded();
-        let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(30_000) };
+        let ctx = Context {
+            shaped: true,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(30_000),
+        };
         let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
         let m = all.len();
         assert_eq!(chains.n_options(), m * m);
         assert!((0..m * m).all(|o| !chains.is_tabulated(o)));
-        let fam = Family { context: ctx, set: vec![1, 5] };
-        let _p = FamilyProblem::new(&chains, &fam, RuleMachine::new(AssignmentRule::PerColumn, 1, 2, 2));
+        let fam = Family {
+            context: ctx,
+            set: vec![1, 5],
+        };
+        let _p = FamilyProblem::new(
+            &chains,
+            &fam,
+            RuleMachine::new(AssignmentRule::PerColumn, 1, 2, 2),
+        );
         let touched: Vec<usize> = (0..m * m).filter(|&o| chains.is_tabulated(o)).collect();
         assert_eq!(touched, vec![m + 1, m + 5, 5 * m + 1, 5 * m + 5]);
         // Option (5, 1) eagerly: the stack's own system and tables.
         let c = Candidate::new(&ctx, &vec![5; occ.n_columns()], &vec![1; occ.n_columns()]);
         let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
-        let laws: Vec<Arc<FastLaw>> = sys.materials.iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
+        let laws: Vec<Arc<FastLaw>> = sys
+            .materials
+            .iter()
+            .map(|m| Arc::new(FastLaw::new(&m.law)))
+            .collect();
         for (i, col) in sys.columns.iter().enumerate() {
-            let eager = Chain::new(col, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming, &chains.grid);
+            let eager = Chain::new(
+                col,
+                &laws,
+                sys.area_m2,
+                limits.max_foam_strain,
+                limits.no_tissue_bottoming,
+                &chains.grid,
+            );
             let lazy = &chains.option(5 * m + 1)[i];
             assert_eq!(eager.drop_m, lazy.drop_m, "column {}", i + 1);
             assert_eq!(eager.cap_n, lazy.cap_n);
@@ -1199,13 +1518,32 @@ mod tests {
         // Head first, then completed (tables and piece tables continued):
         // the same whole tables, bit for bit.
         let fresh = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
-        let heads: Vec<usize> = fresh.option_head(5 * m + 1).iter().map(|c| c.drop_m.len()).collect();
-        assert!(heads.iter().all(|&r| r < fresh.grid.forces_n.len()), "{heads:?}");
+        let heads: Vec<usize> = fresh
+            .option_head(5 * m + 1)
+            .iter()
+            .map(|c| c.drop_m.len())
+            .collect();
+        assert!(
+            heads.iter().all(|&r| r < fresh.grid.forces_n.len()),
+            "{heads:?}"
+        );
         assert!(!fresh.is_tabulated(5 * m + 1));
         for (i, col) in sys.columns.iter().enumerate() {
-            let eager = Chain::new(col, &laws, sys.area_m2, limits.max_foam_strain, limits.no_tissue_bottoming, &chains.grid);
+            let eager = Chain::new(
+                col,
+                &laws,
+                sys.area_m2,
+                limits.max_foam_strain,
+                limits.no_tissue_bottoming,
+                &chains.grid,
+            );
             let done = &fresh.option(5 * m + 1)[i];
-            assert_eq!(eager.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), done.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(), "column {}", i + 1);
+            assert_eq!(
+                eager.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                done.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                "column {}",
+                i + 1
+            );
             assert_eq!(eager.cap_index, done.cap_index);
         }
     }
@@ -1213,18 +1551,65 @@ mod tests {
     #[test]
     fn one_layer_two_materials_per_column_matches_brute_force() {
         let (lib, ix) = lib3();
-        let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: None };
-        check_family(ctx, vec![ix[0], ix[1]], AssignmentRule::PerColumn, 1, ConstraintSpec::default(), &lib);
-        let flat = Context { shaped: false, upper_thickness_um: 60_000, lower_thickness_um: None };
-        check_family(flat, vec![ix[0], ix[2]], AssignmentRule::PerColumn, 1, ConstraintSpec::default(), &lib);
+        let ctx = Context {
+            shaped: true,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: None,
+        };
+        check_family(
+            ctx,
+            vec![ix[0], ix[1]],
+            AssignmentRule::PerColumn,
+            1,
+            ConstraintSpec::default(),
+            &lib,
+        );
+        let flat = Context {
+            shaped: false,
+            upper_thickness_um: 60_000,
+            lower_thickness_um: None,
+        };
+        check_family(
+            flat,
+            vec![ix[0], ix[2]],
+            AssignmentRule::PerColumn,
+            1,
+            ConstraintSpec::default(),
+            &lib,
+        );
     }
 
     #[test]
     fn two_layers_two_materials_with_zones_matches_brute_force() {
         let (lib, ix) = lib3();
-        let ctx = Context { shaped: true, upper_thickness_um: 40_000, lower_thickness_um: Some(40_000) };
-        check_family(ctx, vec![ix[0], ix[1]], AssignmentRule::Zones, 2, ConstraintSpec::default(), &lib);
-        let flat = Context { shaped: false, upper_thickness_um: 40_000, lower_thickness_um: Some(30_000) };
-        check_family(flat, vec![ix[1], ix[2]], AssignmentRule::Zones, 3, ConstraintSpec { max_sink_mm: 60.0, ..ConstraintSpec::default() }, &lib);
+        let ctx = Context {
+            shaped: true,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(40_000),
+        };
+        check_family(
+            ctx,
+            vec![ix[0], ix[1]],
+            AssignmentRule::Zones,
+            2,
+            ConstraintSpec::default(),
+            &lib,
+        );
+        let flat = Context {
+            shaped: false,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(30_000),
+        };
+        check_family(
+            flat,
+            vec![ix[1], ix[2]],
+            AssignmentRule::Zones,
+            3,
+            ConstraintSpec {
+                max_sink_mm: 60.0,
+                ..ConstraintSpec::default()
+            },
+            &lib,
+        );
     }
 }

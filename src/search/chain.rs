@@ -43,9 +43,13 @@ impl ForceGrid {
     /// `fine` uniform intervals on `[0, fine_top_n]`, then `coarse` uniform
     /// intervals on `[fine_top_n, top_n]`.
     pub fn new(fine_top_n: f64, fine: usize, top_n: f64, coarse: usize) -> ForceGrid {
-        let mut f: Vec<f64> = (0..=fine).map(|k| fine_top_n * k as f64 / fine as f64).collect();
+        let mut f: Vec<f64> = (0..=fine)
+            .map(|k| fine_top_n * k as f64 / fine as f64)
+            .collect();
         if top_n > fine_top_n {
-            f.extend((1..=coarse).map(|k| fine_top_n + (top_n - fine_top_n) * k as f64 / coarse as f64));
+            f.extend(
+                (1..=coarse).map(|k| fine_top_n + (top_n - fine_top_n) * k as f64 / coarse as f64),
+            );
         }
         ForceGrid { forces_n: f }
     }
@@ -110,20 +114,34 @@ impl Chain {
     ) -> Chain {
         let mut c = Chain::untabulated(column, laws, area_m2, max_foam_strain, no_bottoming);
         let tissue = tissue_table(&c.tissue, grid);
-        let strains: Vec<StrainTable> = c.pieces.iter().map(|p| piece_strains(&p.law, p.load_n, area_m2, grid, grid.forces_n.len())).collect();
+        let strains: Vec<StrainTable> = c
+            .pieces
+            .iter()
+            .map(|p| piece_strains(&p.law, p.load_n, area_m2, grid, grid.forces_n.len()))
+            .collect();
         c.tabulate(&tissue, strains, grid, grid.top_n(), grid.forces_n.len());
         c
     }
 
     /// The chain without its table; [`Self::tabulate`] completes it.
-    pub fn untabulated(column: &Column, laws: &[Arc<FastLaw>], area_m2: f64, max_foam_strain: f64, no_bottoming: bool) -> Chain {
+    pub fn untabulated(
+        column: &Column,
+        laws: &[Arc<FastLaw>],
+        area_m2: f64,
+        max_foam_strain: f64,
+        no_bottoming: bool,
+    ) -> Chain {
         let mut acc = 0.0;
         let pieces: Vec<ChainPiece> = column
             .pieces()
             .iter()
             .map(|p| {
                 acc += p.mass_kg * GRAVITY;
-                ChainPiece { law: laws[p.material].clone(), thickness_m: p.thickness_m, load_n: acc }
+                ChainPiece {
+                    law: laws[p.material].clone(),
+                    thickness_m: p.thickness_m,
+                    load_n: acc,
+                }
             })
             .collect();
         let mut cap = f64::INFINITY;
@@ -148,7 +166,10 @@ impl Chain {
 
     /// `(law, load W_j [N])` of each piece, top first: what its strain table depends on.
     pub fn piece_keys(&self) -> Vec<(Arc<FastLaw>, f64)> {
-        self.pieces.iter().map(|p| (p.law.clone(), p.load_n)).collect()
+        self.pieces
+            .iter()
+            .map(|p| (p.law.clone(), p.load_n))
+            .collect()
     }
 
     /// Fills the first `rows` entries of the table (all: the grid's length)
@@ -162,10 +183,24 @@ impl Chain {
     /// only the relaxed test up to its last force
     /// ([`crate::search::bottleneck::FamilyProblem::for_ordering`]);
     /// [`Self::completed`] fills the rest.
-    pub fn tabulate(&mut self, tissue_m: &[f64], strains: Vec<StrainTable>, grid: &ForceGrid, weight_n: f64, rows: usize) {
-        self.drop_m = self.drops(tissue_m, &strains, 0..rows.min(tissue_m.len()), f64::NEG_INFINITY);
+    pub fn tabulate(
+        &mut self,
+        tissue_m: &[f64],
+        strains: Vec<StrainTable>,
+        grid: &ForceGrid,
+        weight_n: f64,
+        rows: usize,
+    ) {
+        self.drop_m = self.drops(
+            tissue_m,
+            &strains,
+            0..rows.min(tissue_m.len()),
+            f64::NEG_INFINITY,
+        );
         self.strains = strains;
-        self.cap_index = grid.forces_n.partition_point(|&x| x < self.cap_n.min(weight_n));
+        self.cap_index = grid
+            .forces_n
+            .partition_point(|&x| x < self.cap_n.min(weight_n));
     }
 
     /// This chain with its table filled to the whole grid (`tissue_m` as
@@ -183,8 +218,17 @@ impl Chain {
 
     /// The drops of grid entries `range`, `D_i + δ_T(F_k) + Σ_j L_j ε_j`,
     /// kept non-decreasing from `prev` (the drop before the range).
-    fn drops(&self, tissue_m: &[f64], strains: &[StrainTable], range: std::ops::Range<usize>, mut prev: f64) -> Vec<f64> {
-        let mut d: Vec<f64> = tissue_m[range.clone()].iter().map(|&t| self.clearance_m + t).collect();
+    fn drops(
+        &self,
+        tissue_m: &[f64],
+        strains: &[StrainTable],
+        range: std::ops::Range<usize>,
+        mut prev: f64,
+    ) -> Vec<f64> {
+        let mut d: Vec<f64> = tissue_m[range.clone()]
+            .iter()
+            .map(|&t| self.clearance_m + t)
+            .collect();
         for (p, e) in self.pieces.iter().zip(strains) {
             let l = p.thickness_m;
             for (x, &e) in d.iter_mut().zip(&e[range.clone()]) {
@@ -218,10 +262,18 @@ impl Chain {
         let mut d = self.clearance_m + dt;
         let mut c = if kt > 0.0 { 1.0 / kt } else { 0.0 };
         let (f0, f1) = (grid.forces_n[k], grid.forces_n[k + 1]);
-        let w = if f1 > f0 { ((force_n - f0) / (f1 - f0)).clamp(0.0, 1.0) } else { 0.0 };
+        let w = if f1 > f0 {
+            ((force_n - f0) / (f1 - f0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         for (p, t) in self.pieces.iter().zip(&self.strains) {
             let (e0, e1) = (t[k], t[k + 1]);
-            let guess = if e1.is_finite() { e0 + w * (e1 - e0) } else { e0 };
+            let guess = if e1.is_finite() {
+                e0 + w * (e1 - e0)
+            } else {
+                e0
+            };
             let (e, ds) = strain(&p.law, (force_n + p.load_n) / self.area_m2, e0, guess);
             d += p.thickness_m * e;
             if ds > 0.0 {
@@ -275,7 +327,11 @@ impl Chain {
         };
         let (mut lo, mut hi) = (grid.forces_n[k], grid.forces_n[k + 1]);
         let (dlo, dhi) = (self.drop_m[k], self.drop_m[k + 1]);
-        let mut f = if dhi > dlo { lo + (hi - lo) * (y_m - dlo) / (dhi - dlo) } else { lo };
+        let mut f = if dhi > dlo {
+            lo + (hi - lo) * (y_m - dlo) / (dhi - dlo)
+        } else {
+            lo
+        };
         for _ in 0..60 {
             let (d, c) = self.drop_and_compliance(f, k, grid);
             let r = d - y_m;
@@ -288,7 +344,8 @@ impl Chain {
             if !(next > lo && next < hi) {
                 next = 0.5 * (lo + hi);
             }
-            let done = (next - f).abs() <= FORCE_TOL * (1.0 + f) || hi - lo <= FORCE_TOL * (1.0 + f);
+            let done =
+                (next - f).abs() <= FORCE_TOL * (1.0 + f) || hi - lo <= FORCE_TOL * (1.0 + f);
             f = next;
             if done {
                 return f;
@@ -301,7 +358,10 @@ impl Chain {
 
 /// The tissue compressions `δ_T(F_k)` \[m\] of a column on the grid.
 pub fn tissue_table(tissue: &FastTissue, grid: &ForceGrid) -> Vec<f64> {
-    grid.forces_n.iter().map(|&f| tissue.compression_and_tangent(f).0).collect()
+    grid.forces_n
+        .iter()
+        .map(|&f| tissue.compression_and_tangent(f).0)
+        .collect()
 }
 
 /// A piece's strains `ε((F_k + W)/A)` on the first `rows` grid forces
@@ -312,7 +372,13 @@ pub fn tissue_table(tissue: &FastTissue, grid: &ForceGrid) -> Vec<f64> {
 /// [`crate::materials::StressStrainLaw::strain_at_from`]) and starts from
 /// the previous point's tangent step, `ε_{k−1} + (σ_k − σ_{k−1})/σ'(ε_{k−1})`
 /// (one law evaluation fewer than starting at `ε_{k−1}`).
-pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, rows: usize) -> StrainTable {
+pub fn piece_strains(
+    law: &FastLaw,
+    load_n: f64,
+    area_m2: f64,
+    grid: &ForceGrid,
+    rows: usize,
+) -> StrainTable {
     let mut out = Vec::with_capacity(rows);
     strains_onwards(law, load_n, area_m2, grid, (0.0, 0.0, 0.0), rows, &mut out);
     out.into()
@@ -321,7 +387,13 @@ pub fn piece_strains(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid,
 /// A piece's first strains `head` ([`piece_strains`]) continued to the
 /// whole grid: the same values, bit for bit, as [`piece_strains`] on the
 /// whole grid (the inversion's state is recovered from the last finite entry).
-pub fn piece_strains_completed(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, head: &[f64]) -> StrainTable {
+pub fn piece_strains_completed(
+    law: &FastLaw,
+    load_n: f64,
+    area_m2: f64,
+    grid: &ForceGrid,
+    head: &[f64],
+) -> StrainTable {
     let state = match head.iter().rposition(|e| e.is_finite()) {
         Some(j) => {
             let stress = (grid.forces_n[j] + load_n) / area_m2;
@@ -331,7 +403,15 @@ pub fn piece_strains_completed(law: &FastLaw, load_n: f64, area_m2: f64, grid: &
     };
     let mut out = Vec::with_capacity(grid.forces_n.len());
     out.extend_from_slice(head);
-    strains_onwards(law, load_n, area_m2, grid, state, grid.forces_n.len(), &mut out);
+    strains_onwards(
+        law,
+        load_n,
+        area_m2,
+        grid,
+        state,
+        grid.forces_n.len(),
+        &mut out,
+    );
     out.into()
 }
 
@@ -346,13 +426,25 @@ fn strain_state_tangent(law: &FastLaw, e: f64, stress_pa: f64) -> f64 {
 
 /// Appends the strains of grid entries `out.len()..rows` to `out`, from
 /// the inversion state `(ε, σ, σ')` of the last finite entry.
-fn strains_onwards(law: &FastLaw, load_n: f64, area_m2: f64, grid: &ForceGrid, state: (f64, f64, f64), rows: usize, out: &mut Vec<f64>) {
+fn strains_onwards(
+    law: &FastLaw,
+    load_n: f64,
+    area_m2: f64,
+    grid: &ForceGrid,
+    state: (f64, f64, f64),
+    rows: usize,
+    out: &mut Vec<f64>,
+) {
     let (mut prev, mut prev_stress, mut prev_ds) = state;
     let start = out.len();
     for &f in &grid.forces_n[start..rows.max(start)] {
         let stress = (f + load_n) / area_m2;
         let step = (stress - prev_stress) / prev_ds;
-        let guess = if prev > 0.0 && step.is_finite() && step >= 0.0 { prev + step } else { prev };
+        let guess = if prev > 0.0 && step.is_finite() && step >= 0.0 {
+            prev + step
+        } else {
+            prev
+        };
         let (e, ds) = strain(law, stress, prev, guess);
         if e.is_finite() {
             (prev, prev_stress, prev_ds) = (e, stress, ds);
@@ -377,7 +469,13 @@ fn strain(law: &FastLaw, stress_pa: f64, below: f64, guess: f64) -> (f64, f64) {
         (s - stress_pa, ds)
     };
     let x0 = if guess > 0.0 { guess } else { 0.25 };
-    let r = newton_bracketed(f, x0, below.max(0.0), f64::INFINITY, &inversion_settings(stress_pa));
+    let r = newton_bracketed(
+        f,
+        x0,
+        below.max(0.0),
+        f64::INFINITY,
+        &inversion_settings(stress_pa),
+    );
     if r.converged() {
         (r.x, r.df)
     } else {
@@ -403,7 +501,12 @@ mod tests {
             for rows in [0, 1, 100, 257, grid.forces_n.len()] {
                 let head = piece_strains(&law, 0.3, 2.5e-3, &grid, rows);
                 let whole = piece_strains_completed(&law, 0.3, 2.5e-3, &grid, &head);
-                assert_eq!(whole.iter().map(|e| e.to_bits()).collect::<Vec<_>>(), t.iter().map(|e| e.to_bits()).collect::<Vec<_>>(), "{}: {rows}", m.name);
+                assert_eq!(
+                    whole.iter().map(|e| e.to_bits()).collect::<Vec<_>>(),
+                    t.iter().map(|e| e.to_bits()).collect::<Vec<_>>(),
+                    "{}: {rows}",
+                    m.name
+                );
             }
             for (k, &f) in grid.forces_n.iter().enumerate() {
                 let stress = (f + 0.3) / 2.5e-3;
@@ -412,8 +515,17 @@ mod tests {
                 // Both solve σ(ε) = stress to 1e-12 relative (the specialised
                 // law agrees with the library's to 1e-13); the strains then
                 // agree to that over the law's slope.
-                assert!((t[k] - cold).abs() <= 1e-9 * cold.max(1e-6), "{}: grid {k}: {} vs {cold}", m.name, t[k]);
-                assert!((m.law.stress(t[k]) - stress).abs() <= 1.2e-12 * stress.max(1.0), "{}: grid {k}", m.name);
+                assert!(
+                    (t[k] - cold).abs() <= 1e-9 * cold.max(1e-6),
+                    "{}: grid {k}: {} vs {cold}",
+                    m.name,
+                    t[k]
+                );
+                assert!(
+                    (m.law.stress(t[k]) - stress).abs() <= 1.2e-12 * stress.max(1.0),
+                    "{}: grid {k}",
+                    m.name
+                );
             }
         }
     }
@@ -426,14 +538,23 @@ mod tests {
             let d = reference_design(name).unwrap();
             let sys = ContactSystem::new(&occ, &d, &lib).unwrap();
             let st = solve_static(&sys).unwrap();
-            let laws: Vec<Arc<FastLaw>> = sys.materials.iter().map(|m| Arc::new(FastLaw::new(&m.law))).collect();
+            let laws: Vec<Arc<FastLaw>> = sys
+                .materials
+                .iter()
+                .map(|m| Arc::new(FastLaw::new(&m.law)))
+                .collect();
             let grid = ForceGrid::new(40.0, 200, sys.weight_n(), 20);
             let y = -st.x2_m;
             let mut total = 0.0;
             for (i, col) in sys.columns.iter().enumerate() {
                 let ch = Chain::new(col, &laws, sys.area_m2, 0.8, true, &grid);
                 let f = ch.force_at(y, &grid);
-                assert!((f - st.column_forces_n[i]).abs() < 1e-8 * (1.0 + f), "{name} column {}: {f} vs {}", i + 1, st.column_forces_n[i]);
+                assert!(
+                    (f - st.column_forces_n[i]).abs() < 1e-8 * (1.0 + f),
+                    "{name} column {}: {f} vs {}",
+                    i + 1,
+                    st.column_forces_n[i]
+                );
                 assert!(ch.force_upper_bound(y, &grid) >= f);
                 total += f;
             }

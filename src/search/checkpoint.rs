@@ -28,7 +28,8 @@ pub fn to_json(state: &SearchState) -> String {
     // again at every checkpoint): ~40 bytes per pruned family record, more
     // for the few solved ones, and the candidates' evaluations.
     let mut text = Vec::with_capacity(64 * state.families.len() + (1 << 20));
-    serde_json::to_writer(&mut text, state).expect("the search state holds only finite numbers and strings");
+    serde_json::to_writer(&mut text, state)
+        .expect("the search state holds only finite numbers and strings");
     String::from_utf8(text).expect("serde_json writes UTF-8")
 }
 
@@ -38,22 +39,30 @@ pub fn to_json(state: &SearchState) -> String {
 /// search holds ~10⁵ family records, and a generic JSON tree of them costs
 /// more than the merge that reads it); only when that fails is the version
 /// read on its own, to say why.
-pub fn from_json<T: AsRef<[u8]> + ?Sized>(text: &T, file: &str) -> Result<SearchState, CheckpointError> {
+pub fn from_json<T: AsRef<[u8]> + ?Sized>(
+    text: &T,
+    file: &str,
+) -> Result<SearchState, CheckpointError> {
     let text = text.as_ref();
     #[derive(serde::Deserialize)]
     struct Version {
         version: Option<u64>,
     }
-    let wrong = |version: Option<u64>| CheckpointError {
+    let wrong = |version: Option<u64>| {
+        CheckpointError {
         file: file.into(),
         reason: format!("version {version:?}; this program writes version {STATE_VERSION}: start the search again"),
+    }
     };
     match serde_json::from_slice::<SearchState>(text) {
         Ok(s) if s.version == STATE_VERSION => Ok(s),
         Ok(s) => Err(wrong(Some(s.version as u64))),
         Err(e) => match serde_json::from_slice::<Version>(text) {
             Ok(Version { version }) if version != Some(STATE_VERSION as u64) => Err(wrong(version)),
-            _ => Err(CheckpointError { file: file.into(), reason: e.to_string() }),
+            _ => Err(CheckpointError {
+                file: file.into(),
+                reason: e.to_string(),
+            }),
         },
     }
 }
@@ -68,18 +77,30 @@ pub fn from_json<T: AsRef<[u8]> + ?Sized>(text: &T, file: &str) -> Result<Search
 /// records are skipped without being parsed into records (so a damaged
 /// record there goes unnoticed; nothing reads it). Any other fault, or
 /// another version, is refused with the message of [`from_json`].
-pub fn from_json_without_families<T: AsRef<[u8]> + ?Sized>(text: &T, file: &str) -> Result<(SearchState, usize), CheckpointError> {
-    let skimmed = serde_json::from_slice::<Skimmed>(text.as_ref()).ok().and_then(|Skimmed { mut rest, families }| {
-        rest.insert("families".into(), serde_json::Value::Array(vec![]));
-        let state: SearchState = serde_json::from_value(serde_json::Value::Object(rest)).ok()?;
-        (state.version == STATE_VERSION).then_some((state, families?))
-    });
+pub fn from_json_without_families<T: AsRef<[u8]> + ?Sized>(
+    text: &T,
+    file: &str,
+) -> Result<(SearchState, usize), CheckpointError> {
+    let skimmed = serde_json::from_slice::<Skimmed>(text.as_ref())
+        .ok()
+        .and_then(|Skimmed { mut rest, families }| {
+            rest.insert("families".into(), serde_json::Value::Array(vec![]));
+            let state: SearchState =
+                serde_json::from_value(serde_json::Value::Object(rest)).ok()?;
+            (state.version == STATE_VERSION).then_some((state, families?))
+        });
     match skimmed {
         Some(read) => Ok(read),
         // Whatever is wrong, the whole parse says it.
         None => from_json(text, file).map(|s| {
             let n = s.families.len();
-            (SearchState { families: vec![], ..s }, n)
+            (
+                SearchState {
+                    families: vec![],
+                    ..s
+                },
+                n,
+            )
         }),
     }
 }
@@ -98,8 +119,14 @@ impl<'de> serde::Deserialize<'de> for Skimmed {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a search state")
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Skimmed, A::Error> {
-                let mut out = Skimmed { rest: serde_json::Map::new(), families: None };
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Skimmed, A::Error> {
+                let mut out = Skimmed {
+                    rest: serde_json::Map::new(),
+                    families: None,
+                };
                 while let Some(key) = map.next_key::<String>()? {
                     let repeated = if key == "families" {
                         out.families.replace(map.next_value::<Count>()?.0).is_some()
@@ -129,7 +156,10 @@ impl<'de> serde::Deserialize<'de> for Count {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("an array")
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Count, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Count, A::Error> {
                 let mut n = 0;
                 while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
                     n += 1;
@@ -148,13 +178,30 @@ mod tests {
     #[test]
     fn a_checkpoint_of_another_version_or_no_state_is_refused_with_the_reason() {
         let e = from_json(r#"{"version": 2, "stage": "exact"}"#, "old.json").unwrap_err();
-        assert!(e.to_string().contains("old.json: not a usable checkpoint: version Some(2); this program writes version"), "{e}");
+        assert!(
+            e.to_string().contains(
+                "old.json: not a usable checkpoint: version Some(2); this program writes version"
+            ),
+            "{e}"
+        );
         let e = from_json(r#"{"stage": "exact"}"#, "none.json").unwrap_err();
         assert!(e.to_string().contains("version None"), "{e}");
-        let e = from_json(&format!(r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#), "cut.json").unwrap_err();
-        assert!(e.to_string().contains("cut.json: not a usable checkpoint: missing field"), "{e}");
+        let e = from_json(
+            &format!(r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#),
+            "cut.json",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("cut.json: not a usable checkpoint: missing field"),
+            "{e}"
+        );
         let e = from_json("{", "broken.json").unwrap_err();
-        assert!(e.to_string().contains("broken.json: not a usable checkpoint: EOF"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("broken.json: not a usable checkpoint: EOF"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -170,7 +217,9 @@ mod tests {
         ];
         for t in &texts {
             let whole = from_json(t, "f.json").unwrap_err().to_string();
-            let skimmed = from_json_without_families(t, "f.json").unwrap_err().to_string();
+            let skimmed = from_json_without_families(t, "f.json")
+                .unwrap_err()
+                .to_string();
             assert_eq!(skimmed, whole, "{t}");
         }
     }

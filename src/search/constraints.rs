@@ -83,13 +83,34 @@ mod tests {
     #[test]
     fn each_limit_is_checked() {
         let spec = ConstraintSpec::default();
-        let ok = StaticMeasures { max_foam_strain: 0.7, max_tissue_ratio: 0.9, sink_mm: 60.0, max_height_mm: 100.0 };
+        let ok = StaticMeasures {
+            max_foam_strain: 0.7,
+            max_tissue_ratio: 0.9,
+            sink_mm: 60.0,
+            max_height_mm: 100.0,
+        };
         let mut v = Vec::new();
         assert!(!check(&spec, &ok, &mut v));
-        let bad = StaticMeasures { max_foam_strain: 0.85, max_tissue_ratio: 0.95, sink_mm: 81.0, max_height_mm: 121.0 };
+        let bad = StaticMeasures {
+            max_foam_strain: 0.85,
+            max_tissue_ratio: 0.95,
+            sink_mm: 81.0,
+            max_height_mm: 121.0,
+        };
         assert!(check(&spec, &bad, &mut v));
-        assert_eq!(v, vec![Violation::FoamStrain, Violation::TissueBottoming, Violation::Sink, Violation::TotalHeight]);
-        let nan = StaticMeasures { max_foam_strain: f64::NAN, ..ok };
+        assert_eq!(
+            v,
+            vec![
+                Violation::FoamStrain,
+                Violation::TissueBottoming,
+                Violation::Sink,
+                Violation::TotalHeight
+            ]
+        );
+        let nan = StaticMeasures {
+            max_foam_strain: f64::NAN,
+            ..ok
+        };
         assert!(check(&spec, &nan, &mut v));
     }
 }

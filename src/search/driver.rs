@@ -23,8 +23,8 @@
 use super::bottleneck::{ContextChains, StaticLimits};
 use super::evaluate::{Evaluation, Evaluator, SweepOutcome};
 use super::objectives::StiffReference;
-use super::space::{allowed_materials, contexts, subsets, Candidate, Context, Family, RuleMachine};
 use super::shard::Shard;
+use super::space::{allowed_materials, contexts, subsets, Candidate, Context, Family, RuleMachine};
 use super::spec::{SearchSpec, ValidSpec};
 use super::stages::{self, StageStatus};
 use crate::contact::ContactError;
@@ -168,7 +168,6 @@ pub struct SmoothRecord {
     pub error: Option<String>,
 }
 
-
 /// What the exact stage proved about one family (checkpointed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FamilyRecord {
@@ -250,7 +249,10 @@ pub struct SearchState {
 impl SearchState {
     /// Evaluations of every fidelity so far (exact-stage families count one each).
     pub fn evaluations(&self) -> u64 {
-        (self.families.iter().flatten().count() + self.statics.len() + self.linear.len() + self.sweeps.iter().flatten().count()) as u64
+        (self.families.iter().flatten().count()
+            + self.statics.len()
+            + self.linear.len()
+            + self.sweeps.iter().flatten().count()) as u64
     }
 }
 
@@ -409,7 +411,12 @@ pub(crate) fn fnv1a(bytes: &[u8]) -> String {
 impl SearchSetup {
     /// Builds the space, the chains and the evaluator from a validated spec;
     /// `references` are the designs reported beside the ranking.
-    pub fn new(spec: ValidSpec, library: MaterialLibrary, occupant: Occupant, references: Vec<Design>) -> Result<SearchSetup, SearchError> {
+    pub fn new(
+        spec: ValidSpec,
+        library: MaterialLibrary,
+        occupant: Occupant,
+        references: Vec<Design>,
+    ) -> Result<SearchSetup, SearchError> {
         Self::for_shard(spec, library, occupant, references, None)
     }
 
@@ -435,29 +442,54 @@ impl SearchSetup {
             let sys = crate::contact::ContactSystem::new(&occupant, &Design::stiff(), &library)?;
             let st = crate::contact::statics::solve_static(&sys)?;
             let lin = crate::contact::LinearModel::new(&sys, &st);
-            if let Err(e) = crate::comfort::objective::seat_percent_linear(&lin, &spec.objectives.seat_class) {
-                return Err(SearchError::Objective { field: "seat".into(), reason: e });
+            if let Err(e) =
+                crate::comfort::objective::seat_percent_linear(&lin, &spec.objectives.seat_class)
+            {
+                return Err(SearchError::Objective {
+                    field: "seat".into(),
+                    reason: e,
+                });
             }
         }
-        let dmax_mm = occupant.columns.iter().map(|c| c.clearance_m).fold(0.0, f64::max) * 1e3;
+        let dmax_mm = occupant
+            .columns
+            .iter()
+            .map(|c| c.clearance_m)
+            .fold(0.0, f64::max)
+            * 1e3;
         let mats = allowed_materials(&spec.space, &library);
         let c = &spec.constraints;
-        let limits = StaticLimits { max_foam_strain: c.max_foam_strain, no_tissue_bottoming: c.no_tissue_bottoming, max_sink_mm: c.max_sink_mm };
+        let limits = StaticLimits {
+            max_foam_strain: c.max_foam_strain,
+            no_tissue_bottoming: c.no_tissue_bottoming,
+            max_sink_mm: c.max_sink_mm,
+        };
         let mut kept: Vec<Context> = Vec::new();
         let mut designs = 0.0;
         let mut pruned = 0.0;
         // The material sets of each size, the same in every context; a large
         // library has ~10⁵ families, so their list is made at its full size.
-        let sets: Vec<(usize, Vec<Vec<u16>>)> = spec.space.set_sizes.iter().map(|&k| (k, subsets(&mats, k))).collect();
+        let sets: Vec<(usize, Vec<Vec<u16>>)> = spec
+            .space
+            .set_sizes
+            .iter()
+            .map(|&k| (k, subsets(&mats, k)))
+            .collect();
         let all_contexts = contexts(&spec.space, dmax_mm);
         let too_tall = |height_mm: f64| height_mm > c.max_total_height_mm + 1e-9;
-        let n_families = all_contexts.iter().filter(|(_, h)| !too_tall(*h)).count() * sets.iter().map(|(_, s)| s.len()).sum::<usize>();
+        let n_families = all_contexts.iter().filter(|(_, h)| !too_tall(*h)).count()
+            * sets.iter().map(|(_, s)| s.len()).sum::<usize>();
         let mut families = Vec::with_capacity(n_families);
         let mut family_context = Vec::with_capacity(n_families);
         for (ctx, height_mm) in all_contexts {
             let tall = too_tall(height_mm);
             for (k, sets) in &sets {
-                let m = RuleMachine::new(spec.space.assignment, spec.space.max_zones, *k, ctx.n_layers());
+                let m = RuleMachine::new(
+                    spec.space.assignment,
+                    spec.space.max_zones,
+                    *k,
+                    ctx.n_layers(),
+                );
                 let count = m.count(n);
                 if !tall && !sets.is_empty() && !kept.contains(&ctx) {
                     kept.push(ctx);
@@ -468,7 +500,10 @@ impl SearchSetup {
                     match context_index {
                         Some(i) if !tall => {
                             family_context.push(i);
-                            families.push(Family { context: ctx, set: set.clone() });
+                            families.push(Family {
+                                context: ctx,
+                                set: set.clone(),
+                            });
                         }
                         _ => pruned += count,
                     }
@@ -490,7 +525,9 @@ impl SearchSetup {
         let setup = SearchSetup {
             spec,
             evaluator,
-            order: (0..families.len()).filter(|&f| shard.is_none_or(|s| s.owns(f))).collect(),
+            order: (0..families.len())
+                .filter(|&f| shard.is_none_or(|s| s.owns(f)))
+                .collect(),
             shard,
             families,
             chains,
@@ -537,7 +574,9 @@ impl SearchSetup {
             "spec"
         } else if state.fingerprint.library != self.fingerprint.library {
             "material library"
-        } else if state.fingerprint.occupant != self.fingerprint.occupant || state.families.len() != self.families.len() {
+        } else if state.fingerprint.occupant != self.fingerprint.occupant
+            || state.families.len() != self.families.len()
+        {
             "occupant"
         } else if state.shard != self.shard {
             "shard"
@@ -554,7 +593,13 @@ impl SearchSetup {
             return Ok(c);
         }
         let (mats, limits) = &self.chain_inputs;
-        let built = ContextChains::build(&self.evaluator.occupant, &self.evaluator.library, &self.contexts[k], mats, limits)?;
+        let built = ContextChains::build(
+            &self.evaluator.occupant,
+            &self.evaluator.library,
+            &self.contexts[k],
+            mats,
+            limits,
+        )?;
         Ok(self.chains[k].get_or_init(|| built))
     }
 
@@ -563,11 +608,16 @@ impl SearchSetup {
         use rayon::prelude::*;
         let mut first: Vec<usize> = Vec::new();
         for &f in families {
-            if !first.iter().any(|&g| self.family_context[g] == self.family_context[f]) {
+            if !first
+                .iter()
+                .any(|&g| self.family_context[g] == self.family_context[f])
+            {
                 first.push(f);
             }
         }
-        first.par_iter().try_for_each(|&f| self.chains_of(f).map(|_| ()))
+        first
+            .par_iter()
+            .try_for_each(|&f| self.chains_of(f).map(|_| ()))
     }
 
     pub(crate) fn n(&self) -> usize {
@@ -590,7 +640,12 @@ impl Runner<'_> {
     /// Reports progress after a batch; checkpoints on interval or stop.
     /// Returns true when the observer asked to stop.
     pub fn after_batch(&mut self, state: &SearchState, done: u64, total: u64) -> bool {
-        let p = Progress { stage: state.stage, done, total, evaluations: state.evaluations() };
+        let p = Progress {
+            stage: state.stage,
+            done,
+            total,
+            evaluations: state.evaluations(),
+        };
         let stop = self.obs.progress(&p) == Control::Stop;
         if stop || self.last_checkpoint.elapsed() >= self.setup.checkpoint_interval {
             self.checkpoint(state);
@@ -611,16 +666,30 @@ impl Runner<'_> {
 /// observer stops it. The state is checkpointed at once when the search is
 /// fresh, at the checkpoint interval (after a batch or a stage), when the
 /// observer stops it, when a shard's part or the screening ends, and at the end.
-pub fn run_search(setup: &SearchSetup, state: &mut SearchState, obs: &mut dyn SearchObserver) -> Result<RunOutcome, SearchError> {
+pub fn run_search(
+    setup: &SearchSetup,
+    state: &mut SearchState,
+    obs: &mut dyn SearchObserver,
+) -> Result<RunOutcome, SearchError> {
     setup.check_state(state)?;
-    let mut r = Runner { setup, obs, last_checkpoint: Instant::now() };
+    let mut r = Runner {
+        setup,
+        obs,
+        last_checkpoint: Instant::now(),
+    };
     // A fresh search is checkpointed at once (its folder shows the run has
     // started); a resumed or merged state is already on disk or can be made
     // again from the shards, and a large one costs a noticeable write.
     if state.stage == Stage::Exact && state.families.iter().all(|f| f.is_none()) {
         r.checkpoint(state);
     }
-    for stage in [Stage::Exact, Stage::Static, Stage::Linear, Stage::Smooth, Stage::Nonlinear] {
+    for stage in [
+        Stage::Exact,
+        Stage::Static,
+        Stage::Linear,
+        Stage::Smooth,
+        Stage::Nonlinear,
+    ] {
         if state.stage != stage {
             continue;
         }
@@ -659,4 +728,3 @@ pub fn run_search(setup: &SearchSetup, state: &mut SearchState, obs: &mut dyn Se
     }
     Ok(RunOutcome::Finished(Box::new(stages::finish(setup, state))))
 }
-

@@ -12,7 +12,9 @@
 //!   the linear values are kept.
 
 use super::constraints::{self, StaticMeasures, Violation};
-use super::objectives::{peak_to_mean, DynamicObjectives, Fidelity, Objectives, StaticObjectives, StiffReference};
+use super::objectives::{
+    peak_to_mean, DynamicObjectives, Fidelity, Objectives, StaticObjectives, StiffReference,
+};
 use super::space::Candidate;
 use super::spec::{ConstraintSpec, FidelitySpec, ObjectiveWeights};
 use crate::contact::linear::frequency_grid;
@@ -99,14 +101,34 @@ impl Evaluator {
         weights: ObjectiveWeights,
         fidelity: FidelitySpec,
     ) -> Result<Evaluator, ContactError> {
-        let materials = library.materials().iter().map(|m| Arc::new(m.clone())).collect();
+        let materials = library
+            .materials()
+            .iter()
+            .map(|m| Arc::new(m.clone()))
+            .collect();
         let sys = ContactSystem::new(&occupant, &Design::stiff(), &library)?;
         let st = solve_static(&sys)?;
         let lin = LinearModel::new(&sys, &st);
-        let r = lin.contact_resonance(fidelity.linear_f_min_hz, fidelity.linear_f_max_hz, fidelity.linear_f_step_hz)?;
+        let r = lin.contact_resonance(
+            fidelity.linear_f_min_hz,
+            fidelity.linear_f_max_hz,
+            fidelity.linear_f_step_hz,
+        )?;
         let (fr, pk) = (r.peak_frequency_hz(), r.peak());
-        let stiff = StiffReference { resonance_hz: fr, peak_force_n_per_ms2: pk, static_pmr: st.uniformity().pmr };
-        Ok(Evaluator { occupant, library, materials, constraints, weights, fidelity, stiff })
+        let stiff = StiffReference {
+            resonance_hz: fr,
+            peak_force_n_per_ms2: pk,
+            static_pmr: st.uniformity().pmr,
+        };
+        Ok(Evaluator {
+            occupant,
+            library,
+            materials,
+            constraints,
+            weights,
+            fidelity,
+            stiff,
+        })
     }
 
     /// Assembles the contact system of `cand`.
@@ -114,7 +136,11 @@ impl Evaluator {
         let design = cand.to_design("candidate", "", &self.library);
         design.check(&self.occupant)?;
         let n = self.occupant.n_columns();
-        let mut idx = vec![cand.upper_materials.iter().map(|&m| m as usize).collect::<Vec<_>>()];
+        let mut idx = vec![cand
+            .upper_materials
+            .iter()
+            .map(|&m| m as usize)
+            .collect::<Vec<_>>()];
         if let Some(l) = &cand.lower {
             idx.push(l.materials.iter().map(|&m| m as usize).collect());
         }
@@ -132,12 +158,20 @@ impl Evaluator {
     /// Tallest unloaded column of `cand` \[mm\].
     pub fn max_height_mm(&self, cand: &Candidate) -> f64 {
         let d = cand.to_design("h", "", &self.library);
-        d.heights_m(&self.occupant).iter().cloned().fold(0.0, f64::max) * 1e3
+        d.heights_m(&self.occupant)
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max)
+            * 1e3
     }
 
     /// Exact static evaluation. Returns the evaluation and, when the
     /// equilibrium exists, the system and its solution for the next fidelity.
-    pub fn evaluate_static(&self, cand: &Candidate, origin: Origin) -> (Evaluation, Option<(ContactSystem, StaticSolution)>) {
+    pub fn evaluate_static(
+        &self,
+        cand: &Candidate,
+        origin: Origin,
+    ) -> (Evaluation, Option<(ContactSystem, StaticSolution)>) {
         let max_height_mm = self.max_height_mm(cand);
         let n = self.occupant.n_columns();
         let failed = |note: String| Evaluation {
@@ -178,9 +212,13 @@ impl Evaluator {
             .map(|i| st.tissue_compression_m[i] / sys.columns[i].tissue.thickness_m)
             .fold(0.0, f64::max);
         let sink_mm = -st.x2_m * 1e3;
-        let heights = cand.to_design("h", "", &self.library).heights_m(&self.occupant);
+        let heights = cand
+            .to_design("h", "", &self.library)
+            .heights_m(&self.occupant);
         let pelvis_height_mm = (0..n)
-            .map(|i| (heights[i] + sys.columns[i].clearance_m + sys.columns[i].tissue.thickness_m) * 1e3)
+            .map(|i| {
+                (heights[i] + sys.columns[i].clearance_m + sys.columns[i].tissue.thickness_m) * 1e3
+            })
             .fold(f64::INFINITY, f64::min)
             - sink_mm;
         let mut violations = Vec::new();
@@ -234,8 +272,11 @@ impl Evaluator {
         let f = &self.fidelity;
         let lin = LinearModel::new(sys, st);
         // A non-finite linearised response leaves the linear objectives unset.
-        let Ok(r) = lin.contact_resonance(f.linear_f_min_hz, f.linear_f_max_hz, f.linear_f_step_hz) else {
-            ev.notes.push("linear: the linearised response is not finite; linear objectives unset".into());
+        let Ok(r) = lin.contact_resonance(f.linear_f_min_hz, f.linear_f_max_hz, f.linear_f_step_hz)
+        else {
+            ev.notes.push(
+                "linear: the linearised response is not finite; linear objectives unset".into(),
+            );
             return;
         };
         let (fr, pk) = (r.peak_frequency_hz(), r.peak());
@@ -264,7 +305,11 @@ impl Evaluator {
     /// The nonlinear sweep grid \[Hz\].
     pub fn nonlinear_grid(&self) -> Vec<f64> {
         let f = &self.fidelity;
-        frequency_grid(f.nonlinear_f_min_hz, f.nonlinear_f_max_hz, f.nonlinear_f_step_hz)
+        frequency_grid(
+            f.nonlinear_f_min_hz,
+            f.nonlinear_f_max_hz,
+            f.nonlinear_f_step_hz,
+        )
     }
 
     /// The nonlinear resonance of `sys` about `st`: the sweep on the spec's
@@ -272,19 +317,37 @@ impl Evaluator {
     /// finer, down to `nonlinear_refine_hz`, inside the swept band. Returns
     /// the resonance \[Hz\], the peak first harmonic and the per-column first
     /// harmonics there [N per m/s²], and whether tissue bottomed out.
-    pub fn nonlinear_resonance(&self, sys: &ContactSystem, st: &StaticSolution) -> Result<NonlinearPeak, ContactError> {
+    pub fn nonlinear_resonance(
+        &self,
+        sys: &ContactSystem,
+        st: &StaticSolution,
+    ) -> Result<NonlinearPeak, ContactError> {
         let opts = search_harmonic_options();
         let a = opts.amplitude_ms2;
         let f = &self.fidelity;
         let sw = nonlinear_sweep(sys, st, &self.nonlinear_grid(), &opts)?;
         let pick = |sw: &crate::contact::nonlinear::NonlinearSweep| -> (f64, f64, Vec<f64>) {
-            let k = sw.frequencies_hz.iter().position(|&x| x == sw.peak_frequency_hz).unwrap_or(0);
-            (sw.peak_frequency_hz, sw.peak_first_harmonic_n / a, sw.column_first_harmonic_n[k].iter().map(|v| v / a).collect())
+            let k = sw
+                .frequencies_hz
+                .iter()
+                .position(|&x| x == sw.peak_frequency_hz)
+                .unwrap_or(0);
+            (
+                sw.peak_frequency_hz,
+                sw.peak_first_harmonic_n / a,
+                sw.column_first_harmonic_n[k]
+                    .iter()
+                    .map(|v| v / a)
+                    .collect(),
+            )
         };
         let (mut fr, mut pk, mut amps) = pick(&sw);
         let mut bottomed = sw.points.iter().any(|p| p.tissue_bottoming_out);
         let mut h = f.nonlinear_f_step_hz;
-        while f.nonlinear_refine_hz > 0.0 && h > f.nonlinear_refine_hz * (1.0 + 1e-9) && sw.frequencies_hz.len() > 1 {
+        while f.nonlinear_refine_hz > 0.0
+            && h > f.nonlinear_refine_hz * (1.0 + 1e-9)
+            && sw.frequencies_hz.len() > 1
+        {
             let h2 = (h / 5.0).max(f.nonlinear_refine_hz);
             let k = (h / h2).round() as i64;
             let grid: Vec<f64> = (-k..=k)
@@ -302,14 +365,23 @@ impl Evaluator {
             }
             h = h2;
         }
-        Ok(NonlinearPeak { resonance_hz: fr, peak_n_per_ms2: pk, amplitudes_n_per_ms2: amps, tissue_bottoming_out: bottomed })
+        Ok(NonlinearPeak {
+            resonance_hz: fr,
+            peak_n_per_ms2: pk,
+            amplitudes_n_per_ms2: amps,
+            tissue_bottoming_out: bottomed,
+        })
     }
 
     /// The refined nonlinear sweep of the stiff seat (unit 0 of the
     /// nonlinear stage): its resonance and peak are the nonlinear ratios'
     /// denominators.
     pub fn sweep_stiff(&self) -> SweepOutcome {
-        self.sweep_system(ContactSystem::new(&self.occupant, &Design::stiff(), &self.library))
+        self.sweep_system(ContactSystem::new(
+            &self.occupant,
+            &Design::stiff(),
+            &self.library,
+        ))
     }
 
     /// The refined nonlinear sweep of one candidate (a unit of the
@@ -330,7 +402,12 @@ impl Evaluator {
     /// nonlinear sweep's (ratios against `stiff`, the stiff seat's nonlinear
     /// resonance \[Hz\] and peak [N per m/s²]). On failure, records a note
     /// and keeps the linear values.
-    pub fn apply_nonlinear(&self, ev: &mut Evaluation, sweep: &SweepOutcome, stiff: Option<(f64, f64)>) {
+    pub fn apply_nonlinear(
+        &self,
+        ev: &mut Evaluation,
+        sweep: &SweepOutcome,
+        stiff: Option<(f64, f64)>,
+    ) {
         match (sweep, stiff) {
             (SweepOutcome::Peak(p), Some((sf, sp))) => {
                 let seat_percent = ev.objectives.dynamics.as_ref().and_then(|d| d.seat_percent);
@@ -346,18 +423,29 @@ impl Evaluator {
                 ev.fidelity = Fidelity::Nonlinear;
                 ev.score = ev.objectives.score(&self.weights);
                 if p.tissue_bottoming_out {
-                    ev.notes.push("nonlinear: tissue bottoms out during a steady cycle".into());
+                    ev.notes
+                        .push("nonlinear: tissue bottoms out during a steady cycle".into());
                 }
             }
-            (SweepOutcome::Peak(_) | SweepOutcome::NotFinite, None) => ev.notes.push("nonlinear: the stiff seat's sweep failed; linear values kept".into()),
-            (SweepOutcome::NotFinite, Some(_)) => ev.notes.push("nonlinear: sweep returned no finite resonance; linear values kept".into()),
-            (SweepOutcome::Failed(e), _) => ev.notes.push(format!("nonlinear sweep failed ({e}); linear values kept")),
+            (SweepOutcome::Peak(_) | SweepOutcome::NotFinite, None) => ev
+                .notes
+                .push("nonlinear: the stiff seat's sweep failed; linear values kept".into()),
+            (SweepOutcome::NotFinite, Some(_)) => ev
+                .notes
+                .push("nonlinear: sweep returned no finite resonance; linear values kept".into()),
+            (SweepOutcome::Failed(e), _) => ev
+                .notes
+                .push(format!("nonlinear sweep failed ({e}); linear values kept")),
         }
     }
 
     /// Library index of a material name.
     pub fn material_index(&self, name: &str) -> Option<u16> {
-        self.library.names().iter().position(|n| n == name).map(|p| p as u16)
+        self.library
+            .names()
+            .iter()
+            .position(|n| n == name)
+            .map(|p| p as u16)
     }
 }
 
@@ -377,7 +465,11 @@ pub enum SweepOutcome {
 impl SweepOutcome {
     fn of(r: Result<NonlinearPeak, ContactError>) -> SweepOutcome {
         match r {
-            Ok(p) if p.resonance_hz.is_finite() && p.peak_n_per_ms2.is_finite() && p.amplitudes_n_per_ms2.iter().all(|v| v.is_finite()) => {
+            Ok(p)
+                if p.resonance_hz.is_finite()
+                    && p.peak_n_per_ms2.is_finite()
+                    && p.amplitudes_n_per_ms2.iter().all(|v| v.is_finite()) =>
+            {
                 SweepOutcome::Peak(p)
             }
             Ok(_) => SweepOutcome::NotFinite,
@@ -390,7 +482,9 @@ impl SweepOutcome {
     pub fn as_stiff(&self) -> Result<(f64, f64), String> {
         match self {
             SweepOutcome::Peak(p) => Ok((p.resonance_hz, p.peak_n_per_ms2)),
-            SweepOutcome::NotFinite => Err("the stiff seat's sweep returned no finite resonance".into()),
+            SweepOutcome::NotFinite => {
+                Err("the stiff seat's sweep returned no finite resonance".into())
+            }
             SweepOutcome::Failed(e) => Err(e.clone()),
         }
     }
@@ -414,5 +508,8 @@ pub struct NonlinearPeak {
 /// cycle as the static-rest start (tested in `tests/contact_dynamics.rs`,
 /// `steady_cycle_is_independent_of_the_start`) about 2.6× faster.
 fn search_harmonic_options() -> HarmonicOptions {
-    HarmonicOptions { start: HarmonicStart::LinearSteadyState, ..Default::default() }
+    HarmonicOptions {
+        start: HarmonicStart::LinearSteadyState,
+        ..Default::default()
+    }
 }

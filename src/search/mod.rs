@@ -34,6 +34,8 @@ pub mod space;
 pub mod spec;
 pub mod stages;
 
-
-pub use driver::{run_search, Certificate, Control, NoObserver, Progress, RunOutcome, SearchObserver, SearchResult, SearchSetup, SearchState, Stage};
+pub use driver::{
+    run_search, Certificate, Control, NoObserver, Progress, RunOutcome, SearchObserver,
+    SearchResult, SearchSetup, SearchState, Stage,
+};
 pub use spec::{SearchSpec, ValidSpec};

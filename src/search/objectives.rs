@@ -120,7 +120,9 @@ impl StaticObjectives {
     /// The static part of the score,
     /// `w_pmr (PMR − 1) + w_cv CV + w_sink sink/100 mm`.
     pub fn score(&self, w: &ObjectiveWeights) -> f64 {
-        w.static_pmr * (self.static_pmr - 1.0) + w.static_cv * self.static_cv + w.sink * self.sink_mm / 100.0
+        w.static_pmr * (self.static_pmr - 1.0)
+            + w.static_cv * self.static_cv
+            + w.sink * self.sink_mm / 100.0
     }
 }
 
@@ -139,7 +141,10 @@ impl DynamicObjectives {
 impl Objectives {
     /// Static objectives only (before the dynamic stages).
     pub fn statics_only(statics: StaticObjectives) -> Objectives {
-        Objectives { statics, dynamics: None }
+        Objectives {
+            statics,
+            dynamics: None,
+        }
     }
 
     /// The static part of the score.
@@ -200,7 +205,10 @@ mod tests {
             seat_percent: Some(40.0),
         });
         assert!((o.score(&w) - (0.7 + 0.2 * 1.0 + 0.5 * 0.6 + 0.5 * 0.2)).abs() < 1e-12);
-        let w_seat = ObjectiveWeights { seat: 2.0, ..ObjectiveWeights::default() };
+        let w_seat = ObjectiveWeights {
+            seat: 2.0,
+            ..ObjectiveWeights::default()
+        };
         assert!((o.score(&w_seat) - (0.7 + 0.2 + 0.3 + 0.1 + 2.0 * 0.4)).abs() < 1e-12);
         assert_eq!(peak_to_mean(&[1.0, 3.0]), 1.5);
     }
@@ -210,7 +218,10 @@ mod tests {
         let o = Objectives::statics_only(statics());
         let v = serde_json::to_value(&o).unwrap();
         assert_eq!(v["static_pmr"], 1.5);
-        assert!(v.get("resonance_hz").is_none() && v.get("dynamics").is_none(), "{v}");
+        assert!(
+            v.get("resonance_hz").is_none() && v.get("dynamics").is_none(),
+            "{v}"
+        );
         assert_eq!(serde_json::from_value::<Objectives>(v).unwrap(), o);
         let mut o2 = o.clone();
         o2.dynamics = Some(DynamicObjectives {
@@ -222,11 +233,21 @@ mod tests {
             seat_percent: None,
         });
         let v = serde_json::to_value(&o2).unwrap();
-        assert_eq!((v["static_pmr"].as_f64(), v["resonance_hz"].as_f64()), (Some(1.5), Some(2.5)));
+        assert_eq!(
+            (v["static_pmr"].as_f64(), v["resonance_hz"].as_f64()),
+            (Some(1.5), Some(2.5))
+        );
         assert_eq!(serde_json::from_value::<Objectives>(v).unwrap(), o2);
         // An earlier, flat record with nulls for the dynamic values reads as static only.
         let mut old = serde_json::to_value(&o).unwrap();
-        for k in ["dynamic_pmr", "resonance_hz", "peak_force_n_per_ms2", "resonance_ratio", "peak_force_ratio", "seat_percent"] {
+        for k in [
+            "dynamic_pmr",
+            "resonance_hz",
+            "peak_force_n_per_ms2",
+            "resonance_ratio",
+            "peak_force_ratio",
+            "seat_percent",
+        ] {
             old[k] = serde_json::Value::Null;
         }
         assert_eq!(serde_json::from_value::<Objectives>(old).unwrap(), o);

@@ -41,14 +41,27 @@ pub fn pareto_front(evals: &[Evaluation]) -> Vec<ParetoPoint> {
     for (i, e) in evals.iter().enumerate() {
         if let (true, Some(d)) = (e.feasible(), &e.objectives.dynamics) {
             idx.push(i);
-            pts.push([e.objectives.statics.static_pmr, d.resonance_hz, d.peak_force_n_per_ms2]);
+            pts.push([
+                e.objectives.statics.static_pmr,
+                d.resonance_hz,
+                d.peak_force_n_per_ms2,
+            ]);
         }
     }
     let mut front: Vec<ParetoPoint> = front_indices(&pts)
         .into_iter()
-        .map(|k| ParetoPoint { index: idx[k], static_pmr: pts[k][0], resonance_hz: pts[k][1], peak_force_n_per_ms2: pts[k][2] })
+        .map(|k| ParetoPoint {
+            index: idx[k],
+            static_pmr: pts[k][0],
+            resonance_hz: pts[k][1],
+            peak_force_n_per_ms2: pts[k][2],
+        })
         .collect();
-    front.sort_by(|a, b| a.static_pmr.total_cmp(&b.static_pmr).then(a.index.cmp(&b.index)));
+    front.sort_by(|a, b| {
+        a.static_pmr
+            .total_cmp(&b.static_pmr)
+            .then(a.index.cmp(&b.index))
+    });
     front
 }
 
@@ -58,7 +71,13 @@ mod tests {
 
     #[test]
     fn front_of_a_known_set() {
-        let p = [[1.0, 2.0, 3.0], [2.0, 1.0, 3.0], [2.0, 2.0, 3.0], [1.0, 2.0, 3.0], [0.5, 5.0, 5.0]];
+        let p = [
+            [1.0, 2.0, 3.0],
+            [2.0, 1.0, 3.0],
+            [2.0, 2.0, 3.0],
+            [1.0, 2.0, 3.0],
+            [0.5, 5.0, 5.0],
+        ];
         // [2,2,3] is dominated by both of the first two; duplicates do not dominate each other.
         assert_eq!(front_indices(&p), vec![0, 1, 3, 4]);
         assert!(dominates(&[1.0, 1.0, 1.0], &[1.0, 1.0, 2.0]));

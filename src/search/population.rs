@@ -44,7 +44,9 @@ pub fn aggregate(objective: PopulationObjective, values: &[f64]) -> f64 {
     match objective {
         PopulationObjective::Worst => values.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         PopulationObjective::Mean => values.iter().sum::<f64>() / values.len() as f64,
-        PopulationObjective::Percentile(p) => crate::population::percentiles::percentile(values, p).unwrap_or(f64::INFINITY),
+        PopulationObjective::Percentile(p) => {
+            crate::population::percentiles::percentile(values, p).unwrap_or(f64::INFINITY)
+        }
     }
 }
 
@@ -115,21 +117,41 @@ pub struct PopulationOutcome {
 }
 
 /// Every member's evaluator (its own stiff-seat reference).
-fn evaluators(spec: &SearchSpec, library: &MaterialLibrary, pop: &Population) -> Result<Vec<Evaluator>, SearchError> {
+fn evaluators(
+    spec: &SearchSpec,
+    library: &MaterialLibrary,
+    pop: &Population,
+) -> Result<Vec<Evaluator>, SearchError> {
     pop.members
         .par_iter()
         .map(|m| {
-            Evaluator::new(m.occupant.clone(), library.clone(), spec.constraints.clone(), spec.objectives.clone(), spec.fidelity.clone())
-                .map_err(SearchError::from)
+            Evaluator::new(
+                m.occupant.clone(),
+                library.clone(),
+                spec.constraints.clone(),
+                spec.objectives.clone(),
+                spec.fidelity.clone(),
+            )
+            .map_err(SearchError::from)
         })
         .collect()
 }
 
 /// The exact stage's family records for one occupant (every family, as a
 /// one-shard run).
-fn family_records(spec: &SearchSpec, library: &MaterialLibrary, occupant: &crate::occupant::Occupant) -> Result<SearchState, SearchError> {
+fn family_records(
+    spec: &SearchSpec,
+    library: &MaterialLibrary,
+    occupant: &crate::occupant::Occupant,
+) -> Result<SearchState, SearchError> {
     // The spec is the validated one of the reference search's setup.
-    let s = SearchSetup::for_shard(ValidSpec(spec.clone()), library.clone(), occupant.clone(), vec![], Some(Shard { index: 0, count: 1 }))?;
+    let s = SearchSetup::for_shard(
+        ValidSpec(spec.clone()),
+        library.clone(),
+        occupant.clone(),
+        vec![],
+        Some(Shard { index: 0, count: 1 }),
+    )?;
     let mut st = s.initial_state();
     match super::run_search(&s, &mut st, &mut super::NoObserver)? {
         RunOutcome::ShardFinished => Ok(st),
@@ -147,10 +169,19 @@ fn evaluate_over(
 ) -> RobustDesign {
     let per: Vec<Evaluation> = evs
         .iter()
-        .map(|e| if linear { e.evaluate_linear(c, Origin::Exact) } else { e.evaluate_static(c, Origin::Exact).0 })
+        .map(|e| {
+            if linear {
+                e.evaluate_linear(c, Origin::Exact)
+            } else {
+                e.evaluate_static(c, Origin::Exact).0
+            }
+        })
         .collect();
     let feasible = per.iter().all(|e| e.feasible());
-    let pmr: Vec<f64> = per.iter().map(|e| e.objectives.statics.static_pmr).collect();
+    let pmr: Vec<f64> = per
+        .iter()
+        .map(|e| e.objectives.statics.static_pmr)
+        .collect();
     let scores: Vec<f64> = per.iter().map(|e| e.score).collect();
     let members = per
         .iter()
@@ -158,11 +189,30 @@ fn evaluate_over(
         .map(|(e, m)| MemberOutcome {
             label: m.label.clone(),
             body_mass_kg: m.anthropometry.body_mass_kg,
-            static_pmr: e.objectives.statics.static_pmr.is_finite().then_some(e.objectives.statics.static_pmr),
-            sink_mm: e.objectives.statics.sink_mm.is_finite().then_some(e.objectives.statics.sink_mm),
-            resonance_hz: e.objectives.dynamics.as_ref().map(|d| d.resonance_hz).filter(|f| f.is_finite()),
+            static_pmr: e
+                .objectives
+                .statics
+                .static_pmr
+                .is_finite()
+                .then_some(e.objectives.statics.static_pmr),
+            sink_mm: e
+                .objectives
+                .statics
+                .sink_mm
+                .is_finite()
+                .then_some(e.objectives.statics.sink_mm),
+            resonance_hz: e
+                .objectives
+                .dynamics
+                .as_ref()
+                .map(|d| d.resonance_hz)
+                .filter(|f| f.is_finite()),
             score: (linear && e.score.is_finite() && e.score < f64::MAX).then_some(e.score),
-            flags: e.violations.iter().map(|v| v.as_str().to_string()).collect(),
+            flags: e
+                .violations
+                .iter()
+                .map(|v| v.as_str().to_string())
+                .collect(),
         })
         .collect();
     let agg = aggregate(objective, &pmr);
@@ -170,7 +220,9 @@ fn evaluate_over(
         family,
         candidate: c.clone(),
         aggregate_static_pmr: if agg.is_finite() { agg } else { f64::MAX },
-        aggregate_score: (linear && feasible).then(|| aggregate(objective, &scores)).filter(|s| s.is_finite()),
+        aggregate_score: (linear && feasible)
+            .then(|| aggregate(objective, &scores))
+            .filter(|s| s.is_finite()),
         feasible,
         members,
     }
@@ -186,14 +238,19 @@ pub fn search_population(
     objective: PopulationObjective,
 ) -> Result<PopulationOutcome, SearchError> {
     if pop.members.is_empty() {
-        return Err(SearchError::EmptySpace("the population has no members".into()));
+        return Err(SearchError::EmptySpace(
+            "the population has no members".into(),
+        ));
     }
     let spec = &setup.spec;
     let lib = &setup.evaluator.library;
     // Bounding members, by index: the lightest and the heaviest.
     let m = &pop.members;
     let by_mass = |&a: &usize, &b: &usize| {
-        m[a].anthropometry.body_mass_kg.total_cmp(&m[b].anthropometry.body_mass_kg).then_with(|| m[a].label.cmp(&m[b].label))
+        m[a].anthropometry
+            .body_mass_kg
+            .total_cmp(&m[b].anthropometry.body_mass_kg)
+            .then_with(|| m[a].label.cmp(&m[b].label))
     };
     let light = (0..m.len()).min_by(by_mass).expect("non-empty");
     let heavy = (0..m.len()).max_by(by_mass).expect("non-empty");
@@ -201,13 +258,19 @@ pub fn search_population(
     if heavy != light {
         bounding.push(heavy);
     }
-    let records: Vec<SearchState> = bounding.iter().map(|&i| family_records(spec, lib, &m[i].occupant)).collect::<Result<_, _>>()?;
+    let records: Vec<SearchState> = bounding
+        .iter()
+        .map(|&i| family_records(spec, lib, &m[i].occupant))
+        .collect::<Result<_, _>>()?;
     let nf = setup.families.len();
     let k = m.len();
     let bound_of = |f: usize| -> f64 {
         let mut b = vec![1.0; k];
         for (j, &i) in bounding.iter().enumerate() {
-            let lb = records[j].families[f].as_ref().and_then(|r| r.lower_bound_pmr).unwrap_or(f64::INFINITY);
+            let lb = records[j].families[f]
+                .as_ref()
+                .and_then(|r| r.lower_bound_pmr)
+                .unwrap_or(f64::INFINITY);
             b[i] = lb.max(1.0);
         }
         aggregate(objective, &b)
@@ -235,20 +298,38 @@ pub fn search_population(
         }
     }
     let evs = evaluators(spec, lib, pop)?;
-    let mut statics: Vec<RobustDesign> =
-        cands.par_iter().map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib))).collect();
+    let mut statics: Vec<RobustDesign> = cands
+        .par_iter()
+        .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)))
+        .collect();
     statics.sort_by(|a, b| {
-        (!a.feasible).cmp(&!b.feasible).then(a.aggregate_static_pmr.total_cmp(&b.aggregate_static_pmr)).then_with(|| a.candidate.cmp(&b.candidate))
+        (!a.feasible)
+            .cmp(&!b.feasible)
+            .then(a.aggregate_static_pmr.total_cmp(&b.aggregate_static_pmr))
+            .then_with(|| a.candidate.cmp(&b.candidate))
     });
-    let best = statics.iter().filter(|d| d.feasible).map(|d| d.aggregate_static_pmr).fold(f64::INFINITY, f64::min);
+    let best = statics
+        .iter()
+        .filter(|d| d.feasible)
+        .map(|d| d.aggregate_static_pmr)
+        .fold(f64::INFINITY, f64::min);
     // The dynamic part of the score for the best by aggregate static PMR.
-    let top: Vec<Candidate> = statics.iter().filter(|d| d.feasible).take(spec.ranking_size).map(|d| d.candidate.clone()).collect();
-    let mut ranking: Vec<RobustDesign> =
-        top.par_iter().map(|c| evaluate_over(objective, &evs, pop, c, true, c.family_label(lib))).collect();
+    let top: Vec<Candidate> = statics
+        .iter()
+        .filter(|d| d.feasible)
+        .take(spec.ranking_size)
+        .map(|d| d.candidate.clone())
+        .collect();
+    let mut ranking: Vec<RobustDesign> = top
+        .par_iter()
+        .map(|c| evaluate_over(objective, &evs, pop, c, true, c.family_label(lib)))
+        .collect();
     ranking.sort_by(|a, b| {
         let sa = a.aggregate_score.unwrap_or(f64::MAX);
         let sb = b.aggregate_score.unwrap_or(f64::MAX);
-        sa.total_cmp(&sb).then(a.aggregate_static_pmr.total_cmp(&b.aggregate_static_pmr)).then_with(|| a.candidate.cmp(&b.candidate))
+        sa.total_cmp(&sb)
+            .then(a.aggregate_static_pmr.total_cmp(&b.aggregate_static_pmr))
+            .then_with(|| a.candidate.cmp(&b.candidate))
     });
     let nominal = result.ranking.first().map(|r| {
         let c = &r.evaluation.candidate;

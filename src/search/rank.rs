@@ -10,5 +10,8 @@ use std::cmp::Ordering;
 
 /// Total order of evaluations: score, then candidate, then origin.
 pub fn evaluation_order(a: &Evaluation, b: &Evaluation) -> Ordering {
-    a.score.total_cmp(&b.score).then_with(|| a.candidate.cmp(&b.candidate)).then_with(|| a.origin.cmp(&b.origin))
+    a.score
+        .total_cmp(&b.score)
+        .then_with(|| a.candidate.cmp(&b.candidate))
+        .then_with(|| a.origin.cmp(&b.origin))
 }

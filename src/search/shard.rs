@@ -36,14 +36,24 @@ pub struct Shard {
 impl Shard {
     /// Parses `I/N` (0-based `I < N`, `N ≥ 1`).
     pub fn parse(text: &str) -> Result<Shard, String> {
-        let (i, n) = text.split_once('/').ok_or_else(|| format!("'{text}': expected I/N, e.g. 0/4"))?;
-        let index: usize = i.trim().parse().map_err(|_| format!("'{text}': shard index '{i}' is not a whole number"))?;
-        let count: usize = n.trim().parse().map_err(|_| format!("'{text}': shard count '{n}' is not a whole number"))?;
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("'{text}': expected I/N, e.g. 0/4"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}': shard index '{i}' is not a whole number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}': shard count '{n}' is not a whole number"))?;
         if count == 0 {
             return Err(format!("'{text}': the shard count must be at least 1"));
         }
         if index >= count {
-            return Err(format!("'{text}': the shard index is 0-based and must be below the count {count}"));
+            return Err(format!(
+                "'{text}': the shard index is 0-based and must be below the count {count}"
+            ));
         }
         Ok(Shard { index, count })
     }
@@ -52,7 +62,6 @@ impl Shard {
     pub fn owns(&self, f: usize) -> bool {
         f % self.count == self.index
     }
-
 }
 
 impl std::fmt::Display for Shard {
@@ -78,13 +87,17 @@ pub enum MergeError {
         what: String,
     },
     /// The inputs at the spec's paths are no longer those the shards used.
-    #[error("the {what} has changed since the shards ran: refusing to merge (run the shards again)")]
+    #[error(
+        "the {what} has changed since the shards ran: refusing to merge (run the shards again)"
+    )]
     Changed {
         /// What changed.
         what: String,
     },
     /// A state that is not a shard's.
-    #[error("{label}: not a shard's state (it is a whole search, or it went past the stage it shards)")]
+    #[error(
+        "{label}: not a shard's state (it is a whole search, or it went past the stage it shards)"
+    )]
     NotAShard {
         /// The folder.
         label: String,
@@ -195,21 +208,30 @@ impl std::fmt::Display for Phase {
 fn shard_of(label: &str, s: &SearchState) -> Result<(Shard, Phase), MergeError> {
     match (s.shard, Phase::of(s)) {
         (Some(sh), Some(phase)) => Ok((sh, phase)),
-        _ => Err(MergeError::NotAShard { label: label.into() }),
+        _ => Err(MergeError::NotAShard {
+            label: label.into(),
+        }),
     }
 }
 
 /// Whether `s` is a screened state (`cushion merge --screen`): the
 /// nonlinear targets fixed, no sweep done, not a shard.
 pub fn is_screened(s: &SearchState) -> bool {
-    s.stage == Stage::Nonlinear && s.shard.is_none() && s.nonlinear_targets.is_some() && s.sweeps.iter().all(|u| u.is_none())
+    s.stage == Stage::Nonlinear
+        && s.shard.is_none()
+        && s.nonlinear_targets.is_some()
+        && s.sweeps.iter().all(|u| u.is_none())
 }
 
 /// The sweep shard `shard` of a screened state: the same state, owned by
 /// the shard, with the screened state's fingerprint.
 pub fn sweep_shard(screened: &SearchState, shard: Shard) -> SearchState {
     let text = serde_json::to_string(screened).unwrap_or_default();
-    SearchState { shard: Some(shard), screen: Some(super::driver::fnv1a(text.as_bytes())), ..screened.clone() }
+    SearchState {
+        shard: Some(shard),
+        screen: Some(super::driver::fnv1a(text.as_bytes())),
+        ..screened.clone()
+    }
 }
 
 /// A shard's state as the merge takes it: read whole, or without its family
@@ -232,7 +254,11 @@ pub struct ShardState {
 impl ShardState {
     /// A state read whole.
     pub fn whole(label: impl Into<String>, state: SearchState) -> ShardState {
-        ShardState { label: label.into(), families: state.families.len(), state }
+        ShardState {
+            label: label.into(),
+            families: state.families.len(),
+            state,
+        }
     }
 
     /// Whether the family records were read.
@@ -244,7 +270,9 @@ impl ShardState {
     /// read count as not done.
     fn progress(&self, phase: Phase, sh: Shard) -> (usize, usize) {
         match phase {
-            Phase::Families if !self.is_whole() => (0, (0..self.families).filter(|&f| sh.owns(f)).count()),
+            Phase::Families if !self.is_whole() => {
+                (0, (0..self.families).filter(|&f| sh.owns(f)).count())
+            }
             _ => phase.progress(&self.state, sh),
         }
     }
@@ -256,8 +284,17 @@ impl ShardState {
 /// search's (no shard); every shard must match its fingerprints, and
 /// every shard `0..N` must be present once and finished.
 /// ([`merge_shards`] with every state whole.)
-pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Result<SearchState, MergeError> {
-    merge_shards(setup, shards.iter().map(|(label, s)| ShardState::whole(label.clone(), s.clone())).collect())
+pub fn merge_states(
+    setup: &SearchSetup,
+    shards: &[(String, SearchState)],
+) -> Result<SearchState, MergeError> {
+    merge_shards(
+        setup,
+        shards
+            .iter()
+            .map(|(label, s)| ShardState::whole(label.clone(), s.clone()))
+            .collect(),
+    )
 }
 
 /// [`merge_states`] of shards taken by value (their records are moved into
@@ -267,7 +304,10 @@ pub fn merge_states(setup: &SearchSetup, shards: &[(String, SearchState)]) -> Re
 ///
 /// # Panics
 /// If the first shard is not whole.
-pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<SearchState, MergeError> {
+pub fn merge_shards(
+    setup: &SearchSetup,
+    mut shards: Vec<ShardState>,
+) -> Result<SearchState, MergeError> {
     let Some(first) = shards.first() else {
         return Err(MergeError::Empty);
     };
@@ -278,7 +318,12 @@ pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<
         let label = &s.label;
         let (sh, ph) = shard_of(label, &s.state)?;
         if ph != phase {
-            return Err(MergeError::MixedPhases { label: label.clone(), phase: ph, first: first.label.clone(), other: phase });
+            return Err(MergeError::MixedPhases {
+                label: label.clone(),
+                phase: ph,
+                first: first.label.clone(),
+                other: phase,
+            });
         }
         let (a, b) = (&s.state.fingerprint, &first.state.fingerprint);
         let what = if s.state.version != first.state.version {
@@ -297,15 +342,29 @@ pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<
             None
         };
         if let Some(what) = what {
-            return Err(MergeError::Mismatch { label: label.clone(), first: first.label.clone(), what: what.into() });
+            return Err(MergeError::Mismatch {
+                label: label.clone(),
+                first: first.label.clone(),
+                what: what.into(),
+            });
         }
         if let Some(other) = holder[sh.index] {
-            return Err(MergeError::Duplicate { label: label.clone(), other: shards[other].label.clone(), shard: sh });
+            return Err(MergeError::Duplicate {
+                label: label.clone(),
+                other: shards[other].label.clone(),
+                shard: sh,
+            });
         }
         holder[sh.index] = Some(i);
         let (done, owned) = s.progress(phase, sh);
         if done < owned {
-            return Err(MergeError::Unfinished { label: label.clone(), shard: sh, done, owned, units: phase.units() });
+            return Err(MergeError::Unfinished {
+                label: label.clone(),
+                shard: sh,
+                done,
+                owned,
+                units: phase.units(),
+            });
         }
     }
     // The whole search's setup checks the first state as its own (no shard).
@@ -315,9 +374,15 @@ pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<
     if let Err(SearchError::Fingerprint { what }) = checked {
         return Err(MergeError::Changed { what });
     }
-    let missing: Vec<String> = (0..count).filter(|&i| holder[i].is_none()).map(|i| i.to_string()).collect();
+    let missing: Vec<String> = (0..count)
+        .filter(|&i| holder[i].is_none())
+        .map(|i| i.to_string())
+        .collect();
     if !missing.is_empty() {
-        return Err(MergeError::Missing { missing: missing.join(", "), count });
+        return Err(MergeError::Missing {
+            missing: missing.join(", "),
+            count,
+        });
     }
     let owner = |u: usize| holder[u % count].expect("checked");
     Ok(match phase {
@@ -329,9 +394,22 @@ pub fn merge_shards(setup: &SearchSetup, mut shards: Vec<ShardState>) -> Result<
             state
         }
         Phase::Sweeps => {
-            let sweeps = (0..phase.len(&shards[0].state)).map(|u| shards[owner(u)].state.sweeps.get_mut(u).and_then(Option::take)).collect();
+            let sweeps = (0..phase.len(&shards[0].state))
+                .map(|u| {
+                    shards[owner(u)]
+                        .state
+                        .sweeps
+                        .get_mut(u)
+                        .and_then(Option::take)
+                })
+                .collect();
             let first = shards.swap_remove(0).state;
-            SearchState { shard: None, screen: None, sweeps, ..first }
+            SearchState {
+                shard: None,
+                screen: None,
+                sweeps,
+                ..first
+            }
         }
     })
 }
@@ -353,7 +431,12 @@ mod tests {
     fn round_robin_covers_every_family_once() {
         for n in 1..9 {
             for f in 0..50 {
-                assert_eq!((0..n).filter(|&i| Shard { index: i, count: n }.owns(f)).count(), 1);
+                assert_eq!(
+                    (0..n)
+                        .filter(|&i| Shard { index: i, count: n }.owns(f))
+                        .count(),
+                    1
+                );
             }
         }
     }

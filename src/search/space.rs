@@ -40,7 +40,11 @@ impl Context {
     pub fn label(&self) -> String {
         let geo = if self.shaped { "shaped" } else { "flat" };
         match self.lower_thickness_um {
-            Some(t) => format!("{geo}/2L/{}+{}mm", fmt_mm(self.upper_thickness_um), fmt_mm(t)),
+            Some(t) => format!(
+                "{geo}/2L/{}+{}mm",
+                fmt_mm(self.upper_thickness_um),
+                fmt_mm(t)
+            ),
             None => format!("{geo}/1L/{}mm", fmt_mm(self.upper_thickness_um)),
         }
     }
@@ -85,7 +89,10 @@ impl Candidate {
             shaped: context.shaped,
             upper_materials: upper.to_vec(),
             upper_thickness_um: vec![context.upper_thickness_um; upper.len()],
-            lower: context.lower_thickness_um.map(|t| LowerLayer { materials: lower.to_vec(), thickness_um: t }),
+            lower: context.lower_thickness_um.map(|t| LowerLayer {
+                materials: lower.to_vec(),
+                thickness_um: t,
+            }),
         }
     }
 
@@ -108,13 +115,21 @@ impl Candidate {
     /// The family label, e.g. `shaped/2L/40+40mm/MAT1+MAT2+MAT3`.
     pub fn family_label(&self, library: &MaterialLibrary) -> String {
         let names = library.names();
-        let set: Vec<&str> = self.material_set().iter().map(|&m| names[m as usize].as_str()).collect();
+        let set: Vec<&str> = self
+            .material_set()
+            .iter()
+            .map(|&m| names[m as usize].as_str())
+            .collect();
         let ctx = Context {
             shaped: self.shaped,
             upper_thickness_um: self.upper_thickness_um.first().copied().unwrap_or(0),
             lower_thickness_um: self.lower.as_ref().map(|l| l.thickness_um),
         };
-        let thick = if self.uniform_thickness() { ctx.label() } else { format!("{}(profiled)", ctx.label()) };
+        let thick = if self.uniform_thickness() {
+            ctx.label()
+        } else {
+            format!("{}(profiled)", ctx.label())
+        };
         format!("{thick}/{}", set.join("+"))
     }
 
@@ -137,19 +152,35 @@ impl Candidate {
         let names = library.names();
         let n = self.upper_materials.len();
         let mut layers = vec![LayerSpec {
-            materials: self.upper_materials.iter().map(|&m| names[m as usize].clone()).collect(),
-            thickness_m: self.upper_thickness_um.iter().map(|&t| t as f64 * 1e-6).collect(),
+            materials: self
+                .upper_materials
+                .iter()
+                .map(|&m| names[m as usize].clone())
+                .collect(),
+            thickness_m: self
+                .upper_thickness_um
+                .iter()
+                .map(|&t| t as f64 * 1e-6)
+                .collect(),
         }];
         if let Some(l) = &self.lower {
             layers.push(LayerSpec {
-                materials: l.materials.iter().map(|&m| names[m as usize].clone()).collect(),
+                materials: l
+                    .materials
+                    .iter()
+                    .map(|&m| names[m as usize].clone())
+                    .collect(),
                 thickness_m: vec![l.thickness_um as f64 * 1e-6; n],
             });
         }
         Design {
             name: name.into(),
             description: description.into(),
-            geometry: if self.shaped { Geometry::Shaped } else { Geometry::Flat },
+            geometry: if self.shaped {
+                Geometry::Shaped
+            } else {
+                Geometry::Flat
+            },
             layers,
         }
     }
@@ -165,7 +196,11 @@ impl Candidate {
             return None;
         }
         let upper_materials = up.materials.iter().map(idx).collect::<Option<Vec<_>>>()?;
-        let upper_thickness_um = up.thickness_m.iter().map(|t| (t * 1e6).round() as u32).collect();
+        let upper_thickness_um = up
+            .thickness_m
+            .iter()
+            .map(|t| (t * 1e6).round() as u32)
+            .collect();
         let lower = match design.layers.get(1) {
             None => None,
             Some(l) => {
@@ -174,16 +209,27 @@ impl Candidate {
                 if l.thickness_m.iter().any(|x| (x * 1e6).round() as u32 != t) {
                     return None;
                 }
-                Some(LowerLayer { materials, thickness_um: t })
+                Some(LowerLayer {
+                    materials,
+                    thickness_um: t,
+                })
             }
         };
-        Some(Candidate { shaped: design.geometry == Geometry::Shaped, upper_materials, upper_thickness_um, lower })
+        Some(Candidate {
+            shaped: design.geometry == Geometry::Shaped,
+            upper_materials,
+            upper_thickness_um,
+            lower,
+        })
     }
 
     /// Number of contiguous runs (zones) of each layer, centre line outward.
     pub fn zones(&self) -> (usize, Option<usize>) {
         let runs = |m: &[u16]| 1 + m.windows(2).filter(|w| w[0] != w[1]).count();
-        (runs(&self.upper_materials), self.lower.as_ref().map(|l| runs(&l.materials)))
+        (
+            runs(&self.upper_materials),
+            self.lower.as_ref().map(|l| runs(&l.materials)),
+        )
     }
 }
 
@@ -231,8 +277,11 @@ pub fn contexts(space: &SpaceSpec, clearance_max_mm: f64) -> Vec<(Context, f64)>
         let shaped = g == Geometry::Shaped;
         for &layers in &space.layers {
             for &tu in &space.upper_thickness_mm {
-                let lowers: Vec<Option<f64>> =
-                    if layers == 2 { space.lower_thickness_mm.iter().map(|&t| Some(t)).collect() } else { vec![None] };
+                let lowers: Vec<Option<f64>> = if layers == 2 {
+                    space.lower_thickness_mm.iter().map(|&t| Some(t)).collect()
+                } else {
+                    vec![None]
+                };
                 for tl in lowers {
                     let h = tu + tl.unwrap_or(0.0) + if shaped { clearance_max_mm } else { 0.0 };
                     let ctx = Context {
@@ -268,7 +317,11 @@ pub struct RuleMachine {
 impl RuleMachine {
     /// The machine of `rule` for a set of `k` materials on `layers` layers.
     pub fn new(rule: AssignmentRule, max_zones: usize, k: usize, layers: usize) -> RuleMachine {
-        RuleMachine { k, layers, max_zones: (rule == AssignmentRule::Zones).then_some(max_zones.max(1)) }
+        RuleMachine {
+            k,
+            layers,
+            max_zones: (rule == AssignmentRule::Zones).then_some(max_zones.max(1)),
+        }
     }
 
     /// Options per column: `k` or `k²`.
@@ -386,7 +439,11 @@ impl RuleMachine {
             }
             cnt = next;
         }
-        cnt.iter().enumerate().filter(|(st, _)| self.mask_of(*st) == self.full_mask()).map(|(_, c)| c).sum()
+        cnt.iter()
+            .enumerate()
+            .filter(|(st, _)| self.mask_of(*st) == self.full_mask())
+            .map(|(_, c)| c)
+            .sum()
     }
 }
 
@@ -443,7 +500,11 @@ mod tests {
             (AssignmentRule::Zones, 1, 1, 2, 4),
         ] {
             let m = RuleMachine::new(rule, z, k, layers);
-            assert_eq!(m.count(n) as u64, brute_count(&m, n), "{rule:?} z={z} k={k} layers={layers}");
+            assert_eq!(
+                m.count(n) as u64,
+                brute_count(&m, n),
+                "{rule:?} z={z} k={k} layers={layers}"
+            );
         }
     }
 
@@ -455,12 +516,15 @@ mod tests {
             if k == 0 {
                 return 0;
             }
-            (1..=z).map(|r| binom(12, r - 1) * k * (k - 1).pow(r as u32 - 1)).sum()
+            (1..=z)
+                .map(|r| binom(12, r - 1) * k * (k - 1).pow(r as u32 - 1))
+                .sum()
         };
         for z in [2usize, 3, 4, 5] {
             let m = RuleMachine::new(AssignmentRule::Zones, z, 3, 1);
             let z = z as u64;
-            let want = runs_at_most(3, z) as i64 - 3 * runs_at_most(2, z) as i64 + 3 * runs_at_most(1, z) as i64;
+            let want = runs_at_most(3, z) as i64 - 3 * runs_at_most(2, z) as i64
+                + 3 * runs_at_most(1, z) as i64;
             assert_eq!(m.count(13) as i64, want);
         }
         // Per-column, two layers, 3 materials: 9^13 − 3·4^13 + 3·1.

@@ -82,7 +82,12 @@ pub struct ConstraintSpec {
 
 impl Default for ConstraintSpec {
     fn default() -> Self {
-        ConstraintSpec { max_foam_strain: 0.8, no_tissue_bottoming: true, max_sink_mm: 80.0, max_total_height_mm: 120.0 }
+        ConstraintSpec {
+            max_foam_strain: 0.8,
+            no_tissue_bottoming: true,
+            max_sink_mm: 80.0,
+            max_total_height_mm: 120.0,
+        }
     }
 }
 
@@ -228,10 +233,17 @@ impl std::str::FromStr for PopulationObjective {
         let Some(p) = t.strip_prefix("percentile:") else {
             return Err(format!("'{text}' is not a population objective; {usage}"));
         };
-        let v: f64 = p.trim().parse().map_err(|_| format!("'{text}': the percentile '{}' is not a number; {usage}", p.trim()))?;
+        let v: f64 = p.trim().parse().map_err(|_| {
+            format!(
+                "'{text}': the percentile '{}' is not a number; {usage}",
+                p.trim()
+            )
+        })?;
         let (lo, hi) = PERCENTILE_RANGE;
         if !(v.is_finite() && v >= lo && v <= hi) {
-            return Err(format!("'{text}': the percentile {v} is outside {lo}–{hi}; {usage}"));
+            return Err(format!(
+                "'{text}': the percentile {v} is outside {lo}–{hi}; {usage}"
+            ));
         }
         Ok(PopulationObjective::Percentile(v))
     }
@@ -364,15 +376,42 @@ mod tests {
 
     #[test]
     fn population_objective_forms() {
-        assert_eq!("worst".parse::<PopulationObjective>().unwrap(), PopulationObjective::Worst);
-        assert_eq!("mean".parse::<PopulationObjective>().unwrap(), PopulationObjective::Mean);
-        assert_eq!("percentile:90".parse::<PopulationObjective>().unwrap(), PopulationObjective::Percentile(90.0));
-        assert_eq!("percentile:1".parse::<PopulationObjective>().unwrap(), PopulationObjective::Percentile(1.0));
-        assert_eq!("percentile:100".parse::<PopulationObjective>().unwrap(), PopulationObjective::Percentile(100.0));
-        for bad in ["percentile:0.5", "percentile:101", "percentile:NaN", "percentile:inf", "percentile:x", "best", ""] {
+        assert_eq!(
+            "worst".parse::<PopulationObjective>().unwrap(),
+            PopulationObjective::Worst
+        );
+        assert_eq!(
+            "mean".parse::<PopulationObjective>().unwrap(),
+            PopulationObjective::Mean
+        );
+        assert_eq!(
+            "percentile:90".parse::<PopulationObjective>().unwrap(),
+            PopulationObjective::Percentile(90.0)
+        );
+        assert_eq!(
+            "percentile:1".parse::<PopulationObjective>().unwrap(),
+            PopulationObjective::Percentile(1.0)
+        );
+        assert_eq!(
+            "percentile:100".parse::<PopulationObjective>().unwrap(),
+            PopulationObjective::Percentile(100.0)
+        );
+        for bad in [
+            "percentile:0.5",
+            "percentile:101",
+            "percentile:NaN",
+            "percentile:inf",
+            "percentile:x",
+            "best",
+            "",
+        ] {
             assert!(bad.parse::<PopulationObjective>().is_err(), "{bad}");
         }
-        for o in [PopulationObjective::Worst, PopulationObjective::Mean, PopulationObjective::Percentile(97.5)] {
+        for o in [
+            PopulationObjective::Worst,
+            PopulationObjective::Mean,
+            PopulationObjective::Percentile(97.5),
+        ] {
             assert_eq!(o.to_string().parse::<PopulationObjective>().unwrap(), o);
         }
     }

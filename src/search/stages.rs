@@ -3,7 +3,10 @@
 //! [`Runner`] after each one and returns [`StageStatus`].
 
 use super::bottleneck::{FamilyOutcome, FamilyProblem};
-use super::driver::{Certificate, FamilyRecord, ParetoEntry, RankedDesign, Runner, SearchError, SearchResult, SearchSetup, SearchState, SearchSummary, SmoothRecord};
+use super::driver::{
+    Certificate, FamilyRecord, ParetoEntry, RankedDesign, Runner, SearchError, SearchResult,
+    SearchSetup, SearchState, SearchSummary, SmoothRecord,
+};
 use super::evaluate::{Evaluation, Origin, SweepOutcome};
 use super::objectives::Fidelity;
 use super::pareto::pareto_front;
@@ -47,7 +50,9 @@ const ORDER_BRACKET: (f64, f64) = (1.0, super::bottleneck::HEAD_PMR);
 
 /// The chains of family `f` (built by [`SearchSetup::build_chains`] before use).
 fn chains(setup: &SearchSetup, f: usize) -> &super::bottleneck::ContextChains {
-    setup.chains_of(f).expect("the stage built these chains before using them")
+    setup
+        .chains_of(f)
+        .expect("the stage built these chains before using them")
 }
 
 fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
@@ -58,7 +63,12 @@ fn problem<'a>(setup: &'a SearchSetup, f: usize) -> FamilyProblem<'a> {
 fn machine(setup: &SearchSetup, f: usize) -> RuleMachine {
     let fam = &setup.families[f];
     let sp = &setup.spec.space;
-    RuleMachine::new(sp.assignment, sp.max_zones, fam.set.len(), fam.context.n_layers())
+    RuleMachine::new(
+        sp.assignment,
+        sp.max_zones,
+        fam.set.len(),
+        fam.context.n_layers(),
+    )
 }
 
 /// Tabulates, in parallel over options, every stack option the families
@@ -67,8 +77,14 @@ fn machine(setup: &SearchSetup, f: usize) -> RuleMachine {
 fn tabulate_options(setup: &SearchSetup, todo: &[usize], head: bool) {
     let mut wanted: BTreeMap<usize, (usize, std::collections::BTreeSet<usize>)> = BTreeMap::new();
     for &f in todo {
-        let e = wanted.entry(setup.family_context[f]).or_insert_with(|| (f, Default::default()));
-        e.1.extend(FamilyProblem::stack_options(chains(setup, f), &setup.families[f], &machine(setup, f)));
+        let e = wanted
+            .entry(setup.family_context[f])
+            .or_insert_with(|| (f, Default::default()));
+        e.1.extend(FamilyProblem::stack_options(
+            chains(setup, f),
+            &setup.families[f],
+            &machine(setup, f),
+        ));
     }
     for (f, options) in wanted.values() {
         chains(setup, *f).tabulate(&options.iter().copied().collect::<Vec<_>>(), head);
@@ -93,14 +109,21 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
         let t = threshold(setup, &state.families);
         let todo: Vec<usize> = (0..setup.families.len())
             // A pruned record's optimum lies strictly above its bound.
-            .filter(|&f| state.families[f].as_ref().is_some_and(|r| r.designs.is_empty() && r.lower_bound_pmr.is_some_and(|lo| lo < t)))
+            .filter(|&f| {
+                state.families[f].as_ref().is_some_and(|r| {
+                    r.designs.is_empty() && r.lower_bound_pmr.is_some_and(|lo| lo < t)
+                })
+            })
             .collect();
         if todo.is_empty() {
             return Ok(solved);
         }
         setup.build_chains(&todo)?;
         tabulate_options(setup, &todo, false);
-        let out: Vec<FamilyRecord> = todo.par_iter().map(|&f| solve_family(setup, f, t)).collect();
+        let out: Vec<FamilyRecord> = todo
+            .par_iter()
+            .map(|&f| solve_family(setup, f, t))
+            .collect();
         for (&f, rec) in todo.iter().zip(out) {
             state.families[f] = Some(rec);
         }
@@ -112,15 +135,26 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
 fn solve_family(setup: &SearchSetup, f: usize, t: f64) -> FamilyRecord {
     let p = problem(setup, f);
     let c = chains(setup, f);
-    let cap = if t.is_finite() { c.force_of(t) } else { f64::INFINITY };
+    let cap = if t.is_finite() {
+        c.force_of(t)
+    } else {
+        f64::INFINITY
+    };
     match p.solve(cap, c.force_of(FAMILY_TOL_PMR)) {
-        FamilyOutcome::Solved { lower_bound_n, found } => FamilyRecord {
+        FamilyOutcome::Solved {
+            lower_bound_n,
+            found,
+        } => FamilyRecord {
             lower_bound_pmr: Some(c.pmr_of(lower_bound_n)),
-            designs: found.into_iter().map(|f| (c.pmr_of(f.max_force_n), f.candidate)).collect(),
+            designs: found
+                .into_iter()
+                .map(|f| (c.pmr_of(f.max_force_n), f.candidate))
+                .collect(),
         },
-        FamilyOutcome::Pruned { lower_bound_n } => {
-            FamilyRecord { lower_bound_pmr: lower_bound_n.is_finite().then(|| c.pmr_of(lower_bound_n)), designs: vec![] }
-        }
+        FamilyOutcome::Pruned { lower_bound_n } => FamilyRecord {
+            lower_bound_pmr: lower_bound_n.is_finite().then(|| c.pmr_of(lower_bound_n)),
+            designs: vec![],
+        },
     }
 }
 
@@ -133,7 +167,11 @@ struct Optima {
 
 impl Optima {
     fn of(records: &[Option<FamilyRecord>]) -> Optima {
-        let mut sorted: Vec<f64> = records.iter().flatten().filter_map(|r| r.designs.first().map(|d| d.0)).collect();
+        let mut sorted: Vec<f64> = records
+            .iter()
+            .flatten()
+            .filter_map(|r| r.designs.first().map(|d| d.0))
+            .collect();
         sorted.sort_by(|a, b| a.total_cmp(b));
         Optima { sorted }
     }
@@ -163,7 +201,11 @@ fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
     let c = chains(setup, f);
     let t = c.force_of(mid);
     // Within the ordering bracket the head tables answer, exactly as whole ones.
-    let p = if t <= c.head_force_n() { FamilyProblem::for_ordering(c, &setup.families[f], machine(setup, f)) } else { problem(setup, f) };
+    let p = if t <= c.head_force_n() {
+        FamilyProblem::for_ordering(c, &setup.families[f], machine(setup, f))
+    } else {
+        problem(setup, f)
+    };
     if p.may_be_feasible(t) {
         (lo, mid)
     } else {
@@ -207,11 +249,18 @@ const NEAR_MISS_SOLVE_PMR: f64 = 0.002;
 /// (canonically, [`solve_family`], stopping above that), so that the merge
 /// repairs nothing unless its threshold lies further above a shard's. Either way the records are canonical or pruned with a valid
 /// bound, so the merge's result is the same; only who does the work moves.
-fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Option<Open>], t: f64) -> usize {
+fn refine_near_misses(
+    setup: &SearchSetup,
+    state: &mut SearchState,
+    open: &[Option<Open>],
+    t: f64,
+) -> usize {
     let near: Vec<(usize, f64, f64)> = (0..state.families.len())
         .filter_map(|f| {
             let o = open[f]?;
-            let r = state.families[f].as_ref().filter(|r| r.designs.is_empty())?;
+            let r = state.families[f]
+                .as_ref()
+                .filter(|r| r.designs.is_empty())?;
             let lo = r.lower_bound_pmr?;
             (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
         })
@@ -220,11 +269,19 @@ fn refine_near_misses(setup: &SearchSetup, state: &mut SearchState, open: &[Opti
     let refined: Vec<(FamilyRecord, bool)> = near
         .par_iter()
         .map(|&(f, lo, hi)| {
-            let lo = (0..NEAR_MISS_STEPS).fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi)).0;
+            let lo = (0..NEAR_MISS_STEPS)
+                .fold((lo, hi), |(lo, hi), _| relaxed_step(setup, f, lo, hi))
+                .0;
             if lo < reach {
                 (solve_family(setup, f, reach), true)
             } else {
-                (FamilyRecord { lower_bound_pmr: Some(lo), designs: vec![] }, false)
+                (
+                    FamilyRecord {
+                        lower_bound_pmr: Some(lo),
+                        designs: vec![],
+                    },
+                    false,
+                )
             }
         })
         .collect();
@@ -251,7 +308,12 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     let setup = r.setup;
     let total = setup.order.len() as u64;
     r.obs.stage_started(super::driver::Stage::Exact, total);
-    let todo: Vec<usize> = setup.order.iter().copied().filter(|&f| state.families[f].is_none()).collect();
+    let todo: Vec<usize> = setup
+        .order
+        .iter()
+        .copied()
+        .filter(|&f| state.families[f].is_none())
+        .collect();
     setup.build_chains(&todo)?;
     tabulate_options(setup, &todo, true);
     // A shard of `N` holds about `1/N` of the families, so its `K`-th best
@@ -260,12 +322,17 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     // merge finds and solves every such family ([`repair`]), so the merged
     // result is the one-machine result.
     let fi = &setup.spec.fidelity;
-    let k = setup.shard.map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
+    let k = setup
+        .shard
+        .map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
     let mut optima = Optima::of(&state.families);
     let mut open: Vec<Option<Open>> = vec![None; setup.families.len()];
     let mut queue: std::collections::BTreeSet<(u64, usize)> = std::collections::BTreeSet::new();
     for &f in &todo {
-        open[f] = Some(Open { hi: ORDER_BRACKET.1, steps: 0 });
+        open[f] = Some(Open {
+            hi: ORDER_BRACKET.1,
+            steps: 0,
+        });
         // Bounds are positive, so their bits order like the values.
         queue.insert((ORDER_BRACKET.0.to_bits(), f));
     }
@@ -279,7 +346,10 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             }
             queue.pop_last();
             // `open[f]` keeps the bracket, for a shard's refinement below.
-            state.families[f] = Some(FamilyRecord { lower_bound_pmr: Some(f64::from_bits(lo)), designs: vec![] });
+            state.families[f] = Some(FamilyRecord {
+                lower_bound_pmr: Some(f64::from_bits(lo)),
+                designs: vec![],
+            });
             done += 1;
         }
         let mut batch: Vec<(usize, f64, Open)> = Vec::new();
@@ -308,7 +378,13 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                     return Step::Solved(solve_family(setup, f, t));
                 }
                 let (lo, hi) = relaxed_step(setup, f, lo, o.hi);
-                Step::Test(lo, Open { hi, steps: o.steps + 1 })
+                Step::Test(
+                    lo,
+                    Open {
+                        hi,
+                        steps: o.steps + 1,
+                    },
+                )
             })
             .collect();
         for (&(f, _, _), step) in batch.iter().zip(out) {
@@ -330,13 +406,22 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         }
     }
     if setup.shard.is_some() {
-        let solved = refine_near_misses(setup, state, &open, optima.threshold(k, fi.candidate_tolerance_pmr));
-        r.obs.note(&format!("exact: {solved} families pruned just above the shard's threshold solved for the merge"));
+        let solved = refine_near_misses(
+            setup,
+            state,
+            &open,
+            optima.threshold(k, fi.candidate_tolerance_pmr),
+        );
+        r.obs.note(&format!(
+            "exact: {solved} families pruned just above the shard's threshold solved for the merge"
+        ));
         return Ok(StageStatus::ShardDone);
     }
     let repaired = repair(setup, state)?;
     if repaired > 0 {
-        r.obs.note(&format!("exact: {repaired} families pruned by a shard solved again for the merged threshold"));
+        r.obs.note(&format!(
+            "exact: {repaired} families pruned by a shard solved again for the merged threshold"
+        ));
     }
     // Narrow every family whose bracket reaches below the best: the
     // certificate's lower bound is the least of the families' bounds.
@@ -344,13 +429,19 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     // the bracket further) is not narrowed again; its bound stays in the gap.
     let mut stalled = std::collections::BTreeSet::new();
     loop {
-        let best = state.families.iter().flatten().filter_map(|r| r.designs.first().map(|d| d.0)).fold(f64::INFINITY, f64::min);
+        let best = state
+            .families
+            .iter()
+            .flatten()
+            .filter_map(|r| r.designs.first().map(|d| d.0))
+            .fold(f64::INFINITY, f64::min);
         let open: Vec<usize> = (0..setup.families.len())
             .filter(|f| !stalled.contains(f))
             .filter(|&f| {
                 let r = state.families[f].as_ref().expect("every family is done");
                 let hi = r.designs.first().map_or(f64::INFINITY, |d| d.0);
-                r.lower_bound_pmr.is_some_and(|lo| lo < best - PROOF_TOL_PMR && hi - lo > 2.0 * PROOF_TOL_PMR)
+                r.lower_bound_pmr
+                    .is_some_and(|lo| lo < best - PROOF_TOL_PMR && hi - lo > 2.0 * PROOF_TOL_PMR)
             })
             .collect();
         if open.is_empty() {
@@ -363,7 +454,11 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                 let p = problem(setup, f);
                 let c = chains(setup, f);
                 let r = state.families[f].clone().expect("done");
-                let (lo, more) = p.narrow(c.force_of(r.lower_bound_pmr.expect("solved")), c.force_of(r.designs[0].0), c.force_of(PROOF_TOL_PMR));
+                let (lo, more) = p.narrow(
+                    c.force_of(r.lower_bound_pmr.expect("solved")),
+                    c.force_of(r.designs[0].0),
+                    c.force_of(PROOF_TOL_PMR),
+                );
                 let mut designs = r.designs;
                 for d in more {
                     if !designs.iter().any(|x| x.1 == d.candidate) {
@@ -371,7 +466,10 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                     }
                 }
                 designs.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.cmp(&b.1)));
-                FamilyRecord { lower_bound_pmr: Some(c.pmr_of(lo)), designs }
+                FamilyRecord {
+                    lower_bound_pmr: Some(c.pmr_of(lo)),
+                    designs,
+                }
             })
             .collect();
         for (&f, rec) in open.iter().zip(out) {
@@ -386,13 +484,36 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     }
     // The candidates, spread across families: every family's optimum by
     // PMR, then every family's second design, and so on, within the tolerance.
-    let mut all: Vec<(usize, f64, Candidate)> =
-        state.families.iter().flatten().flat_map(|r| r.designs.iter().enumerate().map(|(j, d)| (j, d.0, d.1.clone()))).collect();
-    all.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then_with(|| a.2.cmp(&b.2)));
+    let mut all: Vec<(usize, f64, Candidate)> = state
+        .families
+        .iter()
+        .flatten()
+        .flat_map(|r| {
+            r.designs
+                .iter()
+                .enumerate()
+                .map(|(j, d)| (j, d.0, d.1.clone()))
+        })
+        .collect();
+    all.sort_by(|a, b| {
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then_with(|| a.2.cmp(&b.2))
+    });
     let fi = &setup.spec.fidelity;
     let top = all.iter().map(|d| d.1).fold(f64::INFINITY, f64::min);
-    let cands: Vec<Candidate> = all.into_iter().filter(|d| d.1 <= top + fi.candidate_tolerance_pmr).take(fi.candidates).map(|d| d.2).collect();
-    let solved = state.families.iter().flatten().filter(|r| !r.designs.is_empty()).count();
+    let cands: Vec<Candidate> = all
+        .into_iter()
+        .filter(|d| d.1 <= top + fi.candidate_tolerance_pmr)
+        .take(fi.candidates)
+        .map(|d| d.2)
+        .collect();
+    let solved = state
+        .families
+        .iter()
+        .flatten()
+        .filter(|r| !r.designs.is_empty())
+        .count();
     r.obs.note(&format!(
         "exact: {} families, {solved} solved to optimality, {} pruned by proof; best static PMR {:.6}",
         setup.families.len(),
@@ -412,19 +533,37 @@ pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, S
     while state.statics.len() < cands.len() {
         let s = state.statics.len();
         let e = (s + EVAL_BATCH).min(cands.len());
-        let evs: Vec<Evaluation> = cands[s..e].par_iter().map(|c| setup.evaluator.evaluate_static(c, Origin::Exact).0).collect();
+        let evs: Vec<Evaluation> = cands[s..e]
+            .par_iter()
+            .map(|c| setup.evaluator.evaluate_static(c, Origin::Exact).0)
+            .collect();
         state.statics.extend(evs);
         if r.after_batch(state, state.statics.len() as u64, total) {
             return Ok(StageStatus::Interrupted);
         }
     }
-    let best = state.statics.iter().filter(|e| e.feasible()).map(|e| e.objectives.statics.static_pmr).fold(f64::INFINITY, f64::min);
-    let lower = state.families.iter().flatten().map(|r| r.lower_bound_pmr.unwrap_or(f64::INFINITY)).fold(f64::INFINITY, f64::min);
+    let best = state
+        .statics
+        .iter()
+        .filter(|e| e.feasible())
+        .map(|e| e.objectives.statics.static_pmr)
+        .fold(f64::INFINITY, f64::min);
+    let lower = state
+        .families
+        .iter()
+        .flatten()
+        .map(|r| r.lower_bound_pmr.unwrap_or(f64::INFINITY))
+        .fold(f64::INFINITY, f64::min);
     // Counted by the final threshold, not by what this run happened to
     // prune: a family with a design within it was solved to optimality in
     // every run (any shard count); the others hold no candidate.
     let t = threshold(setup, &state.families);
-    let solved = state.families.iter().flatten().filter(|r| r.designs.first().is_some_and(|d| d.0 <= t)).count();
+    let solved = state
+        .families
+        .iter()
+        .flatten()
+        .filter(|r| r.designs.first().is_some_and(|d| d.0 <= t))
+        .count();
     let cert = Certificate {
         objective: "static_pmr".into(),
         best,
@@ -436,7 +575,10 @@ pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, S
         families_solved: solved,
         families_pruned: setup.families.len() - solved,
     };
-    r.obs.note(&format!("certificate: static PMR {:.6}, lower bound {:.6}, gap {:.2e}", cert.best, cert.lower_bound, cert.gap));
+    r.obs.note(&format!(
+        "certificate: static PMR {:.6}, lower bound {:.6}, gap {:.2e}",
+        cert.best, cert.lower_bound, cert.gap
+    ));
     state.certificate = Some(cert);
     Ok(StageStatus::Done)
 }
@@ -444,13 +586,21 @@ pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, S
 /// Stage 3: the linearised response of the feasible candidates.
 pub fn linear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
-    let todo: Vec<Candidate> = state.statics.iter().filter(|e| e.feasible()).map(|e| e.candidate.clone()).collect();
+    let todo: Vec<Candidate> = state
+        .statics
+        .iter()
+        .filter(|e| e.feasible())
+        .map(|e| e.candidate.clone())
+        .collect();
     let total = todo.len() as u64;
     r.obs.stage_started(super::driver::Stage::Linear, total);
     while state.linear.len() < todo.len() {
         let s = state.linear.len();
         let e = (s + EVAL_BATCH).min(todo.len());
-        let evs: Vec<Evaluation> = todo[s..e].par_iter().map(|c| setup.evaluator.evaluate_linear(c, Origin::Exact)).collect();
+        let evs: Vec<Evaluation> = todo[s..e]
+            .par_iter()
+            .map(|c| setup.evaluator.evaluate_linear(c, Origin::Exact))
+            .collect();
         state.linear.extend(evs);
         if r.after_batch(state, state.linear.len() as u64, total) {
             return Ok(StageStatus::Interrupted);
@@ -468,7 +618,12 @@ fn ranked(evals: &[Evaluation]) -> Vec<&Evaluation> {
 
 /// The feasible design of lowest static PMR (ties: ranking order).
 fn best_by_pmr(evals: &[Evaluation]) -> Option<&Evaluation> {
-    ranked(evals).into_iter().min_by(|a, b| a.objectives.statics.static_pmr.total_cmp(&b.objectives.statics.static_pmr))
+    ranked(evals).into_iter().min_by(|a, b| {
+        a.objectives
+            .statics
+            .static_pmr
+            .total_cmp(&b.objectives.statics.static_pmr)
+    })
 }
 
 /// Stage 4: the QP thickness stage on the best designs by score and on the
@@ -477,7 +632,11 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
     let setup = r.setup;
     let spec = &setup.spec;
     if state.smooth_targets.is_none() {
-        let mut t: Vec<Candidate> = ranked(&state.linear).iter().take(spec.smooth.top).map(|e| e.candidate.clone()).collect();
+        let mut t: Vec<Candidate> = ranked(&state.linear)
+            .iter()
+            .take(spec.smooth.top)
+            .map(|e| e.candidate.clone())
+            .collect();
         if spec.smooth.top > 0 {
             if let Some(b) = best_by_pmr(&state.linear) {
                 if !t.contains(&b.candidate) {
@@ -505,7 +664,9 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
         let rec = smooth_one(setup, src, &opts);
         if let Some(c) = &rec.result {
             if !state.linear.iter().any(|e| &e.candidate == c) {
-                state.linear.push(setup.evaluator.evaluate_linear(c, Origin::Qp));
+                state
+                    .linear
+                    .push(setup.evaluator.evaluate_linear(c, Origin::Qp));
             }
         }
         state.smooth.push(rec);
@@ -527,7 +688,11 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
 pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     if state.nonlinear_targets.is_none() {
-        let targets: Vec<Candidate> = ranked(&state.linear).iter().take(setup.spec.top_k).map(|e| e.candidate.clone()).collect();
+        let targets: Vec<Candidate> = ranked(&state.linear)
+            .iter()
+            .take(setup.spec.top_k)
+            .map(|e| e.candidate.clone())
+            .collect();
         state.sweeps = vec![None; targets.len() + 1];
         state.nonlinear_targets = Some(targets);
     }
@@ -535,14 +700,28 @@ pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus,
         return Ok(StageStatus::ScreenDone);
     }
     let targets = state.nonlinear_targets.clone().unwrap_or_default();
-    let units: Vec<usize> = (0..state.sweeps.len()).filter(|&u| setup.shard.is_none_or(|s| s.owns(u))).collect();
+    let units: Vec<usize> = (0..state.sweeps.len())
+        .filter(|&u| setup.shard.is_none_or(|s| s.owns(u)))
+        .collect();
     let total = units.len() as u64;
     r.obs.stage_started(super::driver::Stage::Nonlinear, total);
-    let todo: Vec<usize> = units.iter().copied().filter(|&u| state.sweeps[u].is_none()).collect();
+    let todo: Vec<usize> = units
+        .iter()
+        .copied()
+        .filter(|&u| state.sweeps[u].is_none())
+        .collect();
     let mut done = total - todo.len() as u64;
     for batch in todo.chunks(EVAL_BATCH) {
-        let out: Vec<SweepOutcome> =
-            batch.par_iter().map(|&u| if u == 0 { setup.evaluator.sweep_stiff() } else { setup.evaluator.sweep(&targets[u - 1]) }).collect();
+        let out: Vec<SweepOutcome> = batch
+            .par_iter()
+            .map(|&u| {
+                if u == 0 {
+                    setup.evaluator.sweep_stiff()
+                } else {
+                    setup.evaluator.sweep(&targets[u - 1])
+                }
+            })
+            .collect();
         for (&u, o) in batch.iter().zip(out) {
             state.sweeps[u] = Some(o);
         }
@@ -560,17 +739,37 @@ pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus,
         .iter()
         .enumerate()
         .map(|(j, c)| {
-            let mut ev = state.linear.iter().find(|e| &e.candidate == c).cloned().expect("target is in the linear list");
-            setup.evaluator.apply_nonlinear(&mut ev, unit(j + 1), stiff.clone().ok());
+            let mut ev = state
+                .linear
+                .iter()
+                .find(|e| &e.candidate == c)
+                .cloned()
+                .expect("target is in the linear list");
+            setup
+                .evaluator
+                .apply_nonlinear(&mut ev, unit(j + 1), stiff.clone().ok());
             ev
         })
         .collect();
     state.nonlinear_stiff = Some(stiff);
     state.nonlinear = nonlinear;
-    let failed = state.nonlinear.iter().filter(|e| e.fidelity != Fidelity::Nonlinear).count();
+    let failed = state
+        .nonlinear
+        .iter()
+        .filter(|e| e.fidelity != Fidelity::Nonlinear)
+        .count();
     if failed > 0 {
-        let why = state.nonlinear.iter().flat_map(|e| e.notes.iter()).find(|t| t.starts_with("nonlinear")).cloned().unwrap_or_default();
-        r.obs.note(&format!("nonlinear: {failed} of {} sweeps failed, linear fidelity kept ({why})", state.nonlinear.len()));
+        let why = state
+            .nonlinear
+            .iter()
+            .flat_map(|e| e.notes.iter())
+            .find(|t| t.starts_with("nonlinear"))
+            .cloned()
+            .unwrap_or_default();
+        r.obs.note(&format!(
+            "nonlinear: {failed} of {} sweeps failed, linear fidelity kept ({why})",
+            state.nonlinear.len()
+        ));
     }
     Ok(StageStatus::Done)
 }
@@ -595,7 +794,11 @@ fn smooth_one(setup: &SearchSetup, src: &Candidate, opts: &SmoothOptions) -> Smo
         },
         Ok(res) => {
             let accepted = res.steps.iter().filter(|s| s.accepted).count();
-            let result = if accepted > 0 { Candidate::from_design(&res.design, &ev.library) } else { None };
+            let result = if accepted > 0 {
+                Candidate::from_design(&res.design, &ev.library)
+            } else {
+                None
+            };
             SmoothRecord {
                 source: src.clone(),
                 stop: Some(res.stop),
@@ -632,16 +835,31 @@ fn count_violations(evals: &[Evaluation]) -> BTreeMap<String, u64> {
 /// optimum) would not be listed, it takes the last row.
 pub fn finish(setup: &SearchSetup, state: &SearchState) -> SearchResult {
     let spec = &setup.spec;
-    let mut nl: Vec<Evaluation> = state.nonlinear.iter().filter(|e| e.fidelity == Fidelity::Nonlinear && e.feasible()).cloned().collect();
+    let mut nl: Vec<Evaluation> = state
+        .nonlinear
+        .iter()
+        .filter(|e| e.fidelity == Fidelity::Nonlinear && e.feasible())
+        .cloned()
+        .collect();
     nl.sort_by(evaluation_order);
     // Every design's final evaluation: nonlinear where swept, linear otherwise.
     let finals: Vec<Evaluation> = state
         .linear
         .iter()
-        .map(|e| nl.iter().find(|n| n.candidate == e.candidate).cloned().unwrap_or_else(|| e.clone()))
+        .map(|e| {
+            nl.iter()
+                .find(|n| n.candidate == e.candidate)
+                .cloned()
+                .unwrap_or_else(|| e.clone())
+        })
         .collect();
     let mut rows: Vec<Evaluation> = nl.clone();
-    rows.extend(ranked(&finals).into_iter().filter(|e| e.fidelity != Fidelity::Nonlinear).cloned());
+    rows.extend(
+        ranked(&finals)
+            .into_iter()
+            .filter(|e| e.fidelity != Fidelity::Nonlinear)
+            .cloned(),
+    );
     rows.truncate(spec.ranking_size);
     if let Some(b) = best_by_pmr(&finals) {
         if !rows.iter().any(|e| e.candidate == b.candidate) && !rows.is_empty() {
@@ -652,7 +870,11 @@ pub fn finish(setup: &SearchSetup, state: &SearchState) -> SearchResult {
     let ranking: Vec<RankedDesign> = rows
         .into_iter()
         .enumerate()
-        .map(|(i, e)| RankedDesign { rank: i + 1, family: setup.family_label(&e.candidate), evaluation: e })
+        .map(|(i, e)| RankedDesign {
+            rank: i + 1,
+            family: setup.family_label(&e.candidate),
+            evaluation: e,
+        })
         .collect();
     let feasible: Vec<Evaluation> = finals.iter().filter(|e| e.feasible()).cloned().collect();
     let pareto = pareto_front(&feasible)
@@ -664,7 +886,10 @@ pub fn finish(setup: &SearchSetup, state: &SearchState) -> SearchResult {
                 resonance_hz: p.resonance_hz,
                 peak_force_n_per_ms2: p.peak_force_n_per_ms2,
                 fidelity: e.fidelity,
-                rank: ranking.iter().find(|r| r.evaluation.candidate == e.candidate).map(|r| r.rank),
+                rank: ranking
+                    .iter()
+                    .find(|r| r.evaluation.candidate == e.candidate)
+                    .map(|r| r.rank),
                 family: setup.family_label(&e.candidate),
                 candidate: e.candidate.clone(),
             }
@@ -676,7 +901,12 @@ pub fn finish(setup: &SearchSetup, state: &SearchState) -> SearchResult {
         .filter(|d| !d.layers.is_empty())
         .filter_map(|d| {
             let c = Candidate::from_design(d, &setup.evaluator.library)?;
-            (c.upper_materials.len() == setup.n()).then(|| (d.name.clone(), setup.evaluator.evaluate_linear(&c, Origin::Reference)))
+            (c.upper_materials.len() == setup.n()).then(|| {
+                (
+                    d.name.clone(),
+                    setup.evaluator.evaluate_linear(&c, Origin::Reference),
+                )
+            })
         })
         .collect();
     let lib = &setup.evaluator.library;
@@ -697,11 +927,26 @@ pub fn finish(setup: &SearchSetup, state: &SearchState) -> SearchResult {
         static_violations: count_violations(&state.statics),
         linear_evaluations: state.linear.len(),
         nonlinear_attempted: state.nonlinear.len(),
-        nonlinear_failed: state.nonlinear.iter().filter(|e| e.fidelity != Fidelity::Nonlinear).count(),
+        nonlinear_failed: state
+            .nonlinear
+            .iter()
+            .filter(|e| e.fidelity != Fidelity::Nonlinear)
+            .count(),
         stiff: setup.evaluator.stiff,
         stiff_nonlinear: state.nonlinear_stiff.clone().and_then(|r| r.ok()),
         representative_materials: representative,
     };
-    let certificate = state.certificate.clone().expect("the static stage sets the certificate");
-    SearchResult { name: spec.name.clone(), ranking, certificate, pareto, references, smooth: state.smooth.clone(), summary }
+    let certificate = state
+        .certificate
+        .clone()
+        .expect("the static stage sets the certificate");
+    SearchResult {
+        name: spec.name.clone(),
+        ranking,
+        certificate,
+        pareto,
+        references,
+        smooth: state.smooth.clone(),
+        summary,
+    }
 }

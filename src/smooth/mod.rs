@@ -14,4 +14,7 @@ pub mod qp;
 pub mod sqp;
 
 pub use qp::{solve_qp, DenseQp, QpError, QpOutcome, QpStatus};
-pub use sqp::{roughness, smooth_design, SmoothError, SmoothOptions, SmoothPoint, SmoothResult, SmoothStep, SmoothStop};
+pub use sqp::{
+    roughness, smooth_design, SmoothError, SmoothOptions, SmoothPoint, SmoothResult, SmoothStep,
+    SmoothStop,
+};

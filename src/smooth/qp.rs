@@ -10,7 +10,9 @@
 //! input is an error.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 use serde::{Deserialize, Serialize};
 
 /// A dense QP.
@@ -85,10 +87,14 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
         return Err(QpError::Dimensions(format!("P must be {n}×{n}")));
     }
     if qp.eq_rows.len() != qp.eq_rhs.len() || qp.le_rows.len() != qp.le_rhs.len() {
-        return Err(QpError::Dimensions("one right-hand side per constraint row".into()));
+        return Err(QpError::Dimensions(
+            "one right-hand side per constraint row".into(),
+        ));
     }
     if qp.eq_rows.iter().chain(&qp.le_rows).any(|r| r.len() != n) {
-        return Err(QpError::Dimensions(format!("constraint rows must have {n} entries")));
+        return Err(QpError::Dimensions(format!(
+            "constraint rows must have {n} entries"
+        )));
     }
     let fin = |v: &[f64]| v.iter().all(|x| x.is_finite());
     if !qp.p.iter().all(|r| fin(r)) {
@@ -97,7 +103,8 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
     if !fin(&qp.q) {
         return Err(QpError::NonFinite("q"));
     }
-    if !qp.eq_rows.iter().chain(&qp.le_rows).all(|r| fin(r)) || !fin(&qp.eq_rhs) || !fin(&qp.le_rhs) {
+    if !qp.eq_rows.iter().chain(&qp.le_rows).all(|r| fin(r)) || !fin(&qp.eq_rhs) || !fin(&qp.le_rhs)
+    {
         return Err(QpError::NonFinite("constraints"));
     }
     let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
@@ -138,19 +145,29 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
         .max_iter(200)
         .build()
         .map_err(|e| QpError::Setup(format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p, &qp.q, &a, &b, &cones, settings).map_err(|e| QpError::Setup(e.to_string()))?;
+    let mut solver = DefaultSolver::new(&p, &qp.q, &a, &b, &cones, settings)
+        .map_err(|e| QpError::Setup(e.to_string()))?;
     solver.solve();
     let status = match solver.solution.status {
         SolverStatus::Solved => QpStatus::Solved,
         SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => QpStatus::Infeasible,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            QpStatus::Infeasible
+        }
         SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => QpStatus::Unbounded,
         _ => QpStatus::Failed,
     };
     let x = solver.solution.x.clone();
-    let objective = 0.5 * (0..n).map(|i| x[i] * (0..n).map(|j| qp.p[i][j] * x[j]).sum::<f64>()).sum::<f64>()
+    let objective = 0.5
+        * (0..n)
+            .map(|i| x[i] * (0..n).map(|j| qp.p[i][j] * x[j]).sum::<f64>())
+            .sum::<f64>()
         + qp.q.iter().zip(&x).map(|(a, b)| a * b).sum::<f64>();
-    Ok(QpOutcome { status, x, objective })
+    Ok(QpOutcome {
+        status,
+        x,
+        objective,
+    })
 }
 
 #[cfg(test)]
@@ -163,9 +180,13 @@ mod tests {
         let c = [1.0, -2.0, 3.0];
         let u = [0.5, 0.0, 4.0];
         let qp = DenseQp {
-            p: (0..3).map(|i| (0..3).map(|j| if i == j { 2.0 } else { 0.0 }).collect()).collect(),
+            p: (0..3)
+                .map(|i| (0..3).map(|j| if i == j { 2.0 } else { 0.0 }).collect())
+                .collect(),
             q: c.iter().map(|v| -2.0 * v).collect(),
-            le_rows: (0..3).map(|i| (0..3).map(|j| if i == j { 1.0 } else { 0.0 }).collect()).collect(),
+            le_rows: (0..3)
+                .map(|i| (0..3).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+                .collect(),
             le_rhs: u.to_vec(),
             ..Default::default()
         };
@@ -202,9 +223,17 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(solve_qp(&qp).unwrap().status, QpStatus::Infeasible);
-        let bad = DenseQp { p: vec![vec![f64::NAN]], q: vec![0.0], ..Default::default() };
+        let bad = DenseQp {
+            p: vec![vec![f64::NAN]],
+            q: vec![0.0],
+            ..Default::default()
+        };
         assert!(matches!(solve_qp(&bad), Err(QpError::NonFinite("P"))));
-        let bad = DenseQp { p: vec![vec![1.0, 0.0]], q: vec![0.0], ..Default::default() };
+        let bad = DenseQp {
+            p: vec![vec![1.0, 0.0]],
+            q: vec![0.0],
+            ..Default::default()
+        };
         assert!(matches!(solve_qp(&bad), Err(QpError::Dimensions(_))));
     }
 }

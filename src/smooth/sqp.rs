@@ -168,7 +168,10 @@ pub enum SmoothError {
 
 /// Second-difference roughness `‖D₂ t‖`.
 pub fn roughness(t: &[f64]) -> f64 {
-    t.windows(3).map(|w| (w[0] - 2.0 * w[1] + w[2]).powi(2)).sum::<f64>().sqrt()
+    t.windows(3)
+        .map(|w| (w[0] - 2.0 * w[1] + w[2]).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 struct Problem<'a> {
@@ -189,7 +192,11 @@ struct Eval {
 impl Problem<'_> {
     fn design_at(&self, t: &[f64]) -> Design {
         let mut d = self.base.clone();
-        d.layers[0].thickness_m = t.iter().zip(&self.shift_mm).map(|(t, s)| (t - s) * 1e-3).collect();
+        d.layers[0].thickness_m = t
+            .iter()
+            .zip(&self.shift_mm)
+            .map(|(t, s)| (t - s) * 1e-3)
+            .collect();
         d
     }
     fn solve(&self, t: &[f64]) -> Result<(ContactSystem, StaticSolution), ContactError> {
@@ -207,8 +214,17 @@ impl Problem<'_> {
         let rough = roughness(t);
         let merit = misfit(&st.column_forces_n) + self.lambda * rough * rough;
         Ok(Eval {
-            point: SmoothPoint { thickness_mm: t.to_vec(), column_forces_n: st.column_forces_n, pmr: u.pmr, cv: u.cv, roughness_mm: rough, merit },
-            flags: fl.tissue_bottoming_out.len() + fl.foam_densified.len() + fl.foam_fully_compressed.len(),
+            point: SmoothPoint {
+                thickness_mm: t.to_vec(),
+                column_forces_n: st.column_forces_n,
+                pmr: u.pmr,
+                cv: u.cv,
+                roughness_mm: rough,
+                merit,
+            },
+            flags: fl.tissue_bottoming_out.len()
+                + fl.foam_densified.len()
+                + fl.foam_fully_compressed.len(),
         })
     }
 }
@@ -219,30 +235,73 @@ fn misfit(f: &[f64]) -> f64 {
 }
 
 /// Runs the sequential QP on `design`'s upper layer.
-pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opts: &SmoothOptions) -> Result<SmoothResult, SmoothError> {
+pub fn smooth_design(
+    occ: &Occupant,
+    design: &Design,
+    lib: &MaterialLibrary,
+    opts: &SmoothOptions,
+) -> Result<SmoothResult, SmoothError> {
     if design.layers.is_empty() {
         return Err(SmoothError::NoUpperLayer);
     }
     let o = opts;
-    if !(o.min_thickness_mm > 0.0 && o.max_thickness_mm > o.min_thickness_mm && o.max_total_height_mm > 0.0) {
-        return Err(SmoothError::Options("need 0 < min_thickness_mm < max_thickness_mm and max_total_height_mm > 0".into()));
+    if !(o.min_thickness_mm > 0.0
+        && o.max_thickness_mm > o.min_thickness_mm
+        && o.max_total_height_mm > 0.0)
+    {
+        return Err(SmoothError::Options(
+            "need 0 < min_thickness_mm < max_thickness_mm and max_total_height_mm > 0".into(),
+        ));
     }
-    if !(o.lambda_n2_per_mm2 >= 0.0 && o.initial_trust_mm > 0.0 && o.min_trust_mm > 0.0 && o.fd_step_mm > 0.0) {
-        return Err(SmoothError::Options("lambda ≥ 0 and positive trust radii and finite-difference step".into()));
+    if !(o.lambda_n2_per_mm2 >= 0.0
+        && o.initial_trust_mm > 0.0
+        && o.min_trust_mm > 0.0
+        && o.fd_step_mm > 0.0)
+    {
+        return Err(SmoothError::Options(
+            "lambda ≥ 0 and positive trust radii and finite-difference step".into(),
+        ));
     }
     if o.slope_limit_mm.is_some_and(|s| !(s > 0.0)) {
-        return Err(SmoothError::Options("slope_limit_mm must be positive".into()));
+        return Err(SmoothError::Options(
+            "slope_limit_mm must be positive".into(),
+        ));
     }
     design.check(occ).map_err(ContactError::from)?;
     let n = occ.n_columns();
     let shaped = design.geometry == Geometry::Shaped;
-    let shift_mm: Vec<f64> = (0..n).map(|i| if shaped { occ.columns[i].clearance_m * 1e3 } else { 0.0 }).collect();
+    let shift_mm: Vec<f64> = (0..n)
+        .map(|i| {
+            if shaped {
+                occ.columns[i].clearance_m * 1e3
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let th = design.thicknesses_m(occ);
     let t0: Vec<f64> = th[0].iter().map(|t| t * 1e3).collect();
-    let lower_mm: Vec<f64> = (0..n).map(|i| th.iter().skip(1).map(|l| l[i] * 1e3).sum()).collect();
-    let pb = Problem { occ, lib, base: design.clone(), shift_mm: shift_mm.clone(), lower_mm, lambda: o.lambda_n2_per_mm2, dens: o.densification_strain };
-    let lo: Vec<f64> = (0..n).map(|i| o.min_thickness_mm.max(shift_mm[i] + 1.0)).collect();
-    let hi: Vec<f64> = (0..n).map(|i| o.max_thickness_mm.min(o.max_total_height_mm - pb.lower_mm[i])).collect();
+    let lower_mm: Vec<f64> = (0..n)
+        .map(|i| th.iter().skip(1).map(|l| l[i] * 1e3).sum())
+        .collect();
+    let pb = Problem {
+        occ,
+        lib,
+        base: design.clone(),
+        shift_mm: shift_mm.clone(),
+        lower_mm,
+        lambda: o.lambda_n2_per_mm2,
+        dens: o.densification_strain,
+    };
+    let lo: Vec<f64> = (0..n)
+        .map(|i| o.min_thickness_mm.max(shift_mm[i] + 1.0))
+        .collect();
+    let hi: Vec<f64> = (0..n)
+        .map(|i| {
+            o.max_thickness_mm
+                .min(o.max_total_height_mm - pb.lower_mm[i])
+        })
+        .collect();
     let first = pb.eval(&t0)?;
     let initial = first.point.clone();
     let mut cur = first;
@@ -263,10 +322,13 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
                     .map(|jx| {
                         let mut tp = t.clone();
                         tp[jx] += h;
-                        pb.forces(&tp).map(|fp| fp.iter().zip(&f0).map(|(a, b)| (a - b) / h).collect())
+                        pb.forces(&tp)
+                            .map(|fp| fp.iter().zip(&f0).map(|(a, b)| (a - b) / h).collect())
                     })
                     .collect::<Result<_, _>>()?;
-                let j: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|jx| cols[jx][i]).collect()).collect();
+                let j: Vec<Vec<f64>> = (0..n)
+                    .map(|i| (0..n).map(|jx| cols[jx][i]).collect())
+                    .collect();
                 jac = Some(j.clone());
                 j
             }
@@ -274,17 +336,39 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
         let qp = build_qp(&j, &f0, &t, &pb.lower_mm, &lo, &hi, o, trust);
         let out = solve_qp(&qp)?;
         if !out.status.is_solved() {
-            steps.push(SmoothStep { iteration: it, qp_status: out.status, trust_mm: trust, accepted: false, reason: format!("QP {:?}", out.status), pmr: f64::NAN, merit: f64::NAN });
-            stop = if out.status == QpStatus::Infeasible { SmoothStop::Infeasible } else { SmoothStop::QpFailed };
+            steps.push(SmoothStep {
+                iteration: it,
+                qp_status: out.status,
+                trust_mm: trust,
+                accepted: false,
+                reason: format!("QP {:?}", out.status),
+                pmr: f64::NAN,
+                merit: f64::NAN,
+            });
+            stop = if out.status == QpStatus::Infeasible {
+                SmoothStop::Infeasible
+            } else {
+                SmoothStop::QpFailed
+            };
             break;
         }
         // Clip to the bounds (removes solver-tolerance overshoot).
-        let trial: Vec<f64> = (0..n).map(|i| (t[i] + out.x[i]).clamp(lo[i], hi[i])).collect();
+        let trial: Vec<f64> = (0..n)
+            .map(|i| (t[i] + out.x[i]).clamp(lo[i], hi[i]))
+            .collect();
         let predicted = cur.point.merit - predicted_merit(&j, &f0, &t, &trial, pb.lambda);
         let ev = match pb.eval(&trial) {
             Ok(e) => e,
             Err(e) => {
-                steps.push(SmoothStep { iteration: it, qp_status: out.status, trust_mm: trust, accepted: false, reason: format!("re-simulation failed: {e}"), pmr: f64::NAN, merit: f64::NAN });
+                steps.push(SmoothStep {
+                    iteration: it,
+                    qp_status: out.status,
+                    trust_mm: trust,
+                    accepted: false,
+                    reason: format!("re-simulation failed: {e}"),
+                    pmr: f64::NAN,
+                    merit: f64::NAN,
+                });
                 trust *= 0.5;
                 if trust < o.min_trust_mm {
                     stop = SmoothStop::TrustRegionCollapsed;
@@ -294,7 +378,10 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
             }
         };
         let slope_ok = o.slope_limit_mm.is_none_or(|s| {
-            (0..n - 1).all(|i| ((trial[i + 1] + pb.lower_mm[i + 1]) - (trial[i] + pb.lower_mm[i])).abs() <= s + 1e-6)
+            (0..n - 1).all(|i| {
+                ((trial[i + 1] + pb.lower_mm[i + 1]) - (trial[i] + pb.lower_mm[i])).abs()
+                    <= s + 1e-6
+            })
         });
         let reason = if !(ev.point.merit < cur.point.merit) {
             "merit did not fall"
@@ -310,10 +397,22 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
             ""
         };
         let accepted = reason.is_empty();
-        steps.push(SmoothStep { iteration: it, qp_status: out.status, trust_mm: trust, accepted, reason: reason.into(), pmr: ev.point.pmr, merit: ev.point.merit });
+        steps.push(SmoothStep {
+            iteration: it,
+            qp_status: out.status,
+            trust_mm: trust,
+            accepted,
+            reason: reason.into(),
+            pmr: ev.point.pmr,
+            merit: ev.point.merit,
+        });
         if accepted {
             let gain = cur.point.merit - ev.point.merit;
-            let ratio = if predicted > 0.0 { gain / predicted } else { 0.0 };
+            let ratio = if predicted > 0.0 {
+                gain / predicted
+            } else {
+                0.0
+            };
             let step_max = (0..n).map(|i| (trial[i] - t[i]).abs()).fold(0.0, f64::max);
             let stalled = gain < o.stall_tolerance * cur.point.merit;
             cur = ev;
@@ -335,26 +434,53 @@ pub fn smooth_design(occ: &Occupant, design: &Design, lib: &MaterialLibrary, opt
             }
         }
     }
-    let design_out = if steps.iter().any(|s| s.accepted) { pb.design_at(&cur.point.thickness_mm) } else { design.clone() };
-    Ok(SmoothResult { design: design_out, initial, final_point: cur.point, steps, stop, lower_bound_mm: lo, upper_bound_mm: hi })
+    let design_out = if steps.iter().any(|s| s.accepted) {
+        pb.design_at(&cur.point.thickness_mm)
+    } else {
+        design.clone()
+    };
+    Ok(SmoothResult {
+        design: design_out,
+        initial,
+        final_point: cur.point,
+        steps,
+        stop,
+        lower_bound_mm: lo,
+        upper_bound_mm: hi,
+    })
 }
 
 /// The linear model's merit at `trial`: `‖F + J(trial − t) − F̄‖² + λ‖D₂ trial‖²`.
 fn predicted_merit(j: &[Vec<f64>], f0: &[f64], t: &[f64], trial: &[f64], lambda: f64) -> f64 {
     let n = f0.len();
-    let f: Vec<f64> = (0..n).map(|i| f0[i] + (0..n).map(|k| j[i][k] * (trial[k] - t[k])).sum::<f64>()).collect();
+    let f: Vec<f64> = (0..n)
+        .map(|i| f0[i] + (0..n).map(|k| j[i][k] * (trial[k] - t[k])).sum::<f64>())
+        .collect();
     misfit(&f) + lambda * roughness(trial).powi(2)
 }
 
 #[allow(clippy::too_many_arguments)]
-fn build_qp(j: &[Vec<f64>], f0: &[f64], t: &[f64], lower: &[f64], lo: &[f64], hi: &[f64], o: &SmoothOptions, trust: f64) -> DenseQp {
+fn build_qp(
+    j: &[Vec<f64>],
+    f0: &[f64],
+    t: &[f64],
+    lower: &[f64],
+    lo: &[f64],
+    hi: &[f64],
+    o: &SmoothOptions,
+    trust: f64,
+) -> DenseQp {
     let n = f0.len();
     let mean = f0.iter().sum::<f64>() / n as f64;
     let r: Vec<f64> = f0.iter().map(|f| f - mean).collect();
     // The misfit is taken about the mean of the linearised forces:
     // ‖(I − 11ᵀ/n)(F + JΔ)‖², so Jc = (I − 11ᵀ/n) J.
-    let jm: Vec<f64> = (0..n).map(|k| (0..n).map(|i| j[i][k]).sum::<f64>() / n as f64).collect();
-    let jc: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|k| j[i][k] - jm[k]).collect()).collect();
+    let jm: Vec<f64> = (0..n)
+        .map(|k| (0..n).map(|i| j[i][k]).sum::<f64>() / n as f64)
+        .collect();
+    let jc: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|k| j[i][k] - jm[k]).collect())
+        .collect();
     // D2 rows.
     let d2: Vec<Vec<f64>> = (1..n - 1)
         .map(|i| {
@@ -374,7 +500,12 @@ fn build_qp(j: &[Vec<f64>], f0: &[f64], t: &[f64], lower: &[f64], lo: &[f64], hi
             let dd: f64 = d2.iter().map(|row| row[a] * row[b]).sum();
             p[a][b] = 2.0 * (jj + lam * dd);
         }
-        q[a] = 2.0 * ((0..n).map(|i| jc[i][a] * r[i]).sum::<f64>() + lam * d2.iter().map(|row| row[a] * row.iter().zip(t).map(|(x, y)| x * y).sum::<f64>()).sum::<f64>());
+        q[a] = 2.0
+            * ((0..n).map(|i| jc[i][a] * r[i]).sum::<f64>()
+                + lam
+                    * d2.iter()
+                        .map(|row| row[a] * row.iter().zip(t).map(|(x, y)| x * y).sum::<f64>())
+                        .sum::<f64>());
     }
     let tr: f64 = (0..n).map(|a| p[a][a]).sum::<f64>() / n as f64;
     for (a, row) in p.iter_mut().enumerate() {
@@ -405,5 +536,11 @@ fn build_qp(j: &[Vec<f64>], f0: &[f64], t: &[f64], lower: &[f64], lo: &[f64], hi
             rhs.push(s + dh);
         }
     }
-    DenseQp { p, q, le_rows: rows, le_rhs: rhs, ..Default::default() }
+    DenseQp {
+        p,
+        q,
+        le_rows: rows,
+        le_rhs: rhs,
+        ..Default::default()
+    }
 }
