@@ -336,8 +336,8 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
             })
             .collect();
         let ksum: f64 = k.iter().sum();
-        for i in 0..13 {
-            let expect = body * k[i] / ksum;
+        for (i, &ki) in k[..13].iter().enumerate() {
+            let expect = body * ki / ksum;
             let got = p.column_force[i].norm();
             assert!(
                 (got - expect).abs() <= 2e-3 * body / 13.0,

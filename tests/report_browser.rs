@@ -6,6 +6,7 @@
 //! - the screenshot is not blank (the pixel variance of its luminance);
 //! - the page's script ran (`data-script="ready"`) and logged no error,
 //!   neither to the console (`--enable-logging=stderr`) nor into `#js-errors`.
+//!
 //! A probe page with a deliberate script error shows that both detectors fire.
 //!
 //! chromium is installed with apt-get when missing (root only); without it

@@ -300,7 +300,7 @@ mod tests {
         let (sys, prep, loads, d0, mut warm) = setup(&d, &lib);
         let (i, drop) = (8, 4.977995452576031e-2);
         let cap = FORCE_CAP_PER_WEIGHT * sys.weight_n();
-        warm[i].force = 31.9594893183406441;
+        warm[i].force = 31.959_489_318_340_644;
         let (f, k) =
             force_at_drop(&sys, &prep, i, &loads[i], d0[i], drop, cap, &mut warm[i]).unwrap();
         let want = force_by_bisection(&sys, &prep, i, &loads[i], drop);

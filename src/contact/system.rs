@@ -268,9 +268,7 @@ fn check_occupant(o: &Occupant) -> Result<(), ContactError> {
         return Err(ContactError::Occupant("no tissue columns".into()));
     }
     for (i, c) in o.columns.iter().enumerate() {
-        if !pos(c.thickness_m)
-            || !pos(c.f0_n)
-            || !(c.clearance_m.is_finite() && c.clearance_m >= 0.0)
+        if !(pos(c.thickness_m) && pos(c.f0_n) && c.clearance_m.is_finite() && c.clearance_m >= 0.0)
         {
             return Err(ContactError::Occupant(format!(
                 "column {}: thickness and F0 must be positive, clearance non-negative (got {} m, {} N, {} m)",

@@ -300,8 +300,9 @@ mod tests {
             self.x.len()
         }
         fn residuals(&self, p: &[f64], out: &mut [f64]) -> bool {
-            for i in 0..self.x.len() {
-                out[i] = p[0] * (-p[1] * self.x[i]).exp() - self.y[i];
+            let n = self.x.len();
+            for ((o, &x), &y) in out[..n].iter_mut().zip(&self.x).zip(&self.y[..n]) {
+                *o = p[0] * (-p[1] * x).exp() - y;
             }
             true
         }

@@ -166,7 +166,7 @@ pub fn parse_time_history(text: &str, file: &str) -> Result<TimeHistory, InputEr
     }
     let n = rows.len();
     let dt = (rows[n - 1].1 - rows[0].1) / (n - 1) as f64;
-    if !(dt > 0.0) {
+    if dt.is_nan() || dt <= 0.0 {
         return Err(InputError::Value {
             file: file.into(),
             field: format!("line {}, {}", rows[n - 1].0, h[0]),

@@ -213,7 +213,7 @@ pub fn check_increasing(
     unit: &str,
 ) -> Result<(), InputError> {
     for k in 1..values.len() {
-        if !(values[k] > values[k - 1]) {
+        if values[k].partial_cmp(&values[k - 1]) != Some(std::cmp::Ordering::Greater) {
             return Err(InputError::Value {
                 file: file.into(),
                 field: format!("{field}[{}]", k + 1),

@@ -351,8 +351,13 @@ impl Residuals for CurveProblem<'_> {
     }
     fn residuals(&self, p: &[f64], out: &mut [f64]) -> bool {
         let law = self.law(p);
-        for i in 0..self.strain.len() {
-            out[i] = law.stress_and_tangent(self.strain[i]).0 / 1e3 - self.stress_kpa[i];
+        let n = self.strain.len();
+        for ((o, &e), &s) in out[..n]
+            .iter_mut()
+            .zip(self.strain)
+            .zip(&self.stress_kpa[..n])
+        {
+            *o = law.stress_and_tangent(e).0 / 1e3 - s;
         }
         true
     }

@@ -226,7 +226,9 @@ where
             0.5 * (lo + hi)
         } else {
             let e = x + s.growth * (x - lo0).max(s.min_growth_step);
-            if !(e <= s.x_max) {
+            if e.partial_cmp(&s.x_max)
+                .is_none_or(std::cmp::Ordering::is_gt)
+            {
                 last.status = RootStatus::NoBracket;
                 return last;
             }

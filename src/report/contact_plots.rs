@@ -526,9 +526,9 @@ pub fn layout_svg(
                 v.push((-((i + 1) as f64) * pitch, ys[i]));
                 v.push((-(i as f64) * pitch, ys[i]));
             }
-            for i in 0..n {
-                v.push((i as f64 * pitch, ys[i]));
-                v.push(((i + 1) as f64 * pitch, ys[i]));
+            for (i, &y) in ys[..n].iter().enumerate() {
+                v.push((i as f64 * pitch, y));
+                v.push(((i + 1) as f64 * pitch, y));
             }
             v
         };
@@ -618,10 +618,10 @@ fn draw_force_bars(
         .draw()
         .map_err(err(path))?;
     let mut bars = Vec::new();
-    for i in 0..n {
+    for (i, &fi) in f[..n].iter().enumerate() {
         for s in [-1.0, 1.0] {
             let (xa, xb) = (s * (i as f64 + 0.15) * pitch, s * (i as f64 + 0.85) * pitch);
-            bars.push(Rectangle::new([(xa, 0.0), (xb, f[i])], FORCE_FILL.filled()));
+            bars.push(Rectangle::new([(xa, 0.0), (xb, fi)], FORCE_FILL.filled()));
         }
     }
     chart.draw_series(bars).map_err(err(path))?;

@@ -48,15 +48,17 @@ fn outline(cells: &[Cell]) -> Vec<(f64, f64)> {
 }
 
 fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
-    let mut p = LwPolyline::default();
-    p.vertices = points
-        .iter()
-        .map(|&(x, y)| LwPolylineVertex {
-            x,
-            y,
-            ..Default::default()
-        })
-        .collect();
+    let mut p = LwPolyline {
+        vertices: points
+            .iter()
+            .map(|&(x, y)| LwPolylineVertex {
+                x,
+                y,
+                ..Default::default()
+            })
+            .collect(),
+        ..Default::default()
+    };
     p.set_is_closed(closed);
     let mut e = Entity::new(EntityType::LwPolyline(p));
     e.common.layer = layer.to_string();

@@ -969,8 +969,7 @@ impl<'a> FamilyProblem<'a> {
         let ns = m.n_states();
         let mut dp = vec![f64::NEG_INFINITY; ns];
         let mut back = vec![u32::MAX; n * ns];
-        for o in 0..no {
-            let v = val[o];
+        for (o, &v) in val[..no].iter().enumerate() {
             if v > f64::NEG_INFINITY {
                 let s = m.start(o);
                 if v > dp[s] {
@@ -982,8 +981,7 @@ impl<'a> FamilyProblem<'a> {
         let mut next = vec![f64::NEG_INFINITY; ns];
         for i in 1..n {
             next.iter_mut().for_each(|x| *x = f64::NEG_INFINITY);
-            for s in 0..ns {
-                let d = dp[s];
+            for (s, &d) in dp.iter().enumerate() {
                 if d == f64::NEG_INFINITY {
                     continue;
                 }
@@ -1005,9 +1003,9 @@ impl<'a> FamilyProblem<'a> {
         }
         let full = m.full_mask();
         let (mut state, mut best) = (usize::MAX, f64::NEG_INFINITY);
-        for s in 0..ns {
-            if m.mask_of(s) == full && dp[s] > best {
-                best = dp[s];
+        for (s, &d) in dp.iter().enumerate() {
+            if m.mask_of(s) == full && d > best {
+                best = d;
                 state = s;
             }
         }

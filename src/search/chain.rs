@@ -237,7 +237,10 @@ impl Chain {
         }
         // `max(x, prev)` (a NaN becomes `prev`), branching on the rare case.
         for x in d.iter_mut() {
-            if !(*x >= prev) {
+            if (*x)
+                .partial_cmp(&prev)
+                .is_none_or(std::cmp::Ordering::is_lt)
+            {
                 *x = prev;
             }
             prev = *x;

@@ -262,7 +262,7 @@ pub fn smooth_design(
             "lambda ≥ 0 and positive trust radii and finite-difference step".into(),
         ));
     }
-    if o.slope_limit_mm.is_some_and(|s| !(s > 0.0)) {
+    if o.slope_limit_mm.is_some_and(|s| s.is_nan() || s <= 0.0) {
         return Err(SmoothError::Options(
             "slope_limit_mm must be positive".into(),
         ));
@@ -383,7 +383,12 @@ pub fn smooth_design(
                     <= s + 1e-6
             })
         });
-        let reason = if !(ev.point.merit < cur.point.merit) {
+        let reason = if ev
+            .point
+            .merit
+            .partial_cmp(&cur.point.merit)
+            .is_none_or(std::cmp::Ordering::is_ge)
+        {
             "merit did not fall"
         } else if ev.point.pmr > cur.point.pmr {
             "PMR would rise"
