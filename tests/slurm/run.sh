@@ -3,8 +3,8 @@
 #
 #   tests/slurm/run.sh [CUSHION_BIN]        (or CUSHION_BIN=... tests/slurm/run.sh)
 #
-# 1. Installs Debian's slurm-wlm and munge with apt-get if they are missing
-#    (root only; otherwise it stops and says what to install).
+# 1. Checks that Debian's slurm-wlm and munge are installed (`.ci/setup`
+#    installs them) and that it runs as root.
 # 2. Writes a single-node slurm.conf (localhost, 2 CPUs, proctrack/linuxproc,
 #    task/none, no cgroups) and a munge key into a temporary state folder,
 #    and starts munged, slurmctld and slurmd on free ports.
@@ -47,7 +47,7 @@ cushion=$(realpath "$cushion")
 [[ $shards =~ ^[2-9]$|^[1-9][0-9]+$ ]] || fail "SHARDS: at least 2 (got '$shards')"
 [[ $sweep_shards =~ ^[2-9]$|^[1-9][0-9]+$ ]] || fail "SWEEP_SHARDS: at least 2 (got '$sweep_shards')"
 
-# --- 1. Slurm and munge ---------------------------------------------------
+# --- 1. Slurm and munge (installed by .ci/setup) ---------------------------
 missing() {
     local t
     for t in munged munge unmunge slurmctld slurmd sbatch scontrol sinfo squeue scancel; do
@@ -55,40 +55,7 @@ missing() {
     done
     return 1
 }
-if missing; then
-    if [[ $(id -u) -ne 0 ]]; then
-        fail "Slurm or munge is not installed and this is not root, so it cannot install them: run 'apt-get update && apt-get install -y slurm-wlm munge' as root"
-    fi
-    command -v apt-get >/dev/null || fail "Slurm or munge is missing and there is no apt-get to install them (install slurm-wlm and munge)"
-    log "installing slurm-wlm and munge with apt-get"
-    # Keep the packages' maintainer scripts from starting system daemons:
-    # this test starts (and stops) its own. Only a policy we created is removed.
-    policy=/usr/sbin/policy-rc.d
-    made_policy=
-    if [[ ! -e $policy ]]; then
-        trap '[[ -n $made_policy ]] && rm -f "$policy"' EXIT
-        made_policy=1
-        printf '#!/bin/sh\nexit 101\n' >"$policy"
-        chmod 755 "$policy"
-    fi
-    apt_ok=1
-    timeout 300 apt-get update -q >/tmp/cushion-slurm-apt.log 2>&1 || apt_ok=
-    if [[ -n $apt_ok ]]; then
-        DEBIAN_FRONTEND=noninteractive timeout 600 apt-get install -y -q --no-install-recommends \
-            -o DPkg::Lock::Timeout=300 slurm-wlm munge >>/tmp/cushion-slurm-apt.log 2>&1 || apt_ok=
-    fi
-    if [[ -n $made_policy ]]; then
-        rm -f "$policy"
-        made_policy=
-        trap - EXIT
-    fi
-    if [[ -z $apt_ok ]]; then
-        tail -n 20 /tmp/cushion-slurm-apt.log >&2
-        fail "apt-get could not install slurm-wlm and munge (no network or no package source?); log: /tmp/cushion-slurm-apt.log"
-    fi
-    rm -f /tmp/cushion-slurm-apt.log
-    ! missing || fail "apt-get installed slurm-wlm and munge, but a Slurm or munge command is still not on PATH"
-fi
+! missing || fail "Slurm or munge is not installed: run 'sudo bash .ci/setup' (it installs Debian's slurm-wlm and munge)"
 
 # --- 2. A one-node cluster in a temporary folder --------------------------
 # slurmd starts jobs as their user and slurmctld runs as SlurmUser=root here.

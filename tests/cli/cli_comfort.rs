@@ -1,17 +1,13 @@
 //! End-to-end runs of `cushion comfort`, `cushion weighting` and
 //! `cushion spectrum`, with their bad-input errors.
 
-use assert_cmd::Command;
+use crate::util::cushion;
 use cushion::comfort::objective::seat_percent_linear;
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactSystem, LinearModel};
 use cushion::io::defaults::reference_design;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-
-fn cushion() -> Command {
-    Command::cargo_bin("cushion").unwrap()
-}
 
 fn design_file(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

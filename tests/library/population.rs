@@ -4,7 +4,7 @@
 //! against the data's mass–breadth correlation, the sensitivity to the tissue
 //! rule, and the command line's bad-input errors.
 
-use assert_cmd::Command;
+use crate::util::cushion;
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::anthropometry_csv::load_anthropometry_csv;
@@ -260,10 +260,6 @@ fn tissue_rule_sensitivity() {
     }
 }
 
-fn cushion() -> Command {
-    Command::cargo_bin("cushion").unwrap()
-}
-
 fn stderr_of(args: &[&str]) -> String {
     let out = cushion().args(args).output().unwrap();
     assert_eq!(
@@ -487,7 +483,7 @@ mod fuzz {
     use cushion::io::population_file::{BODY_MASS_KG, HIP_BREADTH_MM, STATURE_MM};
     use proptest::prelude::*;
 
-    const POP: &str = include_str!("../designs/occupants/ansur2-percentiles.toml");
+    const POP: &str = include_str!("../../designs/occupants/ansur2-percentiles.toml");
     const CSV: &str = "# survey\nsex,body_mass_kg,stature_mm,hip_breadth_sitting_mm\nmale,81.5,1776,366\nfemale,60.2,1650,390\nmale,95,1800,400\n";
 
     fn replacement() -> impl Strategy<Value = String> {

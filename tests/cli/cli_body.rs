@@ -2,14 +2,10 @@
 //! bad inputs that must fail cleanly (exit code ≠ 0, a message naming the
 //! file, line or field and the reason, never a panic).
 
-use assert_cmd::Command;
+use crate::util::cushion;
+use crate::util::write;
 use cushion::body::{peaks, Axis, FrequencyGrid};
 use cushion::io::defaults::conditions;
-use std::path::{Path, PathBuf};
-
-fn cushion() -> Command {
-    Command::cargo_bin("cushion").expect("the cushion binary")
-}
 
 struct Run {
     ok: bool,
@@ -54,12 +50,6 @@ fn fails_with(args: &[&str], needles: &[&str]) {
 fn json(r: &Run) -> serde_json::Value {
     assert!(r.ok, "failed: {}", r.stderr);
     serde_json::from_str(&r.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", r.stdout))
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 /// Synthetic measured data of a Table 1 row, as CSV with phase.

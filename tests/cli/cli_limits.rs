@@ -3,14 +3,13 @@
 //! range, instead of allocating without bound (issue 9: `--duration 1e9`
 //! aborted while allocating 6.4 TB) or running for days.
 
-use assert_cmd::Command;
+use crate::util;
 use std::time::{Duration, Instant};
 
 fn refused(args: &[&str], flag: &str) {
     let t = tempfile::tempdir().unwrap();
     let start = Instant::now();
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .current_dir(t.path())
         .args(args)
         .timeout(Duration::from_secs(60))
@@ -179,8 +178,7 @@ fn other_numeric_flags_are_checked() {
 fn limits_themselves_are_accepted() {
     let t = tempfile::tempdir().unwrap();
     let ok = |args: &[&str]| {
-        let out = Command::cargo_bin("cushion")
-            .unwrap()
+        let out = util::cushion()
             .current_dir(t.path())
             .args(args)
             .output()

@@ -3,7 +3,7 @@
 //! (shaped-3mat, paper §3.2) passes and the stiff seat fails, on the
 //! guidelines whose values MODEL.md fixes independently of this code.
 
-use assert_cmd::Command;
+use crate::util;
 use cushion::guidelines::{check, CheckContext, Outcome};
 use cushion::io::defaults::reference_design;
 use cushion::io::guideline_file::{default_guidelines, parse_guidelines};
@@ -81,13 +81,11 @@ fn population_is_judged_on_its_worst_occupant() {
 fn cli_exit_codes_messages_and_junit() {
     let dir = tempfile::tempdir().unwrap();
     let junit = dir.path().join("junit.xml");
-    Command::cargo_bin("cushion")
-        .unwrap()
+    util::cushion()
         .args(["check", "shaped-3mat", "shaped-2mat"])
         .assert()
         .success();
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .args([
             "check",
             "shaped-3mat",
@@ -170,8 +168,7 @@ fn cli_exit_codes_messages_and_junit() {
         "name = \"b\"\n[[guideline]]\nid = \"x\"\nmetric = \"static_pmr\"\nsource = \"s\"\n",
     )
     .unwrap();
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .args(["check", "stiff", "--guidelines", bad.to_str().unwrap()])
         .assert()
         .code(1);

@@ -2,7 +2,7 @@
 //! command ever creates a file named `-`. Each command runs in its own
 //! temporary directory, so nothing is left in the repository.
 
-use assert_cmd::Command;
+use crate::util;
 use serde_json::Value;
 use std::path::Path;
 
@@ -13,8 +13,7 @@ struct Run {
 }
 
 fn run_in(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .current_dir(dir)
         .args(args)
         .output()

@@ -2,7 +2,7 @@
 //! analytic cases, and SEAT from a model-made seat/floor pair against
 //! `cushion comfort`.
 
-use assert_cmd::Command;
+use crate::util;
 use cushion::comfort::record::{
     evaluate, running_rms_linear, weighted, AccelRecord, RecordOptions, SeatAxis,
 };
@@ -286,8 +286,7 @@ fn seat_from_a_model_made_pair_equals_comfort() {
     )
     .unwrap();
 
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "vibration",
             sp.to_str().unwrap(),
@@ -313,8 +312,7 @@ fn seat_from_a_model_made_pair_equals_comfort() {
     let seat_vib = v["floor"][0]["seat_percent"].as_f64().unwrap();
 
     let cj = dir.path().join("comfort.json");
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "comfort",
             "shaped-3mat",
@@ -362,8 +360,7 @@ fn seat_from_a_model_made_pair_equals_comfort() {
     // `cushion calibrate` gives back the library's viscosity (scale 1) within 5 %.
     let h1 = dir.path().join("h1.csv");
     let out = dir.path().join("cal");
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "calibrate",
             "shaped-3mat",
@@ -429,8 +426,7 @@ fn bad_records_exit_1_with_file_field_value_and_reason() {
     for (name, text, want) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
-        let o = Command::cargo_bin("cushion")
-            .unwrap()
+        let o = util::cushion()
             .args(["vibration", p.to_str().unwrap()])
             .output()
             .unwrap();
@@ -443,8 +439,7 @@ fn bad_records_exit_1_with_file_field_value_and_reason() {
     }
     let p = dir.path().join("good.csv");
     std::fs::write(&p, &good).unwrap();
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args(["vibration", p.to_str().unwrap(), "--seat-axes", "x"])
         .output()
         .unwrap();

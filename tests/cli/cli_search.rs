@@ -1,12 +1,9 @@
 //! End-to-end runs of `cushion search` and `cushion smooth` on small inputs.
 
-use assert_cmd::Command;
+use crate::util;
+use crate::util::cushion;
 use predicates::prelude::*;
 use std::path::Path;
-
-fn cushion() -> Command {
-    Command::cargo_bin("cushion").unwrap()
-}
 
 fn small_spec() -> &'static str {
     concat!(env!("CARGO_MANIFEST_DIR"), "/designs/search-small.toml")
@@ -510,8 +507,8 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
 fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let bin = assert_cmd::cargo::cargo_bin("cushion");
-    let child = std::process::Command::new(&bin)
+    let bin = util::cushion_bin();
+    let child = std::process::Command::new(bin)
         .args(["search", "--quiet", "--threads", "1", "--out"])
         .arg(&out)
         .stderr(std::process::Stdio::piped())

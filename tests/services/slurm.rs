@@ -14,10 +14,13 @@
 //! one-machine result too. It stops its daemons by PID and removes its
 //! state whatever happens.
 //!
-//! Slurm and munge are installed with apt-get when missing (root only);
-//! without them the test fails with the reason instead of passing silently.
-//! `cargo test --test slurm -- --nocapture` shows the job timings.
+//! It needs Debian's slurm-wlm and munge and root (the daemons run as
+//! root); without them it says so and returns, or fails under `CI=true`
+//! (`real_service` in tests/util/mod.rs); `sudo bash .ci/setup` installs
+//! them. `cargo test --test services slurm:: -- --nocapture` shows the job
+//! timings.
 
+use crate::util;
 use std::process::Command;
 use std::sync::Mutex;
 
@@ -25,12 +28,31 @@ use std::sync::Mutex;
 /// prints are not those of a machine busy with the other.
 static SERIAL: Mutex<()> = Mutex::new(());
 
+/// The commands `tests/slurm/run.sh` runs (Debian's slurm-wlm and munge).
+const SLURM_COMMANDS: [&str; 10] = [
+    "munged",
+    "munge",
+    "unmunge",
+    "slurmctld",
+    "slurmd",
+    "sbatch",
+    "scontrol",
+    "sinfo",
+    "squeue",
+    "scancel",
+];
+
 #[test]
 fn sharded_search_on_slurm_merges_to_the_one_machine_result() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let need = util::commands_on_path(&SLURM_COMMANDS, "slurm-wlm, munge")
+        .and_then(|()| util::root("a one-node Slurm cluster (munged, slurmctld, slurmd)"));
+    if util::real_service("sharded search on Slurm", need).is_none() {
+        return;
+    }
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/slurm/run.sh");
     let bin = env!("CARGO_BIN_EXE_cushion");
-    // run.sh bounds every step itself (apt-get, daemons, jobs); this outer
+    // run.sh bounds every step itself (daemons, jobs); this outer
     // bound only guards against a defect in the script. On SIGTERM the script
     // still stops its daemons and removes its state.
     let out = Command::new("timeout")

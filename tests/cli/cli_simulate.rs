@@ -3,6 +3,7 @@
 //! arrays and the same numbers as the library, the CSV has a row per column,
 //! and the plots are well-formed SVG.
 
+use crate::util;
 use assert_cmd::Command;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions};
 use cushion::contact::statics::solve_static;
@@ -12,7 +13,7 @@ use serde_json::Value;
 use std::path::Path;
 
 fn cushion_in(dir: &Path) -> Command {
-    let mut c = Command::cargo_bin("cushion").unwrap();
+    let mut c = util::cushion();
     c.current_dir(dir);
     c
 }

@@ -1,7 +1,8 @@
 //! Material laws from measurements: `cushion material fit` and
 //! `cushion material from-datasheet`, provenance and catalogues.
 
-use assert_cmd::Command;
+use crate::util;
+use crate::util::cushion;
 use cushion::fitting::LmOptions;
 use cushion::io::catalogue::load_library;
 use cushion::io::material_file::parse_material;
@@ -37,14 +38,8 @@ fn cycles_csv(law: &AnalyticLaw) -> String {
     s
 }
 
-fn cushion() -> Command {
-    Command::cargo_bin("cushion").unwrap()
-}
-
 fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.display().to_string()
+    util::write(dir, name, text).display().to_string()
 }
 
 #[test]
@@ -337,7 +332,7 @@ fn catalogues_load_from_a_file_or_a_folder() {
     std::fs::create_dir(&sub).unwrap();
     std::fs::write(
         sub.join("MAT3.toml"),
-        include_str!("../materials/MAT3.toml"),
+        include_str!("../../materials/MAT3.toml"),
     )
     .unwrap();
     std::fs::write(sub.join("more.csv"), "name,density_kg_m3,viscosity_pa_s,law,a_m_kpa,e_kpa,m,b_kpa,n\nB,40,1500,analytic,10,80,2,1.5,2.5\n").unwrap();

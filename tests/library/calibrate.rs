@@ -1,7 +1,7 @@
 //! `cushion calibrate`: known damping recovered from synthetic
 //! transmissibilities made by the model itself, clean and noisy.
 
-use assert_cmd::Command;
+use crate::util;
 use cushion::calibrate::{
     calibrate, model_transmissibility, with_damping, CalibrationSpec, MeasuredTransmissibility,
 };
@@ -137,8 +137,7 @@ fn cli_writes_fitted_values_plot_and_measured_materials() {
     let csv = dir.path().join("measured.csv");
     std::fs::write(&csv, transmissibility_csv(&data)).unwrap();
     let out = dir.path().join("cal");
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "calibrate",
             "flat-2mat",
@@ -175,8 +174,7 @@ fn cli_writes_fitted_values_plot_and_measured_materials() {
     // Bad measured files exit 1 naming the file, field, line and value.
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "f_hz,modulus\n1,1.0\n2,-0.5\n3,1.0\n").unwrap();
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "calibrate",
             "flat-2mat",
@@ -194,8 +192,7 @@ fn cli_writes_fitted_values_plot_and_measured_materials() {
             && err.contains("-0.5"),
         "{err}"
     );
-    let o = Command::cargo_bin("cushion")
-        .unwrap()
+    let o = util::cushion()
         .args([
             "calibrate",
             "flat-2mat",

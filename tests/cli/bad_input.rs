@@ -5,6 +5,7 @@
 //! the impossible inputs that were once accepted (the physical ranges are in
 //! docs/inputs.md).
 
+use crate::util;
 use assert_cmd::Command;
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactError, ContactSystem, LinearModel};
@@ -352,7 +353,7 @@ fn library_directory_errors_name_the_file() {
 // ---------------------------------------------------------------- command line
 
 fn cushion_cmd(dir: &Path) -> Command {
-    let mut c = Command::cargo_bin("cushion").unwrap();
+    let mut c = util::cushion();
     c.current_dir(dir);
     c
 }

@@ -5,7 +5,8 @@
 //! in a JSON field that holds a number (the fields that may be `null` are
 //! listed in [`NULLABLE`]).
 
-use assert_cmd::Command;
+use crate::util;
+use crate::util::write;
 use serde_json::Value;
 use std::path::Path;
 use std::time::Duration;
@@ -79,8 +80,7 @@ fn check_words(text: &str, what: &str) {
 /// Runs `args` in `dir`; checks the exit code and every output it names.
 fn run(dir: &Path, args: &[&str]) -> Option<i32> {
     let what = format!("{args:?}");
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .current_dir(dir)
         .args(args)
         .timeout(Duration::from_secs(300))
@@ -137,10 +137,6 @@ fn run(dir: &Path, args: &[&str]) -> Option<i32> {
         }
     }
     code
-}
-
-fn write(dir: &Path, name: &str, text: &str) {
-    std::fs::write(dir.join(name), text).unwrap();
 }
 
 fn occupant_text(replace: (&str, &str)) -> String {

@@ -4,12 +4,13 @@
 //! the blocks after changing a flag, run
 //!
 //! ```sh
-//! CUSHION_UPDATE_DOCS=1 cargo test --test cli_help
+//! CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::
 //! ```
 //!
 //! which rewrites those blocks in place (and adds a section at the end of the
 //! page for a new command), leaving the rest of the page alone.
 
+use crate::util;
 use clap::CommandFactory;
 use cushion::cli::Cli;
 use std::path::Path;
@@ -18,11 +19,7 @@ use std::path::Path;
 /// every subcommand (the subcommand list comes from clap).
 fn helps() -> Vec<(String, String)> {
     let run = |args: &[&str]| {
-        let out = assert_cmd::Command::cargo_bin("cushion")
-            .unwrap()
-            .args(args)
-            .output()
-            .unwrap();
+        let out = util::cushion().args(args).output().unwrap();
         assert!(out.status.success(), "{args:?}");
         String::from_utf8(out.stdout).unwrap()
     };
@@ -74,7 +71,7 @@ fn docs_cli_md_matches_help() {
                 );
                 continue;
             }
-            panic!("docs/cli.md has no '## `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli_help");
+            panic!("docs/cli.md has no '## `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
         };
         if normalise(&doc[a..b]) != help {
             if update {
@@ -87,7 +84,7 @@ fn docs_cli_md_matches_help() {
     if update {
         std::fs::write(&path, doc).unwrap();
     }
-    assert!(stale.is_empty(), "docs/cli.md differs from --help for {stale:?}; run CUSHION_UPDATE_DOCS=1 cargo test --test cli_help");
+    assert!(stale.is_empty(), "docs/cli.md differs from --help for {stale:?}; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
 }
 
 /// Issue 9 reproduction: the help of 7 commands showed a literal `\[Hz\]`.

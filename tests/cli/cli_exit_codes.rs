@@ -2,12 +2,11 @@
 //! used, including a numeric flag out of its range), 2 bad usage (clap's
 //! argument errors), as docs/cli.md says.
 
-use assert_cmd::Command;
+use crate::util;
 
 fn code(args: &[&str]) -> (Option<i32>, String) {
     let t = tempfile::tempdir().unwrap();
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = util::cushion()
         .current_dir(t.path())
         .args(args)
         .output()

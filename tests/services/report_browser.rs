@@ -9,10 +9,10 @@
 //!
 //! A probe page with a deliberate script error shows that both detectors fire.
 //!
-//! chromium is installed with apt-get when missing (root only); without it
-//! the test fails with the reason instead of passing silently.
+//! Without chromium the test says so and returns, or fails under `CI=true`
+//! (`real_service` in tests/util/mod.rs); `sudo bash .ci/setup` installs it.
 
-use assert_cmd::Command;
+use crate::util;
 use cushion::report::html::SECTION_IDS;
 use std::path::{Path, PathBuf};
 use std::process::Command as Proc;
@@ -33,41 +33,11 @@ fn find_chromium() -> Option<PathBuf> {
     None
 }
 
-/// chromium, installed with apt-get (as root) when missing.
-fn chromium() -> PathBuf {
-    if let Some(p) = find_chromium() {
-        return p;
-    }
-    let uid = Proc::new("id")
-        .arg("-u")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
-    if uid.ok().as_deref() != Some("0") {
-        panic!("chromium is not installed and this test is not running as root, so it cannot install it: run `apt-get update && apt-get install -y chromium` as root");
-    }
-    let run = |args: &[&str]| {
-        let out = Proc::new("apt-get")
-            .args(args)
-            .output()
-            .unwrap_or_else(|e| panic!("cannot run apt-get: {e}"));
-        if !out.status.success() {
-            panic!(
-                "apt-get {} failed (no network or no package source?):\n{}",
-                args.join(" "),
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-    };
-    run(&["update", "-q"]);
-    run(&[
-        "install",
-        "-y",
-        "-q",
-        "-o",
-        "DPkg::Lock::Timeout=300",
-        "chromium",
-    ]);
-    find_chromium().expect("apt-get installed chromium, but no chromium binary is on PATH")
+/// chromium, or why it cannot run here.
+fn chromium() -> Result<PathBuf, String> {
+    find_chromium().ok_or_else(|| {
+        "no chromium, chromium-browser or google-chrome on PATH (Debian package chromium)".into()
+    })
 }
 
 struct Rendered {
@@ -244,14 +214,15 @@ fn check_page(chromium: &Path, html: &Path, dir: &Path) -> Rendered {
 
 #[test]
 fn report_renders_in_chromium_with_every_section_and_no_script_error() {
-    let chromium = chromium();
+    let Some(chromium) = util::real_service("report in chromium", chromium()) else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let search = dir.path().join("search");
     search_fixture(&search);
 
     let search_html = dir.path().join("search-report.html");
-    Command::cargo_bin("cushion")
-        .unwrap()
+    util::cushion()
         .args([
             "report",
             search.to_str().unwrap(),
@@ -271,8 +242,7 @@ fn report_renders_in_chromium_with_every_section_and_no_script_error() {
     );
 
     let design_html = dir.path().join("design-report.html");
-    Command::cargo_bin("cushion")
-        .unwrap()
+    util::cushion()
         .args([
             "report",
             "shaped-3mat",

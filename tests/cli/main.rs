@@ -1,0 +1,16 @@
+//! Integration tests of the `cushion` command line, one module per topic
+//! (`cargo test --test cli cli_search::` runs one of them).
+
+#[path = "../util/mod.rs"]
+mod util;
+
+mod bad_input;
+mod cli_body;
+mod cli_comfort;
+mod cli_exit_codes;
+mod cli_finite;
+mod cli_help;
+mod cli_limits;
+mod cli_output;
+mod cli_search;
+mod cli_simulate;

@@ -1,0 +1,21 @@
+//! Integration tests of the library, and of the commands built on one part
+//! of it, one module per topic (`cargo test --test library shard::` runs
+//! one of them).
+
+#[path = "../util/mod.rs"]
+mod util;
+
+mod body_guidelines;
+mod calibrate;
+mod comfort;
+mod contact_dynamics;
+mod contact_guidelines;
+mod contact_integrator;
+mod guidelines;
+mod material_fit;
+mod population;
+mod population_search;
+mod properties;
+mod search;
+mod shard;
+mod vibration_record;
