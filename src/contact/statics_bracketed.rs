@@ -210,7 +210,7 @@ mod tests {
     }
 
     /// The case `stiffer_material_in_one_column_never_lowers_its_force`
-    /// (tests/properties.rs) found: flat, one 38.55 mm layer, column 9 of
+    /// (tests/library/properties.rs) found: flat, one 38.55 mm layer, column 9 of
     /// MAT3 stiffened 6.95 times.
     fn property_case() -> (Design, MaterialLibrary) {
         let mats = [

@@ -505,7 +505,7 @@ pub struct NonlinearPeak {
 
 /// Harmonic options of the search's nonlinear stage: MODEL.md's defaults,
 /// started from the linearised steady motion, which reaches the same steady
-/// cycle as the static-rest start (tested in `tests/contact_dynamics.rs`,
+/// cycle as the static-rest start (tested in `tests/library/contact_dynamics.rs`,
 /// `steady_cycle_is_independent_of_the_start`) about 2.6× faster.
 fn search_harmonic_options() -> HarmonicOptions {
     HarmonicOptions {
