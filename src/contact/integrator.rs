@@ -66,6 +66,7 @@
 //! location. A stage whose Newton iteration fails is retried with half the
 //! step, down to [`MIN_STEP_S`]; below that the run stops with an error.
 
+pub use super::dynamics_error::IntegrationFailure;
 use super::elements::{push_only, tissue_force, ElementForce};
 use super::fast_law::FastLaw;
 use super::statics::StaticSolution;
@@ -140,53 +141,6 @@ impl SeatInput for SampledInput<'_> {
         }
         let w = u - k;
         self.samples_ms2[i] * (1.0 - w) + self.samples_ms2[i + 1] * w
-    }
-}
-
-/// Why an integration stopped.
-#[derive(Debug, Clone, PartialEq)]
-pub enum IntegrationFailure {
-    /// Newton failed even with the step halved to [`MIN_STEP_S`].
-    NewtonFailed {
-        /// Time at the start of the failing step \[s\].
-        t_s: f64,
-        /// Last step tried \[s\].
-        step_s: f64,
-    },
-    /// A contact closing could not be located even in a step of [`MIN_STEP_S`].
-    EventNotLocated {
-        /// Time at the start of the step \[s\].
-        t_s: f64,
-    },
-    /// More than the allowed number of contact closings in one grid interval (chattering).
-    TooManyEvents {
-        /// Time reached \[s\].
-        t_s: f64,
-    },
-    /// Too many substeps inside one grid interval.
-    TooManySubsteps {
-        /// Time reached \[s\].
-        t_s: f64,
-    },
-}
-
-impl std::fmt::Display for IntegrationFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            IntegrationFailure::NewtonFailed { t_s, step_s } => write!(
-                f,
-                "Newton iteration of the SDIRK2 stage did not converge at t = {t_s:.6} s, even with the step halved to {step_s:.3e} s"
-            ),
-            IntegrationFailure::EventNotLocated { t_s } => {
-                write!(f, "a contact closing could not be located at t = {t_s:.6} s, even in a step of {MIN_STEP_S:.1e} s")
-            }
-            IntegrationFailure::TooManyEvents { t_s } => {
-                write!(f, "more than {MAX_EVENTS_PER_INTERVAL} contact closings in one grid interval at t = {t_s:.6} s (chattering)")
-            }
-            IntegrationFailure::TooManySubsteps { t_s } => {
-                write!(f, "more than {MAX_SUBSTEPS_PER_INTERVAL} substeps in one grid interval at t = {t_s:.6} s")
-            }
-        }
     }
 }
 
@@ -676,7 +630,10 @@ impl<'a> Stepper<'a> {
         loop {
             substeps += 1;
             if substeps > MAX_SUBSTEPS_PER_INTERVAL {
-                return Err(IntegrationFailure::TooManySubsteps { t_s: cur.t_s });
+                return Err(IntegrationFailure::TooManySubsteps {
+                    t_s: cur.t_s,
+                    limit: MAX_SUBSTEPS_PER_INTERVAL,
+                });
             }
             let remaining = t_end - cur.t_s;
             let (h, is_last) = if h_try >= remaining * (1.0 - 1e-12) {
@@ -698,7 +655,10 @@ impl<'a> Stepper<'a> {
             let mut landed = false;
             if let Some((theta, i, e)) = self.first_closing(cur) {
                 if events >= MAX_EVENTS_PER_INTERVAL {
-                    return Err(IntegrationFailure::TooManyEvents { t_s: cur.t_s });
+                    return Err(IntegrationFailure::TooManyEvents {
+                        t_s: cur.t_s,
+                        limit: MAX_EVENTS_PER_INTERVAL,
+                    });
                 }
                 {
                     if self.locate(cur, h, theta, i, e, input) {
@@ -711,7 +671,10 @@ impl<'a> Stepper<'a> {
                         self.counters.location_failures += 1;
                         h_try = 0.5 * h;
                         if h_try < MIN_STEP_S {
-                            return Err(IntegrationFailure::EventNotLocated { t_s: cur.t_s });
+                            return Err(IntegrationFailure::EventNotLocated {
+                                t_s: cur.t_s,
+                                min_step_s: MIN_STEP_S,
+                            });
                         }
                         continue;
                     }
