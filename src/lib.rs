@@ -35,7 +35,7 @@
 //!   embedded defaults ([`io::defaults`]);
 //! - [`cli`]: the `cushion` command line.
 //!
-//! ## Example: the stiff seat against MODEL.md's check values
+//! ## Example: the stiff seat against the check values of docs/model.md §2.4
 //!
 //! ```
 //! use cushion::contact::{statics::solve_static, ContactSystem, LinearModel};

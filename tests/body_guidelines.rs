@@ -1,4 +1,4 @@
-//! Design guidelines of the global side (paper §3.1 and §4, MODEL.md §2.5):
+//! Design guidelines of the global side (paper §3.1 and §4, docs/model.md §2.5):
 //! each test computes the apparent mass of Table 1's rows as printed and
 //! checks it against what the paper states. Where Table 1 does not reproduce
 //! a statement, the test asserts what the model gives and
@@ -47,7 +47,7 @@ fn z_reference_resonates_near_4_25_hz_with_normalised_modulus_near_1_5() {
 
 #[test]
 fn x_reference_has_two_modes_near_0_7_and_2_hz() {
-    // §3.1: two heavily damped modes along X (MODEL.md: near 0.7 Hz and 2–2.5 Hz).
+    // §3.1: two heavily damped modes along X (docs/model.md §1: near 0.7 Hz and 2–2.5 Hz).
     let p = peaks_of(&conditions(), "reference", Axis::X);
     assert_eq!(p.len(), 2, "{p:?}");
     assert!((p[0].f_hz - 0.7).abs() < 0.1, "{p:?}");

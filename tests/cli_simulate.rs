@@ -225,7 +225,7 @@ fn simulate_several_designs_share_the_plots() {
         .collect();
     assert_eq!(names, ["stiff", "flat-3mat", "shaped-3mat"]);
     assert!(v[0].get("linear").is_none());
-    // MODEL.md check value through the CLI.
+    // check value (docs/model.md §2.4) through the CLI.
     assert!((v[0]["static"]["sink_mm"].as_f64().unwrap() - 11.85).abs() < 0.01);
     assert!(v[0]["static"]["max_strain_upper"].is_null());
     let dist = std::fs::read_to_string(d.join("out/force-distribution.svg")).unwrap();

@@ -357,7 +357,7 @@ fn z_reference_apparent_mass(f: f64) -> Complex64 {
 #[test]
 fn stiff_strip_with_rigid_tissue_is_0_3_of_the_z_reference_apparent_mass() {
     let occ = rigid_tissue_occupant();
-    // The strip parameters against 0.3 × Table 1 (MODEL.md §2.1): the masses exactly, K exactly
+    // The strip parameters against 0.3 × Table 1 (docs/model.md §2.1): the masses exactly, K exactly
     // (Table 1 K = 45005.3 N/m puts m1 at 5.000 Hz), C to 0.1 % (Table 1 C = 1360 is ζ = 0.4747, the occupant uses 0.475).
     assert!((occ.m_is1_kg() / (0.3 * 45.6) - 1.0).abs() < 1e-12);
     assert!((occ.m_is2_kg() / (0.3 * 6.0) - 1.0).abs() < 1e-12);

@@ -1,4 +1,4 @@
-//! Nonlinear contact dynamics (MODEL.md §2.3–2.4, paper §3.2 and Fig. 6):
+//! Nonlinear contact dynamics (docs/model.md §2.3–2.4, paper §3.2 and Fig. 6):
 //! the SDIRK2 harmonic and sampled-input drivers checked against analytic
 //! and independent oracles.
 //!
@@ -163,7 +163,7 @@ fn small_amplitude_matches_linearised_shaped_3mat() {
     check_small_amplitude("shaped-3mat", &[1.0, 2.0, 6.0, 15.0]);
 }
 
-/// MODEL.md §2.4 conservation: mean total contact force over a steady cycle
+/// docs/model.md §2.4 conservation: mean total contact force over a steady cycle
 /// equals the weight, to 1e-4 relative (the nonlinear regime, a = 1 m/s²).
 #[test]
 fn mean_total_force_equals_weight() {
@@ -237,7 +237,7 @@ fn halving_the_step_changes_results_little() {
 }
 
 /// The steady cycle does not depend on the initial state: from static rest
-/// (MODEL.md) and from the linearised steady state the cycles agree within
+/// (docs/model.md §2.4) and from the linearised steady state the cycles agree within
 /// the steady-state tolerance.
 #[test]
 fn steady_cycle_is_independent_of_the_start() {
@@ -290,7 +290,7 @@ fn sweep(
     (sys, st, s)
 }
 
-/// Paper §3.2: the stiff seat's contact resonance is at 4.25 Hz (MODEL.md:
+/// Paper §3.2: the stiff seat's contact resonance is at 4.25 Hz (docs/model.md §2.4:
 /// 4.25–4.5 Hz); its peak force is under the ischial tuberosities (column 6).
 #[test]
 fn stiff_seat_nonlinear_resonance() {
@@ -324,7 +324,7 @@ fn composite_cushion_lowers_and_moves_resonance() {
     assert!((2.5..=8.0).contains(&ratio), "peak ratio {ratio}");
 }
 
-/// MODEL.md §2.4 local dynamic ratio `(H_i/a)/(F_i/g)` on the stiff seat.
+/// docs/model.md §2.4 local dynamic ratio `(H_i/a)/(F_i/g)` on the stiff seat.
 /// Paper: ≈ 1.5 at resonance, below 1 above 8 Hz. Asserted on the ischial
 /// columns 6 and 7 that carry 89 % of the load: together in [1.3, 2.0] at
 /// resonance (model: 1.79; column 6 alone 2.09, column 7 1.33), and every

@@ -1,8 +1,8 @@
-//! The design guidelines of the paper (MODEL.md §2.5, paper §3.2) and physics
+//! The design guidelines of the paper (docs/model.md §2.5, paper §3.2) and physics
 //! checks, asserted on the shipped reference case: the reference occupant
-//! (MODEL.md §2.1) on the seven reference cushions (§2.2).
+//! (docs/model.md §2.1) on the seven reference cushions (§2.2).
 //!
-//! Oracles: MODEL.md's check values for the stiff seat (from an independent
+//! Oracles: the check values of docs/model.md §2.4 for the stiff seat (from an independent
 //! implementation), the paper's qualitative statements, and analytic limits
 //! (force balance, the quasi-static limit of the frequency response, the
 //! rigid-cushion limit).
@@ -52,7 +52,7 @@ fn interior(r: Result<Resonance, cushion::contact::ContactError>) -> (f64, f64) 
     }
 }
 
-/// MODEL.md's stiff-seat resonance (4.23 Hz) lies below a 5–10 Hz band: the
+/// The stiff-seat resonance of docs/model.md §2.4 (4.23 Hz) lies below a 5–10 Hz band: the
 /// sweep reports the lower band edge and no resonance value, never 5.00 Hz.
 #[test]
 fn stiff_seat_resonance_below_the_band_is_not_the_band_edge() {
@@ -64,7 +64,7 @@ fn stiff_seat_resonance_below_the_band_is_not_the_band_edge() {
     // Above the band too: 1–4 Hz holds its maximum at 4 Hz, the upper edge.
     let r = s.lin.contact_resonance(1.0, 4.0, 0.25).unwrap();
     assert_eq!((r.f_hz(), r.band_edge()), (None, Some(BandEdge::Upper)));
-    // A band that contains it locates it (MODEL.md: 4.23 Hz).
+    // A band that contains it locates it (docs/model.md §2.4: 4.23 Hz).
     let r = s.lin.contact_resonance(3.0, 6.0, 0.25).unwrap();
     assert!((r.f_hz().unwrap() - 4.23).abs() < 0.005, "{r:?}");
     let sw = s.lin.sweep(5.0, 10.0, 0.25).unwrap();
@@ -78,7 +78,7 @@ fn stiff_seat_resonance_below_the_band_is_not_the_band_edge() {
     );
 }
 
-/// MODEL.md §2.5 "Check values": stiff seat.
+/// The check values of docs/model.md §2.4: stiff seat.
 #[test]
 fn stiff_seat_matches_model_md_check_values() {
     let s = solve("stiff");
@@ -103,7 +103,7 @@ fn stiff_seat_matches_model_md_check_values() {
     );
     assert_eq!(s.rep.contact_columns, 10);
     let (fr, _) = interior(s.lin.contact_resonance(F_MIN, F_MAX, F_STEP));
-    // MODEL.md's independent value 4.23 Hz; the paper reports 4.25–4.5 Hz
+    // the independent check value (docs/model.md §2.4) 4.23 Hz; the paper reports 4.25–4.5 Hz
     // (docs/validation.md discusses the 0.02 Hz difference).
     assert!((fr - 4.23).abs() <= 0.01 + 1e-9, "contact resonance {fr}");
     assert!(s.rep.flags.is_clear(), "{:?}", s.rep.flags);
@@ -349,7 +349,7 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
 }
 
 fn stiff_material(factor: f64) -> cushion::materials::Material {
-    // MAT1 of MODEL.md §2.2 with every modulus (A_m, E, B) multiplied by `factor`.
+    // MAT1 of docs/model.md §2.2 with every modulus (A_m, E, B) multiplied by `factor`.
     // Built in code: at 1e5 × MAT1 it is far stiffer than any material a file
     // may give (docs/inputs.md), which is the point of this limit test.
     use cushion::materials::{AnalyticLaw, Material, StressStrainLaw};

@@ -1,7 +1,7 @@
 //! `cushion::guidelines::check` and `cushion check` on the reference
 //! cushions with the shipped default set: the paper's best cushion
 //! (shaped-3mat, paper §3.2) passes and the stiff seat fails, on the
-//! guidelines whose values MODEL.md fixes independently of this code.
+//! guidelines whose values docs/model.md §2.4 fixes independently of this code.
 
 use assert_cmd::Command;
 use cushion::guidelines::{check, CheckContext, Outcome};
@@ -27,7 +27,7 @@ fn best_cushion_passes_stiff_seat_fails_for_the_right_reasons() {
     assert!(best.passed(), "{}", best.failures_text());
     let stiff = check(&reference_design("stiff").unwrap(), &g, &ctx).unwrap();
     assert!(!stiff.passed());
-    // MODEL.md check values of the stiff seat: contact resonance 4.23 Hz (> 4 Hz guideline).
+    // check values (docs/model.md §2.4) of the stiff seat: contact resonance 4.23 Hz (> 4 Hz guideline).
     let (o, v) = outcome(&stiff, "contact-resonance");
     assert_eq!(o, Outcome::Fail);
     assert!((v.unwrap() - 4.23).abs() < 0.005, "{v:?}");

@@ -9,7 +9,7 @@
 //!   relation rises pointwise, so the pelvis sinks less, every other column
 //!   carries less, and the weight is shared with the stiffer one;
 //! - nonlinear: over a steady cycle the mean *total* contact force equals
-//!   the weight (MODEL.md §2.4, conservation).
+//!   the weight (docs/model.md §2.4, conservation).
 
 use cushion::contact::nonlinear::{harmonic_response, HarmonicOptions, HarmonicStart};
 use cushion::contact::statics::solve_static;

@@ -52,7 +52,7 @@ fn reference_case_best_beats_shaped_3mat_with_softer_foam_under_the_tuberosities
         .unwrap()
         .1;
     // The paper's best cushion, evaluated by the same code. Regression value: PMR 1.363 is
-    // this code's own output (MODEL.md publishes no cushion values), kept to catch drift.
+    // this code's own output (docs/model.md §2.4 has no cushion check values), kept to catch drift.
     assert!(
         (sh3.objectives.statics.static_pmr - 1.363).abs() < 2e-3,
         "{}",

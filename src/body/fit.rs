@@ -1,5 +1,5 @@
 //! Fitting `K` and `C` of the apparent-mass model to measured data (paper
-//! §2.1; MODEL.md §1).
+//! §2.1; docs/model.md §1).
 //!
 //! - Masses are fixed: `m2` and one or two moving masses; optionally the
 //!   stationary-footrest ground term `(K_g + sC_g)/s²`.

@@ -1,5 +1,5 @@
 //! Global dynamics: the apparent mass of the seated body (paper §2.1, Table 1;
-//! MODEL.md §1).
+//! docs/model.md §1).
 //!
 //! Per axis (X, Y, Z, independent), with seat acceleration `A(s)` and seat
 //! force `F(s)`, `s = jω`:

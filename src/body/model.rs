@@ -1,5 +1,5 @@
 //! The apparent-mass transfer function of one axis (paper eq. 1, Fig. 1;
-//! MODEL.md §1).
+//! docs/model.md §1).
 
 use num_complex::Complex64;
 use serde::Serialize;
@@ -48,7 +48,7 @@ impl MovingMass {
 
 /// The legs' link from m2 to a stationary footrest: spring `K_g` and dashpot
 /// `C_g` to the fixed floor. Seen from the seat it adds `(K_g + s C_g) / s²`
-/// \[kg\] to the apparent mass (MODEL.md §1; `(K_g, C_g) = (K_f, C_f)`).
+/// \[kg\] to the apparent mass (docs/model.md §1; `(K_g, C_g) = (K_f, C_f)`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GroundLink {
     /// Stiffness `K_g` \[N/m\].

@@ -125,7 +125,7 @@ pub fn check_count(flag: &str, v: usize, lo: usize, hi: usize) -> anyhow::Result
 }
 
 /// The frequency-grid flags shared by `simulate`, `apparent-mass` and `fit`
-/// (MODEL.md's default sweep, 0.25–20 Hz by 0.25 Hz), validated by
+/// (the default sweep of docs/model.md §2.4, 0.25–20 Hz by 0.25 Hz), validated by
 /// [`FrequencyArgs::grid`].
 #[derive(Debug, Clone, clap::Args)]
 pub struct FrequencyArgs {

@@ -39,7 +39,7 @@ pub enum MaterialCommand {
 /// Law kinds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum LawArg {
-    /// MODEL.md's analytic law, fitted by Levenberg–Marquardt.
+    /// the analytic law of docs/model.md §2.2, fitted by Levenberg–Marquardt.
     Analytic,
     /// A resampled, monotone table.
     Tabulated,
@@ -340,7 +340,7 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
         }
         (None, None) => (
             crate::materials::datasheet::DEFAULT_VISCOSITY_PA_S,
-            "not measured: the reference foams' 2000 Pa s (MODEL.md §2.2)".to_string(),
+            "not measured: the reference foams' 2000 Pa s (docs/model.md §2.2)".to_string(),
         ),
     };
     let first_line = rec.table.line(branch.first_index);

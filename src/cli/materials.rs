@@ -31,7 +31,7 @@ pub struct Args {
     /// Listing format on stdout.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
-    /// Densification strain limit marked on the plot (MODEL.md §3).
+    /// Densification strain limit marked on the plot (docs/model.md §3).
     #[arg(long, default_value_t = crate::contact::statics::DEFAULT_DENSIFICATION_STRAIN, value_name = "STRAIN", allow_negative_numbers = true)]
     pub densification: f64,
 }

@@ -2,7 +2,7 @@
 //! [--linear] [--nonlinear] [--amplitude A] [--f-min F --f-max F --f-step F]
 //! [--densification E] [--json FILE] [--csv FILE] [--plot DIR]`
 //!
-//! Runs the contact model (MODEL.md §2.3–2.4) for one or several designs
+//! Runs the contact model (docs/model.md §2.3–2.4) for one or several designs
 //! (files or reference design names): the static equilibrium, the
 //! linearised frequency response and the nonlinear harmonic sweep. With no
 //! mode flag it runs static + linear. The raw [`Args`] are validated into a
@@ -33,7 +33,7 @@ pub struct Args {
     /// Several designs share the plots (e.g. `stiff flat-3mat shaped-3mat`).
     #[arg(required = true, value_name = "DESIGN")]
     pub designs: Vec<String>,
-    /// Occupant file (default: the embedded reference occupant of MODEL.md §2.1).
+    /// Occupant file (default: the embedded reference occupant of docs/model.md §2.1).
     #[arg(long, value_name = "FILE")]
     pub occupant: Option<PathBuf>,
     /// Directory of material files (default: the embedded library).

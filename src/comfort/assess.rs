@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 pub enum Method {
     /// Linearised about static equilibrium.
     Linear,
-    /// Nonlinear time integration (MODEL.md §2.3).
+    /// Nonlinear time integration (docs/model.md §2.3).
     Nonlinear,
 }
 

@@ -1,7 +1,7 @@
 //! Whole-body vibration comfort of a design (ISO 2631-1, ISO 7096).
 //!
 //! The seat-surface acceleration of the model is the acceleration of the
-//! rigid pelvis `M_Is2` (MODEL.md §2.1): the tissue/cushion interface moves
+//! rigid pelvis `M_Is2` (docs/model.md §2.1): the tissue/cushion interface moves
 //! with it when the tissue is stiff, and it is where a seat pad accelerometer
 //! under the ischial tuberosities sits. Its transmissibility from the floor
 //! (seat base) is `H(f) = ẍ2 / ẍ_s` of the linearised model.

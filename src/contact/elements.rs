@@ -1,7 +1,7 @@
 //! Element force laws with their tangents, shared by the static, linearised
 //! and nonlinear solvers.
 //!
-//! Every element only pushes (MODEL.md §2.3):
+//! Every element only pushes (docs/model.md §2.3):
 //!
 //! ```text
 //! F = max(0, F_elastic(δ) + c δ̇)   if δ > 0,   else 0        [N]

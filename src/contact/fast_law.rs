@@ -1,7 +1,7 @@
 //! Fast evaluation of the analytic foam law for the inner loops of the
 //! integrator (and any other hot loop).
 //!
-//! The analytic law of MODEL.md §2.2,
+//! The analytic law of docs/model.md §2.2,
 //!
 //! ```text
 //! σ(ε) = A_m (1 − exp(−(E/A_m) ε (1 − ε)^m)) + B (ε/(1 − ε))^n      [Pa], ε ≤ 0.9
@@ -155,7 +155,7 @@ impl FastLaw {
     }
 }
 
-/// The tissue law (paper eq. 2, MODEL.md §2.1) with the constants of its
+/// The tissue law (paper eq. 2, docs/model.md §2.1) with the constants of its
 /// linear continuation precomputed, so that the force and its inverse cost
 /// one power each:
 ///

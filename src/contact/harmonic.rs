@@ -1,5 +1,5 @@
-//! The harmonic driver: integrate MODEL.md §2.3 under `ẍ_s = a sin ωt` until
-//! the cycle repeats, and report the steady cycle (MODEL.md §2.4).
+//! The harmonic driver: integrate docs/model.md §2.3 under `ẍ_s = a sin ωt` until
+//! the cycle repeats, and report the steady cycle (docs/model.md §2.4).
 //!
 //! # Time grid
 //!
@@ -48,7 +48,7 @@ use std::f64::consts::PI;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HarmonicStart {
-    /// MODEL.md §2.4: body and cushion at rest in static equilibrium at `t = 0`
+    /// docs/model.md §2.4: body and cushion at rest in static equilibrium at `t = 0`
     /// while the seat, with `x_s = −(a/ω²) sin ωt`, moves at `ẋ_s(0) = −a/ω`.
     #[default]
     StaticRest,
@@ -63,7 +63,7 @@ pub enum HarmonicStart {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct HarmonicOptions {
-    /// Seat acceleration amplitude `a` \[m/s²\] (MODEL.md default 1).
+    /// Seat acceleration amplitude `a` \[m/s²\] (default 1, docs/model.md §2.3).
     pub amplitude_ms2: f64,
     /// Least number of equal grid intervals per period (default 128).
     pub steps_per_period: usize,
@@ -307,7 +307,7 @@ fn check(f_hz: f64, opts: &HarmonicOptions) -> Result<(), DynamicsError> {
 
 /// Complex amplitudes `Y` of the linearised seat-relative motion under
 /// `ẍ_s = a e^{jωt}`: `(K + jωC − ω²M) Y = −M a`, tangents of the elements
-/// active at rest (MODEL.md §2.4), condensed column by column.
+/// active at rest (docs/model.md §2.4), condensed column by column.
 /// Layout as [`Stepper`]'s DOF vector.
 pub fn linear_relative_amplitudes(
     sys: &ContactSystem,

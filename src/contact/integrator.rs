@@ -1,4 +1,4 @@
-//! The SDIRK2 integrator of the contact equations of motion (MODEL.md §2.3).
+//! The SDIRK2 integrator of the contact equations of motion (docs/model.md §2.3).
 //!
 //! # Coordinates
 //!
@@ -762,7 +762,7 @@ pub(crate) fn static_positions(
 }
 
 /// Tissue compression ratio at which the law is continued linearly
-/// (MODEL.md §2.1): reaching it flags tissue bottoming out.
+/// (docs/model.md §2.1): reaching it flags tissue bottoming out.
 pub const BOTTOMING_RATIO: f64 = TISSUE_LINEAR_FROM;
 
 #[cfg(test)]

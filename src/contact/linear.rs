@@ -1,4 +1,4 @@
-//! Linearised response about the static equilibrium (MODEL.md §2.4).
+//! Linearised response about the static equilibrium (docs/model.md §2.4).
 //!
 //! Every element active at rest (δ > 0 and force > 0) becomes its tangent
 //! spring and dashpot, `z = k + jωc`; inactive ones are dropped. For a unit
@@ -63,7 +63,7 @@ impl FrequencyPoint {
     }
 }
 
-/// A linearised sweep (MODEL.md §2.4).
+/// A linearised sweep (docs/model.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearSweep {
     /// Frequencies \[Hz\].

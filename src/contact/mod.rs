@@ -1,5 +1,5 @@
 //! The local dynamics: the half pelvis over the loaded strip pressing soft
-//! tissue into a cushion of Voigt columns (MODEL.md §2.3, paper §2.2).
+//! tissue into a cushion of Voigt columns (docs/model.md §2.3, paper §2.2).
 //!
 //! Absolute vertical coordinates, positive up, zero in the unloaded
 //! just-touching geometry:

@@ -1,5 +1,5 @@
-//! Nonlinear harmonic response: time integration of MODEL.md §2.3 from static
-//! equilibrium to a steady cycle (MODEL.md §2.4), sweeps over frequency, and
+//! Nonlinear harmonic response: time integration of docs/model.md §2.3 from static
+//! equilibrium to a steady cycle (docs/model.md §2.4), sweeps over frequency, and
 //! runs driven by a sampled seat acceleration.
 //!
 //! - [`harmonic_response`]: one frequency, `ẍ_s = a sin ωt`, integrated until
@@ -26,7 +26,7 @@ use super::time_history::{run_time_history, TimeHistoryOptions};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// A nonlinear sweep over frequency (MODEL.md §2.4).
+/// A nonlinear sweep over frequency (docs/model.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NonlinearSweep {
     /// Frequencies \[Hz\].
@@ -52,7 +52,7 @@ pub struct NonlinearSweep {
     pub points: Vec<HarmonicResult>,
 }
 
-/// Integrates MODEL.md §2.3 under `ẍ_s = a sin(2πf t)` from `opts.start`
+/// Integrates docs/model.md §2.3 under `ẍ_s = a sin(2πf t)` from `opts.start`
 /// until the cycle repeats (see [`HarmonicOptions::steady_rtol`]) and reports
 /// the steady cycle. A refused input or a failed integration is an error
 /// naming the frequency and the reason; a run that hits `max_periods` is

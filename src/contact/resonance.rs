@@ -4,7 +4,7 @@
 //! If that frequency is inside the band, it is the resonance. If it is at an
 //! edge (within half the resolution of `f_min` or `f_max`), the response is
 //! still rising towards that edge: the resonance lies outside the swept band
-//! and no resonance value is given (MODEL.md §2.4 defines the resonance as a
+//! and no resonance value is given (docs/model.md §2.4 defines the resonance as a
 //! maximum, which a band edge is not).
 
 use serde::{Deserialize, Serialize};

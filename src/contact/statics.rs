@@ -1,5 +1,5 @@
 //! Static equilibrium under gravity, the cushion's own weight included
-//! (MODEL.md §2.4): the types of the result, and the solve.
+//! (docs/model.md §2.4): the types of the result, and the solve.
 //!
 //! At rest every column is a series chain, so for a pelvis drop `d = −x2` the
 //! contact force `F_i` of column `i` solves
@@ -37,13 +37,13 @@ use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
 use serde::{Deserialize, Serialize};
 
-/// Default densification strain limit for flags and constraints (MODEL.md §3).
+/// Default densification strain limit for flags and constraints (docs/model.md §3).
 pub const DEFAULT_DENSIFICATION_STRAIN: f64 = 0.8;
 
 /// Pascals per mmHg.
 pub const PA_PER_MMHG: f64 = 133.322_387_415;
 
-/// Full static state: every coordinate of MODEL.md §2.3 at rest.
+/// Full static state: every coordinate of docs/model.md §2.3 at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaticSolution {
     /// Upper body `x1` \[m\].
@@ -136,7 +136,7 @@ impl TryFrom<Vec<String>> for StaticFlags {
     }
 }
 
-/// The static results of MODEL.md §2.4 in report units.
+/// The static results of docs/model.md §2.4 in report units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StaticReport {
     /// Pelvis sink `−x2` \[mm\].
@@ -334,7 +334,7 @@ impl StaticSolution {
         fl
     }
 
-    /// The MODEL.md §2.4 static report.
+    /// The docs/model.md §2.4 static report.
     pub fn report(&self, sys: &ContactSystem, densification_strain: f64) -> StaticReport {
         let u = self.uniformity();
         let a = sys.area_m2;

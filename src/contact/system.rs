@@ -65,7 +65,7 @@ pub enum ContactError {
 }
 
 /// One lumped cushion piece of a column (one layer of it), a Voigt element
-/// with its mass (MODEL.md §2.2).
+/// with its mass (docs/model.md §2.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Piece {
     /// Index into [`ContactSystem::materials`].

@@ -1,4 +1,4 @@
-//! The sampled-input driver: integrate MODEL.md §2.3 from static equilibrium
+//! The sampled-input driver: integrate docs/model.md §2.3 from static equilibrium
 //! under a measured seat acceleration.
 //!
 //! The seat acceleration is linear between samples `ẍ_s(k dt)`; seat and body

@@ -1,4 +1,4 @@
-//! Uniformity of a force distribution over the columns (MODEL.md §2.4).
+//! Uniformity of a force distribution over the columns (docs/model.md §2.4).
 //!
 //! ```text
 //! PMR = max F_i / mean F_i        (1 = perfectly uniform)

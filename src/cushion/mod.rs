@@ -1,5 +1,5 @@
 //! A cushion design: layers of 13 columns, a material and a thickness per
-//! column (MODEL.md §2.2, paper Fig. 3 c–i).
+//! column (docs/model.md §2.2, paper Fig. 3 c–i).
 //!
 //! Layers are listed top first. The stiff seat has none. The unloaded body
 //! *just touches* the cushion: the effective clearance of column i is

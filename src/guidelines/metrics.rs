@@ -11,7 +11,7 @@ use crate::occupant::Occupant;
 use crate::pressure::PressureMeasures;
 use serde::{Deserialize, Serialize};
 
-/// Contact-resonance sweep of the guidelines: MODEL.md's 0.25–20 Hz by
+/// Contact-resonance sweep of the guidelines: the 0.25–20 Hz of docs/model.md §2.4, by
 /// 0.25 Hz, refined to 0.01 Hz.
 pub const RESONANCE_SWEEP_HZ: (f64, f64, f64) = (0.25, 20.0, 0.25);
 
@@ -39,7 +39,7 @@ pub enum Metric {
     MaxFoamStrain,
     /// Largest static tissue compression ratio `δ_T/T⁰` [-].
     MaxTissueCompression,
-    /// Columns whose tissue bottoms out (compression ≥ 0.95, MODEL.md §2.1).
+    /// Columns whose tissue bottoms out (compression ≥ 0.95, docs/model.md §2.1).
     TissueBottomingColumns,
     /// Pelvis sink `−x2` \[mm\].
     SinkMm,
@@ -120,7 +120,7 @@ impl Metric {
 /// Everything the guidelines can bound, for one design and one occupant.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignMetrics {
-    /// The static report (MODEL.md §2.4).
+    /// The static report (docs/model.md §2.4).
     pub statics: StaticReport,
     /// Interface-pressure measures (None: no column in contact).
     pub pressure: Option<PressureMeasures>,

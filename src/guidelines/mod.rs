@@ -75,7 +75,7 @@ pub struct CheckContext<'a> {
     pub occupants: &'a [Occupant],
     /// Material library the design's names refer to.
     pub library: &'a MaterialLibrary,
-    /// Foam strain above which a column is flagged densified (MODEL.md §3).
+    /// Foam strain above which a column is flagged densified (docs/model.md §3).
     pub densification_strain: f64,
 }
 

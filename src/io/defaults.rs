@@ -24,7 +24,7 @@ use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
 use std::path::Path;
 
-/// The embedded reference occupant file (MODEL.md §2.1).
+/// The embedded reference occupant file (docs/model.md §2.1).
 pub const REFERENCE_OCCUPANT_TOML: &str = include_str!("../../designs/occupants/reference.toml");
 
 /// The materials the binary embeds: `(file name, text)`.
@@ -45,7 +45,7 @@ pub const EMBEDDED_MATERIALS: &[(&str, &str)] = &[
     ("GEL-PAD.toml", include_str!("../../materials/GEL-PAD.toml")),
 ];
 
-/// The seven reference cushions of MODEL.md §2.2, embedded: `(name, text)`.
+/// The seven reference cushions of docs/model.md §2.2, embedded: `(name, text)`.
 pub const REFERENCE_DESIGNS: &[(&str, &str)] = &[
     ("stiff", include_str!("../../designs/stiff.toml")),
     (
@@ -72,7 +72,7 @@ pub const REFERENCE_DESIGNS: &[(&str, &str)] = &[
 /// apparent-mass parameter file.
 pub const TABLE1_TOML: &str = include_str!("../body/table1.toml");
 
-/// The reference occupant of MODEL.md §2.1 (`designs/occupants/reference.toml`).
+/// The reference occupant of docs/model.md §2.1 (`designs/occupants/reference.toml`).
 pub fn reference_occupant() -> Occupant {
     parse_occupant(
         REFERENCE_OCCUPANT_TOML,
@@ -81,7 +81,7 @@ pub fn reference_occupant() -> Occupant {
     .expect("embedded reference occupant is valid (checked by the unit tests)")
 }
 
-/// The embedded material library (MAT1–MAT3 of MODEL.md §2.2 and the extra seat materials).
+/// The embedded material library (MAT1–MAT3 of docs/model.md §2.2 and the extra seat materials).
 pub fn embedded_library() -> MaterialLibrary {
     let mut lib = MaterialLibrary::new();
     for (f, text) in EMBEDDED_MATERIALS {
@@ -93,7 +93,7 @@ pub fn embedded_library() -> MaterialLibrary {
     lib
 }
 
-/// The names of the reference designs, in MODEL.md order.
+/// The names of the reference designs, in the order of docs/model.md §2.2.
 pub fn reference_design_names() -> Vec<&'static str> {
     REFERENCE_DESIGNS.iter().map(|(n, _)| *n).collect()
 }
@@ -109,7 +109,7 @@ pub fn reference_design(name: &str) -> Option<Design> {
         })
 }
 
-/// All seven reference designs in MODEL.md order.
+/// All seven reference designs in the order of docs/model.md §2.2.
 pub fn reference_designs() -> Vec<Design> {
     REFERENCE_DESIGNS
         .iter()
@@ -143,7 +143,7 @@ pub fn load_condition_sets(path: Option<&Path>) -> Result<ConditionSets, InputEr
 
 /// The Z reference row of Table 1 (m1 = 45.6 kg, m2 = 6.0 kg,
 /// K_b = 45005.3 N/m, C_b = 1360 N s/m; seated mass 51.6 kg), the global
-/// model the local contact model's occupant derives from (MODEL.md §2.1).
+/// model the local contact model's occupant derives from (docs/model.md §2.1).
 pub fn reference_z() -> ConditionSet {
     conditions()
         .get("reference", Axis::Z)

@@ -6,7 +6,7 @@
 //! density_kg_m3 = 50
 //! viscosity_pa_s = 2000
 //! source = "representative"  # or "measured", "datasheet" (default: representative)
-//! reference = "MODEL.md §2.2 reference case"
+//! reference = "docs/model.md §2.2 reference case"
 //! [law]
 //! kind = "analytic"          # σ = A_m(1 − exp(−(E/A_m) ε (1−ε)^m)) + B (ε/(1−ε))^n
 //! a_m_kpa = 24

@@ -15,7 +15,7 @@ pub struct MaterialMeta {
     pub name: String,
     /// Free description.
     pub description: Option<String>,
-    /// Where the data come from (datasheet, measurement, MODEL.md…).
+    /// Where the data come from (datasheet, measurement, docs/model.md…).
     pub source: Option<String>,
     /// Bibliographic reference or URL.
     pub reference: Option<String>,

@@ -17,7 +17,7 @@
 //!    [1.0, 1.33] (nominal 1.15), 1.33 being `((r + h/2)/r)²`, a rim of half
 //!    the thickness `h` around the disc of radius `r`. `k` is taken as the
 //!    same at 25 % and 65 % as at 40 %.
-//! 2. The law has MODEL.md's analytic form with the shape of its reference
+//! 2. The law has the analytic form of docs/model.md §2.2 with the shape of its reference
 //!    foams, `m = 2`, `n = 2.5`, `E/A_m = 8` (nominal); the band spans
 //!    `m ∈ [1, 3]`, `n ∈ [1.5, 3.5]`, `E/A_m ∈ [4, 16]`. With one point only
 //!    (CLD40) `B/A_m` is the reference foams' 0.15 (band [0.05, 0.45]);
@@ -40,7 +40,7 @@
 //! `η = tan δ · E_eq / (2π f)` at the chosen frequency `f`. Foam
 //! hysteresis in a slow test is largely rate-independent, so this is a
 //! damping equivalent at `f` only. Without a hysteresis value `η` is the
-//! reference foams' 2000 Pa s (MODEL.md §2.2).
+//! reference foams' 2000 Pa s (docs/model.md §2.2).
 
 use super::fit::{fit_analytic_with, AnalyticFreedom, CurveError};
 use super::law::{AnalyticLaw, StressStrainLaw};
@@ -421,7 +421,7 @@ pub fn from_datasheet(
             )
         }
         None => {
-            notes.push(format!("no hysteresis: viscosity {DEFAULT_VISCOSITY_PA_S} Pa s of the reference foams (MODEL.md §2.2) assumed"));
+            notes.push(format!("no hysteresis: viscosity {DEFAULT_VISCOSITY_PA_S} Pa s of the reference foams (docs/model.md §2.2) assumed"));
             (None, DEFAULT_VISCOSITY_PA_S)
         }
     };

@@ -13,7 +13,7 @@
 //! the branch, strain not strictly increasing on it, or stress falling on it
 //! by more than [`STRESS_DROP_TOLERANCE`] of its peak (non-monotone).
 //!
-//! **Analytic law** (MODEL.md §2.2),
+//! **Analytic law** (docs/model.md §2.2),
 //! `σ(ε) = A_m(1 − exp(−(E/A_m) ε (1 − ε)^m)) + B (ε/(1 − ε))^n`, fitted by
 //! bounded, log-parametrised multi-start Levenberg–Marquardt
 //! ([`crate::fitting`]) on the residuals `σ_model(ε_i) − σ_i` \[kPa\]. Only
@@ -32,7 +32,7 @@
 //! branch, and `R² = 1 − Σ(σ_law − σ_i)² / Σ(σ_i − mean σ)²`.
 //!
 //! **Viscosity from a loss factor.** A Voigt column of thickness `L` and
-//! area `A` carries `A σ_e(ε) + c δ̇` with `c = η A / L` (MODEL.md §2.2), i.e.
+//! area `A` carries `A σ_e(ε) + c δ̇` with `c = η A / L` (docs/model.md §2.2), i.e.
 //! the stress `σ = σ_e(ε) + η ε̇`. About a working strain `ε₀`, a harmonic
 //! strain `ε̂ e^{jωt}` gives `σ̂ = (E_t + jωη) ε̂` with the tangent modulus
 //! `E_t = dσ_e/dε(ε₀)`, so `tan δ = ωη / E_t` and

@@ -4,10 +4,10 @@ use super::tabulated::TabulatedLaw;
 use crate::numerics::root::{newton_bracketed, RootFailure, RootSettings};
 use serde::{Deserialize, Serialize};
 
-/// Strain beyond which the analytic law continues linearly with its tangent (MODEL.md §2.2).
+/// Strain beyond which the analytic law continues linearly with its tangent (docs/model.md §2.2).
 pub const ANALYTIC_LINEAR_FROM: f64 = 0.9;
 
-/// The analytic foam law of MODEL.md §2.2:
+/// The analytic foam law of docs/model.md §2.2:
 ///
 /// ```text
 /// σ(ε) = A_m (1 − exp(−(E/A_m) ε (1 − ε)^m)) + B (ε/(1 − ε))^n     [Pa], 0 ≤ ε ≤ 0.9
@@ -86,7 +86,7 @@ pub fn inversion_settings(stress_pa: f64) -> RootSettings {
 /// A stress–strain law: analytic or tabulated from measurements.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum StressStrainLaw {
-    /// The analytic law of MODEL.md §2.2.
+    /// The analytic law of docs/model.md §2.2.
     Analytic(AnalyticLaw),
     /// Measured `(ε, σ)` points with a monotone cubic interpolant.
     Tabulated(TabulatedLaw),

@@ -1,4 +1,4 @@
-//! Cushion materials: stress–strain laws, viscosity and density (MODEL.md §2.2).
+//! Cushion materials: stress–strain laws, viscosity and density (docs/model.md §2.2).
 //!
 //! A cushion column piece of thickness `L` and area `A` is a Voigt element
 //! (paper eqs. 4–5) with

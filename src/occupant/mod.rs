@@ -1,4 +1,4 @@
-//! The seated occupant of the local (contact) model, MODEL.md §2.1 and paper §2.2.
+//! The seated occupant of the local (contact) model, docs/model.md §2.1 and paper §2.2.
 //!
 //! The half model of the loaded strip carries half of the strip mass
 //! `0.6·m_s`, split into the upper body `M_Is1` and the rigid pelvis `M_Is2`

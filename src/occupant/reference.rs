@@ -3,10 +3,10 @@
 use super::tissue::TissueLaw;
 use serde::{Deserialize, Serialize};
 
-/// Gravitational acceleration `g` \[m/s²\] (MODEL.md §2.3).
+/// Gravitational acceleration `g` \[m/s²\] (docs/model.md §2.3).
 pub const GRAVITY: f64 = 9.81;
 
-/// The unloaded soft tissue under one column (MODEL.md §2.1 table).
+/// The unloaded soft tissue under one column (docs/model.md §2.1 table).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TissueColumn {
     /// Unloaded tissue thickness `T_i⁰` \[m\].
@@ -17,7 +17,7 @@ pub struct TissueColumn {
     pub f0_n: f64,
 }
 
-/// The seated occupant of the contact model (MODEL.md §2.1).
+/// The seated occupant of the contact model (docs/model.md §2.1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Occupant {
     /// Name shown in reports.

@@ -11,7 +11,7 @@
 //! The linear continuation keeps solvers finite; any state with `s ≥ 0.95`
 //! is outside the law's range and is flagged as *tissue bottoming out*.
 
-/// Compression ratio beyond which the tissue law continues linearly (MODEL.md §2.1).
+/// Compression ratio beyond which the tissue law continues linearly (docs/model.md §2.1).
 pub const TISSUE_LINEAR_FROM: f64 = 0.95;
 
 /// Parameters of one tissue column's elastic law, paper eq. (2).

@@ -1,5 +1,5 @@
 //! The measures of a person that the occupant scaling uses, and the
-//! reference occupant of MODEL.md §2.1 expressed in them.
+//! reference occupant of docs/model.md §2.1 expressed in them.
 //!
 //! The reference occupant's seated mass `m_s = 51.6 kg` (m1 + m2 of Table 1,
 //! Z reference) is the mass the seat pan carries. Expressed as a body mass it
@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// rest). A stated round value; see `docs/occupants.md`.
 pub const SEATED_MASS_FRACTION: f64 = 0.75;
 
-/// Seated mass of the reference occupant `m_s` \[kg\] (MODEL.md §2.1: m1 + m2
+/// Seated mass of the reference occupant `m_s` \[kg\] (docs/model.md §2.1: m1 + m2
 /// of Table 1, Z reference).
 pub const REFERENCE_SEATED_MASS_KG: f64 = 51.6;
 
@@ -79,7 +79,7 @@ pub struct Anthropometry {
 }
 
 impl Anthropometry {
-    /// The reference occupant of MODEL.md §2.1 as anthropometry: body mass
+    /// The reference occupant of docs/model.md §2.1 as anthropometry: body mass
     /// `51.6 kg / 0.75 = 68.8 kg`, hip breadth 374 mm, no sex, no stature.
     /// Scaling the reference occupant to it reproduces it bit for bit.
     pub fn reference() -> Anthropometry {

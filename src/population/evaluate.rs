@@ -1,6 +1,6 @@
 //! A design evaluated for every member of a population: the static
 //! equilibrium and the linearised contact resonance per occupant
-//! (MODEL.md §2.4), and the worst case over the population.
+//! (docs/model.md §2.4), and the worst case over the population.
 //!
 //! Worst case, per measure (each with the member it belongs to):
 //! the largest PMR, the largest sink, the largest peak dynamic force, and the
@@ -28,7 +28,7 @@ pub struct Band {
 }
 
 impl Default for Band {
-    /// MODEL.md's sweep, 0.25–20 Hz by 0.25 Hz.
+    /// the default sweep of docs/model.md §2.4, 0.25–20 Hz by 0.25 Hz.
     fn default() -> Self {
         Band {
             f_min_hz: 0.25,

@@ -2,7 +2,7 @@
 //! read them off a seat mat (definitions and sources in `docs/report.md`).
 //!
 //! The model's "pressure map" is the strip of 13 columns of area
-//! `A = pitch × depth` per half (MODEL.md §2.1), mirrored about the centre
+//! `A = pitch × depth` per half (docs/model.md §2.1), mirrored about the centre
 //! line; column `i` carries the contact pressure `P_i = F_i / A`. With
 //! `L = {i : F_i > 1e-6 N}` the loaded columns:
 //!

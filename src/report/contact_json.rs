@@ -1,4 +1,4 @@
-//! The `cushion simulate` exports: the JSON report (MODEL.md §2.4 results,
+//! The `cushion simulate` exports: the JSON report (docs/model.md §2.4 results,
 //! units in the field names) and the per-column CSV table.
 //!
 //! JSON, one object per design (an array when several designs are run):
@@ -75,7 +75,7 @@ pub struct ColumnRow {
     pub strain_lower: Option<f64>,
     /// Largest linearised amplitude over the sweep, `max_f |F̂_i(f)|` [N per m/s²].
     pub linear_max_amplitude_n_per_ms2: Option<f64>,
-    /// Local dynamic ratio at that amplitude, `(max_f |F̂_i|)/(F_i/g)` [-] (MODEL.md §2.4).
+    /// Local dynamic ratio at that amplitude, `(max_f |F̂_i|)/(F_i/g)` [-] (docs/model.md §2.4).
     pub local_dynamic_ratio: Option<f64>,
     /// Largest contact force over the nonlinear sweep \[N\].
     pub nonlinear_max_n: Option<f64>,

@@ -1,4 +1,4 @@
-//! SVG plots of the contact model (MODEL.md §2.4):
+//! SVG plots of the contact model (docs/model.md §2.4):
 //!
 //! - [`force_distribution_svg`]: static contact force `F_i` \[N\] against the
 //!   lateral column centre `(i − 0.5)·pitch` \[mm\] for one or several designs

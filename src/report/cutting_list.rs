@@ -310,7 +310,7 @@ mod tests {
                 (2, "MAT3", 1, 13, 1)
             ]
         );
-        // Centre block of the top layer: 2 × 4 × 12 mm wide; thicknesses 40 + D_i⁰ (MODEL.md §2.1: 14, 10, 6, 3 mm).
+        // Centre block of the top layer: 2 × 4 × 12 mm wide; thicknesses 40 + D_i⁰ (docs/model.md §2.1: 14, 10, 6, 3 mm).
         assert_eq!(b[0].block_width_mm, 96.0);
         assert_eq!(b[0].thickness_profile_mm, vec![54.0, 50.0, 46.0, 43.0]);
         let v0 = 2.0 * 400.0 * 12.0 * (54.0 + 50.0 + 46.0 + 43.0) / 1e3;

@@ -318,7 +318,7 @@ mod tests {
             .collect();
         assert_eq!(profile.len(), 1);
         assert_eq!(profile[0].vertices.len(), 26);
-        // Column 1 centre at ±6 mm, height 40 + 14 + 40 = 94 mm (MODEL.md §2.1–2.2).
+        // Column 1 centre at ±6 mm, height 40 + 14 + 40 = 94 mm (docs/model.md §2.1–2.2).
         let v = &profile[0].vertices;
         assert!((v[13].x - 6.0).abs() < 1e-9 && (v[13].y - 94.0).abs() < 1e-9);
         assert!((v[12].x + 6.0).abs() < 1e-9 && (v[12].y - 94.0).abs() < 1e-9);

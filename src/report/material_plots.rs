@@ -1,5 +1,5 @@
 //! SVG plot of the material library's stress–strain curves `σ(ε)`
-//! (MODEL.md §2.2): a linear panel over the working range and a logarithmic
+//! (docs/model.md §2.2): a linear panel over the working range and a logarithmic
 //! panel showing densification, with the densification strain limit marked.
 
 use super::contact_plots::tick_label;
@@ -65,7 +65,7 @@ where
 
 /// The curves of `materials` as SVG text: left, `σ` \[kPa\] on a linear
 /// axis up to [`LINEAR_PANEL_MAX_KPA`]; right, the whole range on a log axis.
-/// A dashed line marks `densification_strain` (MODEL.md §3, default 0.8).
+/// A dashed line marks `densification_strain` (docs/model.md §3, default 0.8).
 pub fn material_curves_svg(
     title: &str,
     materials: &[Material],

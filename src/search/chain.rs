@@ -3,7 +3,7 @@
 //!
 //! At static equilibrium every element of a column carries the same contact
 //! force `F` plus the weight of the pieces above it, so the pelvis drop at
-//! which the column carries `F` is explicit (MODEL.md §2.3 at rest):
+//! which the column carries `F` is explicit (docs/model.md §2.3 at rest):
 //!
 //! ```text
 //! d(F) = D_i + δ_T(F) + Σ_j L_j ε_j((F + W_j)/A)        [m]

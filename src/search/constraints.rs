@@ -1,4 +1,4 @@
-//! Constraints (MODEL.md §3). A design that violates one is kept out of the
+//! Constraints (docs/model.md §3). A design that violates one is kept out of the
 //! ranking; the summary counts the violations by reason.
 //!
 //! - foam strain `ε ≤ ε_max` in every piece (densification, default 0.8);

@@ -503,7 +503,7 @@ pub struct NonlinearPeak {
     pub tissue_bottoming_out: bool,
 }
 
-/// Harmonic options of the search's nonlinear stage: MODEL.md's defaults,
+/// Harmonic options of the search's nonlinear stage: the defaults of docs/model.md §2.4,
 /// started from the linearised steady motion, which reaches the same steady
 /// cycle as the static-rest start (tested in `tests/contact_dynamics.rs`,
 /// `steady_cycle_is_independent_of_the_start`) about 2.6× faster.

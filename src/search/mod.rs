@@ -1,4 +1,4 @@
-//! The design search (MODEL.md §3): enumerate cushion designs, assign
+//! The design search (docs/model.md §3): enumerate cushion designs, assign
 //! materials per column, score them at increasing fidelity, smooth the best
 //! with the QP stage, rank them and export the ranked layouts.
 //!

@@ -1,4 +1,4 @@
-//! Objectives (MODEL.md §3) and the weighted single score.
+//! Objectives (docs/model.md §3) and the weighted single score.
 //!
 //! Each design reports:
 //! - static uniformity `PMR = max F_i / mean F_i` and `CV = std F / mean F`;

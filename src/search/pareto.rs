@@ -1,5 +1,5 @@
 //! The Pareto front over (static PMR, contact resonance, peak dynamic force),
-//! all three minimised (MODEL.md §3).
+//! all three minimised (docs/model.md §3).
 //!
 //! Design `a` dominates `b` when `a_j ≤ b_j` for every objective and
 //! `a_j < b_j` for at least one. The front is the set of feasible designs

@@ -24,7 +24,7 @@ pub enum AssignmentRule {
     Zones,
 }
 
-/// The design space (MODEL.md §3).
+/// The design space (docs/model.md §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpaceSpec {
@@ -66,7 +66,7 @@ impl Default for SpaceSpec {
     }
 }
 
-/// Constraints (MODEL.md §3). A design violating one is kept out of the ranking.
+/// Constraints (docs/model.md §3). A design violating one is kept out of the ranking.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConstraintSpec {
@@ -147,7 +147,7 @@ pub struct FidelitySpec {
     pub nonlinear_f_min_hz: f64,
     /// Last frequency \[Hz\].
     pub nonlinear_f_max_hz: f64,
-    /// Step \[Hz\] (default MODEL.md's 0.25 Hz).
+    /// Step \[Hz\] (default 0.25 Hz, docs/model.md §2.4).
     pub nonlinear_f_step_hz: f64,
     /// The nonlinear resonance is refined around the grid's peak by extra
     /// harmonic runs down to this step \[Hz\] (0: no refinement).

@@ -1,6 +1,6 @@
 //! The QP thickness stage: per-column upper-layer thicknesses that make the
 //! static contact forces as uniform as possible with a smooth, manufacturable
-//! profile (MODEL.md §3, "optionally per-column thicknesses").
+//! profile (docs/model.md §3, "optionally per-column thicknesses").
 //!
 //! - [`qp`]: a dense convex QP solved with clarabel (`Ax + s = b`, zero and
 //!   non-negative cones), status as data;
