@@ -3,13 +3,14 @@
 //! A model of a seated person on a seat cushion in a vibration environment,
 //! after Rosen & Arcan (2003), *Modeling the Human Body/Seat System in a
 //! Vibration Environment*, J. Biomech. Eng. 125:223, and a search engine over
-//! cushion designs. `MODEL.md` (shipped in `docs/model.md`) fixes every equation.
+//! cushion designs. `docs/model.md` is the complete model (every equation,
+//! parameter and result definition); the module docs cite it by section.
 //!
-//! ## Global dynamics (paper §2.1)
-//! Apparent mass per axis, `M(s) = F/A = m2 + Σ_k m_k (K_k + s C_k)/(m_k s² + C_k s + K_k) [+ (K_g + s C_g)/s²]`,
-//! for the 25 condition sets of Table 1, with parameter fitting: [`body`].
+//! ## Global dynamics (paper §2.1, docs/model.md §1)
+//! Apparent mass per axis, `M(s) = F/A = m2 + Σ_k m_k (K_k + s C_k)/(m_k s² + C_k s + K_k) [+ (K_g + s C_g)/s²]`
+//! \[kg\], for the 25 condition sets of Table 1, with parameter fitting: [`body`].
 //!
-//! ## Local dynamics (paper §2.2)
+//! ## Local dynamics (paper §2.2, docs/model.md §2)
 //! The half pelvis `M_Is2` with the upper body `M_Is1` on `(K_Isb, C_Isb)`
 //! presses 13 soft-tissue columns (eqs. 2–3) into a cushion of up to two layers
 //! of Voigt columns (eqs. 4–5):
@@ -22,17 +23,24 @@
 //! - [`pressure`]: interface-pressure measures (peak, mean, contact area, dispersion).
 //!
 //! ## The product
-//! - [`search`]: the design search (enumeration, stochastic search, ranking, Pareto front);
+//! - [`search`]: the design search (docs/model.md §3): an exact static stage
+//!   that proves the best static PMR of every material family by bounds on
+//!   the pelvis position, then full static, linearised, QP and nonlinear
+//!   stages on the candidates, ranking and Pareto front, checkpoints, and
+//!   sharded runs with an exact merge;
 //! - [`smooth`]: the QP thickness stage (clarabel);
 //! - [`comfort`]: ISO 2631-1 weightings, seat-test spectra, SEAT and VDV, and
 //!   the evaluation of measured acceleration records;
 //! - [`calibrate`]: foam viscosities and tissue damping fitted to a measured transmissibility;
-//! - [`fitting`]: bounded multi-start Levenberg–Marquardt (material and calibration fits);
+//! - [`fitting`]: bounded multi-start Levenberg–Marquardt (apparent-mass,
+//!   material and calibration fits);
 //! - [`guidelines`]: design guidelines as data, checked against a design;
+//! - [`numerics`]: the bracketed, safeguarded Newton root finder the scalar solves share;
 //! - [`report`]: JSON/CSV exports, SVG plots, the HTML report, cutting list and DXF;
 //! - [`io`]: every file format (occupant, material, design, apparent-mass
-//!   parameters and data, PSD and records), their physical ranges, and the
-//!   embedded defaults ([`io::defaults`]);
+//!   parameters and data, PSD and records, populations, search specs,
+//!   guidelines), their physical ranges, and the embedded defaults
+//!   ([`io::defaults`]);
 //! - [`cli`]: the `cushion` command line.
 //!
 //! ## Example: the stiff seat against the check values of docs/model.md §2.4

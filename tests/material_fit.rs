@@ -315,7 +315,10 @@ fn provenance_of_the_embedded_library() {
         assert!(!m.reference.is_empty(), "{}", m.name);
     }
     for n in ["MAT1", "MAT2", "MAT3"] {
-        assert!(lib.get(n).unwrap().reference.contains("docs/model.md §2.2"), "{n}");
+        assert!(
+            lib.get(n).unwrap().reference.contains("docs/model.md §2.2"),
+            "{n}"
+        );
     }
     assert_eq!(
         lib.representative_among(["MAT1", "MAT3", "MAT1", "NOPE"]),

@@ -43,7 +43,7 @@ pub enum BodyError {
     /// No condition set has this id.
     #[error("unknown condition '{id}' (known: {known})")]
     UnknownCondition {
-        /// The requested id.
+        /// The condition-set id that was asked for (see `cushion apparent-mass --list`).
         id: String,
         /// Comma-separated known ids.
         known: String,
@@ -51,9 +51,9 @@ pub enum BodyError {
     /// The condition exists but Table 1 (or the user file) gives no row for this axis.
     #[error("condition '{id}' has no {axis} axis (available: {available})")]
     AxisNotAvailable {
-        /// The requested id.
+        /// The condition-set id that was asked for.
         id: String,
-        /// The requested axis.
+        /// The axis (X, Y or Z) that this condition set has no row for.
         axis: Axis,
         /// Comma-separated available axes.
         available: String,
@@ -61,7 +61,7 @@ pub enum BodyError {
     /// A parameter (frequency grid, mass, fit option) is unusable.
     #[error("{field}: {reason}")]
     InvalidParameter {
-        /// The parameter.
+        /// Name of the parameter (`m1`, `K_b`, …) that is unusable.
         field: String,
         /// Why it is unusable.
         reason: String,

@@ -133,7 +133,7 @@ pub struct CalibrationPoint {
     pub measured_phase_deg: Option<f64>,
 }
 
-/// The calibration result.
+/// The result of a calibration: the fitted values, the errors and the comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Calibration {
     /// Per material (when viscosity was fitted).
@@ -154,7 +154,7 @@ pub struct Calibration {
     pub used_phase: bool,
     /// The best start's termination.
     pub status: Status,
-    /// The comparison table.
+    /// Model against measurement at every measured frequency.
     pub points: Vec<CalibrationPoint>,
 }
 

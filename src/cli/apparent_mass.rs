@@ -53,7 +53,7 @@ pub struct Args {
     pub params: Option<PathBuf>,
 }
 
-/// The validated configuration.
+/// The validated configuration of `cushion apparent-mass`.
 #[derive(Debug)]
 struct Config {
     sets: Vec<ConditionSet>,
@@ -72,7 +72,7 @@ pub struct CurveReport {
     pub axis: Axis,
     /// m1 + m2 (+ m3) \[kg\].
     pub static_mass_kg: f64,
-    /// The curve.
+    /// The apparent-mass curve on the frequency grid.
     pub points: Vec<CurvePoint>,
     /// Local maxima of |M|.
     pub peaks: Vec<Peak>,

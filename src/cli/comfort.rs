@@ -96,7 +96,7 @@ pub struct Args {
     pub csv: Option<OutputTarget>,
 }
 
-/// The validated configuration.
+/// The validated configuration of `cushion comfort`.
 #[derive(Debug)]
 pub struct Config {
     /// Input.

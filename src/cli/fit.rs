@@ -76,7 +76,7 @@ pub struct Args {
     pub id: String,
 }
 
-/// The validated configuration.
+/// The validated configuration of `cushion fit`.
 #[derive(Debug)]
 struct Config {
     data_file: PathBuf,

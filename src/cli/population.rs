@@ -81,7 +81,7 @@ pub enum Selection {
     },
 }
 
-/// The validated configuration.
+/// The validated configuration of `cushion population`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
     /// The sexes to select, one group each (`None`: everyone).

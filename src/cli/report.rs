@@ -175,7 +175,7 @@ pub struct Prepared {
     pub cutting: Option<Vec<CutBlock>>,
     /// Its guideline check (first occupant).
     pub check: Option<CheckReport>,
-    /// The search folder.
+    /// The search folder reported on (`None`: a single design).
     pub search: Option<SearchOutput>,
     /// Materials shown.
     pub materials: Vec<Material>,
@@ -190,7 +190,7 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// The page data.
+    /// What the HTML page shows, borrowed from the prepared results.
     pub fn data(&self) -> ReportData<'_> {
         let design = self.run.as_ref().map(|r| DesignResults {
             sim: r.view(),

@@ -58,7 +58,7 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// The validated configuration.
+/// The validated configuration of `cushion search`.
 struct Config {
     spec: ValidSpec,
     shard: Option<Shard>,
@@ -241,7 +241,7 @@ pub(crate) fn check_threads(threads: Option<usize>) -> anyhow::Result<()> {
 
 /// Where and how a search (or a merge) runs.
 pub(crate) struct Job {
-    /// The out directory.
+    /// The output folder of the run.
     pub out: PathBuf,
     /// Worker threads (None: all cores).
     pub threads: Option<usize>,

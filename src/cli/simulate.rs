@@ -218,7 +218,7 @@ fn resonance(at_edge: bool, f: &[f64], peak_hz: f64) -> String {
 /// Everything computed for one design.
 #[derive(Debug, Clone)]
 pub struct DesignRun {
-    /// The design.
+    /// The design as loaded (file or reference name).
     pub design: Design,
     /// Its assembled contact system.
     pub system: ContactSystem,

@@ -48,7 +48,7 @@ impl Method {
     }
 }
 
-/// The floor excitation.
+/// The floor (seat base) excitation of an assessment: a PSD or a record.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ComfortInput {
     /// A target PSD (records are synthesised from it when needed).

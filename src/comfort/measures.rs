@@ -60,7 +60,7 @@ impl Quadrature {
 /// the weighted seat r.m.s. of a design costs one transmissibility per node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WeightedInput {
-    /// The weighting.
+    /// The ISO 2631-1 frequency weighting `W` applied (Wk, Wd or Wc).
     pub weighting: Weighting,
     /// Nodes \[Hz\].
     pub f_hz: Vec<f64>,

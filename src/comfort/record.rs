@@ -48,7 +48,7 @@ pub enum SeatAxis {
 }
 
 impl SeatAxis {
-    /// The three axes.
+    /// X, Y and Z, in that order.
     pub const ALL: [SeatAxis; 3] = [SeatAxis::X, SeatAxis::Y, SeatAxis::Z];
 
     /// `"x"`, `"y"` or `"z"`.
@@ -200,7 +200,7 @@ pub struct TransmissibilityPoint {
 /// The seat/floor comparison of one axis.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FloorComparison {
-    /// The axis.
+    /// The seat axis compared with the floor.
     pub axis: SeatAxis,
     /// Weighted floor r.m.s. \[m/s²\].
     pub floor_weighted_rms_ms2: f64,

@@ -57,7 +57,10 @@ impl Power {
     }
 }
 
-/// The analytic law with its powers specialised.
+/// The analytic foam law of docs/model.md §2.2,
+/// `σ(ε) = A_m (1 − exp(−(E/A_m) ε (1 − ε)^m)) + B (ε/(1 − ε))^n` \[Pa\], with its powers
+/// `m` and `n` evaluated as products and square roots where they allow it, and the same
+/// linear continuation beyond `ε = 0.9`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastAnalytic {
     a_m: f64,

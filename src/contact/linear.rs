@@ -33,7 +33,10 @@ struct LinColumn {
     c: [f64; MAX_LAYERS + 1],
 }
 
-/// The linearised system about a static equilibrium.
+/// The linearised system about a static equilibrium (docs/model.md §2.4): the tangent
+/// stiffness and dashpot of every active element, each column chain condensed onto the
+/// pelvis, so that the response `F̂_i(f)` \[N per m/s²\] to a unit seat acceleration costs
+/// O(columns) complex operations per frequency.
 #[derive(Debug, Clone)]
 pub struct LinearModel {
     m1: f64,

@@ -25,12 +25,15 @@
 //! - [`fast_law`]: the analytic foam law with its powers specialised, for hot loops;
 //! - [`harmonic`]: the harmonic driver (cycle statistics, steady-state test);
 //! - [`time_history`]: the sampled-input driver;
-//! - [`dynamics_error`]: the errors of the two drivers.
+//! - [`dynamics_error`]: why an integration failed and the errors of the two drivers;
+//! - [`uniformity`]: PMR, CV and the contact count of a force distribution.
 //!
 //! Dependencies run one way: [`nonlinear`] (sweeps) calls [`harmonic`] and
 //! [`time_history`] (each holding its options and result types), which call
 //! [`integrator`]; [`statics`] calls `statics_newton` and `statics_bracketed`,
-//! which share `statics_column`.
+//! which share `statics_column`. [`dynamics_error`] is the bottom: the
+//! integrator, the drivers and [`ContactError`] use its types, and it uses
+//! none of theirs.
 
 pub mod dynamics_error;
 pub mod elements;

@@ -21,7 +21,7 @@ pub enum ContactError {
         layer: usize,
         /// Column (1-based).
         column: usize,
-        /// The name asked for.
+        /// The material name the design asked for.
         name: String,
         /// Names the library has, comma-separated.
         known: String,

@@ -11,7 +11,7 @@ pub enum InputError {
     /// The file could not be read.
     #[error("{file}: cannot read: {reason}")]
     Read {
-        /// The file.
+        /// Path of the file.
         file: String,
         /// The OS error.
         reason: String,
@@ -19,7 +19,7 @@ pub enum InputError {
     /// The file is not valid TOML/CSV, or misses or misspells a field.
     #[error("{file}: {reason}")]
     Parse {
-        /// The file.
+        /// Path of the file.
         file: String,
         /// Parser message, with the field path, line and column where known.
         reason: String,
@@ -27,9 +27,9 @@ pub enum InputError {
     /// A field has an unusable value (a wrong count, an unknown name, …).
     #[error("{file}: field '{field}': {reason}")]
     Field {
-        /// The file.
+        /// Path of the file.
         file: String,
-        /// The field path.
+        /// Field path in the file (`layer[2].thickness_mm`, 1-based indices).
         field: String,
         /// Why it is unusable.
         reason: String,
@@ -37,9 +37,9 @@ pub enum InputError {
     /// A number outside its physical range (see [`crate::io::range`]).
     #[error("{file}: field '{field}': value {}: {reason}{}", show_number(*.value), hint_suffix(.hint))]
     Value {
-        /// The file.
+        /// Path of the file.
         file: String,
-        /// The field path.
+        /// Field path in the file (`layer[2].thickness_mm`, 1-based indices).
         field: String,
         /// The offending value, in the file's unit.
         value: f64,

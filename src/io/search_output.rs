@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 /// What a search folder holds (each `None` when missing or unreadable).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SearchOutput {
-    /// The folder.
+    /// The search's output folder.
     pub dir: PathBuf,
     /// `ranking.json`.
     pub ranking: Option<Value>,

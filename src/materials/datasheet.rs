@@ -81,7 +81,8 @@ pub fn indenter_area_m2() -> f64 {
     std::f64::consts::PI * INDENTER_DIAMETER_M * INDENTER_DIAMETER_M / 4.0
 }
 
-/// The datasheet readings.
+/// A foam datasheet's readings as given: density, compression (CLD) and indentation (ILD)
+/// loads, hysteresis loss.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Datasheet {
     /// Density `ρ` \[kg/m³\].
@@ -174,7 +175,7 @@ impl LawBand {
 /// The result of a datasheet conversion.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DatasheetConversion {
-    /// The nominal law.
+    /// The analytic law `σ(ε)` under the nominal assumptions (docs/model.md §2.2).
     pub law: AnalyticLaw,
     /// The curve points derived from the readings (nominal assumptions).
     pub points: Vec<DatasheetPoint>,
@@ -188,9 +189,9 @@ pub struct DatasheetConversion {
     pub loss_factor: Option<f64>,
     /// Viscosity `η` \[Pa s\].
     pub viscosity_pa_s: f64,
-    /// The band.
+    /// The stress band the law may lie in over the assumption scenarios.
     pub band: LawBand,
-    /// The assumptions used.
+    /// The assumptions the conversion made where the datasheet is silent.
     pub assumptions: DatasheetAssumptions,
     /// Remarks on the readings (implausible values, what was assumed).
     pub notes: Vec<String>,

@@ -67,7 +67,7 @@ pub enum CurveError {
     NotFinite {
         /// Position in the record.
         index: usize,
-        /// The value.
+        /// The offending value (NaN or an infinity).
         value: f64,
     },
     /// Strain outside `0 ≤ ε < 1`.
@@ -75,7 +75,7 @@ pub enum CurveError {
     StrainOutOfRange {
         /// Position in the record.
         index: usize,
-        /// The strain.
+        /// The strain `ε` found \[-\].
         value: f64,
     },
     /// Negative stress.
@@ -97,9 +97,9 @@ pub enum CurveError {
     StrainNotIncreasing {
         /// Position in the record.
         index: usize,
-        /// The strain.
+        /// The strain `ε` at this point \[-\].
         value: f64,
-        /// The previous strain.
+        /// The strain of the point before it \[-\].
         previous: f64,
     },
     /// Stress falls on the loading branch by more than the tolerance.
@@ -281,7 +281,7 @@ pub const ANALYTIC_BOUNDS: [(f64, f64); 5] = [
 /// An analytic fit and how it went.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalyticFit {
-    /// The fitted law.
+    /// The fitted analytic law `σ(ε)` (docs/model.md §2.2).
     pub law: AnalyticLaw,
     /// Its quality on the branch.
     pub quality: FitQuality,
@@ -502,7 +502,7 @@ pub fn isotonic(y: &[f64]) -> Vec<f64> {
 /// A tabulated law resampled from a loading branch, with its quality.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TabulatedFit {
-    /// The law.
+    /// The tabulated law: the isotonic loading branch resampled, with a monotone interpolant.
     pub law: TabulatedLaw,
     /// Its quality on the branch (raw data, before isotonic regression).
     pub quality: FitQuality,

@@ -64,7 +64,7 @@ pub struct ComfortEvaluation {
     pub input: String,
     /// One result per member.
     pub members: Vec<ComfortMemberResult>,
-    /// The worst case.
+    /// The worst comfort over the members.
     pub worst: ComfortWorstCase,
 }
 

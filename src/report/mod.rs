@@ -1,4 +1,5 @@
-//! Reports: JSON/CSV exports and SVG plots. Plots use plotters' SVG backend
+//! Reports: JSON/CSV exports, SVG plots, the HTML report, the cutting list and
+//! the DXF drawing. Plots use plotters' SVG backend
 //! with the embedded DejaVu Sans font (Bitstream Vera licence, see
 //! `src/report/font/LICENSE-DejaVu.txt`).
 //!
@@ -16,6 +17,8 @@
 //! - [`measure_plots`]: measured data against the model (material fit, datasheet band, vibration record, calibration);
 //! - [`search_export`]: ranked layouts as JSON, CSV and design files;
 //! - [`search_plots`]: the Pareto front and the top layouts;
+//! - [`population_export`]: per-occupant CSV tables of a design over a population;
+//! - [`population_plots`]: per-occupant results against body mass;
 //! - [`finite`]: the export guard that keeps NaN and infinity out of JSON and CSV.
 
 pub mod comfort_plots;

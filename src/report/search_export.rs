@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: {reason}")]
 pub struct ExportError {
-    /// The file.
+    /// Path of the file that could not be written.
     pub file: String,
     /// Why.
     pub reason: String,

@@ -85,11 +85,11 @@ const COARSE_INTERVALS: usize = 32;
 /// thread-safe and computed once.
 #[derive(Debug, Clone)]
 pub struct ContextChains {
-    /// The context.
+    /// The context the chains are for (geometry, layers, base thicknesses).
     pub context: Context,
     /// Allowed library indices; option positions refer to this list.
     pub materials: Vec<u16>,
-    /// The shared force grid.
+    /// The column-force grid every table of the context shares \[N\].
     pub grid: ForceGrid,
     /// Weight carried `W` \[N\].
     pub weight_n: f64,
@@ -456,7 +456,7 @@ thread_local! {
 /// A design found by the threshold test, with its exact equilibrium.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FoundDesign {
-    /// The design.
+    /// The design that attains the family's optimum.
     pub candidate: Candidate,
     /// Its equilibrium drop (sink) \[m\].
     pub sink_m: f64,

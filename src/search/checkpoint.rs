@@ -16,7 +16,7 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.json";
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: not a usable checkpoint: {reason}")]
 pub struct CheckpointError {
-    /// The file.
+    /// Path of the checkpoint file.
     pub file: String,
     /// Why.
     pub reason: String,

@@ -54,7 +54,7 @@ pub enum SearchError {
     /// An objective cannot be computed.
     #[error("objectives.{field}: {reason}")]
     Objective {
-        /// The field.
+        /// Field under `objectives` in the spec.
         field: String,
         /// Why.
         reason: String,
@@ -68,7 +68,7 @@ pub enum SearchError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Stage {
-    /// The exact static stage.
+    /// The exact static stage: the proven least static PMR per family.
     Exact,
     /// Full static solve of the candidates.
     Static,
@@ -142,7 +142,7 @@ impl SearchObserver for NoObserver {}
 /// Record of the QP stage on one design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SmoothRecord {
-    /// The design smoothed.
+    /// The design before smoothing.
     pub source: Candidate,
     /// Why the loop stopped (None: an error, see `error`).
     pub stop: Option<SmoothStop>,
@@ -211,7 +211,7 @@ pub struct SearchState {
     pub version: u32,
     /// Fingerprints of spec, library and occupant.
     pub fingerprint: Fingerprint,
-    /// The validated spec.
+    /// The search spec, validated.
     pub spec: SearchSpec,
     /// Current stage.
     pub stage: Stage,
@@ -321,11 +321,12 @@ pub struct ParetoEntry {
     pub rank: Option<usize>,
     /// Family label.
     pub family: String,
-    /// The design.
+    /// The non-dominated design (context, materials and per-column assignment).
     pub candidate: Candidate,
 }
 
-/// The finished search.
+/// The finished search: its ranking, certificate, Pareto front, the reference designs'
+/// evaluations, the smoothing records and a summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SearchResult {
     /// Spec name.
@@ -363,9 +364,9 @@ pub enum RunOutcome {
 /// Everything derived from spec, library and occupant (rebuilt on resume).
 #[derive(Debug, Clone)]
 pub struct SearchSetup {
-    /// The spec.
+    /// The validated search spec.
     pub spec: SearchSpec,
-    /// The evaluator.
+    /// Evaluates candidates for the occupant and library at every fidelity.
     pub evaluator: Evaluator,
     /// Families, in the space's canonical order (their indices name them
     /// in the state and in shards).

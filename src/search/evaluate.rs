@@ -1,5 +1,6 @@
-//! Multi-fidelity evaluation of a candidate (exact static, linearised,
-//! nonlinear). The screen fidelity lives in [`crate::search::screen`].
+//! Multi-fidelity evaluation of a candidate (full static, linearised,
+//! nonlinear). The candidates come from the exact static stage
+//! ([`crate::search::bottleneck`]).
 //!
 //! - **static**: [`solve_static`] on the assembled [`ContactSystem`]
 //!   (built with the fast path [`ContactSystem::from_parts`]); gives PMR, CV,
@@ -7,8 +8,9 @@
 //! - **linear**: [`LinearModel`] about that equilibrium; the contact
 //!   resonance (located to 0.01 Hz), the peak dynamic column force and the
 //!   dynamic PMR of the per-column amplitudes at the resonance;
-//! - **nonlinear**: [`nonlinear_sweep`] on a coarse grid; the resonance and
-//!   peak from the first harmonics. A failed sweep is recorded as a note and
+//! - **nonlinear**: [`nonlinear_sweep`] on the sweep grid (default
+//!   0.25–20 Hz by 0.25 Hz, docs/model.md §2.4); the resonance and peak from
+//!   the first harmonics. A failed sweep is recorded as a note and
 //!   the linear values are kept.
 
 use super::constraints::{self, StaticMeasures, Violation};
@@ -46,7 +48,7 @@ pub enum Origin {
 /// One evaluated design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
-    /// The design.
+    /// The design (context, materials and per-column assignment).
     pub candidate: Candidate,
     /// How it was found.
     pub origin: Origin,
@@ -76,7 +78,7 @@ impl Evaluation {
 /// Evaluates candidates for one occupant, library and spec.
 #[derive(Debug, Clone)]
 pub struct Evaluator {
-    /// The occupant.
+    /// The occupant the designs are evaluated for (docs/model.md §2.1).
     pub occupant: Occupant,
     /// The library (candidates hold indices into it).
     pub library: MaterialLibrary,

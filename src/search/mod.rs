@@ -1,6 +1,9 @@
-//! The design search (docs/model.md §3): enumerate cushion designs, assign
-//! materials per column, score them at increasing fidelity, smooth the best
-//! with the QP stage, rank them and export the ranked layouts.
+//! The design search (docs/model.md §3). The design space is cut into
+//! families (a context of geometry and layers, with a material set); the
+//! exact static stage proves each family's least static PMR over its
+//! per-column material assignments, or a bound that prunes it; the best
+//! family optima become candidates, which are scored at increasing fidelity,
+//! smoothed by the QP stage, ranked and exported.
 //!
 //! - [`spec`]: the search specification (TOML, embedded default);
 //! - [`space`]: contexts, families, candidates, the assignment rules and their counts;
@@ -11,7 +14,7 @@
 //! - [`rank`], [`pareto`]: the ranking order, the front;
 //! - [`driver`], [`stages`]: the pipeline of stages with observers and checkpoints;
 //! - [`checkpoint`]: the checkpoint format;
-//! - [`shard`]: shards of the exact stage and their exact merge;
+//! - [`shard`]: shards of the exact stage and of the nonlinear sweeps, and their exact merge;
 //! - [`population`]: the search for a population of occupants, with its bound;
 //! - [`crate::report::search_export`], [`crate::report::search_plots`]: ranking.json/csv, pareto.json, design files and
 //!   SVG plots (the I/O edge; the files live in `src/report/`).

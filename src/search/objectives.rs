@@ -63,7 +63,7 @@ pub struct StiffReference {
 /// a static-only evaluation has no dynamic keys.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Objectives {
-    /// The static objectives.
+    /// The objectives of the static equilibrium (always present).
     #[serde(flatten)]
     pub statics: StaticObjectives,
     /// The dynamic objectives (None below linear fidelity, or when the
@@ -147,7 +147,7 @@ impl Objectives {
         }
     }
 
-    /// The static part of the score.
+    /// The static part of the score: the weighted static objectives (PMR, CV, …) under `w`.
     pub fn static_score(&self, w: &ObjectiveWeights) -> f64 {
         self.statics.score(w)
     }

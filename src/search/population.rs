@@ -74,7 +74,7 @@ pub struct MemberOutcome {
 pub struct RobustDesign {
     /// Family label.
     pub family: String,
-    /// The design.
+    /// The design, the same for every member.
     pub candidate: Candidate,
     /// Aggregate static PMR over the members (the certified objective).
     pub aggregate_static_pmr: f64,
@@ -108,7 +108,7 @@ pub struct PopulationCertificate {
 pub struct PopulationOutcome {
     /// Population name.
     pub population: String,
-    /// The certificate.
+    /// The certificate: the objective, the best aggregate found, its proven lower bound and the gap.
     pub certificate: PopulationCertificate,
     /// Feasible designs by aggregate score (then aggregate static PMR), best first.
     pub ranking: Vec<RobustDesign>,

@@ -79,7 +79,7 @@ pub enum MergeError {
     /// A shard of another spec, library or occupant.
     #[error("{label}: made with another {what} than {first}: refusing to merge")]
     Mismatch {
-        /// The odd shard.
+        /// Folder of the shard that differs.
         label: String,
         /// The shard it was compared with.
         first: String,
@@ -99,17 +99,17 @@ pub enum MergeError {
         "{label}: not a shard's state (it is a whole search, or it went past the stage it shards)"
     )]
     NotAShard {
-        /// The folder.
+        /// The folder whose state is not a shard's.
         label: String,
     },
     /// Shards of the two phases mixed.
     #[error("{label} is a {phase} shard but {first} is a {other} shard: merge the shards of one phase at a time")]
     MixedPhases {
-        /// The odd shard.
+        /// Folder of the shard of the other phase.
         label: String,
         /// Its phase.
         phase: Phase,
-        /// The first shard.
+        /// Folder of the first shard given.
         first: String,
         /// The first shard's phase.
         other: Phase,
@@ -119,9 +119,9 @@ pub enum MergeError {
     Duplicate {
         /// One folder.
         label: String,
-        /// The other.
+        /// The other folder.
         other: String,
-        /// The shard.
+        /// The shard both hold (`I/N`).
         shard: Shard,
     },
     /// Shards are missing.
@@ -135,9 +135,9 @@ pub enum MergeError {
     /// A shard has not finished.
     #[error("{label}: shard {shard} has done {done} of its {owned} {units}; resume it (cushion search --resume {label}) before merging")]
     Unfinished {
-        /// The folder.
+        /// The shard's folder.
         label: String,
-        /// The shard.
+        /// The unfinished shard (`I/N`).
         shard: Shard,
         /// Units done.
         done: usize,
@@ -245,7 +245,7 @@ pub fn sweep_shard(screened: &SearchState, shard: Shard) -> SearchState {
 pub struct ShardState {
     /// The folder, naming the shard in errors.
     pub label: String,
-    /// The state.
+    /// The shard's search state (its families or sweeps done).
     pub state: SearchState,
     /// Family records the shard's state holds (`state.families.len()` when read whole).
     pub families: usize,

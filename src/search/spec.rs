@@ -306,7 +306,8 @@ pub struct SearchSpec {
     pub top_k: usize,
     /// Designs listed in the ranking.
     pub ranking_size: usize,
-    /// The design space.
+    /// The design space: geometries, layer counts, materials, set sizes and thicknesses
+    /// (docs/model.md §3).
     pub space: SpaceSpec,
     /// Constraints.
     pub constraints: ConstraintSpec,
@@ -349,7 +350,7 @@ impl Default for SearchSpec {
 pub struct ValidSpec(pub(crate) SearchSpec);
 
 impl ValidSpec {
-    /// The spec.
+    /// The validated spec.
     pub fn spec(&self) -> &SearchSpec {
         &self.0
     }

@@ -122,7 +122,7 @@ pub enum SmoothStop {
     Stalled,
     /// No acceptable step within the smallest trust radius.
     TrustRegionCollapsed,
-    /// The iteration limit.
+    /// The iteration limit was reached.
     MaxIterations,
     /// The QP was infeasible (the design cannot meet the bounds and slope limit from here).
     Infeasible,
