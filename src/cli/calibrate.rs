@@ -22,7 +22,7 @@ use std::path::PathBuf;
 pub struct Args {
     /// Design file (TOML) or reference design name.
     pub design: String,
-    /// Measured transmissibility CSV: f_hz,modulus[,phase_deg] (pelvis or seat pad over floor).
+    /// Measured transmissibility CSV: columns f_hz, modulus and optionally phase_deg (pelvis or seat pad over floor).
     #[arg(long, value_name = "FILE.csv")]
     pub transmissibility: PathBuf,
     /// What to fit, comma-separated: viscosity (one scale for all foams), viscosity-per-material, tissue-damping.

@@ -64,7 +64,7 @@ pub struct Args {
     /// Rank of the search design shown in detail.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub rank: usize,
-    /// Cushion depth (fore-aft) of the cutting list and drawing [mm] (default: the search spec's space.depth_mm for a search folder, else 400).
+    /// Cushion depth (fore-aft) of the cutting list and drawing, in mm (default: the search spec's space.depth_mm for a search folder, else 400).
     #[arg(
         long = "cushion-depth-mm",
         value_name = "MM",

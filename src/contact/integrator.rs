@@ -34,8 +34,8 @@
 //! used. That matters here: with unilateral contacts the force at `t_n` may
 //! vanish within the step, and a scheme that uses it explicitly (the
 //! trapezoidal stage of TR-BDF2, or Newmark/HHT with `a_n`) injects it
-//! anyway; TR-BDF2 was tried first and bounced a 1.5 g cushion piece off the
-//! seat at three times its impact speed. For the second-order system each
+//! anyway (TR-BDF2 bounces a 1.5 g cushion piece off the seat at three times
+//! its impact speed; docs/integrator.md). For the second-order system each
 //! stage reads `y = Y + γh·v`, `v = V + γh·a` with known `Y, V`, so it is
 //! solved for the positions alone by Newton on
 //!

@@ -11,19 +11,19 @@
 //! and the drop solves `Σ_i F_i(d) = (M_Is1 + M_Is2) g`. [`solve_static`]
 //! does this in two steps:
 //!
-//! 1. **Coupled Newton** ([`super::statics_newton`], the default path): one
+//! 1. **Coupled Newton** (`statics_newton`, the default path): one
 //!    Newton iteration on every unknown at once (drop, forces, strains),
 //!    condensed column by column so an iteration costs one evaluation of each
 //!    element law. It is not globally safeguarded; when it has not converged
 //!    to `|Σ F − W| ≤ 1e-11 W` in 40 iterations it reports so and step 2 runs.
-//! 2. **Bracketed nested solve** ([`super::statics_bracketed`]): the column
+//! 2. **Bracketed nested solve** (`statics_bracketed`): the column
 //!    level (force at a drop) and the pelvis level (drop for the weight), each
 //!    a monotone scalar equation solved by the bracketed Newton of
 //!    [`crate::numerics::root`]. It cannot diverge; a solve that ends with any
 //!    status but converged is a [`ContactError`] naming the level and column.
 //!
 //! The foam inverses of both (per piece, `σ_j(ε) = (F_i + w_ij)/A`) use the
-//! same root finder ([`super::statics_column`]); the tissue inverse is in
+//! same root finder (`statics_column`); the tissue inverse is in
 //! closed form. The two paths agree to 1e-10 m in the sink and 1e-8 relative
 //! in the forces (unit test in `statics_newton`). A result with a NaN or an
 //! infinity anywhere is refused as [`ContactError::NonFinite`].
@@ -170,8 +170,8 @@ pub struct StaticReport {
 }
 
 /// Solves the static equilibrium of `sys`: the coupled Newton iteration of
-/// [`super::statics_newton`] first, the bracketed nested solve of
-/// [`super::statics_bracketed`] when it does not converge. The result is
+/// `statics_newton` first, the bracketed nested solve of
+/// `statics_bracketed` when it does not converge. The result is
 /// checked to be finite.
 pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError> {
     solve_static_with(sys, true)

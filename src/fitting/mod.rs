@@ -1,5 +1,5 @@
 //! Bounded least squares by multi-start Levenberg–Marquardt, shared by the
-//! apparent-mass fit ([`crate::body::fit`]), the material-curve fit
+//! apparent-mass fit ([`mod@crate::body::fit`]), the material-curve fit
 //! ([`crate::materials::fit`]), the datasheet conversion and the model
 //! calibration ([`crate::calibrate`]).
 //!

@@ -226,7 +226,7 @@ pub fn check_increasing(
     Ok(())
 }
 
-/// The number of points of the grid `f_min, f_min + step, …, ≤ f_max` [Hz]
+/// The number of points of the grid `f_min, f_min + step, …, ≤ f_max` \[Hz\]
 /// after checking `0 < f_min ≤ f_max` (finite), `step > 0` and at most
 /// [`MAX_GRID_POINTS`] points. `fields` names `(f_min, f_max, step)` in errors.
 pub fn grid_points(

@@ -38,7 +38,7 @@ use serde::Serialize;
 /// The aggregate of per-member values under `objective`.
 ///
 /// Percentile `p`: linear interpolation between order statistics at rank
-/// `p/100·(K−1)` (the same rule as [`crate::population::percentile`]);
+/// `p/100·(K−1)` (the same rule as [`crate::population::percentiles::percentile`]);
 /// nondecreasing in every value, as the bound needs.
 pub fn aggregate(objective: PopulationObjective, values: &[f64]) -> f64 {
     match objective {

@@ -297,9 +297,9 @@ fn refine_near_misses(
 /// Best first: the unsettled families wait in a queue ordered by their
 /// proven lower bound `lo` (ties: canonical order). Each batch takes the
 /// families of least `lo` within the current threshold `t`: a family with
-/// fewer than [`ORDER_STEPS`] steps gets one more bisection step of the
-/// relaxed test on its bracket (from [`ORDER_BRACKET`]); one with all its
-/// steps is solved ([`solve_family`], at most [`EXACT_BATCH`] per batch).
+/// fewer than `ORDER_STEPS` steps gets one more bisection step of the
+/// relaxed test on its bracket (from `ORDER_BRACKET`); one with all its
+/// steps is solved (`solve_family`, at most `EXACT_BATCH` per batch).
 /// After each batch, every queued family with `lo > t` is pruned with bound
 /// `lo` (the threshold only falls, so it stays pruned); the stage ends when
 /// the queue is empty. A family far above the threshold thus costs one or
