@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 pub enum Method {
     /// Linearised about static equilibrium.
     Linear,
-    /// Nonlinear time integration (MODEL.md §2.3).
+    /// Nonlinear time integration (docs/model.md §2.3).
     Nonlinear,
 }
 
@@ -48,7 +48,7 @@ impl Method {
     }
 }
 
-/// The floor excitation.
+/// The floor (seat base) excitation of an assessment: a PSD or a record.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ComfortInput {
     /// A target PSD (records are synthesised from it when needed).

@@ -1,4 +1,4 @@
-//! Linearised response about the static equilibrium (MODEL.md §2.4).
+//! Linearised response about the static equilibrium (docs/model.md §2.4).
 //!
 //! Every element active at rest (δ > 0 and force > 0) becomes its tangent
 //! spring and dashpot, `z = k + jωc`; inactive ones are dropped. For a unit
@@ -33,7 +33,10 @@ struct LinColumn {
     c: [f64; MAX_LAYERS + 1],
 }
 
-/// The linearised system about a static equilibrium.
+/// The linearised system about a static equilibrium (docs/model.md §2.4): the tangent
+/// stiffness and dashpot of every active element, each column chain condensed onto the
+/// pelvis, so that the response `F̂_i(f)` \[N per m/s²\] to a unit seat acceleration costs
+/// O(columns) complex operations per frequency.
 #[derive(Debug, Clone)]
 pub struct LinearModel {
     m1: f64,
@@ -63,7 +66,7 @@ impl FrequencyPoint {
     }
 }
 
-/// A linearised sweep (MODEL.md §2.4).
+/// A linearised sweep (docs/model.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearSweep {
     /// Frequencies \[Hz\].

@@ -1,5 +1,5 @@
 //! Static equilibrium under gravity, the cushion's own weight included
-//! (MODEL.md §2.4): the types of the result, and the solve.
+//! (docs/model.md §2.4): the types of the result, and the solve.
 //!
 //! At rest every column is a series chain, so for a pelvis drop `d = −x2` the
 //! contact force `F_i` of column `i` solves
@@ -11,19 +11,19 @@
 //! and the drop solves `Σ_i F_i(d) = (M_Is1 + M_Is2) g`. [`solve_static`]
 //! does this in two steps:
 //!
-//! 1. **Coupled Newton** ([`super::statics_newton`], the default path): one
+//! 1. **Coupled Newton** (`statics_newton`, the default path): one
 //!    Newton iteration on every unknown at once (drop, forces, strains),
 //!    condensed column by column so an iteration costs one evaluation of each
 //!    element law. It is not globally safeguarded; when it has not converged
 //!    to `|Σ F − W| ≤ 1e-11 W` in 40 iterations it reports so and step 2 runs.
-//! 2. **Bracketed nested solve** ([`super::statics_bracketed`]): the column
+//! 2. **Bracketed nested solve** (`statics_bracketed`): the column
 //!    level (force at a drop) and the pelvis level (drop for the weight), each
 //!    a monotone scalar equation solved by the bracketed Newton of
 //!    [`crate::numerics::root`]. It cannot diverge; a solve that ends with any
 //!    status but converged is a [`ContactError`] naming the level and column.
 //!
 //! The foam inverses of both (per piece, `σ_j(ε) = (F_i + w_ij)/A`) use the
-//! same root finder ([`super::statics_column`]); the tissue inverse is in
+//! same root finder (`statics_column`); the tissue inverse is in
 //! closed form. The two paths agree to 1e-10 m in the sink and 1e-8 relative
 //! in the forces (unit test in `statics_newton`). A result with a NaN or an
 //! infinity anywhere is refused as [`ContactError::NonFinite`].
@@ -37,13 +37,13 @@ use crate::occupant::tissue::TISSUE_LINEAR_FROM;
 use crate::occupant::GRAVITY;
 use serde::{Deserialize, Serialize};
 
-/// Default densification strain limit for flags and constraints (MODEL.md §3).
+/// Default densification strain limit for flags and constraints (docs/model.md §3).
 pub const DEFAULT_DENSIFICATION_STRAIN: f64 = 0.8;
 
 /// Pascals per mmHg.
 pub const PA_PER_MMHG: f64 = 133.322_387_415;
 
-/// Full static state: every coordinate of MODEL.md §2.3 at rest.
+/// Full static state: every coordinate of docs/model.md §2.3 at rest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaticSolution {
     /// Upper body `x1` \[m\].
@@ -136,7 +136,7 @@ impl TryFrom<Vec<String>> for StaticFlags {
     }
 }
 
-/// The static results of MODEL.md §2.4 in report units.
+/// The static results of docs/model.md §2.4 in report units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StaticReport {
     /// Pelvis sink `−x2` \[mm\].
@@ -170,8 +170,8 @@ pub struct StaticReport {
 }
 
 /// Solves the static equilibrium of `sys`: the coupled Newton iteration of
-/// [`super::statics_newton`] first, the bracketed nested solve of
-/// [`super::statics_bracketed`] when it does not converge. The result is
+/// `statics_newton` first, the bracketed nested solve of
+/// `statics_bracketed` when it does not converge. The result is
 /// checked to be finite.
 pub fn solve_static(sys: &ContactSystem) -> Result<StaticSolution, ContactError> {
     solve_static_with(sys, true)
@@ -334,7 +334,7 @@ impl StaticSolution {
         fl
     }
 
-    /// The MODEL.md §2.4 static report.
+    /// The docs/model.md §2.4 static report.
     pub fn report(&self, sys: &ContactSystem, densification_strain: f64) -> StaticReport {
         let u = self.uniformity();
         let a = sys.area_m2;

@@ -13,7 +13,7 @@
 //! the branch, strain not strictly increasing on it, or stress falling on it
 //! by more than [`STRESS_DROP_TOLERANCE`] of its peak (non-monotone).
 //!
-//! **Analytic law** (MODEL.md §2.2),
+//! **Analytic law** (docs/model.md §2.2),
 //! `σ(ε) = A_m(1 − exp(−(E/A_m) ε (1 − ε)^m)) + B (ε/(1 − ε))^n`, fitted by
 //! bounded, log-parametrised multi-start Levenberg–Marquardt
 //! ([`crate::fitting`]) on the residuals `σ_model(ε_i) − σ_i` \[kPa\]. Only
@@ -32,7 +32,7 @@
 //! branch, and `R² = 1 − Σ(σ_law − σ_i)² / Σ(σ_i − mean σ)²`.
 //!
 //! **Viscosity from a loss factor.** A Voigt column of thickness `L` and
-//! area `A` carries `A σ_e(ε) + c δ̇` with `c = η A / L` (MODEL.md §2.2), i.e.
+//! area `A` carries `A σ_e(ε) + c δ̇` with `c = η A / L` (docs/model.md §2.2), i.e.
 //! the stress `σ = σ_e(ε) + η ε̇`. About a working strain `ε₀`, a harmonic
 //! strain `ε̂ e^{jωt}` gives `σ̂ = (E_t + jωη) ε̂` with the tangent modulus
 //! `E_t = dσ_e/dε(ε₀)`, so `tan δ = ωη / E_t` and
@@ -67,7 +67,7 @@ pub enum CurveError {
     NotFinite {
         /// Position in the record.
         index: usize,
-        /// The value.
+        /// The offending value (NaN or an infinity).
         value: f64,
     },
     /// Strain outside `0 ≤ ε < 1`.
@@ -75,7 +75,7 @@ pub enum CurveError {
     StrainOutOfRange {
         /// Position in the record.
         index: usize,
-        /// The strain.
+        /// The strain `ε` found \[-\].
         value: f64,
     },
     /// Negative stress.
@@ -97,9 +97,9 @@ pub enum CurveError {
     StrainNotIncreasing {
         /// Position in the record.
         index: usize,
-        /// The strain.
+        /// The strain `ε` at this point \[-\].
         value: f64,
-        /// The previous strain.
+        /// The strain of the point before it \[-\].
         previous: f64,
     },
     /// Stress falls on the loading branch by more than the tolerance.
@@ -281,7 +281,7 @@ pub const ANALYTIC_BOUNDS: [(f64, f64); 5] = [
 /// An analytic fit and how it went.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AnalyticFit {
-    /// The fitted law.
+    /// The fitted analytic law `σ(ε)` (docs/model.md §2.2).
     pub law: AnalyticLaw,
     /// Its quality on the branch.
     pub quality: FitQuality,
@@ -507,7 +507,7 @@ pub fn isotonic(y: &[f64]) -> Vec<f64> {
 /// A tabulated law resampled from a loading branch, with its quality.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TabulatedFit {
-    /// The law.
+    /// The tabulated law: the isotonic loading branch resampled, with a monotone interpolant.
     pub law: TabulatedLaw,
     /// Its quality on the branch (raw data, before isotonic regression).
     pub quality: FitQuality,

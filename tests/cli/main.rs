@@ -14,3 +14,4 @@ mod cli_limits;
 mod cli_output;
 mod cli_search;
 mod cli_simulate;
+mod docs;
