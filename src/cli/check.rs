@@ -10,7 +10,7 @@
 
 use super::common::{design, library};
 use super::report::write_out;
-use crate::guidelines::junit::junit_xml;
+use crate::guidelines::junit::{junit_xml, TimedCheck};
 use crate::guidelines::{check, CheckContext, CheckReport, Outcome};
 use crate::io::guideline_file::{default_guidelines, load_guidelines};
 use crate::occupant::Occupant;
@@ -83,9 +83,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let ctx = CheckContext::new(&occupants, &lib);
     let mut reports = Vec::with_capacity(args.designs.len());
+    let mut timing = Vec::with_capacity(args.designs.len());
     for arg in &args.designs {
         let d = design(arg, &lib)?;
+        let (started, clock) = (chrono::Utc::now(), std::time::Instant::now());
         reports.push(check(&d, &guidelines, &ctx).with_context(|| arg.clone())?);
+        timing.push((started, clock.elapsed().as_secs_f64()));
     }
     let to_stdout = |p: &Option<PathBuf>| p.as_deref() == Some(Path::new("-"));
     let text = summary(&reports);
@@ -105,8 +108,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(p) = &args.junit {
         write_out(
             p,
-            &junit_xml(&reports)
-                .with_context(|| format!("{}: cannot write JUnit XML", p.display()))?,
+            &junit_xml(
+                &reports
+                    .iter()
+                    .zip(&timing)
+                    .map(|(report, &(started, seconds))| TimedCheck {
+                        report,
+                        started,
+                        seconds,
+                    })
+                    .collect::<Vec<_>>(),
+            )
+            .with_context(|| format!("{}: cannot write JUnit XML", p.display()))?,
         )?;
     }
     let failed: usize = reports.iter().map(|r| r.failures().count()).sum();

@@ -187,6 +187,8 @@ pub struct Prepared {
     pub population: Vec<OccupantRow>,
     /// Cutting spec.
     pub cutting_spec: CuttingSpec,
+    /// The search rank of the detailed design (None: not from a search).
+    pub rank: Option<usize>,
 }
 
 impl Prepared {
@@ -205,6 +207,7 @@ impl Prepared {
             occupant: &self.occupants[0],
             design,
             search: self.search.as_ref(),
+            rank: self.rank,
             materials: self.materials.iter().collect(),
             material_meta: &self.meta,
             spec: self.spec.clone(),
@@ -328,6 +331,7 @@ pub fn prepare(
     }
     spec.push(("report settings".into(), run_settings));
     let materials = used_materials(run.as_ref().map(|r| &r.design), lib);
+    let rank = (search.is_some() && run.is_some()).then_some(cfg.rank);
     Ok(Prepared {
         subtitle: format!(
             "cushion {} — Rosen & Arcan (2003) seated body/cushion model; occupant {}",
@@ -347,6 +351,7 @@ pub fn prepare(
         spec,
         population,
         cutting_spec,
+        rank,
     })
 }
 

@@ -594,8 +594,8 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
         match (&rec.error, rec.stop, rec.pmr_before, rec.pmr_after, rec.cv_before, rec.cv_after) {
             (Some(e), ..) => println!("  QP stage failed: {e}"),
             (None, Some(stop), Some(p0), Some(p1), Some(c0), Some(c1)) => println!(
-                "  QP stage: PMR {p0:.3} → {p1:.3}, CV {c0:.3} → {c1:.3}, {} of {} steps accepted ({stop:?})",
-                rec.accepted_steps, rec.iterations
+                "  QP stage: PMR {p0:.3} → {p1:.3}, CV {c0:.3} → {c1:.3}, {} of {} steps accepted; {}",
+                rec.accepted_steps, rec.iterations, stop.describe()
             ),
             _ => {}
         }

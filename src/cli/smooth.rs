@@ -66,6 +66,9 @@ pub struct Args {
     /// Sequential-QP iterations at most (1 … 1000).
     #[arg(long, value_name = "N", default_value_t = 12)]
     pub max_iterations: usize,
+    /// Let the profile get rougher than the input's in exchange for more uniform forces (weighed by --lambda); by default the result is never rougher.
+    #[arg(long)]
+    pub allow_rougher: bool,
 }
 
 /// Runs `cushion smooth`.
@@ -120,6 +123,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         slope_limit_mm: Some(a.slope_limit_mm),
         max_total_height_mm: a.max_height_mm,
         max_iterations: a.max_iterations,
+        allow_rougher: a.allow_rougher,
         ..SmoothOptions::default()
     };
     let res = smooth_design(&occ, &design, &lib, &opts)?;
@@ -133,24 +137,45 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     for s in &res.steps {
         let _ = writeln!(
             log,
-            "  iter {:2}: QP {:?}, trust {:.3} mm, {}{}",
+            "  step {:2} (at most {:.3} mm per column): {}",
             s.iteration,
-            s.qp_status,
             s.trust_mm,
-            if s.accepted { "accepted" } else { "rejected" },
             if s.accepted {
-                format!(", PMR {:.4}, merit {:.4} N²", s.pmr, s.merit)
+                format!("accepted, PMR {:.4}, merit {:.4} N²", s.pmr, s.merit)
+            } else if s.qp_status.is_solved() {
+                format!("rejected, {}", s.reason)
             } else {
-                format!(" ({})", s.reason)
+                s.reason.clone()
             }
         );
     }
     let (i, f) = (&res.initial, &res.final_point);
-    let _ = writeln!(log, "stopped: {:?}", res.stop);
+    let accepted = res.steps.iter().filter(|s| s.accepted).count();
     let _ = writeln!(
         log,
-        "  PMR {:.4} → {:.4}, CV {:.4} → {:.4}, roughness ‖D2 t‖ {:.3} → {:.3} mm",
-        i.pmr, f.pmr, i.cv, f.cv, i.roughness_mm, f.roughness_mm
+        "result: {}; {accepted} of {} steps accepted{}",
+        res.stop.describe(),
+        res.steps.len(),
+        if accepted == 0 {
+            ", the design is unchanged"
+        } else {
+            ""
+        }
+    );
+    let _ = writeln!(
+        log,
+        "  PMR {:.4} → {:.4}, CV {:.4} → {:.4}, roughness ‖D2 t‖ {:.3} → {:.3} mm{}",
+        i.pmr,
+        f.pmr,
+        i.cv,
+        f.cv,
+        i.roughness_mm,
+        f.roughness_mm,
+        if a.allow_rougher {
+            " (rougher allowed)"
+        } else {
+            " (never rougher than the input)"
+        }
     );
     let _ = writeln!(
         log,
@@ -165,8 +190,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut out_design = res.design.clone();
     out_design.name = format!("{}-smoothed", design.name);
     out_design.description = format!(
-        "{} smoothed by the QP stage (λ = {} N²/mm², slope ≤ {} mm): PMR {:.4} → {:.4} ({:?})",
-        design.name, a.lambda, a.slope_limit_mm, i.pmr, f.pmr, res.stop
+        "{} smoothed by the QP stage (λ = {} N²/mm², slope ≤ {} mm): PMR {:.4} → {:.4}, roughness {:.3} → {:.3} mm",
+        design.name, a.lambda, a.slope_limit_mm, i.pmr, f.pmr, i.roughness_mm, f.roughness_mm
     );
     let out = a.out.unwrap_or_else(|| {
         OutputTarget::File(PathBuf::from(format!(
@@ -182,7 +207,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         res.stop,
         crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed
     ) {
-        anyhow::bail!("the QP was {:?}: the design cannot meet the bounds and slope limit from its current thicknesses", res.stop);
+        anyhow::bail!("{}: {}", design.name, res.stop.describe());
     }
     Ok(())
 }

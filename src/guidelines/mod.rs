@@ -252,11 +252,10 @@ pub fn judge(g: &Guideline, per_occupant: &[(String, Option<Option<f64>>)]) -> G
         String::new()
     };
     result.message = format!(
-        "{}: {} = {}{unit}{who}, required {bounds}{}",
+        "{}: {} = {}{unit}{who}, required {bounds}",
         g.id,
         g.metric.name(),
         fmt(worst),
-        if ok { "" } else { " — FAIL" }
     );
     result
 }

@@ -231,7 +231,7 @@ pub fn cutting_list_csv(design: &str, blocks: &[CutBlock]) -> Result<String, csv
         let profile: Vec<String> = b
             .thickness_profile_mm
             .iter()
-            .map(|t| format!("{t}"))
+            .map(|&t| super::csv_text::decimal_mm(t))
             .collect();
         w.write_record([
             design.to_string(),

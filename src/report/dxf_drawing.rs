@@ -15,7 +15,7 @@ use super::cutting_list::{CutBlock, CuttingSpec, Mirroring};
 use crate::cushion::Design;
 use crate::occupant::Occupant;
 use dxf::entities::{Entity, EntityType, LwPolyline, Text};
-use dxf::enums::AcadVersion;
+use dxf::enums::{AcadVersion, DrawingUnits, Units};
 use dxf::tables::Layer;
 use dxf::{Drawing, LwPolylineVertex, Point};
 
@@ -203,7 +203,39 @@ pub fn design_drawing(
         5.0,
         LAYER_CROSS_SECTION,
     ));
+    // Millimetres ($INSUNITS 4, $MEASUREMENT metric), extents and limits the drawing's bounds.
+    d.header.default_drawing_units = Units::Millimeters;
+    d.header.drawing_units = DrawingUnits::Metric;
+    if let Some((lo, hi)) = drawing_bounds(&d) {
+        d.header.minimum_drawing_extents = lo.clone();
+        d.header.maximum_drawing_extents = hi.clone();
+        d.header.minimum_drawing_limits = lo;
+        d.header.maximum_drawing_limits = hi;
+    }
     d
+}
+
+/// The bounds `(lower-left, upper-right)` \[mm\] of the drawing's geometry:
+/// every polyline vertex, and every text's insertion point and the point a
+/// text height above it (a text's width depends on the font the viewer
+/// uses). None for an empty drawing.
+pub fn drawing_bounds(d: &Drawing) -> Option<(Point, Point)> {
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for e in d.entities() {
+        match &e.specific {
+            EntityType::LwPolyline(p) => pts.extend(p.vertices.iter().map(|v| (v.x, v.y))),
+            EntityType::Text(t) => {
+                pts.push((t.location.x, t.location.y));
+                pts.push((t.location.x, t.location.y + t.text_height));
+            }
+            _ => {}
+        }
+    }
+    let first = *pts.first()?;
+    let (lo, hi) = pts.iter().fold((first, first), |(lo, hi), &(x, y)| {
+        ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)))
+    });
+    Some((Point::new(lo.0, lo.1, 0.0), Point::new(hi.0, hi.1, 0.0)))
 }
 
 /// The drawing as DXF text.
@@ -213,10 +245,62 @@ pub fn design_drawing(
 /// [`FIXED_JULIAN_DATE`], and its two GUIDs (random per drawing) as the nil
 /// GUID, so the same design always gives the same file (a search and the
 /// merge of its shards write identical drawings).
+///
+/// Each table head (`0/TABLE`) gets a handle of its own (code 5, from
+/// `$HANDSEED` on, which is moved past them) and its owner (code 330, `0`):
+/// the crate writes table heads without them, which DXF readers such as
+/// ezdxf then repair.
 pub fn drawing_to_string(d: &Drawing) -> Result<String, dxf::DxfError> {
     let mut buf: Vec<u8> = Vec::new();
     d.save(&mut buf)?;
-    Ok(reproducible(&String::from_utf8_lossy(&buf)))
+    Ok(with_table_handles(&reproducible(&String::from_utf8_lossy(
+        &buf,
+    ))))
+}
+
+/// The group-code/value pairs of DXF text, as `(code line, value line)`.
+fn pairs(text: &str) -> Vec<(&str, &str)> {
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    lines
+        .chunks(2)
+        .map(|c| (c[0], c.get(1).copied().unwrap_or("")))
+        .collect()
+}
+
+/// Gives every table head a handle and an owner (see [`drawing_to_string`]).
+fn with_table_handles(text: &str) -> String {
+    let p = pairs(text);
+    let eol = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let seed_at = p
+        .windows(2)
+        .position(|w| w[0].0.trim() == "9" && w[0].1.trim() == "$HANDSEED")
+        .map(|i| i + 1);
+    let Some(seed_at) = seed_at else {
+        return text.to_string();
+    };
+    let Ok(mut next) = u64::from_str_radix(p[seed_at].1.trim(), 16) else {
+        return text.to_string();
+    };
+    let mut out: Vec<String> = Vec::with_capacity(p.len() + 32);
+    let mut k = 0;
+    while k < p.len() {
+        let (c, v) = p[k];
+        out.push(format!("{c}{v}"));
+        let head = c.trim() == "0" && v.trim() == "TABLE";
+        let named = p.get(k + 1).is_some_and(|n| n.0.trim() == "2");
+        let handled = p.get(k + 2).is_some_and(|n| n.0.trim() == "5");
+        if head && named && !handled {
+            let (c2, v2) = p[k + 1];
+            out.push(format!("{c2}{v2}"));
+            out.push(format!("  5{eol}{next:X}{eol}330{eol}0{eol}"));
+            next += 1;
+            k += 2;
+            continue;
+        }
+        k += 1;
+    }
+    out[seed_at] = format!("{}{next:X}{eol}", p[seed_at].0);
+    out.concat()
 }
 
 /// 2000-01-01 12:00 (J2000.0), the time written into every drawing's header.
@@ -295,6 +379,46 @@ mod tests {
                 .to_string(),
             "2000-01-01"
         );
+    }
+
+    /// Table heads lacking a handle (code 5 right after `0/TABLE`, `2/NAME`).
+    fn table_heads_without_handle(text: &str) -> usize {
+        let p = pairs(text);
+        (0..p.len())
+            .filter(|&k| p[k].0.trim() == "0" && p[k].1.trim() == "TABLE")
+            .filter(|&k| p.get(k + 2).is_none_or(|n| n.0.trim() != "5"))
+            .count()
+    }
+
+    /// Millimetres and the extents of the geometry, read back from the text:
+    /// shaped-3mat spans x = ±13 columns × 12 mm = ±156 mm and, with the
+    /// default 400 mm depth, the top view reaches y = −450 mm; its title text
+    /// sits 15 mm above the tallest column (94 mm) and is 5 mm high.
+    #[test]
+    fn header_says_millimetres_and_the_extents_of_the_drawing() {
+        let (d, o, blocks, spec) = shaped_3mat();
+        let text = drawing_to_string(&design_drawing(&d, &o, &blocks, &spec)).unwrap();
+        let back = Drawing::load(&mut text.as_bytes()).unwrap();
+        assert_eq!(back.header.default_drawing_units, Units::Millimeters);
+        assert_eq!(back.header.drawing_units, DrawingUnits::Metric);
+        let (lo, hi) = (
+            &back.header.minimum_drawing_extents,
+            &back.header.maximum_drawing_extents,
+        );
+        let top = d.heights_m(&o).iter().cloned().fold(0.0, f64::max) * 1e3;
+        assert!(
+            (lo.x + 156.0).abs() < 1e-9 && (hi.x - 156.0).abs() < 1e-9,
+            "{lo:?} {hi:?}"
+        );
+        assert!((lo.y + 450.0).abs() < 1e-9, "{lo:?}");
+        assert!((hi.y - (top + 20.0)).abs() < 1e-9, "{hi:?} (top {top})");
+        // Every table head carries a handle (ezdxf repairs those that lack one).
+        let heads = pairs(&text)
+            .iter()
+            .filter(|(c, v)| c.trim() == "0" && v.trim() == "TABLE")
+            .count();
+        assert!(heads >= 7, "{heads} table heads");
+        assert_eq!(table_heads_without_handle(&text), 0);
     }
 
     /// Written, read back with the crate's reader: the profile polyline holds

@@ -92,6 +92,8 @@ pub struct ReportData<'a> {
     pub design: Option<DesignResults<'a>>,
     /// A search output, when the report is of a search.
     pub search: Option<&'a SearchOutput>,
+    /// The search rank of the design shown in detail (None: not from a search).
+    pub rank: Option<usize>,
     /// Materials to list (curves drawn for these).
     pub materials: Vec<&'a Material>,
     /// Their descriptive fields (provenance, price).
@@ -136,6 +138,54 @@ fn num(v: f64, decimals: usize) -> String {
     } else {
         NOT_AVAILABLE.into()
     }
+}
+
+/// `v` to 4 significant digits, in scientific notation when it is below
+/// 10⁻³ or from 10⁶ on (a certificate's gap of 6.58 × 10⁻⁸ is not "0").
+fn significant(v: f64) -> String {
+    if !v.is_finite() {
+        return NOT_AVAILABLE.into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e6).contains(&a) {
+        let t = format!("{v:.3e}");
+        let (m, e) = t.split_once('e').expect("scientific notation");
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        return format!("{m} × 10^{e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    super::csv_text::decimal(v, decimals)
+}
+
+/// A count with thousands separators and its order of magnitude:
+/// `284,670,358,561,792 (2.85 × 10^14)`.
+fn count_text(v: f64) -> String {
+    if !(v.is_finite() && v >= 0.0) {
+        return NOT_AVAILABLE.into();
+    }
+    let digits = format!("{v:.0}");
+    let mut grouped = String::new();
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            grouped.push(',');
+        }
+        grouped.push(c);
+    }
+    if v >= 1e6 {
+        format!("{grouped} ({})", significant_short(v))
+    } else {
+        grouped
+    }
+}
+
+/// `v` as `m × 10^e` with 3 significant digits.
+fn significant_short(v: f64) -> String {
+    let t = format!("{v:.2e}");
+    let (m, e) = t.split_once('e').expect("scientific notation");
+    format!("{m} × 10^{e}")
 }
 
 fn opt(v: Option<f64>, decimals: usize) -> String {
@@ -385,13 +435,19 @@ fn linear_section(d: &ReportData) -> String {
         .design
         .map(|r| r.sim.design.name.clone())
         .unwrap_or_default();
-    let mut s = kv_table(&[
+    let mut s = String::from(
+        "<p>The model linearised about the static equilibrium (docs/model.md), swept 0.25–20 Hz.</p>\n",
+    );
+    if let Some((_, note)) = search_dynamics_note(d) {
+        let _ = writeln!(s, "<p>{}</p>", esc(&note));
+    }
+    s += &kv_table(&[
         (
-            "contact resonance",
+            "contact resonance (linearised)",
             resonance_text(l.resonance_hz, l.peak_frequency_hz),
         ),
         (
-            "peak column force at resonance",
+            "peak column force at resonance (linearised)",
             format!("{} N per m/s²", num(l.peak_amplitude_n_per_ms2, 2)),
         ),
     ]);
@@ -415,6 +471,29 @@ fn linear_section(d: &ReportData) -> String {
 
 fn nonlinear_section(d: &ReportData) -> String {
     let Some(n) = d.design.and_then(|r| r.sim.nonlinear) else {
+        // The search may have swept the design: show its values.
+        if let Some(("nonlinear", note)) = search_dynamics_note(d)
+            .as_ref()
+            .map(|(f, t)| (f.as_str(), t.as_str()))
+        {
+            let r = detailed_row(d).expect("the note has a row");
+            let mut s = format!("<p>{}</p>\n", esc(note));
+            s += &kv_table(&[
+                (
+                    "nonlinear resonance (search)",
+                    format!("{} Hz", opt(find_number(r, "resonance_hz"), 2)),
+                ),
+                (
+                    "peak first-harmonic column force (search)",
+                    format!(
+                        "{} N at 1 m/s²",
+                        opt(find_number(r, "peak_force_n_per_ms2"), 2)
+                    ),
+                ),
+            ]);
+            s += "<p class=\"small\">The sweep's curves are drawn when the report runs the sweep itself: cushion report … --nonlinear.</p>\n";
+            return s;
+        }
         return na_because("the nonlinear sweep was not run (cushion report … --nonlinear)");
     };
     let name = &d
@@ -519,6 +598,30 @@ fn ranking_rows(search: &SearchOutput) -> Vec<&Value> {
         .unwrap_or_default()
 }
 
+/// The ranking row of the design shown in detail, when it comes from a search.
+fn detailed_row<'a>(d: &ReportData<'a>) -> Option<&'a Value> {
+    let rank = d.rank?;
+    ranking_rows(d.search?)
+        .into_iter()
+        .find(|r| find_number(r, "rank") == Some(rank as f64))
+}
+
+/// The search's own dynamic values of the design shown in detail, as a
+/// note for the Linear and Nonlinear sections: `(fidelity, text)`.
+fn search_dynamics_note(d: &ReportData) -> Option<(String, String)> {
+    let r = detailed_row(d)?;
+    let fid = text_of(r, "fidelity");
+    let text = format!(
+        "The ranking's values for rank {} are from the search's {} evaluation: resonance {} Hz, peak force {} N per m/s², dynamic PMR {}.",
+        d.rank?,
+        if fid == "nonlinear" { "nonlinear sweep (first harmonic at 1 m/s²)" } else { "linearised" },
+        opt(find_number(r, "resonance_hz"), 2),
+        opt(find_number(r, "peak_force_n_per_ms2"), 2),
+        opt(find_number(r, "dynamic_pmr"), 3),
+    );
+    Some((fid, text))
+}
+
 fn ranking_section(d: &ReportData) -> String {
     let Some(search) = d.search else {
         return na_because("the report is of a single design, not a search");
@@ -536,12 +639,19 @@ fn ranking_section(d: &ReportData) -> String {
     {
         let _ = writeln!(s, "<p class=\"small\">Score: {}</p>", esc(def));
     }
-    let mut head: Vec<&str> = RANKING_COLUMNS.iter().map(|c| c.0).collect();
+    // A column no row has (SEAT when its weight is 0) is left out, with a note.
+    let cols: Vec<(&str, &str, usize)> = RANKING_COLUMNS
+        .iter()
+        .copied()
+        .filter(|&(_, key, _)| rows.iter().any(|r| find_number(r, key).is_some()))
+        .collect();
+    let mut head: Vec<&str> = cols.iter().map(|c| c.0).collect();
     head.insert(2, "family");
+    head.insert(3, "fidelity");
     let table: Vec<Vec<(String, Option<f64>)>> = rows
         .iter()
         .map(|r| {
-            let mut cells: Vec<(String, Option<f64>)> = RANKING_COLUMNS
+            let mut cells: Vec<(String, Option<f64>)> = cols
                 .iter()
                 .map(|&(_, key, dec)| {
                     let v = find_number(r, key);
@@ -549,14 +659,36 @@ fn ranking_section(d: &ReportData) -> String {
                 })
                 .collect();
             cells.insert(2, (text_of(r, "family"), None));
+            cells.insert(3, (text_of(r, "fidelity"), None));
             cells
         })
         .collect();
+    let nonlinear = rows
+        .iter()
+        .filter(|r| text_of(r, "fidelity") == "nonlinear")
+        .count();
     let _ = writeln!(
         s,
-        "<p>{} ranked designs; click a column heading to sort.</p>",
+        "<p>{} ranked designs; click a column heading to sort. The dynamic columns (dynamic PMR, resonance, peak force) are at each row's fidelity: {nonlinear} rows from the nonlinear sweep (first harmonic at 1 m/s²), the others from the linearised model, so they can differ from the Linear section, which is always linearised.</p>",
         rows.len()
     );
+    let left_out: Vec<&str> = RANKING_COLUMNS
+        .iter()
+        .filter(|c| !cols.iter().any(|k| k.1 == c.1))
+        .map(|c| c.0)
+        .collect();
+    if !left_out.is_empty() {
+        let _ = writeln!(
+            s,
+            "<p class=\"small\">Not computed by this search, so not shown: {}{}.</p>",
+            esc(&left_out.join(", ")),
+            if left_out.iter().any(|c| c.starts_with("SEAT")) {
+                " (SEAT enters the search only with a positive weight w_seat; the Comfort section gives the SEAT of the design shown in detail)"
+            } else {
+                ""
+            }
+        );
+    }
     s += &sortable("ranking-table", &head, &table);
     s
 }
@@ -573,22 +705,28 @@ fn pareto_section(d: &ReportData) -> String {
     };
     let mut s = String::from("<h3>Certificate</h3>\n");
     let cert = search.certificate.as_ref();
-    let field = |k: &str| -> String {
+    let field = |k: &str, show: fn(f64) -> String| -> String {
         match cert.and_then(|c| c.get(k)) {
             Some(Value::String(t)) => t.clone(),
-            Some(Value::Number(n)) => n
-                .as_f64()
-                .map_or_else(|| n.to_string(), |x| format!("{}", (x * 1e6).round() / 1e6)),
+            Some(Value::Number(n)) => n.as_f64().map_or_else(|| n.to_string(), show),
             Some(Value::Null) | None => NOT_AVAILABLE.into(),
             Some(x) => x.to_string(),
         }
     };
     s += &kv_table(&[
-        ("objective", field("objective")),
-        ("best (incumbent)", field("best")),
-        ("lower bound", field("lower_bound")),
-        ("gap", field("gap")),
-        ("designs in the space", field("designs_in_space")),
+        ("objective", field("objective", significant)),
+        ("best (incumbent)", field("best", significant)),
+        ("lower bound", field("lower_bound", significant)),
+        ("gap (best − lower bound)", field("gap", significant)),
+        (
+            "designs in the space",
+            field("designs_in_space", count_text),
+        ),
+        (
+            "of those, over the height limit (not solved)",
+            field("designs_pruned_by_height", count_text),
+        ),
+        ("families", field("families", count_text)),
     ]);
     let rows = ranking_rows(search);
     let front: Vec<&Value> = search
@@ -634,31 +772,62 @@ fn pareto_section(d: &ReportData) -> String {
     }
     let _ = writeln!(s, "<p>{} designs on the front.</p>", front.len());
     s.push_str("<h3>Reference cushions (stiff seat and the paper's six)</h3>\n");
-    if refs.is_empty() {
+    let stiff = search.ranking.as_ref().and_then(|r| r.get("stiff_seat"));
+    if refs.is_empty() && stiff.is_none() {
         s += &na();
-    } else {
-        let cols = [
-            ("static PMR", "static_pmr", 3),
-            ("resonance [Hz]", "resonance_hz", 2),
-            ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2),
-            ("SEAT [%]", "seat_percent", 1),
-            ("score", "score", 4),
-        ];
-        let mut head = vec!["name"];
-        head.extend(cols.iter().map(|c| c.0));
-        let table: Vec<Vec<(String, Option<f64>)>> = refs
-            .iter()
-            .map(|r| {
-                let mut v = vec![(text_of(r, "name"), None)];
-                v.extend(cols.iter().map(|&(_, k, dec)| {
-                    let x = find_number(r, k);
-                    (opt(x, dec), x)
-                }));
-                v
-            })
-            .collect();
-        s += &sortable("reference-table", &head, &table);
+        return s;
     }
+    let all_cols = [
+        ("static PMR", "static_pmr", 3),
+        ("resonance [Hz]", "resonance_hz", 2),
+        ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2),
+        ("SEAT [%]", "seat_percent", 1),
+        ("score", "score", 4),
+    ];
+    // SEAT only when some reference has it (see the ranking's note).
+    let cols: Vec<(&str, &str, usize)> = all_cols
+        .iter()
+        .copied()
+        .filter(|&(_, k, _)| {
+            k != "seat_percent" || refs.iter().any(|r| find_number(r, k).is_some())
+        })
+        .collect();
+    let mut head = vec!["name", "fidelity"];
+    head.extend(cols.iter().map(|c| c.0));
+    let mut table: Vec<Vec<(String, Option<f64>)>> = Vec::new();
+    // The stiff seat: the reference of the ratios, not scored. Its static PMR
+    // is that of the linear entry; the nonlinear entry has the dynamics only.
+    let stiff_pmr = stiff
+        .and_then(|v| v.pointer("/linear/static_pmr"))
+        .and_then(|x| x.as_f64());
+    for fid in ["linear", "nonlinear"] {
+        let Some(v) = stiff.and_then(|v| v.get(fid)).filter(|v| v.is_object()) else {
+            continue;
+        };
+        let mut row = vec![("stiff seat".to_string(), None), (fid.to_string(), None)];
+        row.extend(cols.iter().map(|&(_, k, dec)| {
+            let x = match k {
+                "static_pmr" => stiff_pmr,
+                "score" | "seat_percent" => None,
+                _ => find_number(v, k),
+            };
+            let text = match k {
+                "score" => "not scored (the reference of the ratios)".to_string(),
+                _ => opt(x, dec),
+            };
+            (text, x)
+        }));
+        table.push(row);
+    }
+    for r in &refs {
+        let mut v = vec![(text_of(r, "name"), None), (text_of(r, "fidelity"), None)];
+        v.extend(cols.iter().map(|&(_, k, dec)| {
+            let x = find_number(r, k);
+            (opt(x, dec), x)
+        }));
+        table.push(v);
+    }
+    s += &sortable("reference-table", &head, &table);
     s
 }
 
@@ -718,7 +887,7 @@ fn cutting_section(d: &ReportData) -> String {
             let profile: Vec<String> = b
                 .thickness_profile_mm
                 .iter()
-                .map(|t| format!("{t}"))
+                .map(|&t| super::csv_text::decimal_mm(t))
                 .collect();
             vec![
                 c(b.layer as f64, 0),
@@ -1048,6 +1217,7 @@ mod tests {
             occupant: &o,
             design: None,
             search: None,
+            rank: None,
             materials: vec![],
             material_meta: &[],
             spec: vec![],

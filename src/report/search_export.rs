@@ -7,6 +7,7 @@
 use crate::io::design_file::design_to_toml;
 use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
+use crate::report::csv_text::decimal_mm;
 use crate::search::driver::{RankedDesign, SearchResult};
 use crate::search::evaluate::Evaluation;
 use serde::Serialize;
@@ -101,7 +102,7 @@ pub fn layout(e: &Evaluation, occ: &Occupant, lib: &MaterialLibrary) -> LayoutRo
             .iter()
             .enumerate()
             .map(|(i, &t)| {
-                let v = t as f64 * 1e-3
+                let v = t as f64 / 1000.0
                     + if shaped {
                         occ.columns[i].clearance_m * 1e3
                     } else {
@@ -116,7 +117,9 @@ pub fn layout(e: &Evaluation, occ: &Occupant, lib: &MaterialLibrary) -> LayoutRo
                 .map(|&m| names[m as usize].clone())
                 .collect()
         }),
-        lower_thickness_mm: c.lower.as_ref().map(|l| l.thickness_um as f64 * 1e-3),
+        // Divided, not multiplied by 1e-3: the quotient of the integer µm is the
+        // double nearest the exact millimetres, and prints as such (41.297).
+        lower_thickness_mm: c.lower.as_ref().map(|l| l.thickness_um as f64 / 1000.0),
     }
 }
 
@@ -316,11 +319,10 @@ pub fn ranking_csv(
             f(o.max_strain_lower),
             format!("{:.3}", o.max_height_mm),
             format!("{:.4}", o.pelvis_height_mm),
-            l.lower_thickness_mm
-                .map_or(String::new(), |t| format!("{t}")),
+            l.lower_thickness_mm.map_or(String::new(), decimal_mm),
         ];
         rec.extend(l.upper_materials.iter().cloned());
-        rec.extend(l.upper_thickness_mm.iter().map(|t| format!("{t}")));
+        rec.extend(l.upper_thickness_mm.iter().map(|&t| decimal_mm(t)));
         rec.extend((0..n).map(|i| {
             l.lower_materials
                 .as_ref()
@@ -329,8 +331,7 @@ pub fn ranking_csv(
         rec.extend(e.column_forces_n.iter().map(|x| format!("{x:.4}")));
         w.write_record(&rec)?;
     }
-    let bytes = w.into_inner().map_err(|e| e.into_error())?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+    crate::report::csv_text::writer_text(w)
 }
 
 /// File names of the population search's exports in the out directory.
@@ -388,8 +389,7 @@ pub fn write_population_exports(
             })?;
         }
     }
-    let text =
-        String::from_utf8(w.into_inner().context("population.csv")?).context("population.csv")?;
+    let text = crate::report::csv_text::writer_text(w).context("population.csv")?;
     crate::report::finite::check_csv(&text)?;
     write(&dir.join(POPULATION_FILES[1]), &text)?;
     let series = |name: &str, d: &crate::search::population::RobustDesign| {

@@ -50,12 +50,17 @@ impl Context {
     }
 }
 
+/// A thickness in µm as millimetres, written from the integer so that it is
+/// exact (`41297` → `41.297`, `48300` → `48.3`, `40000` → `40`): the float
+/// product `41297 × 1e-3` prints as `41.297000000000004`.
 fn fmt_mm(um: u32) -> String {
-    let mm = um as f64 * 1e-3;
-    if mm.fract() == 0.0 {
-        format!("{mm:.0}")
+    let (whole, frac) = (um / 1000, um % 1000);
+    if frac == 0 {
+        format!("{whole}")
     } else {
-        format!("{mm}")
+        format!("{whole}.{frac:03}")
+            .trim_end_matches('0')
+            .to_string()
     }
 }
 
@@ -450,6 +455,27 @@ impl RuleMachine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn context_labels_print_thicknesses_exactly() {
+        // 41297 µm × 1e-3 is 41.297000000000004 in floating point; the label is written
+        // from the integer µm.
+        let c = Context {
+            shaped: true,
+            upper_thickness_um: 41_297,
+            lower_thickness_um: Some(40_000),
+        };
+        assert_eq!(c.label(), "shaped/2L/41.297+40mm");
+        let c = Context {
+            shaped: false,
+            upper_thickness_um: 48_300,
+            lower_thickness_um: None,
+        };
+        assert_eq!(c.label(), "flat/1L/48.3mm");
+        assert_eq!(fmt_mm(500), "0.5");
+        assert_eq!(fmt_mm(1), "0.001");
+        assert_eq!(fmt_mm(120_050), "120.05");
+    }
 
     fn binom(n: u64, k: u64) -> u64 {
         (0..k).fold(1, |acc, i| acc * (n - i) / (i + 1))

@@ -13,7 +13,7 @@
 pub mod qp;
 pub mod sqp;
 
-pub use qp::{solve_qp, DenseQp, QpError, QpOutcome, QpStatus};
+pub use qp::{solve_qp, DenseQp, NormBound, QpError, QpOutcome, QpStatus};
 pub use sqp::{
     roughness, smooth_design, SmoothError, SmoothOptions, SmoothPoint, SmoothResult, SmoothStep,
     SmoothStop,

@@ -1,12 +1,13 @@
 //! A small dense convex QP, solved with clarabel:
 //!
 //! ```text
-//! minimise ½ xᵀ P x + qᵀ x   subject to   E x = e,   G x ≤ h
+//! minimise ½ xᵀ P x + qᵀ x   subject to   E x = e,   G x ≤ h,   ‖C_k x + c_k‖₂ ≤ r_k
 //! ```
 //!
-//! posed to clarabel as `A x + s = b` with `A = [E; G]`, `b = [e; h]` and
-//! cones `[ZeroConeT(rows of E), NonnegativeConeT(rows of G)]`, `P` given by
-//! its upper triangle. Convergence is data ([`QpStatus`]); only malformed
+//! posed to clarabel as `A x + s = b` with `A = [E; G; 0; −C_1; …]`,
+//! `b = [e; h; r_1; c_1; …]` and cones `[ZeroConeT(rows of E),
+//! NonnegativeConeT(rows of G), SecondOrderConeT(1 + rows of C_k)…]`, `P`
+//! given by its upper triangle. Convergence is data ([`QpStatus`]); only malformed
 //! input is an error.
 
 use clarabel::algebra::CscMatrix;
@@ -30,6 +31,19 @@ pub struct DenseQp {
     pub le_rows: Vec<Vec<f64>>,
     /// Inequality right-hand sides `h`.
     pub le_rhs: Vec<f64>,
+    /// Norm bounds `‖C x + c‖₂ ≤ r` (second-order cones).
+    pub norm_le: Vec<NormBound>,
+}
+
+/// A norm bound `‖C x + c‖₂ ≤ r` (a second-order cone constraint).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NormBound {
+    /// Rows of `C`, each n long.
+    pub rows: Vec<Vec<f64>>,
+    /// Offset `c`, one per row.
+    pub offset: Vec<f64>,
+    /// Bound `r` (≥ 0).
+    pub bound: f64,
 }
 
 /// How a QP solve ended.
@@ -49,6 +63,17 @@ pub enum QpStatus {
 }
 
 impl QpStatus {
+    /// What the status means, in a user's words.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            QpStatus::Solved => "step found",
+            QpStatus::AlmostSolved => "step found (to reduced accuracy)",
+            QpStatus::Infeasible => "no step meets every limit",
+            QpStatus::Unbounded => "the step problem is unbounded",
+            QpStatus::Failed => "the QP solver gave up",
+        }
+    }
+
     /// Whether `x` is a usable solution.
     pub fn is_solved(&self) -> bool {
         matches!(self, QpStatus::Solved | QpStatus::AlmostSolved)
@@ -91,7 +116,23 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
             "one right-hand side per constraint row".into(),
         ));
     }
-    if qp.eq_rows.iter().chain(&qp.le_rows).any(|r| r.len() != n) {
+    if qp
+        .norm_le
+        .iter()
+        .any(|c| c.rows.len() != c.offset.len() || c.rows.is_empty())
+    {
+        return Err(QpError::Dimensions(
+            "a norm bound needs one offset per row and at least one row".into(),
+        ));
+    }
+    let cone_rows = qp.norm_le.iter().flat_map(|c| &c.rows);
+    if qp
+        .eq_rows
+        .iter()
+        .chain(&qp.le_rows)
+        .chain(cone_rows)
+        .any(|r| r.len() != n)
+    {
         return Err(QpError::Dimensions(format!(
             "constraint rows must have {n} entries"
         )));
@@ -107,6 +148,13 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
     {
         return Err(QpError::NonFinite("constraints"));
     }
+    if !qp
+        .norm_le
+        .iter()
+        .all(|c| c.rows.iter().all(|r| fin(r)) && fin(&c.offset) && c.bound.is_finite())
+    {
+        return Err(QpError::NonFinite("norm bounds"));
+    }
     let (mut pi, mut pj, mut pv) = (Vec::new(), Vec::new(), Vec::new());
     for i in 0..n {
         for j in i..n {
@@ -119,10 +167,25 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
         }
     }
     let p = CscMatrix::new_from_triplets(n, n, pi, pj, pv);
-    let rows: Vec<&Vec<f64>> = qp.eq_rows.iter().chain(&qp.le_rows).collect();
+    // Rows of A with b: E x + s = e, G x + s = h, and per norm bound
+    // s = (r, C x + c), i.e. the rows (0, −C) with (r, c).
+    let zero = vec![0.0; n];
+    let mut rows: Vec<(Vec<f64>, f64)> = qp
+        .eq_rows
+        .iter()
+        .zip(&qp.eq_rhs)
+        .chain(qp.le_rows.iter().zip(&qp.le_rhs))
+        .map(|(r, &b)| (r.clone(), b))
+        .collect();
+    for c in &qp.norm_le {
+        rows.push((zero.clone(), c.bound));
+        for (r, &o) in c.rows.iter().zip(&c.offset) {
+            rows.push((r.iter().map(|v| -v).collect(), o));
+        }
+    }
     let m = rows.len();
     let (mut ai, mut aj, mut av) = (Vec::new(), Vec::new(), Vec::new());
-    for (r, row) in rows.iter().enumerate() {
+    for (r, (row, _)) in rows.iter().enumerate() {
         for (j, &v) in row.iter().enumerate() {
             if v != 0.0 {
                 ai.push(r);
@@ -132,13 +195,16 @@ pub fn solve_qp(qp: &DenseQp) -> Result<QpOutcome, QpError> {
         }
     }
     let a = CscMatrix::new_from_triplets(m, n, ai, aj, av);
-    let b: Vec<f64> = qp.eq_rhs.iter().chain(&qp.le_rhs).cloned().collect();
+    let b: Vec<f64> = rows.iter().map(|r| r.1).collect();
     let mut cones = Vec::new();
     if !qp.eq_rows.is_empty() {
         cones.push(SupportedConeT::ZeroConeT(qp.eq_rows.len()));
     }
     if !qp.le_rows.is_empty() {
         cones.push(SupportedConeT::NonnegativeConeT(qp.le_rows.len()));
+    }
+    for c in &qp.norm_le {
+        cones.push(SupportedConeT::SecondOrderConeT(1 + c.rows.len()));
     }
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
@@ -211,6 +277,35 @@ mod tests {
         assert!(out.status.is_solved());
         assert!((out.x[0] - 0.5).abs() < 1e-7 && (out.x[1] - 0.5).abs() < 1e-7);
         assert!((out.objective - 0.25).abs() < 1e-7);
+    }
+
+    #[test]
+    fn norm_bound_projects_onto_the_disc() {
+        // min ‖x − (3, 4)‖² s.t. ‖x − (1, 0)‖ ≤ 1  ⇒  x = (1, 0) + (2, 4)/√20, by hand.
+        let qp = DenseQp {
+            p: vec![vec![2.0, 0.0], vec![0.0, 2.0]],
+            q: vec![-6.0, -8.0],
+            norm_le: vec![NormBound {
+                rows: vec![vec![1.0, 0.0], vec![0.0, 1.0]],
+                offset: vec![-1.0, 0.0],
+                bound: 1.0,
+            }],
+            ..Default::default()
+        };
+        let out = solve_qp(&qp).unwrap();
+        assert!(out.status.is_solved());
+        let k = 20f64.sqrt();
+        assert!((out.x[0] - (1.0 + 2.0 / k)).abs() < 1e-6, "{:?}", out.x);
+        assert!((out.x[1] - 4.0 / k).abs() < 1e-6, "{:?}", out.x);
+        let bad = DenseQp {
+            norm_le: vec![NormBound {
+                rows: vec![vec![1.0, 0.0]],
+                offset: vec![],
+                bound: 1.0,
+            }],
+            ..qp
+        };
+        assert!(matches!(solve_qp(&bad), Err(QpError::Dimensions(_))));
     }
 
     #[test]

@@ -16,15 +16,20 @@
 //!
 //! with `H_i` the column height, `D₂` the second difference
 //! (`(D₂t)_i = t_{i−1} − 2t_i + t_{i+1}`), λ \[N²/mm²\] and a tiny proximal
-//! `μ` for conditioning. The step is re-simulated; it is accepted only if the
-//! merit `‖F − F̄‖² + λ‖D₂t‖²` falls **and** neither PMR nor CV rises and no
-//! new static flag (densification, tissue bottoming out) appears. A rejected
+//! `μ` for conditioning. Unless [`SmoothOptions::allow_rougher`] is set, the
+//! profile may not get rougher than the one given: the QP also holds
+//! `‖D₂ (t + Δ)‖ ≤ ‖D₂ t⁰‖` (a second-order cone; `D₂ (t + Δ) = 0` when the
+//! given profile has no curvature, e.g. a flat cushion), and a trial rougher
+//! than `t⁰` by more than [`ROUGHNESS_TOLERANCE_MM`] is rejected. The step is
+//! re-simulated; it is accepted only if the merit `‖F − F̄‖² + λ‖D₂t‖²`
+//! falls **and** neither PMR nor CV rises and no new static flag
+//! (densification, tissue bottoming out) appears. A rejected
 //! step halves `r`; a good one (actual/predicted reduction > 0.75 at the
 //! trust boundary) doubles it. The loop stops when the improvement stalls,
 //! `r` collapses, or the iterations run out. A QP that is infeasible or
 //! fails is reported as such, the design unchanged.
 
-use super::qp::{solve_qp, DenseQp, QpError, QpStatus};
+use super::qp::{solve_qp, DenseQp, NormBound, QpError, QpStatus};
 use crate::contact::statics::{solve_static, StaticSolution};
 use crate::contact::{ContactError, ContactSystem};
 use crate::cushion::{Design, Geometry};
@@ -58,7 +63,16 @@ pub struct SmoothOptions {
     pub stall_tolerance: f64,
     /// Densification strain of the flags.
     pub densification_strain: f64,
+    /// Let the profile get rougher than the one given (`‖D₂t‖` rise) in
+    /// exchange for more uniform forces, as λ weighs them; off by default,
+    /// when the result is never rougher than the input.
+    #[serde(default)]
+    pub allow_rougher: bool,
 }
+
+/// How much rougher than the given profile a trial may be and still count
+/// as no rougher (solver tolerance) \[mm\].
+pub const ROUGHNESS_TOLERANCE_MM: f64 = 1e-6;
 
 impl Default for SmoothOptions {
     fn default() -> Self {
@@ -74,6 +88,7 @@ impl Default for SmoothOptions {
             fd_step_mm: 0.2,
             stall_tolerance: 1e-4,
             densification_strain: 0.8,
+            allow_rougher: false,
         }
     }
 }
@@ -128,6 +143,19 @@ pub enum SmoothStop {
     Infeasible,
     /// The QP solver failed.
     QpFailed,
+}
+
+impl SmoothStop {
+    /// Why the loop stopped, in a user's words.
+    pub fn describe(&self) -> &'static str {
+        match self {
+            SmoothStop::Stalled => "converged: the last accepted step improved the design by less than the stall tolerance",
+            SmoothStop::TrustRegionCollapsed => "no further improvement: every step tried, down to the smallest, made the forces less uniform, the profile rougher or a column bottom out",
+            SmoothStop::MaxIterations => "the iteration limit was reached before the improvement levelled off",
+            SmoothStop::Infeasible => "the thickness bounds, slope limit and height limit cannot all be met from the given thicknesses",
+            SmoothStop::QpFailed => "the QP solver gave up",
+        }
+    }
 }
 
 /// The outcome of the QP stage.
@@ -304,6 +332,8 @@ pub fn smooth_design(
         .collect();
     let first = pb.eval(&t0)?;
     let initial = first.point.clone();
+    // The roughness the result may not exceed (None: may trade it for uniformity).
+    let max_roughness = (!o.allow_rougher).then_some(initial.roughness_mm);
     let mut cur = first;
     let mut trust = o.initial_trust_mm;
     let mut steps = Vec::new();
@@ -333,7 +363,7 @@ pub fn smooth_design(
                 j
             }
         };
-        let qp = build_qp(&j, &f0, &t, &pb.lower_mm, &lo, &hi, o, trust);
+        let qp = build_qp(&j, &f0, &t, &pb.lower_mm, &lo, &hi, o, trust, max_roughness);
         let out = solve_qp(&qp)?;
         if !out.status.is_solved() {
             steps.push(SmoothStep {
@@ -341,7 +371,7 @@ pub fn smooth_design(
                 qp_status: out.status,
                 trust_mm: trust,
                 accepted: false,
-                reason: format!("QP {:?}", out.status),
+                reason: out.status.describe().to_string(),
                 pmr: f64::NAN,
                 merit: f64::NAN,
             });
@@ -383,7 +413,11 @@ pub fn smooth_design(
                     <= s + 1e-6
             })
         });
-        let reason = if !(ev.point.merit < cur.point.merit) {
+        let rougher =
+            max_roughness.is_some_and(|r| ev.point.roughness_mm > r + ROUGHNESS_TOLERANCE_MM);
+        let reason = if rougher {
+            "the profile would get rougher"
+        } else if !(ev.point.merit < cur.point.merit) {
             "merit did not fall"
         } else if ev.point.pmr > cur.point.pmr {
             "PMR would rise"
@@ -469,6 +503,7 @@ fn build_qp(
     hi: &[f64],
     o: &SmoothOptions,
     trust: f64,
+    max_roughness: Option<f64>,
 ) -> DenseQp {
     let n = f0.len();
     let mean = f0.iter().sum::<f64>() / n as f64;
@@ -536,11 +571,32 @@ fn build_qp(
             rhs.push(s + dh);
         }
     }
+    // No rougher than the given profile: ‖D₂Δ + D₂t‖ ≤ r, or D₂Δ = −D₂t when r = 0.
+    let d2t: Vec<f64> = d2
+        .iter()
+        .map(|row| row.iter().zip(t).map(|(x, y)| x * y).sum())
+        .collect();
+    let (mut eq_rows, mut eq_rhs, mut norm_le) = (Vec::new(), Vec::new(), Vec::new());
+    match max_roughness {
+        Some(_) if d2.is_empty() => {} // two columns or fewer: no curvature to bound
+        Some(r) if r <= ROUGHNESS_TOLERANCE_MM => {
+            eq_rows = d2.clone();
+            eq_rhs = d2t.iter().map(|v| -v).collect();
+        }
+        Some(r) => norm_le.push(NormBound {
+            rows: d2.clone(),
+            offset: d2t,
+            bound: r,
+        }),
+        None => {}
+    }
     DenseQp {
         p,
         q,
+        eq_rows,
+        eq_rhs,
         le_rows: rows,
         le_rhs: rhs,
-        ..Default::default()
+        norm_le,
     }
 }
