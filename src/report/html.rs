@@ -160,6 +160,16 @@ fn significant(v: f64) -> String {
     super::csv_text::decimal(v, decimals)
 }
 
+/// `v` to 7 significant digits (a certificate's best and bound, which
+/// differ in the 8th).
+fn precise(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 || !(1e-3..1e6).contains(&v.abs()) {
+        return significant(v);
+    }
+    let decimals = (6 - v.abs().log10().floor() as i32).max(0) as usize;
+    super::csv_text::decimal(v, decimals)
+}
+
 /// A count with thousands separators and its order of magnitude:
 /// `284,670,358,561,792 (2.85 × 10^14)`.
 fn count_text(v: f64) -> String {
@@ -715,8 +725,8 @@ fn pareto_section(d: &ReportData) -> String {
     };
     s += &kv_table(&[
         ("objective", field("objective", significant)),
-        ("best (incumbent)", field("best", significant)),
-        ("lower bound", field("lower_bound", significant)),
+        ("best (incumbent)", field("best", precise)),
+        ("lower bound", field("lower_bound", precise)),
         ("gap (best − lower bound)", field("gap", significant)),
         (
             "designs in the space",
@@ -1233,6 +1243,94 @@ mod tests {
         );
         assert!(html.contains("<title>t &lt;x&gt;</title>"));
         assert!(!html.contains("http://") || !html.contains("src=\"http"));
+    }
+
+    /// A search folder as `ranking.json` holds it (values typed by hand): rank 1
+    /// swept nonlinearly, rank 2 linear, SEAT not computed, the stiff seat
+    /// beside the references, a gap of 6.58e-8 over 284670358561792 designs.
+    fn search_fixture() -> SearchOutput {
+        let ranking = serde_json::json!({
+            "certificate": {"objective": "static_pmr", "best": 1.0777134, "lower_bound": 1.0777133,
+                "gap": 6.58e-8, "designs_in_space": 284670358561792.0,
+                "designs_pruned_by_height": 0.0, "families": 336},
+            "stiff_seat": {"linear": {"resonance_hz": 4.23, "peak_force_n_per_ms2": 17.30, "static_pmr": 7.01},
+                "nonlinear": {"resonance_hz": 4.25, "peak_force_n_per_ms2": 17.42}},
+            "ranking": [
+                {"rank": 1, "score": 0.5, "fidelity": "nonlinear", "family": "shaped/2L/41.297+40mm/A",
+                 "objectives": {"statics": {"static_pmr": 1.08}, "dynamics": {"dynamic_pmr": 1.3,
+                   "resonance_hz": 2.05, "peak_force_n_per_ms2": 3.21, "seat_percent": null}}},
+                {"rank": 2, "score": 0.6, "fidelity": "linear", "family": "flat/1L/40mm/A",
+                 "objectives": {"statics": {"static_pmr": 1.1}, "dynamics": {"dynamic_pmr": 1.4,
+                   "resonance_hz": 2.2, "peak_force_n_per_ms2": 3.5, "seat_percent": null}}}
+            ],
+            "references": [{"name": "shaped-3mat", "score": 0.99, "fidelity": "linear",
+                "objectives": {"statics": {"static_pmr": 1.363}, "dynamics": {"resonance_hz": 1.99,
+                  "peak_force_n_per_ms2": 3.46, "seat_percent": null}}}]
+        });
+        SearchOutput {
+            ranking: Some(ranking),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn search_report_says_what_each_number_is() {
+        let o = crate::io::defaults::reference_occupant();
+        let search = search_fixture();
+        let d = ReportData {
+            title: "t".into(),
+            subtitle: String::new(),
+            occupant: &o,
+            design: None,
+            search: Some(&search),
+            rank: Some(1),
+            materials: vec![],
+            material_meta: &[],
+            spec: vec![],
+            population: vec![],
+        };
+        let ranking = ranking_section(&d);
+        // No column that is "not available" on every row: SEAT is left out, with why.
+        assert!(
+            !ranking.contains("<th title=\"click to sort\">SEAT"),
+            "{ranking}"
+        );
+        assert!(!ranking.contains(NOT_AVAILABLE), "{ranking}");
+        assert!(ranking.contains("Not computed by this search, so not shown: SEAT [%]"));
+        // Each row says its fidelity.
+        assert!(ranking.contains("<th title=\"click to sort\">fidelity</th>"));
+        assert!(ranking.contains("<td>nonlinear</td>") && ranking.contains("<td>linear</td>"));
+        let pareto = pareto_section(&d);
+        assert!(pareto.contains("<td>6.58 × 10^-8</td>"), "{pareto}");
+        assert!(pareto.contains("<td>284,670,358,561,792 (2.85 × 10^14)</td>"));
+        assert!(pareto.contains("<td>1.077713</td>") && pareto.contains("<td>1.077713</td>"));
+        // The stiff seat is in the table that names it, both fidelities.
+        let refs = &pareto[pareto.find("Reference cushions").unwrap()..];
+        assert!(refs.contains("<td>stiff seat</td><td>linear</td><td data-v=\"7.01\">7.010</td>"));
+        assert!(refs.contains("<td>stiff seat</td><td>nonlinear</td>"));
+        assert!(refs.contains("<td>shaped-3mat</td><td>linear</td>"));
+        assert!(!refs.contains("SEAT"));
+        // The nonlinear section gives the search's sweep of rank 1 instead of "not available".
+        let nl = nonlinear_section(&d);
+        assert!(!nl.contains(NOT_AVAILABLE), "{nl}");
+        assert!(
+            nl.contains("2.05 Hz") && nl.contains("3.21 N at 1 m/s²"),
+            "{nl}"
+        );
+        assert!(nl.contains("nonlinear sweep"));
+        // A linear-fidelity rank has no nonlinear values to show.
+        let d2 = ReportData { rank: Some(2), ..d };
+        assert!(nonlinear_section(&d2).contains(NOT_AVAILABLE));
+    }
+
+    #[test]
+    fn certificate_numbers_keep_their_digits() {
+        assert_eq!(significant(6.58e-8), "6.58 × 10^-8");
+        assert_eq!(significant(0.0), "0");
+        assert_eq!(significant(1.0777), "1.078");
+        assert_eq!(precise(1.07771349), "1.077713");
+        assert_eq!(count_text(336.0), "336");
+        assert_eq!(count_text(1234567.0), "1,234,567 (1.23 × 10^6)");
     }
 
     #[test]
