@@ -3,7 +3,8 @@
 
 use assert_cmd::Command;
 use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
-use cushion::smooth::{smooth_design, SmoothOptions, ROUGHNESS_TOLERANCE_MM};
+use cushion::smooth::sqp::ROUGHNESS_TOLERANCE_MM;
+use cushion::smooth::{smooth_design, SmoothOptions};
 
 #[test]
 fn never_rougher_than_the_input_unless_asked() {

@@ -1268,6 +1268,7 @@ mod tests {
                   "peak_force_n_per_ms2": 3.46, "seat_percent": null}}}]
         });
         SearchOutput {
+            certificate: ranking.get("certificate").cloned(),
             ranking: Some(ranking),
             ..Default::default()
         }
@@ -1296,7 +1297,13 @@ mod tests {
             "{ranking}"
         );
         assert!(!ranking.contains(NOT_AVAILABLE), "{ranking}");
-        assert!(ranking.contains("Not computed by this search, so not shown: SEAT [%]"));
+        let note = &ranking[ranking
+            .find("Not computed by this search, so not shown:")
+            .unwrap()..];
+        assert!(
+            note[..note.find("</p>").unwrap()].contains("SEAT [%]"),
+            "{note}"
+        );
         // Each row says its fidelity.
         assert!(ranking.contains("<th title=\"click to sort\">fidelity</th>"));
         assert!(ranking.contains("<td>nonlinear</td>") && ranking.contains("<td>linear</td>"));
