@@ -15,3 +15,5 @@ mod cli_output;
 mod cli_search;
 mod cli_simulate;
 mod docs;
+mod junit_schema;
+mod smooth;

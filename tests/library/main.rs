@@ -11,6 +11,7 @@ mod comfort;
 mod contact_dynamics;
 mod contact_guidelines;
 mod contact_integrator;
+mod dxf_audit;
 mod guidelines;
 mod material_fit;
 mod population;

@@ -141,3 +141,41 @@ pub fn validator_python() -> Result<PathBuf, String> {
     }
     Ok(python)
 }
+
+/// `tests/validators/NAME`: a Python validator script.
+pub fn validator_script(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/validators")
+        .join(name)
+}
+
+/// `tests/data/NAME`: a data file of the tests (a vendored schema, …).
+pub fn test_data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+/// The validators' interpreter under the real-service rule
+/// ([`real_service`]): `None` (the check is skipped with a reason) outside
+/// CI when [`validator_python`] cannot give one, a failure under CI.
+pub fn validators(test: &str) -> Option<PathBuf> {
+    real_service(test, validator_python())
+}
+
+/// Runs validator script `name` with `args` under `python`; panics with its
+/// output unless it exits 0.
+pub fn run_validator(python: &Path, name: &str, args: &[&std::ffi::OsStr]) -> std::process::Output {
+    let out = Proc::new(python)
+        .arg(validator_script(name))
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
+    assert!(
+        out.status.success(),
+        "{name} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}

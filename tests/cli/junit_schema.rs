@@ -2,18 +2,12 @@
 //! (`tests/data/junit-10.xsd`), validated with the Python `xmlschema`
 //! package (`tests/validators/junit_schema.py`).
 
-#[path = "support/validator.rs"]
-mod validator;
-
-use assert_cmd::Command;
-
 /// The JUnit XML of `cushion check shaped-3mat stiff` (stiff fails guidelines,
 /// and its foam strain does not apply: one of each outcome).
 fn junit_of_check() -> String {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("junit.xml");
-    Command::cargo_bin("cushion")
-        .unwrap()
+    crate::util::cushion()
         .args(["check", "shaped-3mat", "stiff", "--junit"])
         .arg(&path)
         .assert()
@@ -73,14 +67,14 @@ fn junit_has_times_a_timestamp_and_no_attribute_outside_the_schema() {
 
 #[test]
 fn junit_is_valid_against_the_jenkins_schema() {
-    let Some(py) = validator::python_with("JUnit XML against junit-10.xsd", &["xmlschema"]) else {
+    let Some(py) = crate::util::validators("JUnit XML against junit-10.xsd") else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
     let xml = dir.path().join("junit.xml");
     std::fs::write(&xml, junit_of_check()).unwrap();
-    let xsd = validator::data("junit-10.xsd");
-    validator::run(&py, "junit_schema.py", &[xsd.as_os_str(), xml.as_os_str()]);
+    let xsd = crate::util::test_data("junit-10.xsd");
+    crate::util::run_validator(&py, "junit_schema.py", &[xsd.as_os_str(), xml.as_os_str()]);
     // Negative control: the validator refuses a `skipped` attribute on <testsuites>.
     let bad = dir.path().join("bad.xml");
     std::fs::write(
@@ -89,7 +83,7 @@ fn junit_is_valid_against_the_jenkins_schema() {
     )
     .unwrap();
     let out = std::process::Command::new(&py)
-        .arg(validator::script("junit_schema.py"))
+        .arg(crate::util::validator_script("junit_schema.py"))
         .arg(&xsd)
         .arg(&bad)
         .output()

@@ -2,16 +2,13 @@
 //! read without a repair, audited without an error or a fix, in millimetres,
 //! with the extents of the drawing's geometry.
 
-#[path = "support/validator.rs"]
-mod validator;
-
 use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
 use cushion::report::cutting_list::{cutting_list, CuttingSpec};
 use cushion::report::dxf_drawing::{design_drawing, drawing_to_string};
 
 #[test]
 fn reference_drawings_are_clean_under_the_ezdxf_audit() {
-    let Some(py) = validator::python_with("DXF drawings under the ezdxf audit", &["ezdxf"]) else {
+    let Some(py) = crate::util::validators("DXF drawings under the ezdxf audit") else {
         return;
     };
     let occ = reference_occupant();
@@ -24,6 +21,6 @@ fn reference_drawings_are_clean_under_the_ezdxf_audit() {
         let text = drawing_to_string(&design_drawing(&d, &occ, &blocks, &spec)).unwrap();
         let p = dir.path().join(format!("{name}.dxf"));
         std::fs::write(&p, text).unwrap();
-        validator::run(&py, "dxf_audit.py", &[p.as_os_str()]);
+        crate::util::run_validator(&py, "dxf_audit.py", &[p.as_os_str()]);
     }
 }

@@ -1,7 +1,6 @@
 //! The QP thickness stage (`cushion smooth`): never rougher than the profile
 //! it is given unless asked to trade, and its outcome said in words.
 
-use assert_cmd::Command;
 use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
 use cushion::smooth::sqp::ROUGHNESS_TOLERANCE_MM;
 use cushion::smooth::{smooth_design, SmoothOptions};
@@ -50,8 +49,7 @@ fn never_rougher_than_the_input_unless_asked() {
 
 #[test]
 fn smooth_says_what_happened_in_words() {
-    let out = Command::cargo_bin("cushion")
-        .unwrap()
+    let out = crate::util::cushion()
         .args(["smooth", "shaped-3mat", "--out", "-"])
         .assert()
         .success()
