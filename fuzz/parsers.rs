@@ -1,6 +1,9 @@
 //! Fuzz targets for every input parser together with its validation: design,
 //! material, occupant and apparent-mass parameter files (TOML), measured
-//! apparent-mass CSV, PSD CSV and time-history CSV.
+//! apparent-mass CSV, PSD CSV and time-history CSV, search spec, guidelines,
+//! population, material catalogue (TOML and CSV), compression-test CSV,
+//! anthropometric survey CSV, vibration record CSV, transmissibility CSV,
+//! and the search checkpoint/shard JSON reader and `--shard I/N` parser.
 //!
 //! Each target starts from a valid seed file (the embedded defaults or a
 //! small template) and applies a random list of mutations: a number replaced
@@ -26,7 +29,9 @@ use cushion::io::defaults::{
 };
 use cushion::io::limits::*;
 use cushion::io::{
-    comfort_csv, design_file, material_file, measured_csv, occupant_file, param_file, InputError,
+    anthropometry_csv, catalogue, comfort_csv, compression_csv, design_file, guideline_file,
+    material_file, measured_csv, occupant_file, param_file, population_file, record_csv,
+    search_spec_file, transmissibility_csv, InputError,
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -227,8 +232,9 @@ fn within(x: f64, r: &cushion::io::range::Range) -> bool {
         || (x - r.max).abs() <= 1e-9 * r.max.abs().max(1.0)
 }
 
-static COUNTS: [AtomicU64; 7] = [const { AtomicU64::new(0) }; 7];
-static ACCEPTED: [AtomicU64; 7] = [const { AtomicU64::new(0) }; 7];
+const TARGETS: usize = 18;
+static COUNTS: [AtomicU64; TARGETS] = [const { AtomicU64::new(0) }; TARGETS];
+static ACCEPTED: [AtomicU64; TARGETS] = [const { AtomicU64::new(0) }; TARGETS];
 
 fn count(target: usize, _name: &str) {
     COUNTS[target].fetch_add(1, Ordering::Relaxed);
@@ -507,4 +513,432 @@ fn fuzz_time_history_csv() {
             }
         });
     report(6, "time-history CSV");
+}
+
+/// `f(target, text)` over mutations of `seeds` (TOML spelling of NaN when
+/// `toml`), counting executions; `f` returns whether the input was accepted.
+fn run_target(target: usize, name: &str, seeds: &[String], toml: bool, f: impl Fn(&str) -> bool) {
+    // A panic fails the target; nothing is observed after one.
+    let f = std::panic::AssertUnwindSafe(f);
+    check!()
+        .with_iterations(CI_ITERATIONS)
+        .for_each(|bytes: &[u8]| {
+            let input = &input_of(bytes);
+            count(target, name);
+            let text = build(input, seeds, toml);
+            if (f.0)(&text) {
+                accepted(target);
+            }
+        });
+    report(target, name);
+}
+
+/// Every accepted list of a spec is within its limit and has no duplicate.
+fn no_duplicates<T: PartialEq>(v: &[T]) -> bool {
+    v.iter().enumerate().all(|(i, a)| !v[..i].contains(a))
+}
+
+#[test]
+fn fuzz_search_spec() {
+    let seeds = vec![
+        search_spec_file::DEFAULT_SPEC_TOML.to_string(),
+        search_spec_file::SMALL_SPEC_TOML.to_string(),
+    ];
+    let lib = embedded_library();
+    run_target(7, "search spec", &seeds, true, |text| {
+        let r = search_spec_file::parse_spec(text, "fuzz-spec.toml")
+            .and_then(|s| search_spec_file::validate_spec(s, "fuzz-spec.toml", &lib));
+        match r {
+            Ok(v) => {
+                let s = v.into_inner();
+                assert!(!s.name.trim().is_empty());
+                let sp = &s.space;
+                let lens = [
+                    sp.geometry.len(),
+                    sp.layers.len(),
+                    sp.set_sizes.len(),
+                    sp.materials.len(),
+                    sp.upper_thickness_mm.len(),
+                    sp.lower_thickness_mm.len(),
+                ];
+                for ((field, most), n) in search_spec_file::LIST_LIMITS.iter().zip(lens) {
+                    assert!(n <= *most, "{field}: {n}");
+                }
+                assert!(no_duplicates(&sp.geometry) && no_duplicates(&sp.layers));
+                assert!(no_duplicates(&sp.set_sizes) && no_duplicates(&sp.materials));
+                assert!(no_duplicates(&sp.upper_thickness_mm));
+                assert!(no_duplicates(&sp.lower_thickness_mm));
+                assert!(sp
+                    .upper_thickness_mm
+                    .iter()
+                    .chain(&sp.lower_thickness_mm)
+                    .all(|t| (1.0..=300.0).contains(t)));
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-spec.toml");
+                false
+            }
+        }
+    });
+}
+
+#[test]
+fn fuzz_guidelines_file() {
+    let seeds = vec![include_str!("../designs/guidelines/default.toml").to_string()];
+    run_target(
+        8,
+        "guidelines",
+        &seeds,
+        true,
+        |text| match guideline_file::parse_guidelines(text, "fuzz-guidelines.toml") {
+            Ok(g) => {
+                for x in &g.guidelines {
+                    assert!(x.min.is_none_or(f64::is_finite) && x.max.is_none_or(f64::is_finite));
+                }
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-guidelines.toml");
+                false
+            }
+        },
+    );
+}
+
+#[test]
+fn fuzz_population_file() {
+    let seeds = vec![include_str!("../designs/occupants/ansur2-percentiles.toml").to_string()];
+    let reference = reference_occupant();
+    run_target(
+        9,
+        "population",
+        &seeds,
+        true,
+        |text| match population_file::parse_population(text, "fuzz-population.toml", &reference) {
+            Ok(p) => {
+                assert!(!p.members.is_empty());
+                for m in &p.members {
+                    assert!(m.anthropometry.body_mass_kg.is_finite());
+                    assert!(m.anthropometry.hip_breadth_mm.is_finite());
+                    assert!(
+                        within(m.occupant.seated_mass_kg, &SEATED_MASS_KG),
+                        "{}",
+                        m.label
+                    );
+                }
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-population.toml");
+                false
+            }
+        },
+    );
+}
+
+#[test]
+fn fuzz_vibration_record_csv() {
+    let mut seed = String::from("t_s,ax_ms2,az_ms2\n");
+    for k in 0..40 {
+        let t = k as f64 * 0.001;
+        seed += &format!(
+            "{t},{:.4},{:.4}\n",
+            (k as f64 * 0.2).cos(),
+            (k as f64 * 0.3).sin()
+        );
+    }
+    run_target(
+        10,
+        "vibration record CSV",
+        &[seed],
+        false,
+        |text| match record_csv::parse_record_csv(text, "fuzz-vibration.csv") {
+            Ok(r) => {
+                assert!(r.dt_s.is_finite() && r.dt_s > 0.0 && r.len() >= 16);
+                for (_, v) in &r.channels {
+                    assert!(v.iter().all(|a| within(*a, &RECORD_ACCEL_MS2)));
+                }
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-vibration.csv");
+                false
+            }
+        },
+    );
+}
+
+#[test]
+fn fuzz_transmissibility_csv() {
+    let seed = "f_hz,modulus,phase_deg,coherence\n1,1.1,-5,0.99\n2,1.5,-20,0.97\n3,1.2,-60,0.95\n4,0.8,-90,0.9\n".to_string();
+    run_target(11, "transmissibility CSV", &[seed], false, |text| {
+        match transmissibility_csv::parse_transmissibility_csv(text, "fuzz-h.csv", None) {
+            Ok(t) => {
+                assert!(t.f_hz.len() >= 3 && t.f_hz.windows(2).all(|w| w[1] > w[0]));
+                assert!(t.modulus.iter().all(|m| m.is_finite() && *m >= 0.0));
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-h.csv");
+                false
+            }
+        }
+    });
+}
+
+#[test]
+fn fuzz_compression_csv() {
+    let seeds = vec![
+        "strain,stress_kpa\n0,0\n0.1,2\n0.2,4\n0.3,5\n0.4,5.5\n0.5,6\n0.6,8\n0.7,12\n0.8,30\n"
+            .to_string(),
+    ];
+    run_target(12, "compression CSV", &seeds, false, |text| {
+        match compression_csv::parse_compression_csv(text, "fuzz-compression.csv", None) {
+            Ok(r) => {
+                assert_eq!(r.strain.len(), r.stress_pa.len());
+                assert!(r.strain.iter().chain(&r.stress_pa).all(|x| x.is_finite()));
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-compression.csv");
+                false
+            }
+        }
+    });
+}
+
+#[test]
+fn fuzz_anthropometry_csv() {
+    let full = include_str!("../designs/occupants/ansur2-seated.csv");
+    let seed: String = full.lines().take(40).map(|l| format!("{l}\n")).collect();
+    run_target(13, "anthropometry CSV", &[seed], false, |text| {
+        match anthropometry_csv::parse_anthropometry_csv(text, "fuzz-survey.csv") {
+            Ok(s) => {
+                for p in &s.people {
+                    assert!(p.body_mass_kg.is_finite() && p.hip_breadth_mm.is_finite());
+                }
+                true
+            }
+            Err(e) => {
+                check_error(&e, "fuzz-survey.csv");
+                false
+            }
+        }
+    });
+}
+
+#[test]
+fn fuzz_material_catalogue() {
+    let toml_seed: String = EMBEDDED_MATERIALS
+        .iter()
+        .take(2)
+        .map(|(_, t)| {
+            let (head, law) = t.split_once("[law]").expect("a material file has [law]");
+            format!("[[material]]\n{head}[material.law]{law}\n")
+        })
+        .collect();
+    let csv_seed =
+        "name,density_kg_m3,viscosity_pa_s,law,a_m_kpa,e_kpa,m,b_kpa,n,strain,stress_kpa\n\
+        A,45,1800,analytic,20,160,2,3,2.5,,\n\
+        B,50,2000,tabulated,,,,,,0;0.5;0.9,0;5;40\n"
+            .to_string();
+    run_target(
+        14,
+        "material catalogue",
+        &[toml_seed, csv_seed],
+        true,
+        |text| {
+            let r = if text.starts_with("name,") {
+                catalogue::parse_csv_catalogue(text, "fuzz-catalogue")
+            } else {
+                catalogue::parse_toml_catalogue(text, "fuzz-catalogue")
+            };
+            match r {
+                Ok(ms) => {
+                    for m in &ms {
+                        assert!(within(m.density_kg_m3, &DENSITY_KG_M3));
+                        assert!(m.law.stress(0.5).is_finite());
+                    }
+                    true
+                }
+                Err(e) => {
+                    check_error(&e, "fuzz-catalogue");
+                    false
+                }
+            }
+        },
+    );
+}
+
+#[test]
+fn fuzz_checkpoint_json() {
+    let seeds = vec![
+        "{\"version\": 1, \"families\": [], \"seed\": 7}\n".to_string(),
+        "{\"version\": 99}\n".to_string(),
+    ];
+    run_target(15, "checkpoint JSON", &seeds, false, |text| {
+        let a = cushion::search::checkpoint::from_json(text, "fuzz-checkpoint.json");
+        let b =
+            cushion::search::checkpoint::from_json_without_families(text, "fuzz-checkpoint.json");
+        for e in [
+            a.as_ref().err().map(|e| e.to_string()),
+            b.as_ref().err().map(|e| e.to_string()),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            assert!(e.contains("fuzz-checkpoint.json"), "{e}");
+        }
+        a.is_ok()
+    });
+}
+
+#[test]
+fn fuzz_shard_argument() {
+    let seeds = vec!["0/4".to_string(), "3/7".to_string()];
+    run_target(
+        16,
+        "--shard I/N",
+        &seeds,
+        false,
+        |text| match cushion::search::shard::Shard::parse(text) {
+            Ok(s) => {
+                assert!(s.count >= 1 && s.index < s.count);
+                true
+            }
+            Err(e) => {
+                assert!(!e.is_empty());
+                false
+            }
+        },
+    );
+}
+
+/// One file kind of the command-line pass: the file the binary reads, its
+/// seeds, whether it is TOML, and the command that reads it.
+struct CliCase {
+    file: &'static str,
+    seeds: Vec<String>,
+    toml: bool,
+    args: &'static [&'static str],
+}
+
+fn cli_cases() -> Vec<CliCase> {
+    let mut th = String::from("t_s,accel_ms2\n");
+    let mut rec = String::from("t_s,az_ms2\n");
+    for k in 0..400 {
+        th += &format!("{},{:.4}\n", k as f64 * 0.0025, (k as f64 * 0.3).sin());
+        rec += &format!("{},{:.4}\n", k as f64 * 0.001, (k as f64 * 0.05).sin());
+    }
+    let survey: String = include_str!("../designs/occupants/ansur2-seated.csv")
+        .lines()
+        .take(60)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let am = "frequency_hz,modulus_kg,phase_deg\n1,60,-5\n2,75,-20\n3,90,-45\n4,70,-70\n5,50,-85\n6,40,-90\n8,30,-95\n".to_string();
+    vec![
+        CliCase { file: "design.toml", seeds: design_seeds(), toml: true, args: &["simulate", "design.toml", "--static"] },
+        CliCase { file: "occupant.toml", seeds: vec![REFERENCE_OCCUPANT_TOML.into()], toml: true, args: &["simulate", "stiff", "--occupant", "occupant.toml", "--static"] },
+        CliCase { file: "material.toml", seeds: EMBEDDED_MATERIALS.iter().map(|(_, t)| t.to_string()).collect(), toml: true, args: &["materials", "--materials", "material.toml"] },
+        CliCase { file: "params.toml", seeds: vec![TABLE1_TOML.into()], toml: true, args: &["apparent-mass", "--params", "params.toml", "--condition", "reference", "--f-step", "1"] },
+        CliCase { file: "psd.csv", seeds: vec!["f_hz,psd_m2s4_per_hz\n0.5,0.01\n1,0.2\n2,0.5\n4,0.3\n8,0.05\n16,0.001\n".into()], toml: false, args: &["comfort", "stiff", "--spectrum", "psd.csv"] },
+        CliCase { file: "th.csv", seeds: vec![th], toml: false, args: &["comfort", "stiff", "--time-history", "th.csv"] },
+        CliCase { file: "rec.csv", seeds: vec![rec], toml: false, args: &["vibration", "rec.csv", "--json", "v.json"] },
+        CliCase { file: "am.csv", seeds: vec![am], toml: false, args: &["fit", "--data", "am.csv", "--starts", "1"] },
+        CliCase { file: "guidelines.toml", seeds: vec![include_str!("../designs/guidelines/default.toml").into()], toml: true, args: &["check", "stiff", "--guidelines", "guidelines.toml"] },
+        CliCase { file: "population.toml", seeds: vec![include_str!("../designs/occupants/ansur2-percentiles.toml").into()], toml: true, args: &["simulate", "stiff", "--population", "population.toml", "--static", "--json", "p.json"] },
+        CliCase { file: "survey.csv", seeds: vec![survey], toml: false, args: &["population", "--from", "survey.csv", "--percentiles", "5,50,95", "--out", "pop-out.toml"] },
+        CliCase { file: "compression.csv", seeds: vec!["strain,stress_kpa\n0,0\n0.1,2\n0.2,4\n0.3,5\n0.4,5.5\n0.5,6\n0.6,8\n0.7,12\n0.8,30\n".into()], toml: false, args: &["material", "fit", "--data", "compression.csv", "--name", "F", "--density-kg-m3", "40", "--out", "f.toml"] },
+    ]
+}
+
+/// The command-line mutation pass: mutated files fed to the binary. Every
+/// run must end by itself within the timeout with exit code 0, 1 or 2 —
+/// never a panic (101), an abort (134) or a crash (139). Not part of
+/// `cargo test` (it is long); `CUSHION_CLI_FUZZ_RUNS=N cargo test --release
+/// --test fuzz -- --ignored cli_mutation_pass --nocapture` (docs/fuzzing.md).
+#[test]
+#[ignore = "a long pass over the binary; docs/fuzzing.md gives the command"]
+fn cli_mutation_pass() {
+    use rand::{Rng, SeedableRng};
+    let runs: usize = std::env::var("CUSHION_CLI_FUZZ_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(240);
+    let timeout = std::time::Duration::from_secs(60);
+    let bin = env!("CARGO_BIN_EXE_cushion");
+    let dir = tempfile::tempdir().unwrap();
+    let cases = cli_cases();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2003);
+    let mut codes = std::collections::BTreeMap::<String, usize>::new();
+    let mut bad = Vec::new();
+    let mut slowest = (0.0f64, String::new());
+    for i in 0..runs {
+        let case = &cases[i % cases.len()];
+        let len = rng.random_range(0..200);
+        let bytes: Vec<u8> = (0..len).map(|_| rng.random()).collect();
+        let text = build(&input_of(&bytes), &case.seeds, case.toml);
+        std::fs::write(dir.path().join(case.file), &text).unwrap();
+        let start = std::time::Instant::now();
+        let mut child = std::process::Command::new(bin)
+            .args(case.args)
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break Some(s);
+            }
+            if start.elapsed() > timeout {
+                let _ = child.kill();
+                let _ = child.wait();
+                break None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        };
+        let secs = start.elapsed().as_secs_f64();
+        if secs > slowest.0 {
+            slowest = (secs, case.file.to_string());
+        }
+        let mut stderr = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            use std::io::Read;
+            let _ = e.read_to_string(&mut stderr);
+        }
+        let key = match status {
+            None => "timeout".to_string(),
+            Some(s) => match s.code() {
+                Some(c) => c.to_string(),
+                None => "signal".to_string(),
+            },
+        };
+        *codes.entry(format!("{} {key}", case.file)).or_default() += 1;
+        let ok = matches!(status.and_then(|s| s.code()), Some(0..=2))
+            && !stderr.contains("panicked")
+            && !stderr.contains("NaN");
+        if !ok {
+            let keep = dir.path().join(format!("failure-{i}-{}", case.file));
+            std::fs::write(&keep, &text).unwrap();
+            bad.push(format!(
+                "run {i} {:?} {key}: {stderr}\n--- input ---\n{text}",
+                case.args
+            ));
+        }
+    }
+    println!(
+        "cli mutation pass: {runs} runs, slowest {:.2} s ({})",
+        slowest.0, slowest.1
+    );
+    for (k, n) in &codes {
+        println!("  {k}: {n}");
+    }
+    assert!(
+        bad.is_empty(),
+        "{} bad runs:\n{}",
+        bad.len(),
+        bad.join("\n\n")
+    );
 }

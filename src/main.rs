@@ -5,6 +5,15 @@
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    // Past a file-size limit (`ulimit -f`), a write fails with EFBIG and
+    // is reported as any other write failure (exit 1) instead of the
+    // signal SIGXFSZ killing the process in the middle of a file.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN before any thread
+    // starts; no handler runs.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
     let cli = match cushion::cli::Cli::try_parse() {
         Ok(c) => c,
         // `--help` and `--version` exit 0; argument errors exit 2.

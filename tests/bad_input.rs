@@ -9,12 +9,13 @@ use assert_cmd::Command;
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactError, ContactSystem, LinearModel};
 use cushion::cushion::{Design, Geometry};
+use cushion::io::catalogue::load_library_dir;
 use cushion::io::comfort_csv::parse_psd;
 use cushion::io::defaults::{
     embedded_library, reference_design, reference_occupant, REFERENCE_OCCUPANT_TOML,
 };
 use cushion::io::design_file::parse_design;
-use cushion::io::material_file::{load_library_dir, parse_material};
+use cushion::io::material_file::parse_material;
 use cushion::io::occupant_file::parse_occupant;
 use cushion::io::param_file::parse_param_file;
 use cushion::io::InputError;

@@ -170,7 +170,15 @@ fn single_svg_to_stdout() {
     let t = tempfile::tempdir().unwrap();
     write_am_csv(t.path());
     for args in [
-        &["apparent-mass", "--condition", "reference", "--plot", "-"][..],
+        &[
+            "apparent-mass",
+            "--condition",
+            "reference",
+            "--format",
+            "json",
+            "--plot",
+            "-",
+        ][..],
         &["materials", "--plot", "-"],
         &["fit", "--data", "am.csv", "--starts", "2", "--plot", "-"],
     ] {

@@ -37,11 +37,11 @@ pub struct Args {
     /// Frequency grid `--f-min`, `--f-max`, `--f-step`, in Hz.
     #[command(flatten)]
     pub freq: super::common::FrequencyArgs,
-    /// Output format (default json).
+    /// Table printed on standard output (default json; with --plot, none unless asked for).
     #[arg(long, value_enum)]
     pub format: Option<Format>,
-    /// Also draw the modulus curves to this SVG file (- for standard output;
-    /// the JSON or CSV then goes to standard error).
+    /// Draw the modulus curves to this SVG file (- for standard output;
+    /// a table asked for with --format then goes to standard error).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<OutputTarget>,
     /// List the condition ids with their axes (text, or JSON with --format json) and exit.
@@ -58,7 +58,8 @@ pub struct Args {
 struct Config {
     sets: Vec<ConditionSet>,
     grid: FrequencyGrid,
-    format: Format,
+    /// The table to print; none with `--plot` and no `--format`.
+    format: Option<Format>,
     plot: Option<OutputTarget>,
     console: Console,
 }
@@ -145,7 +146,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = Config {
         sets: chosen,
         grid,
-        format: args.format.unwrap_or(Format::Json),
+        format: args.format.or(args.plot.is_none().then_some(Format::Json)),
         plot: args.plot,
         console,
     };
@@ -157,7 +158,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let reports: Vec<CurveReport> = cfg.sets.iter().map(|s| report(s, &cfg.grid)).collect();
     match cfg.format {
-        Format::Json => {
+        None => {}
+        Some(Format::Json) => {
             let text = if reports.len() == 1 {
                 crate::report::finite::to_json_string(&reports[0])
             } else {
@@ -166,7 +168,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             cfg.console
                 .print(&text.map_err(|e| anyhow::anyhow!("apparent-mass JSON: {e}"))?)?;
         }
-        Format::Csv => {
+        Some(Format::Csv) => {
             let mut w = csv::Writer::from_writer(Vec::new());
             w.write_record([
                 "condition",

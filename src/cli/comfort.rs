@@ -5,18 +5,24 @@
 //!
 //! DESIGN is a design file or a reference design name. The seat-surface
 //! acceleration is that of the pelvis `M_Is2`. See `comfort::assess` for the
-//! four routes (linear/nonlinear × PSD/record).
+//! four routes (linear/nonlinear × PSD/record). With `--population FILE`
+//! every member of the population is assessed ([`run_population`]).
 
 use crate::io::comfort_csv as files;
 use crate::report::comfort_plots as plots;
 
-use super::common::{check_range, design, library, limits, occupant};
+use super::common::{
+    check_range, design, library, limits, load_population_for, occupant, opt_cell,
+};
 use super::output::{Console, OutputTarget};
 use crate::comfort::assess::{assess, ComfortAssessment, ComfortInput, ComfortOptions, Method};
 use crate::comfort::spectra::{InputSpectrum, Iso7096Class};
 use crate::comfort::weighting::Weighting;
 use crate::contact::statics::solve_static;
 use crate::contact::ContactSystem;
+use crate::population::comfort::{evaluate_comfort, ComfortEvaluation};
+use crate::report::population_export::comfort_population_csv;
+use crate::report::population_plots::comfort_population_svg;
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 
@@ -232,7 +238,7 @@ fn summary(design: &str, a: &ComfortAssessment) -> String {
 /// Runs `cushion comfort`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(p) = &args.population {
-        return super::population_eval::run_comfort(&args, p, args.csv.as_ref());
+        return run_population(&args, p, args.csv.as_ref());
     }
     let cfg = configure(&args)?;
     let console = Console::new(&[
@@ -275,6 +281,97 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(dir) = plot_dir {
         super::output::write_svgs_noted(dir, plots::comfort_plots(&a)?)?;
+    }
+    Ok(())
+}
+
+// ------------------------------------------------ --population FILE
+
+/// The console table of a comfort evaluation.
+pub fn comfort_summary(e: &ComfortEvaluation) -> String {
+    let mut s = format!(
+        "comfort of {} over population '{}', input {} ({} members):\n",
+        e.design,
+        e.population,
+        e.input,
+        e.members.len()
+    );
+    s += &format!(
+        "  {:<28} {:>8} {:>9} {:>14} {:>10} {:>10}\n",
+        "member", "mass_kg", "seat_pct", "seat_rms_ms2", "vdv", "peak_hz"
+    );
+    for m in &e.members {
+        s += &format!(
+            "  {:<28} {:>8.1} {:>9.2} {:>14.4} {:>10} {:>10.2}\n",
+            m.label,
+            m.body_mass_kg,
+            m.seat_percent,
+            m.seat_weighted_rms_ms2,
+            opt_cell(m.vdv_ms175, 4),
+            m.transmissibility_peak_hz
+        );
+    }
+    let w = &e.worst;
+    s += &format!(
+        "  worst SEAT {:.2} % ({}), worst seat weighted r.m.s. {:.4} m/s² ({})\n",
+        w.seat_percent.value,
+        w.seat_percent.label,
+        w.seat_weighted_rms_ms2.value,
+        w.seat_weighted_rms_ms2.label
+    );
+    if let Some(v) = &w.vdv_ms175 {
+        s += &format!("  worst VDV {:.4} m/s^1.75 ({})\n", v.value, v.label);
+    }
+    if !w.tissue_bottoming_out.is_empty() {
+        s += &format!(
+            "  warning: tissue bottoming out for {}\n",
+            w.tissue_bottoming_out.join(", ")
+        );
+    }
+    s
+}
+
+/// `cushion comfort DESIGN --population FILE`: comfort per member, the worst
+/// case, JSON/CSV and `population-comfort.svg`.
+pub fn run_population(args: &Args, path: &Path, csv: Option<&OutputTarget>) -> anyhow::Result<()> {
+    let cfg = configure(args)?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--csv", csv),
+        ("--plot", args.plot.as_ref()),
+    ])?;
+    let plot_dir = args.plot.as_ref().map(|p| p.dir("--plot")).transpose()?;
+    let lib = library(args.materials.as_ref())?;
+    let pop = load_population_for(path, args.occupant.as_ref())?;
+    let d = design(&args.design, &lib)?;
+    // The design must assemble for the reference first: its own errors name it.
+    ContactSystem::new(&occupant(args.occupant.as_ref())?, &d, &lib)
+        .with_context(|| format!("design {}", d.name))?;
+    let e = evaluate_comfort(&pop, &d, &lib, &cfg.input, &cfg.label, &cfg.options).map_err(
+        |(label, err)| {
+            anyhow::anyhow!(
+                "design {}: member '{label}' of {}: {err}",
+                d.name,
+                path.display()
+            )
+        },
+    )?;
+    crate::report::finite::check_finite(&e)
+        .with_context(|| format!("design {}: comfort over the population", d.name))?;
+    console.print(&comfort_summary(&e))?;
+    if let Some(t) = &args.json {
+        t.write_json("--json", &e)?;
+        t.note_written();
+    }
+    if let Some(t) = csv {
+        t.write_csv(
+            "--csv",
+            &comfort_population_csv(&e).context("cannot format the per-member CSV table")?,
+        )?;
+        t.note_written();
+    }
+    if let Some(dir) = plot_dir {
+        super::output::write_svgs_noted(dir, [comfort_population_svg(&e)?])?;
     }
     Ok(())
 }

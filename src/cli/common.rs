@@ -43,6 +43,23 @@ pub fn design(arg: &str, library: &MaterialLibrary) -> anyhow::Result<Design> {
 
 pub use super::output::write_file;
 
+/// The population of `--population FILE`, scaled from the occupant of
+/// `--occupant` (or the reference).
+pub fn load_population_for(
+    path: &Path,
+    occupant_file: Option<&PathBuf>,
+) -> anyhow::Result<crate::population::Population> {
+    let reference = occupant(occupant_file)?;
+    Ok(crate::io::population_file::load_population(
+        path, &reference,
+    )?)
+}
+
+/// `v` with `prec` decimals, or `–` when absent (a console table cell).
+pub fn opt_cell(v: Option<f64>, prec: usize) -> String {
+    v.map_or("–".to_string(), |x| format!("{x:.prec$}"))
+}
+
 /// Parses `argv` (the words after the program name) into one command's
 /// arguments `A` as the binary's parser would, for the unit tests of a
 /// command's argument checks.

@@ -1,7 +1,13 @@
 //! The `cushion` command line: raw clap arguments per subcommand, validated
 //! into typed configurations, then handed to the library. One file per
-//! subcommand; [`common`] holds the shared loaders and flags, [`output`] the
-//! output targets (`-` is standard output) shared by every command.
+//! subcommand, named for what it does: [`material_make`] (`cushion
+//! material`) makes a material file, [`material_library`] (`cushion
+//! materials`) lists and plots the library, [`population_make`] (`cushion
+//! population`) makes a population file; `--population` of `simulate` and
+//! `comfort` lives in those commands' own files. [`common`] holds the
+//! shared loaders and flags, [`output`] the output targets (`-` is standard
+//! output) shared by every command, [`shell`] the completions and the
+//! manual page.
 //!
 //! Exit codes: 0 success, 1 bad input (a file, a field or a value that
 //! cannot be used, including a numeric flag out of its range), 2 bad usage
@@ -14,15 +20,15 @@ pub mod check;
 pub mod comfort;
 pub mod common;
 pub mod fit;
-pub mod material;
-pub mod materials;
+pub mod material_library;
+pub mod material_make;
 pub mod merge;
 pub mod output;
-pub mod population;
-pub mod population_eval;
+pub mod population_make;
 pub mod report;
 pub mod search;
 pub mod search_out;
+pub mod shell;
 pub mod simulate;
 pub mod smooth;
 pub mod spectrum;
@@ -49,7 +55,7 @@ pub enum Command {
     /// Fit apparent-mass parameters K, C to measured data.
     Fit(fit::Args),
     /// List the material library and plot its stress–strain curves.
-    Materials(materials::Args),
+    Materials(material_library::Args),
     /// Simulate the pelvis/tissue/cushion contact: static, linearised, nonlinear.
     Simulate(simulate::Args),
     /// Search cushion designs and export the ranked layouts (the main job).
@@ -71,13 +77,17 @@ pub enum Command {
     /// Hold designs to design guidelines (exit 1 if any fails), with JUnit XML for CI.
     Check(check::Args),
     /// A material file from a compression test or a datasheet.
-    Material(material::Args),
+    Material(material_make::Args),
     /// ISO 2631-1 evaluation of a measured acceleration record (and SEAT with a floor record).
     Vibration(vibration::Args),
     /// Fit foam viscosities and tissue damping to a measured seat transmissibility.
     Calibrate(calibrate::Args),
     /// A population file of occupants from an anthropometric survey (percentile people or a sample).
-    Population(population::Args),
+    Population(population_make::Args),
+    /// Shell completion script for bash, zsh, fish, elvish or PowerShell, on standard output.
+    Completions(shell::CompletionsArgs),
+    /// The manual page (roff, section 1) on standard output.
+    Man(shell::ManArgs),
 }
 
 /// Runs a parsed command line.
@@ -85,7 +95,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::ApparentMass(a) => apparent_mass::run(a),
         Command::Fit(a) => fit::run(a),
-        Command::Materials(a) => materials::run(a),
+        Command::Materials(a) => material_library::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Search(a) => search::run(a),
         Command::Merge(a) => merge::run(a),
@@ -96,9 +106,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Spectrum(a) => spectrum::run(a),
         Command::Report(a) => report::run(a),
         Command::Check(a) => check::run(a),
-        Command::Material(a) => material::run(a),
+        Command::Material(a) => material_make::run(a),
         Command::Vibration(a) => vibration::run(a),
         Command::Calibrate(a) => calibrate::run(a),
-        Command::Population(a) => population::run(a),
+        Command::Population(a) => population_make::run(a),
+        Command::Completions(a) => shell::run_completions(a),
+        Command::Man(a) => shell::run_man(a),
     }
 }

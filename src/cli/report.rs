@@ -117,7 +117,9 @@ impl Config {
     /// Validates the raw arguments.
     pub fn from_args(a: &Args) -> anyhow::Result<Config> {
         if a.out.is_none() && a.cutting_list.is_none() && a.dxf.is_none() {
-            anyhow::bail!("nothing to write: give --out, --cutting-list or --dxf");
+            return Err(super::output::clap_usage(
+                "nothing to write: give --out, --cutting-list or --dxf",
+            ));
         }
         let spectrum = Iso7096Class::parse(&a.spectrum)
             .with_context(|| format!("--spectrum: '{}'", a.spectrum))?;

@@ -10,6 +10,8 @@
 //!   previous results are removed and the staged files renamed into place.
 //! - The checkpoint is written atomically: a temporary file in `DIR`,
 //!   fsynced, then renamed over the old one.
+//! - Opening the folder (a new run or `--resume`) removes the `.staging-*`
+//!   folders and `.tmp*` files an interrupted run left in it.
 
 use crate::search::checkpoint::CHECKPOINT_FILE;
 use anyhow::Context;
@@ -76,6 +78,16 @@ impl OutDir {
                 return Err(e).with_context(|| format!("{}: cannot lock", lock_path.display()))
             }
         }
+        // Leftovers of an interrupted run: its staging folders and the
+        // temporary files of its atomic writes (the lock is ours now).
+        if let Ok(entries) = std::fs::read_dir(dir) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name.starts_with(".staging-") || name.starts_with(".tmp") {
+                    let _ = remove_entry(&e.path());
+                }
+            }
+        }
         if !resuming {
             for e in RESULT_ENTRIES.iter().chain([CHECKPOINT_FILE].iter()) {
                 remove_entry(&dir.join(e)).with_context(|| {
@@ -121,5 +133,29 @@ impl OutDir {
             let _ = d.sync_all();
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Staging folders and temporary files of an interrupted run are
+    /// removed when the folder is next opened, with `--resume` too.
+    #[test]
+    fn leftovers_of_an_interrupted_run_are_removed() {
+        for resuming in [false, true] {
+            let d = tempfile::tempdir().unwrap();
+            std::fs::create_dir_all(d.path().join(".staging-AbC12/designs")).unwrap();
+            std::fs::write(d.path().join(".tmpXy12"), "{\"half").unwrap();
+            std::fs::write(d.path().join("notes.txt"), "mine").unwrap();
+            let _out = OutDir::lock(d.path(), resuming).unwrap();
+            let mut names: Vec<String> = std::fs::read_dir(d.path())
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            assert_eq!(names, vec![".lock", "notes.txt"], "resuming {resuming}");
+        }
     }
 }

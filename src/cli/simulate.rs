@@ -12,7 +12,9 @@
 //! response still rises beyond the band): it is reported as `null` with
 //! `resonance_outside_band: true` in the JSON and a warning on standard error.
 
-use super::common::{check_range, design, library, limits, occupant};
+use super::common::{
+    check_range, design, library, limits, load_population_for, occupant, opt_cell,
+};
 use super::output::{Console, OutputTarget};
 use crate::contact::linear::frequency_grid;
 use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
@@ -20,8 +22,11 @@ use crate::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
 use crate::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, StaticSolution};
 use crate::cushion::Design;
 use crate::occupant::Occupant;
+use crate::population::evaluate::{evaluate_population, Band, PopulationEvaluation};
 use crate::pressure::PressureMeasures;
 use crate::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
+use crate::report::population_export::population_csv;
+use crate::report::population_plots::population_svg;
 use crate::report::simulation_plots::{simulation_plots, SimulatedDesign};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
@@ -445,7 +450,7 @@ pub fn write_plots(
 /// Runs `cushion simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(p) = &args.population {
-        return super::population_eval::run_simulate(&args, p);
+        return run_population(&args, p);
     }
     let cfg = Config::from_args(&args)?;
     let console = Console::new(&[
@@ -492,6 +497,101 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(dir) = plot_dir {
         let files = write_plots(dir, &occ, &runs, cfg.amplitude_ms2)?;
         eprintln!("wrote {} plots into {}", files.len(), dir.display());
+    }
+    Ok(())
+}
+
+// ------------------------------------------------ --population FILE
+
+/// The console table of one design over a population.
+pub fn simulate_summary(e: &PopulationEvaluation) -> String {
+    let mut s = format!(
+        "design {} over population '{}' ({} members):\n",
+        e.design,
+        e.population,
+        e.members.len()
+    );
+    s += &format!(
+        "  {:<28} {:>8} {:>7} {:>8} {:>7} {:>13} {:>14}  flags\n",
+        "member", "mass_kg", "hip_mm", "sink_mm", "pmr", "resonance_hz", "peak_n_per_ms2"
+    );
+    for m in &e.members {
+        s += &format!(
+            "  {:<28} {:>8.1} {:>7.0} {:>8.2} {:>7.3} {:>13} {:>14.2}  {}\n",
+            m.label,
+            m.body_mass_kg,
+            m.hip_breadth_mm,
+            m.sink_mm,
+            m.pmr,
+            opt_cell(m.resonance_hz, 2),
+            m.peak_dynamic_force_n_per_ms2,
+            if m.flags.is_empty() {
+                "-".to_string()
+            } else {
+                m.flags.join(",")
+            }
+        );
+    }
+    let w = &e.worst;
+    s += &format!("  worst PMR {:.3} ({}), worst sink {:.2} mm ({}), worst peak dynamic force {:.2} N per m/s² ({})\n",
+        w.pmr.value, w.pmr.label, w.sink_mm.value, w.sink_mm.label, w.peak_dynamic_force_n_per_ms2.value, w.peak_dynamic_force_n_per_ms2.label);
+    if let (Some(hi), Some(lo)) = (&w.resonance_hz, &w.lowest_resonance_hz) {
+        s += &format!(
+            "  contact resonance {:.2} Hz ({}) to {:.2} Hz ({})\n",
+            lo.value, lo.label, hi.value, hi.label
+        );
+    }
+    if !w.resonance_outside_band.is_empty() {
+        s += &format!(
+            "  warning: resonance outside the swept band for {}\n",
+            w.resonance_outside_band.join(", ")
+        );
+    }
+    if !w.flagged.is_empty() {
+        s += &format!("  warning: flags raised for {}\n", w.flagged.join(", "));
+    }
+    s
+}
+
+/// `cushion simulate DESIGN... --population FILE`: static and linearised
+/// results per member, the worst case, JSON/CSV and `population.svg`.
+pub fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
+    let cfg = Config::from_args(args)?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--csv", args.csv.as_ref()),
+        ("--plot", args.plot.as_ref()),
+    ])?;
+    let plot_dir = args.plot.as_ref().map(|p| p.dir("--plot")).transpose()?;
+    let lib = library(args.materials.as_ref())?;
+    let pop = load_population_for(path, args.occupant.as_ref())?;
+    let band = Band {
+        f_min_hz: cfg.f_min_hz,
+        f_max_hz: cfg.f_max_hz,
+        f_step_hz: cfg.f_step_hz,
+    };
+    let mut evals = Vec::with_capacity(args.designs.len());
+    for arg in &args.designs {
+        let d = design(arg, &lib)?;
+        let e = evaluate_population(&pop, &d, &lib, band, cfg.densification_strain).with_context(
+            || {
+                format!(
+                    "{arg}: design '{}' over the population {}",
+                    d.name,
+                    path.display()
+                )
+            },
+        )?;
+        crate::report::finite::check_finite(&e)
+            .with_context(|| format!("design '{}' over the population", d.name))?;
+        evals.push(e);
+    }
+    let csv_text = population_csv(&evals).context("cannot format the per-member CSV table")?;
+    let summary: String = evals.iter().map(simulate_summary).collect();
+    console.print(&summary)?;
+    super::output::write_json_csv(args.json.as_ref(), &evals, args.csv.as_ref(), &csv_text)?;
+    if let Some(dir) = plot_dir {
+        super::output::write_svgs_noted(dir, [population_svg(&evals)?])?;
     }
     Ok(())
 }

@@ -122,7 +122,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         max_iterations: a.max_iterations,
         ..SmoothOptions::default()
     };
-    let res = smooth_design(&occ, &design, &lib, &opts)?;
+    let res = smooth_design(&occ, &design, &lib, &opts)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.design))?;
     use std::fmt::Write as _;
     let mut log = String::new();
     let _ = writeln!(
@@ -182,7 +183,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         res.stop,
         crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed
     ) {
-        anyhow::bail!("the QP was {:?}: the design cannot meet the bounds and slope limit from its current thicknesses", res.stop);
+        anyhow::bail!("{}: the QP was {:?}: the design cannot meet the bounds and slope limit from its current thicknesses", a.design, res.stop);
     }
     Ok(())
 }

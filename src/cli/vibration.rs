@@ -2,6 +2,7 @@
 //! [--json FILE|-] [--plot DIR]`: the ISO 2631-1 evaluation of a measured
 //! seat acceleration record ([`crate::comfort::record`]).
 
+use super::common::check_range;
 use super::output::{Console, OutputTarget};
 use crate::comfort::record::{evaluate, RecordEvaluation, RecordOptions, SeatAxis};
 use crate::io::record_csv::load_record_csv;
@@ -172,6 +173,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.welch_segment.is_finite() && args.welch_segment > 0.0) {
         anyhow::bail!("--welch-segment: {} s must be positive", args.welch_segment);
     }
+    // The analysis window needs 16 samples after the settling time.
+    let max_settle_s = (seat.len().saturating_sub(16)) as f64 * seat.dt_s;
+    check_range("--settle", args.settle, 0.0, max_settle_s, true, "s").map_err(|e| {
+        anyhow::anyhow!(
+            "{e}: the record {file} lasts {:.3} s ({} samples) and the analysis window needs at least 16 samples after the settling time",
+            seat.len() as f64 * seat.dt_s,
+            seat.len()
+        )
+    })?;
     let opts = RecordOptions {
         settle_s: args.settle,
         welch_segment_s: args.welch_segment,

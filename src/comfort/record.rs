@@ -341,14 +341,17 @@ pub fn evaluate(
         )));
     }
     let dt = seat.dt_s;
-    let k0 = (opts.settle_s / dt).round() as usize;
-    if k0 + 16 > seat.len() {
+    // Compared in floating point first: a huge settling time would overflow
+    // the sample index.
+    let k0_f = (opts.settle_s / dt).round();
+    if !(k0_f + 16.0 <= seat.len() as f64) {
         return Err(ComfortError::BadSampling(format!(
             "record of {:.3} s leaves fewer than 16 samples after the {} s settling time",
             seat.len() as f64 * dt,
             opts.settle_s
         )));
     }
+    let k0 = k0_f as usize;
     if let Some(f) = floor {
         check_record(f, "floor record")?;
         if (f.dt_s - dt).abs() > 1e-6 * dt || f.len() != seat.len() {
@@ -497,5 +500,33 @@ mod tests {
         assert_eq!((SeatAxis::X.k_health(), SeatAxis::Z.k_health()), (1.4, 1.0));
         assert_eq!(SeatAxis::Y.weighting(), Weighting::Wd);
         let _ = PI;
+    }
+
+    /// A settling time far beyond the record (1e18 s) is refused with an
+    /// error, not a sample-index overflow.
+    #[test]
+    fn huge_settling_time_is_an_error_not_a_panic() {
+        let seat = AccelRecord {
+            dt_s: 1e-3,
+            channels: vec![(
+                SeatAxis::Z,
+                (0..2000).map(|k| (k as f64 * 0.03).sin()).collect(),
+            )],
+        };
+        for settle_s in [1e18, 1.99, f64::MAX] {
+            let opts = RecordOptions {
+                settle_s,
+                ..Default::default()
+            };
+            let e = evaluate(&seat, &[SeatAxis::Z], None, &opts)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("fewer than 16 samples"), "{settle_s}: {e}");
+        }
+        let opts = RecordOptions {
+            settle_s: 1.984,
+            ..Default::default()
+        };
+        assert!(evaluate(&seat, &[SeatAxis::Z], None, &opts).is_ok());
     }
 }

@@ -28,7 +28,7 @@
 //! Every entry is checked as a material file is, and an error names the file,
 //! the entry (`material[2] 'FOAM-B'`, or the CSV line) and the field.
 
-use super::material_file::{insert_new, load_library_dir, parse_material};
+use super::material_file::parse_material;
 use super::{field_err, read_text, InputError};
 use crate::materials::{Material, MaterialLibrary};
 use std::path::Path;
@@ -229,6 +229,52 @@ pub fn load_library(path: &Path) -> Result<MaterialLibrary, InputError> {
         insert_new(&mut lib, m, path)?;
     }
     Ok(lib)
+}
+
+/// Loads every `*.toml` (a material file or a TOML catalogue) and `*.csv`
+/// (a CSV catalogue, [`super::catalogue`]) in `dir`, sorted by file name,
+/// into a library. A material name defined twice is an error.
+pub fn load_library_dir(dir: &Path) -> Result<MaterialLibrary, InputError> {
+    let rd = std::fs::read_dir(dir).map_err(|e| InputError::Read {
+        file: dir.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let mut paths: Vec<_> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .map(|x| x == "toml" || x == "csv")
+                .unwrap_or(false)
+        })
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        return Err(InputError::Read {
+            file: dir.display().to_string(),
+            reason: "no *.toml material files or *.csv catalogues".into(),
+        });
+    }
+    let mut lib = MaterialLibrary::new();
+    for p in paths {
+        for m in load_file(&p)? {
+            insert_new(&mut lib, m, &p)?;
+        }
+    }
+    Ok(lib)
+}
+
+/// Adds `m`, read from `file`, to `lib`; a name already in `lib` is an
+/// error naming `file` and the field `name`.
+pub fn insert_new(lib: &mut MaterialLibrary, m: Material, file: &Path) -> Result<(), InputError> {
+    if lib.get(&m.name).is_some() {
+        return Err(field_err(
+            &file.display().to_string(),
+            "name",
+            format!("material '{}' is defined twice", m.name),
+        ));
+    }
+    lib.insert(m);
+    Ok(())
 }
 
 #[cfg(test)]

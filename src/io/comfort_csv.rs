@@ -59,10 +59,13 @@ fn read_two_columns(
         .iter()
         .map(String::from)
         .collect();
-    if header.len() < 2 || header.iter().take(2).any(|h| h.is_empty()) {
+    if header.len() != 2 || header.iter().any(|h| h.is_empty()) {
         return Err(parse_err(
             file,
-            format!("header: needs two named columns, found {:?}", header),
+            format!(
+                "header: needs exactly two named columns, found {:?}",
+                header
+            ),
         ));
     }
     let mut rows = Vec::new();
@@ -84,11 +87,11 @@ fn read_two_columns(
                 format!("line {line}: more than {max_rows} data rows"),
             ));
         }
-        if rec.len() < 2 {
+        if rec.len() != 2 {
             return Err(parse_err(
                 file,
                 format!(
-                    "line {line}: needs two values ({}, {}), found {}",
+                    "line {line}: needs exactly two values ({}, {}), found {}",
                     header[0],
                     header[1],
                     rec.len()
@@ -253,6 +256,14 @@ mod tests {
                 &["'line 3, psd'", "value -0.2"],
             ),
             ("f_hz,psd\n1,0.1\n", &["at least 2"]),
+            (
+                "f_hz,psd\n1,0.1\n2,0.2,7\n",
+                &["p.csv", "line 3", "exactly two values (f_hz, psd), found 3"],
+            ),
+            (
+                "f_hz,psd,extra\n1,0.1,1\n2,0.2,1\n",
+                &["exactly two named columns"],
+            ),
             ("f_hz\n1\n", &["two named columns"]),
         ] {
             let e = parse_psd(text, "p.csv").unwrap_err().to_string();

@@ -245,6 +245,15 @@ pub const MEASURED_MODULUS_KG: Range = Range::closed(
 pub const MEASURED_PHASE_DEG: Range =
     Range::closed(-360.0, 360.0, "deg", "a phase angle in degrees", "");
 
+/// The coherence of a measured transmissibility (dimensionless).
+pub const COHERENCE: Range = Range::closed(
+    0.0,
+    1.0,
+    "",
+    "the ordinary coherence γ² = |Gxy|²/(Gxx Gyy) lies between 0 and 1",
+    "",
+);
+
 // ------------------------------------------------------- PSD / record CSVs
 
 /// A frequency of a user PSD \[Hz\].
@@ -334,6 +343,7 @@ pub const TABLE: &[(&str, &str, Range)] = &[
     ),
     ("measured apparent mass", "modulus_kg", MEASURED_MODULUS_KG),
     ("measured apparent mass", "phase_deg", MEASURED_PHASE_DEG),
+    ("transmissibility", "coherence", COHERENCE),
     ("PSD", "f_hz", PSD_FREQUENCY_HZ),
     ("PSD", "psd_m2s4_per_hz", PSD_M2S4_PER_HZ),
     ("time history", "t_s", RECORD_TIME_S),

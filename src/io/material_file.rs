@@ -21,9 +21,7 @@ use super::limits::*;
 use super::range::check_count;
 use super::{field_err, parse_toml, read_text, InputError};
 use crate::materials::tabulated::TableProblem;
-use crate::materials::{
-    AnalyticLaw, Material, MaterialLibrary, Source, StressStrainLaw, TabulatedLaw,
-};
+use crate::materials::{AnalyticLaw, Material, Source, StressStrainLaw, TabulatedLaw};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -42,9 +40,32 @@ struct Raw {
     law: RawLaw,
 }
 
+/// The `[law]` table, read as one flat table so that an error inside it
+/// names its full path (`law.e_kpa`; an internally tagged enum would
+/// report only `law`). [`RawLaw::into_kind`] checks that the fields match
+/// the `kind`.
 #[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
-enum RawLaw {
+#[serde(deny_unknown_fields)]
+struct RawLaw {
+    kind: LawKind,
+    a_m_kpa: Option<f64>,
+    e_kpa: Option<f64>,
+    m: Option<f64>,
+    b_kpa: Option<f64>,
+    n: Option<f64>,
+    strain: Option<Vec<f64>>,
+    stress_kpa: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum LawKind {
+    Analytic,
+    Tabulated,
+}
+
+/// The law's fields for its kind.
+enum LawFields {
     Analytic {
         a_m_kpa: f64,
         e_kpa: f64,
@@ -58,6 +79,58 @@ enum RawLaw {
     },
 }
 
+impl RawLaw {
+    fn into_kind(self, file: &str) -> Result<LawFields, InputError> {
+        let analytic = [
+            ("a_m_kpa", self.a_m_kpa.is_some()),
+            ("e_kpa", self.e_kpa.is_some()),
+            ("m", self.m.is_some()),
+            ("b_kpa", self.b_kpa.is_some()),
+            ("n", self.n.is_some()),
+        ];
+        let tabulated = [
+            ("strain", self.strain.is_some()),
+            ("stress_kpa", self.stress_kpa.is_some()),
+        ];
+        let (kind, own, other): (&str, &[(&str, bool)], &[(&str, bool)]) = match self.kind {
+            LawKind::Analytic => ("analytic", &analytic, &tabulated),
+            LawKind::Tabulated => ("tabulated", &tabulated, &analytic),
+        };
+        if let Some((f, _)) = other.iter().find(|f| f.1) {
+            return Err(field_err(
+                file,
+                &format!("law.{f}"),
+                format!("not a field of a law of kind = \"{kind}\""),
+            ));
+        }
+        if let Some((f, _)) = own.iter().find(|f| !f.1) {
+            let names: Vec<&str> = own.iter().map(|f| f.0).collect();
+            return Err(field_err(
+                file,
+                &format!("law.{f}"),
+                format!(
+                    "missing: a law of kind = \"{kind}\" needs {}",
+                    names.join(", ")
+                ),
+            ));
+        }
+        let v = |x: Option<f64>| x.expect("checked above");
+        Ok(match self.kind {
+            LawKind::Analytic => LawFields::Analytic {
+                a_m_kpa: v(self.a_m_kpa),
+                e_kpa: v(self.e_kpa),
+                m: v(self.m),
+                b_kpa: v(self.b_kpa),
+                n: v(self.n),
+            },
+            LawKind::Tabulated => LawFields::Tabulated {
+                strain: self.strain.expect("checked above"),
+                stress_kpa: self.stress_kpa.expect("checked above"),
+            },
+        })
+    }
+}
+
 /// Parses one material from TOML text; `file` names it in errors.
 pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
     let r: Raw = parse_toml(text, file)?;
@@ -66,8 +139,8 @@ pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
     }
     let density = DENSITY_KG_M3.check(file, "density_kg_m3", r.density_kg_m3)?;
     let viscosity = VISCOSITY_PA_S.check(file, "viscosity_pa_s", r.viscosity_pa_s)?;
-    let law = match r.law {
-        RawLaw::Analytic {
+    let law = match r.law.into_kind(file)? {
+        LawFields::Analytic {
             a_m_kpa,
             e_kpa,
             m,
@@ -83,7 +156,7 @@ pub fn parse_material(text: &str, file: &str) -> Result<Material, InputError> {
             };
             StressStrainLaw::Analytic(a)
         }
-        RawLaw::Tabulated { strain, stress_kpa } => {
+        LawFields::Tabulated { strain, stress_kpa } => {
             check_table(file, &strain, &stress_kpa)?;
             let pa: Vec<f64> = stress_kpa.iter().map(|s| s * 1e3).collect();
             let t = TabulatedLaw::new(&strain, &pa).map_err(|p| {
@@ -176,54 +249,6 @@ pub fn load_material(path: &Path) -> Result<Material, InputError> {
     parse_material(&read_text(path)?, &path.display().to_string())
 }
 
-/// Loads every `*.toml` in `dir` (sorted by file name) into a library.
-/// Two files with the same material name are an error.
-/// Loads every `*.toml` (a material file or a TOML catalogue) and `*.csv`
-/// (a CSV catalogue, [`super::catalogue`]) in `dir`, sorted by file name,
-/// into a library. A material name defined twice is an error.
-pub fn load_library_dir(dir: &Path) -> Result<MaterialLibrary, InputError> {
-    let rd = std::fs::read_dir(dir).map_err(|e| InputError::Read {
-        file: dir.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    let mut paths: Vec<_> = rd
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .map(|x| x == "toml" || x == "csv")
-                .unwrap_or(false)
-        })
-        .collect();
-    paths.sort();
-    if paths.is_empty() {
-        return Err(InputError::Read {
-            file: dir.display().to_string(),
-            reason: "no *.toml material files or *.csv catalogues".into(),
-        });
-    }
-    let mut lib = MaterialLibrary::new();
-    for p in paths {
-        for m in super::catalogue::load_file(&p)? {
-            insert_new(&mut lib, m, &p)?;
-        }
-    }
-    Ok(lib)
-}
-
-/// Adds `m`, read from `file`, to `lib`; a name already in `lib` is an
-/// error naming `file` and the field `name`.
-pub fn insert_new(lib: &mut MaterialLibrary, m: Material, file: &Path) -> Result<(), InputError> {
-    if lib.get(&m.name).is_some() {
-        return Err(field_err(
-            &file.display().to_string(),
-            "name",
-            format!("material '{}' is defined twice", m.name),
-        ));
-    }
-    lib.insert(m);
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,6 +271,44 @@ mod tests {
             _ => panic!("MAT3 is analytic"),
         }
         assert_eq!((m3.density_kg_m3, m3.viscosity_pa_s), (50.0, 2000.0));
+    }
+
+    /// A type error inside `[law]` names the full path, a duplicate key its
+    /// full path too, and fields of the other kind are refused by name.
+    #[test]
+    fn law_errors_give_the_full_field_path() {
+        let head =
+            "name = \"X\"\ndensity_kg_m3 = 50\nviscosity_pa_s = 2000\n[law]\nkind = \"analytic\"\n";
+        let law = "a_m_kpa = 24\nm = 2\nb_kpa = 3.6\nn = 2.5\n";
+        let e = parse_material(&format!("{head}{law}e_kpa = \"192\"\n"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("m.toml") && e.contains("line 10") && e.contains("field 'law.e_kpa'"),
+            "{e}"
+        );
+        let e = parse_material(&format!("{head}{law}e_kpa = 1\ne_kpa = 2\n"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 11") && e.contains("duplicate key 'law.e_kpa'"),
+            "{e}"
+        );
+        let e = parse_material(&format!("{head}{law}"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("'law.e_kpa'") && e.contains("missing"), "{e}");
+        let e = parse_material(&format!("{head}{law}e_kpa = 1\nstrain = [0.1]\n"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("'law.strain'") && e.contains("not a field"),
+            "{e}"
+        );
+        let e = parse_material(&format!("{head}{law}e_kpa = 1\nbogus = 1\n"), "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bogus"), "{e}");
     }
 
     #[test]

@@ -119,7 +119,12 @@ fn toml_error(text: &str, file: &str, e: &toml::de::Error, path: Option<String>)
     if let Some(p) = path.filter(|p| !p.is_empty()) {
         parts.push(format!("field '{p}'"));
     }
-    let msg = e.message().trim_end().to_string();
+    let mut msg = e.message().trim_end().to_string();
+    if msg == "duplicate key" {
+        if let Some(key) = e.span().and_then(|span| duplicate_key_path(text, span)) {
+            msg = format!("duplicate key '{key}': it is already given above; give each key once");
+        }
+    }
     let reason = if parts.is_empty() {
         msg
     } else {
@@ -129,6 +134,36 @@ fn toml_error(text: &str, file: &str, e: &toml::de::Error, path: Option<String>)
         file: file.to_string(),
         reason,
     }
+}
+
+/// The full path (`law.e_kpa`) of the key at `span` that a duplicate-key
+/// error points at: the key's own text, under the `[table]` or
+/// `[[array]]` header above it unless the key is itself a header.
+fn duplicate_key_path(text: &str, span: std::ops::Range<usize>) -> Option<String> {
+    let key = text.get(span.clone())?.trim();
+    let key = key.trim_start_matches('[').trim_end_matches(']').trim();
+    if key.is_empty() {
+        return None;
+    }
+    let line_start = text[..span.start].rfind('\n').map_or(0, |i| i + 1);
+    if text[line_start..].trim_start().starts_with('[') {
+        return Some(key.to_string());
+    }
+    let header = text[..line_start].lines().rev().find_map(|l| {
+        let l = l.trim();
+        l.starts_with('[').then(|| {
+            let end = l.rfind(']').unwrap_or(l.len());
+            l[..end]
+                .trim_start_matches('[')
+                .trim_end_matches(']')
+                .trim()
+                .to_string()
+        })
+    });
+    Some(match header {
+        Some(h) if !h.is_empty() => format!("{h}.{key}"),
+        _ => key.to_string(),
+    })
 }
 
 pub(crate) fn field_err(file: &str, field: &str, reason: impl Into<String>) -> InputError {
@@ -171,6 +206,21 @@ mod tests {
             .to_string();
         assert!(
             e.contains("line 1") && e.contains("field 'a'") && e.contains("expected f64"),
+            "{e}"
+        );
+        // A duplicate key is named with its full path.
+        let e = parse_toml::<Outer>("a = 1\n[[item]]\nn = 2\nn = 3\n", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("f.toml: line 4") && e.contains("duplicate key 'item.n'"),
+            "{e}"
+        );
+        let e = parse_toml::<Outer>("a = 1\na = 2\n", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 2") && e.contains("duplicate key 'a'"),
             "{e}"
         );
         let e = parse_toml::<Outer>("a = \n", "f.toml")

@@ -7,9 +7,13 @@
 //! ```
 //!
 //! Samples must be uniformly spaced (each step within 0.1 % of the mean
-//! step) and at least 16; the sample rate must exceed 200 Hz for the
-//! digital weighting filters (checked by the evaluation).
+//! step), at least 16 and at most [`MAX_RECORD_SAMPLES`]; the sample rate
+//! must exceed 200 Hz for the digital weighting filters (checked by the
+//! evaluation). Times lie in [`RECORD_TIME_S`] and accelerations in
+//! [`RECORD_ACCEL_MS2`] (±1000 m/s²), the ranges of the time history of
+//! `cushion comfort --time-history` ([`super::comfort_csv`]).
 
+use super::limits::{MAX_RECORD_SAMPLES, RECORD_ACCEL_MS2, RECORD_TIME_S};
 use super::numeric_csv::{parse_numeric_csv, NumericTable};
 use super::{field_err, InputError};
 use crate::comfort::record::{AccelRecord, SeatAxis};
@@ -56,6 +60,22 @@ fn record_from_table(t: &NumericTable) -> Result<AccelRecord, InputError> {
                 t.header.join(",")
             ),
         ));
+    }
+    // The same range checks, with the same field names, as the time
+    // history of `comfort --time-history` (io::comfort_csv).
+    for (i, (line, row)) in t.rows.iter().enumerate() {
+        RECORD_TIME_S.check(file, &format!("line {line}, t_s"), row[jt])?;
+        for (axis, _) in &channels {
+            let j = t.column(axis.column()).expect("column found above");
+            RECORD_ACCEL_MS2.check(file, &format!("line {line}, {}", axis.column()), row[j])?;
+        }
+        if i >= MAX_RECORD_SAMPLES {
+            return Err(field_err(
+                file,
+                "t_s",
+                format!("line {line}: more than {MAX_RECORD_SAMPLES} samples"),
+            ));
+        }
     }
     let times = t.values(jt);
     let n = times.len();
@@ -140,6 +160,41 @@ mod tests {
         s = s.replace("\n0.01,", "\n0.0105,");
         let e = parse_record_csv(&s, "r.csv").unwrap_err().to_string();
         assert!(e.contains("line") && e.contains("uniformly"), "{e}");
+        // Out of ±1000 m/s²: refused as `comfort --time-history` refuses it.
+        let s: String = std::iter::once("t_s,az_ms2\n".to_string())
+            .chain((0..40).map(|k| {
+                format!(
+                    "{},{}\n",
+                    k as f64 * 0.002,
+                    if k == 5 { -9.2e18 } else { 0.1 }
+                )
+            }))
+            .collect();
+        let e = parse_record_csv(&s, "r.csv").unwrap_err().to_string();
+        assert!(
+            e.contains("r.csv")
+                && e.contains("'line 7, az_ms2'")
+                && e.contains("value -9.2e18")
+                && e.contains("1000 m/s²"),
+            "{e}"
+        );
+        let th = format!(
+            "t_s,accel_ms2\n{}",
+            (0..40)
+                .map(|k| format!(
+                    "{},{}\n",
+                    k as f64 * 0.002,
+                    if k == 5 { -9.2e18 } else { 0.1 }
+                ))
+                .collect::<String>()
+        );
+        let e2 = crate::io::comfort_csv::parse_time_history(&th, "r.csv")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e2.contains("'line 7, accel_ms2'") && e2.contains("value -9.2e18"),
+            "{e2}"
+        );
         let e = parse_record_csv("t_s\n0\n", "r.csv")
             .unwrap_err()
             .to_string();

@@ -178,9 +178,74 @@ pub fn validate_spec(
     Ok(ValidSpec(spec))
 }
 
+/// Most entries of each list of a spec (`space.geometry`, …), as
+/// `(field, most)`; docs/inputs.md lists them. A list longer than its
+/// maximum, or with an entry twice, is refused before any other check.
+pub const LIST_LIMITS: &[(&str, usize)] = &[
+    ("space.geometry", 2),
+    ("space.layers", 2),
+    ("space.set_sizes", 3),
+    ("space.materials", 100),
+    ("space.upper_thickness_mm", 100),
+    ("space.lower_thickness_mm", 100),
+];
+
+/// Checks one spec list against its entry in [`LIST_LIMITS`] and for
+/// duplicates, naming the field and the duplicated value.
+fn check_list<T: PartialEq>(
+    file: &str,
+    field: &str,
+    items: &[T],
+    show: impl Fn(&T) -> String,
+) -> Result<(), InputError> {
+    let most = LIST_LIMITS
+        .iter()
+        .find(|(f, _)| *f == field)
+        .map(|l| l.1)
+        .expect("every spec list has a limit");
+    if items.len() > most {
+        return Err(err(
+            file,
+            field,
+            format!("{} entries; at most {most} are allowed", items.len()),
+        ));
+    }
+    for (i, a) in items.iter().enumerate() {
+        if let Some(j) = items[..i].iter().position(|b| b == a) {
+            return Err(err(
+                file,
+                field,
+                format!(
+                    "{} appears twice (entries {} and {}); give each value once",
+                    show(a),
+                    j + 1,
+                    i + 1
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(), InputError> {
+    if spec.name.trim().is_empty() {
+        return Err(err(
+            file,
+            "name",
+            "must not be empty: give the search a name",
+        ));
+    }
     {
         let s = &spec.space;
+        check_list(file, "space.geometry", &s.geometry, |g| {
+            format!("\"{}\"", g.as_str())
+        })?;
+        check_list(file, "space.layers", &s.layers, |v| v.to_string())?;
+        check_list(file, "space.set_sizes", &s.set_sizes, |v| v.to_string())?;
+        check_list(file, "space.materials", &s.materials, |m| format!("'{m}'"))?;
+        let mm = |v: &f64| format!("{} mm", crate::io::show_number(*v));
+        check_list(file, "space.upper_thickness_mm", &s.upper_thickness_mm, mm)?;
+        check_list(file, "space.lower_thickness_mm", &s.lower_thickness_mm, mm)?;
         if s.geometry.is_empty() {
             return Err(err(
                 file,
@@ -456,6 +521,79 @@ mod tests {
             e.contains("space.lower_thickness_mm[1]") && e.contains("1000000000"),
             "{e}"
         );
+    }
+
+    /// Each list has a maximum length and refuses duplicates, naming the
+    /// field and the value (a `geometry` of 100 000 entries ran for minutes).
+    #[test]
+    fn spec_lists_have_limits_and_no_duplicates() {
+        let long = format!(
+            "[space]\ngeometry = [{}]\n",
+            vec!["'flat'"; 100_000].join(",")
+        );
+        let e = invalid(&long);
+        assert!(
+            e.contains("s.toml")
+                && e.contains("'space.geometry'")
+                && e.contains("100000 entries; at most 2"),
+            "{e}"
+        );
+        for (text, field, value) in [
+            (
+                "[space]\ngeometry = ['flat', 'shaped', 'flat']\n",
+                "space.geometry",
+                "\"flat\" appears twice",
+            ),
+            (
+                "[space]\nlayers = [1, 1]\n",
+                "space.layers",
+                "1 appears twice",
+            ),
+            (
+                "[space]\nset_sizes = [2, 1, 2]\n",
+                "space.set_sizes",
+                "2 appears twice (entries 1 and 3)",
+            ),
+            (
+                "[space]\nmaterials = ['MAT1', 'MAT1']\n",
+                "space.materials",
+                "'MAT1' appears twice",
+            ),
+            (
+                "[space]\nupper_thickness_mm = [40, 60, 40.0]\n",
+                "space.upper_thickness_mm",
+                "40 mm appears twice",
+            ),
+            (
+                "[space]\nlower_thickness_mm = [20, 20]\n",
+                "space.lower_thickness_mm",
+                "20 mm appears twice",
+            ),
+        ] {
+            let e = invalid(text);
+            assert!(
+                e.contains(&format!("'{field}'")) && e.contains(value),
+                "{field}: {e}"
+            );
+        }
+        let e = invalid("name = ''\n");
+        assert!(
+            e.contains("s.toml") && e.contains("'name'") && e.contains("must not be empty"),
+            "{e}"
+        );
+        assert!(invalid("name = '  '\n").contains("'name'"));
+    }
+
+    /// docs/inputs.md gives every list limit in a row naming its field.
+    #[test]
+    fn docs_list_limits_match_the_code() {
+        let doc = include_str!("../../docs/inputs.md");
+        for (field, most) in LIST_LIMITS {
+            assert!(
+                doc.lines().any(|l| l == format!("| `{field}` | {most} |")),
+                "docs/inputs.md has no row for `{field}` with {most}"
+            );
+        }
     }
 
     #[test]

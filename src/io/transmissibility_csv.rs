@@ -2,8 +2,10 @@
 //! `f_hz,modulus[,phase_deg][,coherence]`, the pelvis (or seat-pad)
 //! acceleration over the floor (seat-base) acceleration, as ISO 10326-1
 //! measures it (`cushion vibration --write-transmissibility` writes this
-//! format from a seat/floor pair). Other columns are ignored.
+//! format from a seat/floor pair). A coherence must lie in
+//! [`COHERENCE`] (0 to 1). Other columns are ignored.
 
+use super::limits::COHERENCE;
 use super::numeric_csv::parse_numeric_csv;
 use super::{field_err, InputError};
 use crate::calibrate::MeasuredTransmissibility;
@@ -18,6 +20,11 @@ pub fn parse_transmissibility_csv(
     min_coherence: Option<f64>,
 ) -> Result<MeasuredTransmissibility, InputError> {
     let mut t = parse_numeric_csv(text, file)?;
+    if let Some(jc) = t.column("coherence") {
+        for (line, row) in &t.rows {
+            COHERENCE.check(file, &format!("line {line}, coherence"), row[jc])?;
+        }
+    }
     if let Some(c) = min_coherence {
         let jc = t.column("coherence").ok_or_else(|| {
             field_err(
@@ -141,6 +148,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("'modulus'") && e.contains("-2"), "{e}");
+        // A coherence outside 0…1 (1e20) is refused, naming line and column.
+        let e = parse_transmissibility_csv(
+            "f_hz,modulus,coherence\n1,1,0.9\n2,1,1e20\n3,1,0.9\n",
+            "h.csv",
+            None,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("h.csv") && e.contains("'line 3, coherence'") && e.contains("value 1e20"),
+            "{e}"
+        );
         let c = "f_hz,modulus,phase_deg,coherence\n1,1,0,0.99\n2,1,0,0.5\n3,1,0,0.95\n4,1,0,0.97\n";
         assert_eq!(
             parse_transmissibility_csv(c, "h.csv", Some(0.9))
