@@ -126,7 +126,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         allow_rougher: a.allow_rougher,
         ..SmoothOptions::default()
     };
-    let res = smooth_design(&occ, &design, &lib, &opts)?;
+    let res = smooth_design(&occ, &design, &lib, &opts)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", a.design))?;
     use std::fmt::Write as _;
     let mut log = String::new();
     let _ = writeln!(
@@ -207,7 +208,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         res.stop,
         crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed
     ) {
-        anyhow::bail!("{}: {}", design.name, res.stop.describe());
+        anyhow::bail!("{}: {}", a.design, res.stop.describe());
     }
     Ok(())
 }

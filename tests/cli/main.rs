@@ -10,6 +10,7 @@ mod cli_comfort;
 mod cli_exit_codes;
 mod cli_finite;
 mod cli_help;
+mod cli_inputs;
 mod cli_limits;
 mod cli_output;
 mod cli_search;
