@@ -170,7 +170,7 @@ fn bench(c: &mut Criterion) {
 }
 
 fn search_small(pop: Option<&cushion::population::Population>) -> f64 {
-    use cushion::search::driver::{RunOutcome, SearchSetup};
+    use cushion::search::{RunOutcome, SearchSetup};
     let lib = cushion::io::defaults::embedded_library();
     let spec = cushion::io::search_spec_file::parse_spec(
         cushion::io::search_spec_file::SMALL_SPEC_TOML,

@@ -8,6 +8,24 @@ fn cushion() -> Command {
     Command::cargo_bin("cushion").unwrap()
 }
 
+/// Reads a sealed file of a search folder as JSON, lets `edit` change it,
+/// and writes it back sealed again (as a program that knows the format
+/// would): the checksum matches, only the contents are wrong.
+fn edit_sealed(path: &Path, edit: impl FnOnce(&mut serde_json::Value)) {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v.as_object_mut()
+        .unwrap()
+        .remove("sha256")
+        .expect("a sealed file");
+    edit(&mut v);
+    std::fs::write(
+        path,
+        cushion::io::search_folder::sealed::seal(&v.to_string()),
+    )
+    .unwrap();
+}
+
 fn small_spec() -> &'static str {
     concat!(env!("CARGO_MANIFEST_DIR"), "/designs/search-small.toml")
 }
@@ -211,10 +229,9 @@ fn resume_with_another_library_says_what_changed() {
         .success();
     // Edit the checkpoint's library fingerprint as a changed library would.
     let p = out.join("checkpoint.json");
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
-    v["fingerprint"]["library"] = serde_json::json!("0000000000000000");
-    std::fs::write(&p, v.to_string()).unwrap();
+    edit_sealed(&p, |v| {
+        v["fingerprint"]["library"] = serde_json::json!("0000000000000000")
+    });
     cushion()
         .args(["search", "--quiet", "--resume"])
         .arg(&out)
@@ -449,11 +466,16 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
             .to_string()
     };
     std::fs::create_dir(p("odd")).unwrap();
-    std::fs::write(
-        p("odd/checkpoint.json"),
-        ckpt.replace(&screen_of(&ckpt), "0000000000000000"),
-    )
-    .unwrap();
+    std::fs::write(p("odd/checkpoint.json"), &ckpt).unwrap();
+    std::fs::copy(p("sweep-1/shard.json"), p("odd/shard.json")).unwrap();
+    let other = screen_of(&ckpt);
+    edit_sealed(&p("odd/checkpoint.json"), |v| {
+        v["screen"] = serde_json::json!("0000000000000000")
+    });
+    edit_sealed(&p("odd/shard.json"), |v| {
+        v["screen"] = serde_json::json!("0000000000000000")
+    });
+    assert_ne!(other, "0000000000000000");
     let merge_odd_refused = |message: String| {
         cushion()
             .args(["merge", "--quiet", "--out"])
@@ -471,7 +493,7 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
     ));
     std::fs::write(p("odd/checkpoint.json"), &ckpt[..ckpt.len() / 2]).unwrap();
     merge_odd_refused(format!(
-        "{}: not a usable checkpoint: EOF",
+        "{}: not a usable checkpoint: checksum mismatch",
         p("odd/checkpoint.json").display()
     ));
     // Finishing the screened search on one machine gives the same result too.
@@ -559,4 +581,244 @@ fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
             "{f} differs after SIGTERM and resume"
         );
     }
+}
+
+/// The checkpoint of a finished small search, and its folder.
+fn finished_search(dir: &Path) -> std::path::PathBuf {
+    let out = dir.join("run");
+    cushion()
+        .args(["search", small_spec(), "--top", "1", "--quiet", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    out
+}
+
+#[test]
+fn a_changed_byte_of_the_checkpoint_is_refused_by_its_checksum() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = finished_search(dir.path());
+    let p = out.join("checkpoint.json");
+    let good = std::fs::read(&p).unwrap();
+    // Six one-byte changes spread over the file: the checksum's digits, the
+    // payload's start, middle and end; each is refused by name, exit 1.
+    let n = good.len();
+    for i in [12, 40, 80, n / 3, n / 2, n - 2] {
+        let mut b = good.clone();
+        b[i] = if b[i] == b'1' { b'2' } else { b'1' };
+        std::fs::write(&p, &b).unwrap();
+        cushion()
+            .args(["search", "--quiet", "--resume"])
+            .arg(&out)
+            .assert()
+            .code(1)
+            .stderr(
+                predicate::str::contains(format!("{}: not a usable checkpoint", p.display())).and(
+                    predicate::str::contains("checksum")
+                        .or(predicate::str::contains("no checksum")),
+                ),
+            );
+    }
+    std::fs::write(&p, &good).unwrap();
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .success();
+}
+
+#[test]
+fn a_checkpoint_with_a_short_array_is_refused_by_field_on_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = finished_search(dir.path());
+    let p = out.join("checkpoint.json");
+    edit_sealed(&p, |v| {
+        v["statics"][0]["candidate"]["upper_materials"]
+            .as_array_mut()
+            .unwrap()
+            .pop();
+    });
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(format!(
+            "{}: not a usable checkpoint: statics[0].candidate.upper_materials: 12 entries; the occupant has 13 columns",
+            p.display()
+        )));
+    edit_sealed(&p, |v| {
+        v["statics"][0]["candidate"]["upper_materials"]
+            .as_array_mut()
+            .unwrap()
+            .extend([serde_json::json!(0), serde_json::json!(999)]);
+    });
+    cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "statics[0].candidate.upper_materials: 14 entries",
+        ));
+}
+
+#[test]
+fn merge_refuses_a_short_array_and_a_missing_or_bad_shard_json_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let shard = |i: usize| dir.path().join(format!("shard-{i}"));
+    for i in 0..2 {
+        cushion()
+            .args([
+                "search",
+                small_spec(),
+                "--quiet",
+                "--shard",
+                &format!("{i}/2"),
+                "--out",
+            ])
+            .arg(shard(i))
+            .assert()
+            .success();
+    }
+    let merge = |what: &str| {
+        cushion()
+            .args(["merge", "--quiet", "--out"])
+            .arg(dir.path().join(format!("m-{what}")))
+            .arg(shard(0))
+            .arg(shard(1))
+            .assert()
+    };
+    let manifest = std::fs::read(shard(1).join("shard.json")).unwrap();
+    let file = shard(1).join("shard.json").display().to_string();
+    for (text, reason) in [
+        (&b""[..], "no checksum"),
+        (&b"garbage"[..], "no checksum"),
+        (&manifest[..manifest.len() - 3], "checksum mismatch"),
+    ] {
+        std::fs::write(shard(1).join("shard.json"), text).unwrap();
+        merge("bad")
+            .code(1)
+            .stderr(predicate::str::contains(format!("{file}: {reason}")));
+    }
+    std::fs::remove_file(shard(1).join("shard.json")).unwrap();
+    merge("missing")
+        .code(1)
+        .stderr(predicate::str::contains(format!("{file}: missing")));
+    std::fs::write(shard(1).join("shard.json"), &manifest).unwrap();
+    edit_sealed(&shard(1).join("shard.json"), |v| {
+        v["shard_index"] = serde_json::json!(0)
+    });
+    merge("odd")
+        .code(1)
+        .stderr(predicate::str::contains(format!(
+            "{file}: shard_index/shard_count is 0/2 but the shard's checkpoint says 1/2"
+        )));
+    std::fs::write(shard(1).join("shard.json"), &manifest).unwrap();
+    // A family record's design one column short.
+    let ckpt = shard(1).join("checkpoint.json");
+    let mut field = String::new();
+    edit_sealed(&ckpt, |v| {
+        let families = v["families"].as_array_mut().unwrap();
+        let (f, rec) = families
+            .iter_mut()
+            .enumerate()
+            .find(|(_, r)| r["designs"].as_array().is_some_and(|d| !d.is_empty()))
+            .unwrap();
+        rec["designs"][0][1]["upper_materials"]
+            .as_array_mut()
+            .unwrap()
+            .pop();
+        field = format!("families[{f}].designs[0][1].upper_materials: 12 entries");
+    });
+    merge("short")
+        .code(1)
+        .stderr(predicate::str::contains(format!(
+            "{}: not a usable checkpoint: {field}",
+            shard(1).display()
+        )));
+}
+
+#[test]
+fn report_refuses_an_empty_truncated_or_garbage_ranking() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = finished_search(dir.path());
+    let ranking = std::fs::read(out.join("ranking.json")).unwrap();
+    cushion()
+        .args(["report"])
+        .arg(&out)
+        .args(["--out", "-"])
+        .assert()
+        .success();
+    for text in [&b""[..], &ranking[..ranking.len() / 2], &b"garbage"[..]] {
+        std::fs::write(out.join("ranking.json"), text).unwrap();
+        cushion()
+            .args(["report"])
+            .arg(&out)
+            .args(["--out", "-"])
+            .assert()
+            .code(1)
+            .stderr(predicate::str::contains(format!(
+                "{}",
+                out.join("ranking.json").display()
+            )));
+    }
+}
+
+#[test]
+fn a_search_above_the_memory_limit_is_refused_with_the_estimate_and_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    cushion()
+        .args([
+            "search",
+            small_spec(),
+            "--quiet",
+            "--max-memory",
+            "1M",
+            "--out",
+        ])
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(1)
+        .stderr(
+            predicate::str::contains("the search needs about")
+                .and(predicate::str::contains("more than --max-memory (1 MiB)"))
+                .and(predicate::str::contains("space.")),
+        );
+    cushion()
+        .args(["search", small_spec(), "--max-memory", "lots"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--max-memory"));
+}
+
+#[test]
+fn the_terminal_counts_agree_and_read_as_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let a = cushion()
+        .args(["search", small_spec(), "--top", "1", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let o = a.get_output();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("ranking.json")).unwrap()).unwrap();
+    let c = &v["certificate"];
+    let (n, solved, pruned) = (
+        c["families"].as_u64().unwrap(),
+        c["families_solved"].as_u64().unwrap(),
+        c["families_pruned"].as_u64().unwrap(),
+    );
+    assert_eq!(solved + pruned, n);
+    let note = format!("exact: of {n} families, {solved} hold a design");
+    assert!(stderr.contains(&note), "{note}\n{stderr}");
+    let summary =
+        format!("of {n} families, {solved} were solved to optimality and {pruned} ruled out");
+    assert!(stdout.contains(&summary), "{summary}\n{stdout}");
+    assert!(!stderr.contains("pruned by height"), "{stderr}");
 }

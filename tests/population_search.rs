@@ -7,12 +7,12 @@
 use cushion::io::defaults::{embedded_library, reference_designs, reference_occupant};
 use cushion::io::search_spec_file::{parse_spec, validate_spec};
 use cushion::population::{Anthropometry, Population};
-use cushion::search::driver::{RunOutcome, SearchResult, SearchSetup, SearchState};
 use cushion::search::evaluate::{Evaluator, Origin};
 use cushion::search::population::{aggregate, search_population};
 use cushion::search::space::Candidate;
 use cushion::search::spec::PopulationObjective;
 use cushion::search::{run_search, NoObserver};
+use cushion::search::{RunOutcome, SearchResult, SearchSetup, SearchState};
 
 /// One flat layer of 40 mm, two of the paper's foams in at most two zones.
 const SPEC: &str = r#"

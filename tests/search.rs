@@ -6,9 +6,9 @@ use cushion::contact::ContactSystem;
 use cushion::io::defaults::reference_design;
 use cushion::io::search_spec_file::{parse_spec, validate_spec, SMALL_SPEC_TOML};
 use cushion::materials::MaterialLibrary;
-use cushion::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState};
 use cushion::search::spec::SearchSpec;
 use cushion::search::{run_search, Control, NoObserver, SearchObserver};
+use cushion::search::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState};
 use cushion::smooth::{roughness, smooth_design, solve_qp, DenseQp, QpStatus, SmoothOptions};
 
 fn setup(spec: SearchSpec) -> SearchSetup {

@@ -3,10 +3,10 @@
 //! (its JSON, byte for byte), and bad merges are refused by name.
 
 use cushion::io::search_spec_file::{parse_spec, validate_spec, SMALL_SPEC_TOML};
-use cushion::search::driver::{RunOutcome, SearchResult, SearchSetup, SearchState};
 use cushion::search::shard::{merge_shards, merge_states, MergeError, Shard, ShardState};
 use cushion::search::spec::SearchSpec;
 use cushion::search::{run_search, NoObserver};
+use cushion::search::{RunOutcome, SearchResult, SearchSetup, SearchState};
 
 /// The small spec over six of the embedded materials: 35 families of one
 /// context, enough for the exact stage to prune.
@@ -49,7 +49,7 @@ fn run_shard(spec: &SearchSpec, i: usize, n: usize) -> SearchState {
         run_search(&s, &mut st, &mut NoObserver).unwrap(),
         RunOutcome::ShardFinished
     );
-    serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
+    serde_json::from_str(&cushion::io::search_folder::checkpoint::to_json(&st)).unwrap()
 }
 
 fn json(r: &SearchResult) -> String {
@@ -189,7 +189,7 @@ fn a_shard_resumes_on_its_own() {
             }
         }
         fn checkpoint(&mut self, st: &SearchState) -> Result<(), String> {
-            self.1 = Some(cushion::search::checkpoint::to_json(st));
+            self.1 = Some(cushion::io::search_folder::checkpoint::to_json(st));
             Ok(())
         }
     }
@@ -200,7 +200,8 @@ fn a_shard_resumes_on_its_own() {
         RunOutcome::Interrupted
     );
     let mut st: SearchState =
-        cushion::search::checkpoint::from_json(obs.1.as_deref().unwrap(), "ckpt").unwrap();
+        cushion::io::search_folder::checkpoint::from_json(obs.1.as_deref().unwrap(), "ckpt")
+            .unwrap();
     assert!(st.families.iter().any(|r| r.is_none()));
     assert_eq!(
         run_search(&s, &mut st, &mut obs).unwrap(),
@@ -231,7 +232,7 @@ fn screened(spec: &SearchSpec, whole: &SearchSetup, n: usize) -> SearchState {
         RunOutcome::Screened
     );
     assert!(cushion::search::shard::is_screened(&st));
-    serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
+    serde_json::from_str(&cushion::io::search_folder::checkpoint::to_json(&st)).unwrap()
 }
 
 /// Sweep shard `i` of `n` of a screened state, run to its end, through JSON.
@@ -243,7 +244,7 @@ fn run_sweep(spec: &SearchSpec, screened: &SearchState, i: usize, n: usize) -> S
         run_search(&s, &mut st, &mut NoObserver).unwrap(),
         RunOutcome::ShardFinished
     );
-    serde_json::from_str(&cushion::search::checkpoint::to_json(&st)).unwrap()
+    serde_json::from_str(&cushion::io::search_folder::checkpoint::to_json(&st)).unwrap()
 }
 
 /// A search screened from 2 family shards, and its 2 sweep shards.
@@ -392,9 +393,9 @@ fn bad_sweep_merges_are_refused_naming_the_shard() {
 /// A shard's state as `cushion merge` reads every sweep shard after the
 /// first: through JSON, without its family records.
 fn without_families(label: &str, s: &SearchState) -> ShardState {
-    let text = cushion::search::checkpoint::to_json(s);
+    let text = cushion::io::search_folder::checkpoint::to_json(s);
     let (state, families) =
-        cushion::search::checkpoint::from_json_without_families(&text, label).unwrap();
+        cushion::io::search_folder::checkpoint::from_json_without_families(&text, label).unwrap();
     assert!(state.families.is_empty());
     assert_eq!(families, s.families.len());
     assert!(

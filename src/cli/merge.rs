@@ -18,11 +18,16 @@
 //! records of its screened state (one per family of the space, nearly all of
 //! its checkpoint); they are read from the first shard only, the others
 //! without them (their number and everything else still checked).
+//!
+//! Every finished shard's `shard.json` is read too and must agree with its
+//! checkpoint (shard, phase, fingerprints); a missing, damaged or
+//! mismatched one is refused naming the file. Both files carry a checksum.
 
 use crate::cli::search::{
     check_threads, execute, read_checkpoint, read_checkpoint_without_families, Job,
 };
-use crate::search::checkpoint::CHECKPOINT_FILE;
+use crate::io::search_folder::manifest::read_shard_manifest;
+use crate::io::search_folder::CHECKPOINT_FILE;
 use crate::search::shard::{merge_shards, Phase, ShardState};
 use anyhow::Context;
 use std::path::PathBuf;
@@ -80,6 +85,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         quiet: a.quiet,
         resuming: false,
         screen_only: a.screen,
+        max_memory: None,
     };
     execute(
         &job,
@@ -139,6 +145,27 @@ fn read_shards(dirs: &[PathBuf], threads: Option<usize>) -> anyhow::Result<Vec<S
                 shards.push(s?);
             }
         }
+        check_manifests(dirs, &shards)?;
         Ok(shards)
     })
+}
+
+/// Reads every finished shard's `shard.json` and checks it against the
+/// shard's checkpoint (an unfinished shard is refused by the merge itself,
+/// with the way to finish it).
+fn check_manifests(dirs: &[PathBuf], shards: &[ShardState]) -> anyhow::Result<()> {
+    let phase = Phase::of(&shards[0].state);
+    for (dir, s) in dirs.iter().zip(shards) {
+        let finished = match (phase, s.state.shard) {
+            (Some(ph), Some(sh)) => {
+                let (done, owned) = s.progress(ph, sh);
+                done == owned
+            }
+            _ => false,
+        };
+        if finished {
+            read_shard_manifest(dir, &s.state)?;
+        }
+    }
+    Ok(())
 }

@@ -22,7 +22,6 @@ pub mod population;
 pub mod population_eval;
 pub mod report;
 pub mod search;
-pub mod search_out;
 pub mod simulate;
 pub mod smooth;
 pub mod spectrum;

@@ -19,7 +19,7 @@ use crate::guidelines::{check, CheckContext, CheckReport, Guidelines};
 use crate::io::design_file::{design_to_toml, parse_design};
 use crate::io::guideline_file::{default_guidelines, load_guidelines};
 use crate::io::material_meta::{embedded_material_meta, material_meta_dir, MaterialMeta};
-use crate::io::search_output::{is_search_output, load_search_output, SearchOutput};
+use crate::io::search_folder::report_input::{is_search_output, load_search_output, SearchOutput};
 use crate::materials::{Material, MaterialLibrary};
 use crate::occupant::Occupant;
 use crate::pressure::PressureMeasures;
@@ -371,7 +371,7 @@ pub fn prepare_from_args(args: &Args, cfg: &Config) -> anyhow::Result<Prepared> 
     };
     let p = Path::new(&args.input);
     if is_search_output(p) {
-        let search = load_search_output(p);
+        let search = load_search_output(p)?;
         let want = format!("rank-{:02}.toml", cfg.rank);
         let design = match search.design_files.iter().find(|(n, _)| *n == want) {
             Some((name, text)) => {
@@ -483,9 +483,24 @@ mod tests {
     /// design, and the checkpoint holding the validated spec (depth 450 mm).
     fn search_folder(dir: &Path) {
         std::fs::create_dir_all(dir.join("designs")).unwrap();
+        // A ranking.json with every field and no rows (values from a run of
+        // the default search; only its shape matters here).
         std::fs::write(
             dir.join("ranking.json"),
-            serde_json::json!({"ranking": []}).to_string(),
+            serde_json::json!({
+                "name": "fixture", "score_definition": "S", "ranking": [], "references": [], "smooth": [],
+                "certificate": {"best": 1.0777, "designs_in_space": 2.8e14, "designs_pruned_by_height": 0.0,
+                    "families": 336, "families_pruned": 272, "families_solved": 64, "gap": 6.6e-08,
+                    "lower_bound": 1.0777, "objective": "static_pmr"},
+                "stiff_seat": {"linear": {"peak_force_n_per_ms2": 17.3, "resonance_hz": 4.23, "static_pmr": 7.0},
+                    "nonlinear": null, "note": "n"},
+                "summary": {"candidates": 64, "families": 336, "linear_evaluations": 68, "nonlinear_attempted": 5,
+                    "nonlinear_failed": 0, "representative_materials": [], "static_evaluations": 64,
+                    "static_infeasible": 0, "static_violations": {},
+                    "stiff": {"peak_force_n_per_ms2": 17.3, "resonance_hz": 4.23, "static_pmr": 7.0},
+                    "stiff_nonlinear": null}
+            })
+            .to_string(),
         )
         .unwrap();
         let design = crate::io::defaults::REFERENCE_DESIGNS
@@ -498,7 +513,7 @@ mod tests {
         assert_eq!(spec["space"]["depth_mm"], 450.0);
         std::fs::write(
             dir.join("checkpoint.json"),
-            serde_json::json!({"spec": spec}).to_string(),
+            crate::io::search_folder::sealed::seal(&serde_json::json!({"spec": spec}).to_string()),
         )
         .unwrap();
     }

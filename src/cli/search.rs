@@ -8,19 +8,26 @@
 //! Raw flags → a validated spec (file, field and reason in every error) →
 //! [`crate::search::run_search`] on a rayon pool of `--threads` threads,
 //! with an indicatif progress bar, Ctrl-C handling and atomic checkpoints in
-//! the out directory ([`crate::cli::search_out`]: locked while written,
+//! the out directory ([`crate::io::search_folder`]: locked while written,
 //! results staged and renamed into place); then a terminal summary.
+//!
+//! The CLI parses and configures (flags → a validated spec, its inputs
+//! loaded once, the memory limit); [`crate::search::run::run_whole`] runs
+//! the whole search; the CLI then writes the folder and prints.
 
 use crate::cli::common;
-use crate::cli::search_out::OutDir;
+use crate::io::search_folder::checkpoint;
+use crate::io::search_folder::manifest::{manifest_text, ScreenManifest, ShardManifest};
+use crate::io::search_folder::out_dir::{write_atomic, OutDir};
+pub use crate::io::search_folder::{CHECKPOINT_FILE, SCREEN_FILE, SHARD_FILE};
 use crate::io::search_spec_file::{
     parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,
 };
-use crate::search::checkpoint::{self, CHECKPOINT_FILE};
-use crate::search::driver::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
+use crate::search::run::{run_whole, RunOptions, SearchInputs};
 use crate::search::shard::{Phase, Shard};
 use crate::search::spec::ValidSpec;
-use crate::search::{run_search, Control, SearchObserver};
+use crate::search::{Control, SearchObserver};
+use crate::search::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
@@ -56,6 +63,56 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Refuse the search when its memory estimate exceeds this, e.g. 4G,
+    /// 512M (default: the machine's available memory).
+    #[arg(long, value_name = "SIZE", value_parser = parse_memory)]
+    pub max_memory: Option<u64>,
+}
+
+/// Parses a memory size: a whole number of bytes with an optional suffix
+/// K, M, G or T (powers of 1024; `B`, `iB` accepted).
+pub fn parse_memory(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let digits = t.find(|c: char| !c.is_ascii_digit()).unwrap_or(t.len());
+    let (num, unit) = t.split_at(digits);
+    let n: u64 = num
+        .parse()
+        .map_err(|_| format!("'{text}': expected a size such as 4G, 512M or 1073741824"))?;
+    let shift = match unit
+        .trim()
+        .to_ascii_uppercase()
+        .trim_end_matches("IB")
+        .trim_end_matches('B')
+    {
+        "" => 0,
+        "K" => 10,
+        "M" => 20,
+        "G" => 30,
+        "T" => 40,
+        _ => return Err(format!("'{text}': unknown unit '{unit}'; use K, M, G or T")),
+    };
+    if n == 0 {
+        return Err(format!("'{text}': must be more than 0"));
+    }
+    n.checked_mul(1 << shift)
+        .ok_or_else(|| format!("'{text}': too large"))
+}
+
+/// The machine's available memory \[bytes\] (`MemAvailable` of
+/// /proc/meminfo; None where there is none).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// The memory limit of a run: the flag, else the available memory.
+pub(crate) fn memory_limit(flag: Option<u64>) -> Option<(u64, &'static str)> {
+    match flag {
+        Some(b) => Some((b, "--max-memory")),
+        None => available_memory().map(|b| (b, "the machine's available memory")),
+    }
 }
 
 /// The validated configuration.
@@ -66,6 +123,7 @@ struct Config {
     resume: Option<SearchState>,
     threads: Option<usize>,
     quiet: bool,
+    max_memory: Option<u64>,
 }
 
 fn configure(a: Args) -> anyhow::Result<Config> {
@@ -81,6 +139,7 @@ fn configure(a: Args) -> anyhow::Result<Config> {
             resume: Some(st),
             threads: a.threads,
             quiet: a.quiet,
+            max_memory: a.max_memory,
         });
     }
     let (text, file) = match &a.spec {
@@ -122,6 +181,7 @@ fn configure(a: Args) -> anyhow::Result<Config> {
         resume: None,
         threads: a.threads,
         quiet: a.quiet,
+        max_memory: a.max_memory,
     })
 }
 
@@ -174,8 +234,7 @@ impl SearchObserver for CliObserver {
         }
     }
     fn checkpoint(&mut self, state: &SearchState) -> Result<(), String> {
-        crate::cli::search_out::write_atomic(&self.path, &checkpoint::to_json(state))
-            .map_err(|e| e.to_string())
+        write_atomic(&self.path, &checkpoint::to_json(state)).map_err(|e| e.to_string())
     }
     fn note(&mut self, text: &str) {
         match &self.bar {
@@ -196,12 +255,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         quiet: cfg.quiet,
         resuming: cfg.resume.is_some(),
         screen_only: false,
+        max_memory: cfg.max_memory,
     };
     let (spec, shard, resume) = (cfg.spec, cfg.shard, cfg.resume);
+    let file = cfg.out.join(CHECKPOINT_FILE);
     execute(
         &job,
         &spec,
-        |setup| Ok(resume.clone().unwrap_or_else(|| setup.initial_state())),
+        |setup| match resume {
+            // Checked here to name the file; the stages check it again.
+            Some(st) => match setup.check_state(&st) {
+                Ok(()) => Ok(st),
+                Err(e) => Err(anyhow::anyhow!("{}: {e}", file.display())),
+            },
+            None => Ok(setup.initial_state()),
+        },
         shard,
     )
 }
@@ -251,20 +319,22 @@ pub(crate) struct Job {
     pub resuming: bool,
     /// Stop once the nonlinear targets are fixed (`cushion merge --screen`).
     pub screen_only: bool,
+    /// `--max-memory` \[bytes\] (None: the machine's available memory).
+    pub max_memory: Option<u64>,
 }
 
-/// Loads the spec's library and occupant, builds the setup of `shard` on a
-/// pool of the job's threads, takes the state from `initial`, and runs the
-/// pipeline into the locked out directory: the exports when it finishes,
-/// `shard.json` when a shard finishes, the checkpoint always.
+/// Loads the spec's inputs, runs the whole search of `shard`
+/// ([`run_whole`]) on a pool of the job's threads from the state `initial`
+/// makes, and writes the locked out directory: the exports when it
+/// finishes, `shard.json` when a shard finishes, the checkpoint always.
 pub(crate) fn execute(
     job: &Job,
     spec: &ValidSpec,
     initial: impl FnOnce(&SearchSetup) -> anyhow::Result<SearchState> + Send,
     shard: Option<Shard>,
 ) -> anyhow::Result<()> {
-    let lib = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
-    let occ = common::occupant(spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
+    let inputs = load_inputs(spec)?;
+    let (occ, lib) = (inputs.occupant.clone(), inputs.library.clone());
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(t) = job.threads {
@@ -279,51 +349,51 @@ pub(crate) fn execute(
         let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
     }
     let started = std::time::Instant::now();
-    let (outcome, setup, population, manifest, screened) = pool.install(|| -> anyhow::Result<_> {
-        let mut setup = SearchSetup::for_shard(spec.clone(), lib.clone(), occ.clone(), crate::io::defaults::reference_designs(), shard)?;
-        setup.screen_only = job.screen_only;
-        let mut state = initial(&setup)?;
-        // What a shard is doing does not change as it runs.
-        let manifest = shard.map(|s| ShardManifest::of(&setup, s, &state));
-        let part = match &manifest {
-            None => String::new(),
-            Some(m) if Phase::of(&state) == Some(Phase::Sweeps) => {
-                format!(" (sweep shard {}/{}: {} of {} sweeps)", m.shard_index, m.shard_count, m.units_in_shard, m.units_total)
-            }
-            Some(m) => format!(" ({} in shard {}/{})", m.units_in_shard, m.shard_index, m.shard_count),
-        };
-        if !job.quiet {
-            eprintln!(
-                "search '{}': {} families{}, {:.4e} designs ({:.4e} pruned by height), {} threads{}",
-                setup.spec.name,
-                setup.families.len(),
-                part,
-                setup.designs_in_space.0,
-                setup.designs_in_space.1,
-                rayon::current_num_threads(),
-                if job.resuming { format!(", resuming at stage {}", state.stage.as_str()) } else { String::new() }
-            );
-        }
-        let mut obs = CliObserver { bar: None, stage_clock: None, quiet: job.quiet, stop: stop.clone(), path: job.out.join(CHECKPOINT_FILE) };
-        let out = run_search(&setup, &mut state, &mut obs)?;
-        let population = match (&out, &setup.spec.population) {
-            (RunOutcome::Finished(result), Some(ps)) => {
-                let pop = crate::io::population_file::load_population(&ps.file, &occ)?;
-                obs.stage_started(Stage::Done, 1);
-                obs.note(&format!("population '{}': {} members, objective {}", pop.name, pop.members.len(), ps.objective));
-                Some(crate::search::population::search_population(&setup, &state, result, &pop, ps.objective)?)
-            }
-            _ => None,
-        };
-        if let Some(b) = obs.bar.take() {
-            b.finish_and_clear();
-        }
-        if let Some((s, t)) = obs.stage_clock.take() {
-            obs.note(&format!("  ({} stage: {:.2} s)", s.as_str(), t.elapsed().as_secs_f64()));
-        }
-        let screened = matches!(out, RunOutcome::Screened).then(|| ScreenManifest::of(&setup, &state));
-        Ok((out, setup, population, manifest, screened))
+    let mut obs = CliObserver {
+        bar: None,
+        stage_clock: None,
+        quiet: job.quiet,
+        stop: stop.clone(),
+        path: job.out.join(CHECKPOINT_FILE),
+    };
+    let options = RunOptions {
+        shard,
+        screen_only: job.screen_only,
+        max_memory: memory_limit(job.max_memory),
+    };
+    let quiet = job.quiet;
+    let resuming = job.resuming;
+    // What a shard is doing does not change as it runs.
+    let mut manifest = None;
+    let run = pool.install(|| {
+        run_whole(
+            spec,
+            inputs,
+            options,
+            |setup| -> anyhow::Result<SearchState> {
+                let state = initial(setup)?;
+                manifest = shard.map(|s| ShardManifest::of(setup, s, &state));
+                if !quiet {
+                    eprintln!("{}", start_line(setup, shard, &state, resuming));
+                }
+                Ok(state)
+            },
+            &mut obs,
+        )
     })?;
+    if let Some(b) = obs.bar.take() {
+        b.finish_and_clear();
+    }
+    if let Some((s, t)) = obs.stage_clock.take() {
+        obs.note(&format!(
+            "  ({} stage: {:.2} s)",
+            s.as_str(),
+            t.elapsed().as_secs_f64()
+        ));
+    }
+    let screened = matches!(run.outcome, RunOutcome::Screened)
+        .then(|| ScreenManifest::of(&run.setup, &run.state));
+    let (outcome, setup, population) = (run.outcome, run.setup, run.population);
     // The setup holds every chain table of the run (hundreds of megabytes
     // and some 10⁵ allocations at 64 materials); freeing them one by one
     // took a tenth of a second, at the end of a process that is about to
@@ -392,7 +462,13 @@ pub(crate) fn execute(
                 crate::report::search_export::write_population_exports(&staging, p)?;
             }
             out.publish(&staging)?;
-            print_summary(&result, &setup, &job.out, started.elapsed().as_secs_f64());
+            print_summary(
+                &result,
+                &setup,
+                &job.out,
+                started.elapsed().as_secs_f64(),
+                population.is_some(),
+            );
             if let Some(p) = &population {
                 print_population(p, &job.out);
             }
@@ -409,80 +485,109 @@ fn publish_manifest(
     manifest: &impl serde::Serialize,
 ) -> anyhow::Result<()> {
     let staging = out.staging()?;
-    let text = serde_json::to_string_pretty(manifest)
-        .with_context(|| format!("{file}: cannot serialise"))?;
-    crate::cli::search_out::write_atomic(&staging.join(file), &text)
+    let text = manifest_text(manifest);
+    write_atomic(&staging.join(file), &text)
         .with_context(|| format!("{}: cannot write", staging.join(file).display()))?;
     out.publish(&staging)
 }
 
-/// File name of a shard's manifest in its out directory.
-pub const SHARD_FILE: &str = "shard.json";
-
-/// File name of a screened search's manifest in its out directory.
-pub const SCREEN_FILE: &str = "screen.json";
-
-/// What a finished shard's `shard.json` says (for people and scripts; the
-/// merge reads the checkpoint).
-#[derive(Debug, serde::Serialize)]
-struct ShardManifest {
-    spec_name: String,
-    /// "family" (exact stage) or "sweep" (nonlinear sweeps).
-    phase: String,
-    /// What the units are: "families" or "sweeps".
-    phase_units: &'static str,
-    shard_index: usize,
-    shard_count: usize,
-    units_total: usize,
-    units_in_shard: usize,
-    fingerprint: crate::search::driver::Fingerprint,
-    /// A sweep shard's screened state (its fingerprint).
-    screen: Option<String>,
+/// The spec's inputs, loaded: library, occupant, the reference designs
+/// and the population of its `[population]`.
+pub(crate) fn load_inputs(spec: &ValidSpec) -> anyhow::Result<SearchInputs> {
+    let library = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
+    let occupant = common::occupant(spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
+    let population = match &spec.population {
+        Some(ps) => Some(crate::io::population_file::load_population(
+            &ps.file, &occupant,
+        )?),
+        None => None,
+    };
+    Ok(SearchInputs {
+        library,
+        occupant,
+        references: crate::io::defaults::reference_designs(),
+        population,
+    })
 }
 
-impl ShardManifest {
-    fn of(setup: &SearchSetup, shard: Shard, state: &SearchState) -> ShardManifest {
-        let phase = Phase::of(state).unwrap_or(Phase::Families);
-        ShardManifest {
-            spec_name: setup.spec.name.clone(),
-            phase: phase.to_string(),
-            phase_units: phase.units(),
-            shard_index: shard.index,
-            shard_count: shard.count,
-            units_total: phase.len(state),
-            units_in_shard: phase.progress(state, shard).1,
-            fingerprint: setup.fingerprint.clone(),
-            screen: state.screen.clone(),
-        }
+/// A count of designs as people read it: whole numbers below a million
+/// with thousands separators, larger ones as "2.85 × 10^14".
+pub fn count_text(x: f64) -> String {
+    if !x.is_finite() || x < 0.0 {
+        return format!("{x}");
     }
-}
-
-/// What a screened search's `screen.json` says: the sweeps left for
-/// `cushion sweep` (unit 0 is the stiff seat, `j + 1` the target `j`).
-#[derive(Debug, serde::Serialize)]
-struct ScreenManifest {
-    spec_name: String,
-    /// Units of the nonlinear stage (the targets and the stiff seat).
-    sweep_units: usize,
-    /// Families of the rank's targets, by unit 1, 2, ….
-    targets: Vec<String>,
-    fingerprint: crate::search::driver::Fingerprint,
-}
-
-impl ScreenManifest {
-    fn of(setup: &SearchSetup, state: &SearchState) -> ScreenManifest {
-        ScreenManifest {
-            spec_name: setup.spec.name.clone(),
-            sweep_units: state.sweeps.len(),
-            targets: state
-                .nonlinear_targets
-                .iter()
-                .flatten()
-                .map(|c| c.family_label(&setup.evaluator.library))
-                .collect(),
-            fingerprint: setup.fingerprint.clone(),
+    if x < 1e6 {
+        let digits = format!("{}", x.round() as u64);
+        let mut out = String::new();
+        for (i, c) in digits.chars().enumerate() {
+            if i > 0 && (digits.len() - i) % 3 == 0 {
+                out.push(',');
+            }
+            out.push(c);
         }
+        return out;
     }
+    let e = x.log10().floor() as i32;
+    let m = x / 10f64.powi(e);
+    // 9.996e14 rounds to 10.00: carry into the exponent.
+    let (m, e) = if (m * 100.0).round() >= 1000.0 {
+        (m / 10.0, e + 1)
+    } else {
+        (m, e)
+    };
+    format!("{m:.2} × 10^{e}")
+}
+
+/// The line a run starts with: the space, the shard's part, the threads.
+fn start_line(
+    setup: &SearchSetup,
+    shard: Option<Shard>,
+    state: &SearchState,
+    resuming: bool,
+) -> String {
+    let part = match shard {
+        None => String::new(),
+        Some(s) => {
+            let m = ShardManifest::of(setup, s, state);
+            if Phase::of(state) == Some(Phase::Sweeps) {
+                format!(
+                    " (sweep shard {}/{}: {} of {} sweeps)",
+                    m.shard_index, m.shard_count, m.units_in_shard, m.units_total
+                )
+            } else {
+                format!(
+                    " ({} in shard {}/{})",
+                    m.units_in_shard, m.shard_index, m.shard_count
+                )
+            }
+        }
+    };
+    let (designs, too_tall) = setup.designs_in_space;
+    let tall = if too_tall > 0.0 {
+        format!(", {} more exceed the height limit", count_text(too_tall))
+    } else {
+        String::new()
+    };
+    format!(
+        "search '{}': {} families{}, {} designs{}; {} threads{}",
+        setup.spec.name,
+        setup.families.len(),
+        part,
+        count_text(designs),
+        tall,
+        rayon::current_num_threads(),
+        if resuming {
+            format!(", resuming at stage {}", state.stage.as_str())
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// Which design of a population search to build, and why, in one line
+/// (the terminal and the report say the same).
+pub fn build_advice(p: &crate::search::population::PopulationOutcome) -> String {
+    crate::report::search_export::population_build_advice(p)
 }
 
 fn print_population(p: &crate::search::population::PopulationOutcome, out: &Path) {
@@ -497,26 +602,27 @@ fn print_population(p: &crate::search::population::PopulationOutcome, out: &Path
         c.gap.map_or("-".into(), |g| format!("{g:.2e}")),
         c.bounding_members.join(", ")
     );
-    if let (Some(b), Some(n)) = (p.ranking.first(), &p.nominal) {
-        println!(
-            "  best robust design by aggregate score: {}, aggregate static PMR {:.3} (the reference occupant's best design: {:.3})",
-            b.family, b.aggregate_static_pmr, n.aggregate_static_pmr
-        );
-    }
+    println!("  {}", build_advice(p));
     println!(
         "wrote {}/population.json, population.csv, plots/population.svg",
         out.display()
     );
 }
 
-fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64) {
+fn print_summary(
+    r: &SearchResult,
+    setup: &SearchSetup,
+    out: &Path,
+    seconds: f64,
+    population: bool,
+) {
     let s = &r.summary;
     let c = &r.certificate;
     let lib = &setup.evaluator.library;
     println!("search '{}' finished in {seconds:.1} s", r.name);
     println!(
-        "  exact stage: {} families ({} solved, {} pruned by proof), {:.4e} designs; static PMR optimum {:.5}, lower bound {:.5}, gap {:.1e}",
-        c.families, c.families_solved, c.families_pruned, c.designs_in_space, c.best, c.lower_bound, c.gap
+        "  exact stage: of {} families, {} were solved to optimality and {} ruled out (proven worse), covering {} designs; best static PMR {:.5}, proven lower bound {:.5}, gap {:.1e}",
+        c.families, c.families_solved, c.families_pruned, count_text(c.designs_in_space), c.best, c.lower_bound, c.gap
     );
     println!(
         "  {} candidates re-solved, {} linearised, {} swept nonlinearly",
@@ -542,7 +648,12 @@ fn print_summary(r: &SearchResult, setup: &SearchSetup, out: &Path, seconds: f64
         let e = &best.evaluation;
         let (o, d) = (&e.objectives.statics, e.objectives.dynamics.as_ref());
         println!(
-            "best design: {}, score {:.4} at {} fidelity",
+            "best design{}: {}, score {:.4} at {} fidelity",
+            if population {
+                " for the reference occupant alone (not the one to build for the population: see below)"
+            } else {
+                ""
+            },
             best.family,
             e.score,
             e.fidelity.as_str()

@@ -48,6 +48,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.screened.display()
         );
     }
+    crate::io::search_folder::manifest::read_screen_manifest(&a.screened, &state)?;
     let lib = crate::cli::common::library(
         state
             .spec
@@ -68,6 +69,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         quiet: a.quiet,
         resuming: false,
         screen_only: false,
+        max_memory: None,
     };
     execute(
         &job,

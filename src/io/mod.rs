@@ -55,7 +55,7 @@ pub mod param_file;
 pub mod population_file;
 pub mod range;
 pub mod record_csv;
-pub mod search_output;
+pub mod search_folder;
 pub mod search_spec_file;
 pub mod transmissibility_csv;
 

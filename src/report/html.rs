@@ -17,7 +17,7 @@ use super::svg::{line_chart_svg, Series};
 use crate::comfort::assess::ComfortAssessment;
 use crate::guidelines::{CheckReport, Outcome};
 use crate::io::material_meta::MaterialMeta;
-use crate::io::search_output::{find_key, find_number, SearchOutput};
+use crate::io::search_folder::report_input::{find_key, find_number, SearchOutput};
 use crate::materials::Material;
 use crate::occupant::Occupant;
 use crate::pressure::PressureMeasures;
@@ -897,6 +897,13 @@ fn population_section(d: &ReportData) -> String {
             })
             .collect();
         s += &sortable("search-population-table", &head, &rows);
+    }
+    if let Some(p) = d.search.and_then(|x| x.population.as_ref()) {
+        let _ = writeln!(
+            s,
+            "<p class=\"build\"><b>Which design to build.</b> {}</p>",
+            esc(&crate::report::search_export::population_build_advice(p))
+        );
     }
     if s.is_empty() {
         return na_because("no population was given (one occupant)");

@@ -5,10 +5,14 @@
 //! base thicknesses with the geometry rule, as every design file does.
 
 use crate::io::design_file::design_to_toml;
+use crate::io::search_folder::ranking::{
+    LayoutRow, ParetoFile, ParetoPoint, RankingFile, RankingRow, ReferenceRow, StiffLinear,
+    StiffNonlinear, StiffSeat, SCORE_DEFINITION,
+};
 use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
-use crate::search::driver::{RankedDesign, SearchResult};
 use crate::search::evaluate::Evaluation;
+use crate::search::state::{RankedDesign, SearchResult};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -36,48 +40,6 @@ fn write(p: &Path, text: &str) -> Result<(), ExportError> {
     let mut f = std::fs::File::create(p).map_err(|e| ioerr(p, e))?;
     std::io::Write::write_all(&mut f, text.as_bytes()).map_err(|e| ioerr(p, e))?;
     f.sync_all().map_err(|e| ioerr(p, e))
-}
-
-/// A design's layers in report form.
-#[derive(Debug, Clone, Serialize)]
-pub struct LayoutRow {
-    /// `flat` or `shaped`.
-    pub geometry: String,
-    /// Upper-layer material per column.
-    pub upper_materials: Vec<String>,
-    /// Actual upper-layer thickness per column \[mm\].
-    pub upper_thickness_mm: Vec<f64>,
-    /// Lower-layer material per column (None: one layer).
-    pub lower_materials: Option<Vec<String>>,
-    /// Lower-layer thickness \[mm\].
-    pub lower_thickness_mm: Option<f64>,
-}
-
-/// One row of `ranking.json`.
-#[derive(Debug, Clone, Serialize)]
-pub struct RankingRow<'a> {
-    /// Rank (1 = best).
-    pub rank: usize,
-    /// Score (lower is better) at `fidelity`.
-    pub score: f64,
-    /// Fidelity of the score.
-    pub fidelity: &'static str,
-    /// Family label.
-    pub family: &'a str,
-    /// How the design was found.
-    pub origin: &'a crate::search::evaluate::Origin,
-    /// Objectives.
-    pub objectives: &'a crate::search::objectives::Objectives,
-    /// Layout.
-    pub layout: LayoutRow,
-    /// Static contact forces \[N\].
-    pub column_forces_n: &'a [f64],
-    /// Dynamic amplitudes at the resonance [N per m/s²].
-    pub dynamic_amplitudes_n_per_ms2: &'a Option<Vec<f64>>,
-    /// Remarks.
-    pub notes: &'a [String],
-    /// Design file (top designs only), relative to the out directory.
-    pub design_file: Option<String>,
 }
 
 /// The layout of an evaluation.
@@ -152,43 +114,8 @@ pub fn write_search_exports(
         write(&p, &design_to_toml(&d))?;
         files.push(p);
     }
-    let rows: Vec<RankingRow> = result
-        .ranking
-        .iter()
-        .map(|r| row(r, occ, lib, top_k))
-        .collect();
-    let refs: Vec<serde_json::Value> = result
-        .references
-        .iter()
-        .map(|(n, e)| {
-            serde_json::json!({
-                "name": n,
-                "score": e.score,
-                "fidelity": e.fidelity.as_str(),
-                "feasible": e.feasible(),
-                "violations": e.violations.iter().map(|v| v.as_str()).collect::<Vec<_>>(),
-                "objectives": e.objectives,
-            })
-        })
-        .collect();
-    let json = serde_json::json!({
-        "name": result.name,
-        "score_definition": "S = w_pmr (PMR-1) + w_cv CV + w_sink sink/100mm + w_dyn (PMR_dyn-1) + w_res f_res/f_res,stiff + w_peak P/P_stiff + w_seat SEAT/100; lower is better",
-        "certificate": result.certificate,
-        "stiff_seat": {
-            "linear": {
-                "resonance_hz": result.summary.stiff.resonance_hz,
-                "peak_force_n_per_ms2": result.summary.stiff.peak_force_n_per_ms2,
-                "static_pmr": result.summary.stiff.static_pmr,
-            },
-            "nonlinear": result.summary.stiff_nonlinear.map(|(f, p)| serde_json::json!({"resonance_hz": f, "peak_force_n_per_ms2": p})),
-            "note": "resonance_ratio and peak_force_ratio of a row divide by the stiff seat's values of the row's fidelity",
-        },
-        "summary": result.summary,
-        "ranking": rows,
-        "references": refs,
-        "smooth": result.smooth,
-    });
+    let file = ranking_file(result, occ, lib, top_k);
+    let json = serde_json::to_value(&file).expect("the ranking serialises");
     let p = dir.join("ranking.json");
     write(
         &p,
@@ -201,52 +128,103 @@ pub fn write_search_exports(
     write(&p, &csv)?;
     files.push(p);
     let p = dir.join("pareto.json");
-    let pareto: Vec<serde_json::Value> = result
-        .pareto
-        .iter()
-        .map(|e| {
-            let names = lib.names();
-            serde_json::json!({
-                "static_pmr": e.static_pmr,
-                "resonance_hz": e.resonance_hz,
-                "peak_force_n_per_ms2": e.peak_force_n_per_ms2,
-                "fidelity": e.fidelity.as_str(),
-                "rank": e.rank,
-                "family": e.family,
-                "upper_materials": e.candidate.upper_materials.iter().map(|&m| names[m as usize].clone()).collect::<Vec<_>>(),
-                "lower_materials": e.candidate.lower.as_ref().map(|l| l.materials.iter().map(|&m| names[m as usize].clone()).collect::<Vec<_>>()),
+    let names = lib.names();
+    let front = ParetoFile {
+        objectives: ["static_pmr", "resonance_hz", "peak_force_n_per_ms2"]
+            .map(String::from)
+            .to_vec(),
+        sense: "all minimised; each point at its design's final fidelity, the same values as ranking.json".into(),
+        front: result
+            .pareto
+            .iter()
+            .map(|e| ParetoPoint {
+                static_pmr: e.static_pmr,
+                resonance_hz: e.resonance_hz,
+                peak_force_n_per_ms2: e.peak_force_n_per_ms2,
+                fidelity: e.fidelity,
+                rank: e.rank,
+                family: e.family.clone(),
+                upper_materials: e
+                    .candidate
+                    .upper_materials
+                    .iter()
+                    .map(|&m| names[m as usize].clone())
+                    .collect(),
+                lower_materials: e
+                    .candidate
+                    .lower
+                    .as_ref()
+                    .map(|l| l.materials.iter().map(|&m| names[m as usize].clone()).collect()),
             })
-        })
-        .collect();
-    let text = crate::report::finite::to_json_string(&serde_json::json!({
-        "objectives": ["static_pmr", "resonance_hz", "peak_force_n_per_ms2"],
-        "sense": "all minimised; each point at its design's final fidelity, the same values as ranking.json",
-        "front": pareto,
-    }))
+            .collect(),
+    };
+    let text = crate::report::finite::to_json_string(
+        &serde_json::to_value(&front).expect("the front serialises"),
+    )
     .map_err(|e| ioerr(&p, e))?;
     write(&p, &text)?;
     files.push(p);
     Ok(files)
 }
 
-fn row<'a>(
-    r: &'a RankedDesign,
+/// The typed contents of `ranking.json` for `result`.
+pub fn ranking_file(
+    result: &SearchResult,
     occ: &Occupant,
     lib: &MaterialLibrary,
     top_k: usize,
-) -> RankingRow<'a> {
+) -> RankingFile {
+    RankingFile {
+        name: result.name.clone(),
+        score_definition: SCORE_DEFINITION.into(),
+        certificate: result.certificate.clone(),
+        stiff_seat: StiffSeat {
+            linear: StiffLinear {
+                resonance_hz: result.summary.stiff.resonance_hz,
+                peak_force_n_per_ms2: result.summary.stiff.peak_force_n_per_ms2,
+                static_pmr: result.summary.stiff.static_pmr,
+            },
+            nonlinear: result.summary.stiff_nonlinear.map(|(f, p)| StiffNonlinear {
+                resonance_hz: f,
+                peak_force_n_per_ms2: p,
+            }),
+            note: "resonance_ratio and peak_force_ratio of a row divide by the stiff seat's values of the row's fidelity".into(),
+        },
+        summary: result.summary.clone(),
+        ranking: result
+            .ranking
+            .iter()
+            .map(|r| row(r, occ, lib, top_k))
+            .collect(),
+        references: result
+            .references
+            .iter()
+            .map(|(n, e)| ReferenceRow {
+                name: n.clone(),
+                score: e.score,
+                fidelity: e.fidelity,
+                feasible: e.feasible(),
+                violations: e.violations.iter().map(|v| v.as_str().to_string()).collect(),
+                objectives: e.objectives.clone(),
+            })
+            .collect(),
+        smooth: result.smooth.clone(),
+    }
+}
+
+fn row(r: &RankedDesign, occ: &Occupant, lib: &MaterialLibrary, top_k: usize) -> RankingRow {
     let e = &r.evaluation;
     RankingRow {
         rank: r.rank,
         score: e.score,
-        fidelity: e.fidelity.as_str(),
-        family: &r.family,
-        origin: &e.origin,
-        objectives: &e.objectives,
+        fidelity: e.fidelity,
+        family: r.family.clone(),
+        origin: e.origin,
+        objectives: e.objectives.clone(),
         layout: layout(e, occ, lib),
-        column_forces_n: &e.column_forces_n,
-        dynamic_amplitudes_n_per_ms2: &e.dynamic_amplitudes_n_per_ms2,
-        notes: &e.notes,
+        column_forces_n: e.column_forces_n.clone(),
+        dynamic_amplitudes_n_per_ms2: e.dynamic_amplitudes_n_per_ms2.clone(),
+        notes: e.notes.clone(),
         design_file: (r.rank <= top_k).then(|| design_file_name(r.rank)),
     }
 }
@@ -331,6 +309,42 @@ pub fn ranking_csv(
     }
     let bytes = w.into_inner().map_err(|e| e.into_error())?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Which design of a population search to build, and why: the first of
+/// its robust ranking (feasible for every member, best by the aggregate
+/// score), set against the reference occupant's best design and the
+/// certified least aggregate static PMR.
+pub fn population_build_advice(p: &crate::search::population::PopulationOutcome) -> String {
+    let c = &p.certificate;
+    let Some(b) = p.ranking.first() else {
+        return format!(
+            "no design is feasible for every member of population '{}': none to build; widen the space or relax the constraints",
+            p.population
+        );
+    };
+    let mut s = format!(
+        "build: {} (robust rank 1) — feasible for every member of '{}' and best by the aggregate score; aggregate ({}) static PMR {:.3}",
+        b.family, p.population, c.objective, b.aggregate_static_pmr
+    );
+    if let Some(n) = &p.nominal {
+        if n.candidate != b.candidate {
+            s += &format!(
+                "; the reference occupant's best design ({}) is tuned to one occupant: aggregate static PMR {:.3}{}",
+                n.family,
+                n.aggregate_static_pmr,
+                if n.feasible { "" } else { ", and it violates a constraint for some member" }
+            );
+        } else {
+            s += "; it is also the reference occupant's best design";
+        }
+    }
+    if let (Some(best), Some(lb)) = (c.best, c.lower_bound) {
+        s += &format!(
+            "; the certified least aggregate static PMR is {best:.3} (lower bound {lb:.3}), the objective alone without the rest of the score"
+        );
+    }
+    s
 }
 
 /// File names of the population search's exports in the out directory.

@@ -5,7 +5,7 @@
 use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
 use crate::report::svg::{line_chart, PlotError, Series};
-use crate::search::driver::SearchResult;
+use crate::search::state::SearchResult;
 use std::path::{Path, PathBuf};
 
 /// Draws `plots/pareto.svg` (PMR vs peak force), `plots/pareto-resonance.svg`

@@ -2,6 +2,9 @@
 //! materials per column, score them at increasing fidelity, smooth the best
 //! with the QP stage, rank them and export the ranked layouts.
 //!
+//! Which file holds what, from the bottom up (each file imports only from
+//! files above it in this list, never back):
+//!
 //! - [`spec`]: the search specification (TOML, embedded default);
 //! - [`space`]: contexts, families, candidates, the assignment rules and their counts;
 //! - [`chain`]: one column's stack at rest, exact and tabulated;
@@ -9,33 +12,50 @@
 //! - [`evaluate`]: full static, linearised and nonlinear evaluation;
 //! - [`objectives`], [`constraints`]: what is scored and what is excluded;
 //! - [`rank`], [`pareto`]: the ranking order, the front;
-//! - [`driver`], [`stages`]: the pipeline of stages with observers and checkpoints;
-//! - [`checkpoint`]: the checkpoint format;
-//! - [`shard`]: shards of the exact stage and their exact merge;
+//! - [`state`]: plain data — the checkpointed [`SearchState`], the results
+//!   ([`SearchResult`], [`state::RankedDesign`], [`Certificate`],
+//!   [`state::ParetoEntry`]), the stage names, [`state::Shard`], the errors;
+//! - [`setup`]: [`SearchSetup`], everything derived from spec, library and
+//!   occupant (families, chains, evaluator, fingerprints);
+//! - [`memory`]: the memory a search needs, estimated before it starts;
+//! - [`observer`]: [`SearchObserver`] (progress, stop, checkpoint, notes)
+//!   and the stages' [`observer::Runner`];
+//! - [`stages`]: the stages themselves (exact, static, linear, smooth,
+//!   nonlinear) and the final ranking;
+//! - [`driver`]: [`run_search`], which runs the stages in order;
+//! - [`shard`]: shards of the exact stage and of the sweeps, and their exact merge;
 //! - [`population`]: the search for a population of occupants, with its bound;
-//! - [`crate::report::search_export`], [`crate::report::search_plots`]: ranking.json/csv, pareto.json, design files and
-//!   SVG plots (the I/O edge; the files live in `src/report/`).
+//! - [`run`]: [`run::run_whole`], a whole search from a validated spec
+//!   (library, occupant, setup, stages, population), for callers such as the CLI.
+//!
+//! The files of the output folder (ranking.json, pareto.json, shard.json,
+//! checkpoint.json, …) are read and written by [`crate::io::search_folder`];
+//! the plots by [`crate::report::search_plots`].
 //!
 //! Fidelities, lowest first: `static` (full static solve), `linear`,
 //! `nonlinear`; every ranked design states its own.
 
 pub mod bottleneck;
 pub mod chain;
-pub mod checkpoint;
 pub mod constraints;
 pub mod driver;
 pub mod evaluate;
+pub mod memory;
 pub mod objectives;
+pub mod observer;
 pub mod pareto;
 pub mod population;
 pub mod rank;
+pub mod run;
+pub mod setup;
 pub mod shard;
 pub mod space;
 pub mod spec;
 pub mod stages;
+pub mod state;
 
-pub use driver::{
-    run_search, Certificate, Control, NoObserver, Progress, RunOutcome, SearchObserver,
-    SearchResult, SearchSetup, SearchState, Stage,
-};
+pub use driver::run_search;
+pub use observer::{Control, NoObserver, Progress, SearchObserver};
+pub use setup::SearchSetup;
 pub use spec::{SearchSpec, ValidSpec};
+pub use state::{Certificate, RunOutcome, SearchError, SearchResult, SearchState, Stage};

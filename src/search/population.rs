@@ -25,15 +25,16 @@
 //!
 //! Constraints (strain, bottoming, sink) must hold for every member.
 
-use super::driver::{RunOutcome, SearchError, SearchResult, SearchSetup, SearchState};
 use super::evaluate::{Evaluation, Evaluator, Origin};
+use super::setup::SearchSetup;
 use super::shard::Shard;
 use super::space::Candidate;
 use super::spec::{PopulationObjective, SearchSpec, ValidSpec};
+use super::state::{RunOutcome, SearchError, SearchResult, SearchState};
 use crate::materials::MaterialLibrary;
 use crate::population::Population;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The aggregate of per-member values under `objective`.
 ///
@@ -51,7 +52,7 @@ pub fn aggregate(objective: PopulationObjective, values: &[f64]) -> f64 {
 }
 
 /// One member's result for a design.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MemberOutcome {
     /// Member label.
     pub label: String,
@@ -70,7 +71,7 @@ pub struct MemberOutcome {
 }
 
 /// A design evaluated over the population.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobustDesign {
     /// Family label.
     pub family: String,
@@ -87,7 +88,7 @@ pub struct RobustDesign {
 }
 
 /// The certificate of the population search.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PopulationCertificate {
     /// `worst`, `mean` or `percentile:P` of the static PMR.
     pub objective: String,
@@ -104,7 +105,7 @@ pub struct PopulationCertificate {
 }
 
 /// The population search's result.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PopulationOutcome {
     /// Population name.
     pub population: String,

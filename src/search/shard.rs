@@ -21,54 +21,9 @@
 //! certificate's bound or its counts ([`crate::search::stages`]), whichever
 //! run pruned or solved them.
 
-use super::driver::{SearchError, SearchSetup, SearchState, Stage};
-use serde::{Deserialize, Serialize};
-
-/// Which part of the families a run owns: `index` of `count`, 0-based.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    /// This shard, `0 ≤ index < count`.
-    pub index: usize,
-    /// Number of shards, at least 1.
-    pub count: usize,
-}
-
-impl Shard {
-    /// Parses `I/N` (0-based `I < N`, `N ≥ 1`).
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let (i, n) = text
-            .split_once('/')
-            .ok_or_else(|| format!("'{text}': expected I/N, e.g. 0/4"))?;
-        let index: usize = i
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{text}': shard index '{i}' is not a whole number"))?;
-        let count: usize = n
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{text}': shard count '{n}' is not a whole number"))?;
-        if count == 0 {
-            return Err(format!("'{text}': the shard count must be at least 1"));
-        }
-        if index >= count {
-            return Err(format!(
-                "'{text}': the shard index is 0-based and must be below the count {count}"
-            ));
-        }
-        Ok(Shard { index, count })
-    }
-
-    /// Whether this shard owns the family of canonical index `f`.
-    pub fn owns(&self, f: usize) -> bool {
-        f % self.count == self.index
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
+use super::setup::{fnv1a, SearchSetup};
+pub use super::state::Shard;
+use super::state::{SearchError, SearchState, Stage};
 
 /// A merge that cannot be made; `label` names the shard (its folder).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -123,6 +78,14 @@ pub enum MergeError {
         other: String,
         /// The shard.
         shard: Shard,
+    },
+    /// A shard's checkpoint holds contents that do not fit the search.
+    #[error("{label}: {error}")]
+    Invalid {
+        /// The folder.
+        label: String,
+        /// What is wrong, with the field path.
+        error: SearchError,
     },
     /// Shards are missing.
     #[error("missing shard(s) {missing} of {count}: merge needs every shard")]
@@ -229,13 +192,13 @@ pub fn sweep_shard(screened: &SearchState, shard: Shard) -> SearchState {
     let text = serde_json::to_string(screened).unwrap_or_default();
     SearchState {
         shard: Some(shard),
-        screen: Some(super::driver::fnv1a(text.as_bytes())),
+        screen: Some(fnv1a(text.as_bytes())),
         ..screened.clone()
     }
 }
 
 /// A shard's state as the merge takes it: read whole, or without its family
-/// records (`state.families` empty; [`crate::search::checkpoint::from_json_without_families`]).
+/// records (`state.families` empty; [`crate::io::search_folder::checkpoint::from_json_without_families`]).
 ///
 /// A sweep shard's records are those of the screened state it was made from,
 /// alike in every sweep shard of it (the merge checks the screened state's
@@ -268,7 +231,7 @@ impl ShardState {
 
     /// Units of shard `sh` done and owned in this phase; family records not
     /// read count as not done.
-    fn progress(&self, phase: Phase, sh: Shard) -> (usize, usize) {
+    pub fn progress(&self, phase: Phase, sh: Shard) -> (usize, usize) {
         match phase {
             Phase::Families if !self.is_whole() => {
                 (0, (0..self.families).filter(|&f| sh.owns(f)).count())
@@ -373,6 +336,15 @@ pub fn merge_shards(
     shards[0].state.shard = own;
     if let Err(SearchError::Fingerprint { what }) = checked {
         return Err(MergeError::Changed { what });
+    }
+    // Every shard's contents, before anything indexes into them.
+    for s in &shards {
+        setup
+            .validate_state(&s.state)
+            .map_err(|error| MergeError::Invalid {
+                label: s.label.clone(),
+                error,
+            })?;
     }
     let missing: Vec<String> = (0..count)
         .filter(|&i| holder[i].is_none())

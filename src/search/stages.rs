@@ -1,17 +1,19 @@
-//! The stages of the search pipeline ([`crate::search::driver`]): each takes
+//! The stages of the search pipeline (run in order by [`crate::search::driver`]): each takes
 //! the [`SearchState`], does its work in fixed batches, reports to the
 //! [`Runner`] after each one and returns [`StageStatus`].
 
 use super::bottleneck::{FamilyOutcome, FamilyProblem};
-use super::driver::{
-    Certificate, FamilyRecord, ParetoEntry, RankedDesign, Runner, SearchError, SearchResult,
-    SearchSetup, SearchState, SearchSummary, SmoothRecord,
-};
 use super::evaluate::{Evaluation, Origin, SweepOutcome};
 use super::objectives::Fidelity;
+use super::observer::Runner;
 use super::pareto::pareto_front;
 use super::rank::evaluation_order;
+use super::setup::SearchSetup;
 use super::space::{Candidate, RuleMachine};
+use super::state::{
+    Certificate, FamilyRecord, ParetoEntry, RankedDesign, SearchError, SearchResult, SearchState,
+    SearchSummary, SmoothRecord, Stage,
+};
 use crate::smooth::{smooth_design, SmoothOptions};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -307,7 +309,7 @@ fn refine_near_misses(
 pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     let total = setup.order.len() as u64;
-    r.obs.stage_started(super::driver::Stage::Exact, total);
+    r.obs.stage_started(Stage::Exact, total);
     let todo: Vec<usize> = setup
         .order
         .iter()
@@ -508,14 +510,9 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .take(fi.candidates)
         .map(|d| d.2)
         .collect();
-    let solved = state
-        .families
-        .iter()
-        .flatten()
-        .filter(|r| !r.designs.is_empty())
-        .count();
+    let solved = solved_families(setup, &state.families);
     r.obs.note(&format!(
-        "exact: {} families, {solved} solved to optimality, {} pruned by proof; best static PMR {:.6}",
+        "exact: of {} families, {solved} hold a design within reach of the best and were solved to optimality; the other {} were ruled out (proven worse); best static PMR {:.6}",
         setup.families.len(),
         setup.families.len() - solved,
         top
@@ -524,12 +521,26 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     Ok(StageStatus::Done)
 }
 
+/// Families with a design within the final candidate threshold: the count
+/// the certificate and the exact stage's note both report. Counted by the
+/// final threshold, not by what this run happened to prune: a family with
+/// a design within it was solved to optimality in every run (any shard
+/// count); the others hold no candidate.
+fn solved_families(setup: &SearchSetup, families: &[Option<FamilyRecord>]) -> usize {
+    let t = threshold(setup, families);
+    families
+        .iter()
+        .flatten()
+        .filter(|r| r.designs.first().is_some_and(|d| d.0 <= t))
+        .count()
+}
+
 /// Stage 2: the candidates re-solved by the full static solver, and the certificate.
 pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     let cands = state.candidates.clone().unwrap_or_default();
     let total = cands.len() as u64;
-    r.obs.stage_started(super::driver::Stage::Static, total);
+    r.obs.stage_started(Stage::Static, total);
     while state.statics.len() < cands.len() {
         let s = state.statics.len();
         let e = (s + EVAL_BATCH).min(cands.len());
@@ -554,16 +565,7 @@ pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, S
         .flatten()
         .map(|r| r.lower_bound_pmr.unwrap_or(f64::INFINITY))
         .fold(f64::INFINITY, f64::min);
-    // Counted by the final threshold, not by what this run happened to
-    // prune: a family with a design within it was solved to optimality in
-    // every run (any shard count); the others hold no candidate.
-    let t = threshold(setup, &state.families);
-    let solved = state
-        .families
-        .iter()
-        .flatten()
-        .filter(|r| r.designs.first().is_some_and(|d| d.0 <= t))
-        .count();
+    let solved = solved_families(setup, &state.families);
     let cert = Certificate {
         objective: "static_pmr".into(),
         best,
@@ -593,7 +595,7 @@ pub fn linear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
         .map(|e| e.candidate.clone())
         .collect();
     let total = todo.len() as u64;
-    r.obs.stage_started(super::driver::Stage::Linear, total);
+    r.obs.stage_started(Stage::Linear, total);
     while state.linear.len() < todo.len() {
         let s = state.linear.len();
         let e = (s + EVAL_BATCH).min(todo.len());
@@ -648,7 +650,7 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
     }
     let targets = state.smooth_targets.clone().unwrap_or_default();
     let total = targets.len() as u64;
-    r.obs.stage_started(super::driver::Stage::Smooth, total);
+    r.obs.stage_started(Stage::Smooth, total);
     let opts = SmoothOptions {
         lambda_n2_per_mm2: spec.smooth.lambda_n2_per_mm2,
         min_thickness_mm: spec.smooth.min_thickness_mm,
@@ -704,7 +706,7 @@ pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus,
         .filter(|&u| setup.shard.is_none_or(|s| s.owns(u)))
         .collect();
     let total = units.len() as u64;
-    r.obs.stage_started(super::driver::Stage::Nonlinear, total);
+    r.obs.stage_started(Stage::Nonlinear, total);
     let todo: Vec<usize> = units
         .iter()
         .copied()

@@ -11,7 +11,7 @@
 //! - The checkpoint is written atomically: a temporary file in `DIR`,
 //!   fsynced, then renamed over the old one.
 
-use crate::search::checkpoint::CHECKPOINT_FILE;
+use super::CHECKPOINT_FILE;
 use anyhow::Context;
 use std::fs::File;
 use std::path::{Path, PathBuf};

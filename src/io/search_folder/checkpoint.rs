@@ -1,16 +1,19 @@
-//! The checkpoint format: the whole [`SearchState`] as JSON.
+//! `checkpoint.json`: the whole [`SearchState`] as JSON, sealed with its
+//! SHA-256 checksum ([`super::sealed`]).
 //!
 //! The state records the validated spec and fingerprints of the spec,
 //! library and occupant; resuming with anything else is refused, naming
 //! what changed ([`crate::search::SearchSetup::check_state`]). Resuming
 //! continues from the completed batches, whose inputs depend only on
 //! earlier batches, so the final ranking equals an uninterrupted run's.
-//! Writing the file (atomically, fsynced) is the CLI's job.
+//! Reading checks the checksum, the version and the JSON; the contents
+//! (every array length and index) are checked against the search's setup
+//! before anything uses them ([`crate::search::SearchSetup::validate_state`]).
+//! The file is written atomically ([`super::out_dir::write_atomic`]).
 
-use super::driver::{SearchState, STATE_VERSION};
-
-/// File name of the checkpoint inside the out directory.
-pub const CHECKPOINT_FILE: &str = "checkpoint.json";
+use super::sealed::{seal, unseal};
+pub use super::CHECKPOINT_FILE;
+use crate::search::state::{SearchState, STATE_VERSION};
 
 /// A checkpoint that cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -22,7 +25,7 @@ pub struct CheckpointError {
     pub reason: String,
 }
 
-/// The state as JSON text.
+/// The state as the checkpoint file's text: its JSON, sealed.
 pub fn to_json(state: &SearchState) -> String {
     // Room for the whole text at once (a large search's is megabytes, made
     // again at every checkpoint): ~40 bytes per pruned family record, more
@@ -30,10 +33,41 @@ pub fn to_json(state: &SearchState) -> String {
     let mut text = Vec::with_capacity(64 * state.families.len() + (1 << 20));
     serde_json::to_writer(&mut text, state)
         .expect("the search state holds only finite numbers and strings");
-    String::from_utf8(text).expect("serde_json writes UTF-8")
+    seal(std::str::from_utf8(&text).expect("serde_json writes UTF-8"))
 }
 
-/// Parses a state and checks its version; `file` names it in errors.
+/// The payload of a checkpoint's text, its checksum checked; a text
+/// without a valid seal is refused, saying its version when it is another
+/// program's checkpoint.
+fn payload(text: &[u8], file: &str) -> Result<Vec<u8>, CheckpointError> {
+    unseal(text).map_err(|e| {
+        #[derive(serde::Deserialize)]
+        struct Version {
+            version: Option<u64>,
+        }
+        match serde_json::from_slice::<Version>(text) {
+            Ok(Version { version: Some(v) }) if v != STATE_VERSION as u64 => {
+                version_error(file, Some(v))
+            }
+            _ => CheckpointError {
+                file: file.into(),
+                reason: e.to_string(),
+            },
+        }
+    })
+}
+
+fn version_error(file: &str, version: Option<u64>) -> CheckpointError {
+    CheckpointError {
+        file: file.into(),
+        reason: format!(
+            "version {version:?}; this program writes version {STATE_VERSION}: start the search again"
+        ),
+    }
+}
+
+/// Parses a checkpoint's text: its checksum, then its version and JSON;
+/// `file` names it in errors.
 ///
 /// The text is parsed straight into the state (a checkpoint of a large
 /// search holds ~10⁵ family records, and a generic JSON tree of them costs
@@ -43,17 +77,17 @@ pub fn from_json<T: AsRef<[u8]> + ?Sized>(
     text: &T,
     file: &str,
 ) -> Result<SearchState, CheckpointError> {
-    let text = text.as_ref();
+    let text = &payload(text.as_ref(), file)?;
+    parse(text, file)
+}
+
+/// Parses an unsealed state.
+fn parse(text: &[u8], file: &str) -> Result<SearchState, CheckpointError> {
     #[derive(serde::Deserialize)]
     struct Version {
         version: Option<u64>,
     }
-    let wrong = |version: Option<u64>| {
-        CheckpointError {
-        file: file.into(),
-        reason: format!("version {version:?}; this program writes version {STATE_VERSION}: start the search again"),
-    }
-    };
+    let wrong = |version: Option<u64>| version_error(file, version);
     match serde_json::from_slice::<SearchState>(text) {
         Ok(s) if s.version == STATE_VERSION => Ok(s),
         Ok(s) => Err(wrong(Some(s.version as u64))),
@@ -81,18 +115,20 @@ pub fn from_json_without_families<T: AsRef<[u8]> + ?Sized>(
     text: &T,
     file: &str,
 ) -> Result<(SearchState, usize), CheckpointError> {
-    let skimmed = serde_json::from_slice::<Skimmed>(text.as_ref())
-        .ok()
-        .and_then(|Skimmed { mut rest, families }| {
-            rest.insert("families".into(), serde_json::Value::Array(vec![]));
-            let state: SearchState =
-                serde_json::from_value(serde_json::Value::Object(rest)).ok()?;
-            (state.version == STATE_VERSION).then_some((state, families?))
-        });
+    let text = &payload(text.as_ref(), file)?;
+    let skimmed =
+        serde_json::from_slice::<Skimmed>(text)
+            .ok()
+            .and_then(|Skimmed { mut rest, families }| {
+                rest.insert("families".into(), serde_json::Value::Array(vec![]));
+                let state: SearchState =
+                    serde_json::from_value(serde_json::Value::Object(rest)).ok()?;
+                (state.version == STATE_VERSION).then_some((state, families?))
+            });
     match skimmed {
         Some(read) => Ok(read),
         // Whatever is wrong, the whole parse says it.
-        None => from_json(text, file).map(|s| {
+        None => parse(text, file).map(|s| {
             let n = s.families.len();
             (
                 SearchState {
@@ -177,17 +213,26 @@ mod tests {
 
     #[test]
     fn a_checkpoint_of_another_version_or_no_state_is_refused_with_the_reason() {
+        // Another program's checkpoint, without a checksum: its version is named.
         let e = from_json(r#"{"version": 2, "stage": "exact"}"#, "old.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("old.json: not a usable checkpoint: version Some(2)"),
+            "{e}"
+        );
+        let e = from_json(&seal(r#"{"version": 2, "stage": "exact"}"#), "old.json").unwrap_err();
         assert!(
             e.to_string().contains(
                 "old.json: not a usable checkpoint: version Some(2); this program writes version"
             ),
             "{e}"
         );
-        let e = from_json(r#"{"stage": "exact"}"#, "none.json").unwrap_err();
+        let e = from_json(&seal(r#"{"stage": "exact"}"#), "none.json").unwrap_err();
         assert!(e.to_string().contains("version None"), "{e}");
         let e = from_json(
-            &format!(r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#),
+            &seal(&format!(
+                r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#
+            )),
             "cut.json",
         )
         .unwrap_err();
@@ -196,10 +241,26 @@ mod tests {
                 .contains("cut.json: not a usable checkpoint: missing field"),
             "{e}"
         );
-        let e = from_json("{", "broken.json").unwrap_err();
+        let e = from_json(&seal("{"), "broken.json").unwrap_err();
         assert!(
             e.to_string()
                 .contains("broken.json: not a usable checkpoint: EOF"),
+            "{e}"
+        );
+        let e = from_json("{", "broken.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("broken.json: not a usable checkpoint: no checksum"),
+            "{e}"
+        );
+        // The payload changed after sealing.
+        let sealed = seal(&format!(
+            r#"{{"version": {STATE_VERSION}, "stage": "exact"}}"#
+        ));
+        let e = from_json(&sealed.replace("exact", "exacT"), "edited.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("edited.json: not a usable checkpoint: checksum mismatch"),
             "{e}"
         );
     }
@@ -213,9 +274,13 @@ mod tests {
             format!(r#"{{"version": {STATE_VERSION}, "families": null}}"#),
             format!(r#"{{"version": {STATE_VERSION}, "families": [], "families": []}}"#),
             "{".to_string(),
-            "[]".to_string(),
         ];
-        for t in &texts {
+        for t in texts
+            .iter()
+            .map(|t| seal(t))
+            .chain(["{".to_string(), "[]".to_string()])
+        {
+            let t = &t;
             let whole = from_json(t, "f.json").unwrap_err().to_string();
             let skimmed = from_json_without_families(t, "f.json")
                 .unwrap_err()

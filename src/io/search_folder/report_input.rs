@@ -1,0 +1,192 @@
+//! A search output folder as the HTML report reads it: `ranking.json`
+//! (required) and `pareto.json` (when present) read typed and checked
+//! ([`super::ranking`]), the spec from the sealed `checkpoint.json`, and the
+//! top designs' files. A file that is empty, truncated, damaged or not a
+//! search's is refused, naming it.
+//!
+//! The report's tables take the typed files as JSON values
+//! ([`SearchOutput::ranking`], [`SearchOutput::pareto`]) and find their
+//! columns by key ([`find_number`]).
+
+use super::ranking::{read_pareto, read_ranking, ParetoFile, RankingFile};
+use super::{FolderError, CHECKPOINT_FILE, PARETO_FILE, POPULATION_FILE, RANKING_FILE};
+use crate::search::SearchSpec;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// What a search folder holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchOutput {
+    /// The folder.
+    pub dir: PathBuf,
+    /// `ranking.json`, typed.
+    pub ranking_file: RankingFile,
+    /// `pareto.json`, typed (None: the folder has none).
+    pub pareto_file: Option<ParetoFile>,
+    /// `ranking.json` as a JSON value (the report's tables).
+    pub ranking: Option<Value>,
+    /// `pareto.json` as a JSON value.
+    pub pareto: Option<Value>,
+    /// The search spec's TOML text (the spec of `checkpoint.json`).
+    pub spec_toml: Option<String>,
+    /// The certificate (`certificate` of `ranking.json`).
+    pub certificate: Option<Value>,
+    /// Design files of the top designs, `(file name, text)`, in name order.
+    pub design_files: Vec<(String, String)>,
+    /// The cushion depth of the search \[mm\]: the spec's `space.depth_mm`,
+    /// when the folder's checkpoint holds a spec with a positive finite one.
+    pub cushion_depth_mm: Option<f64>,
+    /// `population.json`, typed (None: the search had no population).
+    pub population: Option<crate::search::population::PopulationOutcome>,
+    /// Files that exist but could not be used, with the reason (the
+    /// checkpoint; the report renders without its spec).
+    pub problems: Vec<String>,
+}
+
+/// The spec of the folder's sealed checkpoint (only that field is parsed).
+fn checkpoint_spec(dir: &Path) -> Result<Option<SearchSpec>, FolderError> {
+    let path = dir.join(CHECKPOINT_FILE);
+    let file = path.display().to_string();
+    let bytes = match std::fs::read(&path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(FolderError::new(file, format!("cannot read: {e}"))),
+    };
+    let payload =
+        super::sealed::unseal(&bytes).map_err(|e| FolderError::new(&file, e.to_string()))?;
+    #[derive(serde::Deserialize)]
+    struct SpecOnly {
+        spec: SearchSpec,
+    }
+    let s: SpecOnly = serde_json::from_slice(&payload)
+        .map_err(|e| FolderError::new(&file, format!("no usable spec: {e}")))?;
+    Ok(Some(s.spec))
+}
+
+/// Whether `dir` looks like a search output (it has `ranking.json`).
+pub fn is_search_output(dir: &Path) -> bool {
+    dir.is_dir() && dir.join(RANKING_FILE).is_file()
+}
+
+/// Reads the search folder `dir` (see the module docs).
+pub fn load_search_output(dir: &Path) -> Result<SearchOutput, FolderError> {
+    let ranking_file = read_ranking(dir)?;
+    let pareto_file = if dir.join(PARETO_FILE).exists() {
+        Some(read_pareto(dir)?)
+    } else {
+        None
+    };
+    let population = if dir.join(POPULATION_FILE).exists() {
+        let path = dir.join(POPULATION_FILE);
+        let bytes = std::fs::read(&path).map_err(|e| {
+            FolderError::new(path.display().to_string(), format!("cannot read: {e}"))
+        })?;
+        Some(serde_json::from_slice(&bytes).map_err(|e| {
+            FolderError::new(
+                path.display().to_string(),
+                format!("not a population search's file: {e}"),
+            )
+        })?)
+    } else {
+        None
+    };
+    let mut problems = Vec::new();
+    let spec = checkpoint_spec(dir).unwrap_or_else(|e| {
+        problems.push(e.to_string());
+        None
+    });
+    let cushion_depth_mm = spec
+        .as_ref()
+        .map(|s| s.space.depth_mm)
+        .filter(|d| d.is_finite() && *d > 0.0);
+    let spec_toml = spec.as_ref().and_then(|s| toml::to_string_pretty(s).ok());
+    let ranking = Some(to_value(&ranking_file));
+    let pareto = pareto_file.as_ref().map(to_value);
+    let certificate = Some(to_value(&ranking_file.certificate));
+    let mut design_files: Vec<(String, String)> = std::fs::read_dir(dir.join("designs"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter_map(|p| {
+            Some((
+                p.file_name()?.to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).ok()?,
+            ))
+        })
+        .collect();
+    design_files.sort();
+    Ok(SearchOutput {
+        dir: dir.to_path_buf(),
+        ranking_file,
+        pareto_file,
+        ranking,
+        pareto,
+        spec_toml,
+        certificate,
+        design_files,
+        cushion_depth_mm,
+        population,
+        problems,
+    })
+}
+
+fn to_value<T: serde::Serialize>(v: &T) -> Value {
+    serde_json::to_value(v).expect("the folder's types serialise")
+}
+
+/// The first value under `key` anywhere in `v` (depth first), so that a
+/// field found at the top of a ranking row today and inside a nested
+/// object tomorrow is still found.
+pub fn find_key<'a>(v: &'a Value, key: &str) -> Option<&'a Value> {
+    match v {
+        Value::Object(m) => m
+            .get(key)
+            .or_else(|| m.values().find_map(|x| find_key(x, key))),
+        Value::Array(a) => a.iter().find_map(|x| find_key(x, key)),
+        _ => None,
+    }
+}
+
+/// [`find_key`] as a finite number.
+pub fn find_number(v: &Value, key: &str) -> Option<f64> {
+    find_key(v, key)
+        .and_then(|x| x.as_f64())
+        .filter(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn finds_keys_at_any_depth() {
+        let v = json!({"rank": 1, "objectives": {"static": {"static_pmr": 1.4}}, "x": [{"seat_percent": 80.0}]});
+        assert_eq!(find_number(&v, "static_pmr"), Some(1.4));
+        assert_eq!(find_number(&v, "seat_percent"), Some(80.0));
+        assert_eq!(find_number(&v, "rank"), Some(1.0));
+        assert_eq!(find_number(&v, "missing"), None);
+        assert!(load_search_output(Path::new("/nonexistent/dir")).is_err());
+    }
+
+    #[test]
+    fn an_empty_truncated_or_garbage_ranking_is_refused_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        for (text, reason) in [
+            ("", "empty"),
+            ("{\"name\": \"x\", \"ranking\": [", "not a search's file"),
+            ("garbage", "not a search's file"),
+            ("{\"ranking\": []}", "missing field"),
+        ] {
+            std::fs::write(d.join("ranking.json"), text).unwrap();
+            let e = load_search_output(d).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("{}", d.join("ranking.json").display())) && e.contains(reason),
+                "{text:?}: {e}"
+            );
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! The memory a search needs, estimated from its spec before anything is
+//! built, so that a search too large for the machine is refused with the
+//! estimate and the field to change instead of aborting part-way.
+//!
+//! The estimate adds what grows with the space (MODEL.md §3 counts):
+//!
+//! - per family of the space (`F = contexts × Σ_k C(M, k)`, `M` allowed
+//!   materials, `k` over `space.set_sizes`, contexts over the thicknesses,
+//!   layers and geometries within the height limit): its entry in the setup,
+//!   its record in the state and its share of the checkpoint's text,
+//!   [`BYTES_PER_FAMILY`];
+//! - per context: its chain tables, tabulated for the material options
+//!   the exact stage tries (`M` for one layer, `M²` for two), one chain per
+//!   column, [`BYTES_PER_CHAIN`] each;
+//! - a fixed part for the program, the library, the occupant and the
+//!   evaluations of the later stages, [`BASE_BYTES`].
+//!
+//! The constants are measured peaks (resident set) of release builds on
+//! the shipped specs; tests/search.rs holds the estimate to a measured
+//! peak within a stated factor.
+
+use super::space::{allowed_materials, contexts};
+use super::spec::SearchSpec;
+use crate::materials::MaterialLibrary;
+use crate::occupant::Occupant;
+
+/// Fixed part of a search's memory \[bytes\].
+pub const BASE_BYTES: u64 = 48 << 20;
+/// Memory per family of the space \[bytes\].
+pub const BYTES_PER_FAMILY: u64 = 320;
+/// Memory per tabulated column chain \[bytes\].
+pub const BYTES_PER_CHAIN: u64 = 24 << 10;
+
+/// A search's estimated memory and what it is made of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemoryEstimate {
+    /// Families of the space.
+    pub families: u64,
+    /// Contexts within the height limit.
+    pub contexts: u64,
+    /// Column chains the chain tables may hold.
+    pub chains: u64,
+    /// The estimate \[bytes\].
+    pub bytes: u64,
+}
+
+impl MemoryEstimate {
+    /// The spec field that most reduces the estimate: the one behind its
+    /// largest part.
+    pub fn field_to_change(&self) -> &'static str {
+        if self.families.saturating_mul(BYTES_PER_FAMILY)
+            >= self.chains.saturating_mul(BYTES_PER_CHAIN)
+        {
+            "space.materials or space.set_sizes (the families: contexts × material sets)"
+        } else {
+            "space.materials, space.layers or the thickness lists (the chain tables: contexts × material options × columns)"
+        }
+    }
+}
+
+/// `C(n, k)`, saturating.
+fn binomial(n: u64, k: u64) -> u64 {
+    if k > n {
+        return 0;
+    }
+    let k = k.min(n - k);
+    let mut c: u128 = 1;
+    for i in 0..k as u128 {
+        c = c * (n as u128 - i) / (i + 1);
+        if c > u64::MAX as u128 {
+            return u64::MAX;
+        }
+    }
+    c as u64
+}
+
+/// Estimates the memory of a search of `spec` on `library` and `occupant`
+/// (see the module docs). Nothing of the space is built.
+pub fn estimate(
+    spec: &SearchSpec,
+    library: &MaterialLibrary,
+    occupant: &Occupant,
+) -> MemoryEstimate {
+    let m = allowed_materials(&spec.space, library).len() as u64;
+    let n = occupant.n_columns() as u64;
+    let dmax_mm = occupant
+        .columns
+        .iter()
+        .map(|c| c.clearance_m)
+        .fold(0.0, f64::max)
+        * 1e3;
+    let sets: u64 = spec
+        .space
+        .set_sizes
+        .iter()
+        .map(|&k| binomial(m, k as u64))
+        .fold(0, u64::saturating_add);
+    let mut n_contexts = 0u64;
+    let mut chains = 0u64;
+    for (ctx, height_mm) in contexts(&spec.space, dmax_mm) {
+        if height_mm > spec.constraints.max_total_height_mm + 1e-9 {
+            continue;
+        }
+        n_contexts += 1;
+        let options = if ctx.n_layers() == 2 {
+            m.saturating_mul(m)
+        } else {
+            m
+        };
+        chains = chains.saturating_add(options.saturating_mul(n));
+    }
+    let families = n_contexts.saturating_mul(sets);
+    let bytes = BASE_BYTES
+        .saturating_add(families.saturating_mul(BYTES_PER_FAMILY))
+        .saturating_add(chains.saturating_mul(BYTES_PER_CHAIN));
+    MemoryEstimate {
+        families,
+        contexts: n_contexts,
+        chains,
+        bytes,
+    }
+}
+
+/// Bytes as a short text in MiB or GiB.
+pub fn bytes_text(b: u64) -> String {
+    let mib = b as f64 / (1u64 << 20) as f64;
+    if mib >= 1024.0 {
+        format!("{:.1} GiB", mib / 1024.0)
+    } else {
+        format!("{mib:.0} MiB")
+    }
+}
+
+/// Refuses an estimate above `limit` bytes (`what` names the limit, e.g.
+/// "--max-memory" or "the available memory"), naming the field to change.
+pub fn check(estimate: &MemoryEstimate, limit: u64, what: &str) -> Result<(), String> {
+    if estimate.bytes <= limit {
+        return Ok(());
+    }
+    Err(format!(
+        "the search needs about {} ({} families in {} contexts, up to {} column chains), more than {what} ({}); \
+         make the space smaller by changing {}, or raise --max-memory",
+        bytes_text(estimate.bytes),
+        estimate.families,
+        estimate.contexts,
+        estimate.chains,
+        bytes_text(limit),
+        estimate.field_to_change()
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binomials_are_pascals() {
+        assert_eq!(binomial(5, 2), 10);
+        assert_eq!(binomial(64, 3), 41664);
+        assert_eq!(binomial(3, 5), 0);
+        assert_eq!(binomial(1000, 500), u64::MAX, "saturates");
+    }
+
+    #[test]
+    fn an_estimate_above_the_limit_is_refused_naming_the_field() {
+        let e = MemoryEstimate {
+            families: 3_000_000,
+            contexts: 72,
+            chains: 1000,
+            bytes: 5 << 30,
+        };
+        let msg = check(&e, 4 << 30, "--max-memory").unwrap_err();
+        assert!(
+            msg.contains("about 5.0 GiB") && msg.contains("4.0 GiB"),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("space.set_sizes") && msg.contains("--max-memory"),
+            "{msg}"
+        );
+        assert!(check(&e, 6 << 30, "--max-memory").is_ok());
+    }
+}

@@ -1,0 +1,356 @@
+//! The search's state and results: what a checkpoint holds
+//! ([`SearchState`]), what a finished search returns ([`SearchResult`],
+//! [`RankedDesign`], [`Certificate`], [`ParetoEntry`], …), the stages'
+//! names and the errors. Plain data: every other file of the search depends
+//! on this one, and it on none of them but the space, the evaluation and
+//! the spec.
+
+use super::evaluate::{Evaluation, SweepOutcome};
+use super::objectives::StiffReference;
+use super::space::Candidate;
+use super::spec::SearchSpec;
+use crate::contact::ContactError;
+use crate::smooth::SmoothStop;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Version of the checkpointed state.
+pub const STATE_VERSION: u32 = 4;
+
+/// Errors of a search (bad setup; numerical outcomes are data).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SearchError {
+    /// The occupant or a material could not be assembled.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+    /// The state belongs to another spec, library or occupant.
+    #[error("the checkpoint was made with another {what}: refusing to resume (start a new search, or resume with the original inputs)")]
+    Fingerprint {
+        /// What differs: "spec", "material library", "occupant", "shard" or "program version".
+        what: String,
+    },
+    /// An objective cannot be computed.
+    #[error("objectives.{field}: {reason}")]
+    Objective {
+        /// The field.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+    /// A checkpointed state whose contents do not fit the setup (a
+    /// per-column array of the wrong length, a material index outside the
+    /// library, a non-finite number, …).
+    #[error("not a usable checkpoint: {field}: {reason}")]
+    InvalidState {
+        /// The field path inside the state, e.g. `families[3].designs[0][1].upper_materials`.
+        field: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// The space is empty.
+    #[error("the design space is empty: {0}")]
+    EmptySpace(String),
+    /// The search would need more memory than it may use (see
+    /// [`crate::search::memory`]).
+    #[error("{0}")]
+    Memory(String),
+}
+
+/// A stage of the search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    /// The exact static stage.
+    Exact,
+    /// Full static solve of the candidates.
+    Static,
+    /// Linearised response.
+    Linear,
+    /// QP thickness stage.
+    Smooth,
+    /// Nonlinear sweep of the top-K.
+    Nonlinear,
+    /// Finished.
+    Done,
+}
+
+impl Stage {
+    /// Lower-case name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Stage::Exact => "exact",
+            Stage::Static => "static",
+            Stage::Linear => "linear",
+            Stage::Smooth => "smooth",
+            Stage::Nonlinear => "nonlinear",
+            Stage::Done => "done",
+        }
+    }
+}
+
+/// Record of the QP stage on one design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SmoothRecord {
+    /// The design smoothed.
+    pub source: Candidate,
+    /// Why the loop stopped (None: an error, see `error`).
+    pub stop: Option<SmoothStop>,
+    /// Iterations.
+    pub iterations: usize,
+    /// Accepted steps.
+    pub accepted_steps: usize,
+    /// PMR before (None: the stage failed; see `error`).
+    pub pmr_before: Option<f64>,
+    /// PMR after.
+    pub pmr_after: Option<f64>,
+    /// CV before.
+    pub cv_before: Option<f64>,
+    /// CV after.
+    pub cv_after: Option<f64>,
+    /// `‖D₂t‖` before \[mm\].
+    pub roughness_before_mm: Option<f64>,
+    /// `‖D₂t‖` after \[mm\].
+    pub roughness_after_mm: Option<f64>,
+    /// The smoothed design (None if no step was accepted).
+    pub result: Option<Candidate>,
+    /// Error text if the stage failed on this design.
+    pub error: Option<String>,
+}
+
+/// What the exact stage proved about one family (checkpointed).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FamilyRecord {
+    /// Proven lower bound of the family's static PMR (None: no feasible design).
+    pub lower_bound_pmr: Option<f64>,
+    /// The designs found with their static PMR, best (the family's
+    /// optimum) first; empty when the family was pruned.
+    pub designs: Vec<(f64, Candidate)>,
+}
+
+/// The certificate of the exact static stage, as MILP solvers report it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Certificate {
+    /// The objective proven: `static_pmr`.
+    pub objective: String,
+    /// Best static PMR found (full static solver).
+    pub best: f64,
+    /// Proven lower bound of the static PMR over the whole space.
+    pub lower_bound: f64,
+    /// `best − lower_bound`.
+    pub gap: f64,
+    /// Designs in the space (every family's members).
+    pub designs_in_space: f64,
+    /// Of those, in contexts taller than the height limit (no solve needed).
+    pub designs_pruned_by_height: f64,
+    /// Families in the space (height limit passed).
+    pub families: usize,
+    /// Families with a design within the final candidate threshold (the
+    /// best PMR plus the candidate tolerance, or the K-th best family
+    /// optimum): each is solved to optimality in every run, sharded or not.
+    pub families_solved: usize,
+    /// The other families, which hold no candidate: pruned by proof, or
+    /// solved before the threshold fell below their optimum.
+    pub families_pruned: usize,
+}
+
+/// Everything the search has done so far: what a checkpoint holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchState {
+    /// [`STATE_VERSION`].
+    pub version: u32,
+    /// Fingerprints of spec, library and occupant.
+    pub fingerprint: Fingerprint,
+    /// The validated spec.
+    pub spec: SearchSpec,
+    /// Current stage.
+    pub stage: Stage,
+    /// The shard this state belongs to (None: the whole search).
+    pub shard: Option<Shard>,
+    /// Exact stage: one record per family, by canonical family index.
+    pub families: Vec<Option<FamilyRecord>>,
+    /// Candidates handed to the dynamic stages (fixed when the exact stage ends).
+    pub candidates: Option<Vec<Candidate>>,
+    /// Full static evaluations of the candidates.
+    pub statics: Vec<Evaluation>,
+    /// The certificate (after the static stage).
+    pub certificate: Option<Certificate>,
+    /// Linear-fidelity evaluations.
+    pub linear: Vec<Evaluation>,
+    /// QP stage records.
+    pub smooth: Vec<SmoothRecord>,
+    /// The smooth stage's targets (fixed when it starts).
+    pub smooth_targets: Option<Vec<Candidate>>,
+    /// The stiff seat's nonlinear (resonance Hz, peak N per m/s²) or the
+    /// error (set when the nonlinear stage ends, from unit 0 of `sweeps`).
+    pub nonlinear_stiff: Option<Result<(f64, f64), String>>,
+    /// The top-K at the start of the nonlinear stage.
+    pub nonlinear_targets: Option<Vec<Candidate>>,
+    /// The nonlinear stage's units, by unit index: 0 is the stiff seat,
+    /// `j + 1` the target `j`; None until swept (a sweep shard fills only its own).
+    pub sweeps: Vec<Option<SweepOutcome>>,
+    /// Nonlinear evaluations of the targets (set when the nonlinear stage ends).
+    pub nonlinear: Vec<Evaluation>,
+    /// A sweep shard's: fingerprint of the screened state it was made from
+    /// (the merge refuses sweep shards of different screened states).
+    pub screen: Option<String>,
+}
+
+impl SearchState {
+    /// Evaluations of every fidelity so far (exact-stage families count one each).
+    pub fn evaluations(&self) -> u64 {
+        (self.families.iter().flatten().count()
+            + self.statics.len()
+            + self.linear.len()
+            + self.sweeps.iter().flatten().count()) as u64
+    }
+}
+
+/// Fingerprints of what a search depends on (FNV-1a of their serialised form).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Fingerprint {
+    /// Of the spec.
+    pub spec: String,
+    /// Of the material library.
+    pub library: String,
+    /// Of the occupant.
+    pub occupant: String,
+}
+
+/// Counts for the summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchSummary {
+    /// Families in the space (after height pruning).
+    pub families: usize,
+    /// Candidates given the dynamic stages.
+    pub candidates: usize,
+    /// Full static solves.
+    pub static_evaluations: usize,
+    /// Of those, infeasible.
+    pub static_infeasible: usize,
+    /// Violations by reason at full static fidelity.
+    pub static_violations: BTreeMap<String, u64>,
+    /// Linearised evaluations.
+    pub linear_evaluations: usize,
+    /// Nonlinear sweeps attempted.
+    pub nonlinear_attempted: usize,
+    /// Of those, failed (linear fidelity kept).
+    pub nonlinear_failed: usize,
+    /// The stiff seat's linear reference values (the linear ratios' denominators).
+    pub stiff: StiffReference,
+    /// The stiff seat's nonlinear resonance \[Hz\] and peak [N per m/s²]
+    /// (the nonlinear ratios' denominators), if its sweep ran.
+    pub stiff_nonlinear: Option<(f64, f64)>,
+    /// Whether any material of the ranking is a representative value rather than measured data.
+    pub representative_materials: Vec<String>,
+}
+
+/// One ranked design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RankedDesign {
+    /// Rank (1 = best).
+    pub rank: usize,
+    /// Family label.
+    pub family: String,
+    /// The evaluation (score at `evaluation.fidelity`).
+    pub evaluation: Evaluation,
+}
+
+/// A point of the Pareto front.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParetoEntry {
+    /// Static PMR.
+    pub static_pmr: f64,
+    /// Contact resonance \[Hz\] at the entry's fidelity.
+    pub resonance_hz: f64,
+    /// Peak dynamic column force [N per m/s²] at the entry's fidelity.
+    pub peak_force_n_per_ms2: f64,
+    /// Fidelity of the dynamic values.
+    pub fidelity: super::objectives::Fidelity,
+    /// Rank in the ranking, if listed there.
+    pub rank: Option<usize>,
+    /// Family label.
+    pub family: String,
+    /// The design.
+    pub candidate: Candidate,
+}
+
+/// The finished search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchResult {
+    /// Spec name.
+    pub name: String,
+    /// Ranked feasible designs.
+    pub ranking: Vec<RankedDesign>,
+    /// The exact stage's certificate.
+    pub certificate: Certificate,
+    /// Pareto front over (static PMR, resonance, peak dynamic force).
+    pub pareto: Vec<ParetoEntry>,
+    /// The paper's reference cushions evaluated the same way (not ranked).
+    pub references: Vec<(String, Evaluation)>,
+    /// QP stage records.
+    pub smooth: Vec<SmoothRecord>,
+    /// Counts.
+    pub summary: SearchSummary,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunOutcome {
+    /// Finished.
+    Finished(Box<SearchResult>),
+    /// Stopped by the observer; the state was checkpointed.
+    Interrupted,
+    /// A shard finished its part (families, or sweeps); the state
+    /// (checkpointed) awaits the merge.
+    ShardFinished,
+    /// The screening stages are done and the nonlinear targets fixed
+    /// ([`SearchSetup::screen_only`]); the state (checkpointed) awaits the
+    /// sweeps.
+    Screened,
+}
+
+/// Which part of the families a run owns: `index` of `count`, 0-based.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard, `0 ≤ index < count`.
+    pub index: usize,
+    /// Number of shards, at least 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `I/N` (0-based `I < N`, `N ≥ 1`).
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| format!("'{text}': expected I/N, e.g. 0/4"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}': shard index '{i}' is not a whole number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}': shard count '{n}' is not a whole number"))?;
+        if count == 0 {
+            return Err(format!("'{text}': the shard count must be at least 1"));
+        }
+        if index >= count {
+            return Err(format!(
+                "'{text}': the shard index is 0-based and must be below the count {count}"
+            ));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether this shard owns the family of canonical index `f`.
+    pub fn owns(&self, f: usize) -> bool {
+        f % self.count == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
