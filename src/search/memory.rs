@@ -15,9 +15,11 @@
 //! - a fixed part for the program, the library, the occupant and the
 //!   evaluations of the later stages, [`BASE_BYTES`].
 //!
-//! The constants are measured peaks (resident set) of release builds on
-//! the shipped specs; tests/search.rs holds the estimate to a measured
-//! peak within a stated factor.
+//! The constants are set from measured peaks (maximum resident set) of
+//! the default search (29 MB) and of the default spec on a 64-material
+//! library (docs/search.md, "Memory"); the estimate is meant to lie above
+//! the peak, the chain part being an upper bound (the exact stage
+//! tabulates only the options its families reach).
 
 use super::space::{allowed_materials, contexts};
 use super::spec::SearchSpec;
@@ -29,7 +31,7 @@ pub const BASE_BYTES: u64 = 48 << 20;
 /// Memory per family of the space \[bytes\].
 pub const BYTES_PER_FAMILY: u64 = 320;
 /// Memory per tabulated column chain \[bytes\].
-pub const BYTES_PER_CHAIN: u64 = 24 << 10;
+pub const BYTES_PER_CHAIN: u64 = 4 << 10;
 
 /// A search's estimated memory and what it is made of.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,8 +128,10 @@ pub fn bytes_text(b: u64) -> String {
     let mib = b as f64 / (1u64 << 20) as f64;
     if mib >= 1024.0 {
         format!("{:.1} GiB", mib / 1024.0)
-    } else {
+    } else if mib >= 1.0 {
         format!("{mib:.0} MiB")
+    } else {
+        format!("{} KiB", b.div_ceil(1024))
     }
 }
 
@@ -152,6 +156,28 @@ pub fn check(estimate: &MemoryEstimate, limit: u64, what: &str) -> Result<(), St
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Measured peaks (maximum resident set, `/usr/bin/time -v`, this
+    /// program's optimised build): the default search 29,280 KiB; the
+    /// default spec on the 64-material library of docs/scale-out.md
+    /// 439,444 KiB. The estimate must lie above each peak and within 2× of it.
+    #[test]
+    fn the_estimate_of_the_default_search_lies_above_its_measured_peak() {
+        let spec = crate::io::search_spec_file::default_spec();
+        let e = estimate(
+            &spec,
+            &crate::io::defaults::embedded_library(),
+            &crate::io::defaults::reference_occupant(),
+        );
+        assert_eq!((e.families, e.contexts), (336, 4));
+        let measured = 29_280u64 * 1024;
+        assert!(
+            e.bytes >= measured && e.bytes <= 2 * measured,
+            "estimate {} against the measured {}",
+            bytes_text(e.bytes),
+            bytes_text(measured)
+        );
+    }
 
     #[test]
     fn binomials_are_pascals() {
@@ -179,5 +205,7 @@ mod tests {
             "{msg}"
         );
         assert!(check(&e, 6 << 30, "--max-memory").is_ok());
+        assert_eq!(bytes_text(1024), "1 KiB");
+        assert_eq!(bytes_text(92 << 20), "92 MiB");
     }
 }
