@@ -27,7 +27,6 @@ pub mod output;
 pub mod population_make;
 pub mod report;
 pub mod search;
-pub mod search_out;
 pub mod shell;
 pub mod simulate;
 pub mod smooth;

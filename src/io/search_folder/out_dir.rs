@@ -13,7 +13,7 @@
 //! - Opening the folder (a new run or `--resume`) removes the `.staging-*`
 //!   folders and `.tmp*` files an interrupted run left in it.
 
-use crate::search::checkpoint::CHECKPOINT_FILE;
+use super::CHECKPOINT_FILE;
 use anyhow::Context;
 use std::fs::File;
 use std::path::{Path, PathBuf};
