@@ -517,16 +517,20 @@ fn fuzz_time_history_csv() {
 
 /// `f(target, text)` over mutations of `seeds` (TOML spelling of NaN when
 /// `toml`), counting executions; `f` returns whether the input was accepted.
-fn run_target(target: usize, name: &str, seeds: &[String], toml: bool, f: impl Fn(&str) -> bool) {
-    // A panic fails the target; nothing is observed after one.
-    let f = std::panic::AssertUnwindSafe(f);
+fn run_target(
+    target: usize,
+    name: &str,
+    seeds: &[String],
+    toml: bool,
+    f: impl Fn(&str) -> bool + std::panic::RefUnwindSafe,
+) {
     check!()
         .with_iterations(CI_ITERATIONS)
         .for_each(|bytes: &[u8]| {
             let input = &input_of(bytes);
             count(target, name);
             let text = build(input, seeds, toml);
-            if (f.0)(&text) {
+            if f(&text) {
                 accepted(target);
             }
         });

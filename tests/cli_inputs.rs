@@ -246,7 +246,9 @@ fn completions_and_man_page() {
         "completions",
         "man",
     ] {
-        assert!(r.stdout.contains(sub), "{sub}");
+        // roff writes a hyphen as `\-`.
+        let name = sub.replace('-', "\\-");
+        assert!(r.stdout.contains(&name), "{name}");
     }
     // Where groff is installed, the page also formats without a warning.
     if let Ok(mut child) = std::process::Command::new("groff")

@@ -70,8 +70,10 @@ mod tests {
             page.lines().any(|l| l.starts_with(".TH cushion 1")),
             "{page}"
         );
+        // roff writes a hyphen as `\-`.
         for sub in super::super::Cli::command().get_subcommands() {
-            assert!(page.contains(sub.get_name()), "{}", sub.get_name());
+            let name = sub.get_name().replace('-', "\\-");
+            assert!(page.contains(&name), "{name}");
         }
     }
 }

@@ -344,7 +344,7 @@ pub fn evaluate(
     // Compared in floating point first: a huge settling time would overflow
     // the sample index.
     let k0_f = (opts.settle_s / dt).round();
-    if !(k0_f + 16.0 <= seat.len() as f64) {
+    if k0_f.is_nan() || k0_f + 16.0 > seat.len() as f64 {
         return Err(ComfortError::BadSampling(format!(
             "record of {:.3} s leaves fewer than 16 samples after the {} s settling time",
             seat.len() as f64 * dt,

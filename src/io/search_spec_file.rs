@@ -540,7 +540,7 @@ mod tests {
         );
         for (text, field, value) in [
             (
-                "[space]\ngeometry = ['flat', 'shaped', 'flat']\n",
+                "[space]\ngeometry = ['flat', 'flat']\n",
                 "space.geometry",
                 "\"flat\" appears twice",
             ),
