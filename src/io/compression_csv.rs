@@ -74,7 +74,11 @@ pub fn parse_compression_csv(
     let table = parse_numeric_csv(text, file)?;
     if let (Some(je), Some(js)) = (table.column("strain"), table.column("stress_kpa")) {
         let strain = table.values(je);
-        let stress_pa = table.values(js).iter().map(|s| s * 1e3).collect();
+        let stress_pa = finite_si(
+            &table,
+            js,
+            table.values(js).iter().map(|s| s * 1e3).collect(),
+        )?;
         return Ok(CompressionRecord {
             strain,
             stress_pa,
@@ -98,16 +102,24 @@ pub fn parse_compression_csv(
                 ));
             }
         }
-        let strain = table
-            .values(jd)
-            .iter()
-            .map(|d| d / g.thickness_mm)
-            .collect();
-        let stress_pa = table
-            .values(jf)
-            .iter()
-            .map(|f| f / (g.area_mm2 * 1e-6))
-            .collect();
+        let strain = finite_si(
+            &table,
+            jd,
+            table
+                .values(jd)
+                .iter()
+                .map(|d| d / g.thickness_mm)
+                .collect(),
+        )?;
+        let stress_pa = finite_si(
+            &table,
+            jf,
+            table
+                .values(jf)
+                .iter()
+                .map(|f| f / (g.area_mm2 * 1e-6))
+                .collect(),
+        )?;
         return Ok(CompressionRecord {
             strain,
             stress_pa,
@@ -123,6 +135,23 @@ pub fn parse_compression_csv(
             table.header.join(",")
         ),
     ))
+}
+
+/// `si`, the values of column `j` converted to SI, when every one is
+/// finite; a value too large to convert (1e308 kPa) is an error naming its
+/// line and column.
+fn finite_si(table: &NumericTable, j: usize, si: Vec<f64>) -> Result<Vec<f64>, InputError> {
+    match si.iter().position(|v| !v.is_finite()) {
+        None => Ok(si),
+        Some(i) => Err(table.row_error(
+            i,
+            &table.header[j],
+            format!(
+                "value {}: too large to convert to SI units",
+                super::show_number(table.rows[i].1[j])
+            ),
+        )),
+    }
 }
 
 /// Reads a compression-test CSV file.
