@@ -767,7 +767,10 @@ fn fuzz_material_catalogue() {
                     true
                 }
                 Err(e) => {
-                    check_error(&e, "fuzz-catalogue");
+                    // A catalogue error names the file and the entry
+                    // (`fuzz-catalogue: material[2] 'A'`).
+                    assert!(e.file().starts_with("fuzz-catalogue"), "{e}");
+                    assert!(e.to_string().starts_with("fuzz-catalogue"), "{e}");
                     false
                 }
             }
