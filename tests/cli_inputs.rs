@@ -270,3 +270,22 @@ fn completions_and_man_page() {
         assert!(warnings.trim().is_empty(), "groff: {warnings}");
     }
 }
+
+/// Fuzz finding: a stress of 1e308 kPa became an infinite stress in Pa.
+#[test]
+fn compression_values_too_large_for_si_are_refused() {
+    let e = cushion::io::compression_csv::parse_compression_csv(
+        "strain,stress_kpa\n0,0\n0.1,1e308\n0.2,3\n",
+        "c.csv",
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("c.csv")
+            && e.contains("'stress_kpa'")
+            && e.contains("line 3")
+            && e.contains("too large"),
+        "{e}"
+    );
+}
