@@ -923,9 +923,11 @@ fn cli_mutation_pass() {
             },
         };
         *codes.entry(format!("{} {key}", case.file)).or_default() += 1;
-        let ok = matches!(status.and_then(|s| s.code()), Some(0..=2))
+        let code = status.and_then(|s| s.code());
+        // An error may quote a NaN it refused; a success must not print one.
+        let ok = matches!(code, Some(0..=2))
             && !stderr.contains("panicked")
-            && !stderr.contains("NaN");
+            && !(code == Some(0) && stderr.contains("NaN"));
         if !ok {
             let keep = dir.path().join(format!("failure-{i}-{}", case.file));
             std::fs::write(&keep, &text).unwrap();
