@@ -122,7 +122,8 @@ fn several_conditions_give_a_json_array_and_one_svg() {
     for id in &ids {
         args.extend(["--condition", id]);
     }
-    args.extend(["--plot", svg.to_str().unwrap()]);
+    // With --plot, the JSON is printed when --format asks for it.
+    args.extend(["--plot", svg.to_str().unwrap(), "--format", "json"]);
     let v = json(&run(&args));
     let arr = v.as_array().unwrap();
     assert_eq!(arr.len(), 6);
