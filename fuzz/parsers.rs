@@ -517,16 +517,20 @@ fn fuzz_time_history_csv() {
 
 /// `f(target, text)` over mutations of `seeds` (TOML spelling of NaN when
 /// `toml`), counting executions; `f` returns whether the input was accepted.
-fn run_target(target: usize, name: &str, seeds: &[String], toml: bool, f: impl Fn(&str) -> bool) {
-    // A panic fails the target; nothing is observed after one.
-    let f = std::panic::AssertUnwindSafe(f);
+fn run_target(
+    target: usize,
+    name: &str,
+    seeds: &[String],
+    toml: bool,
+    f: impl Fn(&str) -> bool + std::panic::RefUnwindSafe,
+) {
     check!()
         .with_iterations(CI_ITERATIONS)
         .for_each(|bytes: &[u8]| {
             let input = &input_of(bytes);
             count(target, name);
             let text = build(input, seeds, toml);
-            if (f.0)(&text) {
+            if f(&text) {
                 accepted(target);
             }
         });
@@ -763,7 +767,10 @@ fn fuzz_material_catalogue() {
                     true
                 }
                 Err(e) => {
-                    check_error(&e, "fuzz-catalogue");
+                    // A catalogue error names the file and the entry
+                    // (`fuzz-catalogue: material[2] 'A'`).
+                    assert!(e.file().starts_with("fuzz-catalogue"), "{e}");
+                    assert!(e.to_string().starts_with("fuzz-catalogue"), "{e}");
                     false
                 }
             }
@@ -916,9 +923,11 @@ fn cli_mutation_pass() {
             },
         };
         *codes.entry(format!("{} {key}", case.file)).or_default() += 1;
-        let ok = matches!(status.and_then(|s| s.code()), Some(0..=2))
+        let code = status.and_then(|s| s.code());
+        // An error may quote a NaN it refused; a success must not print one.
+        let ok = matches!(code, Some(0..=2))
             && !stderr.contains("panicked")
-            && !stderr.contains("NaN");
+            && !(code == Some(0) && stderr.contains("NaN"));
         if !ok {
             let keep = dir.path().join(format!("failure-{i}-{}", case.file));
             std::fs::write(&keep, &text).unwrap();

@@ -244,7 +244,9 @@ fn completions_and_man_page() {
         "completions",
         "man",
     ] {
-        assert!(r.stdout.contains(sub), "{sub}");
+        // roff writes a hyphen as `\-`.
+        let name = sub.replace('-', "\\-");
+        assert!(r.stdout.contains(&name), "{name}");
     }
     // Where groff is installed, the page also formats without a warning.
     if let Ok(mut child) = std::process::Command::new("groff")
@@ -265,4 +267,23 @@ fn completions_and_man_page() {
         let warnings = String::from_utf8_lossy(&out.stderr);
         assert!(warnings.trim().is_empty(), "groff: {warnings}");
     }
+}
+
+/// Fuzz finding: a stress of 1e308 kPa became an infinite stress in Pa.
+#[test]
+fn compression_values_too_large_for_si_are_refused() {
+    let e = cushion::io::compression_csv::parse_compression_csv(
+        "strain,stress_kpa\n0,0\n0.1,1e308\n0.2,3\n",
+        "c.csv",
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("c.csv")
+            && e.contains("'stress_kpa'")
+            && e.contains("line 3")
+            && e.contains("too large"),
+        "{e}"
+    );
 }
