@@ -780,14 +780,19 @@ fn fuzz_material_catalogue() {
 
 #[test]
 fn fuzz_checkpoint_json() {
+    // Sealed (with their SHA-256) as the search writes them, so that
+    // mutations reach the parser as well as the checksum.
     let seeds = vec![
-        "{\"version\": 1, \"families\": [], \"seed\": 7}\n".to_string(),
+        cushion::io::search_folder::sealed::seal("{\"version\": 1, \"families\": [], \"seed\": 7}"),
+        cushion::io::search_folder::sealed::seal("{\"version\": 99}"),
         "{\"version\": 99}\n".to_string(),
     ];
     run_target(15, "checkpoint JSON", &seeds, false, |text| {
-        let a = cushion::search::checkpoint::from_json(text, "fuzz-checkpoint.json");
-        let b =
-            cushion::search::checkpoint::from_json_without_families(text, "fuzz-checkpoint.json");
+        let a = cushion::io::search_folder::checkpoint::from_json(text, "fuzz-checkpoint.json");
+        let b = cushion::io::search_folder::checkpoint::from_json_without_families(
+            text,
+            "fuzz-checkpoint.json",
+        );
         for e in [
             a.as_ref().err().map(|e| e.to_string()),
             b.as_ref().err().map(|e| e.to_string()),

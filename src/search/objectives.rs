@@ -46,7 +46,7 @@ impl Fidelity {
 }
 
 /// The stiff seat's dynamic reference values.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StiffReference {
     /// Contact resonance of the stiff seat \[Hz\].
     pub resonance_hz: f64,

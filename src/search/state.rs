@@ -128,7 +128,7 @@ pub struct FamilyRecord {
 }
 
 /// The certificate of the exact static stage, as MILP solvers report it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
     /// The objective proven: `static_pmr`.
     pub objective: String,
@@ -217,7 +217,7 @@ pub struct Fingerprint {
 }
 
 /// Counts for the summary.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SearchSummary {
     /// Families in the space (after height pruning).
     pub families: usize,

@@ -17,7 +17,7 @@ use std::path::Path;
 pub const SCORE_DEFINITION: &str = "S = w_pmr (PMR-1) + w_cv CV + w_sink sink/100mm + w_dyn (PMR_dyn-1) + w_res f_res/f_res,stiff + w_peak P/P_stiff + w_seat SEAT/100; lower is better";
 
 /// The whole of `ranking.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RankingFile {
     /// The spec's name.
     pub name: String,
@@ -38,7 +38,7 @@ pub struct RankingFile {
 }
 
 /// The stiff seat's response at each fidelity.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StiffSeat {
     /// Linearised response.
     pub linear: StiffLinear,
@@ -49,7 +49,7 @@ pub struct StiffSeat {
 }
 
 /// The stiff seat's linearised response.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StiffLinear {
     /// Resonance \[Hz\].
     pub resonance_hz: f64,
