@@ -2,7 +2,7 @@
 //! built, so that a search too large for the machine is refused with the
 //! estimate and the field to change instead of aborting part-way.
 //!
-//! The estimate adds what grows with the space (MODEL.md §3 counts):
+//! The estimate adds what grows with the space (docs/model.md §3 counts):
 //!
 //! - per family of the space (`F = contexts × Σ_k C(M, k)`, `M` allowed
 //!   materials, `k` over `space.set_sizes`, contexts over the thicknesses,

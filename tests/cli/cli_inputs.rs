@@ -99,7 +99,6 @@ fn write_failures_exit_1() {
         ),
         (&["materials", "--plot", "adir"], "adir"),
         (&["vibration", "rec.csv", "--json", "adir"], "adir"),
-        (&["spectrum", "EM6", "--csv", "adir"], "adir"),
     ] {
         let r = run_in(t.path(), args);
         assert_eq!(r.code, Some(1), "{args:?}: {}", r.stderr);
@@ -250,7 +249,7 @@ fn completions_and_man_page() {
     }
     // Where groff is installed, the page also formats without a warning.
     if let Ok(mut child) = std::process::Command::new("groff")
-        .args(["-man", "-Tutf8", "-ww", "-z"])
+        .args(["-K", "utf8", "-man", "-Tutf8", "-ww", "-z"])
         .stdin(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()

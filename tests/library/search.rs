@@ -407,6 +407,7 @@ fn qp_stage_is_never_less_uniform_honours_bounds_and_is_smoother_than_equalisati
         let eq = SmoothOptions {
             lambda_n2_per_mm2: 0.0,
             slope_limit_mm: None,
+            allow_rougher: true,
             ..SmoothOptions::default()
         };
         let re = smooth_design(&occ, &d, &lib, &eq).unwrap();

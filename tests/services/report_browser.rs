@@ -149,32 +149,22 @@ fn luminance_std(png_path: &Path) -> f64 {
     (lum.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
 }
 
-/// A small search folder in the format `cushion search` writes.
-fn search_fixture(dir: &Path) {
-    let rows: Vec<serde_json::Value> = (1..=5)
-        .map(|r| {
-            serde_json::json!({
-                "rank": r, "score": 0.5 + 0.1 * r as f64, "fidelity": "linear", "family": format!("shaped/2L/fam{r}"),
-                "objectives": {"static_pmr": 1.3 + 0.05 * r as f64, "static_cv": 0.2, "sink_mm": 40.0 + r as f64,
-                               "resonance_hz": 2.0 + 0.1 * r as f64, "peak_force_n_per_ms2": 20.0 - r as f64, "seat_percent": 80.0},
-                "design_file": if r == 1 { serde_json::json!("designs/rank-01.toml") } else { serde_json::Value::Null },
-            })
-        })
-        .collect();
-    let ranking = serde_json::json!({
-        "name": "fixture", "score_definition": "S = ...", "summary": {"evaluated": 5},
-        "ranking": rows,
-        "references": [{"name": "stiff", "objectives": {"static_pmr": 2.5, "resonance_hz": 4.23, "peak_force_n_per_ms2": 120.0}}],
-    });
-    let pareto = serde_json::json!({"front": [{"static_pmr": 1.35, "peak_force_n_per_ms2": 19.0, "resonance_hz": 2.1, "rank": 1}]});
-    std::fs::create_dir_all(dir.join("designs")).unwrap();
-    std::fs::write(dir.join("ranking.json"), ranking.to_string()).unwrap();
-    std::fs::write(dir.join("pareto.json"), pareto.to_string()).unwrap();
-    std::fs::copy(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/designs/shaped-3mat.toml"),
-        dir.join("designs/rank-01.toml"),
-    )
-    .unwrap();
+/// A small search folder, written by `cushion search` on
+/// `designs/search-small.toml`; returns the number of ranked designs.
+fn search_fixture(dir: &Path) -> usize {
+    util::cushion()
+        .args([
+            "search",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/designs/search-small.toml"),
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let ranking: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("ranking.json")).unwrap()).unwrap();
+    ranking["ranking"].as_array().expect("ranked designs").len()
 }
 
 fn check_page(chromium: &Path, html: &Path, dir: &Path) -> Rendered {
@@ -219,7 +209,7 @@ fn report_renders_in_chromium_with_every_section_and_no_script_error() {
     };
     let dir = tempfile::tempdir().unwrap();
     let search = dir.path().join("search");
-    search_fixture(&search);
+    let ranked = search_fixture(&search);
 
     let search_html = dir.path().join("search-report.html");
     util::cushion()
@@ -232,13 +222,24 @@ fn report_renders_in_chromium_with_every_section_and_no_script_error() {
         .assert()
         .success();
     let r = check_page(&chromium, &search_html, dir.path());
-    // The ranking table has the fixture's 5 rows and the certificate, absent from the fixture, says so.
+    // The ranking table has a row per ranked design, and the certificate its lower bound.
     let table = &r.dom[r.dom.find("id=\"ranking-table\"").expect("ranking table")..];
     let table = &table[..table.find("</table>").unwrap()];
-    assert_eq!(table.matches("<tr>").count(), 6, "header + 5 rows");
+    assert_eq!(
+        table.matches("<tr>").count(),
+        ranked + 1,
+        "header + {ranked} rows"
+    );
     let pareto = &r.dom[r.dom.find("<section id=\"pareto\">").unwrap()..];
+    let pareto = &pareto[..pareto.find("</section>").unwrap()];
+    let bound = &pareto[pareto
+        .find("lower bound</th><td>")
+        .expect("a lower bound row")
+        + 20..];
     assert!(
-        pareto[..pareto.find("</section>").unwrap()].contains("lower bound</th><td>not available")
+        bound.starts_with(|c: char| c.is_ascii_digit()),
+        "the certificate's lower bound is a number: {}",
+        &bound[..bound.len().min(40)]
     );
 
     let design_html = dir.path().join("design-report.html");
