@@ -92,7 +92,9 @@ impl RawLaw {
             ("strain", self.strain.is_some()),
             ("stress_kpa", self.stress_kpa.is_some()),
         ];
-        let (kind, own, other): (&str, &[(&str, bool)], &[(&str, bool)]) = match self.kind {
+        // (field name, whether the file gives it), for each kind of law.
+        type Fields<'a> = &'a [(&'a str, bool)];
+        let (kind, own, other): (&str, Fields, Fields) = match self.kind {
             LawKind::Analytic => ("analytic", &analytic, &tabulated),
             LawKind::Tabulated => ("tabulated", &tabulated, &analytic),
         };

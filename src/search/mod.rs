@@ -21,7 +21,7 @@
 //! - [`setup`]: [`SearchSetup`], everything derived from spec, library and
 //!   occupant (families, chains, evaluator, fingerprints);
 //! - [`memory`]: the memory a search needs, estimated before it starts;
-//! - [`observer`]: [`SearchObserver`] (progress, stop, checkpoint, notes)
+//! - [`observer`]: the [`SearchObserver`] (progress, stop, checkpoint, notes)
 //!   and the stages' [`observer::Runner`];
 //! - [`stages`]: the stages themselves (exact, static, linear, smooth,
 //!   nonlinear) and the final ranking;
