@@ -24,6 +24,8 @@
 //! - [`integrator`]: the SDIRK2 stepper with condensed Newton and contact-closing location;
 //! - [`fast_law`]: the analytic foam law with its powers specialised, for hot loops;
 //! - [`harmonic`]: the harmonic driver (cycle statistics, steady-state test);
+//! - [`harmonic_balance`]: the periodic response by harmonic balance with
+//!   continuation (turning points, stability), beside the time integration;
 //! - [`time_history`]: the sampled-input driver;
 //! - [`dynamics_error`]: why an integration failed and the errors of the two drivers;
 //! - [`uniformity`]: PMR, CV and the contact count of a force distribution.
@@ -39,6 +41,7 @@ pub mod dynamics_error;
 pub mod elements;
 pub mod fast_law;
 pub mod harmonic;
+pub mod harmonic_balance;
 pub mod integrator;
 pub mod linear;
 pub mod nonlinear;

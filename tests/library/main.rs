@@ -13,6 +13,7 @@ mod contact_guidelines;
 mod contact_integrator;
 mod dxf_audit;
 mod guidelines;
+mod harmonic_balance;
 mod material_fit;
 mod population;
 mod population_search;
