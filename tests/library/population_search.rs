@@ -179,3 +179,33 @@ fn a_population_of_the_reference_alone_is_the_certified_single_occupant_search()
     // bounds, to 1e-3 in PMR (the proof refinement is the nominal search's).
     assert!(c.gap.unwrap() < 2e-3, "gap {}", c.gap.unwrap());
 }
+
+/// The one design to build is the robust ranking's first, named with the
+/// reason; the reference occupant's own best design is named beside it when
+/// it differs, and the certified least aggregate is quoted.
+#[test]
+fn the_design_to_build_is_the_robust_first_and_says_why() {
+    let (setup, st, r) = nominal();
+    let pop = population(&[(55.0, 350.0), (68.8, 374.0), (95.0, 410.0)]);
+    let out = search_population(&setup, &st, &r, &pop, PopulationObjective::Worst).unwrap();
+    let advice = cushion::report::search_export::population_build_advice(&out);
+    let first = out.ranking.first().unwrap();
+    assert!(
+        advice.starts_with(&format!("build: {} (robust rank 1)", first.family)),
+        "{advice}"
+    );
+    assert!(advice.contains("feasible for every member"), "{advice}");
+    let nominal = out.nominal.as_ref().unwrap();
+    if nominal.candidate != first.candidate {
+        assert!(advice.contains(&nominal.family), "{advice}");
+    } else {
+        assert!(advice.contains("also the reference occupant's best design"), "{advice}");
+    }
+    let best = out.certificate.best.unwrap();
+    assert!(advice.contains(&format!("{best:.3}")), "{advice}");
+    // With no design feasible for every member there is nothing to build.
+    let mut none = out.clone();
+    none.ranking.clear();
+    let advice = cushion::report::search_export::population_build_advice(&none);
+    assert!(advice.contains("none to build"), "{advice}");
+}
