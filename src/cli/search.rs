@@ -107,11 +107,32 @@ fn available_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// The memory limit of a run: the flag, else the available memory.
+/// The process's address-space limit \[bytes\] (`ulimit -v`, RLIMIT_AS;
+/// None when unlimited).
+fn address_space_limit() -> Option<u64> {
+    let mut r = libc::rlimit {
+        rlim_cur: 0,
+        rlim_max: 0,
+    };
+    // SAFETY: getrlimit writes the limit into `r`, a valid rlimit.
+    let ok = unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0;
+    (ok && r.rlim_cur != libc::RLIM_INFINITY).then_some(r.rlim_cur as u64)
+}
+
+/// The memory limit of a run: the flag, else the smaller of the machine's
+/// available memory and the process's address-space limit.
 pub(crate) fn memory_limit(flag: Option<u64>) -> Option<(u64, &'static str)> {
     match flag {
         Some(b) => Some((b, "--max-memory")),
-        None => available_memory().map(|b| (b, "the machine's available memory")),
+        None => {
+            let machine = available_memory().map(|b| (b, "the machine's available memory"));
+            let process =
+                address_space_limit().map(|b| (b, "the process's memory limit (ulimit -v)"));
+            match (machine, process) {
+                (Some(m), Some(p)) => Some(if p.0 < m.0 { p } else { m }),
+                (m, p) => m.or(p),
+            }
+        }
     }
 }
 

@@ -819,3 +819,28 @@ fn the_terminal_counts_agree_and_read_as_numbers() {
     assert!(stdout.contains(&summary), "{summary}\n{stdout}");
     assert!(!stderr.contains("pruned by height"), "{stderr}");
 }
+
+/// Without `--max-memory`, the process's own limit (`ulimit -v`) bounds the
+/// search too: the estimate (55 MiB for the default search) above a 39 MiB
+/// limit is refused before anything is built, naming the limit, exit 1.
+#[test]
+fn the_process_memory_limit_refuses_a_search_before_it_starts() {
+    let t = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new("sh")
+        .current_dir(t.path())
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 40000 && exec '{}' search --out out",
+            crate::util::cushion_bin().display()
+        ))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the process's memory limit (ulimit -v)"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("the search needs about"), "{stderr}");
+    assert!(!t.path().join("out/ranking.json").exists());
+}

@@ -199,7 +199,10 @@ fn the_design_to_build_is_the_robust_first_and_says_why() {
     if nominal.candidate != first.candidate {
         assert!(advice.contains(&nominal.family), "{advice}");
     } else {
-        assert!(advice.contains("also the reference occupant's best design"), "{advice}");
+        assert!(
+            advice.contains("also the reference occupant's best design"),
+            "{advice}"
+        );
     }
     let best = out.certificate.best.unwrap();
     assert!(advice.contains(&format!("{best:.3}")), "{advice}");
