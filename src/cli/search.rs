@@ -116,7 +116,7 @@ fn address_space_limit() -> Option<u64> {
     };
     // SAFETY: getrlimit writes the limit into `r`, a valid rlimit.
     let ok = unsafe { libc::getrlimit(libc::RLIMIT_AS, &mut r) } == 0;
-    (ok && r.rlim_cur != libc::RLIM_INFINITY).then_some(r.rlim_cur as u64)
+    (ok && r.rlim_cur != libc::RLIM_INFINITY).then_some(r.rlim_cur)
 }
 
 /// The memory limit of a run: the flag, else the smaller of the machine's
