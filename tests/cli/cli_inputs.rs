@@ -119,16 +119,11 @@ fn a_failed_write_leaves_the_old_file_whole() {
     let t = tempfile::tempdir().unwrap();
     let good = "{\"previous\": true}\n";
     std::fs::write(t.path().join("old.json"), good).unwrap();
-    let bin = crate::util::cushion_bin();
-    let out = std::process::Command::new("sh")
-        .current_dir(t.path())
-        .arg("-c")
-        .arg(format!(
-            "ulimit -f 8 && exec '{}' simulate stiff shaped-3mat --json old.json",
-            bin.display()
-        ))
-        .output()
-        .unwrap();
+    let out = crate::util::cushion_under_ulimit(
+        t.path(),
+        "-f 8",
+        "simulate stiff shaped-3mat --json old.json",
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(

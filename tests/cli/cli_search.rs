@@ -826,15 +826,7 @@ fn the_terminal_counts_agree_and_read_as_numbers() {
 #[test]
 fn the_process_memory_limit_refuses_a_search_before_it_starts() {
     let t = tempfile::tempdir().unwrap();
-    let out = std::process::Command::new("sh")
-        .current_dir(t.path())
-        .arg("-c")
-        .arg(format!(
-            "ulimit -v 40000 && exec '{}' search --out out",
-            crate::util::cushion_bin().display()
-        ))
-        .output()
-        .unwrap();
+    let out = crate::util::cushion_under_ulimit(t.path(), "-v 40000", "search --out out");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(

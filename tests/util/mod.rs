@@ -179,3 +179,18 @@ pub fn run_validator(python: &Path, name: &str, args: &[&std::ffi::OsStr]) -> st
     );
     out
 }
+
+/// Runs the `cushion` binary in `dir` with `args` under a shell resource
+/// limit (`ulimit` with `limit`, e.g. `-f 8` or `-v 40000`), and returns
+/// its output.
+pub fn cushion_under_ulimit(dir: &Path, limit: &str, args: &str) -> std::process::Output {
+    Proc::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg(format!(
+            "ulimit {limit} && exec '{}' {args}",
+            cushion_bin().display()
+        ))
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run sh: {e}"))
+}
