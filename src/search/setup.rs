@@ -16,9 +16,9 @@ use std::time::Duration;
 /// Everything derived from spec, library and occupant (rebuilt on resume).
 #[derive(Debug, Clone)]
 pub struct SearchSetup {
-    /// The spec.
+    /// The validated search spec.
     pub spec: SearchSpec,
-    /// The evaluator.
+    /// Evaluates candidates for the occupant and library at every fidelity.
     pub evaluator: Evaluator,
     /// Families, in the space's canonical order (their indices name them
     /// in the state and in shards).

@@ -32,7 +32,7 @@ pub enum SearchError {
     /// An objective cannot be computed.
     #[error("objectives.{field}: {reason}")]
     Objective {
-        /// The field.
+        /// Field under `objectives` in the spec.
         field: String,
         /// Why.
         reason: String,
@@ -60,7 +60,7 @@ pub enum SearchError {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Stage {
-    /// The exact static stage.
+    /// The exact static stage: the proven least static PMR per family.
     Exact,
     /// Full static solve of the candidates.
     Static,
@@ -91,7 +91,7 @@ impl Stage {
 /// Record of the QP stage on one design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SmoothRecord {
-    /// The design smoothed.
+    /// The design before smoothing.
     pub source: Candidate,
     /// Why the loop stopped (None: an error, see `error`).
     pub stop: Option<SmoothStop>,
@@ -160,7 +160,7 @@ pub struct SearchState {
     pub version: u32,
     /// Fingerprints of spec, library and occupant.
     pub fingerprint: Fingerprint,
-    /// The validated spec.
+    /// The search spec, validated.
     pub spec: SearchSpec,
     /// Current stage.
     pub stage: Stage,
@@ -270,11 +270,12 @@ pub struct ParetoEntry {
     pub rank: Option<usize>,
     /// Family label.
     pub family: String,
-    /// The design.
+    /// The non-dominated design (context, materials and per-column assignment).
     pub candidate: Candidate,
 }
 
-/// The finished search.
+/// The finished search: its ranking, certificate, Pareto front, the reference designs'
+/// evaluations, the smoothing records and a summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SearchResult {
     /// Spec name.
@@ -304,7 +305,7 @@ pub enum RunOutcome {
     /// (checkpointed) awaits the merge.
     ShardFinished,
     /// The screening stages are done and the nonlinear targets fixed
-    /// ([`SearchSetup::screen_only`]); the state (checkpointed) awaits the
+    /// ([`SearchSetup::screen_only`](crate::search::SearchSetup::screen_only)); the state (checkpointed) awaits the
     /// sweeps.
     Screened,
 }
