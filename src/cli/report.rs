@@ -282,7 +282,7 @@ pub fn prepare(
                     static_pmr: rep.pmr,
                     peak_pressure_mmhg: PressureMeasures::from_forces(
                         &rep.column_forces_n,
-                        sys.area_m2,
+                        sys.strip_area_m2(),
                     )
                     .ok()
                     .map(|m| m.peak_pressure_mmhg),
@@ -297,7 +297,8 @@ pub fn prepare(
         }
         let occ = &occupants[0];
         let r = run_design(occ, d, lib, &sim_cfg, &source)?;
-        pressure = PressureMeasures::from_forces(&r.report.column_forces_n, r.system.area_m2).ok();
+        pressure =
+            PressureMeasures::from_forces(&r.report.column_forces_n, r.system.strip_area_m2()).ok();
         let input = ComfortInput::Spectrum(InputSpectrum::Class(cfg.spectrum));
         comfort = Some(
             assess(

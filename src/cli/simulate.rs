@@ -306,8 +306,11 @@ impl DesignRun {
             interface_pressure: modes
                 .static_eq
                 .then(|| {
-                    PressureMeasures::from_forces(&self.report.column_forces_n, self.system.area_m2)
-                        .ok()
+                    PressureMeasures::from_forces(
+                        &self.report.column_forces_n,
+                        self.system.strip_area_m2(),
+                    )
+                    .ok()
                 })
                 .flatten(),
             linear: self.linear.clone(),
@@ -380,8 +383,8 @@ impl DesignRun {
                 "  static: sink {:.2} mm, peak {:.2} N ({:.1} kPa, {:.0} mmHg), PMR {:.3}, CV {:.3}, {} columns in contact, max strain upper {} lower {}\n",
                 r.sink_mm,
                 r.peak_n,
-                r.peak_n / self.system.area_m2 / 1e3,
-                r.peak_n / self.system.area_m2 / crate::contact::statics::PA_PER_MMHG,
+                r.peak_n / self.system.strip_area_m2() / 1e3,
+                r.peak_n / self.system.strip_area_m2() / crate::contact::statics::PA_PER_MMHG,
                 r.pmr,
                 r.cv,
                 r.contact_columns,

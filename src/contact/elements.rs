@@ -50,18 +50,29 @@ pub fn tissue_force(column: &Column, delta_m: f64, rate_m_s: f64) -> ElementForc
 
 /// Elastic force `A σ(δ/L)` \[N\] of a cushion piece and its tangent `A σ'/L` \[N/m\].
 #[inline]
-pub fn foam_elastic(sys: &ContactSystem, piece: &Piece, delta_m: f64) -> (f64, f64) {
+pub fn foam_elastic(
+    sys: &ContactSystem,
+    column: &Column,
+    piece: &Piece,
+    delta_m: f64,
+) -> (f64, f64) {
     let l = piece.thickness_m;
     let (s, ds) = sys.materials[piece.material]
         .law
         .stress_and_tangent(delta_m / l);
-    (sys.area_m2 * s, sys.area_m2 * ds / l)
+    (column.area_m2 * s, column.area_m2 * ds / l)
 }
 
 /// Cushion piece element, eqs. (4)–(5): `A σ(δ/L) + (ηA/L) δ̇`, push only.
 #[inline]
-pub fn foam_force(sys: &ContactSystem, piece: &Piece, delta_m: f64, rate_m_s: f64) -> ElementForce {
-    let (f, k) = foam_elastic(sys, piece, delta_m);
+pub fn foam_force(
+    sys: &ContactSystem,
+    column: &Column,
+    piece: &Piece,
+    delta_m: f64,
+    rate_m_s: f64,
+) -> ElementForce {
+    let (f, k) = foam_elastic(sys, column, piece, delta_m);
     push_only(delta_m, f, k, piece.damping_ns_per_m, rate_m_s)
 }
 
@@ -70,11 +81,12 @@ pub fn foam_force(sys: &ContactSystem, piece: &Piece, delta_m: f64, rate_m_s: f6
 #[inline]
 pub fn foam_compression_at(
     sys: &ContactSystem,
+    column: &Column,
     piece: &Piece,
     force_n: f64,
 ) -> Result<f64, RootFailure> {
     Ok(piece.thickness_m
         * sys.materials[piece.material]
             .law
-            .strain_at(force_n / sys.area_m2)?)
+            .strain_at(force_n / column.area_m2)?)
 }

@@ -346,7 +346,7 @@ mod tests {
                 let mut load = f;
                 for (j, p) in col.pieces().iter().enumerate() {
                     load += p.mass_kg * GRAVITY;
-                    let (fe, _) = foam_elastic(&sys, p, st.piece_strain[i][j] * p.thickness_m);
+                    let (fe, _) = foam_elastic(&sys, col, p, st.piece_strain[i][j] * p.thickness_m);
                     assert!(
                         (fe - load).abs() <= 1e-10 * w,
                         "{} column {} piece {}: {fe} vs {load}",

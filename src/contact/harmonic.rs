@@ -337,7 +337,7 @@ pub fn linear_relative_amplitudes(
             .iter()
             .enumerate()
             .map(|(j, p)| {
-                let e = foam_force(sys, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
+                let e = foam_force(sys, col, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
                 Complex64::new(e.stiffness_n_per_m, omega * e.damping_ns_per_m)
             })
             .collect();

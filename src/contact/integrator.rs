@@ -359,8 +359,8 @@ impl<'a> Stepper<'a> {
                     let (sg, dsg) = self.laws[p.material].stress_and_tangent(d / p.thickness_m);
                     push_only(
                         d,
-                        sys.area_m2 * sg,
-                        sys.area_m2 * dsg / p.thickness_m,
+                        col.area_m2 * sg,
+                        col.area_m2 * dsg / p.thickness_m,
                         p.damping_ns_per_m,
                         rate,
                     )

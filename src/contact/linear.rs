@@ -108,7 +108,7 @@ impl LinearModel {
                 }
                 for (j, p) in col.pieces().iter().enumerate() {
                     lc.mass[j] = p.mass_kg;
-                    let e = foam_force(sys, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
+                    let e = foam_force(sys, col, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
                     lc.k[j + 1] = e.stiffness_n_per_m;
                     lc.c[j + 1] = e.damping_ns_per_m;
                 }

@@ -280,7 +280,7 @@ fn finish(
             let p = &col.pieces[j];
             strain[j] = strain_near(
                 &prep.laws[p.material],
-                (forces[i] + loads[i][j]) / sys.area_m2,
+                (forces[i] + loads[i][j]) / col.area_m2,
                 eq.strain[i][j],
             )
             .map_err(|failure| ContactError::StaticRoot {
@@ -337,7 +337,6 @@ impl StaticSolution {
     /// The docs/model.md §2.4 static report.
     pub fn report(&self, sys: &ContactSystem, densification_strain: f64) -> StaticReport {
         let u = self.uniformity();
-        let a = sys.area_m2;
         let layer_max = |j: usize| {
             (j < sys.n_layers).then(|| {
                 self.piece_strain
@@ -349,11 +348,17 @@ impl StaticSolution {
         StaticReport {
             sink_mm: -self.x2_m * 1e3,
             column_forces_n: self.column_forces_n.clone(),
-            pressures_kpa: self.column_forces_n.iter().map(|f| f / a / 1e3).collect(),
+            pressures_kpa: self
+                .column_forces_n
+                .iter()
+                .zip(&sys.columns)
+                .map(|(f, c)| f / c.area_m2 / 1e3)
+                .collect(),
             pressures_mmhg: self
                 .column_forces_n
                 .iter()
-                .map(|f| f / a / PA_PER_MMHG)
+                .zip(&sys.columns)
+                .map(|(f, c)| f / c.area_m2 / PA_PER_MMHG)
                 .collect(),
             peak_n: u.peak_n,
             pmr: u.pmr,

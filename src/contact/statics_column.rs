@@ -129,7 +129,7 @@ pub(crate) fn drop_for_force(
     for (j, p) in col.pieces().iter().enumerate() {
         let (e, ds) = strain_near(
             &prep.laws[p.material],
-            (force + loads[j]) / sys.area_m2,
+            (force + loads[j]) / col.area_m2,
             warm.strain[j],
         )
         .map_err(|failure| ContactError::StaticRoot {
@@ -139,7 +139,7 @@ pub(crate) fn drop_for_force(
         })?;
         warm.strain[j] = e;
         d += p.thickness_m * e;
-        dd += p.thickness_m / (sys.area_m2 * ds);
+        dd += p.thickness_m / (col.area_m2 * ds);
     }
     Ok((d, dd))
 }

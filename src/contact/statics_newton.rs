@@ -37,7 +37,6 @@ pub(crate) fn coupled_newton(
     d_start: f64,
 ) -> Option<Equilibrium> {
     let n = sys.n_columns();
-    let a = sys.area_m2;
     let weight = sys.weight_n();
     let mut d = d_start;
     let mut f = vec![0.0; n];
@@ -60,6 +59,7 @@ pub(crate) fn coupled_newton(
                 continue;
             }
             let col = &sys.columns[i];
+            let a = col.area_m2;
             if f[i] <= 0.0 {
                 // Newly in contact: let the tissue take the whole extra drop.
                 let (ft, _) = prep.tissue[i].force_and_tangent(d - d0[i]);
@@ -115,6 +115,7 @@ pub(crate) fn coupled_newton(
                 continue;
             }
             let col = &sys.columns[i];
+            let a = col.area_m2;
             for j in 0..col.n_pieces {
                 let next = eps[i][j] + (rho[i][j] + df / a) / slope[i][j];
                 // Keep the strain inside (0, 2): beyond it the step is not to be trusted.

@@ -81,6 +81,10 @@ pub struct Piece {
 /// One column: tissue over 0, 1 or 2 cushion pieces (top first).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// Contact area `A_i` of the column (a strip column or a surface cell) \[m²\]:
+    /// the tissue, the pieces' elastic forces `A_i σ(ε)`, masses `ρ A_i L` and
+    /// dashpots `η A_i / L` all scale with it.
+    pub area_m2: f64,
     /// Effective clearance `D_i` \[m\].
     pub clearance_m: f64,
     /// Tissue elastic law, eq. (2).
@@ -114,8 +118,6 @@ pub struct ContactSystem {
     pub k_b_n_per_m: f64,
     /// `C_Isb` [N s/m].
     pub c_b_ns_per_m: f64,
-    /// Column area `A` \[m²\].
-    pub area_m2: f64,
     /// Number of layers (0 = stiff seat).
     pub n_layers: usize,
     /// Columns from the centre line outward.
@@ -205,6 +207,7 @@ impl ContactSystem {
                     };
                 }
                 Column {
+                    area_m2: area,
                     clearance_m: clearances_m[i],
                     tissue: occupant.tissue_law(i),
                     tissue_damping_ns_per_m: occupant.tissue_damping_ns_per_m,
@@ -219,7 +222,6 @@ impl ContactSystem {
             m_is2_kg: occupant.m_is2_kg(),
             k_b_n_per_m: occupant.k_isb_n_per_m(),
             c_b_ns_per_m: occupant.c_isb_ns_per_m(),
-            area_m2: area,
             n_layers,
             columns,
             materials,
@@ -229,6 +231,14 @@ impl ContactSystem {
     /// Body weight carried by the columns, `(M_Is1 + M_Is2) g` \[N\].
     pub fn weight_n(&self) -> f64 {
         (self.m_is1_kg + self.m_is2_kg) * GRAVITY
+    }
+
+    /// Column area `A` of the strip \[m²\]: every strip column has the same
+    /// area, so the strip's pressure measures (peak, mean, contact area
+    /// `2|L|A`) use this one value. A surface's cells keep their own
+    /// [`Column::area_m2`]; for a system without columns this is 0.
+    pub fn strip_area_m2(&self) -> f64 {
+        self.columns.first().map_or(0.0, |c| c.area_m2)
     }
 
     /// Number of columns.

@@ -149,7 +149,8 @@ impl DesignMetrics {
         let sys = ContactSystem::new(occupant, design, library).map_err(|e| e.to_string())?;
         let st = solve_static(&sys).map_err(|e| e.to_string())?;
         let statics = st.report(&sys, densification_strain);
-        let pressure = PressureMeasures::from_forces(&statics.column_forces_n, sys.area_m2).ok();
+        let pressure =
+            PressureMeasures::from_forces(&statics.column_forces_n, sys.strip_area_m2()).ok();
         let resonance = if linear {
             let (a, b, c) = RESONANCE_SWEEP_HZ;
             let r = LinearModel::new(&sys, &st)

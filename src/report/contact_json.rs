@@ -154,8 +154,11 @@ mod tests {
         let j = SimulationJson {
             design: d.name.clone(),
             static_: Some(rep.clone()),
-            interface_pressure: PressureMeasures::from_forces(&rep.column_forces_n, sys.area_m2)
-                .ok(),
+            interface_pressure: PressureMeasures::from_forces(
+                &rep.column_forces_n,
+                sys.strip_area_m2(),
+            )
+            .ok(),
             linear: Some(lin.clone()),
             nonlinear: None,
         };

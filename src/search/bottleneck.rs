@@ -381,7 +381,7 @@ impl ContextChains {
                 let mut ch = Chain::untabulated(
                     c,
                     &inp.laws,
-                    sys.area_m2,
+                    c.area_m2,
                     lim.max_foam_strain,
                     lim.no_tissue_bottoming,
                 );
@@ -1504,7 +1504,7 @@ mod tests {
             let eager = Chain::new(
                 col,
                 &laws,
-                sys.area_m2,
+                col.area_m2,
                 limits.max_foam_strain,
                 limits.no_tissue_bottoming,
                 &chains.grid,
@@ -1530,7 +1530,7 @@ mod tests {
             let eager = Chain::new(
                 col,
                 &laws,
-                sys.area_m2,
+                col.area_m2,
                 limits.max_foam_strain,
                 limits.no_tissue_bottoming,
                 &chains.grid,

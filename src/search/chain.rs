@@ -550,7 +550,7 @@ mod tests {
             let y = -st.x2_m;
             let mut total = 0.0;
             for (i, col) in sys.columns.iter().enumerate() {
-                let ch = Chain::new(col, &laws, sys.area_m2, 0.8, true, &grid);
+                let ch = Chain::new(col, &laws, col.area_m2, 0.8, true, &grid);
                 let f = ch.force_at(y, &grid);
                 assert!(
                     (f - st.column_forces_n[i]).abs() < 1e-8 * (1.0 + f),

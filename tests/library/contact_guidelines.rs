@@ -260,7 +260,8 @@ fn static_forces_sum_to_the_weight_and_satisfy_each_element() {
             let mut carried = fi;
             for (j, p) in col.pieces().iter().enumerate() {
                 carried += p.mass_kg * GRAVITY;
-                let n = foam_force(&s.sys, p, s.st.piece_strain[i][j] * p.thickness_m, 0.0).force_n;
+                let n = foam_force(&s.sys, col, p, s.st.piece_strain[i][j] * p.thickness_m, 0.0)
+                    .force_n;
                 assert!(
                     (n - carried).abs() <= 1e-8 * (1.0 + carried),
                     "{} column {} piece {j}: {n} vs {carried}",
@@ -326,6 +327,7 @@ fn linear_response_tends_to_the_body_mass_at_low_frequency() {
                     compliance += 1.0
                         / foam_force(
                             &s.sys,
+                            col,
                             piece,
                             s.st.piece_strain[i][j] * piece.thickness_m,
                             0.0,

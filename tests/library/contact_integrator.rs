@@ -41,9 +41,9 @@ fn drop_system() -> ContactSystem {
         m_is2_kg: M,
         k_b_n_per_m: 0.0,
         c_b_ns_per_m: 0.0,
-        area_m2: 1e-4,
         n_layers: 0,
         columns: vec![Column {
+            area_m2: 1e-4,
             clearance_m: 0.0,
             tissue: TissueLaw {
                 thickness_m: t0,

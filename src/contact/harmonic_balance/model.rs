@@ -173,8 +173,8 @@ impl<'a> HbModel<'a> {
             let (s, ds) = self.laws[p.material].stress_and_tangent(d / p.thickness_m);
             push_only(
                 d,
-                self.sys.area_m2 * s,
-                self.sys.area_m2 * ds / p.thickness_m,
+                col.area_m2 * s,
+                col.area_m2 * ds / p.thickness_m,
                 p.damping_ns_per_m,
                 r,
             )
