@@ -20,7 +20,10 @@
 //! - [`materials`]: foam stress–strain laws and the material library;
 //! - [`cushion`]: designs (layers, per-column materials and thicknesses);
 //! - [`contact`]: static equilibrium, linearised response, nonlinear sweeps;
-//! - [`pressure`]: interface-pressure measures (peak, mean, contact area, dispersion).
+//! - [`pressure`]: interface-pressure measures (peak, mean, contact area,
+//!   dispersion) of the strip, and of whole-seat pressure maps;
+//! - [`surface`]: the whole seat pan as a grid of cells under buttocks and
+//!   thighs, the occupant surface and surface designs (docs/surface.md).
 //!
 //! ## The product
 //! - [`search`]: the design search (docs/model.md §3): an exact static stage
@@ -80,3 +83,4 @@ pub mod pressure;
 pub mod report;
 pub mod search;
 pub mod smooth;
+pub mod surface;

@@ -29,6 +29,7 @@ pub mod report;
 pub mod search;
 pub mod shell;
 pub mod simulate;
+pub mod simulate_surface;
 pub mod smooth;
 pub mod spectrum;
 pub mod sweep;

@@ -452,6 +452,13 @@ pub fn write_plots(
 
 /// Runs `cushion simulate`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if args
+        .designs
+        .iter()
+        .any(|d| super::simulate_surface::is_surface_design(d))
+    {
+        return super::simulate_surface::run(&args);
+    }
     if let Some(p) = &args.population {
         return run_population(&args, p);
     }

@@ -188,27 +188,35 @@ impl LinearModel {
         }
     }
 
-    /// Writes `|F̂_i(f)|` into `out` and returns the largest [N per m/s²]
-    /// (NaN when any amplitude is not finite). Allocation-free.
+    /// Writes `|F̂_i(f)|` into `out` (one slot per column) and returns the
+    /// largest [N per m/s²] (NaN when any amplitude is not finite).
+    /// Allocation-free up to 64 columns.
     pub fn amplitudes_into(&self, f_hz: f64, out: &mut [f64]) -> f64 {
+        self.with_amplitudes(f_hz, |i, a| out[i] = a)
+    }
+
+    /// Calls `each(i, |F̂_i(f)|)` for every column and returns the largest
+    /// amplitude (NaN when any is not finite).
+    fn with_amplitudes(&self, f_hz: f64, mut each: impl FnMut(usize, f64)) -> f64 {
         let w = 2.0 * PI * f_hz;
-        let mut buf = [(Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)); 64];
+        let zero = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        let mut buf = [zero; 64];
+        let mut heap = Vec::new();
         let n = self.columns.len();
-        let (x2, _, xs) = if n <= 64 {
-            self.solve(w, &mut buf[..n])
+        let ab: &mut [(Complex64, Complex64)] = if n <= 64 {
+            &mut buf[..n]
         } else {
-            let mut v = vec![buf[0]; n];
-            let s = self.solve(w, &mut v);
-            buf[..64].copy_from_slice(&v[..64]);
-            s
+            heap.resize(n, zero);
+            &mut heap
         };
+        let (x2, _, xs) = self.solve(w, ab);
         let mut mx = 0.0f64;
         let mut finite = true;
-        for i in 0..n.min(64) {
-            let a = (buf[i].0 * x2 + buf[i].1 * xs).norm();
-            out[i] = a;
-            finite &= a.is_finite();
-            mx = mx.max(a);
+        for (i, (a, b)) in ab.iter().enumerate() {
+            let amp = (a * x2 + b * xs).norm();
+            each(i, amp);
+            finite &= amp.is_finite();
+            mx = mx.max(amp);
         }
         // f64::max drops a NaN: report it instead, so callers can refuse it.
         if finite {
@@ -218,10 +226,9 @@ impl LinearModel {
         }
     }
 
-    /// Largest column amplitude at `f_hz` [N per m/s²].
+    /// Largest column amplitude at `f_hz` [N per m/s²], over every column.
     pub fn peak_amplitude(&self, f_hz: f64) -> f64 {
-        let mut out = [0.0; 64];
-        self.amplitudes_into(f_hz, &mut out)
+        self.with_amplitudes(f_hz, |_, _| {})
     }
 
     /// The contact resonance: the frequency in `[f_min, f_max]` maximising
@@ -236,6 +243,56 @@ impl LinearModel {
         f_max: f64,
         f_step: f64,
     ) -> Result<Resonance, ContactError> {
+        self.locate_peak(f_min, f_max, f_step, "largest column amplitude", |f| {
+            self.peak_amplitude(f)
+        })
+    }
+
+    /// The resonance of the total contact force `|Σ F̂_i(f)|` (the apparent
+    /// mass on the seat), located as [`LinearModel::contact_resonance`]
+    /// locates the largest column amplitude's.
+    pub fn total_force_resonance(
+        &self,
+        f_min: f64,
+        f_max: f64,
+        f_step: f64,
+    ) -> Result<Resonance, ContactError> {
+        self.locate_peak(f_min, f_max, f_step, "total contact force", |f| {
+            self.total_force_amplitude(f)
+        })
+    }
+
+    /// `|Σ F̂_i(f)|` [N per m/s²], allocation-free up to 64 columns.
+    pub fn total_force_amplitude(&self, f_hz: f64) -> f64 {
+        let w = 2.0 * PI * f_hz;
+        let zero = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        let mut buf = [zero; 64];
+        let mut heap = Vec::new();
+        let n = self.columns.len();
+        let ab: &mut [(Complex64, Complex64)] = if n <= 64 {
+            &mut buf[..n]
+        } else {
+            heap.resize(n, zero);
+            &mut heap
+        };
+        let (x2, _, xs) = self.solve(w, ab);
+        ab.iter()
+            .map(|(a, b)| a * x2 + b * xs)
+            .sum::<Complex64>()
+            .norm()
+    }
+
+    /// The maximum of `measure(f)` over `[f_min, f_max]`: on the `f_step`
+    /// grid, refined on a 0.01 Hz grid within one coarse step either side; a
+    /// maximum within 0.005 Hz of a band end is [`Resonance::AtBandEdge`].
+    fn locate_peak(
+        &self,
+        f_min: f64,
+        f_max: f64,
+        f_step: f64,
+        what: &str,
+        measure: impl Fn(f64) -> f64,
+    ) -> Result<Resonance, ContactError> {
         let grid = frequency_grid(f_min, f_max, f_step);
         let finite = |f: f64, p: f64| {
             if p.is_finite() {
@@ -243,13 +300,13 @@ impl LinearModel {
             } else {
                 Err(ContactError::NonFinite {
                     solve: "linearised response",
-                    detail: format!("largest column amplitude at {f} Hz is {p}"),
+                    detail: format!("{what} at {f} Hz is {p}"),
                 })
             }
         };
         let (mut fb, mut pb) = (grid[0], f64::NEG_INFINITY);
         for &f in &grid {
-            let p = finite(f, self.peak_amplitude(f))?;
+            let p = finite(f, measure(f))?;
             if p > pb {
                 fb = f;
                 pb = p;
@@ -260,7 +317,7 @@ impl LinearModel {
         let n = ((hi - lo) / RESONANCE_RESOLUTION_HZ).round() as usize;
         for k in 0..=n {
             let f = lo + k as f64 * RESONANCE_RESOLUTION_HZ;
-            let p = finite(f, self.peak_amplitude(f))?;
+            let p = finite(f, measure(f))?;
             if p > pb {
                 fb = f;
                 pb = p;
@@ -285,16 +342,7 @@ impl LinearModel {
             .iter()
             .map(|&f| {
                 let mut v = vec![0.0; n];
-                if n <= 64 {
-                    self.amplitudes_into(f, &mut v);
-                } else {
-                    v = self
-                        .response(f)
-                        .column_force
-                        .iter()
-                        .map(|c| c.norm())
-                        .collect();
-                }
+                self.amplitudes_into(f, &mut v);
                 v
             })
             .collect();

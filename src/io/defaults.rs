@@ -223,3 +223,93 @@ mod tests {
         );
     }
 }
+
+/// The embedded reference occupant surface (docs/surface.md §3).
+pub const REFERENCE_SURFACE_TOML: &str =
+    include_str!("../../designs/occupants/reference-surface.toml");
+
+/// The reference surface designs, embedded: `(name, text)` (docs/surface.md §4).
+pub const REFERENCE_SURFACE_DESIGNS: &[(&str, &str)] = &[
+    (
+        "surface-stiff",
+        include_str!("../../designs/surface/stiff.toml"),
+    ),
+    (
+        "surface-flat-homogeneous",
+        include_str!("../../designs/surface/flat-homogeneous.toml"),
+    ),
+    (
+        "surface-shaped-homogeneous",
+        include_str!("../../designs/surface/shaped-homogeneous.toml"),
+    ),
+    (
+        "surface-flat-2mat",
+        include_str!("../../designs/surface/flat-2mat.toml"),
+    ),
+    (
+        "surface-shaped-2mat",
+        include_str!("../../designs/surface/shaped-2mat.toml"),
+    ),
+    (
+        "surface-flat-3mat",
+        include_str!("../../designs/surface/flat-3mat.toml"),
+    ),
+    (
+        "surface-shaped-3mat",
+        include_str!("../../designs/surface/shaped-3mat.toml"),
+    ),
+    (
+        "surface-tuberosity-insert",
+        include_str!("../../designs/surface/tuberosity-insert.toml"),
+    ),
+];
+
+/// The reference body shape over the strip occupant `strip`, and its default grid.
+pub fn surface_shape_over(
+    strip: &Occupant,
+) -> (crate::surface::SurfaceShape, crate::surface::SurfaceGrid) {
+    super::surface_file::parse_surface_shape(
+        REFERENCE_SURFACE_TOML,
+        "designs/occupants/reference-surface.toml (embedded)",
+        strip,
+    )
+    .expect("embedded reference surface is valid (checked by the unit tests)")
+}
+
+/// The reference body shape (over [`reference_occupant`]) and its default grid.
+pub fn reference_surface_shape() -> (crate::surface::SurfaceShape, crate::surface::SurfaceGrid) {
+    surface_shape_over(&reference_occupant())
+}
+
+/// The reference occupant surface on the default grid (12 × 12 mm cells, half seat).
+pub fn reference_surface() -> crate::surface::OccupantSurface {
+    let (shape, grid) = reference_surface_shape();
+    shape
+        .on(grid)
+        .expect("the reference surface covers cells (checked by the unit tests)")
+}
+
+/// A reference surface design by name (`surface-stiff`, `surface-shaped-3mat`, …), or `None`.
+pub fn reference_surface_design(name: &str) -> Option<crate::surface::SurfaceDesign> {
+    REFERENCE_SURFACE_DESIGNS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(n, t)| {
+            super::surface_file::parse_surface_design(
+                t,
+                &format!(
+                    "designs/surface/{}.toml (embedded)",
+                    n.trim_start_matches("surface-")
+                ),
+                None,
+                &reference_design,
+                Some(&embedded_library()),
+            )
+            .expect("embedded surface design is valid (checked by the unit tests)")
+        })
+}
+
+/// The names of the reference surface designs.
+pub fn reference_surface_design_names() -> Vec<&'static str> {
+    REFERENCE_SURFACE_DESIGNS.iter().map(|(n, _)| *n).collect()
+}

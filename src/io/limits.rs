@@ -196,6 +196,57 @@ pub const TISSUE_F0_N: Range = Range::above(
 /// Fewest and most tissue columns.
 pub const OCCUPANT_COLUMNS: (usize, usize) = (1, 100);
 
+// ------------------------------------------------------------------ surfaces
+
+/// Cell pitch of a surface grid \[mm\].
+pub const CELL_PITCH_MM: Range = Range::closed(
+    1.0,
+    100.0,
+    "mm",
+    "a pressure mat's sensels are 5–30 mm apart; 100 mm cells no longer resolve the tuberosities",
+    "the reference surface uses 12 mm",
+);
+/// Seat-pan width and depth, and positions on the seat pan \[mm\].
+pub const SEAT_SIZE_MM: Range = Range::closed(
+    0.0,
+    2000.0,
+    "mm",
+    "a seat pan is some 400–600 mm wide and deep; 2 m covers a bench",
+    "lengths are in mm",
+);
+/// Share of the seated mass carried by a surface.
+pub const LOAD_FRACTION: Range = Range::closed(
+    0.05,
+    1.0,
+    "",
+    "the share of the seated mass the surface carries: 1 for a whole seat pan",
+    "a seat pan carries the whole seated mass: 1",
+);
+/// A radius or half width of the body shape \[mm\].
+pub const SHAPE_RADIUS_MM: Range = Range::closed(
+    1.0,
+    2000.0,
+    "mm",
+    "a curvature radius or half width of the buttocks or thighs",
+    "lengths are in mm",
+);
+/// Tissue-law scale per area `f0 = F0/A` \[kPa\].
+pub const TISSUE_F0_KPA: Range = Range::above(
+    0.0,
+    1e4,
+    "kPa",
+    "F0 per unit area; the reference strip has 17.4 kPa (10 N on 5.76 cm²) and 86.8 kPa under the tuberosities",
+    "",
+);
+/// Tissue damping per area \[kPa s/m\].
+pub const TISSUE_DAMPING_KPA_S_PER_M: Range = Range::above(
+    0.0,
+    1e5,
+    "kPa s/m",
+    "the reference strip has 86.8 kPa s/m (50 N s/m per 5.76 cm² column)",
+    "",
+);
+
 // -------------------------------------------------- apparent-mass parameters
 
 /// A mass m1, m2 or m3 of the apparent-mass model \[kg\].
@@ -321,6 +372,38 @@ pub const TABLE: &[(&str, &str, Range)] = &[
     ("occupant", "thickness_mm[k]", TISSUE_THICKNESS_MM),
     ("occupant", "clearance_mm[k]", CLEARANCE_MM),
     ("occupant", "f0_n[k]", TISSUE_F0_N),
+    (
+        "surface",
+        "grid.lateral_pitch_mm, grid.fore_aft_pitch_mm",
+        CELL_PITCH_MM,
+    ),
+    (
+        "surface",
+        "grid.width_mm, grid.depth_mm, *_from_*_mm, length_mm, half_breadth_mm, thigh.axis_mm",
+        SEAT_SIZE_MM,
+    ),
+    ("surface", "load_fraction", LOAD_FRACTION),
+    (
+        "surface",
+        "buttock_radius_mm, thigh.half_width_mm",
+        SHAPE_RADIUS_MM,
+    ),
+    (
+        "surface",
+        "thickness_mm (per cell), thigh.thickness_mm",
+        TISSUE_THICKNESS_MM,
+    ),
+    (
+        "surface",
+        "clearance_mm (per cell), thigh.clearance_mm, thigh.rise_mm",
+        CLEARANCE_MM,
+    ),
+    ("surface", "f0_kpa (per cell), thigh.f0_kpa", TISSUE_F0_KPA),
+    (
+        "surface",
+        "tissue_damping_kpa_s_per_m",
+        TISSUE_DAMPING_KPA_S_PER_M,
+    ),
     (
         "apparent-mass parameters",
         "m1_kg, m2_kg, m3_kg",

@@ -14,6 +14,7 @@
 //! | measured floor record (CSV) | [`comfort_csv::parse_time_history`] | [`crate::comfort::spectra::TimeHistory`] |
 //! | population (`designs/occupants/*.toml`) | [`population_file::parse_population`] | [`crate::population::Population`] |
 //! | anthropometric survey (CSV) | [`anthropometry_csv::parse_anthropometry_csv`] | [`crate::population::Survey`] |
+//! | surface design, occupant surface, body shape (TOML with `[grid]`, CSV grids) | [`surface_file`] | [`crate::surface::SurfaceDesign`], [`crate::surface::OccupantSurface`], [`crate::surface::SurfaceShape`] |
 //! | search spec (TOML) | [`search_spec_file::parse_spec`] | [`crate::search::SearchSpec`] (then [`search_spec_file::validate_spec`] → [`crate::search::ValidSpec`]) |
 //!
 //! [`defaults`] assembles the embedded defaults (reference occupant, material
@@ -57,6 +58,7 @@ pub mod range;
 pub mod record_csv;
 pub mod search_folder;
 pub mod search_spec_file;
+pub mod surface_file;
 pub mod transmissibility_csv;
 
 pub use error::{show_number, InputError};

@@ -20,6 +20,8 @@
 //! reference 12 mm pitch). PPI averages the peak over about 10 cm² (two
 //! columns, 11.5 cm² in the reference strip), after Sprigle et al. (2003).
 
+pub mod map;
+
 use crate::contact::statics::PA_PER_MMHG;
 use crate::contact::uniformity::CONTACT_THRESHOLD_N;
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,272 @@
+//! `cushion simulate SURFACE-DESIGN...`: a surface design (a design file with
+//! a `[grid]` table, or a reference surface design name) solved on an
+//! occupant surface (docs/surface.md): the static pressure map and its
+//! measures, the linearised response with the seat resonance and the
+//! dynamic map, and the nonlinear sweep when asked. `--json` carries every
+//! covered cell (position, area, T⁰, D⁰, F0, stack, force); `--csv` the
+//! per-cell table; `--plot DIR` the heat maps (`pressure-map-NAME.svg`,
+//! `dynamic-map-NAME.svg`) and the map as a CSV grid (`pressure-map-NAME.csv`).
+//!
+//! `--occupant FILE` is an occupant surface given cell by cell (a file with
+//! `[grid]`), a body shape (a file with `[thigh]`, like
+//! `designs/occupants/reference-surface.toml`), or a strip occupant, whose
+//! section then lies under the tuberosities of the reference shape.
+
+use super::output::{Console, OutputTarget};
+use super::simulate::{Args, Config};
+use crate::contact::linear::frequency_grid;
+use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
+use crate::io::{defaults, occupant_file, read_text, surface_file};
+use crate::materials::MaterialLibrary;
+use crate::report::pressure_map::{
+    cell_rows, cell_rows_csv, dynamic_map_svg, map_csv, static_map_svg, surface_json,
+    DEFAULT_SCALE_MMHG,
+};
+use crate::surface::simulate::{run_surface, Band, SurfaceRun};
+use crate::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid};
+use anyhow::Context;
+use serde::Serialize;
+use std::path::Path;
+
+/// Whether `arg` names a surface design: a reference surface design name,
+/// or a readable TOML file with a `[grid]` table.
+pub fn is_surface_design(arg: &str) -> bool {
+    if defaults::reference_surface_design(arg).is_some() {
+        return true;
+    }
+    let p = Path::new(arg);
+    p.is_file()
+        && std::fs::read_to_string(p)
+            .map(|t| surface_file::is_surface_file(&t))
+            .unwrap_or(false)
+}
+
+/// The surface design of `arg` (a file or a reference surface design name).
+pub fn surface_design(arg: &str, lib: &MaterialLibrary) -> anyhow::Result<SurfaceDesign> {
+    if let Some(d) = defaults::reference_surface_design(arg) {
+        return Ok(d);
+    }
+    Ok(surface_file::load_surface_design(
+        Path::new(arg),
+        &defaults::reference_design,
+        lib,
+    )?)
+}
+
+/// The occupant surface for a design on `grid`, from `--occupant` (see the module docs).
+pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Result<OccupantSurface> {
+    let (shape, surface) = match file {
+        None => (Some(defaults::reference_surface_shape().0), None),
+        Some(p) => {
+            let text = read_text(p)?;
+            let table: Option<toml::Table> = text.parse().ok();
+            let has = |k: &str| table.as_ref().is_some_and(|t| t.contains_key(k));
+            if has("thigh") {
+                let strip = defaults::reference_occupant();
+                let (s, _) =
+                    surface_file::parse_surface_shape(&text, &p.display().to_string(), &strip)?;
+                (Some(s), None)
+            } else if has("grid") {
+                (None, Some(surface_file::load_occupant_surface(p)?))
+            } else {
+                let strip = occupant_file::load_occupant(p)?;
+                (Some(defaults::surface_shape_over(&strip).0), None)
+            }
+        }
+    };
+    match (shape, surface) {
+        (_, Some(s)) => Ok(s),
+        (Some(shape), None) => shape
+            .on(grid)
+            .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name)),
+        (None, None) => unreachable!("one of the two is set above"),
+    }
+}
+
+/// The JSON of one surface run with its nonlinear sweep.
+#[derive(Serialize)]
+struct RunJson {
+    #[serde(flatten)]
+    run: crate::report::pressure_map::SurfaceJson,
+    nonlinear: Option<NonlinearJson>,
+}
+
+/// The nonlinear sweep's summary (per-cell tables stay out: hundreds of cells × frequencies).
+#[derive(Serialize)]
+struct NonlinearJson {
+    amplitude_ms2: f64,
+    resonance_hz: Option<f64>,
+    peak_frequency_hz: f64,
+    peak_first_harmonic_n: f64,
+    frequencies_hz: Vec<f64>,
+    max_cell_first_harmonic_n: Vec<f64>,
+    max_cell_force_n: Vec<f64>,
+}
+
+fn nonlinear_json(s: &NonlinearSweep, a: f64) -> NonlinearJson {
+    let mx = |rows: &[Vec<f64>]| {
+        rows.iter()
+            .map(|r| r.iter().cloned().fold(0.0, f64::max))
+            .collect()
+    };
+    NonlinearJson {
+        amplitude_ms2: a,
+        resonance_hz: s.resonance_hz,
+        peak_frequency_hz: s.peak_frequency_hz,
+        peak_first_harmonic_n: s.peak_first_harmonic_n,
+        frequencies_hz: s.frequencies_hz.clone(),
+        max_cell_first_harmonic_n: mx(&s.column_first_harmonic_n),
+        max_cell_force_n: mx(&s.column_max_n),
+    }
+}
+
+fn summary(run: &SurfaceRun, nl: Option<&NonlinearSweep>) -> String {
+    let g = &run.surface.grid;
+    let mut s = format!(
+        "{} on {} ({} × {} cells of {} × {} mm, {} seat, {} covered):\n  sink {:.2} mm, strip band through the tuberosities carries {:.1} % of the load\n",
+        run.design.design.name,
+        run.surface.occupant.name,
+        g.columns,
+        g.rows,
+        g.lateral_pitch_m * 1e3,
+        g.fore_aft_pitch_m * 1e3,
+        g.symmetry.as_str(),
+        run.system.n_columns(),
+        run.report.sink_mm,
+        100.0 * run.strip_band_share,
+    );
+    match &run.measures {
+        Some(m) => {
+            s += &format!(
+                "  peak {:.1} mmHg, PPI {:.1} mmHg ({:.1} cm²), mean {:.1} mmHg, contact area {:.0} cm², CV {:.3}, dispersion index {:.3}\n  centre of pressure {:.1} mm from the back, thighs carry {:.1} %\n",
+                m.peak_pressure_mmhg,
+                m.peak_pressure_index_mmhg,
+                m.ppi_window_cm2,
+                m.mean_pressure_mmhg,
+                m.contact_area_cm2,
+                m.cv,
+                m.dispersion_index,
+                m.cop_fore_aft_mm,
+                100.0 * m.thigh_load_share
+            );
+            for t in &m.tuberosities {
+                s += &format!(
+                    "  tuberosity peak {:.1} mmHg at ({:.0}, {:.0}) mm\n",
+                    t.peak_mmhg, t.lateral_mm, t.fore_aft_mm
+                );
+            }
+        }
+        None => s += "  no cell reaches 5 mmHg: no map measures\n",
+    }
+    if let Some(l) = &run.linear {
+        s += &format!(
+            "  seat resonance (total contact force) {}, largest cell amplitude at {:.2} Hz\n",
+            l.seat_resonance
+                .f_hz()
+                .map_or("outside the band".to_string(), |f| format!("{f:.2} Hz")),
+            l.sweep.peak_frequency_hz
+        );
+    }
+    if let Some(n) = nl {
+        s += &format!(
+            "  nonlinear resonance {}, peak first harmonic {:.3} N\n",
+            n.resonance_hz
+                .map_or("outside the band".to_string(), |f| format!("{f:.2} Hz")),
+            n.peak_first_harmonic_n
+        );
+    }
+    if !run.report.flags.is_clear() {
+        s += &format!("  flags: {}\n", run.report.flags.labels().join(", "));
+    }
+    s
+}
+
+/// Runs `cushion simulate` on surface designs.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    if args.population.is_some() {
+        anyhow::bail!("--population: populations of occupant surfaces are not available; simulate a surface design for one occupant surface");
+    }
+    let cfg = Config::from_args(args)?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--csv", args.csv.as_ref()),
+        ("--plot", args.plot.as_ref()),
+    ])?;
+    let plot_dir = args
+        .plot
+        .as_ref()
+        .map(|p: &OutputTarget| p.dir("--plot"))
+        .transpose()?;
+    let lib = super::common::library(args.materials.as_ref())?;
+    let band = cfg.modes.linear.then_some(Band {
+        f_min_hz: cfg.f_min_hz,
+        f_max_hz: cfg.f_max_hz,
+        f_step_hz: cfg.f_step_hz,
+    });
+    let mut runs = Vec::new();
+    for arg in &args.designs {
+        if !is_surface_design(arg) {
+            anyhow::bail!("{arg}: a strip design cannot be simulated together with surface designs; run them separately");
+        }
+        let d = surface_design(arg, &lib)?;
+        let surf = occupant_surface(args.occupant.as_deref(), d.grid)
+            .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
+        let run = run_surface(&surf, &d, &lib, cfg.densification_strain, band)
+            .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
+        let nl = if cfg.modes.nonlinear {
+            let freqs = frequency_grid(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz);
+            eprintln!(
+                "{}: nonlinear sweep over {} frequencies on {} cells at a = {} m/s²…",
+                d.design.name,
+                freqs.len(),
+                run.system.n_columns(),
+                cfg.amplitude_ms2
+            );
+            let opts = HarmonicOptions {
+                amplitude_ms2: cfg.amplitude_ms2,
+                ..HarmonicOptions::default()
+            };
+            Some(
+                nonlinear_sweep(&run.system, &run.statics, &freqs, &opts).with_context(|| {
+                    format!("{arg}: design '{}': nonlinear sweep", d.design.name)
+                })?,
+            )
+        } else {
+            None
+        };
+        runs.push((run, nl));
+    }
+    let reports: Vec<RunJson> = runs
+        .iter()
+        .map(|(r, nl)| RunJson {
+            run: surface_json(r),
+            nonlinear: nl.as_ref().map(|n| nonlinear_json(n, cfg.amplitude_ms2)),
+        })
+        .collect();
+    for r in &reports {
+        crate::report::finite::check_finite(r).context("the surface report")?;
+    }
+    let rows: Vec<_> = runs.iter().flat_map(|(r, _)| cell_rows(r)).collect();
+    let csv_text = cell_rows_csv(&rows).context("cannot format the per-cell CSV table")?;
+    let text: String = runs.iter().map(|(r, nl)| summary(r, nl.as_ref())).collect();
+    console.print(&text)?;
+    super::output::write_json_csv(args.json.as_ref(), &reports, args.csv.as_ref(), &csv_text)?;
+    if let Some(dir) = plot_dir {
+        let mut n = 0;
+        for (r, _) in &runs {
+            let name = &r.design.design.name;
+            let svg = static_map_svg(r, DEFAULT_SCALE_MMHG)?;
+            super::output::write_file(&dir.join(format!("pressure-map-{name}.svg")), &svg)?;
+            let csv = map_csv(&r.map);
+            crate::report::finite::check_csv(&csv).context("the pressure-map grid")?;
+            super::output::write_file(&dir.join(format!("pressure-map-{name}.csv")), &csv)?;
+            n += 2;
+            if let Some(svg) = dynamic_map_svg(r) {
+                super::output::write_file(&dir.join(format!("dynamic-map-{name}.svg")), &svg?)?;
+                n += 1;
+            }
+        }
+        eprintln!("wrote {n} files into {}", dir.display());
+    }
+    Ok(())
+}
