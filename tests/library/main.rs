@@ -20,4 +20,5 @@ mod population_search;
 mod properties;
 mod search;
 mod shard;
+mod surface;
 mod vibration_record;
