@@ -243,9 +243,14 @@ impl LinearModel {
         f_max: f64,
         f_step: f64,
     ) -> Result<Resonance, ContactError> {
-        self.locate_peak(f_min, f_max, f_step, "largest column amplitude", |f| {
-            self.peak_amplitude(f)
-        })
+        self.locate_peak(
+            f_min,
+            f_max,
+            f_step,
+            "largest column amplitude",
+            None,
+            |f| self.peak_amplitude(f),
+        )
     }
 
     /// The resonance of the total contact force `|Σ F̂_i(f)|` (the apparent
@@ -257,7 +262,7 @@ impl LinearModel {
         f_max: f64,
         f_step: f64,
     ) -> Result<Resonance, ContactError> {
-        self.locate_peak(f_min, f_max, f_step, "total contact force", |f| {
+        self.locate_peak(f_min, f_max, f_step, "total contact force", None, |f| {
             self.total_force_amplitude(f)
         })
     }
@@ -285,12 +290,14 @@ impl LinearModel {
     /// The maximum of `measure(f)` over `[f_min, f_max]`: on the `f_step`
     /// grid, refined on a 0.01 Hz grid within one coarse step either side; a
     /// maximum within 0.005 Hz of a band end is [`Resonance::AtBandEdge`].
+    /// `coarse`, when given, holds `measure` on the `f_step` grid already.
     fn locate_peak(
         &self,
         f_min: f64,
         f_max: f64,
         f_step: f64,
         what: &str,
+        coarse: Option<&[f64]>,
         measure: impl Fn(f64) -> f64,
     ) -> Result<Resonance, ContactError> {
         let grid = frequency_grid(f_min, f_max, f_step);
@@ -305,8 +312,8 @@ impl LinearModel {
             }
         };
         let (mut fb, mut pb) = (grid[0], f64::NEG_INFINITY);
-        for &f in &grid {
-            let p = finite(f, measure(f))?;
+        for (k, &f) in grid.iter().enumerate() {
+            let p = finite(f, coarse.map_or_else(|| measure(f), |c| c[k]))?;
             if p > pb {
                 fb = f;
                 pb = p;
@@ -354,7 +361,18 @@ impl LinearModel {
                 });
             }
         }
-        let r = self.contact_resonance(f_min, f_max, f_step)?;
+        let maxima: Vec<f64> = rows
+            .iter()
+            .map(|r| r.iter().cloned().fold(0.0, f64::max))
+            .collect();
+        let r = self.locate_peak(
+            f_min,
+            f_max,
+            f_step,
+            "largest column amplitude",
+            Some(&maxima),
+            |f| self.peak_amplitude(f),
+        )?;
         Ok(LinearSweep {
             frequencies_hz: freqs,
             column_amplitude_n_per_ms2: rows,

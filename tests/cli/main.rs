@@ -15,6 +15,7 @@ mod cli_limits;
 mod cli_output;
 mod cli_search;
 mod cli_simulate;
+mod cli_surface;
 mod docs;
 mod junit_schema;
 mod smooth;
