@@ -7,7 +7,7 @@
 //! ```text
 //! peak pressure            P_max = max_k p_k                                  [mmHg]
 //! peak pressure index      PPI = max over windows W ∋ k_max of mean_{k∈W} p_k [mmHg]
-//!                          (W: n_x × n_y cells, area closest to 9.5 cm²)
+//!                          (W: n_x × n_y cells, n_x/n_y within 1/2–2, area closest to 9.5 cm²)
 //! mean pressure            P_mean = mean_{k∈L} p_k                            [mmHg]
 //! contact area             A_c = |L| A                                        [cm²]
 //! coefficient of variation CV = std_{k∈L} p / P_mean                           [-]
@@ -215,7 +215,8 @@ impl PressureMap {
 
     /// The peak pressure index \[mmHg\] and its window's area \[m²\]: the
     /// highest mean over the windows of the shape closest to
-    /// [`PPI_AREA_M2`] (both orientations) that contain the peak cell.
+    /// [`PPI_AREA_M2`] among those no more than twice as long as wide (both
+    /// orientations) that contain the peak cell.
     fn ppi(&self, p: &[f64], k_max: usize) -> (f64, f64) {
         let g = &self.grid;
         let a = g.cell_area_m2();
@@ -223,6 +224,9 @@ impl PressureMap {
         let mut best = f64::INFINITY;
         for nx in 1..=g.columns.min(40) {
             for ny in 1..=g.rows.min(40) {
+                if nx.max(ny) > 2 * nx.min(ny) {
+                    continue; // a window about the peak, not a line through it
+                }
                 let d = ((nx * ny) as f64 * a - PPI_AREA_M2).abs();
                 if d < best - 1e-12 {
                     best = d;
