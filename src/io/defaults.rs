@@ -151,79 +151,6 @@ pub fn reference_z() -> ConditionSet {
         .clone()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_embedded_file_passes_its_own_validation() {
-        let occ = reference_occupant();
-        assert_eq!(occ.n_columns(), 13);
-        let lib = embedded_library();
-        assert_eq!(lib.len(), EMBEDDED_MATERIALS.len());
-        let designs = reference_designs();
-        assert_eq!(designs.len(), 7);
-        assert_eq!(
-            reference_design_names(),
-            [
-                "stiff",
-                "flat-homogeneous",
-                "shaped-homogeneous",
-                "flat-2mat",
-                "shaped-2mat",
-                "flat-3mat",
-                "shaped-3mat"
-            ]
-        );
-        for (n, t) in REFERENCE_DESIGNS {
-            parse_design(t, n, Some(&lib)).unwrap();
-        }
-        assert!(reference_design("stiff").unwrap().layers.is_empty());
-        assert!(reference_design("nope").is_none());
-        assert_eq!(conditions().len(), 25);
-        assert_eq!(reference_z().static_mass_kg(), 51.6);
-    }
-
-    #[test]
-    fn a_user_file_extends_or_replaces_the_embedded_sets() {
-        use crate::body::Condition;
-        use crate::io::param_file::tests::ONE;
-        let dir = tempfile::tempdir().unwrap();
-        let (add, same, only) = (
-            dir.path().join("add.toml"),
-            dir.path().join("same.toml"),
-            dir.path().join("only.toml"),
-        );
-        std::fs::write(&add, ONE).unwrap();
-        std::fs::write(&same, ONE.replace("\"me\"", "\"reference\"")).unwrap();
-        std::fs::write(&only, format!("replace_defaults = true\n{ONE}")).unwrap();
-        assert_eq!(load_condition_sets(None).unwrap().len(), 25);
-        let all = load_condition_sets(Some(&add)).unwrap();
-        assert_eq!(all.len(), 26);
-        assert_eq!(all.get("me", Axis::Z).unwrap().condition, Condition::Custom);
-        let all = load_condition_sets(Some(&same)).unwrap();
-        assert_eq!(all.len(), 25);
-        assert_eq!(
-            all.get("reference", Axis::Z).unwrap().m1_kg,
-            40.0,
-            "the user's row replaces Table 1's 45.6 kg"
-        );
-        assert_eq!(
-            all.get("reference", Axis::X).unwrap().m1_kg,
-            conditions().get("reference", Axis::X).unwrap().m1_kg
-        );
-        let all = load_condition_sets(Some(&only)).unwrap();
-        assert_eq!(all.ids(), ["me"]);
-        let e = load_condition_sets(Some(&dir.path().join("missing.toml")))
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("missing.toml") && e.contains("cannot read"),
-            "{e}"
-        );
-    }
-}
-
 /// The embedded reference occupant surface (docs/surface.md §3).
 pub const REFERENCE_SURFACE_TOML: &str =
     include_str!("../../designs/occupants/reference-surface.toml");
@@ -312,4 +239,90 @@ pub fn reference_surface_design(name: &str) -> Option<crate::surface::SurfaceDes
 /// The names of the reference surface designs.
 pub fn reference_surface_design_names() -> Vec<&'static str> {
     REFERENCE_SURFACE_DESIGNS.iter().map(|(n, _)| *n).collect()
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_surface_files_pass_their_own_validation() {
+        let s = reference_surface();
+        assert_eq!((s.grid.columns, s.grid.rows), (20, 38));
+        assert_eq!(s.occupant.n_columns(), 608);
+        for name in reference_surface_design_names() {
+            let d = reference_surface_design(name).unwrap();
+            assert_eq!(d.grid, s.grid, "{name}");
+            assert!(d.on(&s).is_ok(), "{name}");
+        }
+    }
+
+    #[test]
+    fn every_embedded_file_passes_its_own_validation() {
+        let occ = reference_occupant();
+        assert_eq!(occ.n_columns(), 13);
+        let lib = embedded_library();
+        assert_eq!(lib.len(), EMBEDDED_MATERIALS.len());
+        let designs = reference_designs();
+        assert_eq!(designs.len(), 7);
+        assert_eq!(
+            reference_design_names(),
+            [
+                "stiff",
+                "flat-homogeneous",
+                "shaped-homogeneous",
+                "flat-2mat",
+                "shaped-2mat",
+                "flat-3mat",
+                "shaped-3mat"
+            ]
+        );
+        for (n, t) in REFERENCE_DESIGNS {
+            parse_design(t, n, Some(&lib)).unwrap();
+        }
+        assert!(reference_design("stiff").unwrap().layers.is_empty());
+        assert!(reference_design("nope").is_none());
+        assert_eq!(conditions().len(), 25);
+        assert_eq!(reference_z().static_mass_kg(), 51.6);
+    }
+
+    #[test]
+    fn a_user_file_extends_or_replaces_the_embedded_sets() {
+        use crate::body::Condition;
+        use crate::io::param_file::tests::ONE;
+        let dir = tempfile::tempdir().unwrap();
+        let (add, same, only) = (
+            dir.path().join("add.toml"),
+            dir.path().join("same.toml"),
+            dir.path().join("only.toml"),
+        );
+        std::fs::write(&add, ONE).unwrap();
+        std::fs::write(&same, ONE.replace("\"me\"", "\"reference\"")).unwrap();
+        std::fs::write(&only, format!("replace_defaults = true\n{ONE}")).unwrap();
+        assert_eq!(load_condition_sets(None).unwrap().len(), 25);
+        let all = load_condition_sets(Some(&add)).unwrap();
+        assert_eq!(all.len(), 26);
+        assert_eq!(all.get("me", Axis::Z).unwrap().condition, Condition::Custom);
+        let all = load_condition_sets(Some(&same)).unwrap();
+        assert_eq!(all.len(), 25);
+        assert_eq!(
+            all.get("reference", Axis::Z).unwrap().m1_kg,
+            40.0,
+            "the user's row replaces Table 1's 45.6 kg"
+        );
+        assert_eq!(
+            all.get("reference", Axis::X).unwrap().m1_kg,
+            conditions().get("reference", Axis::X).unwrap().m1_kg
+        );
+        let all = load_condition_sets(Some(&only)).unwrap();
+        assert_eq!(all.ids(), ["me"]);
+        let e = load_condition_sets(Some(&dir.path().join("missing.toml")))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("missing.toml") && e.contains("cannot read"),
+            "{e}"
+        );
+    }
 }
