@@ -235,6 +235,145 @@ impl FastTissue {
     }
 }
 
+/// Intervals of the tables of [`HermiteTable`] built by [`TabulatedElastic`].
+pub const TABLE_INTERVALS: usize = 1024;
+
+/// A smooth function and its derivative tabulated at `n + 1` equally spaced
+/// points of `[0, x_max]` and evaluated by cubic Hermite interpolation: the
+/// value is the Hermite cubic through the two nearest nodes' values and
+/// slopes, the derivative is that cubic's own derivative (so the pair is
+/// exactly consistent, as Newton's Jacobian needs). For the laws of this
+/// module on 1024 intervals the interpolation error is below 1e-6 of the
+/// value (unit tests).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HermiteTable {
+    x_max: f64,
+    h: f64,
+    inv_h: f64,
+    /// Per node: value and slope × `h`.
+    nodes: Vec<[f64; 2]>,
+}
+
+impl HermiteTable {
+    /// Tabulates `f` (returning value and derivative) on `[0, x_max]` at `n ≥ 1`
+    /// intervals, the first node taken at `0⁺`.
+    pub fn new(x_max: f64, n: usize, f: impl Fn(f64) -> (f64, f64)) -> HermiteTable {
+        let n = n.max(1);
+        let h = x_max / n as f64;
+        let nodes = (0..=n)
+            .map(|i| {
+                // Node 0 at the smallest positive x: the laws' slope at 0⁺.
+                let x = match i {
+                    0 => f64::MIN_POSITIVE,
+                    _ if i == n => x_max,
+                    _ => i as f64 * h,
+                };
+                let (v, d) = f(x);
+                [v, d * h]
+            })
+            .collect();
+        HermiteTable {
+            x_max,
+            h,
+            inv_h: 1.0 / h,
+            nodes,
+        }
+    }
+
+    /// Upper end of the table.
+    pub fn x_max(&self) -> f64 {
+        self.x_max
+    }
+
+    /// Value and derivative at `x ∈ [0, x_max]` (the caller keeps `x` in range).
+    #[inline(always)]
+    pub fn eval(&self, x: f64) -> (f64, f64) {
+        let t = x * self.inv_h;
+        let last = self.nodes.len() - 2;
+        let i = (t as usize).min(last);
+        let u = t - i as f64;
+        let ([p0, m0], [p1, m1]) = (self.nodes[i], self.nodes[i + 1]);
+        let u2 = u * u;
+        let u3 = u2 * u;
+        let v = (2.0 * u3 - 3.0 * u2 + 1.0) * p0
+            + (u3 - 2.0 * u2 + u) * m0
+            + (3.0 * u2 - 2.0 * u3) * p1
+            + (u3 - u2) * m1;
+        let d = (6.0 * u2 - 6.0 * u) * (p0 - p1) + (3.0 * u2 - 4.0 * u + 1.0) * m0
+            + (3.0 * u2 - 2.0 * u) * m1;
+        (v, d * self.inv_h)
+    }
+}
+
+/// A dimensionless elastic law `g(x)` with its derivative, for a hot loop that
+/// evaluates it millions of times (the harmonic-balance AFT). A smooth law is
+/// tabulated by [`HermiteTable`] over its curved range and continued linearly
+/// beyond it with the slope of its last node, as the laws themselves are
+/// (docs/model.md §2.1–2.2); a law that is not smooth (a tabulated foam) is
+/// evaluated exactly. An element's force is `scale · g(δ · inv_len)`:
+///
+/// - tissue: `g(s) = (1 − s)^(−r) − 1` in `s = δ/T⁰`, `scale = F0`, linear beyond `s = 0.95`;
+/// - foam: `g(ε) = σ(ε)` \[Pa\] in strain `ε = δ/L`, `scale = A`, linear beyond `ε = 0.9`.
+#[derive(Debug, Clone)]
+pub enum ElasticTable {
+    /// A smooth law tabulated on `[0, x_lin]`, linear beyond.
+    Hermite {
+        /// The table.
+        table: HermiteTable,
+        /// `g` and `g'` at `x_lin`.
+        end: (f64, f64),
+    },
+    /// A law evaluated exactly (`g = σ`).
+    Exact(FastLaw),
+}
+
+impl ElasticTable {
+    /// The normalised tissue law of exponent `r`: `g(s) = (1 − s)^(−r) − 1`.
+    pub fn tissue(exponent_r: f64) -> ElasticTable {
+        let unit = TissueLaw {
+            thickness_m: 1.0,
+            f0_n: 1.0,
+            exponent_r,
+        };
+        let exact = FastTissue::new(&unit);
+        Self::hermite(TISSUE_LINEAR_FROM, |s| exact.force_and_tangent(s))
+    }
+
+    /// A foam law: tabulated when analytic, exact otherwise.
+    pub fn foam(law: &StressStrainLaw) -> ElasticTable {
+        match FastLaw::new(law) {
+            FastLaw::Analytic(a) => Self::hermite(ANALYTIC_LINEAR_FROM, |e| a.stress_and_tangent(e)),
+            other => ElasticTable::Exact(other),
+        }
+    }
+
+    fn hermite(x_lin: f64, f: impl Fn(f64) -> (f64, f64)) -> ElasticTable {
+        let end = f(x_lin);
+        ElasticTable::Hermite {
+            table: HermiteTable::new(x_lin, TABLE_INTERVALS, f),
+            end,
+        }
+    }
+
+    /// `g(x)` and `g'(x)`; `(0, 0)` for `x ≤ 0`.
+    #[inline(always)]
+    pub fn eval(&self, x: f64) -> (f64, f64) {
+        if x <= 0.0 {
+            return (0.0, 0.0);
+        }
+        match self {
+            ElasticTable::Hermite { table, end } => {
+                if x < table.x_max() {
+                    table.eval(x)
+                } else {
+                    (end.0 + end.1 * (x - table.x_max()), end.1)
+                }
+            }
+            ElasticTable::Exact(l) => l.stress_and_tangent(x),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -355,6 +494,51 @@ mod tests {
                         j + 1
                     );
                 }
+            }
+        }
+    }
+
+    /// The tables of the hot loops against the exact laws: value within 1e-6
+    /// of the local value (or of 1 mN / 1 Pa), tangent within 1e-5.
+    #[test]
+    fn tables_agree_with_the_exact_laws() {
+        let occ = crate::io::defaults::reference_occupant();
+        for i in 0..occ.n_columns() {
+            let law = occ.tissue_law(i);
+            let t = ElasticTable::tissue(law.exponent_r);
+            let inv_t0 = 1.0 / law.thickness_m;
+            for k in 0..=3000 {
+                let d = (k as f64 / 3000.0) * 1.1 * law.thickness_m - 0.01 * law.thickness_m;
+                let (f, kt) = law.force_and_tangent(d);
+                let (g, dg) = t.eval(d * inv_t0);
+                let (ff, fk) = (law.f0_n * g, law.f0_n * dg * inv_t0);
+                assert!(
+                    (f - ff).abs() <= 1e-6 * f.max(1e-3),
+                    "column {i} δ = {d}: {f} vs {ff}"
+                );
+                assert!(
+                    (kt - fk).abs() <= 1e-5 * kt.max(1.0),
+                    "column {i} δ = {d}: {kt} vs {fk}"
+                );
+            }
+        }
+        let lib = crate::io::defaults::embedded_library();
+        for m in lib.materials() {
+            let t = ElasticTable::foam(&m.law);
+            for k in 0..=3000 {
+                let e = -0.05 + k as f64 * 4e-4;
+                let (s, ds) = m.law.stress_and_tangent(e);
+                let (fs, fds) = t.eval(e);
+                assert!(
+                    (s - fs).abs() <= 1e-6 * s.abs().max(1.0),
+                    "{} ε = {e}: {s} vs {fs}",
+                    m.name
+                );
+                assert!(
+                    (ds - fds).abs() <= 1e-5 * ds.abs().max(1.0),
+                    "{} ε = {e}: {ds} vs {fds}",
+                    m.name
+                );
             }
         }
     }

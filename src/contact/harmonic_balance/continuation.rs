@@ -18,6 +18,11 @@ use crate::contact::statics::StaticSolution;
 use crate::contact::system::ContactSystem;
 use std::f64::consts::PI;
 
+/// The step grows by 1.6 after a corrector of at most this many iterations.
+const GROW_AT_ITERATIONS: usize = 6;
+/// The step shrinks by 0.6 after a corrector of at least this many iterations.
+const SHRINK_AT_ITERATIONS: usize = 10;
+
 /// A converged point with its state (kept for restarts and refinement).
 #[derive(Clone)]
 pub(crate) struct State {
@@ -304,9 +309,10 @@ pub(crate) fn continue_curve(
             tw,
             s: s_acc,
         });
-        if iterations <= 4 {
+        // The chord corrector takes about five iterations on a well-sized step.
+        if iterations <= GROW_AT_ITERATIONS {
             ds = (ds * 1.6).min(o.ds_max);
-        } else if iterations >= 8 {
+        } else if iterations >= SHRINK_AT_ITERATIONS {
             ds *= 0.6;
         }
     }
@@ -677,3 +683,4 @@ pub(crate) fn linear_peak_hz(
         .map(|r| r.peak_frequency_hz())
         .unwrap_or(0.5 * (f_min + f_max))
 }
+

@@ -2,13 +2,15 @@
 //! column sampled finely over one period from the displacement series.
 
 use super::fourier::{cos_index, real_coefficients, Aft};
-use crate::contact::elements::tissue_force;
+use super::model::element_laws;
+use crate::contact::elements::push_only;
+use crate::contact::fast_law::ElasticTable;
 use crate::contact::integrator::BOTTOMING_RATIO;
 use crate::contact::system::ContactSystem;
 use num_complex::Complex64;
 
 /// Least number of samples per period of the output quantities.
-pub const OUTPUT_SAMPLES: usize = 512;
+pub const OUTPUT_SAMPLES: usize = 256;
 
 /// Contact-force statistics of one periodic solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +33,9 @@ pub struct ColumnForces {
 pub struct Measure {
     aft: Aft,
     h: usize,
+    /// The tissue laws as tables and, per column, (table, scale, 1/T⁰, dashpot),
+    /// built at the first use.
+    tissue: Option<(Vec<ElasticTable>, Vec<(usize, f64, f64, f64)>)>,
 }
 
 impl Measure {
@@ -40,6 +45,7 @@ impl Measure {
         Measure {
             aft: Aft::new(h, n),
             h,
+            tissue: None,
         }
     }
 
@@ -54,6 +60,16 @@ impl Measure {
     ) -> ColumnForces {
         let h = self.h;
         let l = 2 * h + 1;
+        let (tables, tissue) = self.tissue.get_or_insert_with(|| {
+            let (tables, laws) = element_laws(sys);
+            let mut per = Vec::with_capacity(sys.n_columns());
+            let mut k = 0;
+            for col in &sys.columns {
+                per.push(laws[k]);
+                k += 1 + col.n_pieces;
+            }
+            (tables, per)
+        });
         let n = self.aft.samples;
         let (mut y2, mut v2) = (vec![0.0; n], vec![0.0; n]);
         let (mut yp, mut vp) = (vec![0.0; n], vec![0.0; n]);
@@ -88,7 +104,9 @@ impl Measure {
                 if d / col.tissue.thickness_m >= BOTTOMING_RATIO {
                     out.bottoming = true;
                 }
-                f[j] = tissue_force(col, d, r).force_n;
+                let (law, scale, inv_t0, c) = tissue[i];
+                let (g, dg) = tables[law].eval(d * inv_t0);
+                f[j] = push_only(d, scale * g, scale * dg * inv_t0, c, r).force_n;
                 hi = hi.max(f[j]);
                 lo = lo.min(f[j]);
             }

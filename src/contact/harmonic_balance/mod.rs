@@ -69,7 +69,7 @@ pub enum StabilityMode {
 pub struct HbOptions {
     /// Seat acceleration amplitude `a` \[m/s²\] (default 1).
     pub amplitude_ms2: f64,
-    /// Harmonics of the first curve (default 8).
+    /// Harmonics of the first curve (default 5).
     pub harmonics: usize,
     /// Most harmonics the convergence test may double to (default 64).
     pub max_harmonics: usize,
@@ -77,7 +77,7 @@ pub struct HbOptions {
     /// max or min force from `H` to `2H` at the located resonance, relative to
     /// the peak first harmonic, must be at most this (default 1e-3).
     pub harmonic_tol: f64,
-    /// Least AFT samples per period (default 64; always ≥ 4H + 2, a power of two).
+    /// Least AFT samples per period (default 32; always ≥ 4H + 2, a power of two).
     pub min_samples: usize,
     /// Newton tolerance on the largest coefficient correction \[m\] (default 1e-9).
     pub newton_tol_m: f64,
@@ -87,9 +87,9 @@ pub struct HbOptions {
     pub ds_init: f64,
     /// Smallest step before the continuation stops (default 1e-5).
     pub ds_min: f64,
-    /// Largest step (default 0.08).
+    /// Largest step (default 0.3).
     pub ds_max: f64,
-    /// Largest frequency step \[Hz\] (default 0.5).
+    /// Largest frequency step \[Hz\] (default 1).
     pub df_max_hz: f64,
     /// A step is refused when the cosine between successive tangents is
     /// below this (default 0.9).
@@ -104,16 +104,16 @@ impl Default for HbOptions {
     fn default() -> Self {
         HbOptions {
             amplitude_ms2: 1.0,
-            harmonics: 8,
+            harmonics: 5,
             max_harmonics: 64,
             harmonic_tol: 1e-3,
-            min_samples: 64,
+            min_samples: 32,
             newton_tol_m: 1e-9,
             newton_max_iter: 12,
             ds_init: 0.02,
             ds_min: 1e-5,
-            ds_max: 0.08,
-            df_max_hz: 0.5,
+            ds_max: 0.3,
+            df_max_hz: 1.0,
             min_tangent_cos: 0.9,
             max_points: 5000,
             stability: StabilityMode::PerBranch,

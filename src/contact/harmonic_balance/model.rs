@@ -30,8 +30,8 @@ use super::fourier::{
     add_product_jacobian, add_times_derivative, cos_index, derivative, n_coefficients,
     real_coefficients, Aft,
 };
-use crate::contact::elements::{push_only, tissue_force, ElementForce};
-use crate::contact::fast_law::FastLaw;
+use crate::contact::elements::{push_only, ElementForce};
+use crate::contact::fast_law::ElasticTable;
 use crate::contact::system::{ContactSystem, MAX_LAYERS};
 use crate::occupant::GRAVITY;
 use nalgebra::{DMatrix, DVector};
@@ -46,6 +46,38 @@ struct Element {
     upper: usize,
     lower: Option<usize>,
     clearance_m: f64,
+    /// Index of its law in [`HbModel::tables`].
+    law: usize,
+    /// Force `scale · g(δ · inv_len)` (see [`ElasticTable`]).
+    scale: f64,
+    inv_len: f64,
+    /// Dashpot \[N s/m\].
+    damping_ns_per_m: f64,
+}
+
+/// The element laws of `sys` as tables (one per tissue exponent and per
+/// foam material) and, per element of `HbModel`'s order, its law, scale,
+/// inverse length and dashpot.
+pub(crate) fn element_laws(sys: &ContactSystem) -> (Vec<ElasticTable>, Vec<(usize, f64, f64, f64)>) {
+    let mut tables: Vec<ElasticTable> = sys.materials.iter().map(|m| ElasticTable::foam(&m.law)).collect();
+    let mut exponents: Vec<(f64, usize)> = Vec::new();
+    let mut per = Vec::new();
+    for col in &sys.columns {
+        let r = col.tissue.exponent_r;
+        let k = match exponents.iter().find(|(e, _)| *e == r) {
+            Some(&(_, k)) => k,
+            None => {
+                tables.push(ElasticTable::tissue(r));
+                exponents.push((r, tables.len() - 1));
+                tables.len() - 1
+            }
+        };
+        per.push((k, col.tissue.f0_n, 1.0 / col.tissue.thickness_m, col.tissue_damping_ns_per_m));
+        for p in col.pieces() {
+            per.push((p.material, col.area_m2, 1.0 / p.thickness_m, p.damping_ns_per_m));
+        }
+    }
+    (tables, per)
 }
 
 /// The harmonic-balance model of one contact system at `H` harmonics.
@@ -61,7 +93,7 @@ pub struct HbModel<'a> {
     pub offset: Vec<usize>,
     mass: Vec<f64>,
     elements: Vec<Element>,
-    laws: Vec<FastLaw>,
+    tables: Vec<ElasticTable>,
     aft: Aft,
     /// Seat acceleration amplitude `a` \[m/s²\].
     pub amplitude_ms2: f64,
@@ -112,6 +144,7 @@ impl<'a> HbModel<'a> {
         let mut offset = Vec::with_capacity(sys.n_columns());
         let mut mass = vec![sys.m_is1_kg, sys.m_is2_kg];
         let mut elements = Vec::new();
+        let (tables, laws) = element_laws(sys);
         for (i, col) in sys.columns.iter().enumerate() {
             let o = mass.len();
             offset.push(o);
@@ -120,12 +153,17 @@ impl<'a> HbModel<'a> {
             }
             let n = col.n_pieces;
             for e in 0..=n {
+                let (law, scale, inv_len, damping_ns_per_m) = laws[elements.len()];
                 elements.push(Element {
                     column: i,
                     kind: e,
                     upper: if e == 0 { 1 } else { o + e - 1 },
                     lower: if e < n { Some(o + e) } else { None },
                     clearance_m: if e == 0 { col.clearance_m } else { 0.0 },
+                    law,
+                    scale,
+                    inv_len,
+                    damping_ns_per_m,
                 });
             }
         }
@@ -138,7 +176,7 @@ impl<'a> HbModel<'a> {
             offset,
             mass,
             elements,
-            laws: sys.materials.iter().map(|m| FastLaw::new(&m.law)).collect(),
+            tables,
             aft: Aft::new(harmonics, samples),
             amplitude_ms2: a,
             ys: vec![vec![0.0; samples]; n_dof],
@@ -162,23 +200,12 @@ impl<'a> HbModel<'a> {
         self.n_dof * self.l
     }
 
-    /// Force and tangents of element `el` at compression `d` and rate `r`.
-    #[inline]
+    /// Force and tangents of element `el` at compression `d` and rate `r`
+    /// (the law from its table, [`ElasticTable`]).
+    #[inline(always)]
     fn element_force(&self, el: &Element, d: f64, r: f64) -> ElementForce {
-        let col = &self.sys.columns[el.column];
-        if el.kind == 0 {
-            tissue_force(col, d, r)
-        } else {
-            let p = &col.pieces[el.kind - 1];
-            let (s, ds) = self.laws[p.material].stress_and_tangent(d / p.thickness_m);
-            push_only(
-                d,
-                col.area_m2 * s,
-                col.area_m2 * ds / p.thickness_m,
-                p.damping_ns_per_m,
-                r,
-            )
-        }
+        let (g, dg) = self.tables[el.law].eval(d * el.inv_len);
+        push_only(d, el.scale * g, el.scale * dg * el.inv_len, el.damping_ns_per_m, r)
     }
 
     /// Time samples of every degree of freedom from the coefficients `x`.
