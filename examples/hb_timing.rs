@@ -8,7 +8,10 @@ use cushion::io::defaults::reference_design;
 use std::time::Instant;
 
 fn env<T: std::str::FromStr>(k: &str, d: T) -> T {
-    std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
+    std::env::var(k)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(d)
 }
 
 fn main() {
@@ -40,7 +43,11 @@ fn main() {
             cushion::contact::nonlinear::nonlinear_sweep(&sys, &st, &freqs, &ti).unwrap();
         }
         let dt = t.elapsed().as_secs_f64() / reps.max(1) as f64;
-        println!("{name} time sweep of {} frequencies: {:.1} ms", freqs.len(), dt * 1e3);
+        println!(
+            "{name} time sweep of {} frequencies: {:.1} ms",
+            freqs.len(),
+            dt * 1e3
+        );
     }
     let mut c = None;
     let t = Instant::now();

@@ -299,7 +299,8 @@ impl HermiteTable {
             + (u3 - 2.0 * u2 + u) * m0
             + (3.0 * u2 - 2.0 * u3) * p1
             + (u3 - u2) * m1;
-        let d = (6.0 * u2 - 6.0 * u) * (p0 - p1) + (3.0 * u2 - 4.0 * u + 1.0) * m0
+        let d = (6.0 * u2 - 6.0 * u) * (p0 - p1)
+            + (3.0 * u2 - 4.0 * u + 1.0) * m0
             + (3.0 * u2 - 2.0 * u) * m1;
         (v, d * self.inv_h)
     }
@@ -342,7 +343,9 @@ impl ElasticTable {
     /// A foam law: tabulated when analytic, exact otherwise.
     pub fn foam(law: &StressStrainLaw) -> ElasticTable {
         match FastLaw::new(law) {
-            FastLaw::Analytic(a) => Self::hermite(ANALYTIC_LINEAR_FROM, |e| a.stress_and_tangent(e)),
+            FastLaw::Analytic(a) => {
+                Self::hermite(ANALYTIC_LINEAR_FROM, |e| a.stress_and_tangent(e))
+            }
             other => ElasticTable::Exact(other),
         }
     }

@@ -124,13 +124,21 @@ fn curves_agree_with_time_integration_on_all_reference_cushions() {
         let o = HbOptions::default();
         let c = hb_curve(&sys, &st, 0.25, 20.0, &o).unwrap();
         assert_eq!(c.status, HbStatus::Complete, "{}", d.name);
-        assert!(c.harmonic_check.at_resonance.unwrap() <= o.harmonic_tol, "{}", d.name);
+        assert!(
+            c.harmonic_check.at_resonance.unwrap() <= o.harmonic_tol,
+            "{}",
+            d.name
+        );
         let peak = c.resonance.as_ref().unwrap().peak_first_harmonic_n;
         let mut worst = 0.0f64;
         let mut compared = 0;
         for p in c.points.iter().step_by(3).filter(|p| p.stable) {
             let r = harmonic_response(&sys, &st, p.f_hz, &ti).unwrap();
-            assert!(r.steady, "{} {} Hz: time integration not steady", d.name, p.f_hz);
+            assert!(
+                r.steady,
+                "{} {} Hz: time integration not steady",
+                d.name, p.f_hz
+            );
             for i in 0..sys.n_columns() {
                 for (a, b) in [
                     (p.column_first_harmonic_n[i], r.column_first_harmonic_n[i]),
@@ -150,7 +158,11 @@ fn curves_agree_with_time_integration_on_all_reference_cushions() {
             c.turning_points.len()
         );
         assert!(compared >= 8, "{}: only {compared} stable points", d.name);
-        assert!(worst <= 5e-3, "{}: worst deviation {worst} of the peak", d.name);
+        assert!(
+            worst <= 5e-3,
+            "{}: worst deviation {worst} of the peak",
+            d.name
+        );
     }
 }
 
@@ -208,7 +220,7 @@ fn linear_matrices(
         }
         for (j, p) in col.pieces().iter().enumerate() {
             mass.push(p.mass_kg);
-            let e = foam_force(&sys, col, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
+            let e = foam_force(sys, col, p, st.piece_strain[i][j] * p.thickness_m, 0.0);
             springs.push((o + j, below(j + 1), e.stiffness_n_per_m, e.damping_ns_per_m));
         }
     }
@@ -269,7 +281,10 @@ fn floquet_multipliers_match_the_linear_oscillator() {
         let t = 1.0 / p.f_hz;
         let exact = (re_max * t).exp();
         let rel = (mu.ln() - exact.ln()).abs() / exact.ln().abs();
-        println!("{:.3} Hz: |μ| = {mu:.6}, exact {exact:.6} ({rel:.1e})", p.f_hz);
+        println!(
+            "{:.3} Hz: |μ| = {mu:.6}, exact {exact:.6} ({rel:.1e})",
+            p.f_hz
+        );
         assert!(rel <= 1e-3, "{} Hz: |μ| = {mu} vs exact {exact}", p.f_hz);
         assert!(p.stable);
         checked += 1;

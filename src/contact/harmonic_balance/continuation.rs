@@ -647,7 +647,7 @@ pub(crate) fn harmonic_change(
 /// A convergence record with one entry.
 pub(crate) fn check_record(
     tried: Vec<usize>,
-    changes: Vec<f64>,
+    changes: Vec<Option<f64>>,
     tol: f64,
     f: f64,
 ) -> HarmonicCheck {
@@ -683,4 +683,3 @@ pub(crate) fn linear_peak_hz(
         .map(|r| r.peak_frequency_hz())
         .unwrap_or(0.5 * (f_min + f_max))
 }
-

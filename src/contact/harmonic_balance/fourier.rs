@@ -259,19 +259,19 @@ mod tests {
             // coefficients of k·e_col by quadrature on the same samples
             for row in 0..l {
                 let mut s = 0.0;
-                for j in 0..n {
+                for (j, kj) in ks.iter().enumerate() {
                     let t = 2.0 * PI * j as f64 / n as f64;
                     let basis = if row == 0 {
                         1.0
                     } else {
-                        let hh = (row + 1) / 2;
+                        let hh = row.div_ceil(2);
                         if row % 2 == 1 {
                             2.0 * (hh as f64 * t).cos()
                         } else {
                             2.0 * (hh as f64 * t).sin()
                         }
                     };
-                    s += ks[j] * eval(&e, h, t) * basis / n as f64;
+                    s += kj * eval(&e, h, t) * basis / n as f64;
                 }
                 assert!(
                     (jac[row * l + col] - s).abs() < 1e-12,

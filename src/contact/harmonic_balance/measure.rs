@@ -2,7 +2,7 @@
 //! column sampled finely over one period from the displacement series.
 
 use super::fourier::{cos_index, real_coefficients, Aft};
-use super::model::element_laws;
+use super::model::{element_laws, ElementLaw};
 use crate::contact::elements::push_only;
 use crate::contact::fast_law::ElasticTable;
 use crate::contact::integrator::BOTTOMING_RATIO;
@@ -35,7 +35,7 @@ pub struct Measure {
     h: usize,
     /// The tissue laws as tables and, per column, (table, scale, 1/T⁰, dashpot),
     /// built at the first use.
-    tissue: Option<(Vec<ElasticTable>, Vec<(usize, f64, f64, f64)>)>,
+    tissue: Option<(Vec<ElasticTable>, Vec<ElementLaw>)>,
 }
 
 impl Measure {
@@ -104,9 +104,16 @@ impl Measure {
                 if d / col.tissue.thickness_m >= BOTTOMING_RATIO {
                     out.bottoming = true;
                 }
-                let (law, scale, inv_t0, c) = tissue[i];
-                let (g, dg) = tables[law].eval(d * inv_t0);
-                f[j] = push_only(d, scale * g, scale * dg * inv_t0, c, r).force_n;
+                let t = tissue[i];
+                let (g, dg) = tables[t.table].eval(d * t.inv_len);
+                f[j] = push_only(
+                    d,
+                    t.scale * g,
+                    t.scale * dg * t.inv_len,
+                    t.damping_ns_per_m,
+                    r,
+                )
+                .force_n;
                 hi = hi.max(f[j]);
                 lo = lo.min(f[j]);
             }

@@ -22,12 +22,6 @@
 //! docs/model.md §2.4 defines (from rest to a steady cycle); this module is the
 //! curve, its folds and its branches around it.
 
-#![allow(
-    clippy::needless_range_loop,
-    clippy::manual_div_ceil,
-    clippy::type_complexity
-)]
-
 pub mod continuation;
 pub mod fourier;
 pub mod measure;
@@ -191,7 +185,7 @@ pub fn hb_curve(
         let k = locate_maximum(sys, &mut run, h, x_ref, f_min_hz, f_max_hz, opts);
         tried.push(h);
         let ch = k.and_then(|k| harmonic_change(sys, &run.states[k], h, opts));
-        changes.push(ch.unwrap_or(f64::NAN));
+        changes.push(ch);
         let pass = ch.is_some_and(|c| c <= opts.harmonic_tol);
         if !pass && 2 * h <= opts.max_harmonics && ch.is_some() {
             h *= 2;

@@ -55,11 +55,25 @@ struct Element {
     damping_ns_per_m: f64,
 }
 
+/// One element's law: force `scale · g(δ · inv_len)` with `g` the table
+/// `table` of [`element_laws`], and its dashpot.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ElementLaw {
+    pub table: usize,
+    pub scale: f64,
+    pub inv_len: f64,
+    pub damping_ns_per_m: f64,
+}
+
 /// The element laws of `sys` as tables (one per tissue exponent and per
-/// foam material) and, per element of `HbModel`'s order, its law, scale,
-/// inverse length and dashpot.
-pub(crate) fn element_laws(sys: &ContactSystem) -> (Vec<ElasticTable>, Vec<(usize, f64, f64, f64)>) {
-    let mut tables: Vec<ElasticTable> = sys.materials.iter().map(|m| ElasticTable::foam(&m.law)).collect();
+/// foam material) and, per element of `HbModel`'s order (per column the
+/// tissue, then its pieces), its law.
+pub(crate) fn element_laws(sys: &ContactSystem) -> (Vec<ElasticTable>, Vec<ElementLaw>) {
+    let mut tables: Vec<ElasticTable> = sys
+        .materials
+        .iter()
+        .map(|m| ElasticTable::foam(&m.law))
+        .collect();
     let mut exponents: Vec<(f64, usize)> = Vec::new();
     let mut per = Vec::new();
     for col in &sys.columns {
@@ -72,9 +86,19 @@ pub(crate) fn element_laws(sys: &ContactSystem) -> (Vec<ElasticTable>, Vec<(usiz
                 tables.len() - 1
             }
         };
-        per.push((k, col.tissue.f0_n, 1.0 / col.tissue.thickness_m, col.tissue_damping_ns_per_m));
+        per.push(ElementLaw {
+            table: k,
+            scale: col.tissue.f0_n,
+            inv_len: 1.0 / col.tissue.thickness_m,
+            damping_ns_per_m: col.tissue_damping_ns_per_m,
+        });
         for p in col.pieces() {
-            per.push((p.material, col.area_m2, 1.0 / p.thickness_m, p.damping_ns_per_m));
+            per.push(ElementLaw {
+                table: p.material,
+                scale: col.area_m2,
+                inv_len: 1.0 / p.thickness_m,
+                damping_ns_per_m: p.damping_ns_per_m,
+            });
         }
     }
     (tables, per)
@@ -122,15 +146,17 @@ pub struct Linearisation {
     tissue: Vec<Vec<f64>>,
 }
 
+/// A column block's LU factors and its condensation matrix `W`.
+type ColumnFactor = (
+    nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    DMatrix<f64>,
+);
+
 /// A factored Jacobian, ready for any number of right-hand sides.
 pub struct Factored {
     l: usize,
-    cols: Vec<
-        Option<(
-            nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
-            DMatrix<f64>,
-        )>,
-    >,
+    /// Per column with pieces: the factored block and `W = A⁻¹ E`.
+    cols: Vec<Option<ColumnFactor>>,
     tissue: Vec<DMatrix<f64>>,
     body: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
     offset: Vec<usize>,
@@ -153,7 +179,12 @@ impl<'a> HbModel<'a> {
             }
             let n = col.n_pieces;
             for e in 0..=n {
-                let (law, scale, inv_len, damping_ns_per_m) = laws[elements.len()];
+                let ElementLaw {
+                    table: law,
+                    scale,
+                    inv_len,
+                    damping_ns_per_m,
+                } = laws[elements.len()];
                 elements.push(Element {
                     column: i,
                     kind: e,
@@ -205,7 +236,13 @@ impl<'a> HbModel<'a> {
     #[inline(always)]
     fn element_force(&self, el: &Element, d: f64, r: f64) -> ElementForce {
         let (g, dg) = self.tables[el.law].eval(d * el.inv_len);
-        push_only(d, el.scale * g, el.scale * dg * el.inv_len, el.damping_ns_per_m, r)
+        push_only(
+            d,
+            el.scale * g,
+            el.scale * dg * el.inv_len,
+            el.damping_ns_per_m,
+            r,
+        )
     }
 
     /// Time samples of every degree of freedom from the coefficients `x`.

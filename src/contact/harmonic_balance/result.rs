@@ -106,8 +106,9 @@ pub struct HarmonicCheck {
     /// Harmonics tried, in order.
     pub tried: Vec<usize>,
     /// Largest change of any column's first harmonic, max or min force from
-    /// each `H` to the next, relative to the peak first harmonic.
-    pub changes: Vec<f64>,
+    /// each `H` to the next, relative to the peak first harmonic (`None`
+    /// where the test could not be made: no located maximum, or a Newton failure).
+    pub changes: Vec<Option<f64>>,
     /// Tolerance the chosen `H` met.
     pub tolerance: f64,
     /// Frequency of the test \[Hz\].
