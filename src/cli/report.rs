@@ -254,6 +254,7 @@ pub fn prepare(
         f_max_hz: 20.0,
         f_step_hz: 0.25,
         densification_strain: DEFAULT_DENSIFICATION_STRAIN,
+        nonlinear_method: crate::cli::simulate::NonlinearMethod::Time,
     };
     let (cutting_spec, depth_from) = cfg.cutting_spec(search.as_ref());
     let mut spec = Vec::new();

@@ -1,5 +1,6 @@
 //! `cushion simulate DESIGN... [--occupant FILE] [--materials DIR] [--static]
-//! [--linear] [--nonlinear] [--amplitude A] [--f-min F --f-max F --f-step F]
+//! [--linear] [--nonlinear] [--nonlinear-method time|hb] [--amplitude A]
+//! [--f-min F --f-max F --f-step F]
 //! [--densification E] [--json FILE] [--csv FILE] [--plot DIR]`
 //!
 //! Runs the contact model (docs/model.md §2.3–2.4) for one or several designs
@@ -16,6 +17,7 @@ use super::common::{
     check_range, design, library, limits, load_population_for, occupant, opt_cell,
 };
 use super::output::{Console, OutputTarget};
+use crate::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus};
 use crate::contact::linear::frequency_grid;
 use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
 use crate::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
@@ -24,10 +26,12 @@ use crate::cushion::Design;
 use crate::occupant::Occupant;
 use crate::population::evaluate::{evaluate_population, Band, PopulationEvaluation};
 use crate::pressure::PressureMeasures;
-use crate::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
+use crate::report::contact_json::{column_rows, hb_rows, rows_to_csv, HbRow, SimulationJson};
+use crate::report::hb_plots::hb_curve_svg;
 use crate::report::population_export::population_csv;
 use crate::report::population_plots::population_svg;
 use crate::report::simulation_plots::{simulation_plots, SimulatedDesign};
+use crate::report::svg::NamedSvg;
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 
@@ -53,6 +57,9 @@ pub struct Args {
     /// Run and report the nonlinear harmonic sweep.
     #[arg(long)]
     pub nonlinear: bool,
+    /// Method of the nonlinear response: `time` integrates from rest at every frequency of the grid; `hb` follows the curve over --f-min..--f-max by harmonic balance with continuation (its own steps; turning points and stability, docs/harmonic-balance.md).
+    #[arg(long, value_enum, default_value_t = NonlinearMethod::Time, value_name = "METHOD")]
+    pub nonlinear_method: NonlinearMethod,
     /// Seat acceleration amplitude `a` of the nonlinear sweep, in m/s².
     #[arg(
         long,
@@ -82,6 +89,16 @@ pub struct Args {
     pub population: Option<PathBuf>,
 }
 
+/// How the nonlinear response is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum NonlinearMethod {
+    /// Time integration from rest at every grid frequency (docs/model.md §2.4).
+    #[default]
+    Time,
+    /// Harmonic balance with continuation over the band.
+    Hb,
+}
+
 /// Which solutions to report.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Modes {
@@ -108,6 +125,8 @@ pub struct Config {
     pub f_step_hz: f64,
     /// Densification strain limit for the flags.
     pub densification_strain: f64,
+    /// Method of the nonlinear response.
+    pub nonlinear_method: NonlinearMethod,
 }
 
 impl Config {
@@ -146,7 +165,11 @@ impl Config {
                 nonlinear: false,
             }
         };
-        if modes.nonlinear && grid.len > limits::MAX_NONLINEAR_FREQUENCIES {
+        if a.nonlinear_method == NonlinearMethod::Hb && !a.nonlinear {
+            anyhow::bail!("--nonlinear-method hb needs --nonlinear (it chooses how the nonlinear response is computed)");
+        }
+        let time_grid = a.nonlinear_method == NonlinearMethod::Time;
+        if modes.nonlinear && time_grid && grid.len > limits::MAX_NONLINEAR_FREQUENCIES {
             anyhow::bail!(
                 "--f-step: the nonlinear sweep over {f_min_hz}–{f_max_hz} Hz by {f_step_hz} Hz has {} frequencies, more than the {} allowed (each is a time integration); use a larger step",
                 grid.len,
@@ -160,6 +183,7 @@ impl Config {
             f_max_hz,
             f_step_hz,
             densification_strain: a.densification,
+            nonlinear_method: a.nonlinear_method,
         })
     }
 }
@@ -233,8 +257,10 @@ pub struct DesignRun {
     pub report: StaticReport,
     /// Linearised sweep, when asked for.
     pub linear: Option<LinearSweep>,
-    /// Nonlinear sweep, when asked for.
+    /// Nonlinear sweep, when asked for with the time method.
     pub nonlinear: Option<NonlinearSweep>,
+    /// Nonlinear curve, when asked for with the harmonic-balance method.
+    pub harmonic_balance: Option<HbCurve>,
 }
 
 /// Solves one design under `cfg`; `source` names it in errors.
@@ -258,7 +284,25 @@ pub fn run_design(
         })
         .transpose()
         .with_context(|| format!("{source}: design '{}': linearised sweep", d.name))?;
-    let nonlinear = if cfg.modes.nonlinear {
+    let hb = cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb;
+    let harmonic_balance = if hb {
+        eprintln!(
+            "{}: harmonic-balance curve over {}–{} Hz at a = {} m/s²…",
+            d.name, cfg.f_min_hz, cfg.f_max_hz, cfg.amplitude_ms2
+        );
+        let opts = HbOptions {
+            amplitude_ms2: cfg.amplitude_ms2,
+            ..HbOptions::default()
+        };
+        Some(
+            hb_curve(&system, &statics, cfg.f_min_hz, cfg.f_max_hz, &opts).with_context(|| {
+                format!("{source}: design '{}': harmonic-balance curve", d.name)
+            })?,
+        )
+    } else {
+        None
+    };
+    let nonlinear = if cfg.modes.nonlinear && !hb {
         let freqs = frequency_grid(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz);
         eprintln!(
             "{}: nonlinear sweep over {} frequencies at a = {} m/s²…",
@@ -284,6 +328,7 @@ pub fn run_design(
         report,
         linear,
         nonlinear,
+        harmonic_balance,
     })
 }
 
@@ -315,6 +360,7 @@ impl DesignRun {
                 .flatten(),
             linear: self.linear.clone(),
             nonlinear: self.nonlinear.clone(),
+            harmonic_balance: self.harmonic_balance.clone(),
         }
     }
 
@@ -356,6 +402,24 @@ impl DesignRun {
                 "warning: {name}: the linearised contact resonance lies outside the swept band {} (the response is largest at the {} Hz edge); widen --f-min/--f-max",
                 band(&l.frequencies_hz),
                 l.peak_frequency_hz
+            ));
+        }
+        if let Some(r) = self
+            .harmonic_balance
+            .as_ref()
+            .and_then(|c| c.resonance.as_ref())
+            .filter(|r| r.band_edge.is_some())
+        {
+            w.push(format!(
+                "warning: {name}: the harmonic-balance curve is largest at the {:.2} Hz edge of the band: the resonance lies outside it; widen --f-min/--f-max",
+                r.f_hz
+            ));
+        }
+        if let Some(HbStatus::Stopped { f_hz, reason }) =
+            self.harmonic_balance.as_ref().map(|c| &c.status)
+        {
+            w.push(format!(
+                "warning: {name}: the harmonic-balance continuation stopped at {f_hz:.3} Hz: {reason}"
             ));
         }
         if let (true, Some(n)) = (e.nonlinear, &self.nonlinear) {
@@ -427,8 +491,65 @@ impl DesignRun {
                 bottom
             ));
         }
+        if let Some(c) = &self.harmonic_balance {
+            s.push_str(&hb_summary(c));
+        }
         s
     }
+}
+
+/// The terminal lines of a harmonic-balance curve.
+fn hb_summary(c: &HbCurve) -> String {
+    let unstable = c.points.iter().filter(|p| !p.stable).count();
+    let mut s = format!(
+        "  harmonic balance: {} points, H = {} (change at 2H {}), {} unstable, {}\n",
+        c.points.len(),
+        c.harmonics,
+        c.harmonic_check
+            .at_resonance
+            .map(|v| format!("{v:.1e}"))
+            .unwrap_or_else(|| "not measured".into()),
+        unstable,
+        match &c.status {
+            HbStatus::Complete => "complete".to_string(),
+            HbStatus::Stopped { f_hz, reason } => format!("stopped at {f_hz:.3} Hz ({reason})"),
+        }
+    );
+    if let Some(r) = &c.resonance {
+        s.push_str(&format!(
+            "    resonance {:.3} Hz{}, peak first-harmonic force {:.2} N ({})\n",
+            r.f_hz,
+            if r.band_edge.is_some() {
+                " (band edge)"
+            } else {
+                ""
+            },
+            r.peak_first_harmonic_n,
+            if r.stable { "stable" } else { "unstable" }
+        ));
+    }
+    if c.turning_points.is_empty() {
+        s.push_str("    turning points: none (no fold, no hysteresis)\n");
+    } else {
+        let t: Vec<String> = c
+            .turning_points
+            .iter()
+            .map(|t| format!("{:.3} Hz", t.f_hz))
+            .collect();
+        s.push_str(&format!("    turning points: {}\n", t.join(", ")));
+    }
+    for (what, sw) in [("up", &c.up_sweep), ("down", &c.down_sweep)] {
+        if let Some(p) = sw {
+            s.push_str(&format!(
+                "    {what}-sweep peak {:.3} Hz, {:.2} N\n",
+                p.f_hz, p.peak_first_harmonic_n
+            ));
+        }
+    }
+    if let Some([lo, hi]) = c.hysteresis_band_hz {
+        s.push_str(&format!("    hysteresis band {lo:.3}–{hi:.3} Hz\n"));
+    }
+    s
 }
 
 /// Writes the plots of `runs` into `dir` (`amplitude_ms2`: the nonlinear
@@ -442,7 +563,25 @@ pub fn write_plots(
 ) -> anyhow::Result<Vec<PathBuf>> {
     let views: Vec<SimulatedDesign> = runs.iter().map(DesignRun::view).collect();
     let mut out = Vec::new();
-    for plot in simulation_plots(occ, &views, amplitude_ms2)? {
+    let mut plots = simulation_plots(occ, &views, amplitude_ms2)?;
+    let curves: Vec<(&str, &HbCurve)> = runs
+        .iter()
+        .filter_map(|r| {
+            r.harmonic_balance
+                .as_ref()
+                .map(|c| (r.design.name.as_str(), c))
+        })
+        .collect();
+    if !curves.is_empty() {
+        let title = format!(
+            "Harmonic balance at a = {amplitude_ms2} m/s² (dashed: unstable, ×: turning point)"
+        );
+        plots.push(NamedSvg::new(
+            "hb-curve.svg",
+            hb_curve_svg(&title, &curves)?,
+        ));
+    }
+    for plot in plots {
         let p = dir.join(&plot.file_name);
         super::output::write_file(&p, &plot.svg)?;
         out.push(p);
@@ -487,7 +626,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             )
         })
         .collect();
-    let csv_text = rows_to_csv(&rows).context("cannot format the CSV table")?;
+    let csv_text = if cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb {
+        // Per point of every curve, per column (docs/cli.md).
+        let hb: Vec<HbRow> = runs
+            .iter()
+            .filter_map(|r| {
+                r.harmonic_balance
+                    .as_ref()
+                    .map(|c| hb_rows(&r.design.name, c))
+            })
+            .flatten()
+            .collect();
+        crate::report::csv_text::rows_text(&hb).context("cannot format the CSV table")?
+    } else {
+        rows_to_csv(&rows).context("cannot format the CSV table")?
+    };
     crate::report::finite::check_csv(&csv_text).context("the per-column table")?;
     let summary: String = runs.iter().map(|r| r.summary(cfg.modes)).collect();
     console.print(&summary)?;

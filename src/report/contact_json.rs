@@ -24,6 +24,7 @@
 //! `resonance_band_edge` (`lower`/`upper`) present when the largest response is at a band edge; `flags` lists `tissue_bottoming_out:columnI`,
 //! `foam_densified:layerL:columnI` and `foam_fully_compressed:layerL:columnI`.
 
+use crate::contact::harmonic_balance::HbCurve;
 use crate::contact::nonlinear::NonlinearSweep;
 use crate::contact::{ContactSystem, LinearSweep, StaticReport, StaticSolution};
 use crate::occupant::Occupant;
@@ -49,6 +50,57 @@ pub struct SimulationJson {
     /// Nonlinear sweep (absent: not run).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub nonlinear: Option<NonlinearSweep>,
+    /// Nonlinear curve by harmonic balance and continuation (absent: not run,
+    /// `simulate --nonlinear --nonlinear-method hb`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub harmonic_balance: Option<HbCurve>,
+}
+
+/// One CSV row of a harmonic-balance curve: one column at one point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HbRow {
+    /// Design name.
+    pub design: String,
+    /// Point number along the curve, from 1 (arclength order).
+    pub point: usize,
+    /// Frequency \[Hz\].
+    pub f_hz: f64,
+    /// Branch, 0 first, incremented at every turning point.
+    pub branch: usize,
+    /// Whether the periodic solution is stable.
+    pub stable: bool,
+    /// Column number, 1 at the centre line.
+    pub column: usize,
+    /// First-harmonic amplitude of the contact force \[N\].
+    pub first_harmonic_n: f64,
+    /// Largest contact force over the period \[N\].
+    pub max_n: f64,
+    /// Smallest contact force over the period \[N\].
+    pub min_n: f64,
+    /// Mean contact force \[N\].
+    pub mean_n: f64,
+}
+
+/// The rows of `curve` for the design `design`: per point, per column.
+pub fn hb_rows(design: &str, curve: &HbCurve) -> Vec<HbRow> {
+    let mut out = Vec::new();
+    for (k, p) in curve.points.iter().enumerate() {
+        for i in 0..p.column_first_harmonic_n.len() {
+            out.push(HbRow {
+                design: design.to_string(),
+                point: k + 1,
+                f_hz: p.f_hz,
+                branch: p.branch,
+                stable: p.stable,
+                column: i + 1,
+                first_harmonic_n: p.column_first_harmonic_n[i],
+                max_n: p.column_max_n[i],
+                min_n: p.column_min_n[i],
+                mean_n: p.column_mean_n[i],
+            });
+        }
+    }
+    out
 }
 
 /// One CSV row: one column of one design. Empty cells where a quantity does
@@ -152,6 +204,7 @@ mod tests {
             lin,
         } = flat_2mat(5.0);
         let j = SimulationJson {
+            harmonic_balance: None,
             design: d.name.clone(),
             static_: Some(rep.clone()),
             interface_pressure: PressureMeasures::from_forces(

@@ -28,6 +28,7 @@ pub mod csv_text;
 pub mod cutting_list;
 pub mod dxf_drawing;
 pub mod finite;
+pub mod hb_plots;
 pub mod html;
 pub mod material_plots;
 pub mod measure_plots;

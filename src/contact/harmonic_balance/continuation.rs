@@ -89,6 +89,7 @@ fn point(cf: ColumnForces, f_hz: f64, s: f64, iters: usize) -> HbPoint {
         column_min_n: cf.min,
         column_mean_n: cf.mean,
         peak_first_harmonic_n: peak,
+        branch: 0,
         stable: true,
         stability_source: StabilitySource::Branch,
         floquet_max_multiplier: None,

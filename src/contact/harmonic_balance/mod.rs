@@ -206,6 +206,11 @@ pub fn hb_curve(
                 .expect("non-empty")
         });
         let tps = turning_points(&run.points, &run.states);
+        for (b, &(a0, b0)) in continuation::segments(&run.states).iter().enumerate() {
+            for p in &mut run.points[a0..=b0] {
+                p.branch = b;
+            }
+        }
         let up = sweep_peak(&run.points, &run.states, true);
         let down = sweep_peak(&run.points, &run.states, false);
         let jumps: Vec<f64> = up

@@ -24,6 +24,8 @@ pub struct HbPoint {
     pub column_mean_n: Vec<f64>,
     /// `max_i` first harmonic \[N\].
     pub peak_first_harmonic_n: f64,
+    /// Branch: 0 for the first, incremented at every turning point.
+    pub branch: usize,
     /// Whether the periodic solution is stable (see [`HbPoint::stability_source`]).
     pub stable: bool,
     /// How `stable` was obtained.
