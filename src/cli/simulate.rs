@@ -58,7 +58,7 @@ pub struct Args {
     #[arg(long)]
     pub nonlinear: bool,
     /// Method of the nonlinear response: `time` integrates from rest at every frequency of the grid; `hb` follows the curve over --f-min..--f-max by harmonic balance with continuation (its own steps; turning points and stability, docs/harmonic-balance.md).
-    #[arg(long, value_enum, default_value_t = NonlinearMethod::Time, value_name = "METHOD")]
+    #[arg(long, value_enum, default_value_t = NonlinearMethod::Time, value_name = "METHOD", hide_possible_values = true)]
     pub nonlinear_method: NonlinearMethod,
     /// Seat acceleration amplitude `a` of the nonlinear sweep, in m/s².
     #[arg(
