@@ -445,3 +445,66 @@ fn resonance_at_the_band_edge_is_not_reported() {
     assert!(v["linear"]["resonance_hz"].is_null());
     assert_eq!(v["linear"]["resonance_outside_band"], Value::Bool(true));
 }
+
+/// `--nonlinear-method hb`: the JSON carries the curve (and no time sweep),
+/// whose located resonance agrees with the time-integration sweep of the
+/// library on the 0.25 Hz grid (the largest grid value is at most the located
+/// maximum, within 0.5 %); the CSV has a row per point and column; the plot
+/// is well-formed SVG; without `--nonlinear` the method is an error.
+#[test]
+fn simulate_nonlinear_method_hb_writes_the_curve() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    cushion_in(d)
+        .args([
+            "simulate",
+            "shaped-3mat",
+            "--nonlinear",
+            "--nonlinear-method",
+            "hb",
+            "--json",
+            "out.json",
+            "--csv",
+            "out.csv",
+            "--plot",
+            "plots",
+        ])
+        .assert()
+        .success();
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("out.json")).unwrap()).unwrap();
+    assert!(v.get("nonlinear").is_none());
+    let hb = &v["harmonic_balance"];
+    assert_eq!(hb["status"]["status"], "complete");
+    let points = hb["points"].as_array().unwrap();
+    assert!(points.len() >= 20);
+    for p in points {
+        assert_eq!(p["column_max_n"].as_array().unwrap().len(), 13);
+        assert!(p["stable"].is_boolean() && p["branch"].is_u64());
+    }
+    let peak = hb["resonance"]["peak_first_harmonic_n"].as_f64().unwrap();
+    let sys = ContactSystem::new(
+        &cushion::io::defaults::reference_occupant(),
+        &reference_design("shaped-3mat").unwrap(),
+        &cushion::io::defaults::embedded_library(),
+    )
+    .unwrap();
+    let st = solve_static(&sys).unwrap();
+    let freqs = cushion::contact::linear::frequency_grid(1.5, 2.5, 0.25);
+    let ts = nonlinear_sweep(&sys, &st, &freqs, &HarmonicOptions::default()).unwrap();
+    assert!(ts.peak_first_harmonic_n <= peak * (1.0 + 5e-3));
+    assert!(ts.peak_first_harmonic_n >= peak * 0.95);
+    let csv = std::fs::read_to_string(d.join("out.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "design,point,f_hz,branch,stable,column,first_harmonic_n,max_n,min_n,mean_n"
+    );
+    assert_eq!(lines.count(), 13 * points.len());
+    let svg = std::fs::read_to_string(d.join("plots").join("hb-curve.svg")).unwrap();
+    assert_well_formed_svg(&svg, "hb-curve.svg");
+    cushion_in(d)
+        .args(["simulate", "stiff", "--nonlinear-method", "hb"])
+        .assert()
+        .code(1);
+}
