@@ -18,6 +18,11 @@ use crate::contact::statics::StaticSolution;
 use crate::contact::system::ContactSystem;
 use std::f64::consts::PI;
 
+/// The step grows by 1.6 after a corrector of at most this many iterations.
+const GROW_AT_ITERATIONS: usize = 6;
+/// The step shrinks by 0.6 after a corrector of at least this many iterations.
+const SHRINK_AT_ITERATIONS: usize = 10;
+
 /// A converged point with its state (kept for restarts and refinement).
 #[derive(Clone)]
 pub(crate) struct State {
@@ -84,6 +89,7 @@ fn point(cf: ColumnForces, f_hz: f64, s: f64, iters: usize) -> HbPoint {
         column_min_n: cf.min,
         column_mean_n: cf.mean,
         peak_first_harmonic_n: peak,
+        branch: 0,
         stable: true,
         stability_source: StabilitySource::Branch,
         floquet_max_multiplier: None,
@@ -304,9 +310,10 @@ pub(crate) fn continue_curve(
             tw,
             s: s_acc,
         });
-        if iterations <= 4 {
+        // The chord corrector takes about five iterations on a well-sized step.
+        if iterations <= GROW_AT_ITERATIONS {
             ds = (ds * 1.6).min(o.ds_max);
-        } else if iterations >= 8 {
+        } else if iterations >= SHRINK_AT_ITERATIONS {
             ds *= 0.6;
         }
     }
@@ -641,7 +648,7 @@ pub(crate) fn harmonic_change(
 /// A convergence record with one entry.
 pub(crate) fn check_record(
     tried: Vec<usize>,
-    changes: Vec<f64>,
+    changes: Vec<Option<f64>>,
     tol: f64,
     f: f64,
 ) -> HarmonicCheck {

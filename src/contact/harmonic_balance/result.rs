@@ -24,6 +24,8 @@ pub struct HbPoint {
     pub column_mean_n: Vec<f64>,
     /// `max_i` first harmonic \[N\].
     pub peak_first_harmonic_n: f64,
+    /// Branch: 0 for the first, incremented at every turning point.
+    pub branch: usize,
     /// Whether the periodic solution is stable (see [`HbPoint::stability_source`]).
     pub stable: bool,
     /// How `stable` was obtained.
@@ -106,8 +108,9 @@ pub struct HarmonicCheck {
     /// Harmonics tried, in order.
     pub tried: Vec<usize>,
     /// Largest change of any column's first harmonic, max or min force from
-    /// each `H` to the next, relative to the peak first harmonic.
-    pub changes: Vec<f64>,
+    /// each `H` to the next, relative to the peak first harmonic (`None`
+    /// where the test could not be made: no located maximum, or a Newton failure).
+    pub changes: Vec<Option<f64>>,
     /// Tolerance the chosen `H` met.
     pub tolerance: f64,
     /// Frequency of the test \[Hz\].
