@@ -39,7 +39,9 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Design files (`designs/*.toml`) or reference design names (`stiff`, `shaped-3mat`, …).
-    /// Several designs share the plots (e.g. `stiff flat-3mat shaped-3mat`).
+    /// Several designs share the plots (e.g. `stiff flat-3mat shaped-3mat`). Surface designs
+    /// (a `[grid]` table, `designs/surface/*.toml`, or `surface-shaped-3mat`, …) give whole-seat
+    /// pressure maps (docs/surface.md).
     #[arg(required = true, value_name = "DESIGN")]
     pub designs: Vec<String>,
     /// Occupant file (default: the embedded reference occupant of docs/model.md §2.1).

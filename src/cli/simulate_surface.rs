@@ -13,7 +13,7 @@
 //! section then lies under the tuberosities of the reference shape.
 
 use super::output::{Console, OutputTarget};
-use super::simulate::{Args, Config};
+use super::simulate::{Args, Config, NonlinearMethod};
 use crate::contact::linear::frequency_grid;
 use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
 use crate::io::{defaults, occupant_file, read_text, surface_file};
@@ -187,6 +187,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("--population: populations of occupant surfaces are not available; simulate a surface design for one occupant surface");
     }
     let cfg = Config::from_args(args)?;
+    if cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb {
+        anyhow::bail!("--nonlinear-method hb: the harmonic-balance continuation does not yet run on surface designs (on the reference surface's 608 cells it had not finished after 10 minutes); the default time integration (--nonlinear-method time) does");
+    }
     let console = Console::new(&[
         ("--json", args.json.as_ref()),
         ("--csv", args.csv.as_ref()),

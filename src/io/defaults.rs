@@ -241,7 +241,6 @@ pub fn reference_surface_design_names() -> Vec<&'static str> {
     REFERENCE_SURFACE_DESIGNS.iter().map(|(n, _)| *n).collect()
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -211,3 +211,25 @@ fn an_occupant_surface_from_a_csv_grid_simulates() {
     let sum: f64 = cells.iter().map(|c| c["force_n"].as_f64().unwrap()).sum();
     assert!((sum - 0.5 * 0.05 * 51.6 * 9.81).abs() < 1e-9, "{sum}");
 }
+
+/// Harmonic balance is refused on surface designs with the reason (exit 1),
+/// rather than running for minutes without a word.
+#[test]
+fn harmonic_balance_on_a_surface_is_refused_with_the_reason() {
+    let out = util::cushion()
+        .args([
+            "simulate",
+            "surface-stiff",
+            "--nonlinear",
+            "--nonlinear-method",
+            "hb",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--nonlinear-method hb") && err.contains("surface"),
+        "{err}"
+    );
+}
