@@ -4,8 +4,8 @@
 //!
 //! `cargo bench --bench report -- --warm-up-time 1 --measurement-time 3`
 use criterion::{criterion_group, criterion_main, Criterion};
-use cushion::cli::report::{prepare_from_args, Args, Config};
 use cushion::report::html::report_html;
+use cushion::report::prepare::{prepare_report, ReportOptions, ReportSources};
 use std::path::Path;
 
 /// A search folder with `rows` ranked designs, in the format `cushion search` writes.
@@ -45,16 +45,13 @@ fn search_folder(dir: &Path, rows: usize) {
 fn report_50_rows(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
     search_folder(dir.path(), 50);
-    let args = Args {
-        out: Some("-".into()),
-        ..Args::with_input(&dir.path().display().to_string())
-    };
-    let cfg = Config::from_args(&args).unwrap();
-    let html = report_html(&prepare_from_args(&args, &cfg).unwrap().data());
+    let sources = ReportSources::new(&dir.path().display().to_string());
+    let cfg = ReportOptions::default();
+    let html = report_html(&prepare_report(&sources, &cfg).unwrap().data());
     assert!(html.len() < 5_000_000, "report is {} bytes", html.len());
     eprintln!("report of a 50-row search: {} bytes", html.len());
     c.bench_function("report_html_50_row_search", |b| {
-        b.iter(|| report_html(&prepare_from_args(&args, &cfg).unwrap().data()).len())
+        b.iter(|| report_html(&prepare_report(&sources, &cfg).unwrap().data()).len())
     });
 }
 

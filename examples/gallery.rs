@@ -6,7 +6,6 @@
 //! screenshots the HTML report of shaped-3mat with headless chromium
 //! (`report.png`) when chromium is installed.
 
-use cushion::cli::report::{prepare_from_args, Args, Config};
 use cushion::comfort::assess::{assess, ComfortInput, ComfortOptions};
 use cushion::comfort::spectra::{InputSpectrum, Iso7096Class};
 use cushion::contact::statics::solve_static;
@@ -16,6 +15,7 @@ use cushion::report::comfort_plots::transmissibility_svg;
 use cushion::report::contact_plots::{force_distribution_svg, frequency_map_svg, layout_svg};
 use cushion::report::html::report_html;
 use cushion::report::material_plots::material_curves_svg;
+use cushion::report::prepare::{prepare_report, ReportOptions, ReportSources};
 use std::path::Path;
 use std::process::Command;
 
@@ -87,14 +87,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?,
     )?;
 
-    let args = Args {
-        out: Some("-".into()),
+    let cfg = ReportOptions {
         nonlinear: true,
-        ..Args::with_input("shaped-3mat")
+        ..ReportOptions::default()
     };
-    let cfg = Config::from_args(&args)?;
     let html = std::env::temp_dir().join(format!("cushion-gallery-{}.html", std::process::id()));
-    std::fs::write(&html, report_html(&prepare_from_args(&args, &cfg)?.data()))?;
+    std::fs::write(
+        &html,
+        report_html(&prepare_report(&ReportSources::new("shaped-3mat"), &cfg)?.data()),
+    )?;
     let profile = std::env::temp_dir().join(format!("cushion-gallery-{}", std::process::id()));
     let shot = Command::new("chromium")
         .args([

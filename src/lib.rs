@@ -65,7 +65,6 @@
 
 pub mod body;
 pub mod calibrate;
-pub mod cli;
 pub mod comfort;
 pub mod contact;
 pub mod cushion;

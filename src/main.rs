@@ -4,6 +4,8 @@
 
 use clap::Parser;
 
+mod cli;
+
 fn main() -> std::process::ExitCode {
     // Past a file-size limit (`ulimit -f`), a write fails with EFBIG and
     // is reported as any other write failure (exit 1) instead of the
@@ -14,12 +16,12 @@ fn main() -> std::process::ExitCode {
     unsafe {
         libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
-    let cli = match cushion::cli::Cli::try_parse() {
+    let cli = match cli::Cli::try_parse() {
         Ok(c) => c,
         // `--help` and `--version` exit 0; argument errors exit 2.
         Err(e) => e.exit(),
     };
-    match cushion::cli::run(cli) {
+    match cli::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => match e.downcast_ref::<clap::Error>() {
             Some(usage) => {

@@ -3,12 +3,12 @@
 //! an optional SVG plot of several conditions together (paper Fig. 4).
 
 use super::output::{Console, OutputTarget};
-use crate::body::{
+use anyhow::Context;
+use cushion::body::{
     curve, peaks, Axis, ConditionSet, ConditionSets, CurvePoint, FrequencyGrid, Peak,
 };
-use crate::io::defaults::load_condition_sets;
-use crate::report::svg::{line_chart, Series};
-use anyhow::Context;
+use cushion::io::defaults::load_condition_sets;
+use cushion::report::svg::{line_chart, Series};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -96,7 +96,7 @@ fn list(sets: &ConditionSets, json: bool) -> anyhow::Result<()> {
     use std::fmt::Write as _;
     if json {
         let rows: Vec<_> = sets.iter().collect();
-        return emit(&crate::report::finite::to_json_string(&rows)?);
+        return emit(&cushion::report::finite::to_json_string(&rows)?);
     }
     let mut o = String::new();
     let _ = writeln!(o, "{:<24} {:<18} {:<20} axes", "id", "condition", "setting");
@@ -161,9 +161,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => {}
         Some(Format::Json) => {
             let text = if reports.len() == 1 {
-                crate::report::finite::to_json_string(&reports[0])
+                cushion::report::finite::to_json_string(&reports[0])
             } else {
-                crate::report::finite::to_json_string(&reports)
+                cushion::report::finite::to_json_string(&reports)
             };
             cfg.console
                 .print(&text.map_err(|e| anyhow::anyhow!("apparent-mass JSON: {e}"))?)?;
@@ -190,8 +190,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     ])?;
                 }
             }
-            let text = crate::report::csv_text::writer_text(w).context("cannot format CSV")?;
-            crate::report::finite::check_csv(&text)
+            let text = cushion::report::csv_text::writer_text(w).context("cannot format CSV")?;
+            cushion::report::finite::check_csv(&text)
                 .map_err(|e| anyhow::anyhow!("apparent-mass CSV: {e}"))?;
             cfg.console.print(&text)?;
         }

@@ -2,19 +2,19 @@
 //! viscosity[,tissue-damping] [--out DIR]`: fits the foam viscosities (one
 //! scale, or one per material with `viscosity-per-material`) and optionally
 //! the tissue damping to a measured seat transmissibility
-//! ([`crate::calibrate`]), and writes the fitted values, a plot and updated
+//! ([`cushion::calibrate`]), and writes the fitted values, a plot and updated
 //! material files (`source = "measured"`).
 
 use super::common::{design, library, occupant, write_file};
 use super::output::{emit, OutputTarget};
-use crate::calibrate::{calibrate, Calibration, CalibrationSpec};
-use crate::contact::statics::solve_static;
-use crate::contact::ContactSystem;
-use crate::io::material_writer::material_toml;
-use crate::io::transmissibility_csv::load_transmissibility_csv;
-use crate::materials::Source;
-use crate::report::measure_plots::calibration_plot;
 use anyhow::Context;
+use cushion::calibrate::{calibrate, Calibration, CalibrationSpec};
+use cushion::contact::statics::solve_static;
+use cushion::contact::ContactSystem;
+use cushion::io::material_writer::material_toml;
+use cushion::io::transmissibility_csv::load_transmissibility_csv;
+use cushion::materials::Source;
+use cushion::report::measure_plots::calibration_plot;
 use std::path::PathBuf;
 
 /// Arguments of `cushion calibrate`.
@@ -92,7 +92,7 @@ fn text(design: &str, c: &Calibration) -> String {
         "  RMS error of |H|: {:.5} before, {:.5} after (max {:.5})\n",
         c.initial_rms_error, c.rms_error, c.max_error
     );
-    if let crate::fitting::Status::Stopped(r) = &c.status {
+    if let cushion::fitting::Status::Stopped(r) = &c.status {
         s += &format!("  warning: the fit did not meet its convergence test ({r})\n");
     }
     s

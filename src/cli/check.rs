@@ -10,11 +10,11 @@
 
 use super::common::{design, library};
 use super::report::write_out;
-use crate::guidelines::junit::{junit_xml, TimedCheck};
-use crate::guidelines::{check, CheckContext, CheckReport, Outcome};
-use crate::io::guideline_file::{default_guidelines, load_guidelines};
-use crate::occupant::Occupant;
 use anyhow::Context;
+use cushion::guidelines::junit::{junit_xml, TimedCheck};
+use cushion::guidelines::{check, CheckContext, CheckReport, Outcome};
+use cushion::io::guideline_file::{default_guidelines, load_guidelines};
+use cushion::occupant::Occupant;
 use std::path::{Path, PathBuf};
 
 /// Raw arguments of `cushion check`.
@@ -74,11 +74,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => default_guidelines(),
     };
     let occupants: Vec<Occupant> = if args.occupant.is_empty() {
-        vec![crate::io::defaults::reference_occupant()]
+        vec![cushion::io::defaults::reference_occupant()]
     } else {
         args.occupant
             .iter()
-            .map(|p| Ok(crate::io::occupant_file::load_occupant(p)?))
+            .map(|p| Ok(cushion::io::occupant_file::load_occupant(p)?))
             .collect::<anyhow::Result<_>>()?
     };
     let ctx = CheckContext::new(&occupants, &lib);

@@ -8,22 +8,22 @@
 //! four routes (linear/nonlinear × PSD/record). With `--population FILE`
 //! every member of the population is assessed ([`run_population`]).
 
-use crate::io::comfort_csv as files;
-use crate::report::comfort_plots as plots;
+use cushion::io::comfort_csv as files;
+use cushion::report::comfort_plots as plots;
 
 use super::common::{
     check_range, design, library, limits, load_population_for, occupant, opt_cell,
 };
 use super::output::{Console, OutputTarget};
-use crate::comfort::assess::{assess, ComfortAssessment, ComfortInput, ComfortOptions, Method};
-use crate::comfort::spectra::{InputSpectrum, Iso7096Class};
-use crate::comfort::weighting::Weighting;
-use crate::contact::statics::solve_static;
-use crate::contact::ContactSystem;
-use crate::population::comfort::{evaluate_comfort, ComfortEvaluation};
-use crate::report::population_export::comfort_population_csv;
-use crate::report::population_plots::comfort_population_svg;
 use anyhow::Context;
+use cushion::comfort::assess::{assess, ComfortAssessment, ComfortInput, ComfortOptions, Method};
+use cushion::comfort::spectra::{InputSpectrum, Iso7096Class};
+use cushion::comfort::weighting::Weighting;
+use cushion::contact::statics::solve_static;
+use cushion::contact::ContactSystem;
+use cushion::population::comfort::{evaluate_comfort, ComfortEvaluation};
+use cushion::report::population_export::comfort_population_csv;
+use cushion::report::population_plots::comfort_population_svg;
 use std::path::{Path, PathBuf};
 
 /// Most samples of a record read with `--time-history` or synthesised
@@ -65,7 +65,7 @@ pub struct Args {
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
     /// Sample rate of the synthesised record, in Hz (must exceed 200 Hz).
-    #[arg(long, value_name = "HZ", default_value_t = crate::comfort::synth::DEFAULT_SAMPLE_RATE_HZ, allow_negative_numbers = true)]
+    #[arg(long, value_name = "HZ", default_value_t = cushion::comfort::synth::DEFAULT_SAMPLE_RATE_HZ, allow_negative_numbers = true)]
     pub sample_rate: f64,
     /// Start of the time-domain analysis window, in s.
     #[arg(
@@ -127,7 +127,8 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
         false,
         "s",
     )?;
-    if !(args.sample_rate.is_finite() && args.sample_rate > 2.0 * crate::comfort::weighting::F2_HZ)
+    if !(args.sample_rate.is_finite()
+        && args.sample_rate > 2.0 * cushion::comfort::weighting::F2_HZ)
     {
         anyhow::bail!(
             "--sample-rate: {} Hz must exceed 200 Hz (twice the weighting's band limit f2)",
@@ -180,7 +181,7 @@ pub fn configure(args: &Args) -> anyhow::Result<Config> {
                 anyhow::bail!("{}: {} samples, more than the {MAX_SAMPLES:.0e} allowed", p.display(), r.accel_ms2.len());
             }
             let fs = 1.0 / r.dt_s;
-            if fs <= 2.0 * crate::comfort::weighting::F2_HZ {
+            if fs <= 2.0 * cushion::comfort::weighting::F2_HZ {
                 anyhow::bail!(
                     "{}: field 't_s': sample rate {fs:.3} Hz is too low for the digital weighting: it must exceed 200 Hz (twice f2)",
                     p.display()
@@ -256,11 +257,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(t) = &args.write_record {
         let rec = match &cfg.input {
             ComfortInput::Record(r) => r.clone(),
-            ComfortInput::Spectrum(s) => crate::comfort::synth::synthesize(
+            ComfortInput::Spectrum(s) => cushion::comfort::synth::synthesize(
                 s,
                 cfg.options.duration_s,
                 cfg.options.dt_s,
-                crate::comfort::BAND_HZ,
+                cushion::comfort::BAND_HZ,
                 cfg.options.seed,
             )?,
         };
@@ -270,7 +271,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let a = assess(&sys, &st, &cfg.input, &cfg.label, &cfg.options)
         .with_context(|| format!("design {}", d.name))?;
     // The guard runs whether or not --json is given: no NaN reaches the summary either.
-    crate::report::finite::check_finite(&a)
+    cushion::report::finite::check_finite(&a)
         .with_context(|| format!("design {}: comfort assessment", d.name))?;
     console.print(&summary(&d.name, &a))?;
     if let Some(t) = &args.json {
@@ -356,7 +357,7 @@ pub fn run_population(args: &Args, path: &Path, csv: Option<&OutputTarget>) -> a
             )
         },
     )?;
-    crate::report::finite::check_finite(&e)
+    cushion::report::finite::check_finite(&e)
         .with_context(|| format!("design {}: comfort over the population", d.name))?;
     console.print(&comfort_summary(&e))?;
     if let Some(t) = &args.json {

@@ -1,44 +1,31 @@
 //! Shared by the subcommands: the loaders of the library, the occupant and
 //! a design; the frequency-grid flags; the limits of the numeric flags.
 
-use crate::body::FrequencyGrid;
-use crate::cushion::Design;
-use crate::io::range::{grid_points, Range};
-use crate::io::{defaults, design_file, occupant_file, InputError};
-use crate::materials::MaterialLibrary;
-use crate::occupant::Occupant;
-use anyhow::Context;
+use cushion::body::FrequencyGrid;
+use cushion::cushion::Design;
+use cushion::io::range::{grid_points, Range};
+use cushion::io::{defaults, occupant_file, InputError};
+use cushion::materials::MaterialLibrary;
+use cushion::occupant::Occupant;
 use std::path::{Path, PathBuf};
 
 /// The material library from `--materials PATH` (a folder of material files
 /// and catalogues, or one catalogue or material file), or the embedded one.
 pub fn library(dir: Option<&PathBuf>) -> anyhow::Result<MaterialLibrary> {
-    Ok(match dir {
-        Some(d) => crate::io::catalogue::load_library(d)?,
-        None => crate::io::defaults::embedded_library(),
-    })
+    Ok(defaults::library_or_embedded(dir.map(PathBuf::as_path))?)
 }
 
 /// The occupant from `--occupant FILE`, or the embedded reference.
 pub fn occupant(file: Option<&PathBuf>) -> anyhow::Result<Occupant> {
     Ok(match file {
         Some(f) => occupant_file::load_occupant(f)?,
-        None => crate::io::defaults::reference_occupant(),
+        None => cushion::io::defaults::reference_occupant(),
     })
 }
 
 /// A design from a file path, or a reference design by name (`shaped-3mat`).
 pub fn design(arg: &str, library: &MaterialLibrary) -> anyhow::Result<Design> {
-    let p = Path::new(arg);
-    if p.exists() {
-        return Ok(design_file::load_design(p, library)?);
-    }
-    defaults::reference_design(arg).with_context(|| {
-        format!(
-            "{arg}: no such design file, and not a reference design name ({})",
-            defaults::reference_design_names().join(", ")
-        )
-    })
+    Ok(defaults::design_or_reference(arg, library)?)
 }
 
 pub use super::output::write_file;
@@ -48,9 +35,9 @@ pub use super::output::write_file;
 pub fn load_population_for(
     path: &Path,
     occupant_file: Option<&PathBuf>,
-) -> anyhow::Result<crate::population::Population> {
+) -> anyhow::Result<cushion::population::Population> {
     let reference = occupant(occupant_file)?;
-    Ok(crate::io::population_file::load_population(
+    Ok(cushion::io::population_file::load_population(
         path, &reference,
     )?)
 }
@@ -76,7 +63,7 @@ pub(crate) fn parse_args<A: clap::Args>(argv: &[&str]) -> Result<A, clap::Error>
 pub mod limits {
     /// Most points of a frequency grid built from `--f-min/--f-max/--f-step`:
     /// the same cap as every grid read from a file.
-    pub const MAX_FREQUENCIES: usize = crate::io::range::MAX_GRID_POINTS;
+    pub const MAX_FREQUENCIES: usize = cushion::io::range::MAX_GRID_POINTS;
     /// Most frequencies of a nonlinear harmonic sweep (each one is a time integration).
     pub const MAX_NONLINEAR_FREQUENCIES: usize = 2_000;
     /// Highest frequency any flag may name \[Hz\] (the model's band is 0.25–20 Hz,
@@ -84,7 +71,7 @@ pub mod limits {
     pub const MAX_FREQUENCY_HZ: f64 = 1_000.0;
     /// Most samples of a synthesised comfort record (`duration × sample rate`):
     /// the cap of a measured record read from a file.
-    pub const MAX_SAMPLES: f64 = crate::io::limits::MAX_RECORD_SAMPLES as f64;
+    pub const MAX_SAMPLES: f64 = cushion::io::limits::MAX_RECORD_SAMPLES as f64;
     /// Longest synthesised comfort record \[s\] (one hour).
     pub const MAX_DURATION_S: f64 = 3_600.0;
     /// Highest sample rate of a synthesised record \[Hz\].
@@ -206,7 +193,7 @@ impl FrequencyArgs {
                 };
                 anyhow::anyhow!(
                     "{field}: {} Hz from {f_min} to {f_max} Hz {reason}{hint}",
-                    crate::io::show_number(value)
+                    cushion::io::show_number(value)
                 )
             }
             other => other.into(),
@@ -237,7 +224,7 @@ mod tests {
         ] {
             assert!(e.contains(part), "{part}: {e}");
         }
-        assert_eq!(limits::MAX_FREQUENCIES, crate::io::range::MAX_GRID_POINTS);
+        assert_eq!(limits::MAX_FREQUENCIES, cushion::io::range::MAX_GRID_POINTS);
         assert!(a(0.25, 20.0, -1.0)
             .grid()
             .unwrap_err()

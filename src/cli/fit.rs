@@ -3,11 +3,11 @@
 //! data from a CSV file (paper §2.1), prints the parameters, the RMS error and
 //! a fit-quality table, and optionally plots data and fit.
 
-use crate::body::{fit, Axis, BodyModel, FitResult, FitSpec, FitStatus, MeasuredData};
 use crate::cli::common::{check_count, check_range, limits};
 use crate::cli::output::{Console, OutputTarget};
-use crate::io::measured_csv::load_measured_csv;
-use crate::report::svg::{line_chart, Series};
+use cushion::body::{fit, Axis, BodyModel, FitResult, FitSpec, FitStatus, MeasuredData};
+use cushion::io::measured_csv::load_measured_csv;
+use cushion::report::svg::{line_chart, Series};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -388,7 +388,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         result: &r,
     };
     // The guard runs on every fit, whatever the format: no NaN reaches the text report either.
-    let json = crate::report::finite::to_json_string(&rep)
+    let json = cushion::report::finite::to_json_string(&rep)
         .map_err(|e| anyhow::anyhow!("{}: fit result: {e}", cfg.data_file.display()))?;
     match cfg.format {
         Format::Text => cfg.console.print(&text_report(&cfg, &r))?,

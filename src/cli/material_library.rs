@@ -4,8 +4,8 @@
 
 use super::common::library;
 use super::output::{Console, OutputTarget};
-use crate::materials::{Material, StressStrainLaw};
-use crate::report::material_plots::material_curves;
+use cushion::materials::{Material, StressStrainLaw};
+use cushion::report::material_plots::material_curves;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -32,7 +32,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Densification strain limit marked on the plot (docs/model.md §3).
-    #[arg(long, default_value_t = crate::contact::statics::DEFAULT_DENSIFICATION_STRAIN, value_name = "STRAIN", allow_negative_numbers = true)]
+    #[arg(long, default_value_t = cushion::contact::statics::DEFAULT_DENSIFICATION_STRAIN, value_name = "STRAIN", allow_negative_numbers = true)]
     pub densification: f64,
 }
 
@@ -95,7 +95,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     stress_kpa_at_strain: samples(m),
                 })
                 .collect();
-            console.print(&crate::report::finite::to_json_string(&v)?)?;
+            console.print(&cushion::report::finite::to_json_string(&v)?)?;
         }
         Format::Table => {
             use std::fmt::Write as _;

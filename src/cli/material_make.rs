@@ -1,21 +1,21 @@
 //! `cushion material fit` and `cushion material from-datasheet`: a material
 //! file from a compression test or from a foam datasheet
-//! ([`crate::materials::fit`], [`crate::materials::datasheet`]).
+//! ([`cushion::materials::fit`], [`cushion::materials::datasheet`]).
 
 use super::output::{Console, OutputTarget};
-use crate::fitting::LmOptions;
-use crate::io::compression_csv::{load_compression_csv, SampleGeometry};
-use crate::io::material_writer::material_toml;
-use crate::materials::datasheet::{
+use anyhow::Context;
+use cushion::fitting::LmOptions;
+use cushion::io::compression_csv::{load_compression_csv, SampleGeometry};
+use cushion::io::material_writer::material_toml;
+use cushion::materials::datasheet::{
     from_datasheet, Datasheet, DatasheetAssumptions, DatasheetConversion,
 };
-use crate::materials::fit::{
+use cushion::materials::fit::{
     fit_analytic, fit_tabulated, viscosity_from_loss_factor, FitQuality, DEFAULT_TABLE_POINTS,
 };
-use crate::materials::{Material, Source, StressStrainLaw};
-use crate::report::measure_plots::{datasheet_plot, fit_plot};
-use crate::report::svg::PlotError;
-use anyhow::Context;
+use cushion::materials::{Material, Source, StressStrainLaw};
+use cushion::report::measure_plots::{datasheet_plot, fit_plot};
+use cushion::report::svg::PlotError;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -339,7 +339,7 @@ fn run_fit(a: FitArgs) -> anyhow::Result<()> {
             )
         }
         (None, None) => (
-            crate::materials::datasheet::DEFAULT_VISCOSITY_PA_S,
+            cushion::materials::datasheet::DEFAULT_VISCOSITY_PA_S,
             "not measured: the reference foams' 2000 Pa s (docs/model.md §2.2)".to_string(),
         ),
     };

@@ -26,10 +26,10 @@
 use crate::cli::search::{
     check_threads, execute, read_checkpoint, read_checkpoint_without_families, Job,
 };
-use crate::io::search_folder::manifest::read_shard_manifest;
-use crate::io::search_folder::CHECKPOINT_FILE;
-use crate::search::shard::{merge_shards, Phase, ShardState};
 use anyhow::Context;
+use cushion::io::search_folder::manifest::read_shard_manifest;
+use cushion::io::search_folder::CHECKPOINT_FILE;
+use cushion::search::shard::{merge_shards, Phase, ShardState};
 use std::path::PathBuf;
 
 /// Arguments of `cushion merge`.
@@ -74,7 +74,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .map(std::path::PathBuf::from)
             .as_ref(),
     )?;
-    let spec = crate::io::search_spec_file::validate_spec(
+    let spec = cushion::io::search_spec_file::validate_spec(
         state.spec.clone(),
         &format!("{first}/{CHECKPOINT_FILE} (spec)"),
         &lib,

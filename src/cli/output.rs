@@ -10,11 +10,11 @@
 //!   error instead ([`Console`]);
 //! - a directory of plots cannot be `-` ([`OutputTarget::dir`]); a single
 //!   SVG can ([`OutputTarget::write_svg`]);
-//! - JSON and CSV pass the export guard of [`crate::report::finite`] first,
+//! - JSON and CSV pass the export guard of [`cushion::report::finite`] first,
 //!   so no NaN or infinity is ever written.
 
-use crate::report::finite;
-use crate::report::svg::NamedSvg;
+use cushion::report::finite;
+use cushion::report::svg::NamedSvg;
 use serde::Serialize;
 use std::fmt;
 use std::io::Write;

@@ -9,11 +9,11 @@
 
 use super::common::check_count;
 use super::output::{Console, OutputTarget};
-use crate::io::anthropometry_csv::load_anthropometry_csv;
-use crate::io::population_file::population_to_toml;
-use crate::population::percentiles::percentile_people;
-use crate::population::sampling::sample_people;
-use crate::population::{Anthropometry, Population, Sex, Survey};
+use cushion::io::anthropometry_csv::load_anthropometry_csv;
+use cushion::io::population_file::population_to_toml;
+use cushion::population::percentiles::percentile_people;
+use cushion::population::sampling::sample_people;
+use cushion::population::{Anthropometry, Population, Sex, Survey};
 use std::path::PathBuf;
 
 /// Most people `--sample` may draw.
@@ -138,7 +138,7 @@ pub fn build(
     survey: &Survey,
     cfg: &Config,
     name: Option<&str>,
-    reference: &crate::occupant::Occupant,
+    reference: &cushion::occupant::Occupant,
 ) -> anyhow::Result<Population> {
     let mut people: Vec<(String, Anthropometry)> = Vec::new();
     for &sex in &cfg.groups {
@@ -227,7 +227,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = Config::from_args(&args)?;
     let console = Console::new(&[("--out", Some(&args.out))])?;
     let survey = load_anthropometry_csv(&args.from)?;
-    let reference = crate::io::defaults::reference_occupant();
+    let reference = cushion::io::defaults::reference_occupant();
     let p = build(&survey, &cfg, args.name.as_deref(), &reference)?;
     // The file says how it was made, so it can be regenerated.
     let command: Vec<String> = std::env::args().skip(1).collect();

@@ -6,29 +6,29 @@
 //! `cushion merge` ([`crate::cli::merge`], docs/scale-out.md).
 //!
 //! Raw flags → a validated spec (file, field and reason in every error) →
-//! [`crate::search::run_search`] on a rayon pool of `--threads` threads,
+//! [`cushion::search::run_search`] on a rayon pool of `--threads` threads,
 //! with an indicatif progress bar, Ctrl-C handling and atomic checkpoints in
-//! the out directory ([`crate::io::search_folder`]: locked while written,
+//! the out directory ([`cushion::io::search_folder`]: locked while written,
 //! results staged and renamed into place); then a terminal summary.
 //!
 //! The CLI parses and configures (flags → a validated spec, its inputs
-//! loaded once, the memory limit); [`crate::search::run::run_whole`] runs
+//! loaded once, the memory limit); [`cushion::search::run::run_whole`] runs
 //! the whole search; the CLI then writes the folder and prints.
 
 use crate::cli::common;
-use crate::io::search_folder::checkpoint;
-use crate::io::search_folder::manifest::{manifest_text, ScreenManifest, ShardManifest};
-use crate::io::search_folder::out_dir::{write_atomic, OutDir};
-pub use crate::io::search_folder::{CHECKPOINT_FILE, SCREEN_FILE, SHARD_FILE};
-use crate::io::search_spec_file::{
+use anyhow::Context;
+use cushion::io::search_folder::checkpoint;
+use cushion::io::search_folder::manifest::{manifest_text, ScreenManifest, ShardManifest};
+use cushion::io::search_folder::out_dir::{write_atomic, OutDir};
+pub use cushion::io::search_folder::{CHECKPOINT_FILE, SCREEN_FILE, SHARD_FILE};
+use cushion::io::search_spec_file::{
     parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,
 };
-use crate::search::run::{run_whole, RunOptions, SearchInputs};
-use crate::search::shard::{Phase, Shard};
-use crate::search::spec::ValidSpec;
-use crate::search::{Control, SearchObserver};
-use crate::search::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
-use anyhow::Context;
+use cushion::search::run::{run_whole, RunOptions, SearchInputs};
+use cushion::search::shard::{Phase, Shard};
+use cushion::search::spec::ValidSpec;
+use cushion::search::{Control, SearchObserver};
+use cushion::search::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -464,13 +464,13 @@ pub(crate) fn execute(
         RunOutcome::Finished(result) => {
             let k = setup.spec.top_k;
             let staging = out.staging()?;
-            crate::report::search_export::write_search_exports(&staging, &result, &occ, &lib, k)?;
-            crate::report::search_plots::write_search_plots(&staging, &result, &occ, &lib, k)?;
+            cushion::report::search_export::write_search_exports(&staging, &result, &occ, &lib, k)?;
+            cushion::report::search_plots::write_search_plots(&staging, &result, &occ, &lib, k)?;
             let meta = match &setup.spec.materials_dir {
-                Some(d) => crate::io::material_meta::material_meta_dir(Path::new(d)),
-                None => crate::io::material_meta::embedded_material_meta(),
+                Some(d) => cushion::io::material_meta::material_meta_dir(Path::new(d)),
+                None => cushion::io::material_meta::embedded_material_meta(),
             };
-            crate::report::search_export::write_buildable_exports(
+            cushion::report::search_export::write_buildable_exports(
                 &staging,
                 &result,
                 &occ,
@@ -480,7 +480,7 @@ pub(crate) fn execute(
                 k,
             )?;
             if let Some(p) = &population {
-                crate::report::search_export::write_population_exports(&staging, p)?;
+                cushion::report::search_export::write_population_exports(&staging, p)?;
             }
             out.publish(&staging)?;
             print_summary(
@@ -518,7 +518,7 @@ pub(crate) fn load_inputs(spec: &ValidSpec) -> anyhow::Result<SearchInputs> {
     let library = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
     let occupant = common::occupant(spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
     let population = match &spec.population {
-        Some(ps) => Some(crate::io::population_file::load_population(
+        Some(ps) => Some(cushion::io::population_file::load_population(
             &ps.file, &occupant,
         )?),
         None => None,
@@ -526,7 +526,7 @@ pub(crate) fn load_inputs(spec: &ValidSpec) -> anyhow::Result<SearchInputs> {
     Ok(SearchInputs {
         library,
         occupant,
-        references: crate::io::defaults::reference_designs(),
+        references: cushion::io::defaults::reference_designs(),
         population,
     })
 }
@@ -607,11 +607,11 @@ fn start_line(
 
 /// Which design of a population search to build, and why, in one line
 /// (the terminal and the report say the same).
-pub fn build_advice(p: &crate::search::population::PopulationOutcome) -> String {
-    crate::report::search_export::population_build_advice(p)
+pub fn build_advice(p: &cushion::search::population::PopulationOutcome) -> String {
+    cushion::report::search_export::population_build_advice(p)
 }
 
-fn print_population(p: &crate::search::population::PopulationOutcome, out: &Path) {
+fn print_population(p: &cushion::search::population::PopulationOutcome, out: &Path) {
     let c = &p.certificate;
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.5}"));
     println!(

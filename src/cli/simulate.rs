@@ -16,19 +16,19 @@ use super::common::{
     check_range, design, library, limits, load_population_for, occupant, opt_cell,
 };
 use super::output::{Console, OutputTarget};
-use crate::contact::linear::frequency_grid;
-use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
-use crate::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
-use crate::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, StaticSolution};
-use crate::cushion::Design;
-use crate::occupant::Occupant;
-use crate::population::evaluate::{evaluate_population, Band, PopulationEvaluation};
-use crate::pressure::PressureMeasures;
-use crate::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
-use crate::report::population_export::population_csv;
-use crate::report::population_plots::population_svg;
-use crate::report::simulation_plots::{simulation_plots, SimulatedDesign};
 use anyhow::Context;
+use cushion::contact::linear::frequency_grid;
+use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
+use cushion::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
+use cushion::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, StaticSolution};
+use cushion::cushion::Design;
+use cushion::occupant::Occupant;
+use cushion::population::evaluate::{evaluate_population, Band, PopulationEvaluation};
+use cushion::pressure::PressureMeasures;
+use cushion::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
+use cushion::report::population_export::population_csv;
+use cushion::report::population_plots::population_svg;
+use cushion::report::simulation_plots::{simulation_plots, SimulatedDesign};
 use std::path::{Path, PathBuf};
 
 /// Raw arguments of `cushion simulate`.
@@ -166,10 +166,10 @@ impl Config {
 
 /// Whether a resonance `f_hz` found on a sweep over `frequencies_hz` lies at
 /// an end of the band (within half the finest resolution of the search,
-/// [`crate::contact::linear::RESONANCE_RESOLUTION_HZ`]): the response still
+/// [`cushion::contact::linear::RESONANCE_RESOLUTION_HZ`]): the response still
 /// rises beyond the band there, so the true resonance is outside it.
 pub fn at_band_edge(f_hz: f64, frequencies_hz: &[f64]) -> bool {
-    let tol = 0.5 * crate::contact::linear::RESONANCE_RESOLUTION_HZ;
+    let tol = 0.5 * cushion::contact::linear::RESONANCE_RESOLUTION_HZ;
     match (frequencies_hz.first(), frequencies_hz.last()) {
         (Some(&lo), Some(&hi)) if frequencies_hz.len() > 1 => {
             (f_hz - lo).abs() <= tol || (f_hz - hi).abs() <= tol
@@ -241,7 +241,7 @@ pub struct DesignRun {
 pub fn run_design(
     occ: &Occupant,
     d: Design,
-    lib: &crate::materials::MaterialLibrary,
+    lib: &cushion::materials::MaterialLibrary,
     cfg: &Config,
     source: &str,
 ) -> anyhow::Result<DesignRun> {
@@ -337,7 +337,7 @@ impl DesignRun {
     /// `resonance_outside_band: true` for a resonance at the band edge.
     pub fn export(&self, modes: Modes) -> anyhow::Result<serde_json::Value> {
         let j = self.to_json(modes);
-        crate::report::finite::check_finite(&j)
+        cushion::report::finite::check_finite(&j)
             .with_context(|| format!("design '{}'", self.design.name))?;
         let mut v = serde_json::to_value(&j)?;
         let e = self.edges();
@@ -384,7 +384,7 @@ impl DesignRun {
                 r.sink_mm,
                 r.peak_n,
                 r.peak_n / self.system.strip_area_m2() / 1e3,
-                r.peak_n / self.system.strip_area_m2() / crate::contact::statics::PA_PER_MMHG,
+                r.peak_n / self.system.strip_area_m2() / cushion::contact::statics::PA_PER_MMHG,
                 r.pmr,
                 r.cv,
                 r.contact_columns,
@@ -433,7 +433,7 @@ impl DesignRun {
 
 /// Writes the plots of `runs` into `dir` (`amplitude_ms2`: the nonlinear
 /// sweep's seat amplitude, for the titles); returns the files written. The
-/// drawings come from [`crate::report::simulation_plots::simulation_plots`].
+/// drawings come from [`cushion::report::simulation_plots::simulation_plots`].
 pub fn write_plots(
     dir: &Path,
     occ: &Occupant,
@@ -488,7 +488,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .collect();
     let csv_text = rows_to_csv(&rows).context("cannot format the CSV table")?;
-    crate::report::finite::check_csv(&csv_text).context("the per-column table")?;
+    cushion::report::finite::check_csv(&csv_text).context("the per-column table")?;
     let summary: String = runs.iter().map(|r| r.summary(cfg.modes)).collect();
     console.print(&summary)?;
     for r in &runs {
@@ -585,7 +585,7 @@ pub fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
                 )
             },
         )?;
-        crate::report::finite::check_finite(&e)
+        cushion::report::finite::check_finite(&e)
             .with_context(|| format!("design '{}' over the population", d.name))?;
         evals.push(e);
     }

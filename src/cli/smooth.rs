@@ -1,12 +1,12 @@
 //! `cushion smooth DESIGN.toml [--out FILE]`: the QP thickness stage on one
-//! design (see [`crate::smooth`]); prints the iteration log and writes the
+//! design (see [`cushion::smooth`]); prints the iteration log and writes the
 //! smoothed design file (`--out -`: the design on standard output, the log
 //! on standard error).
 
 use crate::cli::common::{self, check_count, check_range, limits};
 use crate::cli::output::{Console, OutputTarget};
-use crate::io::design_file::design_to_toml;
-use crate::smooth::{smooth_design, SmoothOptions};
+use cushion::io::design_file::design_to_toml;
+use cushion::smooth::{smooth_design, SmoothOptions};
 use std::path::PathBuf;
 
 /// Arguments of `cushion smooth`.
@@ -200,13 +200,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             design.name
         )))
     });
-    crate::report::finite::check_finite(&out_design)
+    cushion::report::finite::check_finite(&out_design)
         .map_err(|e| anyhow::anyhow!("smoothed design '{}': {e}", out_design.name))?;
     out.write_str(&design_to_toml(&out_design))?;
     out.note_written();
     if matches!(
         res.stop,
-        crate::smooth::SmoothStop::Infeasible | crate::smooth::SmoothStop::QpFailed
+        cushion::smooth::SmoothStop::Infeasible | cushion::smooth::SmoothStop::QpFailed
     ) {
         anyhow::bail!("{}: {}", a.design, res.stop.describe());
     }

@@ -6,7 +6,7 @@
 
 use super::common::{check_range, limits};
 use super::output::TableFormat;
-use crate::comfort::spectra::Iso7096Class;
+use cushion::comfort::spectra::Iso7096Class;
 use serde::Serialize;
 
 /// Arguments of `cushion spectrum`.
@@ -66,7 +66,7 @@ fn grid(f_min: f64, f_max: f64, df: f64) -> anyhow::Result<Vec<f64>> {
     if n > limits::MAX_FREQUENCIES as f64 {
         anyhow::bail!("--df: {df} Hz from {f_min} to {f_max} Hz gives {n:.0} points, more than the {} allowed", limits::MAX_FREQUENCIES);
     }
-    Ok(crate::contact::linear::frequency_grid(f_min, f_max, df))
+    Ok(cushion::contact::linear::frequency_grid(f_min, f_max, df))
 }
 
 /// Runs `cushion spectrum`.

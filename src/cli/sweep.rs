@@ -10,8 +10,8 @@
 //! the one-machine result. `cushion search --resume DIR` resumes the shard.
 
 use crate::cli::search::{check_threads, execute, read_checkpoint, Job};
-use crate::search::shard::{is_screened, sweep_shard, Shard};
 use anyhow::Context;
+use cushion::search::shard::{is_screened, sweep_shard, Shard};
 use std::path::PathBuf;
 
 /// Arguments of `cushion sweep`.
@@ -48,7 +48,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.screened.display()
         );
     }
-    crate::io::search_folder::manifest::read_screen_manifest(&a.screened, &state)?;
+    cushion::io::search_folder::manifest::read_screen_manifest(&a.screened, &state)?;
     let lib = crate::cli::common::library(
         state
             .spec
@@ -57,7 +57,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .map(PathBuf::from)
             .as_ref(),
     )?;
-    let spec = crate::io::search_spec_file::validate_spec(
+    let spec = cushion::io::search_spec_file::validate_spec(
         state.spec.clone(),
         &format!("{} (spec)", path.display()),
         &lib,

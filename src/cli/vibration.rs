@@ -1,13 +1,13 @@
 //! `cushion vibration RECORD.csv [--seat-axes z|x,y,z] [--floor FLOOR.csv]
 //! [--json FILE|-] [--plot DIR]`: the ISO 2631-1 evaluation of a measured
-//! seat acceleration record ([`crate::comfort::record`]).
+//! seat acceleration record ([`cushion::comfort::record`]).
 
 use super::common::check_range;
 use super::output::{Console, OutputTarget};
-use crate::comfort::record::{evaluate, RecordEvaluation, RecordOptions, SeatAxis};
-use crate::io::record_csv::load_record_csv;
-use crate::report::measure_plots::vibration_plots;
 use anyhow::Context;
+use cushion::comfort::record::{evaluate, RecordEvaluation, RecordOptions, SeatAxis};
+use cushion::io::record_csv::load_record_csv;
+use cushion::report::measure_plots::vibration_plots;
 use std::path::PathBuf;
 
 /// Arguments of `cushion vibration`.
@@ -121,7 +121,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let file = args.record.display().to_string();
     let seat = load_record_csv(&args.record)?;
     let fs = 1.0 / seat.dt_s;
-    if fs <= 2.0 * crate::comfort::weighting::F2_HZ {
+    if fs <= 2.0 * cushion::comfort::weighting::F2_HZ {
         anyhow::bail!("{file}: field 't_s': sample rate {fs:.3} Hz is too low for the digital weighting: it must exceed 200 Hz (twice f2)");
     }
     let axes: Vec<SeatAxis> = if args.seat_axes.is_empty() {

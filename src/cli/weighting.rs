@@ -4,7 +4,7 @@
 
 use super::common::{check_range, limits};
 use super::output::TableFormat;
-use crate::comfort::weighting::Weighting;
+use cushion::comfort::weighting::Weighting;
 use serde::Serialize;
 
 /// Arguments of `cushion weighting`.

@@ -3,7 +3,9 @@
 //! sets of Table 1. The files are compiled in (`designs/`, `materials/`,
 //! `src/body/table1.toml`), so the binary runs anywhere, and they are the
 //! user's templates. The physics modules never call up here; the CLI, the
-//! tests, the benchmarks and the examples do.
+//! tests, the benchmarks and the examples do. [`design_or_reference`] and
+//! [`library_or_embedded`] resolve a command-line argument to a file or to
+//! the embedded default.
 //!
 //! ```
 //! use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
@@ -107,6 +109,33 @@ pub fn reference_design(name: &str) -> Option<Design> {
             parse_design(t, &format!("designs/{n}.toml (embedded)"), None)
                 .expect("embedded design is valid (checked by the unit tests)")
         })
+}
+
+/// The design of a command-line argument: the design file at `arg` when
+/// it exists, else the reference design named `arg` (`shaped-3mat`). An
+/// argument that is neither is refused, listing the reference names.
+pub fn design_or_reference(arg: &str, library: &MaterialLibrary) -> Result<Design, InputError> {
+    let p = Path::new(arg);
+    if p.exists() {
+        return super::design_file::load_design(p, library);
+    }
+    reference_design(arg).ok_or_else(|| InputError::Parse {
+        file: arg.to_string(),
+        reason: format!(
+            "no such design file, and not a reference design name ({})",
+            reference_design_names().join(", ")
+        ),
+    })
+}
+
+/// The material library of `path` (a folder of material files and
+/// catalogues, or one catalogue or material file), or the embedded one
+/// when `path` is `None`.
+pub fn library_or_embedded(path: Option<&Path>) -> Result<MaterialLibrary, InputError> {
+    match path {
+        Some(p) => super::catalogue::load_library(p),
+        None => Ok(embedded_library()),
+    }
 }
 
 /// All seven reference designs in the order of docs/model.md §2.2.

@@ -17,11 +17,12 @@ use super::svg::{line_chart_svg, Series};
 use crate::comfort::assess::ComfortAssessment;
 use crate::guidelines::{CheckReport, Outcome};
 use crate::io::material_meta::MaterialMeta;
-use crate::io::search_folder::report_input::{find_key, find_number, SearchOutput};
+use crate::io::search_folder::ranking::{RankingRow, ReferenceRow};
+use crate::io::search_folder::report_input::SearchOutput;
 use crate::materials::Material;
 use crate::occupant::Occupant;
 use crate::pressure::PressureMeasures;
-use serde_json::Value;
+use crate::search::objectives::{Fidelity, Objectives};
 use std::fmt::Write;
 
 /// Section ids of the page, in order (each is an `<section id=…>`).
@@ -491,14 +492,11 @@ fn nonlinear_section(d: &ReportData) -> String {
             s += &kv_table(&[
                 (
                     "nonlinear resonance (search)",
-                    format!("{} Hz", opt(find_number(r, "resonance_hz"), 2)),
+                    format!("{} Hz", opt(resonance_hz(&r.objectives), 2)),
                 ),
                 (
                     "peak first-harmonic column force (search)",
-                    format!(
-                        "{} N at 1 m/s²",
-                        opt(find_number(r, "peak_force_n_per_ms2"), 2)
-                    ),
+                    format!("{} N at 1 m/s²", opt(peak_force(&r.objectives), 2)),
                 ),
             ]);
             s += "<p class=\"small\">The sweep's curves are drawn when the report runs the sweep itself: cushion report … --nonlinear.</p>\n";
@@ -574,60 +572,80 @@ fn comfort_section(d: &ReportData) -> String {
     s
 }
 
-/// Columns of the ranking table: `(heading, key in a ranking row, decimals)`.
-const RANKING_COLUMNS: [(&str, &str, usize); 12] = [
-    ("rank", "rank", 0),
-    ("score", "score", 4),
-    ("static PMR", "static_pmr", 3),
-    ("static CV", "static_cv", 3),
-    ("sink [mm]", "sink_mm", 1),
-    ("dynamic PMR", "dynamic_pmr", 3),
-    ("resonance [Hz]", "resonance_hz", 2),
-    ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2),
-    ("SEAT [%]", "seat_percent", 1),
-    ("max strain top", "max_strain_upper", 3),
-    ("max strain bottom", "max_strain_lower", 3),
-    ("height [mm]", "max_height_mm", 1),
+/// A numeric column of a table of search rows: its heading, the value of
+/// a row (None: not computed for that row) and the decimals shown.
+type Column<R> = (&'static str, fn(&R) -> Option<f64>, usize);
+
+/// The contact resonance of a row's objectives \[Hz\] (None: static fidelity).
+fn resonance_hz(o: &Objectives) -> Option<f64> {
+    o.dynamics.as_ref().map(|d| d.resonance_hz)
+}
+
+/// The peak dynamic column force of a row's objectives \[N per m/s²\].
+fn peak_force(o: &Objectives) -> Option<f64> {
+    o.dynamics.as_ref().map(|d| d.peak_force_n_per_ms2)
+}
+
+/// The SEAT of a row's objectives \[%\] (None: not computed).
+fn seat_percent(o: &Objectives) -> Option<f64> {
+    o.dynamics.as_ref().and_then(|d| d.seat_percent)
+}
+
+/// The dynamic PMR of a row's objectives.
+fn dynamic_pmr(o: &Objectives) -> Option<f64> {
+    o.dynamics.as_ref().map(|d| d.dynamic_pmr)
+}
+
+/// Columns of the ranking table, from the rows of `ranking.json`.
+const RANKING_COLUMNS: [Column<RankingRow>; 12] = [
+    ("rank", |r| Some(r.rank as f64), 0),
+    ("score", |r| Some(r.score), 4),
+    ("static PMR", |r| Some(r.objectives.statics.static_pmr), 3),
+    ("static CV", |r| Some(r.objectives.statics.static_cv), 3),
+    ("sink [mm]", |r| Some(r.objectives.statics.sink_mm), 1),
+    ("dynamic PMR", |r| dynamic_pmr(&r.objectives), 3),
+    ("resonance [Hz]", |r| resonance_hz(&r.objectives), 2),
+    ("peak force [N per m/s²]", |r| peak_force(&r.objectives), 2),
+    ("SEAT [%]", |r| seat_percent(&r.objectives), 1),
+    (
+        "max strain top",
+        |r| Some(r.objectives.statics.max_strain_upper),
+        3,
+    ),
+    (
+        "max strain bottom",
+        |r| r.objectives.statics.max_strain_lower,
+        3,
+    ),
+    (
+        "height [mm]",
+        |r| Some(r.objectives.statics.max_height_mm),
+        1,
+    ),
 ];
 
-fn text_of(v: &Value, key: &str) -> String {
-    match find_key(v, key) {
-        Some(Value::String(s)) => s.clone(),
-        Some(Value::Null) | None => NOT_AVAILABLE.into(),
-        Some(x) => x.to_string(),
-    }
-}
-
-fn ranking_rows(search: &SearchOutput) -> Vec<&Value> {
-    search
-        .ranking
-        .as_ref()
-        .and_then(|r| r.get("ranking").or(Some(r)))
-        .and_then(|r| r.as_array())
-        .map(|a| a.iter().filter(|x| x.is_object()).collect())
-        .unwrap_or_default()
-}
-
 /// The ranking row of the design shown in detail, when it comes from a search.
-fn detailed_row<'a>(d: &ReportData<'a>) -> Option<&'a Value> {
+fn detailed_row<'a>(d: &ReportData<'a>) -> Option<&'a RankingRow> {
     let rank = d.rank?;
-    ranking_rows(d.search?)
-        .into_iter()
-        .find(|r| find_number(r, "rank") == Some(rank as f64))
+    d.search?
+        .ranking_file
+        .ranking
+        .iter()
+        .find(|r| r.rank == rank)
 }
 
 /// The search's own dynamic values of the design shown in detail, as a
 /// note for the Linear and Nonlinear sections: `(fidelity, text)`.
 fn search_dynamics_note(d: &ReportData) -> Option<(String, String)> {
     let r = detailed_row(d)?;
-    let fid = text_of(r, "fidelity");
+    let fid = r.fidelity.as_str().to_string();
     let text = format!(
         "The ranking's values for rank {} are from the search's {} evaluation: resonance {} Hz, peak force {} N per m/s², dynamic PMR {}.",
         d.rank?,
         if fid == "nonlinear" { "nonlinear sweep (first harmonic at 1 m/s²)" } else { "linearised" },
-        opt(find_number(r, "resonance_hz"), 2),
-        opt(find_number(r, "peak_force_n_per_ms2"), 2),
-        opt(find_number(r, "dynamic_pmr"), 3),
+        opt(resonance_hz(&r.objectives), 2),
+        opt(peak_force(&r.objectives), 2),
+        opt(dynamic_pmr(&r.objectives), 3),
     );
     Some((fid, text))
 }
@@ -636,24 +654,21 @@ fn ranking_section(d: &ReportData) -> String {
     let Some(search) = d.search else {
         return na_because("the report is of a single design, not a search");
     };
-    let rows = ranking_rows(search);
+    let rows = &search.ranking_file.ranking;
     if rows.is_empty() {
         return na_because("ranking.json is missing or has no rows");
     }
     let mut s = String::new();
-    if let Some(def) = search
-        .ranking
-        .as_ref()
-        .and_then(|r| r.get("score_definition"))
-        .and_then(|x| x.as_str())
-    {
-        let _ = writeln!(s, "<p class=\"small\">Score: {}</p>", esc(def));
-    }
+    let _ = writeln!(
+        s,
+        "<p class=\"small\">Score: {}</p>",
+        esc(&search.ranking_file.score_definition)
+    );
     // A column no row has (SEAT when its weight is 0) is left out, with a note.
-    let cols: Vec<(&str, &str, usize)> = RANKING_COLUMNS
+    let cols: Vec<Column<RankingRow>> = RANKING_COLUMNS
         .iter()
         .copied()
-        .filter(|&(_, key, _)| rows.iter().any(|r| find_number(r, key).is_some()))
+        .filter(|&(_, value, _)| rows.iter().any(|r| value(r).is_some()))
         .collect();
     let mut head: Vec<&str> = cols.iter().map(|c| c.0).collect();
     head.insert(2, "family");
@@ -663,19 +678,19 @@ fn ranking_section(d: &ReportData) -> String {
         .map(|r| {
             let mut cells: Vec<(String, Option<f64>)> = cols
                 .iter()
-                .map(|&(_, key, dec)| {
-                    let v = find_number(r, key);
+                .map(|&(_, value, dec)| {
+                    let v = value(r);
                     (opt(v, dec), v)
                 })
                 .collect();
-            cells.insert(2, (text_of(r, "family"), None));
-            cells.insert(3, (text_of(r, "fidelity"), None));
+            cells.insert(2, (r.family.clone(), None));
+            cells.insert(3, (r.fidelity.as_str().to_string(), None));
             cells
         })
         .collect();
     let nonlinear = rows
         .iter()
-        .filter(|r| text_of(r, "fidelity") == "nonlinear")
+        .filter(|r| r.fidelity == Fidelity::Nonlinear)
         .count();
     let _ = writeln!(
         s,
@@ -684,7 +699,7 @@ fn ranking_section(d: &ReportData) -> String {
     );
     let left_out: Vec<&str> = RANKING_COLUMNS
         .iter()
-        .filter(|c| !cols.iter().any(|k| k.1 == c.1))
+        .filter(|c| !cols.iter().any(|k| k.0 == c.0))
         .map(|c| c.0)
         .collect();
     if !left_out.is_empty() {
@@ -703,68 +718,58 @@ fn ranking_section(d: &ReportData) -> String {
     s
 }
 
-fn points(rows: &[&Value], x: &str, y: &str) -> Vec<(f64, f64)> {
-    rows.iter()
-        .filter_map(|r| Some((find_number(r, x)?, find_number(r, y)?)))
-        .collect()
-}
-
 fn pareto_section(d: &ReportData) -> String {
     let Some(search) = d.search else {
         return na_because("the report is of a single design, not a search");
     };
+    let file = &search.ranking_file;
     let mut s = String::from("<h3>Certificate</h3>\n");
-    let cert = search.certificate.as_ref();
-    let field = |k: &str, show: fn(f64) -> String| -> String {
-        match cert.and_then(|c| c.get(k)) {
-            Some(Value::String(t)) => t.clone(),
-            Some(Value::Number(n)) => n.as_f64().map_or_else(|| n.to_string(), show),
-            Some(Value::Null) | None => NOT_AVAILABLE.into(),
-            Some(x) => x.to_string(),
-        }
-    };
+    let c = &file.certificate;
     s += &kv_table(&[
-        ("objective", field("objective", significant)),
-        ("best (incumbent)", field("best", precise)),
-        ("lower bound", field("lower_bound", precise)),
-        ("gap (best − lower bound)", field("gap", significant)),
-        (
-            "designs in the space",
-            field("designs_in_space", count_text),
-        ),
+        ("objective", c.objective.clone()),
+        ("best (incumbent)", precise(c.best)),
+        ("lower bound", precise(c.lower_bound)),
+        ("gap (best − lower bound)", significant(c.gap)),
+        ("designs in the space", count_text(c.designs_in_space)),
         (
             "of those, over the height limit (not solved)",
-            field("designs_pruned_by_height", count_text),
+            count_text(c.designs_pruned_by_height),
         ),
-        ("families", field("families", count_text)),
+        ("families", count_text(c.families as f64)),
     ]);
-    let rows = ranking_rows(search);
-    let front: Vec<&Value> = search
-        .pareto
+    let front = search
+        .pareto_file
         .as_ref()
-        .and_then(|p| p.get("front").or(Some(p)))
-        .and_then(|f| f.as_array())
-        .map(|a| a.iter().collect())
-        .unwrap_or_default();
-    let refs: Vec<&Value> = search
-        .ranking
-        .as_ref()
-        .and_then(|r| r.get("references"))
-        .and_then(|r| r.as_array())
-        .map(|a| a.iter().collect())
-        .unwrap_or_default();
+        .map_or(&[][..], |p| &p.front[..]);
+    let refs = &file.references;
     s.push_str("<h3>Pareto front</h3>\n");
+    // (static PMR, peak dynamic force) of the rows that have both.
+    let both = |o: &Objectives| Some((o.statics.static_pmr, peak_force(o)?));
     let mut series = Vec::new();
-    for (label, src) in [
-        ("ranked designs", &rows),
-        ("Pareto front", &front),
-        ("paper's reference cushions", &refs),
+    for (label, points) in [
+        (
+            "ranked designs",
+            file.ranking
+                .iter()
+                .filter_map(|r| both(&r.objectives))
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "Pareto front",
+            front
+                .iter()
+                .map(|p| (p.static_pmr, p.peak_force_n_per_ms2))
+                .collect(),
+        ),
+        (
+            "paper's reference cushions",
+            refs.iter().filter_map(|r| both(&r.objectives)).collect(),
+        ),
     ] {
-        let p = points(src, "static_pmr", "peak_force_n_per_ms2");
-        if !p.is_empty() {
+        if !points.is_empty() {
             series.push(Series {
                 label: label.into(),
-                points: p,
+                points,
                 markers: true,
             });
         }
@@ -782,46 +787,46 @@ fn pareto_section(d: &ReportData) -> String {
     }
     let _ = writeln!(s, "<p>{} designs on the front.</p>", front.len());
     s.push_str("<h3>Reference cushions (stiff seat and the paper's six)</h3>\n");
-    let stiff = search.ranking.as_ref().and_then(|r| r.get("stiff_seat"));
-    if refs.is_empty() && stiff.is_none() {
-        s += &na();
-        return s;
-    }
-    let all_cols = [
-        ("static PMR", "static_pmr", 3),
-        ("resonance [Hz]", "resonance_hz", 2),
-        ("peak force [N per m/s²]", "peak_force_n_per_ms2", 2),
-        ("SEAT [%]", "seat_percent", 1),
-        ("score", "score", 4),
+    let all_cols: [Column<ReferenceRow>; 5] = [
+        ("static PMR", |r| Some(r.objectives.statics.static_pmr), 3),
+        ("resonance [Hz]", |r| resonance_hz(&r.objectives), 2),
+        ("peak force [N per m/s²]", |r| peak_force(&r.objectives), 2),
+        ("SEAT [%]", |r| seat_percent(&r.objectives), 1),
+        ("score", |r| Some(r.score), 4),
     ];
     // SEAT only when some reference has it (see the ranking's note).
-    let cols: Vec<(&str, &str, usize)> = all_cols
+    let cols: Vec<Column<ReferenceRow>> = all_cols
         .iter()
         .copied()
-        .filter(|&(_, k, _)| {
-            k != "seat_percent" || refs.iter().any(|r| find_number(r, k).is_some())
-        })
+        .filter(|&(h, value, _)| !h.starts_with("SEAT") || refs.iter().any(|r| value(r).is_some()))
         .collect();
     let mut head = vec!["name", "fidelity"];
     head.extend(cols.iter().map(|c| c.0));
     let mut table: Vec<Vec<(String, Option<f64>)>> = Vec::new();
     // The stiff seat: the reference of the ratios, not scored. Its static PMR
     // is that of the linear entry; the nonlinear entry has the dynamics only.
-    let stiff_pmr = stiff
-        .and_then(|v| v.pointer("/linear/static_pmr"))
-        .and_then(|x| x.as_f64());
-    for fid in ["linear", "nonlinear"] {
-        let Some(v) = stiff.and_then(|v| v.get(fid)).filter(|v| v.is_object()) else {
-            continue;
-        };
+    let stiff = &file.stiff_seat;
+    let stiff_rows = std::iter::once((
+        "linear",
+        stiff.linear.resonance_hz,
+        stiff.linear.peak_force_n_per_ms2,
+    ))
+    .chain(
+        stiff
+            .nonlinear
+            .as_ref()
+            .map(|n| ("nonlinear", n.resonance_hz, n.peak_force_n_per_ms2)),
+    );
+    for (fid, resonance, peak) in stiff_rows {
         let mut row = vec![("stiff seat".to_string(), None), (fid.to_string(), None)];
-        row.extend(cols.iter().map(|&(_, k, dec)| {
-            let x = match k {
-                "static_pmr" => stiff_pmr,
-                "score" | "seat_percent" => None,
-                _ => find_number(v, k),
+        row.extend(cols.iter().map(|&(h, _, dec)| {
+            let x = match h {
+                "static PMR" => Some(stiff.linear.static_pmr),
+                "resonance [Hz]" => Some(resonance),
+                "peak force [N per m/s²]" => Some(peak),
+                _ => None,
             };
-            let text = match k {
+            let text = match h {
                 "score" => "not scored (the reference of the ratios)".to_string(),
                 _ => opt(x, dec),
             };
@@ -829,10 +834,13 @@ fn pareto_section(d: &ReportData) -> String {
         }));
         table.push(row);
     }
-    for r in &refs {
-        let mut v = vec![(text_of(r, "name"), None), (text_of(r, "fidelity"), None)];
-        v.extend(cols.iter().map(|&(_, k, dec)| {
-            let x = find_number(r, k);
+    for r in refs {
+        let mut v = vec![
+            (r.name.clone(), None),
+            (r.fidelity.as_str().to_string(), None),
+        ];
+        v.extend(cols.iter().map(|&(_, value, dec)| {
+            let x = value(r);
             (opt(x, dec), x)
         }));
         table.push(v);
@@ -1005,13 +1013,6 @@ fn spec_section(d: &ReportData) -> String {
 }
 
 fn population_section(d: &ReportData) -> String {
-    let from_search: Vec<&Value> = d
-        .search
-        .and_then(|s| s.ranking.as_ref())
-        .and_then(|r| r.get("population"))
-        .and_then(|p| p.as_array())
-        .map(|a| a.iter().filter(|x| x.is_object()).collect())
-        .unwrap_or_default();
     let mut s = String::new();
     if !d.population.is_empty() {
         let rows: Vec<Vec<(String, Option<f64>)>> = d
@@ -1045,37 +1046,6 @@ fn population_section(d: &ReportData) -> String {
             ],
             &rows,
         );
-    }
-    if !from_search.is_empty() {
-        let mut keys: Vec<String> = Vec::new();
-        for r in &from_search {
-            for k in r.as_object().expect("filtered objects").keys() {
-                if !keys.contains(k) {
-                    keys.push(k.clone());
-                }
-            }
-        }
-        let head: Vec<&str> = keys.iter().map(|k| k.as_str()).collect();
-        let rows: Vec<Vec<(String, Option<f64>)>> = from_search
-            .iter()
-            .map(|r| {
-                keys.iter()
-                    .map(|k| match r.get(k) {
-                        Some(Value::Number(n)) => (
-                            n.as_f64().map_or_else(
-                                || n.to_string(),
-                                |x| format!("{}", (x * 1e4).round() / 1e4),
-                            ),
-                            n.as_f64(),
-                        ),
-                        Some(Value::String(t)) => (t.clone(), None),
-                        Some(Value::Null) | None => (NOT_AVAILABLE.into(), None),
-                        Some(x) => (x.to_string(), None),
-                    })
-                    .collect()
-            })
-            .collect();
-        s += &sortable("search-population-table", &head, &rows);
     }
     if let Some(p) = d.search.and_then(|x| x.population.as_ref()) {
         let _ = writeln!(
@@ -1252,31 +1222,66 @@ mod tests {
         assert!(!html.contains("http://") || !html.contains("src=\"http"));
     }
 
+    /// The objectives of a ranking row: static PMR `pmr`, and the dynamic
+    /// PMR, resonance \[Hz\] and peak force \[N per m/s²\] when given; SEAT
+    /// not computed.
+    fn objectives(pmr: f64, dynamics: Option<(f64, f64, f64)>) -> serde_json::Value {
+        let mut o = serde_json::json!({"static_pmr": pmr, "static_cv": 0.1, "sink_mm": 50.0,
+            "pelvis_height_mm": 40.0, "contact_columns": 13, "max_strain_upper": 0.6,
+            "max_strain_lower": 0.5, "max_tissue_compression": 0.9, "max_height_mm": 80.0});
+        if let Some((dynamic_pmr, resonance_hz, peak)) = dynamics {
+            let d = serde_json::json!({"dynamic_pmr": dynamic_pmr, "resonance_hz": resonance_hz,
+                "peak_force_n_per_ms2": peak, "resonance_ratio": 0.5, "peak_force_ratio": 0.2,
+                "seat_percent": null});
+            o.as_object_mut()
+                .unwrap()
+                .extend(d.as_object().unwrap().clone());
+        }
+        o
+    }
+
+    /// A ranking row of a one-layer design of 13 columns.
+    fn row(
+        rank: usize,
+        score: f64,
+        fidelity: &str,
+        family: &str,
+        pmr: f64,
+        dynamics: (f64, f64, f64),
+    ) -> serde_json::Value {
+        serde_json::json!({"rank": rank, "score": score, "fidelity": fidelity, "family": family,
+            "origin": "exact", "objectives": objectives(pmr, Some(dynamics)),
+            "layout": {"geometry": "flat", "upper_materials": vec!["A"; 13],
+                "upper_thickness_mm": vec![40.0; 13], "lower_materials": null, "lower_thickness_mm": null},
+            "column_forces_n": vec![10.0; 13], "notes": []})
+    }
+
     /// A search folder as `ranking.json` holds it (values typed by hand): rank 1
     /// swept nonlinearly, rank 2 linear, SEAT not computed, the stiff seat
     /// beside the references, a gap of 6.58e-8 over 284670358561792 designs.
     fn search_fixture() -> SearchOutput {
         let ranking = serde_json::json!({
+            "name": "fixture", "score_definition": "S",
             "certificate": {"objective": "static_pmr", "best": 1.0777134, "lower_bound": 1.0777133,
                 "gap": 6.58e-8, "designs_in_space": 284670358561792.0,
-                "designs_pruned_by_height": 0.0, "families": 336},
+                "designs_pruned_by_height": 0.0, "families": 336, "families_solved": 64, "families_pruned": 272},
             "stiff_seat": {"linear": {"resonance_hz": 4.23, "peak_force_n_per_ms2": 17.30, "static_pmr": 7.01},
-                "nonlinear": {"resonance_hz": 4.25, "peak_force_n_per_ms2": 17.42}},
+                "nonlinear": {"resonance_hz": 4.25, "peak_force_n_per_ms2": 17.42}, "note": "n"},
+            "summary": {"candidates": 2, "families": 336, "linear_evaluations": 2, "nonlinear_attempted": 1,
+                "nonlinear_failed": 0, "representative_materials": [], "static_evaluations": 2,
+                "static_infeasible": 0, "static_violations": {},
+                "stiff": {"peak_force_n_per_ms2": 17.3, "resonance_hz": 4.23, "static_pmr": 7.01},
+                "stiff_nonlinear": null},
             "ranking": [
-                {"rank": 1, "score": 0.5, "fidelity": "nonlinear", "family": "shaped/2L/41.297+40mm/A",
-                 "objectives": {"statics": {"static_pmr": 1.08}, "dynamics": {"dynamic_pmr": 1.3,
-                   "resonance_hz": 2.05, "peak_force_n_per_ms2": 3.21, "seat_percent": null}}},
-                {"rank": 2, "score": 0.6, "fidelity": "linear", "family": "flat/1L/40mm/A",
-                 "objectives": {"statics": {"static_pmr": 1.1}, "dynamics": {"dynamic_pmr": 1.4,
-                   "resonance_hz": 2.2, "peak_force_n_per_ms2": 3.5, "seat_percent": null}}}
+                row(1, 0.5, "nonlinear", "shaped/2L/41.297+40mm/A", 1.08, (1.3, 2.05, 3.21)),
+                row(2, 0.6, "linear", "flat/1L/40mm/A", 1.1, (1.4, 2.2, 3.5)),
             ],
-            "references": [{"name": "shaped-3mat", "score": 0.99, "fidelity": "linear",
-                "objectives": {"statics": {"static_pmr": 1.363}, "dynamics": {"resonance_hz": 1.99,
-                  "peak_force_n_per_ms2": 3.46, "seat_percent": null}}}]
+            "references": [{"name": "shaped-3mat", "score": 0.99, "fidelity": "linear", "feasible": true,
+                "violations": [], "objectives": objectives(1.363, Some((1.5, 1.99, 3.46)))}],
+            "smooth": []
         });
         SearchOutput {
-            certificate: ranking.get("certificate").cloned(),
-            ranking: Some(ranking),
+            ranking_file: serde_json::from_value(ranking).unwrap(),
             ..Default::default()
         }
     }

@@ -13,6 +13,8 @@
 //! - [`cutting_list`]: the foam blocks per layer and zone (`cutting-list.csv`);
 //! - [`dxf_drawing`]: a DXF cross-section and top view for foam cutting;
 //! - [`html`]: the self-contained HTML report;
+//! - [`prepare`]: everything the report of a search folder or design shows,
+//!   computed (the entry point of `cushion report`, the benchmarks and the examples);
 //! - [`material_plots`]: the library's stress–strain curves;
 //! - [`measure_plots`]: measured data against the model (material fit, datasheet band, vibration record, calibration);
 //! - [`search_export`]: ranked layouts as JSON, CSV and design files;
@@ -33,6 +35,7 @@ pub mod material_plots;
 pub mod measure_plots;
 pub mod population_export;
 pub mod population_plots;
+pub mod prepare;
 pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;

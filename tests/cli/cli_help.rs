@@ -11,12 +11,10 @@
 //! page for a new command), leaving the rest of the page alone.
 
 use crate::util;
-use clap::CommandFactory;
-use cushion::cli::Cli;
 use std::path::Path;
 
 /// `(heading, output of cushion [COMMAND] --help)` for the top level and
-/// every subcommand (the subcommand list comes from clap).
+/// every subcommand (the list `cushion --help` prints).
 fn helps() -> Vec<(String, String)> {
     let run = |args: &[&str]| {
         let out = util::cushion().args(args).output().unwrap();
@@ -24,9 +22,8 @@ fn helps() -> Vec<(String, String)> {
         String::from_utf8(out.stdout).unwrap()
     };
     let mut out = vec![("cushion".to_string(), run(&["--help"]))];
-    for sub in Cli::command().get_subcommands() {
-        let n = sub.get_name();
-        out.push((format!("cushion {n}"), run(&[n, "--help"])));
+    for n in util::subcommands() {
+        out.push((format!("cushion {n}"), run(&[&n, "--help"])));
     }
     out
 }

@@ -3,8 +3,6 @@
 //! describe the software (not how it was made), the command table lists every
 //! subcommand, and the licence, citation, changelog and ignore files exist.
 
-use clap::CommandFactory;
-use cushion::cli::Cli;
 use std::path::{Path, PathBuf};
 
 fn root() -> &'static Path {
@@ -231,8 +229,8 @@ fn cli_md_command_table_lists_every_subcommand() {
         .skip_while(|l| !l.starts_with("| command |"))
         .take_while(|l| l.starts_with('|'))
         .collect();
-    for sub in Cli::command().get_subcommands() {
-        let row = format!("| `{}` |", sub.get_name());
+    for sub in crate::util::subcommands() {
+        let row = format!("| `{sub}` |");
         assert!(
             table.iter().any(|l| l.starts_with(&row)),
             "docs/cli.md's table lacks {row}"

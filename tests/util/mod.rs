@@ -26,6 +26,28 @@ pub fn cushion() -> assert_cmd::Command {
     assert_cmd::Command::new(cushion_bin())
 }
 
+/// The subcommands of the binary under test, in the order `cushion --help`
+/// lists them (its `Commands:` section, without clap's own `help`).
+pub fn subcommands() -> Vec<String> {
+    let out = cushion().arg("--help").output().unwrap();
+    assert!(out.status.success(), "cushion --help");
+    let help = String::from_utf8(out.stdout).unwrap();
+    let names: Vec<String> = help
+        .lines()
+        .skip_while(|l| l.trim_end() != "Commands:")
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|n| *n != "help")
+        .map(str::to_string)
+        .collect();
+    assert!(
+        !names.is_empty(),
+        "cushion --help lists no commands:\n{help}"
+    );
+    names
+}
+
 /// Writes `text` to `dir/name` and returns the file's path.
 pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);

@@ -4,14 +4,12 @@
 //! top designs' files. A file that is empty, truncated, damaged or not a
 //! search's is refused, naming it.
 //!
-//! The report's tables take the typed files as JSON values
-//! ([`SearchOutput::ranking`], [`SearchOutput::pareto`]) and find their
-//! columns by key ([`find_number`]).
+//! The report's tables read the typed rows ([`SearchOutput::ranking_file`],
+//! [`SearchOutput::pareto_file`]) field by field.
 
 use super::ranking::{read_pareto, read_ranking, ParetoFile, RankingFile};
 use super::{FolderError, CHECKPOINT_FILE, PARETO_FILE, POPULATION_FILE, RANKING_FILE};
 use crate::search::SearchSpec;
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// What a search folder holds.
@@ -23,14 +21,8 @@ pub struct SearchOutput {
     pub ranking_file: RankingFile,
     /// `pareto.json`, typed (None: the folder has none).
     pub pareto_file: Option<ParetoFile>,
-    /// `ranking.json` as a JSON value (the report's tables).
-    pub ranking: Option<Value>,
-    /// `pareto.json` as a JSON value.
-    pub pareto: Option<Value>,
     /// The search spec's TOML text (the spec of `checkpoint.json`).
     pub spec_toml: Option<String>,
-    /// The certificate (`certificate` of `ranking.json`).
-    pub certificate: Option<Value>,
     /// Design files of the top designs, `(file name, text)`, in name order.
     pub design_files: Vec<(String, String)>,
     /// The cushion depth of the search \[mm\]: the spec's `space.depth_mm`,
@@ -100,9 +92,6 @@ pub fn load_search_output(dir: &Path) -> Result<SearchOutput, FolderError> {
         .map(|s| s.space.depth_mm)
         .filter(|d| d.is_finite() && *d > 0.0);
     let spec_toml = spec.as_ref().and_then(|s| toml::to_string_pretty(s).ok());
-    let ranking = Some(to_value(&ranking_file));
-    let pareto = pareto_file.as_ref().map(to_value);
-    let certificate = Some(to_value(&ranking_file.certificate));
     let mut design_files: Vec<(String, String)> = std::fs::read_dir(dir.join("designs"))
         .into_iter()
         .flatten()
@@ -121,10 +110,7 @@ pub fn load_search_output(dir: &Path) -> Result<SearchOutput, FolderError> {
         dir: dir.to_path_buf(),
         ranking_file,
         pareto_file,
-        ranking,
-        pareto,
         spec_toml,
-        certificate,
         design_files,
         cushion_depth_mm,
         population,
@@ -132,42 +118,12 @@ pub fn load_search_output(dir: &Path) -> Result<SearchOutput, FolderError> {
     })
 }
 
-fn to_value<T: serde::Serialize>(v: &T) -> Value {
-    serde_json::to_value(v).expect("the folder's types serialise")
-}
-
-/// The first value under `key` anywhere in `v` (depth first), so that a
-/// field found at the top of a ranking row today and inside a nested
-/// object tomorrow is still found.
-pub fn find_key<'a>(v: &'a Value, key: &str) -> Option<&'a Value> {
-    match v {
-        Value::Object(m) => m
-            .get(key)
-            .or_else(|| m.values().find_map(|x| find_key(x, key))),
-        Value::Array(a) => a.iter().find_map(|x| find_key(x, key)),
-        _ => None,
-    }
-}
-
-/// [`find_key`] as a finite number.
-pub fn find_number(v: &Value, key: &str) -> Option<f64> {
-    find_key(v, key)
-        .and_then(|x| x.as_f64())
-        .filter(|x| x.is_finite())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
 
     #[test]
-    fn finds_keys_at_any_depth() {
-        let v = json!({"rank": 1, "objectives": {"static": {"static_pmr": 1.4}}, "x": [{"seat_percent": 80.0}]});
-        assert_eq!(find_number(&v, "static_pmr"), Some(1.4));
-        assert_eq!(find_number(&v, "seat_percent"), Some(80.0));
-        assert_eq!(find_number(&v, "rank"), Some(1.0));
-        assert_eq!(find_number(&v, "missing"), None);
+    fn a_missing_folder_is_refused() {
         assert!(load_search_output(Path::new("/nonexistent/dir")).is_err());
     }
 
