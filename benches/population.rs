@@ -5,9 +5,9 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::io::anthropometry_csv::load_anthropometry_csv;
 use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
-use cushion::population::evaluate::{evaluate_population, Band};
 use cushion::population::sampling::sample_people;
 use cushion::population::{scale_occupant, Population};
+use cushion::population_eval::contact::{evaluate_population, Band};
 use std::hint::black_box;
 use std::path::Path;
 

@@ -194,7 +194,7 @@ fn search_small(pop: Option<&cushion::population::Population>) -> f64 {
     };
     match pop {
         None => r.certificate.best,
-        Some(p) => cushion::search::population::search_population(
+        Some(p) => cushion::search::robust::search_population(
             &setup,
             &st,
             &r,

@@ -16,7 +16,9 @@
 //! of Voigt columns (eqs. 4–5):
 //! - [`occupant`]: the occupant and the tissue law;
 //! - [`population`]: occupants scaled from body mass and hip breadth, populations
-//!   drawn from the ANSUR II survey, and a design evaluated over a population;
+//!   drawn from the ANSUR II survey (percentile people, resampled people);
+//! - [`population_eval`]: a design evaluated for every member of a population
+//!   (statics, contact resonance, comfort) and its worst case;
 //! - [`materials`]: foam stress–strain laws and the material library;
 //! - [`cushion`]: designs (layers, per-column materials and thicknesses);
 //! - [`contact`]: static equilibrium, linearised response, nonlinear sweeps;
@@ -26,8 +28,9 @@
 //! - [`search`]: the design search (docs/model.md §3): an exact static stage
 //!   that proves the best static PMR of every material family by bounds on
 //!   the pelvis position, then full static, linearised, QP and nonlinear
-//!   stages on the candidates, ranking and Pareto front, checkpoints, and
-//!   sharded runs with an exact merge;
+//!   stages on the candidates, ranking and Pareto front, checkpoints,
+//!   sharded runs with an exact merge, and the robust search over a
+//!   population ([`search::robust`]);
 //! - [`smooth`]: the QP thickness stage (clarabel);
 //! - [`comfort`]: ISO 2631-1 weightings, seat-test spectra, SEAT and VDV, and
 //!   the evaluation of measured acceleration records;
@@ -36,12 +39,41 @@
 //!   material and calibration fits);
 //! - [`guidelines`]: design guidelines as data, checked against a design;
 //! - [`numerics`]: the bracketed, safeguarded Newton root finder the scalar solves share;
-//! - [`report`]: JSON/CSV exports, SVG plots, the HTML report, cutting list and DXF;
 //! - [`io`]: every file format (occupant, material, design, apparent-mass
 //!   parameters and data, PSD and records, populations, search specs,
-//!   guidelines), their physical ranges, and the embedded defaults
-//!   ([`io::defaults`]);
-//! - [`cli`]: the `cushion` command line.
+//!   guidelines, the search output folder), their physical ranges, and the
+//!   embedded defaults ([`io::defaults`]);
+//! - [`report`]: JSON/CSV exports, SVG plots, the HTML report
+//!   ([`report::prepare`] computes it, [`report::html`] draws it), cutting
+//!   list and DXF.
+//!
+//! Layers, bottom up: the physics (`body`, `occupant`, `population`,
+//! `materials`, `cushion`, `contact`, `pressure`, `comfort`,
+//! `population_eval`, `smooth`, `calibrate`, `guidelines`) takes values and
+//! never touches files; [`search`] runs on the physics; [`io`] parses and
+//! writes files; [`report`] draws. No module imports from a layer above it.
+//! The `cushion` command line is the binary's own code (`src/cli/`), on top
+//! of this library, and is not part of its API. `docs/architecture.md` is
+//! the code map.
+//!
+//! ## Public API
+//! What a Rust (or, later, Python) user calls, and so what stays `pub`:
+//! - the models: [`body`] (apparent mass, fits), [`occupant`],
+//!   [`population`] and [`population_eval`], [`materials`], [`cushion`]
+//!   (designs), [`contact`] (statics, linearised and nonlinear responses,
+//!   time histories), [`pressure`], [`comfort`], [`calibrate`], [`guidelines`];
+//! - the search: [`search::run::run_whole`] and [`search::run_search`] with
+//!   their spec, setup, observer, state and result types, [`search::shard`]
+//!   and [`search::robust`];
+//! - every reader and writer of [`io`], and the writers of [`report`].
+//!
+//! The search's internal stages (`chain`, `constraints`, `driver`, `memory`,
+//! `pareto`, `rank`, `stages`), the harmonic-balance solver's parts
+//! (`contact::harmonic_balance`'s Fourier, model, Newton, continuation,
+//! measure and stability files, behind [`contact::harmonic_balance`]'s own
+//! entry points), the fast material laws of the contact solve
+//! (`contact::fast_law`) and the numeric-CSV reader behind the CSV formats
+//! (`io::numeric_csv`) are `pub(crate)`.
 //!
 //! ## Example: the stiff seat against the check values of docs/model.md §2.4
 //!
@@ -75,6 +107,7 @@ pub mod materials;
 pub mod numerics;
 pub mod occupant;
 pub mod population;
+pub mod population_eval;
 pub mod pressure;
 pub mod report;
 pub mod search;

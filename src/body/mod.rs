@@ -69,7 +69,7 @@ pub enum BodyError {
     /// Measured data cannot be fitted.
     #[error("unusable data: {reason}")]
     UnusableData {
-        /// Why.
+        /// What makes the data unusable (too few points, a non-finite value, …).
         reason: String,
     },
 }

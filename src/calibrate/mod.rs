@@ -88,9 +88,9 @@ pub enum CalibrationError {
     /// Too few data points.
     #[error("{points} transmissibility points for {params} parameters; need at least {}", params + 2)]
     TooFewPoints {
-        /// Points.
+        /// Transmissibility points in the data.
         points: usize,
-        /// Parameters.
+        /// Parameters being fitted.
         params: usize,
     },
     /// Inconsistent data.

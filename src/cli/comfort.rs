@@ -21,7 +21,7 @@ use cushion::comfort::spectra::{InputSpectrum, Iso7096Class};
 use cushion::comfort::weighting::Weighting;
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
-use cushion::population::comfort::{evaluate_comfort, ComfortEvaluation};
+use cushion::population_eval::comfort::{evaluate_comfort, ComfortEvaluation};
 use cushion::report::population_export::comfort_population_csv;
 use cushion::report::population_plots::comfort_population_svg;
 use std::path::{Path, PathBuf};
@@ -105,11 +105,11 @@ pub struct Args {
 /// The validated configuration of `cushion comfort`.
 #[derive(Debug)]
 pub struct Config {
-    /// Input.
+    /// The seat input: an ISO 7096 class, a PSD file or a measured record.
     pub input: ComfortInput,
     /// Input label for the report.
     pub label: String,
-    /// Options.
+    /// Quadrature and band of the frequency-domain assessment.
     pub options: ComfortOptions,
 }
 

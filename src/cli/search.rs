@@ -607,11 +607,11 @@ fn start_line(
 
 /// Which design of a population search to build, and why, in one line
 /// (the terminal and the report say the same).
-pub fn build_advice(p: &cushion::search::population::PopulationOutcome) -> String {
+pub fn build_advice(p: &cushion::search::robust::PopulationOutcome) -> String {
     cushion::report::search_export::population_build_advice(p)
 }
 
-fn print_population(p: &cushion::search::population::PopulationOutcome, out: &Path) {
+fn print_population(p: &cushion::search::robust::PopulationOutcome, out: &Path) {
     let c = &p.certificate;
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.5}"));
     println!(

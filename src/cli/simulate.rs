@@ -23,7 +23,7 @@ use cushion::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
 use cushion::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, StaticSolution};
 use cushion::cushion::Design;
 use cushion::occupant::Occupant;
-use cushion::population::evaluate::{evaluate_population, Band, PopulationEvaluation};
+use cushion::population_eval::contact::{evaluate_population, Band, PopulationEvaluation};
 use cushion::pressure::PressureMeasures;
 use cushion::report::contact_json::{column_rows, rows_to_csv, SimulationJson};
 use cushion::report::population_export::population_csv;

@@ -39,7 +39,7 @@
 
 pub mod dynamics_error;
 pub mod elements;
-pub mod fast_law;
+pub(crate) mod fast_law;
 pub mod harmonic;
 pub mod harmonic_balance;
 pub mod integrator;

@@ -21,7 +21,7 @@ use quick_xml::Writer;
 /// One design's check with when it ran and how long it took.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedCheck<'a> {
-    /// The check.
+    /// The design's guideline results.
     pub report: &'a CheckReport,
     /// When the check began (UTC).
     pub started: chrono::DateTime<chrono::Utc>,

@@ -168,7 +168,7 @@ pub enum CheckError {
         design: String,
         /// Occupant name.
         occupant: String,
-        /// Why.
+        /// Why the occupant cannot be checked (the message of the failed solve).
         reason: String,
     },
 }

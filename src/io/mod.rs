@@ -49,7 +49,7 @@ pub mod material_file;
 pub mod material_meta;
 pub mod material_writer;
 pub mod measured_csv;
-pub mod numeric_csv;
+pub(crate) mod numeric_csv;
 pub mod occupant_file;
 pub mod param_file;
 pub mod population_file;

@@ -175,11 +175,6 @@ pub fn parse_numeric_csv(text: &str, file: &str) -> Result<NumericTable, InputEr
     })
 }
 
-/// Reads and parses a numeric CSV file.
-pub fn load_numeric_csv(path: &std::path::Path) -> Result<NumericTable, InputError> {
-    parse_numeric_csv(&super::read_text(path)?, &path.display().to_string())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

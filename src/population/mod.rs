@@ -8,10 +8,11 @@
 //! - [`scaling`]: [`scale_occupant`] (identity for the reference, bit for bit);
 //! - [`survey`]: the measured people a population is drawn from;
 //! - [`percentiles`]: percentile people (matched marginal percentiles);
-//! - [`sampling`]: people resampled from a survey with a seeded RNG;
-//! - [`comfort`]: per-occupant comfort (SEAT, VDV) of a design and its worst case;
-//! - [`evaluate`]: per-occupant static and linearised results of a design and
-//!   the worst case over the population.
+//! - [`sampling`]: people resampled from a survey with a seeded RNG.
+//!
+//! This module is about the people only; a design evaluated for every member
+//! is [`crate::population_eval`], the search for a population
+//! [`crate::search::robust`].
 //!
 //! ```
 //! use cushion::io::defaults::reference_occupant;
@@ -28,8 +29,6 @@
 //! ```
 
 pub mod anthropometry;
-pub mod comfort;
-pub mod evaluate;
 pub mod percentiles;
 pub mod sampling;
 pub mod scaling;

@@ -2,8 +2,8 @@
 //! row per design and member, units in the column names). The JSON is the
 //! serialised [`PopulationEvaluation`] / [`ComfortEvaluation`].
 
-use crate::population::comfort::ComfortEvaluation;
-use crate::population::evaluate::PopulationEvaluation;
+use crate::population_eval::comfort::ComfortEvaluation;
+use crate::population_eval::contact::PopulationEvaluation;
 use serde::Serialize;
 
 #[derive(Serialize)]

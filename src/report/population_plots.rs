@@ -5,8 +5,8 @@
 //! - `population-comfort.svg`: SEAT \[%\] and the transmissibility peak
 //!   frequency \[Hz\] in two panels.
 
-use crate::population::comfort::ComfortEvaluation;
-use crate::population::evaluate::PopulationEvaluation;
+use crate::population_eval::comfort::ComfortEvaluation;
+use crate::population_eval::contact::PopulationEvaluation;
 use crate::report::svg::{
     draw_series_with_legend, ensure_font, finite_ranges, NamedSvg, PlotError, Series, FONT_FAMILY,
 };
@@ -90,7 +90,8 @@ pub fn population_svg(evals: &[PopulationEvaluation]) -> Result<NamedSvg, PlotEr
         None => return Err(PlotError::new("population.svg", "no design to plot")),
     };
     let panel =
-        |y_label: &str, y: &dyn Fn(&crate::population::evaluate::MemberResult) -> Option<f64>| {
+        |y_label: &str,
+         y: &dyn Fn(&crate::population_eval::contact::MemberResult) -> Option<f64>| {
             Panel {
                 y_label: y_label.to_string(),
                 series: evals

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 pub struct ExportError {
     /// Path of the file that could not be written.
     pub file: String,
-    /// Why.
+    /// The I/O error or the value that could not be written.
     pub reason: String,
 }
 
@@ -316,7 +316,7 @@ pub fn ranking_csv(
 /// its robust ranking (feasible for every member, best by the aggregate
 /// score), set against the reference occupant's best design and the
 /// certified least aggregate static PMR.
-pub fn population_build_advice(p: &crate::search::population::PopulationOutcome) -> String {
+pub fn population_build_advice(p: &crate::search::robust::PopulationOutcome) -> String {
     let c = &p.certificate;
     let Some(b) = p.ranking.first() else {
         return format!(
@@ -374,7 +374,7 @@ struct PopulationRow<'a> {
 /// best robust design against the nominal one) into `dir`.
 pub fn write_population_exports(
     dir: &Path,
-    out: &crate::search::population::PopulationOutcome,
+    out: &crate::search::robust::PopulationOutcome,
 ) -> anyhow::Result<()> {
     use anyhow::Context;
     let json = crate::report::finite::to_json_string(out)?;
@@ -406,7 +406,7 @@ pub fn write_population_exports(
     let text = crate::report::csv_text::writer_text(w).context("population.csv")?;
     crate::report::finite::check_csv(&text)?;
     write(&dir.join(POPULATION_FILES[1]), &text)?;
-    let series = |name: &str, d: &crate::search::population::RobustDesign| {
+    let series = |name: &str, d: &crate::search::robust::RobustDesign| {
         let mut pts: Vec<(f64, f64)> = d
             .members
             .iter()

@@ -84,7 +84,7 @@ pub struct Evaluator {
     pub library: MaterialLibrary,
     /// The library's materials, shared by every system.
     pub materials: Vec<Arc<Material>>,
-    /// Constraints.
+    /// The spec's constraints, which make a design infeasible.
     pub constraints: ConstraintSpec,
     /// Objective weights.
     pub weights: ObjectiveWeights,

@@ -27,7 +27,8 @@
 //!   nonlinear) and the final ranking;
 //! - [`driver`]: [`run_search`], which runs the stages in order;
 //! - [`shard`]: shards of the exact stage and of the sweeps, and their exact merge;
-//! - [`population`]: the search for a population of occupants, with its bound;
+//! - [`robust`]: the robust search, for a population of occupants: the
+//!   design whose aggregate PMR over the members is least, with its bound;
 //! - [`run`]: [`run::run_whole`], a whole search from a validated spec
 //!   (library, occupant, setup, stages, population), for callers such as the CLI.
 //!
@@ -39,22 +40,22 @@
 //! `nonlinear`; every ranked design states its own.
 
 pub mod bottleneck;
-pub mod chain;
-pub mod constraints;
-pub mod driver;
+pub(crate) mod chain;
+pub(crate) mod constraints;
+pub(crate) mod driver;
 pub mod evaluate;
-pub mod memory;
+pub(crate) mod memory;
 pub mod objectives;
 pub mod observer;
-pub mod pareto;
-pub mod population;
-pub mod rank;
+pub(crate) mod pareto;
+pub(crate) mod rank;
+pub mod robust;
 pub mod run;
 pub mod setup;
 pub mod shard;
 pub mod space;
 pub mod spec;
-pub mod stages;
+pub(crate) mod stages;
 pub mod state;
 
 pub use driver::run_search;

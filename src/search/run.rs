@@ -1,13 +1,13 @@
 //! A whole search from a validated spec, for callers such as the CLI:
 //! the memory check, the setup, the stages ([`super::run_search`]) and,
-//! when the spec names a population, the population stage
-//! ([`super::population`]). Inputs arrive loaded (values, not paths);
+//! when the spec names a population, the robust stage over its members
+//! ([`super::robust`]). Inputs arrive loaded (values, not paths);
 //! progress, notes and checkpoints go through the caller's
 //! [`SearchObserver`]; nothing here touches files or the terminal.
 
 use super::memory::{check, estimate, MemoryEstimate};
 use super::observer::SearchObserver;
-use super::population::{search_population, PopulationOutcome};
+use super::robust::{search_population, PopulationOutcome};
 use super::setup::SearchSetup;
 use super::state::{RunOutcome, SearchError, SearchState, Shard, Stage};
 use super::ValidSpec;
@@ -21,7 +21,7 @@ use crate::population::Population;
 pub struct SearchInputs {
     /// The material library (the spec's `materials_dir`, or the embedded one).
     pub library: MaterialLibrary,
-    /// The occupant.
+    /// The occupant of the search (the spec's occupant file, or the embedded reference).
     pub occupant: Occupant,
     /// The reference designs reported beside the ranking.
     pub references: Vec<Design>,

@@ -42,7 +42,7 @@ pub struct SearchSetup {
     pub designs_in_space: (f64, f64),
     /// The paper's reference cushions, evaluated for comparison.
     pub references: Vec<Design>,
-    /// Fingerprints.
+    /// The fingerprints of spec, library and occupant, which a checkpoint must match to resume.
     pub fingerprint: Fingerprint,
     /// Checkpoint interval.
     pub checkpoint_interval: Duration,

@@ -82,7 +82,7 @@ pub enum MergeError {
     /// A shard's checkpoint holds contents that do not fit the search.
     #[error("{label}: {error}")]
     Invalid {
-        /// The folder.
+        /// The shard's folder, as named in the error.
         label: String,
         /// What is wrong, with the field path.
         error: SearchError,

@@ -309,7 +309,7 @@ pub struct SearchSpec {
     /// The design space: geometries, layer counts, materials, set sizes and thicknesses
     /// (docs/model.md §3).
     pub space: SpaceSpec,
-    /// Constraints.
+    /// The limits a ranked design must meet (`[constraints]`).
     pub constraints: ConstraintSpec,
     /// Objective weights.
     pub objectives: ObjectiveWeights,

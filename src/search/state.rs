@@ -34,7 +34,7 @@ pub enum SearchError {
     Objective {
         /// Field under `objectives` in the spec.
         field: String,
-        /// Why.
+        /// What is wrong with the field's value.
         reason: String,
     },
     /// A checkpointed state whose contents do not fit the setup (a
@@ -70,7 +70,7 @@ pub enum Stage {
     Smooth,
     /// Nonlinear sweep of the top-K.
     Nonlinear,
-    /// Finished.
+    /// Every stage has run; the result is final.
     Done,
 }
 
@@ -95,7 +95,7 @@ pub struct SmoothRecord {
     pub source: Candidate,
     /// Why the loop stopped (None: an error, see `error`).
     pub stop: Option<SmoothStop>,
-    /// Iterations.
+    /// QP iterations the loop took.
     pub iterations: usize,
     /// Accepted steps.
     pub accepted_steps: usize,
@@ -290,14 +290,14 @@ pub struct SearchResult {
     pub references: Vec<(String, Evaluation)>,
     /// QP stage records.
     pub smooth: Vec<SmoothRecord>,
-    /// Counts.
+    /// The counts of the run (families, candidates, evaluations per stage).
     pub summary: SearchSummary,
 }
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunOutcome {
-    /// Finished.
+    /// Every stage ran: the ranked result.
     Finished(Box<SearchResult>),
     /// Stopped by the observer; the state was checkpointed.
     Interrupted,

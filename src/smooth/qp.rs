@@ -83,7 +83,7 @@ impl QpStatus {
 /// Result of a solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QpOutcome {
-    /// Status.
+    /// How the solver ended (solved, almost solved, infeasible, unbounded, failed).
     pub status: QpStatus,
     /// Minimiser (meaningful when solved).
     pub x: Vec<f64>,

@@ -8,7 +8,7 @@ use cushion::io::defaults::{embedded_library, reference_designs, reference_occup
 use cushion::io::search_spec_file::{parse_spec, validate_spec};
 use cushion::population::{Anthropometry, Population};
 use cushion::search::evaluate::{Evaluator, Origin};
-use cushion::search::population::{aggregate, search_population};
+use cushion::search::robust::{aggregate, search_population};
 use cushion::search::space::Candidate;
 use cushion::search::spec::PopulationObjective;
 use cushion::search::{run_search, NoObserver};

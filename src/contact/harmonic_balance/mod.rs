@@ -28,13 +28,13 @@
     clippy::type_complexity
 )]
 
-pub mod continuation;
-pub mod fourier;
-pub mod measure;
-pub mod model;
-pub mod newton;
+pub(crate) mod continuation;
+pub(crate) mod fourier;
+pub(crate) mod measure;
+pub(crate) mod model;
+pub(crate) mod newton;
 pub mod result;
-pub mod stability;
+pub(crate) mod stability;
 
 use crate::contact::dynamics_error::DynamicsError;
 use crate::contact::statics::StaticSolution;

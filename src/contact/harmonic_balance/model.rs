@@ -32,7 +32,7 @@ use super::fourier::{
 };
 use crate::contact::elements::{push_only, tissue_force, ElementForce};
 use crate::contact::fast_law::FastLaw;
-use crate::contact::system::{ContactSystem, MAX_LAYERS};
+use crate::contact::system::ContactSystem;
 use crate::occupant::GRAVITY;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -150,11 +150,6 @@ impl<'a> HbModel<'a> {
             spec_a: vec![Complex64::new(0.0, 0.0); 2 * harmonics + 1],
             spec_b: vec![Complex64::new(0.0, 0.0); 2 * harmonics + 1],
         }
-    }
-
-    /// Samples per period `N`.
-    pub fn samples(&self) -> usize {
-        self.aft.samples
     }
 
     /// Total unknowns `n_dof · L`.
@@ -523,9 +518,6 @@ fn put_block(
         }
     }
 }
-
-/// Most cushion pieces under a column (re-exported for the solver's buffers).
-pub const PIECES_PER_COLUMN: usize = MAX_LAYERS;
 
 #[cfg(test)]
 mod tests {

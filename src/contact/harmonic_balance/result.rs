@@ -95,7 +95,7 @@ pub enum HbStatus {
     Stopped {
         /// Frequency of the last converged point \[Hz\].
         f_hz: f64,
-        /// Why.
+        /// Why the continuation stopped there (no convergence, step too small, …).
         reason: String,
     },
 }

@@ -21,7 +21,7 @@ use crate::search::state::{SearchState, STATE_VERSION};
 pub struct CheckpointError {
     /// Path of the checkpoint file.
     pub file: String,
-    /// Why.
+    /// What is wrong with it (cannot read, damaged seal, other search, …).
     pub reason: String,
 }
 

@@ -8,7 +8,7 @@
 //! | `checkpoint.json` | every run, atomically | `--resume`, `merge`, `sweep`, `report` | [`checkpoint`] |
 //! | `shard.json`, `screen.json` | a finished shard, a screened merge | `merge` | [`manifest`] |
 //! | `ranking.json`, `pareto.json` | a finished search | `report` | [`ranking`] |
-//! | `population.json` | a finished population search | `report` | [`crate::search::population::PopulationOutcome`] |
+//! | `population.json` | a finished population search | `report` | [`crate::search::robust::PopulationOutcome`] |
 //! | `ranking.csv`, `designs/`, `plots/`, `population.*` | a finished search | people | [`crate::report::search_export`], [`crate::report::search_plots`] |
 //!
 //! - [`out_dir`]: the folder's lock, staging and atomic publication;
@@ -41,9 +41,9 @@ pub const PARETO_FILE: &str = "pareto.json";
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}: {reason}")]
 pub struct FolderError {
-    /// The file.
+    /// Path of the file that cannot be used.
     pub file: String,
-    /// Why.
+    /// What is wrong with it (cannot read, empty, not a search's file, …).
     pub reason: String,
 }
 

@@ -96,15 +96,15 @@ pub struct RankingRow {
     pub family: String,
     /// How the design was found.
     pub origin: Origin,
-    /// Objectives.
+    /// The measures the ranking scores (static, linearised, comfort).
     pub objectives: Objectives,
-    /// Layout.
+    /// Geometry, per-column materials and thicknesses of the layers.
     pub layout: LayoutRow,
     /// Static contact forces per column \[N\].
     pub column_forces_n: Vec<f64>,
     /// Dynamic amplitudes per column at the resonance \[N per m/s²\].
     pub dynamic_amplitudes_n_per_ms2: Option<Vec<f64>>,
-    /// Remarks.
+    /// Remarks of the evaluation (a measure that could not be computed, and why).
     pub notes: Vec<String>,
     /// Design file (top designs only), relative to the out directory.
     pub design_file: Option<String>,
@@ -123,7 +123,7 @@ pub struct ReferenceRow {
     pub feasible: bool,
     /// The constraints it violates.
     pub violations: Vec<String>,
-    /// Objectives.
+    /// The measures the ranking scores (static, linearised, comfort).
     pub objectives: Objectives,
 }
 

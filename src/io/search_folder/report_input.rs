@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// What a search folder holds.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SearchOutput {
-    /// The folder.
+    /// The search output folder that was read.
     pub dir: PathBuf,
     /// `ranking.json`, typed.
     pub ranking_file: RankingFile,
@@ -29,7 +29,7 @@ pub struct SearchOutput {
     /// when the folder's checkpoint holds a spec with a positive finite one.
     pub cushion_depth_mm: Option<f64>,
     /// `population.json`, typed (None: the search had no population).
-    pub population: Option<crate::search::population::PopulationOutcome>,
+    pub population: Option<crate::search::robust::PopulationOutcome>,
     /// Files that exist but could not be used, with the reason (the
     /// checkpoint; the report renders without its spec).
     pub problems: Vec<String>,

@@ -8,12 +8,12 @@
 //! sensitive band); members with raised flags (tissue bottoming out, foam
 //! densified) are listed.
 
-use super::anthropometry::Sex;
-use super::{Member, Population};
 use crate::contact::statics::solve_static;
 use crate::contact::{ContactError, ContactSystem, LinearModel};
 use crate::cushion::Design;
 use crate::materials::MaterialLibrary;
+use crate::population::Sex;
+use crate::population::{Member, Population};
 use serde::{Deserialize, Serialize};
 
 /// The frequency band of the linearised resonance search \[Hz\].

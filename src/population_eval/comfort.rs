@@ -2,15 +2,15 @@
 //! population ([`crate::comfort::assess`] per scaled occupant) and the worst
 //! case: the largest SEAT, seat weighted r.m.s. and VDV, each with its member.
 
-use super::anthropometry::Sex;
-use super::evaluate::Extreme;
-use super::Population;
+use super::contact::Extreme;
 use crate::comfort::assess::{assess, ComfortInput, ComfortOptions};
 use crate::comfort::ComfortError;
 use crate::contact::statics::solve_static;
 use crate::contact::ContactSystem;
 use crate::cushion::Design;
 use crate::materials::MaterialLibrary;
+use crate::population::Population;
+use crate::population::Sex;
 use serde::{Deserialize, Serialize};
 
 /// The comfort of one design for one member.
