@@ -22,7 +22,7 @@
 //! - [`resonance`]: a sweep's maximum, interior (a resonance) or at a band edge;
 //! - [`nonlinear`]: time integration to a steady cycle and harmonic sweeps;
 //! - [`integrator`]: the SDIRK2 stepper with condensed Newton and contact-closing location;
-//! - [`fast_law`]: the analytic foam law with its powers specialised, for hot loops;
+//! - `fast_law`: the analytic foam law with its powers specialised, for hot loops;
 //! - [`harmonic`]: the harmonic driver (cycle statistics, steady-state test);
 //! - [`harmonic_balance`]: the periodic response by harmonic balance with
 //!   continuation (turning points, stability), beside the time integration;

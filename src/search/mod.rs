@@ -6,26 +6,27 @@
 //! smoothed by the QP stage, ranked and exported.
 //!
 //! Which file holds what, from the bottom up (each file imports only from
-//! files above it in this list, never back):
+//! files above it in this list, never back; the files named without a link
+//! are `pub(crate)`, the search's own machinery):
 //!
 //! - [`spec`]: the search specification (TOML, embedded default);
 //! - [`space`]: contexts, families, candidates, the assignment rules and their counts;
-//! - [`chain`]: one column's stack at rest, exact and tabulated;
+//! - `chain`: one column's stack at rest, exact and tabulated;
 //! - [`bottleneck`]: the exact static stage and its proof;
 //! - [`evaluate`]: full static, linearised and nonlinear evaluation;
-//! - [`objectives`], [`constraints`]: what is scored and what is excluded;
-//! - [`rank`], [`pareto`]: the ranking order, the front;
+//! - [`objectives`], `constraints`: what is scored and what is excluded;
+//! - `rank`, `pareto`: the ranking order, the front;
 //! - [`state`]: plain data — the checkpointed [`SearchState`], the results
 //!   ([`SearchResult`], [`state::RankedDesign`], [`Certificate`],
 //!   [`state::ParetoEntry`]), the stage names, [`state::Shard`], the errors;
 //! - [`setup`]: [`SearchSetup`], everything derived from spec, library and
 //!   occupant (families, chains, evaluator, fingerprints);
-//! - [`memory`]: the memory a search needs, estimated before it starts;
+//! - `memory`: the memory a search needs, estimated before it starts;
 //! - [`observer`]: the [`SearchObserver`] (progress, stop, checkpoint, notes)
 //!   and the stages' [`observer::Runner`];
-//! - [`stages`]: the stages themselves (exact, static, linear, smooth,
+//! - `stages`: the stages themselves (exact, static, linear, smooth,
 //!   nonlinear) and the final ranking;
-//! - [`driver`]: [`run_search`], which runs the stages in order;
+//! - `driver`: [`run_search`], which runs the stages in order;
 //! - [`shard`]: shards of the exact stage and of the sweeps, and their exact merge;
 //! - [`robust`]: the robust search, for a population of occupants: the
 //!   design whose aggregate PMR over the members is least, with its bound;

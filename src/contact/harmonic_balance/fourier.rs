@@ -75,7 +75,7 @@ impl Aft {
 
     /// Samples of `y(τ_j)` and of its time derivative `ẏ = ω dy/dτ` from the
     /// coefficients `x` (length `2H + 1`), written into `y` and `v` (length `N`).
-    pub fn to_time(&mut self, x: &[f64], omega: f64, y: &mut [f64], v: &mut [f64]) {
+    pub fn sample_time(&mut self, x: &[f64], omega: f64, y: &mut [f64], v: &mut [f64]) {
         let n = self.samples;
         self.buf.fill(Complex64::new(0.0, 0.0));
         // W = Z + iV with Z_h = (a_h − i b_h)/2 and V_h = i h ω Z_h packs y and v.
@@ -214,7 +214,7 @@ mod tests {
         let mut aft = Aft::new(h, 16);
         let (mut y, mut v) = (vec![0.0; 16], vec![0.0; 16]);
         let w = 7.0;
-        aft.to_time(&x, w, &mut y, &mut v);
+        aft.sample_time(&x, w, &mut y, &mut v);
         for j in 0..16 {
             let tau = 2.0 * PI * j as f64 / 16.0;
             assert!((y[j] - eval(&x, h, tau)).abs() < 1e-12);

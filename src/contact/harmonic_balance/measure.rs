@@ -57,7 +57,7 @@ impl Measure {
         let n = self.aft.samples;
         let (mut y2, mut v2) = (vec![0.0; n], vec![0.0; n]);
         let (mut yp, mut vp) = (vec![0.0; n], vec![0.0; n]);
-        self.aft.to_time(&x[l..2 * l], omega, &mut y2, &mut v2);
+        self.aft.sample_time(&x[l..2 * l], omega, &mut y2, &mut v2);
         let nc = sys.n_columns();
         let mut out = ColumnForces {
             first: vec![0.0; nc],
@@ -76,7 +76,7 @@ impl Measure {
             if col.n_pieces > 0 {
                 let o = offset[i];
                 self.aft
-                    .to_time(&x[o * l..(o + 1) * l], omega, &mut yp, &mut vp);
+                    .sample_time(&x[o * l..(o + 1) * l], omega, &mut yp, &mut vp);
             } else {
                 yp.fill(0.0);
                 vp.fill(0.0);

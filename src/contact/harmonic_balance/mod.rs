@@ -10,12 +10,12 @@
 //! `docs/harmonic-balance.md` gives the method, the convergence test of `H`,
 //! the agreement with time integration and which value each output carries.
 //!
-//! - [`fourier`]: the series layout and the AFT transforms (rustfft);
-//! - [`model`]: the residual, its Jacobian, the structured (column-condensed) solve;
-//! - [`newton`]: Newton at fixed frequency and the pseudo-arclength corrector;
-//! - [`continuation`]: the curve, turning points, located maximum, sweep peaks;
-//! - [`stability`]: Floquet multipliers;
-//! - [`measure`]: contact forces of a solution (harmonics, max, min, mean);
+//! - `fourier`: the series layout and the AFT transforms (rustfft);
+//! - `model`: the residual, its Jacobian, the structured (column-condensed) solve;
+//! - `newton`: Newton at fixed frequency and the pseudo-arclength corrector;
+//! - `continuation`: the curve, turning points, located maximum, sweep peaks;
+//! - `stability`: Floquet multipliers;
+//! - `measure`: contact forces of a solution (harmonics, max, min, mean);
 //! - [`result`]: the result types.
 //!
 //! The time integration of [`crate::contact::nonlinear`] stays the reference

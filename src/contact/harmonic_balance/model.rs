@@ -181,7 +181,7 @@ impl<'a> HbModel<'a> {
         let l = self.l;
         for k in 0..self.n_dof {
             let (y, v) = (&mut self.ys[k], &mut self.vs[k]);
-            self.aft.to_time(&x[k * l..(k + 1) * l], omega, y, v);
+            self.aft.sample_time(&x[k * l..(k + 1) * l], omega, y, v);
         }
     }
 
