@@ -6,14 +6,15 @@
 //! `cushion merge` ([`crate::cli::merge`], docs/scale-out.md).
 //!
 //! Raw flags → a validated spec (file, field and reason in every error) →
-//! [`cushion::search::run_search`] on a rayon pool of `--threads` threads,
+//! [`cushion::search::run::run_whole`] on a rayon pool of `--threads` threads,
 //! with an indicatif progress bar, Ctrl-C handling and atomic checkpoints in
 //! the out directory ([`cushion::io::search_folder`]: locked while written,
 //! results staged and renamed into place); then a terminal summary.
 //!
 //! The CLI parses and configures (flags → a validated spec, its inputs
-//! loaded once, the memory limit); [`cushion::search::run::run_whole`] runs
-//! the whole search; the CLI then writes the folder and prints.
+//! loaded once, the memory limit); `run_whole` runs the whole search (the
+//! stages, then the robust stage when the spec names a population); the
+//! CLI then writes the folder and prints.
 
 use crate::cli::common;
 use anyhow::Context;

@@ -2,8 +2,9 @@
 //! the material library, the seven reference designs and the 25 condition
 //! sets of Table 1. The files are compiled in (`designs/`, `materials/`,
 //! `src/body/table1.toml`), so the binary runs anywhere, and they are the
-//! user's templates. The physics modules never call up here; the CLI, the
-//! tests, the benchmarks and the examples do. [`design_or_reference`] and
+//! user's templates. The physics modules never call up here; the report
+//! ([`crate::report::prepare`]), the CLI, the tests, the benchmarks and the
+//! examples do. [`design_or_reference`] and
 //! [`library_or_embedded`] resolve a command-line argument to a file or to
 //! the embedded default.
 //!

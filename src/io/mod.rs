@@ -1,5 +1,6 @@
-//! Reading the project's files. Every file format is parsed here, and only
-//! here; the physics modules never see a path or a file's text. Each parser
+//! Reading and writing the project's files. Every file format is parsed
+//! (and, for the files the project writes, serialised) here, and only here;
+//! the physics modules never see a path or a file's text. Each parser
 //! returns typed values or an [`InputError`] naming the file, the field path,
 //! the value and the reason.
 //!
@@ -15,6 +16,16 @@
 //! | population (`designs/occupants/*.toml`) | [`population_file::parse_population`] | [`crate::population::Population`] |
 //! | anthropometric survey (CSV) | [`anthropometry_csv::parse_anthropometry_csv`] | [`crate::population::Survey`] |
 //! | search spec (TOML) | [`search_spec_file::parse_spec`] | [`crate::search::SearchSpec`] (then [`search_spec_file::validate_spec`] → [`crate::search::ValidSpec`]) |
+//! | material catalogue (TOML or CSV) | [`catalogue::parse_toml_catalogue`], [`catalogue::parse_csv_catalogue`] | [`crate::materials::Material`]s |
+//! | material metadata (prices, suppliers) | [`material_meta::parse_material_meta`] | [`material_meta::MaterialMeta`] |
+//! | compression test (CSV) | [`compression_csv::parse_compression_csv`] | [`compression_csv::CompressionRecord`] |
+//! | measured seat record (CSV) | [`record_csv::parse_record_csv`] | [`crate::comfort::record::AccelRecord`] |
+//! | measured transmissibility (CSV) | [`transmissibility_csv::parse_transmissibility_csv`] | [`crate::calibrate::MeasuredTransmissibility`] |
+//! | guidelines (TOML) | [`guideline_file::parse_guidelines`] | [`crate::guidelines::Guidelines`] |
+//! | the search output folder (`checkpoint.json`, `ranking.json`, …) | [`search_folder`] | its schema types, written and read back typed |
+//!
+//! Writers: [`material_writer::material_toml`] (a material file),
+//! [`design_file::design_to_toml`] (a design file) and [`search_folder`].
 //!
 //! [`defaults`] assembles the embedded defaults (reference occupant, material
 //! library, reference designs, Table 1), so that no lower module reaches up
