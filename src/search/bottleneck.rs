@@ -4,7 +4,7 @@
 //!
 //! At rest the pelvis is one rigid degree of freedom. At a pelvis drop `Y`
 //! column `i` with stack option `o` carries `F_io(Y)`, increasing in `Y` and
-//! independent of the other columns ([`super::chain`]). At equilibrium
+//! independent of the other columns (`chain`). At equilibrium
 //! `Σ_i F_i = W`, so `PMR = n max_i F_i / W` and minimising PMR is minimising
 //! the largest column force `T`:
 //!

@@ -58,7 +58,7 @@ pub struct SearchRun {
 }
 
 /// Runs a whole search of `spec` on `inputs`: refuses it when its memory
-/// estimate exceeds `options.max_memory` ([`super::memory`]), builds the
+/// estimate exceeds `options.max_memory` (`search::memory`), builds the
 /// setup, takes the starting state from `initial` (a fresh state, a
 /// resumed checkpoint or a merge of shards), runs the stages and then the
 /// population stage.

@@ -18,7 +18,7 @@
 //! threshold) is solved along a path that does not depend on the incumbents
 //! (see [`crate::search::bottleneck::FamilyProblem::solve`]), so its record
 //! is the same in every run; the other families cannot hold a candidate, the
-//! certificate's bound or its counts ([`crate::search::stages`]), whichever
+//! certificate's bound or its counts (`search::stages`), whichever
 //! run pruned or solved them.
 
 use super::setup::{fnv1a, SearchSetup};

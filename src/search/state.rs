@@ -51,7 +51,7 @@ pub enum SearchError {
     #[error("the design space is empty: {0}")]
     EmptySpace(String),
     /// The search would need more memory than it may use (see
-    /// [`crate::search::memory`]).
+    /// `search::memory`).
     #[error("{0}")]
     Memory(String),
 }
