@@ -234,7 +234,7 @@ pub struct RecordEvaluation {
     pub settle_s: f64,
     /// Running r.m.s. time constant \[s\].
     pub tau_s: f64,
-    /// Per axis.
+    /// The evaluation of each axis of the record.
     pub axes: Vec<AxisEvaluation>,
     /// `(Σ k_health² a_w²)^½` \[m/s²\].
     pub vector_sum_health_ms2: f64,

@@ -78,7 +78,7 @@ pub enum CurveError {
         /// The strain `ε` found \[-\].
         value: f64,
     },
-    /// Negative stress.
+    /// A point of the record has a negative stress.
     #[error("point {}: stress {value_kpa} kPa is negative (the foam only pushes; subtract the load cell's offset first)", index + 1)]
     NegativeStress {
         /// Position in the record.
@@ -89,7 +89,7 @@ pub enum CurveError {
     /// Too few points on the loading branch.
     #[error("the loading branch has {found} points; at least {MIN_POINTS} are needed")]
     TooFewPoints {
-        /// Points found.
+        /// Points on the loading branch.
         found: usize,
     },
     /// Strain not strictly increasing on the loading branch.

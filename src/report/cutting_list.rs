@@ -63,7 +63,7 @@ pub struct CutBlock {
     pub material: String,
     /// First column (1-based, from the centre line).
     pub first_column: usize,
-    /// Last column.
+    /// Last column (1-based, from the centre line), inclusive.
     pub last_column: usize,
     /// Centre piece or mirrored pair.
     pub mirroring: Mirroring,
@@ -109,7 +109,7 @@ pub enum CuttingError {
         /// Material name.
         material: String,
     },
-    /// Bad depth.
+    /// The cushion depth is not a positive finite number \[mm\].
     #[error("cushion_depth_mm: {0} must be a positive finite number")]
     Depth(f64),
 }
