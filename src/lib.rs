@@ -22,7 +22,10 @@
 //! - [`materials`]: foam stress–strain laws and the material library;
 //! - [`cushion`]: designs (layers, per-column materials and thicknesses);
 //! - [`contact`]: static equilibrium, linearised response, nonlinear sweeps;
-//! - [`pressure`]: interface-pressure measures (peak, mean, contact area, dispersion).
+//! - [`pressure`]: interface-pressure measures (peak, mean, contact area,
+//!   dispersion) of the strip, and of whole-seat pressure maps;
+//! - [`surface`]: the whole seat pan as a grid of cells under buttocks and
+//!   thighs, the occupant surface and surface designs (docs/surface.md).
 //!
 //! ## The product
 //! - [`search`]: the design search (docs/model.md §3): an exact static stage
@@ -48,7 +51,7 @@
 //!   list and DXF.
 //!
 //! Layers, bottom up: the physics (`body`, `occupant`, `population`,
-//! `materials`, `cushion`, `contact`, `pressure`, `comfort`,
+//! `materials`, `cushion`, `contact`, `pressure`, `surface`, `comfort`,
 //! `population_eval`, `smooth`, `calibrate`, `guidelines`) takes values and
 //! never touches files; [`search`] runs on the physics; [`io`] parses and
 //! writes files; [`report`] draws. No module imports from a layer above it.
@@ -61,7 +64,8 @@
 //! - the models: [`body`] (apparent mass, fits), [`occupant`],
 //!   [`population`] and [`population_eval`], [`materials`], [`cushion`]
 //!   (designs), [`contact`] (statics, linearised and nonlinear responses,
-//!   time histories), [`pressure`], [`comfort`], [`calibrate`], [`guidelines`];
+//!   time histories), [`pressure`], [`surface`] (the whole seat pan),
+//!   [`comfort`], [`calibrate`], [`guidelines`];
 //! - the search: [`search::run::run_whole`] and [`search::run_search`] with
 //!   their spec, setup, observer, state and result types, [`search::shard`]
 //!   and [`search::robust`];
@@ -112,3 +116,4 @@ pub mod pressure;
 pub mod report;
 pub mod search;
 pub mod smooth;
+pub mod surface;

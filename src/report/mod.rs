@@ -15,6 +15,7 @@
 //! - [`html`]: the self-contained HTML report;
 //! - [`prepare`]: everything the report of a search folder or design shows,
 //!   computed (the entry point of `cushion report`, the benchmarks and the examples);
+//! - [`pressure_map`]: whole-seat pressure maps (SVG heat map, CSV grid, per-cell JSON);
 //! - [`material_plots`]: the library's stress–strain curves;
 //! - [`measure_plots`]: measured data against the model (material fit, datasheet band, vibration record, calibration);
 //! - [`search_export`]: ranked layouts as JSON, CSV and design files;
@@ -36,6 +37,7 @@ pub mod measure_plots;
 pub mod population_export;
 pub mod population_plots;
 pub mod prepare;
+pub mod pressure_map;
 pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;
