@@ -276,6 +276,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_embedded_surface_files_pass_their_own_validation() {
+        let s = reference_surface();
+        assert_eq!((s.grid.columns, s.grid.rows), (20, 38));
+        assert_eq!(s.occupant.n_columns(), 608);
+        for name in reference_surface_design_names() {
+            let d = reference_surface_design(name).unwrap();
+            assert_eq!(d.grid, s.grid, "{name}");
+            assert!(d.on(&s).is_ok(), "{name}");
+        }
+    }
+
+    #[test]
     fn every_embedded_file_passes_its_own_validation() {
         let occ = reference_occupant();
         assert_eq!(occ.n_columns(), 13);
