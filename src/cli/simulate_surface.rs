@@ -14,17 +14,17 @@
 
 use super::output::{Console, OutputTarget};
 use super::simulate::{Args, Config, NonlinearMethod};
-use crate::contact::linear::frequency_grid;
-use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
-use crate::io::{defaults, occupant_file, read_text, surface_file};
-use crate::materials::MaterialLibrary;
-use crate::report::pressure_map::{
+use anyhow::Context;
+use cushion::contact::linear::frequency_grid;
+use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
+use cushion::io::{defaults, occupant_file, read_text, surface_file};
+use cushion::materials::MaterialLibrary;
+use cushion::report::pressure_map::{
     cell_rows, cell_rows_csv, dynamic_map_svg, map_csv, static_map_svg, surface_json,
     DEFAULT_SCALE_MMHG,
 };
-use crate::surface::simulate::{run_surface, Band, SurfaceRun};
-use crate::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid};
-use anyhow::Context;
+use cushion::surface::simulate::{run_surface, Band, SurfaceRun};
+use cushion::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid};
 use serde::Serialize;
 use std::path::Path;
 
@@ -87,7 +87,7 @@ pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Resul
 #[derive(Serialize)]
 struct RunJson {
     #[serde(flatten)]
-    run: crate::report::pressure_map::SurfaceJson,
+    run: cushion::report::pressure_map::SurfaceJson,
     nonlinear: Option<NonlinearJson>,
 }
 
@@ -247,7 +247,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         })
         .collect();
     for r in &reports {
-        crate::report::finite::check_finite(r).context("the surface report")?;
+        cushion::report::finite::check_finite(r).context("the surface report")?;
     }
     let rows: Vec<_> = runs.iter().flat_map(|(r, _)| cell_rows(r)).collect();
     let csv_text = cell_rows_csv(&rows).context("cannot format the per-cell CSV table")?;
@@ -261,7 +261,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             let svg = static_map_svg(r, DEFAULT_SCALE_MMHG)?;
             super::output::write_file(&dir.join(format!("pressure-map-{name}.svg")), &svg)?;
             let csv = map_csv(&r.map);
-            crate::report::finite::check_csv(&csv).context("the pressure-map grid")?;
+            cushion::report::finite::check_csv(&csv).context("the pressure-map grid")?;
             super::output::write_file(&dir.join(format!("pressure-map-{name}.csv")), &csv)?;
             n += 2;
             if let Some(svg) = dynamic_map_svg(r) {

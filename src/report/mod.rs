@@ -13,6 +13,8 @@
 //! - [`cutting_list`]: the foam blocks per layer and zone (`cutting-list.csv`);
 //! - [`dxf_drawing`]: a DXF cross-section and top view for foam cutting;
 //! - [`html`]: the self-contained HTML report;
+//! - [`prepare`]: everything the report of a search folder or design shows,
+//!   computed (the entry point of `cushion report`, the benchmarks and the examples);
 //! - [`pressure_map`]: whole-seat pressure maps (SVG heat map, CSV grid, per-cell JSON);
 //! - [`material_plots`]: the library's stress–strain curves;
 //! - [`measure_plots`]: measured data against the model (material fit, datasheet band, vibration record, calibration);
@@ -35,6 +37,7 @@ pub mod material_plots;
 pub mod measure_plots;
 pub mod population_export;
 pub mod population_plots;
+pub mod prepare;
 pub mod pressure_map;
 pub mod search_export;
 pub mod search_plots;

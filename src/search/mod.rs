@@ -6,28 +6,30 @@
 //! smoothed by the QP stage, ranked and exported.
 //!
 //! Which file holds what, from the bottom up (each file imports only from
-//! files above it in this list, never back):
+//! files above it in this list, never back; the files named without a link
+//! are `pub(crate)`, the search's own machinery):
 //!
 //! - [`spec`]: the search specification (TOML, embedded default);
 //! - [`space`]: contexts, families, candidates, the assignment rules and their counts;
-//! - [`chain`]: one column's stack at rest, exact and tabulated;
+//! - `chain`: one column's stack at rest, exact and tabulated;
 //! - [`bottleneck`]: the exact static stage and its proof;
 //! - [`evaluate`]: full static, linearised and nonlinear evaluation;
-//! - [`objectives`], [`constraints`]: what is scored and what is excluded;
-//! - [`rank`], [`pareto`]: the ranking order, the front;
+//! - [`objectives`], `constraints`: what is scored and what is excluded;
+//! - `rank`, `pareto`: the ranking order, the front;
 //! - [`state`]: plain data — the checkpointed [`SearchState`], the results
 //!   ([`SearchResult`], [`state::RankedDesign`], [`Certificate`],
 //!   [`state::ParetoEntry`]), the stage names, [`state::Shard`], the errors;
 //! - [`setup`]: [`SearchSetup`], everything derived from spec, library and
 //!   occupant (families, chains, evaluator, fingerprints);
-//! - [`memory`]: the memory a search needs, estimated before it starts;
+//! - `memory`: the memory a search needs, estimated before it starts;
 //! - [`observer`]: the [`SearchObserver`] (progress, stop, checkpoint, notes)
 //!   and the stages' [`observer::Runner`];
-//! - [`stages`]: the stages themselves (exact, static, linear, smooth,
+//! - `stages`: the stages themselves (exact, static, linear, smooth,
 //!   nonlinear) and the final ranking;
-//! - [`driver`]: [`run_search`], which runs the stages in order;
+//! - `driver`: [`run_search`], which runs the stages in order;
 //! - [`shard`]: shards of the exact stage and of the sweeps, and their exact merge;
-//! - [`population`]: the search for a population of occupants, with its bound;
+//! - [`robust`]: the robust search, for a population of occupants: the
+//!   design whose aggregate PMR over the members is least, with its bound;
 //! - [`run`]: [`run::run_whole`], a whole search from a validated spec
 //!   (library, occupant, setup, stages, population), for callers such as the CLI.
 //!
@@ -39,22 +41,22 @@
 //! `nonlinear`; every ranked design states its own.
 
 pub mod bottleneck;
-pub mod chain;
-pub mod constraints;
-pub mod driver;
+pub(crate) mod chain;
+pub(crate) mod constraints;
+pub(crate) mod driver;
 pub mod evaluate;
-pub mod memory;
+pub(crate) mod memory;
 pub mod objectives;
 pub mod observer;
-pub mod pareto;
-pub mod population;
-pub mod rank;
+pub(crate) mod pareto;
+pub(crate) mod rank;
+pub mod robust;
 pub mod run;
 pub mod setup;
 pub mod shard;
 pub mod space;
 pub mod spec;
-pub mod stages;
+pub(crate) mod stages;
 pub mod state;
 
 pub use driver::run_search;

@@ -10,25 +10,25 @@
 //! `docs/harmonic-balance.md` gives the method, the convergence test of `H`,
 //! the agreement with time integration and which value each output carries.
 //!
-//! - [`fourier`]: the series layout and the AFT transforms (rustfft);
-//! - [`model`]: the residual, its Jacobian, the structured (column-condensed) solve;
-//! - [`newton`]: Newton at fixed frequency and the pseudo-arclength corrector;
-//! - [`continuation`]: the curve, turning points, located maximum, sweep peaks;
-//! - [`stability`]: Floquet multipliers;
-//! - [`measure`]: contact forces of a solution (harmonics, max, min, mean);
+//! - `fourier`: the series layout and the AFT transforms (rustfft);
+//! - `model`: the residual, its Jacobian, the structured (column-condensed) solve;
+//! - `newton`: Newton at fixed frequency and the pseudo-arclength corrector;
+//! - `continuation`: the curve, turning points, located maximum, sweep peaks;
+//! - `stability`: Floquet multipliers;
+//! - `measure`: contact forces of a solution (harmonics, max, min, mean);
 //! - [`result`]: the result types.
 //!
 //! The time integration of [`crate::contact::nonlinear`] stays the reference
 //! docs/model.md §2.4 defines (from rest to a steady cycle); this module is the
 //! curve, its folds and its branches around it.
 
-pub mod continuation;
-pub mod fourier;
-pub mod measure;
-pub mod model;
-pub mod newton;
+pub(crate) mod continuation;
+pub(crate) mod fourier;
+pub(crate) mod measure;
+pub(crate) mod model;
+pub(crate) mod newton;
 pub mod result;
-pub mod stability;
+pub(crate) mod stability;
 
 use crate::contact::dynamics_error::DynamicsError;
 use crate::contact::statics::StaticSolution;

@@ -32,7 +32,7 @@ use super::fourier::{
 };
 use crate::contact::elements::{push_only, ElementForce};
 use crate::contact::fast_law::ElasticTable;
-use crate::contact::system::{ContactSystem, MAX_LAYERS};
+use crate::contact::system::ContactSystem;
 use crate::occupant::GRAVITY;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -221,11 +221,6 @@ impl<'a> HbModel<'a> {
         }
     }
 
-    /// Samples per period `N`.
-    pub fn samples(&self) -> usize {
-        self.aft.samples
-    }
-
     /// Total unknowns `n_dof · L`.
     pub fn n_unknowns(&self) -> usize {
         self.n_dof * self.l
@@ -250,7 +245,7 @@ impl<'a> HbModel<'a> {
         let l = self.l;
         for k in 0..self.n_dof {
             let (y, v) = (&mut self.ys[k], &mut self.vs[k]);
-            self.aft.to_time(&x[k * l..(k + 1) * l], omega, y, v);
+            self.aft.sample_time(&x[k * l..(k + 1) * l], omega, y, v);
         }
     }
 
@@ -587,9 +582,6 @@ fn put_block(
         }
     }
 }
-
-/// Most cushion pieces under a column (re-exported for the solver's buffers).
-pub const PIECES_PER_COLUMN: usize = MAX_LAYERS;
 
 #[cfg(test)]
 mod tests {
