@@ -198,6 +198,32 @@ impl LinearModel {
     /// Calls `each(i, |F̂_i(f)|)` for every column and returns the largest
     /// amplitude (NaN when any is not finite).
     fn with_amplitudes(&self, f_hz: f64, mut each: impl FnMut(usize, f64)) -> f64 {
+        self.with_solution(f_hz, |ab, x2, xs| {
+            let mut mx = 0.0f64;
+            let mut finite = true;
+            for (i, (a, b)) in ab.iter().enumerate() {
+                let amp = (a * x2 + b * xs).norm();
+                each(i, amp);
+                finite &= amp.is_finite();
+                mx = mx.max(amp);
+            }
+            // f64::max drops a NaN: report it instead, so callers can refuse it.
+            if finite {
+                mx
+            } else {
+                f64::NAN
+            }
+        })
+    }
+
+    /// Solves at `f_hz` for a unit seat acceleration and hands `g` the
+    /// per-column `(α, β)`, the pelvis displacement `X̂2` and the seat's `X̂s`
+    /// (`F̂_i = α_i X̂2 + β_i X̂s`). Allocation-free up to 64 columns.
+    fn with_solution<R>(
+        &self,
+        f_hz: f64,
+        g: impl FnOnce(&[(Complex64, Complex64)], Complex64, Complex64) -> R,
+    ) -> R {
         let w = 2.0 * PI * f_hz;
         let zero = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
         let mut buf = [zero; 64];
@@ -210,20 +236,7 @@ impl LinearModel {
             &mut heap
         };
         let (x2, _, xs) = self.solve(w, ab);
-        let mut mx = 0.0f64;
-        let mut finite = true;
-        for (i, (a, b)) in ab.iter().enumerate() {
-            let amp = (a * x2 + b * xs).norm();
-            each(i, amp);
-            finite &= amp.is_finite();
-            mx = mx.max(amp);
-        }
-        // f64::max drops a NaN: report it instead, so callers can refuse it.
-        if finite {
-            mx
-        } else {
-            f64::NAN
-        }
+        g(ab, x2, xs)
     }
 
     /// Largest column amplitude at `f_hz` [N per m/s²], over every column.
@@ -269,22 +282,12 @@ impl LinearModel {
 
     /// `|Σ F̂_i(f)|` [N per m/s²], allocation-free up to 64 columns.
     pub fn total_force_amplitude(&self, f_hz: f64) -> f64 {
-        let w = 2.0 * PI * f_hz;
-        let zero = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
-        let mut buf = [zero; 64];
-        let mut heap = Vec::new();
-        let n = self.columns.len();
-        let ab: &mut [(Complex64, Complex64)] = if n <= 64 {
-            &mut buf[..n]
-        } else {
-            heap.resize(n, zero);
-            &mut heap
-        };
-        let (x2, _, xs) = self.solve(w, ab);
-        ab.iter()
-            .map(|(a, b)| a * x2 + b * xs)
-            .sum::<Complex64>()
-            .norm()
+        self.with_solution(f_hz, |ab, x2, xs| {
+            ab.iter()
+                .map(|(a, b)| a * x2 + b * xs)
+                .sum::<Complex64>()
+                .norm()
+        })
     }
 
     /// The maximum of `measure(f)` over `[f_min, f_max]`: on the `f_step`
