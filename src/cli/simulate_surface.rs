@@ -55,32 +55,31 @@ pub fn surface_design(arg: &str, lib: &MaterialLibrary) -> anyhow::Result<Surfac
 
 /// The occupant surface for a design on `grid`, from `--occupant` (see the module docs).
 pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Result<OccupantSurface> {
-    let (shape, surface) = match file {
-        None => (Some(defaults::reference_surface_shape().0), None),
+    let shape = match file {
+        None => defaults::reference_surface_shape().0,
         Some(p) => {
             let text = read_text(p)?;
+            let name = p.display().to_string();
             let table: Option<toml::Table> = text.parse().ok();
             let has = |k: &str| table.as_ref().is_some_and(|t| t.contains_key(k));
             if has("thigh") {
                 let strip = defaults::reference_occupant();
-                let (s, _) =
-                    surface_file::parse_surface_shape(&text, &p.display().to_string(), &strip)?;
-                (Some(s), None)
+                surface_file::parse_surface_shape(&text, &name, &strip)?.0
             } else if has("grid") {
-                (None, Some(surface_file::load_occupant_surface(p)?))
+                return Ok(surface_file::parse_occupant_surface(
+                    &text,
+                    &name,
+                    p.parent(),
+                )?);
             } else {
-                let strip = occupant_file::load_occupant(p)?;
-                (Some(defaults::surface_shape_over(&strip).0), None)
+                let strip = occupant_file::parse_occupant(&text, &name)?;
+                defaults::surface_shape_over(&strip).0
             }
         }
     };
-    match (shape, surface) {
-        (_, Some(s)) => Ok(s),
-        (Some(shape), None) => shape
-            .on(grid)
-            .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name)),
-        (None, None) => unreachable!("one of the two is set above"),
-    }
+    shape
+        .on(grid)
+        .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name))
 }
 
 /// The JSON of one surface run with its nonlinear sweep.

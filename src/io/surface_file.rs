@@ -37,7 +37,7 @@
 //! or `extrude = "shaped-3mat"` (a strip design name or a strip design file):
 //! the strip's layout in every row. The stiff seat is `stiff_seat = true`.
 
-use super::design_file::{load_design, parse_design};
+use super::design_file::parse_design;
 use super::limits::*;
 use super::{field_err, parse_toml, read_text, InputError};
 use crate::cushion::{Design, Geometry, LayerSpec};
@@ -160,31 +160,9 @@ fn flatten(
     rows: &[Vec<Cell>],
     allow_none: bool,
 ) -> Result<Vec<Option<f64>>, InputError> {
-    if rows.len() != grid.rows {
-        return Err(field_err(
-            file,
-            field,
-            format!(
-                "has {} rows; the grid has {} (depth / fore-aft pitch)",
-                rows.len(),
-                grid.rows
-            ),
-        ));
-    }
+    check_shape(file, field, grid, rows, "values")?;
     let mut out = Vec::with_capacity(grid.n_cells());
     for (r, row) in rows.iter().enumerate() {
-        if row.len() != grid.columns {
-            return Err(field_err(
-                file,
-                field,
-                format!(
-                    "row {} has {} values; the grid has {} columns",
-                    r + 1,
-                    row.len(),
-                    grid.columns
-                ),
-            ));
-        }
         for (c, v) in row.iter().enumerate() {
             let at = || format!("{field} (row {}, column {})", r + 1, c + 1);
             match v {
@@ -501,35 +479,54 @@ fn names(
     grid: &SurfaceGrid,
     rows: &[Vec<Cell>],
 ) -> Result<Vec<String>, InputError> {
+    check_shape(file, field, grid, rows, "names")?;
+    Ok(rows
+        .iter()
+        .flatten()
+        .map(|v| match v {
+            Cell::Text(t) => t.clone(),
+            Cell::Number(x) => x.to_string(),
+        })
+        .collect())
+}
+
+/// Checks that `rows` has one row per grid row and one entry (`what`:
+/// "values", "names") per grid column.
+fn check_shape(
+    file: &str,
+    field: &str,
+    grid: &SurfaceGrid,
+    rows: &[Vec<Cell>],
+    what: &str,
+) -> Result<(), InputError> {
     if rows.len() != grid.rows {
         return Err(field_err(
             file,
             field,
-            format!("has {} rows; the grid has {}", rows.len(), grid.rows),
+            format!(
+                "has {} rows; the grid has {} (depth / fore-aft pitch)",
+                rows.len(),
+                grid.rows
+            ),
         ));
     }
-    let mut out = Vec::with_capacity(grid.n_cells());
-    for (r, row) in rows.iter().enumerate() {
-        if row.len() != grid.columns {
-            return Err(field_err(
-                file,
-                field,
-                format!(
-                    "row {} has {} names; the grid has {} columns",
-                    r + 1,
-                    row.len(),
-                    grid.columns
-                ),
-            ));
-        }
-        for v in row {
-            out.push(match v {
-                Cell::Text(t) => t.clone(),
-                Cell::Number(x) => x.to_string(),
-            });
-        }
+    if let Some((r, row)) = rows
+        .iter()
+        .enumerate()
+        .find(|(_, row)| row.len() != grid.columns)
+    {
+        return Err(field_err(
+            file,
+            field,
+            format!(
+                "row {} has {} {what}; the grid has {} columns",
+                r + 1,
+                row.len(),
+                grid.columns
+            ),
+        ));
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Loads a surface design file (see [`parse_surface_design`]).
@@ -545,12 +542,6 @@ pub fn load_surface_design(
         strip_design,
         Some(library),
     )
-}
-
-/// Loads a strip design file for `extrude` (kept here so that the design
-/// module stays free of surface concerns).
-pub fn load_strip_design(path: &Path, library: &MaterialLibrary) -> Result<Design, InputError> {
-    load_design(path, library)
 }
 
 #[derive(Deserialize)]
