@@ -392,6 +392,19 @@ pub fn run_harmonic(
     f_hz: f64,
     opts: &HarmonicOptions,
 ) -> Result<(HarmonicResult, HarmonicDiagnostics), DynamicsError> {
+    run_harmonic_from(sys, st, f_hz, opts, None)
+}
+
+/// As [`run_harmonic`], from the explicit state `(y, ẏ)` at `t = 0`
+/// (seat-relative, the stepper's layout) when `init` is given, instead of
+/// `opts.start`. The steady cycle does not depend on the start.
+pub(crate) fn run_harmonic_from(
+    sys: &ContactSystem,
+    st: &StaticSolution,
+    f_hz: f64,
+    opts: &HarmonicOptions,
+    init: Option<(&[f64], &[f64])>,
+) -> Result<(HarmonicResult, HarmonicDiagnostics), DynamicsError> {
     check(f_hz, opts)?;
     let omega = 2.0 * PI * f_hz;
     let a = opts.amplitude_ms2;
@@ -402,10 +415,20 @@ pub fn run_harmonic(
     let mut stepper = Stepper::new(sys);
     let n_dof = stepper.n_dof();
     let y0 = static_positions(sys, st, &stepper);
-    let (y_init, v_init) = match opts.start {
+    if let Some((y, v)) = init {
+        if y.len() != n_dof || v.len() != n_dof || !y.iter().chain(v).all(|x| x.is_finite()) {
+            return Err(DynamicsError::InvalidInput(format!(
+                "initial state: {} positions and {} velocities, all finite, are needed (the system has {n_dof} degrees of freedom)",
+                y.len(),
+                v.len()
+            )));
+        }
+    }
+    let (y_init, v_init) = match (init, opts.start) {
+        (Some((y, v)), _) => (y.to_vec(), v.to_vec()),
         // Body and cushion at rest while the seat moves at ẋ_s(0) = −a/ω.
-        HarmonicStart::StaticRest => (y0.clone(), vec![a / omega; n_dof]),
-        HarmonicStart::LinearSteadyState => {
+        (None, HarmonicStart::StaticRest) => (y0.clone(), vec![a / omega; n_dof]),
+        (None, HarmonicStart::LinearSteadyState) => {
             let offsets: Vec<usize> = (0..sys.n_columns()).map(|i| stepper.offset(i)).collect();
             // ẍ_s = a sin ωt = Im(a e^{jωt}): y = y_st + Im(Y e^{jωt}).
             let amp = linear_relative_amplitudes(sys, st, omega, a, &offsets, n_dof);

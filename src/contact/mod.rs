@@ -45,6 +45,7 @@ pub mod harmonic_balance;
 pub mod integrator;
 pub mod linear;
 pub mod nonlinear;
+pub mod nonlinear_peak;
 pub mod resonance;
 pub mod statics;
 mod statics_bracketed;

@@ -8,10 +8,12 @@
 //! - **linear**: [`LinearModel`] about that equilibrium; the contact
 //!   resonance (located to 0.01 Hz), the peak dynamic column force and the
 //!   dynamic PMR of the per-column amplitudes at the resonance;
-//! - **nonlinear**: [`nonlinear_sweep`] on the sweep grid (default
-//!   0.25–20 Hz by 0.25 Hz, docs/model.md §2.4); the resonance and peak from
-//!   the first harmonics. A failed sweep is recorded as a note and
-//!   the linear values are kept.
+//! - **nonlinear**: [`refined_peak`] on the sweep grid (default
+//!   0.25–20 Hz by 0.25 Hz, docs/model.md §2.4, refined to 0.01 Hz), guided
+//!   by the harmonic-balance curve unless the spec asks for the full sweep;
+//!   the resonance and peak from the first harmonics of the steady cycles
+//!   integrated in time. A failed sweep is recorded as a note and the linear
+//!   values are kept.
 
 use super::constraints::{self, StaticMeasures, Violation};
 use super::objectives::{
@@ -19,8 +21,9 @@ use super::objectives::{
 };
 use super::space::Candidate;
 use super::spec::{ConstraintSpec, FidelitySpec, ObjectiveWeights};
-use crate::contact::linear::frequency_grid;
-use crate::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, HarmonicStart};
+use crate::contact::nonlinear::{HarmonicOptions, HarmonicStart};
+pub use crate::contact::nonlinear_peak::NonlinearPeak;
+use crate::contact::nonlinear_peak::{refined_peak, PeakGrid};
 use crate::contact::statics::solve_static;
 use crate::contact::{ContactError, ContactSystem, LinearModel, StaticSolution};
 use crate::cushion::Design;
@@ -304,75 +307,32 @@ impl Evaluator {
         ev.score = ev.objectives.score(&self.weights);
     }
 
-    /// The nonlinear sweep grid \[Hz\].
-    pub fn nonlinear_grid(&self) -> Vec<f64> {
-        let f = &self.fidelity;
-        frequency_grid(
-            f.nonlinear_f_min_hz,
-            f.nonlinear_f_max_hz,
-            f.nonlinear_f_step_hz,
-        )
-    }
-
-    /// The nonlinear resonance of `sys` about `st`: the sweep on the spec's
-    /// grid, then extra harmonic runs around its peak on grids five times
-    /// finer, down to `nonlinear_refine_hz`, inside the swept band. Returns
-    /// the resonance \[Hz\], the peak first harmonic and the per-column first
-    /// harmonics there [N per m/s²], and whether tissue bottomed out.
+    /// The nonlinear resonance of `sys` about `st`: the spec's grid, refined
+    /// around its peak on grids five times finer down to
+    /// `nonlinear_refine_hz`, by the spec's `nonlinear_method`
+    /// ([`crate::contact::nonlinear_peak`]). Returns the resonance \[Hz\],
+    /// the peak first harmonic and the per-column first harmonics there
+    /// [N per m/s²], and whether tissue bottomed out.
     pub fn nonlinear_resonance(
         &self,
         sys: &ContactSystem,
         st: &StaticSolution,
     ) -> Result<NonlinearPeak, ContactError> {
-        let opts = search_harmonic_options();
-        let a = opts.amplitude_ms2;
         let f = &self.fidelity;
-        let sw = nonlinear_sweep(sys, st, &self.nonlinear_grid(), &opts)?;
-        let pick = |sw: &crate::contact::nonlinear::NonlinearSweep| -> (f64, f64, Vec<f64>) {
-            let k = sw
-                .frequencies_hz
-                .iter()
-                .position(|&x| x == sw.peak_frequency_hz)
-                .unwrap_or(0);
-            (
-                sw.peak_frequency_hz,
-                sw.peak_first_harmonic_n / a,
-                sw.column_first_harmonic_n[k]
-                    .iter()
-                    .map(|v| v / a)
-                    .collect(),
-            )
+        let grid = PeakGrid {
+            f_min_hz: f.nonlinear_f_min_hz,
+            f_max_hz: f.nonlinear_f_max_hz,
+            step_hz: f.nonlinear_f_step_hz,
+            refine_hz: f.nonlinear_refine_hz,
         };
-        let (mut fr, mut pk, mut amps) = pick(&sw);
-        let mut bottomed = sw.points.iter().any(|p| p.tissue_bottoming_out);
-        let mut h = f.nonlinear_f_step_hz;
-        while f.nonlinear_refine_hz > 0.0
-            && h > f.nonlinear_refine_hz * (1.0 + 1e-9)
-            && sw.frequencies_hz.len() > 1
-        {
-            let h2 = (h / 5.0).max(f.nonlinear_refine_hz);
-            let k = (h / h2).round() as i64;
-            let grid: Vec<f64> = (-k..=k)
-                .filter(|&j| j != 0)
-                .map(|j| ((fr + j as f64 * h2) * 1e9).round() / 1e9)
-                .filter(|&x| x >= f.nonlinear_f_min_hz - 1e-12 && x <= f.nonlinear_f_max_hz + 1e-12)
-                .collect();
-            if grid.is_empty() {
-                break;
-            }
-            let s2 = nonlinear_sweep(sys, st, &grid, &opts)?;
-            bottomed |= s2.points.iter().any(|p| p.tissue_bottoming_out);
-            if s2.peak_first_harmonic_n / a > pk {
-                (fr, pk, amps) = pick(&s2);
-            }
-            h = h2;
-        }
-        Ok(NonlinearPeak {
-            resonance_hz: fr,
-            peak_n_per_ms2: pk,
-            amplitudes_n_per_ms2: amps,
-            tissue_bottoming_out: bottomed,
-        })
+        Ok(refined_peak(
+            sys,
+            st,
+            &grid,
+            &search_harmonic_options(),
+            f.nonlinear_method,
+        )?
+        .peak)
     }
 
     /// The refined nonlinear sweep of the stiff seat (unit 0 of the
@@ -490,19 +450,6 @@ impl SweepOutcome {
             SweepOutcome::Failed(e) => Err(e.clone()),
         }
     }
-}
-
-/// The refined nonlinear resonance of a design.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct NonlinearPeak {
-    /// Resonance \[Hz\].
-    pub resonance_hz: f64,
-    /// Peak first harmonic over the columns [N per m/s²].
-    pub peak_n_per_ms2: f64,
-    /// First harmonic per column at the resonance [N per m/s²].
-    pub amplitudes_n_per_ms2: Vec<f64>,
-    /// Tissue bottomed out during some steady cycle.
-    pub tissue_bottoming_out: bool,
 }
 
 /// Harmonic options of the search's nonlinear stage: the defaults of docs/model.md §2.4,

@@ -9,6 +9,7 @@
 //! or an error that names the file, the field and the reason. Lengths are in
 //! mm, as the field names say.
 
+use crate::contact::nonlinear_peak::PeakMethod;
 use crate::cushion::Geometry;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -152,6 +153,10 @@ pub struct FidelitySpec {
     /// The nonlinear resonance is refined around the grid's peak by extra
     /// harmonic runs down to this step \[Hz\] (0: no refinement).
     pub nonlinear_refine_hz: f64,
+    /// How the nonlinear resonance is found: `guided` (harmonic balance
+    /// chooses the frequencies integrated in time) or `sweep` (every
+    /// frequency integrated); see [`crate::contact::nonlinear_peak`].
+    pub nonlinear_method: PeakMethod,
 }
 
 impl Default for FidelitySpec {
@@ -166,6 +171,7 @@ impl Default for FidelitySpec {
             nonlinear_f_max_hz: 20.0,
             nonlinear_f_step_hz: 0.25,
             nonlinear_refine_hz: 0.01,
+            nonlinear_method: PeakMethod::Guided,
         }
     }
 }

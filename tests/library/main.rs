@@ -15,6 +15,7 @@ mod dxf_audit;
 mod guidelines;
 mod harmonic_balance;
 mod material_fit;
+mod nonlinear_peak;
 mod population;
 mod population_search;
 mod properties;

@@ -95,6 +95,7 @@ fn point(cf: ColumnForces, f_hz: f64, s: f64, iters: usize) -> HbPoint {
         floquet_max_multiplier: None,
         newton_iterations: iters,
         tissue_bottoming_out: cf.bottoming,
+        tissue_max_compression_ratio: cf.max_ratio,
     }
 }
 

@@ -27,6 +27,8 @@ pub struct ColumnForces {
     pub mean: Vec<f64>,
     /// Whether any tissue compression ratio reached 0.95.
     pub bottoming: bool,
+    /// Largest tissue compression ratio `δ_T / T⁰` over the columns and the period \[-\].
+    pub max_ratio: f64,
 }
 
 /// Evaluates contact forces of solutions with `H` harmonics.
@@ -82,6 +84,7 @@ impl Measure {
             min: vec![0.0; nc],
             mean: vec![0.0; nc],
             bottoming: false,
+            max_ratio: 0.0,
         };
         let mut f = vec![0.0; n];
         let zero = vec![0.0; n];
@@ -101,7 +104,9 @@ impl Measure {
             for j in 0..n {
                 let d = yp[j] - y2[j] - col.clearance_m;
                 let r = vp[j] - v2[j];
-                if d / col.tissue.thickness_m >= BOTTOMING_RATIO {
+                let ratio = d / col.tissue.thickness_m;
+                out.max_ratio = out.max_ratio.max(ratio);
+                if ratio >= BOTTOMING_RATIO {
                     out.bottoming = true;
                 }
                 let t = tissue[i];

@@ -173,6 +173,18 @@ pub fn hb_curve(
     f_max_hz: f64,
     opts: &HbOptions,
 ) -> Result<HbCurve, ContactError> {
+    Ok(hb_curve_states(sys, st, f_min_hz, f_max_hz, opts)?.0)
+}
+
+/// [`hb_curve`] with the Fourier coefficients of every point (the layout of
+/// [`model::HbModel`] at the curve's `H`), in the order of the points.
+pub(crate) fn hb_curve_states(
+    sys: &ContactSystem,
+    st: &StaticSolution,
+    f_min_hz: f64,
+    f_max_hz: f64,
+    opts: &HbOptions,
+) -> Result<(HbCurve, Vec<continuation::State>), ContactError> {
     check(f_min_hz, f_max_hz, opts)?;
     let a = opts.amplitude_ms2;
     let f_lin = linear_peak_hz(sys, st, f_min_hz, f_max_hz);
@@ -230,7 +242,7 @@ pub fn hb_curve(
             check.f_hz = run.points[k].f_hz;
         }
         check.at_resonance = ch;
-        return Ok(HbCurve {
+        let curve = HbCurve {
             amplitude_ms2: a,
             harmonics: h,
             samples: run.samples,
@@ -243,6 +255,7 @@ pub fn hb_curve(
             floquet_evaluations: evals,
             status: run.status,
             points: run.points,
-        });
+        };
+        return Ok((curve, run.states));
     }
 }

@@ -36,6 +36,8 @@ pub struct HbPoint {
     pub newton_iterations: usize,
     /// Whether tissue reached compression ratio 0.95 during the period.
     pub tissue_bottoming_out: bool,
+    /// Largest tissue compression ratio `δ_T / T⁰` of any column during the period \[-\].
+    pub tissue_max_compression_ratio: f64,
 }
 
 /// The origin of a point's stability flag.
