@@ -2,6 +2,11 @@
 //! side in one run: the 80-frequency time-integration sweep (from static rest,
 //! docs/model.md §2.4) and the harmonic-balance continuation curve
 //! (docs/harmonic-balance.md), with and without its stability analysis.
+//! The search's nonlinear stage side by side with both methods of
+//! `contact::nonlinear_peak` (`sweep`: every frequency integrated; `guided`:
+//! harmonic balance first), on the units of the default search's stage (the
+//! stiff seat and its five best designs, `tests/data/search-top/`) in
+//! parallel as the stage runs them, and the whole default search with each.
 //! Run: `cargo bench --bench harmonic_balance`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::harmonic_balance::{hb_curve, HbOptions, StabilityMode};
@@ -46,5 +51,74 @@ fn curves(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, curves);
+fn search_stage(c: &mut Criterion) {
+    use cushion::contact::nonlinear::HarmonicStart;
+    use cushion::contact::nonlinear_peak::{refined_peak, PeakGrid, PeakMethod};
+    use rayon::prelude::*;
+    let occ = cushion::io::defaults::reference_occupant();
+    let lib = cushion::io::defaults::embedded_library();
+    let mut designs = vec![cushion::cushion::Design::stiff()];
+    for k in 1..=5 {
+        let p = format!(
+            "{}/tests/data/search-top/rank-0{k}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        designs
+            .push(cushion::io::design_file::load_design(std::path::Path::new(&p), &lib).unwrap());
+    }
+    let units: Vec<_> = designs
+        .iter()
+        .map(|d| {
+            let sys = ContactSystem::new(&occ, d, &lib).unwrap();
+            let st = solve_static(&sys).unwrap();
+            (sys, st)
+        })
+        .collect();
+    let grid = PeakGrid {
+        f_min_hz: 0.25,
+        f_max_hz: 20.0,
+        step_hz: 0.25,
+        refine_hz: 0.01,
+    };
+    let o = HarmonicOptions {
+        start: HarmonicStart::LinearSteadyState,
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("search_nonlinear_stage");
+    g.sample_size(10).measurement_time(Duration::from_secs(20));
+    for (label, m) in [("sweep", PeakMethod::Sweep), ("guided", PeakMethod::Guided)] {
+        g.bench_function(format!("units/{label}"), |b| {
+            b.iter(|| {
+                units
+                    .par_iter()
+                    .map(|(sys, st)| {
+                        refined_peak(sys, st, &grid, &o, m)
+                            .unwrap()
+                            .peak
+                            .peak_n_per_ms2
+                    })
+                    .sum::<f64>()
+            })
+        });
+    }
+    for (label, m) in [("sweep", PeakMethod::Sweep), ("guided", PeakMethod::Guided)] {
+        let mut spec = cushion::io::search_spec_file::default_spec();
+        spec.fidelity.nonlinear_method = m;
+        let spec = cushion::io::search_spec_file::validate_spec(spec, "default", &lib).unwrap();
+        let setup =
+            cushion::search::SearchSetup::new(spec, lib.clone(), occ.clone(), vec![]).unwrap();
+        g.bench_function(format!("default_search/{label}"), |b| {
+            b.iter(|| {
+                let mut st = setup.initial_state();
+                let out =
+                    cushion::search::run_search(&setup, &mut st, &mut cushion::search::NoObserver)
+                        .unwrap();
+                black_box(matches!(out, cushion::search::RunOutcome::Finished(_)))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, curves, search_stage);
 criterion_main!(benches);
