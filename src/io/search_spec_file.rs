@@ -516,6 +516,18 @@ mod tests {
             .contains("fidelity.nonlinear_f_step_hz"));
         assert!(invalid("[fidelity]\nlinear_f_step_hz = 1e-308\n")
             .contains("fidelity.linear_f_step_hz"));
+        let e = parse_spec("[fidelity]\nnonlinear_method = 'fast'\n", "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("s.toml") && e.contains("fidelity.nonlinear_method") && e.contains("fast"),
+            "{e}"
+        );
+        let ok = parse_spec("[fidelity]\nnonlinear_method = 'sweep'\n", "s.toml").unwrap();
+        assert_eq!(
+            ok.fidelity.nonlinear_method,
+            crate::contact::nonlinear_peak::PeakMethod::Sweep
+        );
         let e = invalid("[space]\nlower_thickness_mm = [40, 1e9]\n");
         assert!(
             e.contains("space.lower_thickness_mm[1]") && e.contains("1000000000"),
