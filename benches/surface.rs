@@ -1,7 +1,8 @@
 //! Whole-seat surface benchmarks (docs/surface.md, docs/performance.md).
 //! Targets on the 2-core machine, reference surface at the default 12 mm
 //! pitch (608 covered cells), two layers: static equilibrium ≤ 1 ms;
-//! linearised 80-frequency sweep ≤ 5 ms. Run: `cargo bench --bench surface`.
+//! linearised 80-frequency sweep ≤ 5 ms; the nonlinear curve 0.25–20 Hz by
+//! harmonic balance (without stability) ≤ 2 s. Run: `cargo bench --bench surface`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactSystem, LinearModel};
@@ -66,5 +67,24 @@ fn maps(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, statics, linear, maps);
+fn harmonic_balance(c: &mut Criterion) {
+    use cushion::contact::harmonic_balance::{hb_curve, HbOptions, StabilityMode};
+    let mut g = c.benchmark_group("surface_hb_curve");
+    g.sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(20));
+    let o = HbOptions {
+        stability: StabilityMode::Off,
+        ..Default::default()
+    };
+    for name in ["surface-shaped-3mat", "surface-stiff"] {
+        let sys = system(name);
+        let st = solve_static(&sys).unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| hb_curve(black_box(&sys), black_box(&st), 0.25, 20.0, &o).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, statics, linear, maps, harmonic_balance);
 criterion_main!(benches);

@@ -18,7 +18,7 @@ use super::common::{
 };
 use super::output::{Console, OutputTarget};
 use anyhow::Context;
-use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus};
+use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus, StabilitySource};
 use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
 use cushion::contact::statics::{solve_static, DEFAULT_DENSIFICATION_STRAIN};
@@ -501,17 +501,25 @@ impl DesignRun {
 }
 
 /// The terminal lines of a harmonic-balance curve.
-fn hb_summary(c: &HbCurve) -> String {
+pub fn hb_summary(c: &HbCurve) -> String {
     let unstable = c.points.iter().filter(|p| !p.stable).count();
+    let computed = c
+        .points
+        .iter()
+        .any(|p| p.stability_source != StabilitySource::NotComputed);
     let mut s = format!(
-        "  harmonic balance: {} points, H = {} (change at 2H {}), {} unstable, {}\n",
+        "  harmonic balance: {} points, H = {} (change at 2H {}), {}, {}\n",
         c.points.len(),
         c.harmonics,
         c.harmonic_check
             .at_resonance
             .map(|v| format!("{v:.1e}"))
             .unwrap_or_else(|| "not measured".into()),
-        unstable,
+        if computed {
+            format!("{unstable} unstable")
+        } else {
+            "stability not computed".to_string()
+        },
         match &c.status {
             HbStatus::Complete => "complete".to_string(),
             HbStatus::Stopped { f_hz, reason } => format!("stopped at {f_hz:.3} Hz ({reason})"),
@@ -527,7 +535,13 @@ fn hb_summary(c: &HbCurve) -> String {
                 ""
             },
             r.peak_first_harmonic_n,
-            if r.stable { "stable" } else { "unstable" }
+            if !computed {
+                "stability not computed"
+            } else if r.stable {
+                "stable"
+            } else {
+                "unstable"
+            }
         ));
     }
     if c.turning_points.is_empty() {

@@ -6,6 +6,10 @@
 //! covered cell (position, area, T⁰, D⁰, F0, stack, force); `--csv` the
 //! per-cell table; `--plot DIR` the heat maps (`pressure-map-NAME.svg`,
 //! `dynamic-map-NAME.svg`) and the map as a CSV grid (`pressure-map-NAME.csv`).
+//! `--nonlinear --nonlinear-method hb` follows the harmonic-balance curve
+//! (without its stability analysis, whose finite differences cost one
+//! period per degree of freedom: thousands on a surface) and draws
+//! `hb-curve.svg`.
 //!
 //! `--occupant FILE` is an occupant surface given cell by cell (a file with
 //! `[grid]`), a body shape (a file with `[thigh]`, like
@@ -13,12 +17,14 @@
 //! section then lies under the tuberosities of the reference shape.
 
 use super::output::{Console, OutputTarget};
-use super::simulate::{Args, Config, NonlinearMethod};
+use super::simulate::{hb_summary, Args, Config, NonlinearMethod};
 use anyhow::Context;
+use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus, StabilityMode};
 use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
 use cushion::io::{defaults, occupant_file, read_text, surface_file};
 use cushion::materials::MaterialLibrary;
+use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::pressure_map::{
     cell_rows, cell_rows_csv, dynamic_map_svg, map_csv, static_map_svg, surface_json,
     DEFAULT_SCALE_MMHG,
@@ -82,12 +88,91 @@ pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Resul
         .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name))
 }
 
-/// The JSON of one surface run with its nonlinear sweep.
+/// The JSON of one surface run with its nonlinear sweep or curve.
 #[derive(Serialize)]
 struct RunJson {
     #[serde(flatten)]
     run: cushion::report::pressure_map::SurfaceJson,
     nonlinear: Option<NonlinearJson>,
+    harmonic_balance: Option<HbJson>,
+}
+
+/// The harmonic-balance curve's summary on a surface: per point the largest
+/// cell's values, and per cell the first harmonic at the located maximum.
+#[derive(Serialize)]
+struct HbJson {
+    amplitude_ms2: f64,
+    harmonics: usize,
+    samples: usize,
+    harmonic_check: cushion::contact::harmonic_balance::HarmonicCheck,
+    status: HbStatus,
+    stability: &'static str,
+    frequencies_hz: Vec<f64>,
+    max_cell_first_harmonic_n: Vec<f64>,
+    max_cell_force_n: Vec<f64>,
+    tissue_max_compression_ratio: Vec<f64>,
+    turning_points: Vec<cushion::contact::harmonic_balance::TurningPoint>,
+    hysteresis_band_hz: Option<[f64; 2]>,
+    resonance_hz: Option<f64>,
+    resonance_band_edge: Option<cushion::contact::resonance::BandEdge>,
+    peak_first_harmonic_n: Option<f64>,
+    /// Per covered cell (row and column from 1) at the located maximum.
+    resonance_cells: Vec<HbCellJson>,
+}
+
+#[derive(Serialize)]
+struct HbCellJson {
+    row: usize,
+    column: usize,
+    first_harmonic_n: f64,
+}
+
+fn hb_json(run: &SurfaceRun, c: &HbCurve) -> HbJson {
+    let grid = &run.surface.grid;
+    let resonance_cells = c
+        .resonance
+        .as_ref()
+        .map(|r| {
+            r.column_first_harmonic_n
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    let (row, column) = grid.row_column(run.surface.cell_of_column[i]);
+                    HbCellJson {
+                        row: row + 1,
+                        column: column + 1,
+                        first_harmonic_n: v,
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    HbJson {
+        amplitude_ms2: c.amplitude_ms2,
+        harmonics: c.harmonics,
+        samples: c.samples,
+        harmonic_check: c.harmonic_check.clone(),
+        status: c.status.clone(),
+        stability: "not_computed",
+        frequencies_hz: c.points.iter().map(|p| p.f_hz).collect(),
+        max_cell_first_harmonic_n: c.points.iter().map(|p| p.peak_first_harmonic_n).collect(),
+        max_cell_force_n: c
+            .points
+            .iter()
+            .map(|p| p.column_max_n.iter().cloned().fold(0.0, f64::max))
+            .collect(),
+        tissue_max_compression_ratio: c
+            .points
+            .iter()
+            .map(|p| p.tissue_max_compression_ratio)
+            .collect(),
+        turning_points: c.turning_points.clone(),
+        hysteresis_band_hz: c.hysteresis_band_hz,
+        resonance_hz: c.resonance.as_ref().map(|r| r.f_hz),
+        resonance_band_edge: c.resonance.as_ref().and_then(|r| r.band_edge),
+        peak_first_harmonic_n: c.resonance.as_ref().map(|r| r.peak_first_harmonic_n),
+        resonance_cells,
+    }
 }
 
 /// The nonlinear sweep's summary (per-cell tables stay out: hundreds of cells × frequencies).
@@ -186,9 +271,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("--population: populations of occupant surfaces are not available; simulate a surface design for one occupant surface");
     }
     let cfg = Config::from_args(args)?;
-    if cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb {
-        anyhow::bail!("--nonlinear-method hb: the harmonic-balance continuation does not yet run on surface designs (on the reference surface's 608 cells it had not finished after 10 minutes); the default time integration (--nonlinear-method time) does");
-    }
     let console = Console::new(&[
         ("--json", args.json.as_ref()),
         ("--csv", args.csv.as_ref()),
@@ -215,7 +297,31 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
         let run = run_surface(&surf, &d, &lib, cfg.densification_strain, band)
             .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
-        let nl = if cfg.modes.nonlinear {
+        let hb = cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb;
+        let curve = if hb {
+            eprintln!(
+                "{}: harmonic-balance curve over {}–{} Hz on {} cells at a = {} m/s² (stability not computed on surfaces)…",
+                d.design.name,
+                cfg.f_min_hz,
+                cfg.f_max_hz,
+                run.system.n_columns(),
+                cfg.amplitude_ms2
+            );
+            let opts = HbOptions {
+                amplitude_ms2: cfg.amplitude_ms2,
+                stability: StabilityMode::Off,
+                ..HbOptions::default()
+            };
+            Some(
+                hb_curve(&run.system, &run.statics, cfg.f_min_hz, cfg.f_max_hz, &opts)
+                    .with_context(|| {
+                        format!("{arg}: design '{}': harmonic-balance curve", d.design.name)
+                    })?,
+            )
+        } else {
+            None
+        };
+        let nl = if cfg.modes.nonlinear && !hb {
             let freqs = frequency_grid(cfg.f_min_hz, cfg.f_max_hz, cfg.f_step_hz);
             eprintln!(
                 "{}: nonlinear sweep over {} frequencies on {} cells at a = {} m/s²…",
@@ -236,26 +342,42 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         } else {
             None
         };
-        runs.push((run, nl));
+        runs.push((run, nl, curve));
     }
     let reports: Vec<RunJson> = runs
         .iter()
-        .map(|(r, nl)| RunJson {
+        .map(|(r, nl, c)| RunJson {
             run: surface_json(r),
             nonlinear: nl.as_ref().map(|n| nonlinear_json(n, cfg.amplitude_ms2)),
+            harmonic_balance: c.as_ref().map(|c| hb_json(r, c)),
         })
         .collect();
     for r in &reports {
         cushion::report::finite::check_finite(r).context("the surface report")?;
     }
-    let rows: Vec<_> = runs.iter().flat_map(|(r, _)| cell_rows(r)).collect();
+    let rows: Vec<_> = runs.iter().flat_map(|(r, _, _)| cell_rows(r)).collect();
     let csv_text = cell_rows_csv(&rows).context("cannot format the per-cell CSV table")?;
-    let text: String = runs.iter().map(|(r, nl)| summary(r, nl.as_ref())).collect();
+    let text: String = runs
+        .iter()
+        .map(|(r, nl, c)| summary(r, nl.as_ref()) + &c.as_ref().map(hb_summary).unwrap_or_default())
+        .collect();
     console.print(&text)?;
     super::output::write_json_csv(args.json.as_ref(), &reports, args.csv.as_ref(), &csv_text)?;
     if let Some(dir) = plot_dir {
         let mut n = 0;
-        for (r, _) in &runs {
+        let curves: Vec<(&str, &HbCurve)> = runs
+            .iter()
+            .filter_map(|(r, _, c)| c.as_ref().map(|c| (r.design.design.name.as_str(), c)))
+            .collect();
+        if !curves.is_empty() {
+            let title = format!(
+                "Harmonic balance on the whole seat at a = {} m/s² (largest cell; stability not computed)",
+                cfg.amplitude_ms2
+            );
+            super::output::write_file(&dir.join("hb-curve.svg"), &hb_curve_svg(&title, &curves)?)?;
+            n += 1;
+        }
+        for (r, _, _) in &runs {
             let name = &r.design.design.name;
             let svg = static_map_svg(r, DEFAULT_SCALE_MMHG)?;
             super::output::write_file(&dir.join(format!("pressure-map-{name}.svg")), &svg)?;

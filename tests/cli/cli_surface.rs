@@ -212,10 +212,15 @@ fn an_occupant_surface_from_a_csv_grid_simulates() {
     assert!((sum - 0.5 * 0.05 * 51.6 * 9.81).abs() < 1e-9, "{sum}");
 }
 
-/// Harmonic balance is refused on surface designs with the reason (exit 1),
-/// rather than running for minutes without a word.
+/// Harmonic balance runs on surface designs: the JSON carries the curve
+/// (complete, stability marked as not computed, per-cell first harmonics at
+/// the located maximum for every covered cell), the terminal says the
+/// stability was not computed, and `hb-curve.svg` is drawn.
 #[test]
-fn harmonic_balance_on_a_surface_is_refused_with_the_reason() {
+fn harmonic_balance_runs_on_a_surface() {
+    let d = tempfile::tempdir().unwrap();
+    let json = d.path().join("hb.json");
+    let plots = d.path().join("plots");
     let out = util::cushion()
         .args([
             "simulate",
@@ -223,13 +228,32 @@ fn harmonic_balance_on_a_surface_is_refused_with_the_reason() {
             "--nonlinear",
             "--nonlinear-method",
             "hb",
+            "--json",
         ])
+        .arg(&json)
+        .arg("--plot")
+        .arg(&plots)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("--nonlinear-method hb") && err.contains("surface"),
-        "{err}"
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stability not computed"), "{text}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let run = if v.is_array() { &v[0] } else { &v };
+    let hb = &run["harmonic_balance"];
+    assert_eq!(hb["status"]["status"], "complete", "{hb}");
+    assert_eq!(hb["stability"], "not_computed");
+    let n_cells = run["cells"].as_array().unwrap().len();
+    assert_eq!(hb["resonance_cells"].as_array().unwrap().len(), n_cells);
+    let f = hb["frequencies_hz"].as_array().unwrap();
+    assert_eq!(f.first().unwrap().as_f64(), Some(0.25));
+    assert_eq!(f.last().unwrap().as_f64(), Some(20.0));
+    let svg = std::fs::read_to_string(plots.join("hb-curve.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("surface-stiff"));
 }

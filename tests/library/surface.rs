@@ -297,3 +297,67 @@ fn measures_converge_as_the_pitch_is_halved() {
         }
     }
 }
+
+/// The harmonic-balance curve on the whole seat (docs/harmonic-balance.md):
+/// on the reference surface at 24 mm (152 cells) with shaped-3mat extruded,
+/// the curve is complete, passes its harmonic test, and at every fourth point
+/// the steady cycle integrated in time has the same first harmonic, max and
+/// min in every cell within 0.5 % of the curve's peak.
+#[test]
+fn harmonic_balance_on_a_surface_agrees_with_time_integration() {
+    use cushion::contact::harmonic_balance::{hb_curve, HbOptions, HbStatus, StabilityMode};
+    use cushion::contact::nonlinear::HarmonicStart;
+    let (shape, base) = reference_surface_shape();
+    let grid = SurfaceGrid {
+        lateral_pitch_m: 0.024,
+        fore_aft_pitch_m: 0.024,
+        columns: 10,
+        rows: 19,
+        ..base
+    };
+    let s = shape.on(grid).unwrap();
+    let lib = embedded_library();
+    let d = SurfaceDesign::extruded(&reference_design("shaped-3mat").unwrap(), grid, 0.012);
+    let sys = surface_system(&s, &d, &lib).unwrap();
+    let st = solve_static(&sys).unwrap();
+    let o = HbOptions {
+        stability: StabilityMode::Off,
+        ..Default::default()
+    };
+    let c = hb_curve(&sys, &st, 0.25, 20.0, &o).unwrap();
+    assert_eq!(c.status, HbStatus::Complete);
+    assert!(c.harmonic_check.at_resonance.unwrap() <= o.harmonic_tol);
+    let peak = c
+        .points
+        .iter()
+        .map(|p| p.peak_first_harmonic_n)
+        .fold(0.0, f64::max);
+    let ti = HarmonicOptions {
+        start: HarmonicStart::LinearSteadyState,
+        ..Default::default()
+    };
+    let mut compared = 0;
+    for p in c.points.iter().step_by(4) {
+        let t = harmonic_response(&sys, &st, p.f_hz, &ti).unwrap();
+        for i in 0..sys.n_columns() {
+            for (what, hb, time) in [
+                (
+                    "first harmonic",
+                    p.column_first_harmonic_n[i],
+                    t.column_first_harmonic_n[i],
+                ),
+                ("max", p.column_max_n[i], t.column_max_n[i]),
+                ("min", p.column_min_n[i], t.column_min_n[i]),
+            ] {
+                assert!(
+                    (hb - time).abs() <= 5e-3 * peak,
+                    "{} Hz, cell {}: {what} {hb} (hb) vs {time} (time), peak {peak}",
+                    p.f_hz,
+                    i + 1
+                );
+            }
+        }
+        compared += 1;
+    }
+    assert!(compared >= 5, "{compared} points compared");
+}

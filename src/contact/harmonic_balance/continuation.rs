@@ -91,7 +91,7 @@ fn point(cf: ColumnForces, f_hz: f64, s: f64, iters: usize) -> HbPoint {
         peak_first_harmonic_n: peak,
         branch: 0,
         stable: true,
-        stability_source: StabilitySource::Branch,
+        stability_source: StabilitySource::NotComputed,
         floquet_max_multiplier: None,
         newton_iterations: iters,
         tissue_bottoming_out: cf.bottoming,
@@ -416,6 +416,7 @@ pub(crate) fn assign_stability(
         for k in a0..=b0 {
             if run.points[k].stability_source != StabilitySource::Floquet {
                 run.points[k].stable = stable;
+                run.points[k].stability_source = StabilitySource::Branch;
             }
         }
         prev = Some(stable);

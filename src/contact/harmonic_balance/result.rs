@@ -50,6 +50,9 @@ pub enum StabilitySource {
     /// stability changes only at a bifurcation, and the turning points are
     /// the bifurcations the continuation detects.
     Branch,
+    /// No stability analysis ran ([`super::StabilityMode::Off`]): `stable`
+    /// is `true` by convention and carries no information.
+    NotComputed,
 }
 
 /// A turning point (fold) of the curve, where `df/ds` changes sign.
