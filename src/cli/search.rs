@@ -463,26 +463,15 @@ pub(crate) fn execute(
             Ok(())
         }
         RunOutcome::Finished(result) => {
-            let k = setup.spec.top_k;
             let staging = out.staging()?;
-            cushion::report::search_export::write_search_exports(&staging, &result, &occ, &lib, k)?;
-            cushion::report::search_plots::write_search_plots(&staging, &result, &occ, &lib, k)?;
-            let meta = match &setup.spec.materials_dir {
-                Some(d) => cushion::io::material_meta::material_meta_dir(Path::new(d)),
-                None => cushion::io::material_meta::embedded_material_meta(),
-            };
-            cushion::report::search_export::write_buildable_exports(
+            cushion::report::search_export::write_search_folder(
                 &staging,
+                &setup.spec,
                 &result,
+                population.as_ref(),
                 &occ,
                 &lib,
-                &meta,
-                setup.spec.space.depth_mm,
-                k,
             )?;
-            if let Some(p) = &population {
-                cushion::report::search_export::write_population_exports(&staging, p)?;
-            }
             out.publish(&staging)?;
             print_summary(
                 &result,

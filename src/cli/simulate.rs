@@ -26,7 +26,6 @@ use cushion::contact::{ContactSystem, LinearModel, LinearSweep, StaticReport, St
 use cushion::cushion::Design;
 use cushion::occupant::Occupant;
 use cushion::population_eval::contact::{evaluate_population, Band, PopulationEvaluation};
-use cushion::pressure::PressureMeasures;
 use cushion::report::contact_json::{column_rows, hb_rows, rows_to_csv, HbRow, SimulationJson};
 use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::population_export::population_csv;
@@ -347,23 +346,14 @@ impl DesignRun {
 
     /// The JSON report of this run (only the sections `modes` asks for).
     pub fn to_json(&self, modes: Modes) -> SimulationJson {
-        SimulationJson {
-            design: self.design.name.clone(),
-            static_: modes.static_eq.then(|| self.report.clone()),
-            interface_pressure: modes
-                .static_eq
-                .then(|| {
-                    PressureMeasures::from_forces(
-                        &self.report.column_forces_n,
-                        self.system.strip_area_m2(),
-                    )
-                    .ok()
-                })
-                .flatten(),
-            linear: self.linear.clone(),
-            nonlinear: self.nonlinear.clone(),
-            harmonic_balance: self.harmonic_balance.clone(),
-        }
+        SimulationJson::of(
+            &self.design.name,
+            &self.system,
+            modes.static_eq.then_some(&self.report),
+            self.linear.as_ref(),
+            self.nonlinear.as_ref(),
+            self.harmonic_balance.as_ref(),
+        )
     }
 
     /// Which resonances of this run lie at the band edge.

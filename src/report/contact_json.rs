@@ -56,6 +56,33 @@ pub struct SimulationJson {
     pub harmonic_balance: Option<HbCurve>,
 }
 
+impl SimulationJson {
+    /// The report of the design `design` solved on `sys`: the static
+    /// section and its interface-pressure measures when `report` is given
+    /// (the measures absent when no column is in contact), and the sweeps
+    /// that were run. `cushion simulate --json` and the Python package build
+    /// their results with it, so both carry the same numbers.
+    pub fn of(
+        design: &str,
+        sys: &ContactSystem,
+        report: Option<&StaticReport>,
+        linear: Option<&LinearSweep>,
+        nonlinear: Option<&NonlinearSweep>,
+        harmonic_balance: Option<&HbCurve>,
+    ) -> SimulationJson {
+        SimulationJson {
+            design: design.to_string(),
+            static_: report.cloned(),
+            interface_pressure: report.and_then(|r| {
+                PressureMeasures::from_forces(&r.column_forces_n, sys.strip_area_m2()).ok()
+            }),
+            linear: linear.cloned(),
+            nonlinear: nonlinear.cloned(),
+            harmonic_balance: harmonic_balance.cloned(),
+        }
+    }
+}
+
 /// One CSV row of a harmonic-balance curve: one column at one point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HbRow {

@@ -475,3 +475,34 @@ pub fn write_buildable_exports(
     }
     Ok(files)
 }
+
+/// Writes the results of a finished search of `spec` into `dir` (the
+/// staging folder of its out directory): the exports
+/// ([`write_search_exports`]), the plots
+/// ([`crate::report::search_plots::write_search_plots`]), the buildable
+/// exports of the top designs ([`write_buildable_exports`], with the prices
+/// of the spec's material folder or the embedded library) and, when the
+/// spec names a population, the population's exports
+/// ([`write_population_exports`]). `cushion search` and the Python
+/// package's `search` write the same folder with it.
+pub fn write_search_folder(
+    dir: &Path,
+    spec: &crate::search::spec::SearchSpec,
+    result: &SearchResult,
+    population: Option<&crate::search::robust::PopulationOutcome>,
+    occ: &Occupant,
+    lib: &MaterialLibrary,
+) -> anyhow::Result<()> {
+    let k = spec.top_k;
+    write_search_exports(dir, result, occ, lib, k)?;
+    crate::report::search_plots::write_search_plots(dir, result, occ, lib, k)?;
+    let meta = match &spec.materials_dir {
+        Some(d) => crate::io::material_meta::material_meta_dir(Path::new(d)),
+        None => crate::io::material_meta::embedded_material_meta(),
+    };
+    write_buildable_exports(dir, result, occ, lib, &meta, spec.space.depth_mm, k)?;
+    if let Some(p) = population {
+        write_population_exports(dir, p)?;
+    }
+    Ok(())
+}
