@@ -85,7 +85,7 @@ def test_to_dataframe_has_a_row_per_design(small_spec):
     df = r.to_dataframe()
     assert isinstance(df, pd.DataFrame) and len(df) == len(r)
     assert df["rank"].tolist() == [row["rank"] for row in r.rows]
-    assert "objectives.statics.static_pmr" in df.columns
+    assert "objectives.static_pmr" in df.columns
 
 
 def test_the_lock_is_released_while_the_search_runs(small_spec):
