@@ -36,6 +36,33 @@ fn linear(c: &mut Criterion) {
     });
 }
 
+/// What one `cushion.simulate` call of the Python package computes, from
+/// the loaded design, occupant and library: the system, the static
+/// solution and its report, the linearised sweep when asked, and the JSON
+/// report's sections (`SimulationJson::of`, checked finite). The Python
+/// side's cost against it is in docs/performance.md ("Python").
+fn simulate_call(c: &mut Criterion) {
+    use cushion::report::contact_json::SimulationJson;
+    let occ = cushion::io::defaults::reference_occupant();
+    let lib = cushion::io::defaults::embedded_library();
+    let d = reference_design("shaped-3mat").unwrap();
+    for linear in [false, true] {
+        let label = if linear { "static_linear" } else { "static" };
+        c.bench_function(&format!("simulate_call/shaped-3mat/{label}"), |b| {
+            b.iter(|| {
+                let sys = ContactSystem::new(black_box(&occ), black_box(&d), &lib).unwrap();
+                let st = solve_static(&sys).unwrap();
+                let report = st.report(&sys, 0.8);
+                let lin =
+                    linear.then(|| LinearModel::new(&sys, &st).sweep(0.25, 20.0, 0.25).unwrap());
+                let j = SimulationJson::of(&d.name, &sys, Some(&report), lin.as_ref(), None, None);
+                cushion::report::finite::check_finite(&j).unwrap();
+                j
+            })
+        });
+    }
+}
+
 fn nonlinear(c: &mut Criterion) {
     let mut g = c.benchmark_group("nonlinear");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
@@ -63,5 +90,5 @@ fn nonlinear(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, statics, linear, nonlinear);
+criterion_group!(benches, statics, linear, simulate_call, nonlinear);
 criterion_main!(benches);

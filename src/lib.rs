@@ -60,7 +60,8 @@
 //! the code map.
 //!
 //! ## Public API
-//! What a Rust (or, later, Python) user calls, and so what stays `pub`:
+//! What a Rust or Python user calls (the Python package of `python/` is
+//! built on it, docs/python.md), and so what stays `pub`:
 //! - the models: [`body`] (apparent mass, fits), [`occupant`],
 //!   [`population`] and [`population_eval`], [`materials`], [`cushion`]
 //!   (designs), [`contact`] (statics, linearised and nonlinear responses,

@@ -9,6 +9,8 @@
 //! bit for bit. Long computations (a batch of simulations, a search) run
 //! with the interpreter's lock released.
 
+#![warn(missing_docs)]
+
 mod errors;
 mod search;
 mod simulate;
@@ -22,9 +24,10 @@ use cushion::occupant::Occupant as LibOccupant;
 use cushion::population::{scale_occupant, Anthropometry};
 use cushion::surface::SurfaceDesign;
 use errors::{comfort_error, input_error};
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 /// A cushion design: a strip design of 13 columns (docs/model.md §2.2) or a
 /// surface design on a grid of cells (docs/surface.md).
@@ -196,7 +199,7 @@ impl Material {
     fn stress<'py>(
         &self,
         py: Python<'py>,
-        strain: PyReadonlyArray1<'py, f64>,
+        strain: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let e = strain.as_slice()?;
         if let Some(k) = e
@@ -224,7 +227,7 @@ impl Material {
 #[pyclass(frozen, module = "cushion", name = "Library")]
 #[derive(Clone)]
 pub struct Library {
-    pub(crate) inner: MaterialLibrary,
+    pub(crate) inner: Arc<MaterialLibrary>,
     /// The folder or file it was read from (None: the embedded library).
     pub(crate) path: Option<PathBuf>,
 }
@@ -310,7 +313,7 @@ impl Occupant {
 pub(crate) fn library_arg(
     py: Python<'_>,
     v: Option<&Bound<'_, PyAny>>,
-) -> PyResult<MaterialLibrary> {
+) -> PyResult<Arc<MaterialLibrary>> {
     Ok(library_with_path(py, v)?.0)
 }
 
@@ -318,10 +321,10 @@ pub(crate) fn library_arg(
 pub(crate) fn library_with_path(
     py: Python<'_>,
     v: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(MaterialLibrary, Option<PathBuf>)> {
+) -> PyResult<(Arc<MaterialLibrary>, Option<PathBuf>)> {
     match v {
-        None => Ok((defaults::embedded_library(), None)),
-        Some(o) if o.is_none() => Ok((defaults::embedded_library(), None)),
+        None => Ok((embedded_library(), None)),
+        Some(o) if o.is_none() => Ok((embedded_library(), None)),
         Some(o) => {
             if let Ok(l) = o.cast::<Library>() {
                 let l = l.get();
@@ -329,7 +332,7 @@ pub(crate) fn library_with_path(
             }
             let p: PathBuf = o.extract()?;
             let lib = defaults::library_or_embedded(Some(&p)).map_err(|e| input_error(py, &e))?;
-            Ok((lib, Some(p)))
+            Ok((Arc::new(lib), Some(p)))
         }
     }
 }
@@ -350,9 +353,18 @@ pub(crate) fn occupant_arg(py: Python<'_>, v: Option<&Bound<'_, PyAny>>) -> PyRe
     }
 }
 
+/// The embedded material library, parsed once.
+pub(crate) fn embedded_library() -> Arc<MaterialLibrary> {
+    static LIB: OnceLock<Arc<MaterialLibrary>> = OnceLock::new();
+    LIB.get_or_init(|| Arc::new(defaults::embedded_library()))
+        .clone()
+}
+
+/// The reference occupant, parsed once.
 fn reference_occupant() -> Occupant {
+    static OCC: OnceLock<cushion::occupant::Occupant> = OnceLock::new();
     Occupant {
-        inner: defaults::reference_occupant(),
+        inner: OCC.get_or_init(defaults::reference_occupant).clone(),
         reference: true,
     }
 }
@@ -433,7 +445,12 @@ fn load_material(py: Python<'_>, path: PathBuf) -> PyResult<Material> {
 #[pyfunction]
 #[pyo3(signature = (path = None))]
 fn library(py: Python<'_>, path: Option<PathBuf>) -> PyResult<Library> {
-    let inner = defaults::library_or_embedded(path.as_deref()).map_err(|e| input_error(py, &e))?;
+    let inner = match &path {
+        None => embedded_library(),
+        Some(p) => {
+            Arc::new(defaults::library_or_embedded(Some(p)).map_err(|e| input_error(py, &e))?)
+        }
+    };
     Ok(Library { inner, path })
 }
 
@@ -490,7 +507,7 @@ fn occupant(
 fn weighting<'py>(
     py: Python<'py>,
     name: &str,
-    f: PyReadonlyArray1<'py, f64>,
+    f: PyArrayLike1<'py, f64, AllowTypeChange>,
 ) -> PyResult<Bound<'py, PyArray1<num_complex::Complex64>>> {
     let w =
         cushion::comfort::weighting::Weighting::parse(name).map_err(|e| comfort_error(py, &e))?;
@@ -514,8 +531,8 @@ fn weighting<'py>(
 #[pyo3(signature = (floor, seat, dt, weighting = "Wk", settle = 0.0))]
 fn seat(
     py: Python<'_>,
-    floor: PyReadonlyArray1<'_, f64>,
-    seat: PyReadonlyArray1<'_, f64>,
+    floor: PyArrayLike1<'_, f64, AllowTypeChange>,
+    seat: PyArrayLike1<'_, f64, AllowTypeChange>,
     dt: f64,
     weighting: &str,
     settle: f64,
@@ -538,7 +555,7 @@ fn seat(
 #[pyo3(signature = (signal, dt, weighting = Some("Wk")))]
 fn vdv(
     py: Python<'_>,
-    signal: PyReadonlyArray1<'_, f64>,
+    signal: PyArrayLike1<'_, f64, AllowTypeChange>,
     dt: f64,
     weighting: Option<&str>,
 ) -> PyResult<f64> {

@@ -110,7 +110,7 @@ impl Options {
 
 /// One design's results, computed without the interpreter.
 enum Outcome {
-    Strip(SimulationJson),
+    Strip(Box<SimulationJson>),
     Surface(Box<SurfaceOutcome>),
 }
 
@@ -216,7 +216,7 @@ fn run_one(
     o: &Options,
 ) -> Result<Outcome, Failure> {
     match &d.kind {
-        DesignKind::Strip(s) => Ok(Outcome::Strip(run_strip(&occ.inner, s, lib, o)?)),
+        DesignKind::Strip(s) => Ok(Outcome::Strip(Box::new(run_strip(&occ.inner, s, lib, o)?))),
         DesignKind::Surface(s) => Ok(Outcome::Surface(Box::new(run_surface_design(
             occ, s, lib, o,
         )?))),
@@ -225,7 +225,7 @@ fn run_one(
 
 fn to_py(py: Python<'_>, o: Outcome) -> PyResult<Py<PyAny>> {
     Ok(match o {
-        Outcome::Strip(j) => Py::new(py, SimulationResult { json: j })?.into_any(),
+        Outcome::Strip(j) => Py::new(py, SimulationResult { json: *j })?.into_any(),
         Outcome::Surface(s) => Py::new(py, SurfaceResult { inner: *s })?.into_any(),
     })
 }
@@ -234,7 +234,7 @@ fn to_py(py: Python<'_>, o: Outcome) -> PyResult<Py<PyAny>> {
 fn array2<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let nc = rows.first().map_or(0, Vec::len);
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    Ok(flat.into_pyarray(py).reshape([rows.len(), nc])?)
+    flat.into_pyarray(py).reshape([rows.len(), nc])
 }
 
 fn array1<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
@@ -566,19 +566,18 @@ impl PressureMap {
     #[getter]
     fn kpa<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let g = &self.map.grid;
-        Ok(self
-            .map
+        self.map
             .pressures_kpa
             .clone()
             .into_pyarray(py)
-            .reshape([g.rows, g.columns])?)
+            .reshape([g.rows, g.columns])
     }
     /// The same map in mmHg (mmHg per m/s² for a dynamic map), shape (rows, columns).
     #[getter]
     fn mmhg<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let g = &self.map.grid;
         let v: Vec<f64> = (0..g.n_cells()).map(|k| self.map.mmhg(k)).collect();
-        Ok(v.into_pyarray(py).reshape([g.rows, g.columns])?)
+        v.into_pyarray(py).reshape([g.rows, g.columns])
     }
     /// Lateral pitch of the cells \[mm\].
     #[getter]
