@@ -1,11 +1,15 @@
-"""The cost of a `cushion.simulate` call from Python, and of `simulate_many`
-over 1,000 designs (docs/performance.md, "Python").
+"""The cost of a `cushion.simulate` call from Python against the Rust call
+it wraps, and `simulate_many` over 1,000 designs (docs/performance.md,
+"Python"). Run after installing a release build (`pip install ./python`):
 
     python python/bench/bench_simulate.py
 
-against the Rust call it wraps, `simulate_call/shaped-3mat/*` of
-`cargo bench --bench contact` (benches/contact.rs). Each figure is the
-median over repeats of timeit's mean over `number` calls.
+The Rust call is timed in the same process, alternating with the Python
+calls (`cushion._cushion._time_rust_simulate`: the same solve of the same
+loaded design, occupant and library, without the Python side), so that a
+machine shared with other work slows both alike. Each figure is the median
+over 21 repeats of the mean over `number` calls. `cargo bench --bench
+contact -- simulate_call` times the Rust call with criterion.
 """
 
 from __future__ import annotations
@@ -13,46 +17,61 @@ from __future__ import annotations
 import os
 import statistics
 import time
-import timeit
 
 import cushion
+from cushion import _cushion
 
 
-def median_us(stmt, number: int, repeat: int) -> float:
-    times = timeit.repeat(stmt, number=number, repeat=repeat)
-    return statistics.median(times) / number * 1e6
+def per_call_us(f, number: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(number):
+        f()
+    return (time.perf_counter() - t0) / number * 1e6
+
+
+def compare(label: str, py_call, design, linear: bool, number: int, repeat: int = 21) -> None:
+    py, rust = [], []
+    for _ in range(repeat):
+        py.append(per_call_us(py_call, number))
+        rust.append(_cushion._time_rust_simulate(design, linear, number) / number * 1e6)
+    p, r = statistics.median(py), statistics.median(rust)
+    limit = 2 * r + 20
+    print(
+        f"{label:44s} Python {p:8.1f} µs   Rust {r:8.1f} µs   overhead {p - r:+7.1f} µs"
+        f"   ratio {p / r:5.2f}   (target ≤ 2×Rust + 20 µs = {limit:.1f} µs: {'met' if p <= limit else 'NOT met'})"
+    )
 
 
 def main() -> None:
     d = cushion.Design("shaped-3mat")
-    occ = cushion.occupant()
-    lib = cushion.library()
     cushion.simulate(d, linear=True)  # warm up: the embedded library is parsed once
-    rows = [
-        ("simulate(d), static", lambda: cushion.simulate(d), 2000),
-        ("simulate(d, occ, materials=lib), static", lambda: cushion.simulate(d, occ, materials=lib), 2000),
-        ("simulate(d, linear=True)", lambda: cushion.simulate(d, linear=True), 1000),
-        (
-            "simulate(d, linear=True) + reading every array",
-            lambda: (lambda r: (r.static.column_forces_n, r.static.pressures_kpa, r.linear.column_amplitude_n_per_ms2))(
-                cushion.simulate(d, linear=True)
-            ),
-            1000,
+    print(f"cushion {cushion.__version__}, {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
+    compare("simulate(d), static", lambda: cushion.simulate(d), d, False, 1000)
+    compare("simulate(d, linear=True)", lambda: cushion.simulate(d, linear=True), d, True, 300)
+    compare(
+        "simulate(d, linear=True), reading its arrays",
+        lambda: (lambda r: (r.static.column_forces_n, r.static.pressures_kpa, r.linear.column_amplitude_n_per_ms2))(
+            cushion.simulate(d, linear=True)
         ),
-        ("simulate('shaped-3mat'), by name", lambda: cushion.simulate("shaped-3mat"), 1000),
-    ]
-    print(f"cushion {cushion.__version__}, {os.cpu_count()} cores")
-    for label, f, n in rows:
-        print(f"{label:50s} {median_us(f, n, 15):9.1f} µs")
+        d,
+        True,
+        300,
+    )
+    compare("simulate('shaped-3mat'), by name", lambda: cushion.simulate("shaped-3mat"), d, False, 1000)
     designs = cushion.reference_designs() * 143  # 1,001 designs
     for threads in (1, None):
-        t = []
-        for _ in range(5):
-            t0 = time.perf_counter()
+        t, cpu = [], []
+        for _ in range(7):
+            t0, c0 = time.perf_counter(), time.process_time()
             cushion.simulate_many(designs, linear=True, threads=threads)
             t.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
         label = f"simulate_many({len(designs)} designs, linear=True), threads={threads or 'all'}"
-        print(f"{label:50s} {statistics.median(t) * 1e3:9.1f} ms")
+        # CPU time over wall time: how many cores the batch kept busy.
+        print(
+            f"{label:60s} {statistics.median(t) * 1e3:8.1f} ms wall,"
+            f" {statistics.median(cpu) * 1e3:8.1f} ms CPU ({statistics.median(cpu) / statistics.median(t):.2f} cores busy)"
+        )
 
 
 if __name__ == "__main__":

@@ -755,6 +755,39 @@ fn simulate_many<'py>(
     PyList::new(py, items)
 }
 
+/// The time \[s\] of `number` runs of the Rust call that `simulate(design,
+/// linear=linear)` wraps (the reference occupant, the embedded library),
+/// without the Python side: the baseline of python/bench/bench_simulate.py,
+/// measured in the same process as the Python calls it is compared with.
+#[pyfunction]
+#[pyo3(signature = (design, linear, number))]
+fn _time_rust_simulate(
+    py: Python<'_>,
+    design: &Bound<'_, PyAny>,
+    linear: bool,
+    number: usize,
+) -> PyResult<f64> {
+    let o = Options::new(
+        true,
+        linear,
+        false,
+        (0.25, 20.0, 0.25),
+        1.0,
+        DEFAULT_DENSIFICATION_STRAIN,
+    )
+    .map_err(|e| input_error(py, &e))?;
+    let lib = library_arg(py, None)?;
+    let occ = occupant_arg(py, None)?;
+    let d = design_arg(py, design, &lib)?;
+    let t0 = std::time::Instant::now();
+    for _ in 0..number {
+        std::hint::black_box(
+            run_one(&occ, std::hint::black_box(&d), &lib, &o).map_err(|e| e.into_py(py))?,
+        );
+    }
+    Ok(t0.elapsed().as_secs_f64())
+}
+
 /// Registers the functions and classes of this file.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<StaticResult>()?;
@@ -766,5 +799,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(pressure_map, m)?)?;
+    m.add_function(wrap_pyfunction!(_time_rust_simulate, m)?)?;
     Ok(())
 }
