@@ -62,28 +62,18 @@ impl Design {
     /// reference surface design such as `surface-shaped-3mat`).
     #[new]
     fn new(py: Python<'_>, name: &str) -> PyResult<Design> {
-        if let Some(d) = defaults::reference_design(name) {
-            return Ok(Design {
-                kind: DesignKind::Strip(d),
-            });
-        }
-        if let Some(d) = defaults::reference_surface_design(name) {
-            return Ok(Design {
-                kind: DesignKind::Surface(d),
-            });
-        }
-        let mut names: Vec<&str> = defaults::reference_design_names();
-        names.extend(defaults::reference_surface_design_names());
-        Err(input_error(
-            py,
-            &cushion::io::InputError::Parse {
-                file: name.to_string(),
-                reason: format!(
-                    "not a reference design name ({}); load a design file with cushion.load_design",
-                    names.join(", ")
-                ),
-            },
-        ))
+        reference_by_name(name).ok_or_else(|| {
+            input_error(
+                py,
+                &cushion::io::InputError::Parse {
+                    file: name.to_string(),
+                    reason: format!(
+                        "not a reference design name ({}); load a design file with cushion.load_design",
+                        all_reference_names().join(", ")
+                    ),
+                },
+            )
+        })
     }
 
     /// A design from the text of a design file (TOML); `materials` checks
@@ -386,13 +376,43 @@ pub(crate) fn design_arg(
     if let Ok(d) = v.cast::<Design>() {
         return Ok(d.get().clone());
     }
-    if let Ok(s) = v.extract::<String>() {
-        if !Path::new(&s).exists() {
-            return Design::new(py, &s);
-        }
-    }
     let p: PathBuf = v.extract()?;
-    load_design_path(py, &p, lib)
+    if p.exists() {
+        return load_design_path(py, &p, lib);
+    }
+    let name = p.display().to_string();
+    if let Some(d) = reference_by_name(&name) {
+        return Ok(d);
+    }
+    Err(input_error(
+        py,
+        &cushion::io::InputError::Parse {
+            file: name,
+            reason: format!(
+                "no such design file, and not a reference design name ({})",
+                all_reference_names().join(", ")
+            ),
+        },
+    ))
+}
+
+/// The reference design (strip or surface) called `name`.
+fn reference_by_name(name: &str) -> Option<Design> {
+    if let Some(d) = defaults::reference_design(name) {
+        return Some(Design {
+            kind: DesignKind::Strip(d),
+        });
+    }
+    defaults::reference_surface_design(name).map(|d| Design {
+        kind: DesignKind::Surface(d),
+    })
+}
+
+/// Every reference design name, strip then surface.
+fn all_reference_names() -> Vec<&'static str> {
+    let mut names = defaults::reference_design_names();
+    names.extend(defaults::reference_surface_design_names());
+    names
 }
 
 fn load_design_path(py: Python<'_>, p: &Path, lib: &MaterialLibrary) -> PyResult<Design> {
@@ -590,9 +610,7 @@ fn vdv(
 /// The names of the reference designs (strip, then surface).
 #[pyfunction]
 fn reference_design_names() -> Vec<&'static str> {
-    let mut n = defaults::reference_design_names();
-    n.extend(defaults::reference_surface_design_names());
-    n
+    all_reference_names()
 }
 
 /// The native module.

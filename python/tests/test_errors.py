@@ -103,3 +103,10 @@ def test_a_bad_search_spec_names_the_field(tmp_path):
         cushion.search(p, progress=False)
     with pytest.raises(TypeError):
         cushion.search(3.5, progress=False)
+
+
+def test_simulate_of_a_missing_file_says_so(tmp_path):
+    p = tmp_path / "missing.toml"
+    with pytest.raises(cushion.InputError, match="no such design file, and not a reference design name") as e:
+        cushion.simulate(p)
+    assert e.value.file == str(p)
