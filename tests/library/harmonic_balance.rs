@@ -103,7 +103,8 @@ fn failed_continuation_is_a_status() {
     }
 }
 
-/// Every reference cushion at 1 m/s²: every third point of the curve on a
+/// Every reference cushion at 1 m/s², and the default search's three best
+/// designs (`tests/data/search-top/`): every third point of the curve on a
 /// stable branch (Floquet multipliers per branch) agrees with the steady
 /// cycle integrated from rest, first harmonic, max and min of every column
 /// within 0.5 % of the peak first harmonic; the curve is complete and its
@@ -114,8 +115,17 @@ fn curves_agree_with_time_integration_on_all_reference_cushions() {
         start: HarmonicStart::StaticRest,
         ..Default::default()
     };
-    let designs = reference_designs();
+    let mut designs = reference_designs();
     assert_eq!(designs.len(), 7);
+    let lib = cushion::io::defaults::embedded_library();
+    for k in 1..=3 {
+        let p = format!(
+            "{}/tests/data/search-top/rank-0{k}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        designs
+            .push(cushion::io::design_file::load_design(std::path::Path::new(&p), &lib).unwrap());
+    }
     for d in designs {
         let occ = cushion::io::defaults::reference_occupant();
         let lib = cushion::io::defaults::embedded_library();
