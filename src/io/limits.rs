@@ -230,6 +230,33 @@ pub const SHAPE_RADIUS_MM: Range = Range::closed(
     "a curvature radius or half width of the buttocks or thighs",
     "lengths are in mm",
 );
+// --------------------------------------------------------------- recordings
+
+/// Sensel spacing of a pressure-mat recording \[mm\].
+pub const SENSEL_SPACING_MM: Range = Range::closed(
+    1.0,
+    100.0,
+    "mm",
+    "seat mats space their sensels 5–30 mm apart (Tekscan 5.08 mm, XSENSOR 12.7 mm); the model's cells are 1–100 mm",
+    "give the spacing with its unit in a Tekscan header (0.508 cm), in mm in a CSV sidecar or flag",
+);
+/// A recorded sensel pressure, converted to kPa.
+pub const RECORDED_PRESSURE_KPA: Range = Range::closed(
+    0.0,
+    5000.0,
+    "kPa",
+    "a mat reads contact pressure: never negative, and no pressure-mapping sensor reads above 5 MPa (seat mats saturate near 30–70 kPa)",
+    "check the unit: a map in Pa read as kPa is a thousand times too high",
+);
+/// Time between the frames of a recording \[s\].
+pub const SECONDS_PER_FRAME: Range = Range::above(
+    0.0,
+    3600.0,
+    "s",
+    "mats record at 0.01–10 s per frame; one frame an hour is no recording",
+    "",
+);
+
 /// Tissue-law scale per area `f0 = F0/A` \[kPa\].
 pub const TISSUE_F0_KPA: Range = Range::above(
     0.0,
@@ -421,6 +448,21 @@ pub const TABLE: &[(&str, &str, Range)] = &[
     ("transmissibility", "coherence", COHERENCE),
     ("PSD", "f_hz", PSD_FREQUENCY_HZ),
     ("PSD", "psd_m2s4_per_hz", PSD_M2S4_PER_HZ),
+    (
+        "recording",
+        "ROW_SPACING, COL_SPACING, *_spacing_mm",
+        SENSEL_SPACING_MM,
+    ),
+    (
+        "recording",
+        "sensel pressure (in kPa)",
+        RECORDED_PRESSURE_KPA,
+    ),
+    (
+        "recording",
+        "SECONDS_PER_FRAME, seconds_per_frame",
+        SECONDS_PER_FRAME,
+    ),
     ("time history", "t_s", RECORD_TIME_S),
     ("time history", "sample interval", RECORD_INTERVAL_S),
     ("time history", "accel_ms2", RECORD_ACCEL_MS2),

@@ -67,6 +67,7 @@ pub mod param_file;
 pub mod population_file;
 pub mod range;
 pub mod record_csv;
+pub mod recording;
 pub mod search_folder;
 pub mod search_spec_file;
 pub mod surface_file;

@@ -20,7 +20,9 @@
 //! reference 12 mm pitch). PPI averages the peak over about 10 cm² (two
 //! columns, 11.5 cm² in the reference strip), after Sprigle et al. (2003).
 
+pub mod compare;
 pub mod map;
+pub mod recording;
 
 use crate::contact::statics::PA_PER_MMHG;
 use crate::contact::uniformity::CONTACT_THRESHOLD_N;
