@@ -23,8 +23,11 @@ pub mod fit;
 pub mod material_library;
 pub mod material_make;
 pub mod merge;
+pub mod occupant;
 pub mod output;
 pub mod population_make;
+pub mod pressure_map;
+pub mod recording_input;
 pub mod report;
 pub mod search;
 pub mod shell;
@@ -84,6 +87,10 @@ pub enum Command {
     Calibrate(calibrate::Args),
     /// A population file of occupants from an anthropometric survey (percentile people or a sample).
     Population(population_make::Args),
+    /// Measures, heat map and time series of a pressure-mat recording, and its comparison with a simulated surface design.
+    PressureMap(pressure_map::Args),
+    /// An occupant surface fitted to pressure-mat recordings on known cushions.
+    Occupant(occupant::Args),
     /// Shell completion script for bash, zsh, fish, elvish or PowerShell, on standard output.
     Completions(shell::CompletionsArgs),
     /// The manual page (roff, section 1) on standard output.
@@ -110,6 +117,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Vibration(a) => vibration::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Population(a) => population_make::run(a),
+        Command::PressureMap(a) => pressure_map::run(a),
+        Command::Occupant(a) => occupant::run(a),
         Command::Completions(a) => shell::run_completions(a),
         Command::Man(a) => shell::run_man(a),
     }

@@ -169,6 +169,35 @@ pub struct StaticReport {
     pub flags: StaticFlags,
 }
 
+/// The pelvis drop at which each column carries a given contact force: for
+/// column `i` and force `F_i = forces_n[i]` \[N\], the drop and its
+/// compliance `dd_i/dF_i` \[m/N\],
+///
+/// ```text
+/// d_i(F_i) = D_i + δ_T(F_i) + Σ_j L_j ε_j,   A σ_j(ε_j) = F_i + w_ij      [m]
+/// ```
+///
+/// (the column's series chain at rest, the foam carrying the pieces' own
+/// weight `w_ij`). At `F_i = 0` it is the drop at which the column begins to
+/// touch. The inverse problem of [`solve_static`]: a map's forces give each
+/// column's drop without a solve of the pelvis.
+pub fn column_drops(
+    sys: &ContactSystem,
+    forces_n: &[f64],
+) -> Result<Vec<(f64, f64)>, ContactError> {
+    let prep = Prepared::new(sys);
+    (0..sys.n_columns())
+        .map(|i| {
+            let loads = piece_loads(sys, i);
+            let mut warm = Warm {
+                force: 0.0,
+                strain: [0.0; MAX_LAYERS],
+            };
+            drop_for_force(sys, &prep, i, &loads, forces_n[i].max(0.0), &mut warm)
+        })
+        .collect()
+}
+
 /// Solves the static equilibrium of `sys`: the coupled Newton iteration of
 /// `statics_newton` first, the bracketed nested solve of
 /// `statics_bracketed` when it does not converge. The result is

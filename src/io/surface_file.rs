@@ -751,3 +751,71 @@ pub fn load_occupant_surface(path: &Path) -> Result<OccupantSurface, InputError>
         path.parent(),
     )
 }
+
+/// An occupant surface as a file [`parse_occupant_surface`] reads back: the
+/// body parameters, the `[grid]`, and per-cell `thickness_mm`,
+/// `clearance_mm` and `f0_kpa` as inline grids (rows back to front, `"-"`
+/// where no body covers the cell). `comment` heads the file (`# ` lines).
+pub fn occupant_surface_toml(
+    s: &OccupantSurface,
+    comment: &str,
+) -> Result<String, toml::ser::Error> {
+    use toml::Value;
+    let g = &s.grid;
+    let o = &s.occupant;
+    let area = g.cell_area_m2();
+    let grid_of = |value: &dyn Fn(&TissueColumn) -> f64| -> Value {
+        Value::Array(
+            (0..g.rows)
+                .map(|r| {
+                    Value::Array(
+                        (0..g.columns)
+                            .map(|c| match s.column_of_cell(g.index(r, c)) {
+                                Some(i) => Value::Float(value(&o.columns[i])),
+                                None => Value::String("-".into()),
+                            })
+                            .collect(),
+                    )
+                })
+                .collect(),
+        )
+    };
+    let mut grid = toml::Table::new();
+    grid.insert(
+        "lateral_pitch_mm".into(),
+        Value::Float(g.lateral_pitch_m * 1e3),
+    );
+    grid.insert(
+        "fore_aft_pitch_mm".into(),
+        Value::Float(g.fore_aft_pitch_m * 1e3),
+    );
+    grid.insert("width_mm".into(), Value::Float(g.seat_width_m() * 1e3));
+    grid.insert("depth_mm".into(), Value::Float(g.seat_depth_m() * 1e3));
+    grid.insert("symmetry".into(), Value::String(g.symmetry.as_str().into()));
+    let mut t = toml::Table::new();
+    t.insert("name".into(), Value::String(o.name.clone()));
+    t.insert("seated_mass_kg".into(), Value::Float(o.seated_mass_kg));
+    t.insert("load_fraction".into(), Value::Float(s.load_fraction()));
+    t.insert("mass_ratio".into(), Value::Float(o.mass_ratio));
+    t.insert("upper_body_fn_hz".into(), Value::Float(o.upper_body_fn_hz));
+    t.insert("upper_body_zeta".into(), Value::Float(o.upper_body_zeta));
+    t.insert(
+        "tissue_exponent_r".into(),
+        Value::Float(o.tissue_exponent_r),
+    );
+    t.insert(
+        "tissue_damping_kpa_s_per_m".into(),
+        Value::Float(o.tissue_damping_ns_per_m / area / 1e3),
+    );
+    t.insert(
+        "tuberosity_from_back_mm".into(),
+        Value::Float(s.tuberosity_from_back_m * 1e3),
+    );
+    t.insert("thigh_from_mm".into(), Value::Float(s.thigh_from_m * 1e3));
+    t.insert("thickness_mm".into(), grid_of(&|c| c.thickness_m * 1e3));
+    t.insert("clearance_mm".into(), grid_of(&|c| c.clearance_m * 1e3));
+    t.insert("f0_kpa".into(), grid_of(&|c| c.f0_n / area / 1e3));
+    t.insert("grid".into(), Value::Table(grid));
+    let head: String = comment.lines().map(|l| format!("# {l}\n")).collect();
+    Ok(head + &toml::to_string(&t)?)
+}

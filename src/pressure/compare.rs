@@ -301,7 +301,11 @@ mod tests {
             pressures_kpa: vec![4.0, 8.0],
         };
         let fine = resample(&src, &grid(0.01, 4, 2), 0.0, 0.0);
-        for (got, want) in fine.pressures_kpa.iter().zip([4., 4., 8., 8., 4., 4., 8., 8.]) {
+        for (got, want) in fine
+            .pressures_kpa
+            .iter()
+            .zip([4., 4., 8., 8., 4., 4., 8., 8.])
+        {
             assert!((got - want).abs() < 1e-12, "{got} vs {want}");
         }
         // Moved right by 10 mm onto the same 2 × 1 grid: the left cell takes

@@ -39,6 +39,7 @@ pub mod population_export;
 pub mod population_plots;
 pub mod prepare;
 pub mod pressure_map;
+pub mod recording;
 pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;

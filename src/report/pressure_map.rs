@@ -35,6 +35,50 @@ pub fn heat_map_svg(
     outline: Option<&[bool]>,
     measures: Option<&MapMeasures>,
 ) -> Result<String, PlotError> {
+    map_svg(title, map, value, unit, scale_max, false, outline, measures)
+}
+
+/// A signed map (`value(k)` in `unit`, e.g. simulated − recorded) on a
+/// diverging scale from `−scale_max` (blue) through 0 (white) to
+/// `+scale_max` (red), with the contact outline of `outline`.
+pub fn difference_map_svg(
+    title: &str,
+    map: &PressureMap,
+    value: &dyn Fn(usize) -> f64,
+    unit: &str,
+    scale_max: f64,
+    outline: Option<&[bool]>,
+) -> Result<String, PlotError> {
+    map_svg(title, map, value, unit, scale_max, true, outline, None)
+}
+
+/// The diverging colour of `t` in \[−1, 1\]: blue, white, red.
+fn diverging_colour(t: f64) -> RGBColor {
+    let t = if t.is_finite() {
+        t.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let (end, u) = if t < 0.0 {
+        ((33.0, 102.0, 172.0), -t)
+    } else {
+        ((178.0, 24.0, 43.0), t)
+    };
+    let mix = |e: f64| (255.0 + (e - 255.0) * u).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn map_svg(
+    title: &str,
+    map: &PressureMap,
+    value: &dyn Fn(usize) -> f64,
+    unit: &str,
+    scale_max: f64,
+    diverging: bool,
+    outline: Option<&[bool]>,
+    measures: Option<&MapMeasures>,
+) -> Result<String, PlotError> {
     ensure_font();
     let g = &map.grid;
     let err = |e: DrawingAreaErrorKind<std::io::Error>| PlotError::new(title, e);
@@ -83,7 +127,9 @@ pub fn heat_map_svg(
             .draw_series((0..g.n_cells()).map(|k| {
                 let (x0, y0, x1, y1) = cell_box(k);
                 let v = value(k);
-                let colour = if v > 0.0 {
+                let colour = if diverging {
+                    diverging_colour(v / scale_max)
+                } else if v > 0.0 {
                     heat_colour(v / scale_max)
                 } else {
                     RGBColor(245, 245, 245)
@@ -143,7 +189,7 @@ pub fn heat_map_svg(
                 }
             }
         }
-        colour_bar(&bar, scale_max, unit).map_err(err)?;
+        colour_bar(&bar, scale_max, unit, diverging).map_err(err)?;
         root.present().map_err(err)?;
     }
     Ok(buf)
@@ -153,7 +199,9 @@ fn colour_bar(
     bar: &DrawingArea<SVGBackend, Shift>,
     vmax: f64,
     unit: &str,
+    diverging: bool,
 ) -> Result<(), DrawingAreaErrorKind<std::io::Error>> {
+    let vmin = if diverging { -vmax } else { 0.0 };
     let mut cb = ChartBuilder::on(bar)
         .margin_top(50)
         .margin_bottom(54)
@@ -161,7 +209,7 @@ fn colour_bar(
         .margin_left(4)
         .y_label_area_size(0)
         .set_label_area_size(LabelAreaPosition::Right, 44)
-        .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
+        .build_cartesian_2d(0.0..1.0, vmin..vmax)?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
@@ -170,12 +218,15 @@ fn colour_bar(
         .draw()?;
     let steps = 100;
     cb.draw_series((0..steps).map(|s| {
-        let a = s as f64 / steps as f64 * vmax;
-        let b = (s + 1) as f64 / steps as f64 * vmax;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            heat_colour((s as f64 + 0.5) / steps as f64).filled(),
-        )
+        let a = vmin + s as f64 / steps as f64 * (vmax - vmin);
+        let b = vmin + (s + 1) as f64 / steps as f64 * (vmax - vmin);
+        let u = (s as f64 + 0.5) / steps as f64;
+        let colour = if diverging {
+            diverging_colour(2.0 * u - 1.0)
+        } else {
+            heat_colour(u)
+        };
+        Rectangle::new([(0.0, a), (1.0, b)], colour.filled())
     }))?;
     let style = TextStyle::from((FONT_FAMILY, 13).into_font())
         .color(&BLACK)

@@ -16,9 +16,11 @@
 //!   (the reference surface and scaled ones);
 //! - [`design`]: [`SurfaceDesign`], a cushion over the grid;
 //! - [`system`]: the contact system of a surface design on an occupant surface;
+//! - [`fit_map`]: the occupant surface fitted to recorded pressure maps;
 //! - [`simulate`]: a design solved on a surface: static map and measures, linearised response.
 
 pub mod design;
+pub mod fit_map;
 pub mod grid;
 pub mod occupant;
 pub mod shape;

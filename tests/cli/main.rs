@@ -13,6 +13,7 @@ mod cli_help;
 mod cli_inputs;
 mod cli_limits;
 mod cli_output;
+mod cli_pressure_mat;
 mod cli_search;
 mod cli_simulate;
 mod cli_surface;

@@ -17,6 +17,7 @@ mod harmonic_balance;
 mod material_fit;
 mod population;
 mod population_search;
+mod pressure_mat;
 mod properties;
 mod search;
 mod shard;

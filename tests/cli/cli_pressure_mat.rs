@@ -1,0 +1,327 @@
+//! `cushion pressure-map` and `cushion occupant from-pressure-map` on
+//! hand-written recordings (tests/data/recordings/, values worked out by
+//! hand below) and on maps written from a simulation; bad recordings exit 1
+//! naming the file, the frame, the row and the column, and write nothing.
+
+use crate::util;
+use cushion::io::defaults;
+use cushion::surface::simulate::run_surface;
+use std::path::{Path, PathBuf};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/recordings")
+        .join(name)
+}
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = util::cushion()
+        .args(args)
+        .arg("--json")
+        .arg("-")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn close(v: &serde_json::Value, want: f64, tol: f64) {
+    let got = v.as_f64().unwrap_or(f64::NAN);
+    assert!((got - want).abs() <= tol, "{got} vs {want}");
+}
+
+/// small-tekscan.asf: 3 rows × 4 columns of 10 mm, frame 2 = 2 × frame 1.
+/// The mean of both frames is 1.5 × frame 1: 15, 30 / 60, 45 / 15 mmHg,
+/// Σ = 165 mmHg over 1 cm² sensels.
+#[test]
+fn tekscan_measures_by_hand() {
+    let f = data("small-tekscan.asf");
+    let j = json_of(&["pressure-map", f.to_str().unwrap()]);
+    let m = &j["measures"];
+    close(&m["peak_pressure_mmhg"], 60.0, 1e-9);
+    close(&m["mean_pressure_mmhg"], 33.0, 1e-9);
+    close(&m["contact_area_cm2"], 5.0, 1e-9);
+    close(&m["load_n"], 165.0 * 133.322_387_415e-4, 1e-9);
+    // Rows 5, 15, 25 mm from the back carry 45, 105, 15 mmHg.
+    close(&m["cop_fore_aft_mm"], 2175.0 / 165.0, 1e-9);
+    // Columns at −15, −5, 5, 15 mm (right to left) carry 0, 75, 90, 0.
+    close(&m["cop_lateral_mm"], 75.0 / 165.0, 1e-9);
+    assert_eq!(j["frames"], serde_json::json!([1, 2]));
+    // One frame, or the last 0.5 s (one frame of 0.5 s): frame 2, peak 80.
+    for extra in [["--frame", "2"], ["--last-seconds", "0.5"]] {
+        let j = json_of(&["pressure-map", f.to_str().unwrap(), extra[0], extra[1]]);
+        close(&j["measures"]["peak_pressure_mmhg"], 80.0, 1e-9);
+    }
+    // Upside down (the front on top): fore-aft mirrored in the 30 mm depth;
+    // mirrored (the left on the left): lateral mirrored.
+    let j = json_of(&["pressure-map", f.to_str().unwrap(), "--front-edge", "top"]);
+    close(
+        &j["measures"]["cop_fore_aft_mm"],
+        30.0 - 2175.0 / 165.0,
+        1e-9,
+    );
+    let j = json_of(&["pressure-map", f.to_str().unwrap(), "--left-edge", "left"]);
+    close(&j["measures"]["cop_lateral_mm"], -75.0 / 165.0, 1e-9);
+}
+
+/// The CSV grid with its sidecar and the long table hold frame 1: peak 40,
+/// Σ 110 mmHg.
+#[test]
+fn csv_grids_wide_and_long() {
+    for name in ["small-grid.csv", "small-long.csv"] {
+        let f = data(name);
+        let mut args = vec!["pressure-map", f.to_str().unwrap()];
+        if name == "small-long.csv" {
+            args.extend(["--spacing-mm", "10", "--unit", "mmHg"]);
+        }
+        let j = json_of(&args);
+        close(&j["measures"]["peak_pressure_mmhg"], 40.0, 1e-9);
+        close(&j["measures"]["load_n"], 110.0 * 133.322_387_415e-4, 1e-9);
+    }
+    // kPa given on the command line instead: 40 kPa = 300.02 mmHg.
+    let f = data("small-grid.csv");
+    let j = json_of(&[
+        "pressure-map",
+        f.to_str().unwrap(),
+        "--spacing-mm",
+        "10",
+        "--unit",
+        "kPa",
+    ]);
+    close(
+        &j["measures"]["peak_pressure_mmhg"],
+        40e3 / 133.322_387_415,
+        1e-6,
+    );
+}
+
+#[test]
+fn the_time_series_has_a_line_per_frame() {
+    let f = data("small-tekscan.asf");
+    let out = util::cushion()
+        .args(["pressure-map", f.to_str().unwrap(), "--series", "-"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    assert!(lines[0].starts_with("frame,time_s,peak_pressure_mmhg"));
+    assert!(lines[1].starts_with("1,0,40,"), "{text}");
+    assert!(lines[2].starts_with("2,0.5,80,"), "{text}");
+}
+
+/// A wide CSV grid of the reference surface's simulated map on `design`,
+/// written with its sidecar into `dir` (whole-seat grid, model order).
+fn simulated_recording(dir: &Path, design: &str) -> PathBuf {
+    let d = defaults::reference_surface_design(design).unwrap();
+    let s = defaults::reference_surface();
+    let map = run_surface(&s, &d, &defaults::embedded_library(), 0.8, None)
+        .unwrap()
+        .map;
+    let g = map.grid;
+    let mut text = String::new();
+    for r in 0..g.rows {
+        let row: Vec<String> = (0..g.columns)
+            .map(|c| format!("{:.3}", map.mmhg(g.index(r, c))))
+            .collect();
+        text += &(row.join(",") + "\n");
+    }
+    util::write(dir, "sidecar.toml", "");
+    let csv = util::write(dir, &format!("{design}.csv"), &text);
+    util::write(
+        dir,
+        &format!("{design}.toml"),
+        &format!(
+            "spacing_mm = {}\nunit = \"mmHg\"\n",
+            g.lateral_pitch_m * 1e3
+        ),
+    );
+    csv
+}
+
+/// The reference surface's own map compared with its simulation: the same
+/// map (to the CSV's 0.001 mmHg), aligned without a move; the plots are written.
+#[test]
+fn compare_with_the_model_that_made_the_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
+    let plots = dir.path().join("plots");
+    let j = json_of(&[
+        "pressure-map",
+        rec.to_str().unwrap(),
+        "--compare",
+        "surface-flat-homogeneous",
+        "--plot",
+        plots.to_str().unwrap(),
+    ]);
+    let c = &j["comparison"];
+    assert!(c["rms_difference_mmhg"].as_f64().unwrap() < 0.01, "{c}");
+    assert!(c["correlation"].as_f64().unwrap() > 0.999_999);
+    close(&c["shift_lateral_mm"], 0.0, 1e-9);
+    close(&c["shift_fore_aft_mm"], 0.0, 1e-9);
+    for f in [
+        "pressure-map-recorded.svg",
+        "pressure-map-recorded.csv",
+        "pressure-map-simulated.svg",
+        "difference-map.svg",
+    ] {
+        assert!(plots.join(f).is_file(), "{f}");
+    }
+}
+
+/// The fit through the command line: the person fitted to the reference
+/// surface's map simulates back to the same map on that cushion, and the
+/// file loads with `simulate --occupant`.
+#[test]
+fn occupant_from_a_pressure_map_simulates_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
+    let person = dir.path().join("person.toml");
+    let out = util::cushion()
+        .args([
+            "occupant",
+            "from-pressure-map",
+            rec.to_str().unwrap(),
+            "--cushion",
+            "surface-flat-homogeneous",
+            "--mass",
+            "68.8",
+            "--out",
+            person.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let want = json_of(&["simulate", "surface-flat-homogeneous"]);
+    let got = json_of(&[
+        "simulate",
+        "surface-flat-homogeneous",
+        "--occupant",
+        person.to_str().unwrap(),
+    ]);
+    for k in ["peak_pressure_mmhg", "mean_pressure_mmhg", "load_n"] {
+        let (a, b) = (
+            want["measures"][k].as_f64().unwrap(),
+            got["measures"][k].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 0.01 * a, "{k}: {b} vs {a}");
+    }
+    // A contoured cushion cannot be fitted on.
+    let out = util::cushion()
+        .args([
+            "occupant",
+            "from-pressure-map",
+            rec.to_str().unwrap(),
+            "--cushion",
+            "surface-shaped-3mat",
+            "--out",
+            dir.path().join("x.toml").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("contoured"));
+    assert!(!dir.path().join("x.toml").exists());
+}
+
+/// Bad recordings: exit 1, the error names the file, the frame, the row and
+/// the column, and --out is not written.
+#[test]
+fn bad_recordings_are_refused_with_their_place() {
+    let good = std::fs::read_to_string(data("small-tekscan.asf")).unwrap();
+    let cases: &[(&str, String, &[&str])] = &[
+        (
+            "cols",
+            good.replace("0,40,30,0,", "0,40,30,"),
+            &["frame 1, row 2", "3 values", "COLS is 4"],
+        ),
+        (
+            "rows",
+            good.replace("0,0,20,0,\r\n", ""),
+            &["frame 2", "2 rows", "ROWS is 3"],
+        ),
+        (
+            "negative",
+            good.replace("0,80,60,0,", "0,80,-6,0,"),
+            &["frame 2, row 2, column 3", "negative"],
+        ),
+        (
+            "text",
+            good.replace("0,80,60,0,", "0,80,x6,0,"),
+            &["frame 2, row 2, column 3", "'x6' is not a number"],
+        ),
+        (
+            "unit",
+            good.replace("UNITS mmHg", "UNITS bar"),
+            &["UNITS", "unknown pressure unit 'bar'"],
+        ),
+        (
+            "empty",
+            good.replace("10", "1")
+                .replace("20", "2")
+                .replace("40", "4")
+                .replace("30", "3")
+                .replace("80", "4")
+                .replace("60", "3"),
+            &["no sensel reaches 5 mmHg"],
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text, parts) in cases {
+        let f = util::write(dir.path(), &format!("{name}.asf"), text);
+        let out_file = dir.path().join(format!("{name}.toml"));
+        for cmd in [
+            vec![
+                "pressure-map",
+                f.to_str().unwrap(),
+                "--json",
+                out_file.to_str().unwrap(),
+            ],
+            vec![
+                "occupant",
+                "from-pressure-map",
+                f.to_str().unwrap(),
+                "--cushion",
+                "surface-flat-homogeneous",
+                "--out",
+                out_file.to_str().unwrap(),
+            ],
+        ] {
+            let out = util::cushion().args(&cmd).output().unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+            assert!(err.contains(&format!("{name}.asf")), "{name}: {err}");
+            for p in *parts {
+                assert!(err.contains(p), "{name}: {err:?} lacks {p:?}");
+            }
+            assert!(!err.contains("panicked"));
+            assert!(!out_file.exists(), "{name}: {cmd:?} wrote its output");
+        }
+    }
+}
+
+/// A load far from the stated mass is a warning with the numbers, not an error.
+#[test]
+fn a_load_far_from_the_mass_warns() {
+    let f = data("small-tekscan.asf");
+    let out = util::cushion()
+        .args(["pressure-map", f.to_str().unwrap(), "--mass", "70"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    // 2.2 N against 0.75 × 70 × 9.81 = 515 N.
+    assert!(
+        err.contains("warning") && err.contains("2 N") && err.contains("515 N"),
+        "{err}"
+    );
+}
