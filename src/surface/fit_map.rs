@@ -361,10 +361,10 @@ pub fn fit_occupant(
     let mut nmat = DMatrix::<f64>::zeros(nt, nt);
     let mut rhs = DVector::<f64>::zeros(nt);
     let mut add = |alpha: f64, beta: &[f64]| {
-        for a in 0..nt {
-            rhs[a] -= alpha * beta[a];
-            for b in 0..nt {
-                nmat[(a, b)] += beta[a] * beta[b];
+        for (a, &ba) in beta.iter().enumerate() {
+            rhs[a] -= alpha * ba;
+            for (b, &bb) in beta.iter().enumerate() {
+                nmat[(a, b)] += ba * bb;
             }
         }
     };
@@ -382,9 +382,9 @@ pub fn fit_occupant(
         for &m in &ms {
             let w = weight[m][i];
             let mut beta = vec![0.0; nt];
-            for j in 1..mm {
-                let own = if loaded[j][k] { omega(j) } else { 0.0 };
-                beta[j - 1] = w * (own - if m == j { 1.0 } else { 0.0 });
+            for (j, b) in beta.iter_mut().enumerate().take(ng) {
+                let own = if loaded[j + 1][k] { omega(j + 1) } else { 0.0 };
+                *b = w * (own - if m == j + 1 { 1.0 } else { 0.0 });
             }
             beta[ng + region(k)] = w * tp * (tau[m][i] - mean_tau);
             add(w * (e[m][i] - mean_e), &beta);
@@ -400,9 +400,7 @@ pub fn fit_occupant(
         return Err(FitError::Singular);
     }
     let mut g = vec![0.0; mm];
-    for j in 1..mm {
-        g[j] = sol[j - 1];
-    }
+    g[1..].copy_from_slice(&sol.as_slice()[..ng]);
     let mut thickness_bounded = 0;
     let mut clearance_bounded = 0;
     let mut scale = [sol[ng], sol[ng + 1]];
@@ -486,9 +484,9 @@ pub fn fit_occupant(
             sim[k] = st.column_forces_n[i].max(0.0) / area / PA_PER_MMHG;
         }
         let (mut s2, mut cnt) = (0.0, 0usize);
-        for k in 0..n {
+        for (k, &fitted) in sim.iter().enumerate() {
             let recd = forces[m][k] / area / PA_PER_MMHG;
-            if recd < 1e-12 && sim[k] < 1e-12 && !covered[k] {
+            if recd < 1e-12 && fitted < 1e-12 && !covered[k] {
                 continue;
             }
             let (row, column) = grid.row_column(k);
@@ -497,10 +495,10 @@ pub fn fit_occupant(
                 row: row + 1,
                 column: column + 1,
                 recorded_mmhg: recd,
-                fitted_mmhg: sim[k],
+                fitted_mmhg: fitted,
             });
-            if recd >= CONTACT_THRESHOLD_MMHG || sim[k] >= CONTACT_THRESHOLD_MMHG {
-                s2 += (sim[k] - recd).powi(2);
+            if recd >= CONTACT_THRESHOLD_MMHG || fitted >= CONTACT_THRESHOLD_MMHG {
+                s2 += (fitted - recd).powi(2);
                 cnt += 1;
             }
         }

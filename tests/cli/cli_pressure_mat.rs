@@ -111,8 +111,12 @@ fn the_time_series_has_a_line_per_frame() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 3, "{text}");
     assert!(lines[0].starts_with("frame,time_s,peak_pressure_mmhg"));
-    assert!(lines[1].starts_with("1,0,40,"), "{text}");
-    assert!(lines[2].starts_with("2,0.5,80,"), "{text}");
+    let field = |line: &str, i: usize| -> f64 { line.split(',').nth(i).unwrap().parse().unwrap() };
+    for (line, frame, t, peak) in [(lines[1], 1.0, 0.0, 40.0), (lines[2], 2.0, 0.5, 80.0)] {
+        assert_eq!(field(line, 0), frame, "{text}");
+        assert!((field(line, 1) - t).abs() < 1e-12, "{text}");
+        assert!((field(line, 2) - peak).abs() < 1e-9, "{text}");
+    }
 }
 
 /// A wide CSV grid of the reference surface's simulated map on `design`,
@@ -131,7 +135,6 @@ fn simulated_recording(dir: &Path, design: &str) -> PathBuf {
             .collect();
         text += &(row.join(",") + "\n");
     }
-    util::write(dir, "sidecar.toml", "");
     let csv = util::write(dir, &format!("{design}.csv"), &text);
     util::write(
         dir,
@@ -210,8 +213,8 @@ fn occupant_from_a_pressure_map_simulates_back() {
     ]);
     for k in ["peak_pressure_mmhg", "mean_pressure_mmhg", "load_n"] {
         let (a, b) = (
-            want["measures"][k].as_f64().unwrap(),
-            got["measures"][k].as_f64().unwrap(),
+            want["pressure_map"][k].as_f64().unwrap(),
+            got["pressure_map"][k].as_f64().unwrap(),
         );
         assert!((a - b).abs() <= 0.01 * a, "{k}: {b} vs {a}");
     }

@@ -211,9 +211,12 @@ fn one_recording_round_trip_reproduces_the_map() {
     assert!(noise > 1.0, "the noise is real: {noise}");
     assert!(to_recording <= noise, "{to_recording} vs noise {noise}");
     assert!(to_truth <= noise, "{to_truth} vs noise {noise}");
+    // The residual report is against the fit's own target (the map folded
+    // onto the half seat and scaled to the seated weight): reproduced to a
+    // small part of the noise.
     assert!(
-        (fit.rms_mmhg[0] - to_recording).abs() < 0.05,
-        "{} vs {to_recording}",
+        fit.rms_mmhg[0] < 0.1 * noise,
+        "{} vs noise {noise}",
         fit.rms_mmhg[0]
     );
     // One map leaves the tissue at the prior.
