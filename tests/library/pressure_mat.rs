@@ -151,9 +151,10 @@ fn read_back(d: &SurfaceDesign, mmhg: &[f64]) -> PressureMap {
         .unwrap();
     assert_eq!(map.grid, g);
     assert_eq!(from_csv.grid, g);
-    for k in 0..g.n_cells() {
+    assert_eq!(mmhg.len(), g.n_cells());
+    for (k, want) in mmhg.iter().enumerate() {
         assert!((map.pressures_kpa[k] - from_csv.pressures_kpa[k]).abs() < 1e-12);
-        assert!((map.mmhg(k) - mmhg[k]).abs() < 1e-9);
+        assert!((map.mmhg(k) - want).abs() < 1e-9);
     }
     map
 }
