@@ -26,12 +26,9 @@ pub struct ReadRecording {
 /// Whether `text` is a Tekscan ASCII export: a `ROWS` line before any data.
 pub fn is_tekscan(text: &str) -> bool {
     text.lines()
-        .map(str::trim)
-        .take_while(|l| !l.to_ascii_lowercase().starts_with("frame"))
-        .any(|l| {
-            let k = l.split_whitespace().next().unwrap_or("");
-            k.eq_ignore_ascii_case("ROWS")
-        })
+        .map(|l| l.split_whitespace().next().unwrap_or(""))
+        .take_while(|k| !k.eq_ignore_ascii_case("frame"))
+        .any(|k| k.eq_ignore_ascii_case("ROWS"))
 }
 
 /// The field path of a sensel: `frame F, row R, column C` (as the file numbers them).
@@ -87,4 +84,19 @@ fn fields(line: &str) -> Vec<&str> {
         v.pop();
     }
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tekscan_header_is_told_from_a_csv_grid() {
+        assert!(is_tekscan(
+            "FRAME_RATE 10\r\nROWS 2\r\nCOLS 2\r\nFrame 1\r\n1,2\r\n"
+        ));
+        assert!(!is_tekscan("1,2\n3,4\n"));
+        assert!(!is_tekscan("Frame 1\nROWS 2\n"));
+        assert_eq!(fields("1, 2,,"), ["1", " 2"]);
+    }
 }

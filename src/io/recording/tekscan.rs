@@ -261,6 +261,20 @@ mod tests {
         assert_eq!(r.seconds_per_frame, None);
     }
 
+    /// Unknown keys (one that begins like a frame line), blank lines
+    /// between frames, no trailing commas, a frame header with its time, `@@`.
+    #[test]
+    fn tolerated_variations() {
+        let t = "FRAME_RATE 2\nROWS 1\nCOLS 2\nROW_SPACING 0.2 in\nCOL_SPACING 5.08 mm\nUNITS PSI\nSENSITIVITY Default\n\nFrame 7 (0.000 sec)\n1,2\n\n\nFrame 8\n0,1,\n@@\n";
+        let r = parse_tekscan(t, "b.asf").unwrap().recording;
+        assert_eq!(r.frames.len(), 2);
+        assert_eq!((r.frames[0].number, r.frames[1].number), (7, 8));
+        assert!((r.row_spacing_m - 0.00508).abs() < 1e-12);
+        let psi = crate::pressure::recording::PressureUnit::Psi.kpa();
+        assert!((r.frames[0].pressures_kpa[1] - 2.0 * psi).abs() < 1e-12);
+        assert_eq!(r.frames[1].pressures_kpa[0], 0.0);
+    }
+
     #[test]
     fn rows_and_columns_must_match_the_header() {
         let e = parse_tekscan(&SMALL.replace("4,5,6,", "4,5,"), "a.asf")
