@@ -18,6 +18,7 @@ mod material_fit;
 mod nonlinear_peak;
 mod population;
 mod population_search;
+mod pressure_mat;
 mod properties;
 mod search;
 mod shard;
