@@ -195,7 +195,7 @@ class PressureMap:
     """A whole-seat pressure map: row 0 at the back, column 0 at the right edge."""
 
     @property
-    def kind(self) -> Literal["static", "dynamic"]: ...
+    def kind(self) -> Literal["static", "dynamic", "recorded"]: ...
     @property
     def kpa(self) -> FloatArray:
         """Pressure per cell [kPa], shape (rows, columns)."""
@@ -268,7 +268,22 @@ def simulate_many(
     densification: float = 0.8,
     threads: Optional[int] = None,
 ) -> List[Union[SimulationResult, SurfaceResult]]: ...
-def pressure_map(result: SurfaceResult, kind: Literal["static", "dynamic"] = "static") -> PressureMap: ...
+def pressure_map(
+    result: Union[SurfaceResult, PathLike], kind: Literal["static", "dynamic"] = "static"
+) -> PressureMap: ...
+def read_recording(
+    path: PathLike,
+    *,
+    spacing_mm: Optional[float] = None,
+    row_spacing_mm: Optional[float] = None,
+    column_spacing_mm: Optional[float] = None,
+    unit: Optional[Literal["mmHg", "kPa", "psi", "N/cm^2"]] = None,
+    seconds_per_frame: Optional[float] = None,
+    front_edge: Literal["top", "bottom", "left", "right"] = "bottom",
+    left_edge: Literal["top", "bottom", "left", "right"] = "right",
+    frame: Optional[int] = None,
+    last_seconds: Optional[float] = None,
+) -> PressureMap: ...
 def search(
     spec: Union[None, PathLike, Mapping[str, Any]] = None,
     out: Optional[PathLike] = None,

@@ -625,8 +625,9 @@ impl PressureMap {
 }
 
 /// The pressure map of a simulated surface design: `"static"` or
-/// `"dynamic"` (the latter needs `linear=True`). Recordings of pressure
-/// mats are not yet supported.
+/// `"dynamic"` (the latter needs `linear=True`); or of a pressure-mat
+/// recording given by its path, read with the defaults of
+/// [`read_recording`].
 #[pyfunction]
 #[pyo3(signature = (result, kind = "static"))]
 fn pressure_map(py: Python<'_>, result: &Bound<'_, PyAny>, kind: &str) -> PyResult<PressureMap> {
@@ -668,9 +669,98 @@ fn pressure_map(py: Python<'_>, result: &Bound<'_, PyAny>, kind: &str) -> PyResu
             ),
         ));
     }
-    Err(PyErr::new::<pyo3::exceptions::PyNotImplementedError, _>(
-        "pressure_map takes a SurfaceResult of cushion.simulate; pressure-mat recordings are not yet supported",
+    if let Ok(path) = result.extract::<std::path::PathBuf>() {
+        if kind != "static" {
+            return Err(raise(
+                py,
+                "InputError",
+                &format!("kind '{kind}': a recording's map is the recorded one (kind 'static'); read it with cushion.read_recording for its options"),
+            ));
+        }
+        return read_recording(
+            py, path, None, None, None, None, None, "bottom", "right", None, None,
+        );
+    }
+    Err(raise(
+        py,
+        "InputError",
+        "pressure_map takes a SurfaceResult of cushion.simulate or the path of a pressure-mat recording",
     ))
+}
+
+/// The map of a pressure-mat recording (docs/pressure-mat.md): a Tekscan
+/// ASCII export, or a CSV grid whose sensel spacing \[mm\] and unit
+/// (`mmHg`, `kPa`, `psi`, `N/cm^2`) come from the arguments or its sidecar
+/// `RECORDING.toml`; turned to the seat by the printed edges at the front
+/// and at the occupant's left; the mean over every frame, the frame
+/// numbered `frame`, or the mean over the `last_seconds` of the recording.
+/// The same reading and map as `cushion pressure-map`.
+#[pyfunction]
+#[pyo3(signature = (path, *, spacing_mm = None, row_spacing_mm = None, column_spacing_mm = None, unit = None, seconds_per_frame = None, front_edge = "bottom", left_edge = "right", frame = None, last_seconds = None))]
+#[allow(clippy::too_many_arguments)]
+fn read_recording(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    spacing_mm: Option<f64>,
+    row_spacing_mm: Option<f64>,
+    column_spacing_mm: Option<f64>,
+    unit: Option<&str>,
+    seconds_per_frame: Option<f64>,
+    front_edge: &str,
+    left_edge: &str,
+    frame: Option<i64>,
+    last_seconds: Option<f64>,
+) -> PyResult<PressureMap> {
+    use cushion::io::recording::{grid_csv::grid_meta, load_recording};
+    use cushion::pressure::recording::{Edge, FrameChoice, Orientation};
+    let bad = |m: String| raise(py, "InputError", &m);
+    let edge = |what: &str, v: &str| -> PyResult<Edge> {
+        v.parse::<Edge>().map_err(|e| bad(format!("{what}: {e}")))
+    };
+    let orientation = Orientation {
+        front: edge("front_edge", front_edge)?,
+        occupant_left: edge("left_edge", left_edge)?,
+    };
+    let given = spacing_mm.is_some() || row_spacing_mm.is_some() || column_spacing_mm.is_some();
+    let meta = match (unit, given) {
+        (Some(u), _) => Some(
+            grid_meta(
+                "arguments",
+                spacing_mm.or(row_spacing_mm),
+                spacing_mm.or(column_spacing_mm),
+                u,
+                seconds_per_frame,
+            )
+            .map_err(|e| input_error(py, &e))?,
+        ),
+        (None, true) => return Err(bad(
+            "spacing_mm without unit: give the unit of the values too (mmHg, kPa, psi or N/cm^2)"
+                .into(),
+        )),
+        (None, false) => None,
+    };
+    let choice = match (frame, last_seconds) {
+        (Some(_), Some(_)) => return Err(bad("frame and last_seconds: give one of them".into())),
+        (Some(n), None) => FrameChoice::Number(n),
+        (None, Some(s)) => FrameChoice::LastSeconds(
+            cushion::io::limits::SECONDS_PER_FRAME
+                .check("arguments", "last_seconds", s)
+                .map_err(|e| input_error(py, &e))?,
+        ),
+        (None, None) => FrameChoice::All,
+    };
+    let read = load_recording(&path, meta.as_ref()).map_err(|e| input_error(py, &e))?;
+    let rec = read.recording;
+    let idx = rec
+        .frames_of(choice)
+        .map_err(|e| bad(format!("{}: {e}", rec.name)))?;
+    let map = rec
+        .map(&rec.mean_of(&idx), orientation)
+        .map_err(|e| bad(format!("{}: {e}", rec.name)))?;
+    Ok(PressureMap {
+        map,
+        kind: "recorded",
+    })
 }
 
 /// Simulates `design` (a `Design`, a reference design name or a design
@@ -799,6 +889,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(pressure_map, m)?)?;
+    m.add_function(wrap_pyfunction!(read_recording, m)?)?;
     m.add_function(wrap_pyfunction!(_time_rust_simulate, m)?)?;
     Ok(())
 }

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import cushion
-from conftest import cli_json
+from conftest import ROOT, cli_json
 
 REFERENCE = [
     "stiff",
@@ -178,11 +178,52 @@ def test_the_dynamic_map_needs_the_linear_response():
     assert m.kind == "dynamic" and np.all(np.isfinite(m.kpa)) and m.kpa.max() > 0
 
 
-def test_a_strip_result_and_a_recording_have_no_map_yet():
+def test_a_strip_result_has_no_map():
     with pytest.raises(cushion.InputError, match="strip design"):
         cushion.pressure_map(cushion.simulate("stiff"))
-    with pytest.raises(NotImplementedError, match="recordings are not yet supported"):
+    with pytest.raises(cushion.InputError, match="mat-export.csv"):
         cushion.pressure_map("mat-export.csv")
+
+
+RECORDINGS = ROOT / "tests" / "data" / "recordings"
+
+
+def test_recordings_read_as_the_cli_reads_them(cli):
+    """small-tekscan.asf (docs/pressure-mat.md): 3 rows × 4 columns of 10 mm
+    in mmHg, frame 2 twice frame 1 (peak 40 mmHg in frame 1, so 60 in the
+    mean of both); the map and its peak are the CLI's."""
+    tek = RECORDINGS / "small-tekscan.asf"
+    m = cushion.pressure_map(str(tek))
+    assert m.kind == "recorded" and m.shape == (3, 4)
+    assert (m.lateral_pitch_mm, m.fore_aft_pitch_mm) == (10.0, 10.0)
+    c = cli_json(cli, "pressure-map", str(tek), "--json", "-")
+    assert math.isclose(m.mmhg.max(), c["measures"]["peak_pressure_mmhg"], rel_tol=1e-12)
+    assert math.isclose(m.mmhg.max(), 60.0, rel_tol=1e-12)
+    f1 = cushion.read_recording(tek, frame=1)
+    assert math.isclose(f1.mmhg.max(), 40.0, rel_tol=1e-12)
+    assert np.allclose(m.mmhg, 1.5 * f1.mmhg, rtol=1e-12)
+    # Turned: the front at the top of the print mirrors the rows.
+    top = cushion.read_recording(tek, frame=1, front_edge="top", left_edge="left")
+    assert np.allclose(top.mmhg, f1.mmhg[::-1, ::-1], rtol=1e-12)
+    # A CSV grid reads its spacing and unit from its sidecar, or from the arguments.
+    grid = RECORDINGS / "small-grid.csv"
+    a = cushion.read_recording(grid)
+    b = cushion.read_recording(grid, spacing_mm=10, unit="mmHg")
+    assert np.array_equal(a.kpa, b.kpa)
+    cg = cli_json(cli, "pressure-map", str(grid), "--json", "-")
+    assert math.isclose(a.mmhg.max(), cg["measures"]["peak_pressure_mmhg"], rel_tol=1e-12)
+
+
+def test_bad_recording_arguments_raise_input_errors():
+    tek = RECORDINGS / "small-tekscan.asf"
+    with pytest.raises(cushion.InputError, match="without unit"):
+        cushion.read_recording(RECORDINGS / "small-grid.csv", spacing_mm=10)
+    with pytest.raises(cushion.InputError, match="front_edge"):
+        cushion.read_recording(tek, front_edge="back")
+    with pytest.raises(cushion.InputError, match="no frame 9"):
+        cushion.read_recording(tek, frame=9)
+    with pytest.raises(cushion.InputError, match="kind 'dynamic'"):
+        cushion.pressure_map(str(tek), "dynamic")
 
 
 def test_materials_and_the_library():

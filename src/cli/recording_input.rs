@@ -3,13 +3,12 @@
 //! with its spacing and unit), its orientation, the frames of the map, and
 //! the warnings the reading raises (docs/pressure-mat.md §1–2).
 
-use cushion::io::recording::grid_csv::{grid_meta, parse_grid_csv, parse_grid_meta};
-use cushion::io::recording::tekscan::parse_tekscan;
-use cushion::io::recording::{is_tekscan, ReadRecording};
-use cushion::io::{read_text, InputError};
+use cushion::io::recording::grid_csv::grid_meta;
+use cushion::io::recording::{load_recording, ReadRecording};
+use cushion::io::InputError;
 use cushion::pressure::map::PressureMap;
 use cushion::pressure::recording::{Edge, FrameChoice, Orientation, Recording};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// How to read a recording.
 #[derive(Debug, clap::Args)]
@@ -83,47 +82,31 @@ impl RecordingArgs {
     }
 }
 
-/// The sidecar of a CSV grid: `RECORDING.toml` beside `RECORDING.csv`.
-fn sidecar(path: &Path) -> PathBuf {
-    path.with_extension("toml")
-}
-
 /// Reads the recording at `path` (Tekscan ASCII when it has a `ROWS`
 /// header, else a CSV grid whose spacing and unit come from the flags or
-/// the sidecar); prints the reading's warnings.
+/// the sidecar, [`load_recording`]); prints the reading's warnings.
 pub fn read_recording(path: &Path, args: &RecordingArgs) -> anyhow::Result<Recording> {
-    let text = read_text(path)?;
-    let file = path.display().to_string();
-    let read: ReadRecording = if is_tekscan(&text) {
-        parse_tekscan(&text, &file)?
-    } else {
-        let flags =
-            args.spacing_mm.is_some() || args.row_spacing_mm.is_some() || args.unit.is_some();
-        let side = sidecar(path);
-        let meta = if !flags && side.is_file() {
-            parse_grid_meta(&read_text(&side)?, &side.display().to_string())?
-        } else {
-            let Some(unit) = args.unit.as_deref() else {
-                return Err(InputError::Field {
-                    file: file.clone(),
-                    field: "unit".into(),
-                    reason: format!(
-                        "a CSV grid needs its unit and sensel spacing: give --unit and --spacing-mm, or write them into {}",
-                        side.display()
-                    ),
-                }
-                .into());
-            };
-            grid_meta(
-                "command line",
-                args.spacing_mm.or(args.row_spacing_mm),
-                args.spacing_mm.or(args.column_spacing_mm),
-                unit,
-                args.seconds_per_frame,
-            )?
+    let flags = args.spacing_mm.is_some() || args.row_spacing_mm.is_some() || args.unit.is_some();
+    let meta = if flags {
+        let Some(unit) = args.unit.as_deref() else {
+            return Err(InputError::Field {
+                file: path.display().to_string(),
+                field: "unit".into(),
+                reason: "--spacing-mm without --unit: give the unit of the values too (mmHg, kPa, psi or N/cm^2)".into(),
+            }
+            .into());
         };
-        parse_grid_csv(&text, &file, &meta)?
+        Some(grid_meta(
+            "command line",
+            args.spacing_mm.or(args.row_spacing_mm),
+            args.spacing_mm.or(args.column_spacing_mm),
+            unit,
+            args.seconds_per_frame,
+        )?)
+    } else {
+        None
     };
+    let read: ReadRecording = load_recording(path, meta.as_ref())?;
     for w in &read.warnings {
         eprintln!("warning: {w}");
     }

@@ -11,8 +11,10 @@ pub mod grid_csv;
 pub mod tekscan;
 
 use super::limits::RECORDED_PRESSURE_KPA;
-use super::InputError;
+use super::{read_text, InputError};
 use crate::pressure::recording::{PressureUnit, Recording};
+use grid_csv::GridMeta;
+use std::path::{Path, PathBuf};
 
 /// A recording and the warnings its reading raised (printed by the caller).
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +23,41 @@ pub struct ReadRecording {
     pub recording: Recording,
     /// Things worth knowing that do not stop the reading (with their numbers).
     pub warnings: Vec<String>,
+}
+
+/// The sidecar of a CSV grid: `RECORDING.toml` beside `RECORDING.csv`.
+pub fn sidecar(path: &Path) -> PathBuf {
+    path.with_extension("toml")
+}
+
+/// Reads the recording at `path`: Tekscan ASCII when it has a `ROWS`
+/// header, else a CSV grid whose spacing and unit are `meta` when given,
+/// else its sidecar's ([`sidecar`]). A CSV grid with neither is an error
+/// naming the file and the sidecar it looked for.
+pub fn load_recording(path: &Path, meta: Option<&GridMeta>) -> Result<ReadRecording, InputError> {
+    let text = read_text(path)?;
+    let file = path.display().to_string();
+    if is_tekscan(&text) {
+        return tekscan::parse_tekscan(&text, &file);
+    }
+    let side = sidecar(path);
+    let meta = match meta {
+        Some(m) => *m,
+        None if side.is_file() => {
+            grid_csv::parse_grid_meta(&read_text(&side)?, &side.display().to_string())?
+        }
+        None => {
+            return Err(InputError::Field {
+                file,
+                field: "unit".into(),
+                reason: format!(
+                    "a CSV grid needs its unit and sensel spacing: give them with the reading's options (pressure-map --unit and --spacing-mm), or write them into {}",
+                    side.display()
+                ),
+            })
+        }
+    };
+    grid_csv::parse_grid_csv(&text, &file, &meta)
 }
 
 /// Whether `text` is a Tekscan ASCII export: a `ROWS` line before any data.
