@@ -42,6 +42,33 @@ pub fn load_population_for(
     )?)
 }
 
+/// The terminal lines of a pressure map's measures (simulated or recorded):
+/// peak, PPI, mean, contact area, CV and dispersion index; then
+/// `centre_of_pressure` (the caller's line on the centre of pressure and
+/// the load); then each tuberosity peak.
+pub fn map_measure_lines(
+    m: &cushion::pressure::map::MapMeasures,
+    centre_of_pressure: &str,
+) -> String {
+    let mut s = format!(
+        "  peak {:.1} mmHg, PPI {:.1} mmHg ({:.1} cm²), mean {:.1} mmHg, contact area {:.0} cm², CV {:.3}, dispersion index {:.3}\n  {centre_of_pressure}\n",
+        m.peak_pressure_mmhg,
+        m.peak_pressure_index_mmhg,
+        m.ppi_window_cm2,
+        m.mean_pressure_mmhg,
+        m.contact_area_cm2,
+        m.cv,
+        m.dispersion_index,
+    );
+    for t in &m.tuberosities {
+        s += &format!(
+            "  tuberosity peak {:.1} mmHg at ({:.0}, {:.0}) mm\n",
+            t.peak_mmhg, t.lateral_mm, t.fore_aft_mm
+        );
+    }
+    s
+}
+
 /// `v` with `prec` decimals, or `–` when absent (a console table cell).
 pub fn opt_cell(v: Option<f64>, prec: usize) -> String {
     v.map_or("–".to_string(), |x| format!("{x:.prec$}"))

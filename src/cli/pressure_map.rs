@@ -90,28 +90,19 @@ struct RecordingJson {
 }
 
 fn summary(name: &str, frames: usize, m: &MapMeasures) -> String {
-    let mut s = format!(
-        "{name} ({frames} frame{}):\n  peak {:.1} mmHg, PPI {:.1} mmHg ({:.1} cm²), mean {:.1} mmHg, contact area {:.0} cm², CV {:.3}, dispersion index {:.3}\n  centre of pressure ({:.1}, {:.1}) mm, load {:.0} N, thighs carry {:.1} %\n",
-        if frames == 1 { "" } else { "s, mean" },
-        m.peak_pressure_mmhg,
-        m.peak_pressure_index_mmhg,
-        m.ppi_window_cm2,
-        m.mean_pressure_mmhg,
-        m.contact_area_cm2,
-        m.cv,
-        m.dispersion_index,
-        m.cop_lateral_mm,
-        m.cop_fore_aft_mm,
-        m.load_n,
-        100.0 * m.thigh_load_share
-    );
-    for t in &m.tuberosities {
-        s += &format!(
-            "  tuberosity peak {:.1} mmHg at ({:.0}, {:.0}) mm\n",
-            t.peak_mmhg, t.lateral_mm, t.fore_aft_mm
-        );
-    }
-    s
+    format!(
+        "{name} ({frames} frame{}):\n",
+        if frames == 1 { "" } else { "s, mean" }
+    ) + &super::common::map_measure_lines(
+        m,
+        &format!(
+            "centre of pressure ({:.1}, {:.1}) mm, load {:.0} N, thighs carry {:.1} %",
+            m.cop_lateral_mm,
+            m.cop_fore_aft_mm,
+            m.load_n,
+            100.0 * m.thigh_load_share
+        ),
+    )
 }
 
 /// The measures of a recorded map, or an error naming the file.

@@ -221,24 +221,14 @@ fn summary(run: &SurfaceRun, nl: Option<&NonlinearSweep>) -> String {
     );
     match &run.measures {
         Some(m) => {
-            s += &format!(
-                "  peak {:.1} mmHg, PPI {:.1} mmHg ({:.1} cm²), mean {:.1} mmHg, contact area {:.0} cm², CV {:.3}, dispersion index {:.3}\n  centre of pressure {:.1} mm from the back, thighs carry {:.1} %\n",
-                m.peak_pressure_mmhg,
-                m.peak_pressure_index_mmhg,
-                m.ppi_window_cm2,
-                m.mean_pressure_mmhg,
-                m.contact_area_cm2,
-                m.cv,
-                m.dispersion_index,
-                m.cop_fore_aft_mm,
-                100.0 * m.thigh_load_share
+            s += &super::common::map_measure_lines(
+                m,
+                &format!(
+                    "centre of pressure {:.1} mm from the back, thighs carry {:.1} %",
+                    m.cop_fore_aft_mm,
+                    100.0 * m.thigh_load_share
+                ),
             );
-            for t in &m.tuberosities {
-                s += &format!(
-                    "  tuberosity peak {:.1} mmHg at ({:.0}, {:.0}) mm\n",
-                    t.peak_mmhg, t.lateral_mm, t.fore_aft_mm
-                );
-            }
         }
         None => s += "  no cell reaches 5 mmHg: no map measures\n",
     }
