@@ -198,8 +198,8 @@ fn sweep(
     })
 }
 
-/// The harmonic-balance curve as a screen: its states sorted by frequency,
-/// or why it cannot guide the search for the peak.
+/// The harmonic-balance curve as a screen (its points and states in
+/// increasing frequency), or why it cannot guide the search for the peak.
 struct Screen {
     curve: HbCurve,
     states: Vec<State>,
@@ -265,12 +265,9 @@ impl Screen {
             .as_ref()
             .map(|r| r.f_hz)
             .unwrap_or(curve.points[k].f_hz);
+        // Without turning points the curve, in arclength order from f_min to
+        // f_max, is already in increasing frequency, as `bracket` needs.
         let harmonics = curve.harmonics;
-        let mut idx: Vec<usize> = (0..states.len()).collect();
-        idx.sort_by(|&i, &j| states[i].omega.total_cmp(&states[j].omega));
-        let states = idx.iter().map(|&i| states[i].clone()).collect();
-        let mut curve = curve;
-        curve.points = idx.iter().map(|&i| curve.points[i].clone()).collect();
         Ok(Ok(Screen {
             curve,
             states,
