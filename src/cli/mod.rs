@@ -29,6 +29,7 @@ pub mod population_make;
 pub mod pressure_map;
 pub mod recording_input;
 pub mod report;
+pub mod report_surface;
 pub mod search;
 pub mod shell;
 pub mod simulate;

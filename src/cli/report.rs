@@ -33,6 +33,9 @@ pub struct Args {
     /// Write a DXF drawing (cross-section, top view, thickness profile) of the detailed design here (- for standard output).
     #[arg(long, value_name = "FILE")]
     pub dxf: Option<PathBuf>,
+    /// Write STL solids of every foam piece and of the whole cushion into this directory (surface designs).
+    #[arg(long, value_name = "DIR")]
+    pub stl: Option<super::output::OutputTarget>,
     /// Occupant file; repeat for a population (default: the embedded reference occupant).
     #[arg(long, value_name = "FILE")]
     pub occupant: Vec<PathBuf>,
@@ -109,6 +112,12 @@ pub fn options(a: &Args) -> anyhow::Result<ReportOptions> {
 
 /// Runs `cushion report`.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if super::simulate_surface::is_surface_design(&args.input) {
+        return super::report_surface::run(&args);
+    }
+    if args.stl.is_some() {
+        anyhow::bail!("--stl: STL solids are made of surface designs (docs/workshop.md); '{}' is a strip design or a search folder", args.input);
+    }
     let cfg = options(&args)?;
     if cfg.nonlinear {
         eprintln!("the detailed design's nonlinear sweep (0.25–20 Hz at a = 1 m/s²)…");

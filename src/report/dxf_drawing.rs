@@ -47,7 +47,8 @@ fn outline(cells: &[Cell]) -> Vec<(f64, f64)> {
     v
 }
 
-fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
+/// A polyline through `points` \[mm\] on `layer`, closed or open.
+pub(crate) fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
     let mut p = LwPolyline {
         vertices: points
             .iter()
@@ -65,7 +66,8 @@ fn polyline(points: &[(f64, f64)], closed: bool, layer: &str) -> Entity {
     e
 }
 
-fn label(text: &str, x: f64, y: f64, height: f64, layer: &str) -> Entity {
+/// A text of `height` \[mm\] at `(x, y)` \[mm\] on `layer`.
+pub(crate) fn label(text: &str, x: f64, y: f64, height: f64, layer: &str) -> Entity {
     let t = Text {
         location: Point::new(x, y, 0.0),
         text_height: height,
@@ -205,16 +207,21 @@ pub fn design_drawing(
         5.0,
         LAYER_CROSS_SECTION,
     ));
-    // Millimetres ($INSUNITS 4, $MEASUREMENT metric), extents and limits the drawing's bounds.
+    set_units_and_extents(&mut d);
+    d
+}
+
+/// Sets millimetres (`$INSUNITS` 4, `$MEASUREMENT` metric) and the extents
+/// and limits to the drawing's bounds ([`drawing_bounds`]).
+pub(crate) fn set_units_and_extents(d: &mut Drawing) {
     d.header.default_drawing_units = Units::Millimeters;
     d.header.drawing_units = DrawingUnits::Metric;
-    if let Some((lo, hi)) = drawing_bounds(&d) {
+    if let Some((lo, hi)) = drawing_bounds(d) {
         d.header.minimum_drawing_extents = lo.clone();
         d.header.maximum_drawing_extents = hi.clone();
         d.header.minimum_drawing_limits = lo;
         d.header.maximum_drawing_limits = hi;
     }
-    d
 }
 
 /// The bounds `(lower-left, upper-right)` \[mm\] of the drawing's geometry:

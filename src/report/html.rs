@@ -133,7 +133,7 @@ fn resonance_text(resonance_hz: Option<f64>, peak_frequency_hz: f64) -> String {
     }
 }
 
-fn num(v: f64, decimals: usize) -> String {
+pub(crate) fn num(v: f64, decimals: usize) -> String {
     if v.is_finite() {
         format!("{v:.decimals$}")
     } else {
@@ -207,12 +207,12 @@ fn na() -> String {
     format!("<p class=\"na\">{NOT_AVAILABLE}</p>\n")
 }
 
-fn na_because(why: &str) -> String {
+pub(crate) fn na_because(why: &str) -> String {
     format!("<p class=\"na\">{NOT_AVAILABLE}: {}</p>\n", esc(why))
 }
 
 /// Makes plotters' SVG scale with the page: adds a `viewBox` from its size.
-fn inline_svg(svg: &str) -> String {
+pub(crate) fn inline_svg(svg: &str) -> String {
     let body = svg.trim_start_matches(|c| c != '<');
     let body = if body.starts_with("<?xml") {
         body.split_once("?>").map_or(body, |x| x.1).trim_start()
@@ -233,14 +233,14 @@ fn inline_svg(svg: &str) -> String {
     }
 }
 
-fn figure(result: Result<String, super::svg::PlotError>) -> String {
+pub(crate) fn figure(result: Result<String, super::svg::PlotError>) -> String {
     match result {
         Ok(svg) => inline_svg(&svg),
         Err(e) => na_because(&e.to_string()),
     }
 }
 
-fn kv_table(rows: &[(&str, String)]) -> String {
+pub(crate) fn kv_table(rows: &[(&str, String)]) -> String {
     let mut s = String::from("<table class=\"kv\">\n");
     for (k, v) in rows {
         let _ = writeln!(s, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(v));
@@ -250,7 +250,7 @@ fn kv_table(rows: &[(&str, String)]) -> String {
 }
 
 /// A sortable table: `head` labels, rows of `(display, sort key)` cells.
-fn sortable(id: &str, head: &[&str], rows: &[Vec<(String, Option<f64>)>]) -> String {
+pub(crate) fn sortable(id: &str, head: &[&str], rows: &[Vec<(String, Option<f64>)>]) -> String {
     let mut s = format!("<table class=\"sortable\" id=\"{id}\">\n<thead><tr>");
     for h in head {
         let _ = write!(s, "<th title=\"click to sort\">{}</th>", esc(h));
@@ -274,7 +274,7 @@ fn sortable(id: &str, head: &[&str], rows: &[Vec<(String, Option<f64>)>]) -> Str
     s
 }
 
-fn section(id: &str, title: &str, body: &str) -> String {
+pub(crate) fn section(id: &str, title: &str, body: &str) -> String {
     format!(
         "<section id=\"{id}\">\n<h2>{}</h2>\n{body}</section>\n",
         esc(title)
@@ -1164,25 +1164,41 @@ pub fn report_html(d: &ReportData) -> String {
         spec_section(d),
         population_section(d),
     ];
+    let problems: Vec<String> = d.search.map(|s| s.problems.clone()).unwrap_or_default();
+    let sections: Vec<(&str, &str, String)> = SECTION_IDS
+        .iter()
+        .zip(titles)
+        .zip(bodies)
+        .map(|((id, t), b)| (*id, t, b))
+        .collect();
+    html_page(&d.title, &d.subtitle, &problems, &sections)
+}
+
+/// A whole page: the header, a navigation bar of the sections, the
+/// `problems` as warnings, then each `(id, title, body)` section.
+pub(crate) fn html_page(
+    title: &str,
+    subtitle: &str,
+    problems: &[String],
+    sections: &[(&str, &str, String)],
+) -> String {
     let mut page = String::with_capacity(1 << 20);
     let _ = write!(
         page,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{}</title>\n<style>{STYLE}</style>\n<script>{SCRIPT_HEAD}</script>\n</head>\n<body>\n<header><h1>{}</h1><p>{}</p></header>\n<nav>",
-        esc(&d.title),
-        esc(&d.title),
-        esc(&d.subtitle)
+        esc(title),
+        esc(title),
+        esc(subtitle)
     );
-    for (id, t) in SECTION_IDS.iter().zip(titles) {
+    for (id, t, _) in sections {
         let _ = write!(page, "<a href=\"#{id}\">{}</a>", esc(t));
     }
     page.push_str("</nav>\n<main>\n<p id=\"js-errors\" hidden></p>\n");
-    if let Some(s) = d.search {
-        for p in &s.problems {
-            let _ = writeln!(page, "<p class=\"na\">{}</p>", esc(p));
-        }
+    for p in problems {
+        let _ = writeln!(page, "<p class=\"na\">{}</p>", esc(p));
     }
-    for ((id, t), b) in SECTION_IDS.iter().zip(titles).zip(bodies) {
-        page += &section(id, t, &b);
+    for (id, t, b) in sections {
+        page += &section(id, t, b);
     }
     let _ = write!(
         page,

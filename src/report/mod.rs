@@ -12,7 +12,9 @@
 //! - [`comfort_plots`]: transmissibility and PSD charts of a comfort assessment;
 //! - [`cutting_list`]: the foam blocks per layer and zone (`cutting-list.csv`);
 //! - [`dxf_drawing`]: a DXF cross-section and top view for foam cutting;
+//! - [`workshop`]: a surface design's pieces as a cutting list, a DXF drawing and STL solids;
 //! - [`html`]: the self-contained HTML report;
+//! - [`surface_html`]: the HTML report of a surface design (layout maps, pressure maps, cutting list);
 //! - [`prepare`]: everything the report of a search folder or design shows,
 //!   computed (the entry point of `cushion report`, the benchmarks and the examples);
 //! - [`pressure_map`]: whole-seat pressure maps (SVG heat map, CSV grid, per-cell JSON);
@@ -43,6 +45,8 @@ pub mod recording;
 pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;
+pub mod surface_html;
 pub mod svg;
 #[cfg(test)]
 mod test_fixtures;
+pub mod workshop;

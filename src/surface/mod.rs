@@ -17,14 +17,18 @@
 //! - [`design`]: [`SurfaceDesign`], a cushion over the grid;
 //! - [`system`]: the contact system of a surface design on an occupant surface;
 //! - [`fit_map`]: the occupant surface fitted to recorded pressure maps;
-//! - [`simulate`]: a design solved on a surface: static map and measures, linearised response.
+//! - [`simulate`]: a design solved on a surface: static map and measures, linearised response;
+//! - [`pieces`]: the design on the whole-seat grid ([`pieces::SeatLayout`]) and its foam pieces;
+//! - [`solid`]: the closed triangle mesh of a piece or of the whole cushion.
 
 pub mod design;
 pub mod fit_map;
 pub mod grid;
 pub mod occupant;
+pub mod pieces;
 pub mod shape;
 pub mod simulate;
+pub mod solid;
 pub mod system;
 
 pub use design::SurfaceDesign;

@@ -1,0 +1,197 @@
+//! The HTML report of a surface design (`cushion report SURFACE_DESIGN
+//! --out FILE`): one self-contained page with the layout of every layer
+//! seen from above, the static pressure map of the design beside the
+//! stiff seat's and a homogeneous cushion's on one colour scale, their
+//! measures, and the cutting list of its pieces. Sections, in order:
+//! [`SURFACE_SECTION_IDS`].
+
+use super::html::{figure, html_page, kv_table, na_because, num, sortable};
+use super::pressure_map::{static_map_svg, DEFAULT_SCALE_MMHG};
+use super::workshop::cutting::SurfaceCuttingList;
+use super::workshop::layout_map::layout_map_svg;
+use crate::surface::pieces::{Piece, SeatLayout};
+use crate::surface::simulate::SurfaceRun;
+
+/// Section ids of the surface page, in order.
+pub const SURFACE_SECTION_IDS: [&str; 4] = ["layout", "pressure", "cutting-list", "buildability"];
+
+/// What the surface page shows.
+#[derive(Debug, Clone, Copy)]
+pub struct SurfaceReport<'a> {
+    /// The design on the whole-seat grid.
+    pub layout: &'a SeatLayout,
+    /// Its pieces.
+    pub pieces: &'a [Piece],
+    /// Their cutting list.
+    pub cutting: &'a SurfaceCuttingList,
+    /// The design's run first, then the runs it is compared with (the stiff
+    /// seat, a homogeneous cushion), all on the same occupant surface.
+    pub runs: &'a [SurfaceRun],
+    /// The occupant surface's name.
+    pub occupant: &'a str,
+}
+
+fn layout_section(r: &SurfaceReport) -> String {
+    let mut s = String::new();
+    for l in 0..r.layout.layers.len() {
+        s += &figure(layout_map_svg(r.layout, r.pieces, l));
+    }
+    let g = &r.layout.modelled;
+    s += &kv_table(&[
+        ("grid", crate::surface::occupant::describe_grid(g)),
+        ("layers", r.layout.layers.len().to_string()),
+        (
+            "pieces",
+            r.pieces
+                .iter()
+                .map(|p| p.count())
+                .sum::<usize>()
+                .to_string(),
+        ),
+    ]);
+    s
+}
+
+fn pressure_section(r: &SurfaceReport) -> String {
+    let mut s = format!(
+        "<p>Static interface pressure seen from above, every map on the same 0–{DEFAULT_SCALE_MMHG} mmHg scale (values above it take the top colour).</p>\n"
+    );
+    for run in r.runs {
+        s += &figure(static_map_svg(run, DEFAULT_SCALE_MMHG));
+    }
+    let head = [
+        "design",
+        "sink mm",
+        "peak mmHg",
+        "PPI mmHg",
+        "mean mmHg",
+        "contact cm²",
+        "CV",
+        "thighs",
+        "band share",
+        "seat resonance Hz",
+    ];
+    let rows: Vec<Vec<(String, Option<f64>)>> = r
+        .runs
+        .iter()
+        .map(|run| {
+            let m = run.measures.as_ref();
+            let cell = |v: Option<f64>, d: usize| match v {
+                Some(v) => (num(v, d), Some(v)),
+                None => ("—".to_string(), None),
+            };
+            vec![
+                (run.design.design.name.clone(), None),
+                cell(Some(run.report.sink_mm), 2),
+                cell(m.map(|m| m.peak_pressure_mmhg), 1),
+                cell(m.map(|m| m.peak_pressure_index_mmhg), 1),
+                cell(m.map(|m| m.mean_pressure_mmhg), 1),
+                cell(m.map(|m| m.contact_area_cm2), 0),
+                cell(m.map(|m| m.cv), 3),
+                cell(m.map(|m| 100.0 * m.thigh_load_share), 1),
+                cell(Some(100.0 * run.strip_band_share), 1),
+                cell(run.linear.as_ref().and_then(|l| l.seat_resonance.f_hz()), 2),
+            ]
+        })
+        .collect();
+    s += &sortable("surface-measures", &head, &rows);
+    s
+}
+
+fn cutting_section(r: &SurfaceReport) -> String {
+    let c = r.cutting;
+    let head = [
+        "layer",
+        "piece",
+        "material",
+        "count",
+        "x mm",
+        "y mm",
+        "area cm²",
+        "thickness mm",
+        "volume cm³",
+        "mass kg",
+        "cost",
+    ];
+    let mut rows: Vec<Vec<(String, Option<f64>)>> = c
+        .pieces
+        .iter()
+        .map(|p| {
+            vec![
+                (p.layer.to_string(), Some(p.layer as f64)),
+                (p.piece.to_string(), Some(p.piece as f64)),
+                (p.material.clone(), None),
+                (p.count.to_string(), Some(p.count as f64)),
+                (
+                    format!("{} to {}", p.x_min_mm, p.x_max_mm),
+                    Some(p.x_min_mm),
+                ),
+                (
+                    format!("{} to {}", p.y_min_mm, p.y_max_mm),
+                    Some(p.y_min_mm),
+                ),
+                (p.area_cm2.to_string(), Some(p.area_cm2)),
+                (
+                    format!("{}–{}", p.thickness_min_mm, p.thickness_max_mm),
+                    Some(p.thickness_max_mm),
+                ),
+                (p.total_volume_cm3.to_string(), Some(p.total_volume_cm3)),
+                (p.total_mass_kg.to_string(), Some(p.total_mass_kg)),
+                (
+                    p.total_cost.map(|c| c.to_string()).unwrap_or_default(),
+                    p.total_cost,
+                ),
+            ]
+        })
+        .collect();
+    for t in &c.totals {
+        let mut row: Vec<(String, Option<f64>)> = vec![
+            ("total".into(), None),
+            (String::new(), None),
+            (t.material.clone().unwrap_or_else(|| "all".into()), None),
+            (t.count.to_string(), Some(t.count as f64)),
+        ];
+        row.extend(std::iter::repeat_n((String::new(), None), 4));
+        row.push((t.total_volume_cm3.to_string(), Some(t.total_volume_cm3)));
+        row.push((t.total_mass_kg.to_string(), Some(t.total_mass_kg)));
+        row.push((
+            t.total_cost.map(|c| c.to_string()).unwrap_or_default(),
+            t.total_cost,
+        ));
+        rows.push(row);
+    }
+    "<p>One row per piece (count 2: a mirrored pair), the bounding box of the first copy; `cushion report DESIGN --cutting-list FILE --dxf FILE --stl DIR` writes the files.</p>\n".to_string()
+        + &sortable("surface-cutting-list", &head, &rows)
+}
+
+fn buildability_section(_: &SurfaceReport) -> String {
+    na_because("a design file carries no search bound; the cost of buildability is the gap between a regions design and the per-cell lower bound of a surface search")
+}
+
+/// The page (see the module docs).
+pub fn surface_report_html(r: &SurfaceReport) -> String {
+    let titles = [
+        "Layout per layer",
+        "Pressure maps",
+        "Cutting list",
+        "Cost of buildability",
+    ];
+    let bodies = [
+        layout_section(r),
+        pressure_section(r),
+        cutting_section(r),
+        buildability_section(r),
+    ];
+    let sections: Vec<(&str, &str, String)> = SURFACE_SECTION_IDS
+        .iter()
+        .zip(titles)
+        .zip(bodies)
+        .map(|((id, t), b)| (*id, t, b))
+        .collect();
+    html_page(
+        &format!("cushion report: {}", r.layout.name),
+        &format!("surface design on {}", r.occupant),
+        &[],
+        &sections,
+    )
+}
