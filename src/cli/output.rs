@@ -195,7 +195,7 @@ impl OutputTarget {
     pub fn dir(&self, flag: &str) -> anyhow::Result<&Path> {
         match self {
             OutputTarget::Stdout => Err(clap_usage(&format!(
-                "{flag} takes a directory (several SVG files are written into it), so - (standard output) cannot be used; give a directory"
+                "{flag} takes a directory (several files are written into it), so - (standard output) cannot be used; give a directory"
             ))),
             OutputTarget::File(p) => Ok(p),
         }

@@ -257,3 +257,86 @@ fn harmonic_balance_runs_on_a_surface() {
     let svg = std::fs::read_to_string(plots.join("hb-curve.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("surface-stiff"));
 }
+
+/// `cushion report` on a surface design: the cutting list to stdout (the
+/// inserts counted by hand: 4 × 8 cells of 1.44 cm², a mirrored pair), the
+/// STL files into a locked directory that a second report replaces rather
+/// than mixes with, the DXF, and the page with its four sections and the
+/// three pressure maps; `--stl -` and `--stl` on a strip design refused.
+#[test]
+fn report_writes_a_surface_designs_workshop_files_and_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let stl = dir.path().join("stl");
+    std::fs::create_dir_all(&stl).unwrap();
+    std::fs::write(stl.join("layer9-piece99-OLD.stl"), "stale").unwrap();
+    std::fs::write(stl.join("notes.txt"), "kept").unwrap();
+    let html = dir.path().join("r.html");
+    let dxf = dir.path().join("r.dxf");
+    let out = util::cushion()
+        .args([
+            "report",
+            "surface-tuberosity-insert",
+            "--cutting-list",
+            "-",
+            "--stl",
+        ])
+        .arg(&stl)
+        .arg("--dxf")
+        .arg(&dxf)
+        .arg("--out")
+        .arg(&html)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let csv = String::from_utf8(out).unwrap();
+    let insert = csv.lines().find(|l| l.contains(",MAT2,")).unwrap();
+    assert!(
+        insert.starts_with("surface-tuberosity-insert,1,2,MAT2,2,-96,-48,72,168,32,46.08,"),
+        "{insert}"
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&stl)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "cushion.stl",
+            "layer1-piece01-MAT1.stl",
+            "layer1-piece02-MAT2-left.stl",
+            "layer1-piece02-MAT2-right.stl",
+            "layer2-piece01-MAT3.stl",
+            "notes.txt"
+        ]
+    );
+    assert!(std::fs::read_to_string(&dxf).unwrap().contains("MAT2"));
+    let page = std::fs::read_to_string(&html).unwrap();
+    for id in ["layout", "pressure", "cutting-list", "buildability"] {
+        assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
+    }
+    for name in [
+        "surface-tuberosity-insert",
+        "surface-stiff",
+        "surface-flat-homogeneous",
+    ] {
+        assert!(
+            page.contains(&format!("{name}: static interface pressure")),
+            "{name}"
+        );
+    }
+    util::cushion()
+        .args(["report", "surface-tuberosity-insert", "--stl", "-"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--stl"));
+    util::cushion()
+        .args(["report", "shaped-3mat", "--stl"])
+        .arg(&stl)
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("surface designs"));
+}

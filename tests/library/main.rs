@@ -24,3 +24,4 @@ mod search;
 mod shard;
 mod surface;
 mod vibration_record;
+mod workshop;
