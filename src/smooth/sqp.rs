@@ -202,6 +202,55 @@ pub fn roughness(t: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// Which thicknesses neighbour which: the pairs the slope limit holds
+/// between, and the rows `D` of the roughness `‖D t‖` (sparse, `(index,
+/// coefficient)`). The strip's ([`Stencil::strip`]) is the chain of its
+/// columns with the second difference `D₂`; a surface's
+/// ([`crate::smooth::surface`]) is the grid's lateral and fore-aft
+/// neighbours with the second differences in both directions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stencil {
+    /// Neighbour pairs `(a, b)`: `|H_b − H_a| ≤ s_max`.
+    pub pairs: Vec<(usize, usize)>,
+    /// Rows of the roughness operator `D`.
+    pub rows: Vec<Vec<(usize, f64)>>,
+}
+
+impl Stencil {
+    /// The strip's: pairs `(i, i + 1)`, rows `t_{i−1} − 2t_i + t_{i+1}`.
+    pub fn strip(n: usize) -> Stencil {
+        Stencil {
+            pairs: (0..n.saturating_sub(1)).map(|i| (i, i + 1)).collect(),
+            rows: (1..n.saturating_sub(1))
+                .map(|i| vec![(i - 1, 1.0), (i, -2.0), (i + 1, 1.0)])
+                .collect(),
+        }
+    }
+
+    /// `‖D t‖` \[mm\].
+    pub fn roughness(&self, t: &[f64]) -> f64 {
+        self.rows
+            .iter()
+            .map(|r| r.iter().map(|&(k, c)| c * t[k]).sum::<f64>().powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// The rows of `D` as dense vectors of length `n`.
+    fn dense_rows(&self, n: usize) -> Vec<Vec<f64>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut v = vec![0.0; n];
+                for &(k, c) in r {
+                    v[k] += c;
+                }
+                v
+            })
+            .collect()
+    }
+}
+
 struct Problem<'a> {
     occ: &'a Occupant,
     lib: &'a MaterialLibrary,
@@ -210,6 +259,7 @@ struct Problem<'a> {
     lower_mm: Vec<f64>,
     lambda: f64,
     dens: f64,
+    stencil: &'a Stencil,
 }
 
 struct Eval {
@@ -239,7 +289,7 @@ impl Problem<'_> {
         let (sys, st) = self.solve(t)?;
         let u = st.uniformity();
         let fl = st.flags(&sys, self.dens);
-        let rough = roughness(t);
+        let rough = self.stencil.roughness(t);
         let merit = misfit(&st.column_forces_n) + self.lambda * rough * rough;
         Ok(Eval {
             point: SmoothPoint {
@@ -268,6 +318,18 @@ pub fn smooth_design(
     design: &Design,
     lib: &MaterialLibrary,
     opts: &SmoothOptions,
+) -> Result<SmoothResult, SmoothError> {
+    smooth_with_stencil(occ, design, lib, opts, &Stencil::strip(occ.n_columns()))
+}
+
+/// The sequential QP with the neighbours and roughness of `stencil` (over
+/// the occupant's columns) in place of the strip's.
+pub fn smooth_with_stencil(
+    occ: &Occupant,
+    design: &Design,
+    lib: &MaterialLibrary,
+    opts: &SmoothOptions,
+    stencil: &Stencil,
 ) -> Result<SmoothResult, SmoothError> {
     if design.layers.is_empty() {
         return Err(SmoothError::NoUpperLayer);
@@ -320,6 +382,7 @@ pub fn smooth_design(
         lower_mm,
         lambda: o.lambda_n2_per_mm2,
         dens: o.densification_strain,
+        stencil,
     };
     let lo: Vec<f64> = (0..n)
         .map(|i| o.min_thickness_mm.max(shift_mm[i] + 1.0))
@@ -363,7 +426,18 @@ pub fn smooth_design(
                 j
             }
         };
-        let qp = build_qp(&j, &f0, &t, &pb.lower_mm, &lo, &hi, o, trust, max_roughness);
+        let qp = build_qp(
+            &j,
+            &f0,
+            &t,
+            &pb.lower_mm,
+            &lo,
+            &hi,
+            o,
+            trust,
+            max_roughness,
+            stencil,
+        );
         let out = solve_qp(&qp)?;
         if !out.status.is_solved() {
             steps.push(SmoothStep {
@@ -386,7 +460,7 @@ pub fn smooth_design(
         let trial: Vec<f64> = (0..n)
             .map(|i| (t[i] + out.x[i]).clamp(lo[i], hi[i]))
             .collect();
-        let predicted = cur.point.merit - predicted_merit(&j, &f0, &t, &trial, pb.lambda);
+        let predicted = cur.point.merit - predicted_merit(&j, &f0, &t, &trial, pb.lambda, stencil);
         let ev = match pb.eval(&trial) {
             Ok(e) => e,
             Err(e) => {
@@ -408,9 +482,8 @@ pub fn smooth_design(
             }
         };
         let slope_ok = o.slope_limit_mm.is_none_or(|s| {
-            (0..n - 1).all(|i| {
-                ((trial[i + 1] + pb.lower_mm[i + 1]) - (trial[i] + pb.lower_mm[i])).abs()
-                    <= s + 1e-6
+            stencil.pairs.iter().all(|&(a, b)| {
+                ((trial[b] + pb.lower_mm[b]) - (trial[a] + pb.lower_mm[a])).abs() <= s + 1e-6
             })
         });
         let rougher =
@@ -489,13 +562,20 @@ pub fn smooth_design(
     })
 }
 
-/// The linear model's merit at `trial`: `‖F + J(trial − t) − F̄‖² + λ‖D₂ trial‖²`.
-fn predicted_merit(j: &[Vec<f64>], f0: &[f64], t: &[f64], trial: &[f64], lambda: f64) -> f64 {
+/// The linear model's merit at `trial`: `‖F + J(trial − t) − F̄‖² + λ‖D trial‖²`.
+fn predicted_merit(
+    j: &[Vec<f64>],
+    f0: &[f64],
+    t: &[f64],
+    trial: &[f64],
+    lambda: f64,
+    stencil: &Stencil,
+) -> f64 {
     let n = f0.len();
     let f: Vec<f64> = (0..n)
         .map(|i| f0[i] + (0..n).map(|k| j[i][k] * (trial[k] - t[k])).sum::<f64>())
         .collect();
-    misfit(&f) + lambda * roughness(trial).powi(2)
+    misfit(&f) + lambda * stencil.roughness(trial).powi(2)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -509,6 +589,7 @@ fn build_qp(
     o: &SmoothOptions,
     trust: f64,
     max_roughness: Option<f64>,
+    stencil: &Stencil,
 ) -> DenseQp {
     let n = f0.len();
     let mean = f0.iter().sum::<f64>() / n as f64;
@@ -521,16 +602,8 @@ fn build_qp(
     let jc: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|k| j[i][k] - jm[k]).collect())
         .collect();
-    // D2 rows.
-    let d2: Vec<Vec<f64>> = (1..n - 1)
-        .map(|i| {
-            let mut row = vec![0.0; n];
-            row[i - 1] = 1.0;
-            row[i] = -2.0;
-            row[i + 1] = 1.0;
-            row
-        })
-        .collect();
+    // Roughness rows (D₂ on a strip).
+    let d2: Vec<Vec<f64>> = stencil.dense_rows(n);
     let lam = o.lambda_n2_per_mm2;
     let mut p = vec![vec![0.0; n]; n];
     let mut q = vec![0.0; n];
@@ -565,11 +638,11 @@ fn build_qp(
         rhs.push((t[k] - lo[k]).min(trust));
     }
     if let Some(s) = o.slope_limit_mm {
-        for k in 0..n - 1 {
-            let dh = (t[k + 1] + lower[k + 1]) - (t[k] + lower[k]);
+        for &(a, b) in &stencil.pairs {
+            let dh = (t[b] + lower[b]) - (t[a] + lower[a]);
             let mut row = vec![0.0; n];
-            row[k + 1] = 1.0;
-            row[k] = -1.0;
+            row[b] = 1.0;
+            row[a] = -1.0;
             rows.push(row.clone());
             rhs.push(s - dh);
             rows.push(row.iter().map(|x| -x).collect());

@@ -23,5 +23,6 @@ mod properties;
 mod search;
 mod shard;
 mod surface;
+mod surface_smooth;
 mod vibration_record;
 mod workshop;
