@@ -27,7 +27,7 @@ use cushion::io::search_spec_file::{
 };
 use cushion::search::run::{run_whole, RunOptions, SearchInputs};
 use cushion::search::shard::{Phase, Shard};
-use cushion::search::spec::ValidSpec;
+use cushion::search::spec::{AssignmentRule, ValidSpec};
 use cushion::search::{Control, SearchObserver};
 use cushion::search::{Progress, RunOutcome, SearchResult, SearchSetup, SearchState, Stage};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -192,6 +192,10 @@ fn configure(a: Args) -> anyhow::Result<Config> {
     check_threads(a.threads)?;
     let lib = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
     let spec = validate_spec(spec, &file, &lib)?;
+    if spec.space.is_surface() {
+        // The occupant surface and the grid are checked before any work starts.
+        cushion::io::surface_search_file::load_search_surface(&spec, &file)?;
+    }
     let out = match &a.out {
         Some(o) => o.dir("--out")?.to_path_buf(),
         None => PathBuf::from("out/search"),
@@ -355,7 +359,7 @@ pub(crate) fn execute(
     initial: impl FnOnce(&SearchSetup) -> anyhow::Result<SearchState> + Send,
     shard: Option<Shard>,
 ) -> anyhow::Result<()> {
-    let inputs = load_inputs(spec)?;
+    let (inputs, surface) = load_inputs(spec)?;
     let (occ, lib) = (inputs.occupant.clone(), inputs.library.clone());
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -464,14 +468,35 @@ pub(crate) fn execute(
         }
         RunOutcome::Finished(result) => {
             let staging = out.staging()?;
-            cushion::report::search_export::write_search_folder(
-                &staging,
-                &setup.spec,
-                &result,
-                population.as_ref(),
-                &occ,
-                &lib,
-            )?;
+            let mut regions = None;
+            match &surface {
+                Some(surface) => {
+                    if setup.spec.space.assignment == AssignmentRule::Regions {
+                        let t = std::time::Instant::now();
+                        let r = cushion::search::surface::regions(&setup, &result, surface, 4);
+                        if !quiet {
+                            eprintln!("  (regions stage: {:.2} s)", t.elapsed().as_secs_f64());
+                        }
+                        regions = Some(r);
+                    }
+                    cushion::report::surface_search_export::write_surface_search_folder(
+                        &staging,
+                        &setup.spec,
+                        &result,
+                        surface,
+                        &lib,
+                        regions.as_ref(),
+                    )?;
+                }
+                None => cushion::report::search_export::write_search_folder(
+                    &staging,
+                    &setup.spec,
+                    &result,
+                    population.as_ref(),
+                    &occ,
+                    &lib,
+                )?,
+            }
             out.publish(&staging)?;
             print_summary(
                 &result,
@@ -482,6 +507,9 @@ pub(crate) fn execute(
             );
             if let Some(p) = &population {
                 print_population(p, &job.out);
+            }
+            if let Some(r) = &regions {
+                print_regions(r, &job.out);
             }
             Ok(())
         }
@@ -502,10 +530,55 @@ fn publish_manifest(
     out.publish(&staging)
 }
 
+/// What `cushion search` prints of the regions stage.
+fn print_regions(r: &cushion::search::surface::RegionsOutcome, out: &Path) {
+    match (&r.best, r.gap) {
+        (Some(b), Some(gap)) => println!(
+            "regions (at most {} pieces per layer, each at least {} mm across): best found static PMR {:.4}, per-cell lower bound {:.4}, gap {:.4} ({}); wrote {}/designs/regions.toml and regions.json",
+            r.max_pieces,
+            r.min_piece_mm,
+            b.static_pmr,
+            r.per_cell_lower_bound,
+            gap,
+            r.method,
+            out.display()
+        ),
+        _ => println!(
+            "regions: no feasible regions design found ({}); per-cell lower bound {:.4}; wrote {}/regions.json",
+            r.method,
+            r.per_cell_lower_bound,
+            out.display()
+        ),
+    }
+}
+
 /// The spec's inputs, loaded: library, occupant, the reference designs
-/// and the population of its `[population]`.
-pub(crate) fn load_inputs(spec: &ValidSpec) -> anyhow::Result<SearchInputs> {
+/// and the population of its `[population]`; for a surface search, the
+/// occupant surface too (its contact occupant is the search's occupant,
+/// and the reference designs are the strip's extruded on its grid).
+pub(crate) fn load_inputs(
+    spec: &ValidSpec,
+) -> anyhow::Result<(SearchInputs, Option<cushion::surface::OccupantSurface>)> {
     let library = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
+    if spec.space.is_surface() {
+        let surface = cushion::io::surface_search_file::load_search_surface(
+            spec,
+            &format!("spec '{}'", spec.name),
+        )?;
+        let references = cushion::search::surface::reference_designs(
+            &surface,
+            &cushion::io::defaults::reference_designs(),
+        );
+        return Ok((
+            SearchInputs {
+                library,
+                occupant: surface.occupant.clone(),
+                references,
+                population: None,
+            },
+            Some(surface),
+        ));
+    }
     let occupant = common::occupant(spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
     let population = match &spec.population {
         Some(ps) => Some(cushion::io::population_file::load_population(
@@ -513,12 +586,23 @@ pub(crate) fn load_inputs(spec: &ValidSpec) -> anyhow::Result<SearchInputs> {
         )?),
         None => None,
     };
-    Ok(SearchInputs {
-        library,
-        occupant,
-        references: cushion::io::defaults::reference_designs(),
-        population,
-    })
+    Ok((
+        SearchInputs {
+            library,
+            occupant,
+            references: cushion::io::defaults::reference_designs(),
+            population,
+        },
+        None,
+    ))
+}
+
+/// [`count_text`] of `x`, or `10^L` from its `log10` when `x` is beyond a float.
+fn designs_text(x: f64, log10: Option<f64>) -> String {
+    match log10 {
+        Some(l) if !x.is_finite() => format!("10^{l:.1}"),
+        _ => count_text(x),
+    }
 }
 
 /// A count of designs as people read it: whole numbers below a million
@@ -574,8 +658,12 @@ fn start_line(
         }
     };
     let (designs, too_tall) = setup.designs_in_space;
+    let log10 = cushion::search::surface::designs_log10(setup);
     let tall = if too_tall > 0.0 {
-        format!(", {} more exceed the height limit", count_text(too_tall))
+        format!(
+            ", {} more exceed the height limit",
+            designs_text(too_tall, log10.map(|l| l.1))
+        )
     } else {
         String::new()
     };
@@ -584,7 +672,7 @@ fn start_line(
         setup.spec.name,
         setup.families.len(),
         part,
-        count_text(designs),
+        designs_text(designs, log10.map(|l| l.0)),
         tall,
         rayon::current_num_threads(),
         if resuming {
@@ -633,7 +721,7 @@ fn print_summary(
     println!("search '{}' finished in {seconds:.1} s", r.name);
     println!(
         "  exact stage: of {} families, {} were solved to optimality and {} ruled out (proven worse), covering {} designs; best static PMR {:.5}, proven lower bound {:.5}, gap {:.1e}",
-        c.families, c.families_solved, c.families_pruned, count_text(c.designs_in_space), c.best, c.lower_bound, c.gap
+        c.families, c.families_solved, c.families_pruned, designs_text(c.designs_in_space, c.designs_log10.map(|l| l.0)), c.best, c.lower_bound, c.gap
     );
     println!(
         "  {} candidates re-solved, {} linearised, {} swept nonlinearly",
@@ -684,8 +772,38 @@ fn print_summary(
             .iter()
             .map(|&m| names[m as usize].as_str())
             .collect();
-        println!("  upper layer, columns 1..{}: {}", up.len(), up.join(" "));
-        if let Some(l) = &e.candidate.lower {
+        if setup.spec.space.is_surface() {
+            let count = |m: &[u16]| -> String {
+                let mut c: std::collections::BTreeMap<&str, usize> = Default::default();
+                for &i in m {
+                    *c.entry(names[i as usize].as_str()).or_default() += 1;
+                }
+                c.iter()
+                    .map(|(n, k)| format!("{n} {k}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            println!(
+                "  upper layer, cells under the body: {} (map: {}/{})",
+                count(&e.candidate.upper_materials),
+                out.display(),
+                cushion::report::search_export::design_file_name(best.rank)
+            );
+            if let Some(l) = &e.candidate.lower {
+                println!(
+                    "  lower layer, cells under the body: {}",
+                    count(&l.materials)
+                );
+            }
+        } else {
+            println!("  upper layer, columns 1..{}: {}", up.len(), up.join(" "));
+        }
+        if let Some(l) = e
+            .candidate
+            .lower
+            .as_ref()
+            .filter(|_| !setup.spec.space.is_surface())
+        {
             let lo: Vec<&str> = l
                 .materials
                 .iter()

@@ -71,6 +71,7 @@ pub mod recording;
 pub mod search_folder;
 pub mod search_spec_file;
 pub mod surface_file;
+pub mod surface_search_file;
 pub mod transmissibility_csv;
 
 pub use error::{show_number, InputError};

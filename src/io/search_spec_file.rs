@@ -227,6 +227,61 @@ fn check_list<T: PartialEq>(
     Ok(())
 }
 
+/// The surface search's fields (docs/search.md, "The surface search"):
+/// the assignment rule fits the space, the regions limits, the grid. The
+/// occupant and the fit of a piece on the seat are checked when the
+/// occupant surface is loaded
+/// ([`crate::io::surface_search_file::load_search_surface`]).
+fn check_surface(spec: &SearchSpec, file: &str) -> Result<(), InputError> {
+    use crate::search::spec::AssignmentRule;
+    let s = &spec.space;
+    if s.is_surface() {
+        if s.assignment == AssignmentRule::Zones {
+            return Err(err(
+                file,
+                "space.assignment",
+                "\"zones\" are runs of the strip's columns from the centre line outward; a surface search takes \"per-column\" (a material per cell) or \"regions\" (pieces)",
+            ));
+        }
+        if spec.population.is_some() {
+            return Err(err(
+                file,
+                "population",
+                "population searches over occupant surfaces are not available yet: remove [population], or search the strip (space.surface = false)",
+            ));
+        }
+        if let Some(g) = &s.grid {
+            crate::io::surface_search_file::spec_grid(file, g)?;
+        }
+    }
+    if s.assignment == AssignmentRule::Regions {
+        if !s.is_surface() {
+            return Err(err(
+                file,
+                "space.assignment",
+                "\"regions\" are pieces of a surface design: set space.surface = true (or give [space.grid])",
+            ));
+        }
+        if s.max_pieces == 0 {
+            return Err(err(
+                file,
+                "space.max_pieces",
+                "0: every layer is at least one piece (K ≥ 1)",
+            ));
+        }
+        count_in(file, "space.max_pieces", s.max_pieces, 1, 1000)?;
+        in_range(
+            file,
+            "space.min_piece_mm",
+            s.min_piece_mm,
+            1.0,
+            2000.0,
+            "mm",
+        )?;
+    }
+    Ok(())
+}
+
 fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(), InputError> {
     if spec.name.trim().is_empty() {
         return Err(err(
@@ -313,6 +368,7 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
             }
         }
         count_in(file, "space.max_zones", s.max_zones, 1, 13)?;
+        check_surface(spec, file)?;
         in_range(file, "space.depth_mm", s.depth_mm, 48.0, 1000.0, "mm")?;
         let c = &spec.constraints;
         if !(c.max_foam_strain.is_finite() && c.max_foam_strain > 0.0 && c.max_foam_strain < 1.0) {

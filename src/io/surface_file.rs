@@ -99,6 +99,28 @@ fn grid_of(file: &str, g: &RawGrid) -> Result<SurfaceGrid, InputError> {
     Ok(grid)
 }
 
+/// The grid of a `[grid]` table given by its values (pitches and seat size
+/// in mm), checked as a surface file's is; errors name `grid.FIELD`.
+pub(crate) fn grid_from_mm(
+    file: &str,
+    lateral_pitch_mm: f64,
+    fore_aft_pitch_mm: f64,
+    width_mm: f64,
+    depth_mm: f64,
+    symmetry: Symmetry,
+) -> Result<SurfaceGrid, InputError> {
+    grid_of(
+        file,
+        &RawGrid {
+            lateral_pitch_mm,
+            fore_aft_pitch_mm,
+            width_mm,
+            depth_mm,
+            symmetry,
+        },
+    )
+}
+
 /// One cell's value in a grid: a number or `"-"` (no body / not given).
 #[derive(Deserialize, Clone)]
 #[serde(untagged)]

@@ -43,6 +43,7 @@ pub mod recording;
 pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;
+pub mod surface_search_export;
 pub mod svg;
 #[cfg(test)]
 mod test_fixtures;

@@ -31,7 +31,9 @@
 //! - [`robust`]: the robust search, for a population of occupants: the
 //!   design whose aggregate PMR over the members is least, with its bound;
 //! - [`run`]: [`run::run_whole`], a whole search from a validated spec
-//!   (library, occupant, setup, stages, population), for callers such as the CLI.
+//!   (library, occupant, setup, stages, population), for callers such as the CLI;
+//! - [`surface`]: the surface search: candidates as surface designs, the
+//!   reference cushions on a surface, buildable regions designs.
 //!
 //! The files of the output folder (ranking.json, pareto.json, shard.json,
 //! checkpoint.json, …) are read and written by [`crate::io::search_folder`];
@@ -58,6 +60,7 @@ pub mod space;
 pub mod spec;
 pub(crate) mod stages;
 pub mod state;
+pub mod surface;
 
 pub use driver::run_search;
 pub use observer::{Control, NoObserver, Progress, SearchObserver};

@@ -23,7 +23,48 @@ pub enum AssignmentRule {
     /// Each layer is at most `max_zones` contiguous zones from the centre
     /// line outward (the half strip is already symmetric about it).
     Zones,
+    /// Surface searches only: each layer is at most `max_pieces` pieces,
+    /// each a connected set of cells at least `min_piece_mm` across in both
+    /// directions, with one material per piece. The exact stage proves the
+    /// per-cell optimum (a lower bound for every regions design); the
+    /// regions design comes from [`crate::search::surface::regions`]
+    /// (docs/search.md, "Regions").
+    Regions,
 }
+
+/// The grid of a surface search (`[space.grid]`), as in a surface file's
+/// `[grid]` table (docs/surface.md §1): pitches and seat size in mm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceGridSpec {
+    /// Lateral pitch `p_x` \[mm\].
+    pub lateral_pitch_mm: f64,
+    /// Fore-aft pitch `p_y` \[mm\].
+    pub fore_aft_pitch_mm: f64,
+    /// Width of the whole seat pan \[mm\] (a half seat models half of it).
+    pub width_mm: f64,
+    /// Depth of the seat pan \[mm\].
+    pub depth_mm: f64,
+    /// `half` (mirrored, default) or `full`.
+    #[serde(default)]
+    pub symmetry: crate::surface::Symmetry,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+fn is_default_pieces(k: &usize) -> bool {
+    *k == DEFAULT_MAX_PIECES
+}
+fn is_default_piece_mm(v: &f64) -> bool {
+    *v == DEFAULT_MIN_PIECE_MM
+}
+
+/// Default `space.max_pieces`: pieces per layer of a regions design.
+pub const DEFAULT_MAX_PIECES: usize = 4;
+/// Default `space.min_piece_mm` \[mm\]: the smallest extent of a piece in
+/// either direction (three 12 mm cells).
+pub const DEFAULT_MIN_PIECE_MM: f64 = 36.0;
 
 /// The design space (docs/model.md §3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -49,6 +90,28 @@ pub struct SpaceSpec {
     /// Depth of the cushion front to back \[mm\] (cutting lists; the model's
     /// strip is 48 mm deep and stands for the loaded region).
     pub depth_mm: f64,
+    /// Search the whole seat: the design's columns are the cells of an
+    /// occupant surface (docs/surface.md), each with its own stack. Implied
+    /// by `grid`.
+    #[serde(skip_serializing_if = "is_false")]
+    pub surface: bool,
+    /// The surface search's grid (None: the occupant surface file's, or the
+    /// reference grid of 12 × 12 mm cells).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grid: Option<SurfaceGridSpec>,
+    /// Most pieces per layer under `assignment = "regions"` (1–1000).
+    #[serde(skip_serializing_if = "is_default_pieces")]
+    pub max_pieces: usize,
+    /// Smallest extent of a piece in both directions under `regions` \[mm\].
+    #[serde(skip_serializing_if = "is_default_piece_mm")]
+    pub min_piece_mm: f64,
+}
+
+impl SpaceSpec {
+    /// Whether this is a surface search (`surface = true` or a `[space.grid]`).
+    pub fn is_surface(&self) -> bool {
+        self.surface || self.grid.is_some()
+    }
 }
 
 impl Default for SpaceSpec {
@@ -63,6 +126,10 @@ impl Default for SpaceSpec {
             assignment: AssignmentRule::PerColumn,
             max_zones: 5,
             depth_mm: 450.0,
+            surface: false,
+            grid: None,
+            max_pieces: DEFAULT_MAX_PIECES,
+            min_piece_mm: DEFAULT_MIN_PIECE_MM,
         }
     }
 }

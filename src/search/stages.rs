@@ -573,6 +573,7 @@ pub fn statics(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, S
         gap: (best - lower).max(0.0),
         designs_in_space: setup.designs_in_space.0,
         designs_pruned_by_height: setup.designs_in_space.1,
+        designs_log10: super::surface::designs_log10(setup),
         families: setup.families.len(),
         families_solved: solved,
         families_pruned: setup.families.len() - solved,

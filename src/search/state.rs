@@ -142,6 +142,11 @@ pub struct Certificate {
     pub designs_in_space: f64,
     /// Of those, in contexts taller than the height limit (no solve needed).
     pub designs_pruned_by_height: f64,
+    /// `log10` of `designs_in_space` and `designs_pruned_by_height` when
+    /// they exceed the range of a float (a surface search's per-cell space,
+    /// ~10⁵⁸⁰ designs; those fields are then `null`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub designs_log10: Option<(f64, f64)>,
     /// Families in the space (height limit passed).
     pub families: usize,
     /// Families with a design within the final candidate threshold (the

@@ -23,4 +23,5 @@ mod properties;
 mod search;
 mod shard;
 mod surface;
+mod surface_search;
 mod vibration_record;
