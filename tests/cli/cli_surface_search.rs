@@ -1,0 +1,151 @@
+//! `cushion search` on a surface spec (docs/search.md, "The surface
+//! search"): a search on a coarse grid writes a ranking whose design files
+//! `cushion simulate` reads, and bad surface specs are refused before any
+//! work starts, naming the file, the field, the value and the reason
+//! (exit 1, no output folder).
+
+use crate::util;
+use predicates::prelude::*;
+
+/// A surface search of one layer of MAT1–MAT3 on 24 mm cells.
+const SPEC: &str = "name = \"s\"\ntop_k = 2\nranking_size = 6\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1]\n\
+                    materials = [\"MAT1\", \"MAT2\", \"MAT3\"]\nset_sizes = [2]\n[fidelity]\ncandidates = 4\n";
+
+const GRID24: &str =
+    "[space.grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\n";
+
+fn refused(spec: &str, extra: &[(&str, &str)], parts: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in extra {
+        util::write(dir.path(), name, text);
+    }
+    let p = util::write(dir.path(), "spec.toml", spec);
+    let out = dir.path().join("out");
+    let a = util::cushion()
+        .current_dir(dir.path())
+        .arg("search")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .code(1);
+    let err = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    for part in parts {
+        assert!(err.contains(part), "{err:?} does not mention {part:?}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.join("ranking.json").exists(), "nothing is written");
+}
+
+#[test]
+fn a_surface_search_writes_surface_designs_that_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = util::write(dir.path(), "spec.toml", &format!("{SPEC}{GRID24}"));
+    let out = dir.path().join("out");
+    util::cushion()
+        .arg("search")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("cells under the body"));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
+    let c = &v["certificate"];
+    let best = c["best"].as_f64().unwrap();
+    assert!(c["lower_bound"].as_f64().unwrap() <= best);
+    // 152 cells under the body, sets of 2 of 3 foams: 3 × (2^152 − 2).
+    assert!(c["designs_in_space"].as_f64().unwrap() > 1e45);
+    assert!(out.join("plots/pressure-map-rank-01.svg").is_file());
+    let design = out.join("designs/rank-01.toml");
+    let text = std::fs::read_to_string(&design).unwrap();
+    assert!(
+        text.contains("[grid]") && text.contains("materials"),
+        "{text}"
+    );
+    util::cushion()
+        .arg("simulate")
+        .arg(&design)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("PPI"));
+}
+
+#[test]
+fn bad_surface_specs_are_refused_before_any_work() {
+    // A strip occupant under a surface spec.
+    refused(
+        &SPEC.replace("[space]\n", "occupant = \"strip.toml\"\n[space]\n"),
+        &[("strip.toml", cushion::io::defaults::REFERENCE_OCCUPANT_TOML)],
+        &[
+            "spec.toml",
+            "occupant",
+            "strip.toml",
+            "strip occupant",
+            "occupant surface",
+        ],
+    );
+    // [space.grid] against an occupant surface of another grid.
+    let scan = "name = \"scan\"\nseated_mass_kg = 51.6\nload_fraction = 0.05\nmass_ratio = 7.6\nupper_body_fn_hz = 5\nupper_body_zeta = 0.475\n\
+                tissue_exponent_r = 0.4\ntissue_damping_kpa_s_per_m = 86.8\ntuberosity_from_back_mm = 6\nthigh_from_mm = 100\n\
+                thickness_mm = 20\nf0_kpa = 17.36\nclearance_mm = 1\n[grid]\nlateral_pitch_mm = 12\nfore_aft_pitch_mm = 12\nwidth_mm = 48\ndepth_mm = 24\n";
+    refused(
+        &(SPEC.replace("[space]\n", "occupant = \"scan.toml\"\n[space]\n") + GRID24),
+        &[("scan.toml", scan)],
+        &[
+            "spec.toml",
+            "space.grid",
+            "10 × 19 cells of 24 × 24 mm",
+            "scan.toml",
+            "2 × 2 cells of 12 × 12 mm",
+            "differs",
+        ],
+    );
+    // A grid that is not a whole number of cells.
+    refused(
+        &(SPEC.to_string() + &GRID24.replace("456", "450")),
+        &[],
+        &["spec.toml", "space.grid.depth_mm", "450", "whole number"],
+    );
+    // Regions: K = 0, a piece larger than the seat, regions on a strip, zones on a surface.
+    refused(
+        &SPEC.replace(
+            "set_sizes",
+            "assignment = \"regions\"\nmax_pieces = 0\nset_sizes",
+        ),
+        &[],
+        &["spec.toml", "space.max_pieces", "0", "at least one piece"],
+    );
+    refused(
+        &(SPEC.replace(
+            "set_sizes",
+            "assignment = \"regions\"\nmin_piece_mm = 500\nset_sizes",
+        ) + GRID24),
+        &[],
+        &[
+            "spec.toml",
+            "space.min_piece_mm",
+            "500",
+            "larger than the seat",
+            "240 × 456 mm",
+        ],
+    );
+    refused(
+        &SPEC.replace("surface = true\n", "assignment = \"regions\"\n"),
+        &[],
+        &[
+            "spec.toml",
+            "space.assignment",
+            "regions",
+            "space.surface = true",
+        ],
+    );
+    refused(
+        &SPEC.replace("set_sizes", "assignment = \"zones\"\nset_sizes"),
+        &[],
+        &["spec.toml", "space.assignment", "zones", "surface search"],
+    );
+}
