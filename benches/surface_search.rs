@@ -1,0 +1,64 @@
+//! Surface search benchmarks (docs/search.md "The surface search",
+//! docs/performance.md): the reference occupant surface at the default
+//! 12 × 12 mm pitch (608 covered cells), flat, one and two layers of 40 mm,
+//! sets of 2 and 3 materials, per-cell: the exact stage with its
+//! certificate (the whole stage: families ordered, solved and pruned).
+//!
+//! - `surface_exact/mat123`: the paper's three foams (target ≤ 10 s, 2 cores);
+//! - `surface_exact/library8`: the embedded library of 8 materials
+//!   (target ≤ 60 s, 2 cores).
+//!
+//! Run: `cargo bench --bench surface_search` (each sample is a whole exact
+//! stage; ten samples of the 8-material one take several minutes).
+use criterion::{criterion_group, criterion_main, Criterion};
+use cushion::io::defaults::{embedded_library, reference_surface};
+use cushion::io::search_spec_file::{parse_spec, validate_spec};
+use cushion::search::{Control, Progress, SearchObserver, SearchSetup, Stage};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// Stops the run when the exact stage is done.
+struct ExactOnly;
+impl SearchObserver for ExactOnly {
+    fn progress(&mut self, p: &Progress) -> Control {
+        if p.stage == Stage::Exact {
+            Control::Continue
+        } else {
+            Control::Stop
+        }
+    }
+}
+
+fn setup(materials: &str) -> SearchSetup {
+    let text = format!(
+        "name = \"bench\"\ntop_k = 1\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\n\
+         materials = {materials}\nset_sizes = [2, 3]\n[fidelity]\ncandidates = 16\n"
+    );
+    let lib = embedded_library();
+    let spec = validate_spec(parse_spec(&text, "bench.toml").unwrap(), "bench.toml", &lib).unwrap();
+    SearchSetup::new(spec, lib, reference_surface().occupant, vec![]).unwrap()
+}
+
+fn exact(c: &mut Criterion) {
+    let mut g = c.benchmark_group("surface_exact");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(5));
+    for (name, mats) in [
+        ("mat123", "[\"MAT1\", \"MAT2\", \"MAT3\"]"),
+        ("library8", "[]"),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                // A fresh setup each time: the chain tables are part of the work.
+                let s = setup(mats);
+                let mut st = s.initial_state();
+                cushion::search::run_search(&s, &mut st, &mut ExactOnly).unwrap();
+                black_box(st.certificate.map(|c| c.best))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, exact);
+criterion_main!(benches);
