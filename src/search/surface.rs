@@ -77,7 +77,7 @@ pub fn designs_log10(setup: &SearchSetup) -> Option<(f64, f64)> {
         let kf = k as f64;
         let s: f64 = (1..=k)
             .map(|j| {
-                let sign = if (k - j) % 2 == 0 { 1.0 } else { -1.0 };
+                let sign = if (k - j).is_multiple_of(2) { 1.0 } else { -1.0 };
                 sign * binom(k, j) * (j as f64 / kf).powf(e)
             })
             .sum();
