@@ -127,6 +127,12 @@ pub struct FamilyRecord {
     pub designs: Vec<(f64, Candidate)>,
 }
 
+/// A count of designs, read back: JSON writes a count beyond a float as
+/// `null` (see [`Certificate::designs_log10`]), which reads as infinity.
+fn count_or_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+}
+
 /// The certificate of the exact static stage, as MILP solvers report it.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
@@ -139,8 +145,10 @@ pub struct Certificate {
     /// `best − lower_bound`.
     pub gap: f64,
     /// Designs in the space (every family's members).
+    #[serde(deserialize_with = "count_or_null")]
     pub designs_in_space: f64,
     /// Of those, in contexts taller than the height limit (no solve needed).
+    #[serde(deserialize_with = "count_or_null")]
     pub designs_pruned_by_height: f64,
     /// `log10` of `designs_in_space` and `designs_pruned_by_height` when
     /// they exceed the range of a float (a surface search's per-cell space,

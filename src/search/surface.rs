@@ -340,7 +340,8 @@ fn pieces_fit(layer: &RegionLayer, g: &SurfaceGrid, mr: usize, mc: usize) -> boo
 /// grid's edge extended to it), the `k − 1` inserts covering most of the
 /// other cells kept, each of the material most used inside it; inserts are
 /// then dropped, smallest first, until every piece fits
-/// ([`pieces_fit`]) and the layer has at most `k` pieces.
+/// (at least `(mr, mc)` cells across along every row and column) and the
+/// layer has at most `k` pieces.
 pub fn layout_layer(
     mats: &[u16],
     weight: &[bool],

@@ -72,6 +72,55 @@ fn a_surface_search_writes_surface_designs_that_simulate() {
         .assert()
         .success()
         .stdout(predicate::str::contains("PPI"));
+    // A resume from the folder's checkpoint (the count beyond a float is
+    // null in JSON) writes the same ranking.
+    let ranking = std::fs::read_to_string(out.join("ranking.json")).unwrap();
+    util::cushion()
+        .args(["search", "--quiet", "--resume"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read_to_string(out.join("ranking.json")).unwrap(),
+        ranking
+    );
+}
+
+#[test]
+fn a_regions_search_writes_its_pieces_and_gap() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = SPEC.replace(
+        "set_sizes",
+        "assignment = \"regions\"\nmax_pieces = 3\nmin_piece_mm = 48\nset_sizes",
+    ) + GRID24;
+    let p = util::write(dir.path(), "spec.toml", &spec);
+    let out = dir.path().join("out");
+    util::cushion()
+        .arg("search")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("per-cell lower bound")
+                .and(predicate::str::contains("not proven optimal")),
+        );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("regions.json")).unwrap()).unwrap();
+    let (pmr, lb, gap) = (
+        v["best"]["static_pmr"].as_f64().unwrap(),
+        v["per_cell_lower_bound"].as_f64().unwrap(),
+        v["gap"].as_f64().unwrap(),
+    );
+    assert!(pmr >= lb && (gap - (pmr - lb)).abs() < 1e-12, "{v}");
+    let design = out.join("designs/regions.toml");
+    util::cushion()
+        .arg("simulate")
+        .arg(&design)
+        .assert()
+        .success();
 }
 
 #[test]

@@ -29,6 +29,7 @@ pub const RESULT_ENTRIES: &[&str] = &[
     "screen.json",
     "population.json",
     "population.csv",
+    "regions.json",
 ];
 
 /// A locked out directory.
