@@ -46,6 +46,7 @@ pub mod search_export;
 pub mod search_plots;
 pub mod simulation_plots;
 pub mod surface_html;
+pub mod surface_search_export;
 pub mod svg;
 #[cfg(test)]
 mod test_fixtures;

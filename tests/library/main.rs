@@ -24,5 +24,6 @@ mod search;
 mod shard;
 mod surface;
 mod surface_smooth;
+mod surface_search;
 mod vibration_record;
 mod workshop;
