@@ -196,19 +196,24 @@ impl Optima {
     }
 }
 
-/// One rigorous bisection step of the relaxed test on family `f`'s PMR
-/// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
-fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
-    let mid = 0.5 * (lo + hi);
+/// Family `f`'s rigorous relaxed test at the largest column force `t_n`
+/// \[N\]: false proves that no design of the family has every force `≤ t_n`.
+fn relaxed_test(setup: &SearchSetup, f: usize, t_n: f64) -> bool {
     let c = chains(setup, f);
-    let t = c.force_of(mid);
     // Within the ordering bracket the head tables answer, exactly as whole ones.
-    let p = if t <= c.head_force_n() {
+    let p = if t_n <= c.head_force_n() {
         FamilyProblem::for_ordering(c, &setup.families[f], machine(setup, f))
     } else {
         problem(setup, f)
     };
-    if p.may_be_feasible(t) {
+    p.may_be_feasible(t_n)
+}
+
+/// One rigorous bisection step of the relaxed test on family `f`'s PMR
+/// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
+fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
+    let mid = 0.5 * (lo + hi);
+    if relaxed_test(setup, f, chains(setup, f).force_of(mid)) {
         (lo, mid)
     } else {
         (mid, hi)
@@ -299,13 +304,17 @@ fn refine_near_misses(
 /// Best first: the unsettled families wait in a queue ordered by their
 /// proven lower bound `lo` (ties: canonical order). Each batch takes the
 /// families of least `lo` within the current threshold `t`: a family with
-/// fewer than `ORDER_STEPS` steps gets one more bisection step of the
-/// relaxed test on its bracket (from `ORDER_BRACKET`); one with all its
+/// fewer than `ORDER_STEPS` steps gets one more step of the relaxed test
+/// on its bracket `[lo, hi]` (from `ORDER_BRACKET`); one with all its
 /// steps is solved (`solve_family`, at most `EXACT_BATCH` per batch).
-/// After each batch, every queued family with `lo > t` is pruned with bound
-/// `lo` (the threshold only falls, so it stays pruned); the stage ends when
-/// the queue is empty. A family far above the threshold thus costs one or
-/// two tests instead of the whole ordering bisection.
+/// A step tests the midpoint, or the **incumbent threshold** `t` itself
+/// when `lo < t < (lo + hi)/2`: failing there prunes the family at once
+/// with bound `t` (no design of it lies within `t`, docs/search.md), and
+/// passing leaves the bracket `[lo, t]`, at most half the old one. After
+/// each batch, every queued family with `lo > t` is pruned with bound `lo`
+/// (the threshold only falls, so it stays pruned); the stage ends when the
+/// queue is empty. Once the threshold is near its final value, a family
+/// above it costs one relaxed test instead of a bisection down to it.
 pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     let total = setup.order.len() as u64;
@@ -372,12 +381,28 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         enum Step {
             Test(f64, Open),
             Solved(FamilyRecord),
+            /// Proven to hold no design within the threshold (PMR).
+            Pruned(f64),
         }
         let out: Vec<Step> = batch
             .par_iter()
             .map(|&(f, lo, o)| {
                 if o.steps >= ORDER_STEPS {
                     return Step::Solved(solve_family(setup, f, t));
+                }
+                // The threshold inside the bracket's lower half: the test at
+                // it prunes the family, or halves the bracket at least.
+                if lo < t && t < 0.5 * (lo + o.hi) {
+                    if !relaxed_test(setup, f, chains(setup, f).force_of(t)) {
+                        return Step::Pruned(t);
+                    }
+                    return Step::Test(
+                        lo,
+                        Open {
+                            hi: t,
+                            steps: o.steps + 1,
+                        },
+                    );
                 }
                 let (lo, hi) = relaxed_step(setup, f, lo, o.hi);
                 Step::Test(
@@ -394,6 +419,14 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                 Step::Test(lo, o) => {
                     open[f] = Some(o);
                     queue.insert((lo.to_bits(), f));
+                }
+                Step::Pruned(lo) => {
+                    // `open[f]` keeps the bracket, for a shard's refinement below.
+                    state.families[f] = Some(FamilyRecord {
+                        lower_bound_pmr: Some(lo),
+                        designs: vec![],
+                    });
+                    done += 1;
                 }
                 Step::Solved(rec) => {
                     open[f] = None;

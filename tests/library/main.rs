@@ -21,6 +21,7 @@ mod population_search;
 mod pressure_mat;
 mod properties;
 mod search;
+mod set_pruning;
 mod shard;
 mod surface;
 mod vibration_record;
