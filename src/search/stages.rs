@@ -47,6 +47,10 @@ const PROOF_TOL_PMR: f64 = 1e-7;
 /// Rigorous bisection steps of a family's ordering bracket, on PMR in
 /// [`ORDER_BRACKET`] (resolution 1/32), before it is solved.
 const ORDER_STEPS: usize = 5;
+/// Ordering steps after which a family is solved while fewer optima are
+/// known than the threshold needs (bracket width 1/8): the incumbent
+/// threshold falls early, and with it the cost of every later family.
+const EARLY_STEPS: usize = 3;
 /// Bracket of the ordering bisection: families beyond 2 come last.
 const ORDER_BRACKET: (f64, f64) = (1.0, super::bottleneck::HEAD_PMR);
 
@@ -299,14 +303,36 @@ fn refine_near_misses(
     solved
 }
 
+/// The families `todo` (canonical order) taken in turns across their
+/// contexts: the first family of each context, then the second of each,
+/// and so on. Among families of equal bound the exact stage takes them in
+/// this order, so that every context's families are solved early and the
+/// threshold falls early, whichever context holds the best designs.
+fn interleaved(setup: &SearchSetup, todo: &[usize]) -> Vec<usize> {
+    let mut seen: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut keyed: Vec<(usize, usize, usize)> = todo
+        .iter()
+        .map(|&f| {
+            let c = setup.family_context[f];
+            let i = seen.entry(c).or_insert(0);
+            *i += 1;
+            (*i, c, f)
+        })
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|x| x.2).collect()
+}
+
 /// Stage 1: the exact static stage.
 ///
 /// Best first: the unsettled families wait in a queue ordered by their
-/// proven lower bound `lo` (ties: canonical order). Each batch takes the
-/// families of least `lo` within the current threshold `t`: a family with
-/// fewer than `ORDER_STEPS` steps gets one more step of the relaxed test
-/// on its bracket `[lo, hi]` (from `ORDER_BRACKET`); one with all its
-/// steps is solved (`solve_family`, at most `EXACT_BATCH` per batch).
+/// proven lower bound `lo` (ties: the bracket's top `hi`, then the order
+/// of `interleaved`). Each batch takes the families of least `lo` within
+/// the current threshold `t`: a family with fewer than `ORDER_STEPS` steps
+/// (`EARLY_STEPS` while fewer optima are known than the threshold needs)
+/// gets one more step of the relaxed test on its bracket `[lo, hi]` (from
+/// `ORDER_BRACKET`); one with all its steps is solved (`solve_family`, at
+/// most `EXACT_BATCH` per batch).
 /// A step tests the midpoint, or the **incumbent threshold** `t` itself
 /// when `lo < t < (lo + hi)/2`: failing there prunes the family at once
 /// with bound `t` (no design of it lies within `t`, docs/search.md), and
@@ -338,24 +364,36 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
     let mut optima = Optima::of(&state.families);
     let mut open: Vec<Option<Open>> = vec![None; setup.families.len()];
-    let mut queue: std::collections::BTreeSet<(u64, usize)> = std::collections::BTreeSet::new();
+    // Ties of the queue: the families' places in `turn` (`rank[f]`).
+    let turn = interleaved(setup, &todo);
+    let mut rank = vec![usize::MAX; setup.families.len()];
+    for (r, &f) in turn.iter().enumerate() {
+        rank[f] = r;
+    }
+    let mut queue: std::collections::BTreeSet<(u64, u64, usize)> =
+        std::collections::BTreeSet::new();
     for &f in &todo {
         open[f] = Some(Open {
             hi: ORDER_BRACKET.1,
             steps: 0,
         });
         // Bounds are positive, so their bits order like the values.
-        queue.insert((ORDER_BRACKET.0.to_bits(), f));
+        queue.insert((
+            ORDER_BRACKET.0.to_bits(),
+            ORDER_BRACKET.1.to_bits(),
+            rank[f],
+        ));
     }
     let mut done = total - todo.len() as u64;
     loop {
         let t = optima.threshold(k, fi.candidate_tolerance_pmr);
         // Settle what the threshold prunes.
-        while let Some(&(lo, f)) = queue.last() {
+        while let Some(&(lo, _, r)) = queue.last() {
             if f64::from_bits(lo) <= t {
                 break;
             }
             queue.pop_last();
+            let f = turn[r];
             // `open[f]` keeps the bracket, for a shard's refinement below.
             state.families[f] = Some(FamilyRecord {
                 lower_bound_pmr: Some(f64::from_bits(lo)),
@@ -363,11 +401,20 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             });
             done += 1;
         }
+        // Until `k` optima are known the threshold is the best plus the
+        // tolerance: families are solved after fewer ordering steps, so
+        // that `k` optima, and a threshold near its final value, come early.
+        let steps_to_solve = if optima.sorted.len() < k {
+            EARLY_STEPS
+        } else {
+            ORDER_STEPS
+        };
         let mut batch: Vec<(usize, f64, Open)> = Vec::new();
         let mut solves = 0;
-        while let Some(&(lo, f)) = queue.first() {
+        while let Some(&(lo, _, r)) = queue.first() {
+            let f = turn[r];
             let o = open[f].expect("a queued family is open");
-            let solve = o.steps >= ORDER_STEPS;
+            let solve = o.steps >= steps_to_solve;
             if batch.len() == TEST_BATCH || (solve && solves == EXACT_BATCH) {
                 break;
             }
@@ -387,7 +434,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         let out: Vec<Step> = batch
             .par_iter()
             .map(|&(f, lo, o)| {
-                if o.steps >= ORDER_STEPS {
+                if o.steps >= steps_to_solve {
                     return Step::Solved(solve_family(setup, f, t));
                 }
                 // The threshold inside the bracket's lower half: the test at
@@ -418,7 +465,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             match step {
                 Step::Test(lo, o) => {
                     open[f] = Some(o);
-                    queue.insert((lo.to_bits(), f));
+                    queue.insert((lo.to_bits(), o.hi.to_bits(), rank[f]));
                 }
                 Step::Pruned(lo) => {
                     // `open[f]` keeps the bracket, for a shard's refinement below.

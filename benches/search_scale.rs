@@ -1,0 +1,54 @@
+//! The default search against the library size: `search-scale/default-N`
+//! runs the whole default search (`designs/search-default.toml`, every
+//! stage) on the embedded library extended to `N` materials with stiffened
+//! variants (`materials::variants`), for N = 64, 128 and 256, on all cores.
+//! Before timing, the 64-material run's certificate is checked against the
+//! regression values of `tests/library/set_pruning.rs`.
+//!
+//! One sample of the 256-material search takes minutes: select a size, e.g.
+//! `cargo bench --bench search_scale -- default-64`.
+use criterion::{criterion_group, criterion_main, Criterion};
+use cushion::io::search_spec_file::{default_spec, validate_spec};
+use cushion::materials::variants::with_stiffer_variants;
+use cushion::search::{run_search, Certificate, NoObserver, RunOutcome, SearchSetup};
+use std::hint::black_box;
+
+/// The certificate of the default search on the `n`-material library.
+fn search(n: usize) -> Certificate {
+    let lib = with_stiffer_variants(&cushion::io::defaults::embedded_library(), n);
+    let spec = validate_spec(default_spec(), "default", &lib).expect("the default spec is valid");
+    let setup = SearchSetup::new(
+        spec,
+        lib,
+        cushion::io::defaults::reference_occupant(),
+        vec![],
+    )
+    .expect("setup");
+    let mut st = setup.initial_state();
+    match run_search(&setup, &mut st, &mut NoObserver).expect("search") {
+        RunOutcome::Finished(r) => r.certificate,
+        other => panic!("the search did not finish: {other:?}"),
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("search-scale");
+    g.sample_size(10);
+    for n in [64, 128, 256] {
+        g.bench_function(format!("default-{n}"), |b| {
+            if n == 64 {
+                let cert = search(64);
+                assert_eq!(
+                    (cert.best, cert.lower_bound),
+                    (1.02236099303417016, 1.02236089536563446),
+                    "the 64-material certificate is the regression value"
+                );
+            }
+            b.iter(|| black_box(search(n).best))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
