@@ -39,8 +39,8 @@ fn bench(c: &mut Criterion) {
             if n == 64 {
                 let cert = search(64);
                 assert_eq!(
-                    (cert.best, cert.lower_bound),
-                    (1.02236099303417016, 1.02236089536563446),
+                    format!("{:.17e} {:.17e}", cert.best, cert.lower_bound),
+                    "1.02236099303417016e0 1.02236089536563446e0",
                     "the 64-material certificate is the regression value"
                 );
             }
