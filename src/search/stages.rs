@@ -47,6 +47,10 @@ const PROOF_TOL_PMR: f64 = 1e-7;
 /// Rigorous bisection steps of a family's ordering bracket, on PMR in
 /// [`ORDER_BRACKET`] (resolution 1/32), before it is solved.
 const ORDER_STEPS: usize = 5;
+/// Ordering steps after which a family is solved while fewer optima are
+/// known than the threshold needs (bracket width 1/8): the incumbent
+/// threshold falls early, and with it the cost of every later family.
+const EARLY_STEPS: usize = 3;
 /// Bracket of the ordering bisection: families beyond 2 come last.
 const ORDER_BRACKET: (f64, f64) = (1.0, super::bottleneck::HEAD_PMR);
 
@@ -196,19 +200,24 @@ impl Optima {
     }
 }
 
-/// One rigorous bisection step of the relaxed test on family `f`'s PMR
-/// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
-fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
-    let mid = 0.5 * (lo + hi);
+/// Family `f`'s rigorous relaxed test at the largest column force `t_n`
+/// \[N\]: false proves that no design of the family has every force `≤ t_n`.
+fn relaxed_test(setup: &SearchSetup, f: usize, t_n: f64) -> bool {
     let c = chains(setup, f);
-    let t = c.force_of(mid);
     // Within the ordering bracket the head tables answer, exactly as whole ones.
-    let p = if t <= c.head_force_n() {
+    let p = if t_n <= c.head_force_n() {
         FamilyProblem::for_ordering(c, &setup.families[f], machine(setup, f))
     } else {
         problem(setup, f)
     };
-    if p.may_be_feasible(t) {
+    p.may_be_feasible(t_n)
+}
+
+/// One rigorous bisection step of the relaxed test on family `f`'s PMR
+/// bracket `[lo, hi]`: the half that holds the family's relaxed bound.
+fn relaxed_step(setup: &SearchSetup, f: usize, lo: f64, hi: f64) -> (f64, f64) {
+    let mid = 0.5 * (lo + hi);
+    if relaxed_test(setup, f, chains(setup, f).force_of(mid)) {
         (lo, mid)
     } else {
         (mid, hi)
@@ -294,18 +303,44 @@ fn refine_near_misses(
     solved
 }
 
+/// The families `todo` (canonical order) taken in turns across their
+/// contexts: the first family of each context, then the second of each,
+/// and so on. Among families of equal bound the exact stage takes them in
+/// this order, so that every context's families are solved early and the
+/// threshold falls early, whichever context holds the best designs.
+fn interleaved(setup: &SearchSetup, todo: &[usize]) -> Vec<usize> {
+    let mut seen: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut keyed: Vec<(usize, usize, usize)> = todo
+        .iter()
+        .map(|&f| {
+            let c = setup.family_context[f];
+            let i = seen.entry(c).or_insert(0);
+            *i += 1;
+            (*i, c, f)
+        })
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|x| x.2).collect()
+}
+
 /// Stage 1: the exact static stage.
 ///
 /// Best first: the unsettled families wait in a queue ordered by their
-/// proven lower bound `lo` (ties: canonical order). Each batch takes the
-/// families of least `lo` within the current threshold `t`: a family with
-/// fewer than `ORDER_STEPS` steps gets one more bisection step of the
-/// relaxed test on its bracket (from `ORDER_BRACKET`); one with all its
-/// steps is solved (`solve_family`, at most `EXACT_BATCH` per batch).
-/// After each batch, every queued family with `lo > t` is pruned with bound
-/// `lo` (the threshold only falls, so it stays pruned); the stage ends when
-/// the queue is empty. A family far above the threshold thus costs one or
-/// two tests instead of the whole ordering bisection.
+/// proven lower bound `lo` (ties: the bracket's top `hi`, then the order
+/// of `interleaved`). Each batch takes the families of least `lo` within
+/// the current threshold `t`: a family with fewer than `ORDER_STEPS` steps
+/// (`EARLY_STEPS` while fewer optima are known than the threshold needs)
+/// gets one more step of the relaxed test on its bracket `[lo, hi]` (from
+/// `ORDER_BRACKET`); one with all its steps is solved (`solve_family`, at
+/// most `EXACT_BATCH` per batch).
+/// A step tests the midpoint, or the **incumbent threshold** `t` itself
+/// when `lo < t < (lo + hi)/2`: failing there prunes the family at once
+/// with bound `t` (no design of it lies within `t`, docs/search.md), and
+/// passing leaves the bracket `[lo, t]`, at most half the old one. After
+/// each batch, every queued family with `lo > t` is pruned with bound `lo`
+/// (the threshold only falls, so it stays pruned); the stage ends when the
+/// queue is empty. Once the threshold is near its final value, a family
+/// above it costs one relaxed test instead of a bisection down to it.
 pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, SearchError> {
     let setup = r.setup;
     let total = setup.order.len() as u64;
@@ -329,24 +364,36 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .map_or(fi.candidates, |s| fi.candidates.div_ceil(s.count).max(1));
     let mut optima = Optima::of(&state.families);
     let mut open: Vec<Option<Open>> = vec![None; setup.families.len()];
-    let mut queue: std::collections::BTreeSet<(u64, usize)> = std::collections::BTreeSet::new();
+    // Ties of the queue: the families' places in `turn` (`rank[f]`).
+    let turn = interleaved(setup, &todo);
+    let mut rank = vec![usize::MAX; setup.families.len()];
+    for (r, &f) in turn.iter().enumerate() {
+        rank[f] = r;
+    }
+    let mut queue: std::collections::BTreeSet<(u64, u64, usize)> =
+        std::collections::BTreeSet::new();
     for &f in &todo {
         open[f] = Some(Open {
             hi: ORDER_BRACKET.1,
             steps: 0,
         });
         // Bounds are positive, so their bits order like the values.
-        queue.insert((ORDER_BRACKET.0.to_bits(), f));
+        queue.insert((
+            ORDER_BRACKET.0.to_bits(),
+            ORDER_BRACKET.1.to_bits(),
+            rank[f],
+        ));
     }
     let mut done = total - todo.len() as u64;
     loop {
         let t = optima.threshold(k, fi.candidate_tolerance_pmr);
         // Settle what the threshold prunes.
-        while let Some(&(lo, f)) = queue.last() {
+        while let Some(&(lo, _, r)) = queue.last() {
             if f64::from_bits(lo) <= t {
                 break;
             }
             queue.pop_last();
+            let f = turn[r];
             // `open[f]` keeps the bracket, for a shard's refinement below.
             state.families[f] = Some(FamilyRecord {
                 lower_bound_pmr: Some(f64::from_bits(lo)),
@@ -354,11 +401,20 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             });
             done += 1;
         }
+        // Until `k` optima are known the threshold is the best plus the
+        // tolerance: families are solved after fewer ordering steps, so
+        // that `k` optima, and a threshold near its final value, come early.
+        let steps_to_solve = if optima.sorted.len() < k {
+            EARLY_STEPS
+        } else {
+            ORDER_STEPS
+        };
         let mut batch: Vec<(usize, f64, Open)> = Vec::new();
         let mut solves = 0;
-        while let Some(&(lo, f)) = queue.first() {
+        while let Some(&(lo, _, r)) = queue.first() {
+            let f = turn[r];
             let o = open[f].expect("a queued family is open");
-            let solve = o.steps >= ORDER_STEPS;
+            let solve = o.steps >= steps_to_solve;
             if batch.len() == TEST_BATCH || (solve && solves == EXACT_BATCH) {
                 break;
             }
@@ -372,12 +428,28 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         enum Step {
             Test(f64, Open),
             Solved(FamilyRecord),
+            /// Proven to hold no design within the threshold (PMR).
+            Pruned(f64),
         }
         let out: Vec<Step> = batch
             .par_iter()
             .map(|&(f, lo, o)| {
-                if o.steps >= ORDER_STEPS {
+                if o.steps >= steps_to_solve {
                     return Step::Solved(solve_family(setup, f, t));
+                }
+                // The threshold inside the bracket's lower half: the test at
+                // it prunes the family, or halves the bracket at least.
+                if lo < t && t < 0.5 * (lo + o.hi) {
+                    if !relaxed_test(setup, f, chains(setup, f).force_of(t)) {
+                        return Step::Pruned(t);
+                    }
+                    return Step::Test(
+                        lo,
+                        Open {
+                            hi: t,
+                            steps: o.steps + 1,
+                        },
+                    );
                 }
                 let (lo, hi) = relaxed_step(setup, f, lo, o.hi);
                 Step::Test(
@@ -393,7 +465,15 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             match step {
                 Step::Test(lo, o) => {
                     open[f] = Some(o);
-                    queue.insert((lo.to_bits(), f));
+                    queue.insert((lo.to_bits(), o.hi.to_bits(), rank[f]));
+                }
+                Step::Pruned(lo) => {
+                    // `open[f]` keeps the bracket, for a shard's refinement below.
+                    state.families[f] = Some(FamilyRecord {
+                        lower_bound_pmr: Some(lo),
+                        designs: vec![],
+                    });
+                    done += 1;
                 }
                 Step::Solved(rec) => {
                     open[f] = None;
