@@ -115,8 +115,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if super::simulate_surface::is_surface_design(&args.input) {
         return super::report_surface::run(&args);
     }
+    if super::report_surface::is_surface_search_folder(&args.input) {
+        return super::report_surface::run_folder(&args);
+    }
     if args.stl.is_some() {
-        anyhow::bail!("--stl: STL solids are made of surface designs (docs/workshop.md); '{}' is a strip design or a search folder", args.input);
+        anyhow::bail!("--stl: STL solids are made of surface designs (docs/workshop.md); '{}' is a strip design or a strip search folder", args.input);
     }
     let cfg = options(&args)?;
     if cfg.nonlinear {

@@ -15,7 +15,7 @@ use cushion::cushion::Design;
 use cushion::io::defaults;
 use cushion::io::material_meta::{embedded_material_meta, material_meta_dir};
 use cushion::report::dxf_drawing::drawing_to_string;
-use cushion::report::surface_html::{surface_report_html, SurfaceReport};
+use cushion::report::surface_html::{surface_report_html, Buildability, SurfaceReport};
 use cushion::report::workshop::cutting::{surface_cutting_csv, surface_cutting_list};
 use cushion::report::workshop::drawing::surface_drawing;
 use cushion::report::workshop::stl::surface_stl_files;
@@ -63,8 +63,96 @@ fn write_stl_dir(
     Ok(())
 }
 
+/// Whether `input` is the folder of a surface search: a `ranking.json`
+/// and a surface design file as `designs/rank-01.toml`.
+pub fn is_surface_search_folder(input: &str) -> bool {
+    let dir = Path::new(input);
+    dir.join("ranking.json").is_file()
+        && std::fs::read_to_string(dir.join("designs/rank-01.toml"))
+            .map(|t| cushion::io::surface_file::is_surface_file(&t))
+            .unwrap_or(false)
+}
+
+/// The cost of buildability from a surface search folder's `regions.json`.
+fn buildability(dir: &Path) -> anyhow::Result<Option<Buildability>> {
+    let p = dir.join("regions.json");
+    if !p.is_file() {
+        return Ok(None);
+    }
+    let text =
+        std::fs::read_to_string(&p).with_context(|| format!("{}: cannot read", p.display()))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}: not JSON", p.display()))?;
+    let num = |k: &str| -> anyhow::Result<f64> {
+        v[k].as_f64()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| anyhow::anyhow!("{}: {k}: a finite number is missing", p.display()))
+    };
+    Ok(Some(Buildability {
+        method: v["method"].as_str().unwrap_or_default().to_string(),
+        max_pieces: num("max_pieces")? as usize,
+        min_piece_mm: num("min_piece_mm")?,
+        per_cell_lower_bound: num("per_cell_lower_bound")?,
+        per_cell_best: num("per_cell_best")?,
+        regions_pmr: v["best"]["static_pmr"].as_f64(),
+        gap: v["gap"].as_f64(),
+    }))
+}
+
+/// Runs `cushion report` on a surface search folder: the regions design
+/// (`designs/regions.toml`) when the search made one, else the design of
+/// `--rank`, with the cost of buildability from `regions.json`. The
+/// occupant surface is `--occupant`, else the search's own (`spec.occupant`
+/// of its checkpoint, when that file is there), else the reference one.
+pub fn run_folder(args: &Args) -> anyhow::Result<()> {
+    let dir = Path::new(&args.input);
+    let regions = dir.join("designs/regions.toml");
+    let design = if regions.is_file() {
+        regions
+    } else {
+        dir.join(format!("designs/rank-{:02}.toml", args.rank))
+    };
+    if !design.is_file() {
+        anyhow::bail!(
+            "{}: --rank {}: the folder has no {}",
+            args.input,
+            args.rank,
+            design.display()
+        );
+    }
+    let mut occupant = args.occupant.first().cloned();
+    if occupant.is_none() {
+        let spec_occupant = std::fs::read_to_string(dir.join("checkpoint.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["spec"]["occupant"].as_str().map(std::path::PathBuf::from));
+        occupant = spec_occupant.filter(|p| p.is_file());
+    }
+    run_design(
+        args,
+        &design.display().to_string(),
+        occupant.as_deref(),
+        buildability(dir)?,
+    )
+}
+
 /// Runs `cushion report` on a surface design.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    run_design(
+        args,
+        &args.input,
+        args.occupant.first().map(|p| p.as_path()),
+        None,
+    )
+}
+
+/// The report of the surface design `input` for `occupant` (see the module docs).
+fn run_design(
+    args: &Args,
+    input: &str,
+    occupant: Option<&Path>,
+    build: Option<Buildability>,
+) -> anyhow::Result<()> {
     if args.out.is_none() && args.cutting_list.is_none() && args.dxf.is_none() && args.stl.is_none()
     {
         return Err(super::output::clap_usage(
@@ -81,11 +169,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Some(dir) => material_meta_dir(dir),
         None => embedded_material_meta(),
     };
-    let d = surface_design(&args.input, &lib)?;
-    let surf = occupant_surface(args.occupant.first().map(|p| p.as_path()), d.grid)
-        .with_context(|| format!("{}: design '{}'", args.input, d.design.name))?;
+    let d = surface_design(input, &lib)?;
+    let surf = occupant_surface(occupant, d.grid)
+        .with_context(|| format!("{input}: design '{}'", d.design.name))?;
     let layout = SeatLayout::new(&d, &surf)
-        .with_context(|| format!("{}: design '{}'", args.input, d.design.name))?;
+        .with_context(|| format!("{input}: design '{}'", d.design.name))?;
     let pieces = layout.pieces();
     if let Some(p) = &args.cutting_list {
         let list = surface_cutting_list(&layout, &pieces, &lib, &meta)?;
@@ -144,6 +232,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             cutting: &cutting,
             runs: &runs,
             occupant: &surf.occupant.name,
+            buildability: build.as_ref(),
         });
         write_out(out, &html)?;
     }

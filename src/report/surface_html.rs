@@ -29,6 +29,28 @@ pub struct SurfaceReport<'a> {
     pub runs: &'a [SurfaceRun],
     /// The occupant surface's name.
     pub occupant: &'a str,
+    /// The cost of buildability, from a surface search with regions.
+    pub buildability: Option<&'a Buildability>,
+}
+
+/// The cost of buildability of a surface search's regions design
+/// (docs/search.md, "Regions: designs that can be cut").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Buildability {
+    /// How the regions design was found, in words.
+    pub method: String,
+    /// At most this many pieces per layer.
+    pub max_pieces: usize,
+    /// Each piece at least this wide in both directions \[mm\].
+    pub min_piece_mm: f64,
+    /// The per-cell search's proven lower bound of the static PMR.
+    pub per_cell_lower_bound: f64,
+    /// The per-cell search's certified best static PMR.
+    pub per_cell_best: f64,
+    /// The regions design's static PMR (None: none was feasible).
+    pub regions_pmr: Option<f64>,
+    /// `regions_pmr − per_cell_lower_bound`.
+    pub gap: Option<f64>,
 }
 
 fn layout_section(r: &SurfaceReport) -> String {
@@ -164,8 +186,30 @@ fn cutting_section(r: &SurfaceReport) -> String {
         + &sortable("surface-cutting-list", &head, &rows)
 }
 
-fn buildability_section(_: &SurfaceReport) -> String {
-    na_because("a design file carries no search bound; the cost of buildability is the gap between a regions design and the per-cell lower bound of a surface search")
+fn buildability_section(r: &SurfaceReport) -> String {
+    let Some(b) = r.buildability else {
+        return na_because("a design file carries no search bound; the cost of buildability is the gap between a regions design and the per-cell lower bound of a surface search with assignment = \"regions\"");
+    };
+    let opt = |v: Option<f64>, d: usize| v.map_or("none feasible".to_string(), |v| num(v, d));
+    let mut s = kv_table(&[
+        ("pieces per layer, at most", b.max_pieces.to_string()),
+        ("piece width, at least", format!("{} mm", b.min_piece_mm)),
+        (
+            "per-cell lower bound (static PMR, proven)",
+            num(b.per_cell_lower_bound, 6),
+        ),
+        (
+            "per-cell best (static PMR, certified)",
+            num(b.per_cell_best, 6),
+        ),
+        ("regions design found (static PMR)", opt(b.regions_pmr, 6)),
+        ("cost of buildability, at most", opt(b.gap, 6)),
+    ]);
+    s += &format!(
+        "<p>The regions design is the best found, not proven optimal: {}. Its gap to the per-cell lower bound bounds both what buildability costs and how far it is from the best regions design.</p>\n",
+        super::html::esc(&b.method)
+    );
+    s
 }
 
 /// The page (see the module docs).

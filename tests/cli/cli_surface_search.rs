@@ -121,6 +121,36 @@ fn a_regions_search_writes_its_pieces_and_gap() {
         .arg(&design)
         .assert()
         .success();
+    // The report of the folder: the regions design's pieces, counted by
+    // the workshop's own connected components, are at most max_pieces per
+    // layer (a mirrored pair is one piece), and the page states the bound
+    // and the gap of regions.json.
+    let page = dir.path().join("page.html");
+    let a = util::cushion()
+        .arg("report")
+        .arg(&out)
+        .args(["--cutting-list", "-", "--out"])
+        .arg(&page)
+        .assert()
+        .success();
+    let csv = String::from_utf8_lossy(&a.get_output().stdout).to_string();
+    for layer in ["1"] {
+        let pieces = csv
+            .lines()
+            .skip(1)
+            .filter(|l| l.split(',').nth(1) == Some(layer))
+            .count();
+        assert!(
+            (1..=3).contains(&pieces),
+            "layer {layer}: {pieces} pieces\n{csv}"
+        );
+    }
+    let html = std::fs::read_to_string(&page).unwrap();
+    let fmt = |v: f64| format!("{v:.6}");
+    for want in [fmt(lb), fmt(gap), fmt(pmr)] {
+        assert!(html.contains(&want), "{want} not in the page");
+    }
+    assert!(html.contains("not proven optimal"));
 }
 
 #[test]
