@@ -134,17 +134,13 @@ fn a_regions_search_writes_its_pieces_and_gap() {
         .assert()
         .success();
     let csv = String::from_utf8_lossy(&a.get_output().stdout).to_string();
-    for layer in ["1"] {
-        let pieces = csv
-            .lines()
-            .skip(1)
-            .filter(|l| l.split(',').nth(1) == Some(layer))
-            .count();
-        assert!(
-            (1..=3).contains(&pieces),
-            "layer {layer}: {pieces} pieces\n{csv}"
-        );
-    }
+    // One layer in this spec.
+    let pieces = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(1) == Some("1"))
+        .count();
+    assert!((1..=3).contains(&pieces), "{pieces} pieces\n{csv}");
     let html = std::fs::read_to_string(&page).unwrap();
     let fmt = |v: f64| format!("{v:.6}");
     for want in [fmt(lb), fmt(gap), fmt(pmr)] {
