@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 /// Raw arguments of `cushion check`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Design files or reference design names.
+    /// Design files or reference design names (strip or surface designs).
     #[arg(required = true, value_name = "DESIGN")]
     pub designs: Vec<String>,
     /// Guideline file (default: the shipped designs/guidelines/default.toml).
@@ -73,8 +73,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(p) => load_guidelines(p)?,
         None => default_guidelines(),
     };
+    let surface = |arg: &str| super::simulate_surface::is_surface_design(arg);
+    // Strip occupants, read only when a strip design is checked (an
+    // occupant surface file is not a strip occupant).
     let occupants: Vec<Occupant> = if args.occupant.is_empty() {
         vec![cushion::io::defaults::reference_occupant()]
+    } else if args.designs.iter().all(|d| surface(d)) {
+        Vec::new()
     } else {
         args.occupant
             .iter()
@@ -85,9 +90,29 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut reports = Vec::with_capacity(args.designs.len());
     let mut timing = Vec::with_capacity(args.designs.len());
     for arg in &args.designs {
-        let d = design(arg, &lib)?;
         let (started, clock) = (chrono::Utc::now(), std::time::Instant::now());
-        reports.push(check(&d, &guidelines, &ctx).with_context(|| arg.clone())?);
+        if surface(arg) {
+            // A whole-seat design is held to the guidelines on its occupant
+            // surface's contact model (one column per covered cell).
+            if args.occupant.len() > 1 {
+                anyhow::bail!("--occupant: a surface design is checked for one occupant surface, not a population");
+            }
+            let sd = super::simulate_surface::surface_design(arg, &lib)?;
+            let surf = super::simulate_surface::occupant_surface(
+                args.occupant.first().map(|p| p.as_path()),
+                sd.grid,
+            )
+            .with_context(|| format!("{arg}: design '{}'", sd.design.name))?;
+            let strip = sd
+                .on(&surf)
+                .with_context(|| format!("{arg}: design '{}'", sd.design.name))?;
+            let one = [surf.occupant.clone()];
+            let sctx = CheckContext::new(&one, &lib);
+            reports.push(check(&strip, &guidelines, &sctx).with_context(|| arg.clone())?);
+        } else {
+            let d = design(arg, &lib)?;
+            reports.push(check(&d, &guidelines, &ctx).with_context(|| arg.clone())?);
+        }
         timing.push((started, clock.elapsed().as_secs_f64()));
     }
     let to_stdout = |p: &Option<PathBuf>| p.as_deref() == Some(Path::new("-"));

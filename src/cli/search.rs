@@ -43,6 +43,9 @@ pub struct Args {
     /// Material library directory (overrides the spec's materials_dir).
     #[arg(long)]
     pub materials: Option<PathBuf>,
+    /// Occupant file (overrides the spec's occupant): a strip occupant, or for a surface spec an occupant surface such as `occupant from-pressure-map` writes.
+    #[arg(long, value_name = "FILE")]
+    pub occupant: Option<PathBuf>,
     /// Top designs written as design files, drawn and swept nonlinearly (overrides top_k).
     #[arg(long)]
     pub top: Option<usize>,
@@ -59,7 +62,7 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<crate::cli::output::OutputTarget>,
     /// Resume the interrupted search (or shard) whose out directory is DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "materials", "top", "seed", "out", "shard"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "materials", "occupant", "top", "seed", "out", "shard"])]
     pub resume: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
@@ -178,6 +181,9 @@ fn configure(a: Args) -> anyhow::Result<Config> {
     }
     if let Some(m) = &a.materials {
         spec.materials_dir = Some(m.display().to_string());
+    }
+    if let Some(o) = &a.occupant {
+        spec.occupant = Some(o.display().to_string());
     }
     if let Some(k) = a.top {
         if k == 0 {

@@ -328,3 +328,109 @@ fn a_load_far_from_the_mass_warns() {
         "{err}"
     );
 }
+
+/// Static PMR `max F / mean F` over the covered cells of a surface
+/// simulation's JSON (the certificate's objective).
+fn pmr_of(j: &serde_json::Value) -> f64 {
+    let f: Vec<f64> = j["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["force_n"].as_f64().unwrap())
+        .collect();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    f.iter().cloned().fold(0.0, f64::max) / mean
+}
+
+/// The certified best static PMR of a search folder, and the design file
+/// of the ranked design that has it (the ranking is by score, so it need
+/// not be rank 1).
+fn certified_best(out: &Path) -> (f64, PathBuf) {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
+    let best = v["certificate"]["best"].as_f64().unwrap();
+    let r = v["ranking"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| (r["objectives"]["static_pmr"].as_f64().unwrap() - best).abs() < 1e-12 * best)
+        .expect("the certified best design is ranked");
+    (
+        best,
+        out.join(
+            r["design_file"]
+                .as_str()
+                .expect("its design file is written"),
+        ),
+    )
+}
+
+/// The loop closed: a person fitted to a map (the reference surface's, on
+/// the flat homogeneous cushion) is searched for with `search --occupant`,
+/// and the design found for the fitted person, simulated on the person who
+/// made the map, is within 2 % of the certified optimum for that person.
+#[test]
+fn a_search_for_the_fitted_person_lands_near_the_search_for_the_true_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
+    let person = dir.path().join("person.toml");
+    util::cushion()
+        .args([
+            "occupant",
+            "from-pressure-map",
+            rec.to_str().unwrap(),
+            "--cushion",
+            "surface-flat-homogeneous",
+            "--mass",
+            "68.8",
+            "--out",
+        ])
+        .arg(&person)
+        .assert()
+        .success();
+    let spec = util::write(
+        dir.path(),
+        "spec.toml",
+        "name = \"fit\"\ntop_k = 8\nranking_size = 8\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1]\n\
+         materials = [\"MAT1\", \"MAT2\", \"MAT3\"]\nset_sizes = [2]\n[fidelity]\ncandidates = 4\n",
+    );
+    let (fitted, truth) = (dir.path().join("fitted"), dir.path().join("truth"));
+    util::cushion()
+        .arg("search")
+        .arg(&spec)
+        .arg("--occupant")
+        .arg(&person)
+        .arg("--out")
+        .arg(&fitted)
+        .arg("--quiet")
+        .assert()
+        .success();
+    util::cushion()
+        .arg("search")
+        .arg(&spec)
+        .arg("--out")
+        .arg(&truth)
+        .arg("--quiet")
+        .assert()
+        .success();
+    let ((best_fitted, chosen), (best_true, _)) = (certified_best(&fitted), certified_best(&truth));
+    let on_truth = pmr_of(&json_of(&["simulate", chosen.to_str().unwrap()]));
+    let on_fitted = pmr_of(&json_of(&[
+        "simulate",
+        chosen.to_str().unwrap(),
+        "--occupant",
+        person.to_str().unwrap(),
+    ]));
+    assert!(
+        (on_fitted - best_fitted).abs() < 1e-6 * best_fitted,
+        "{on_fitted} vs {best_fitted}"
+    );
+    assert!(
+        on_truth >= best_true - 1e-6,
+        "the optimum for the true person is {best_true}"
+    );
+    assert!(
+        on_truth <= 1.02 * best_true,
+        "fitted person's design on the true person: {on_truth} vs {best_true}"
+    );
+}
