@@ -2,12 +2,16 @@
 //! Targets on the 2-core machine, reference surface at the default 12 mm
 //! pitch (608 covered cells), two layers: static equilibrium ≤ 1 ms;
 //! linearised 80-frequency sweep ≤ 5 ms; the nonlinear curve 0.25–20 Hz by
-//! harmonic balance (without stability) ≤ 2 s. Run: `cargo bench --bench surface`.
+//! harmonic balance (without stability) ≤ 2 s; the workshop's files of a
+//! design (pieces, cutting list, STL) well under a second. Run: `cargo bench --bench surface`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::statics::solve_static;
 use cushion::contact::{ContactSystem, LinearModel};
 use cushion::io::defaults::{embedded_library, reference_surface, reference_surface_design};
 use cushion::report::pressure_map::{static_map_svg, DEFAULT_SCALE_MMHG};
+use cushion::report::workshop::cutting::surface_cutting_list;
+use cushion::report::workshop::stl::surface_stl_files;
+use cushion::surface::pieces::SeatLayout;
 use cushion::surface::simulate::{run_surface, Band};
 use cushion::surface::system::{pressure_map, surface_system};
 use std::hint::black_box;
@@ -86,5 +90,23 @@ fn harmonic_balance(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, statics, linear, maps, harmonic_balance);
+/// The workshop's files of a surface design (docs/workshop.md): the layout
+/// on the whole seat, its pieces, the cutting list and every STL solid.
+fn workshop(c: &mut Criterion) {
+    let s = reference_surface();
+    let lib = embedded_library();
+    for name in ["surface-tuberosity-insert", "surface-shaped-3mat"] {
+        let d = reference_surface_design(name).unwrap();
+        c.bench_function(&format!("surface_workshop/{name}"), |b| {
+            b.iter(|| {
+                let layout = SeatLayout::new(black_box(&d), &s).unwrap();
+                let pieces = layout.pieces();
+                let list = surface_cutting_list(&layout, &pieces, &lib, &[]).unwrap();
+                (list, surface_stl_files(&layout, &pieces))
+            })
+        });
+    }
+}
+
+criterion_group!(benches, statics, linear, maps, harmonic_balance, workshop);
 criterion_main!(benches);
