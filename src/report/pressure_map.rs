@@ -14,6 +14,7 @@ use super::svg::{ensure_font, PlotError, FONT_FAMILY};
 use crate::contact::statics::PA_PER_MMHG;
 use crate::pressure::map::{MapMeasures, PressureMap, CONTACT_THRESHOLD_MMHG};
 use crate::surface::simulate::SurfaceRun;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -68,6 +69,39 @@ fn diverging_colour(t: f64) -> RGBColor {
     RGBColor(mix(end.0), mix(end.1), mix(end.2))
 }
 
+/// A chart of the seat pan seen from above with its axes drawn: x lateral
+/// from the centre line in mm over `±half_w` (the occupant's right at the
+/// left), y fore-aft from the back over `[0, depth]` mm, captioned `title`
+/// at `caption_px`. Shared by the pressure maps and the layout maps.
+pub(crate) fn seat_pan_chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    title: &str,
+    caption_px: u32,
+    half_w: f64,
+    depth: f64,
+) -> Result<
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    DrawingAreaErrorKind<std::io::Error>,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT_FAMILY, caption_px))
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-half_w..half_w, 0.0..depth)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("lateral [mm] (occupant's right at the left)")
+        .y_desc("fore-aft from the back [mm]")
+        .x_label_formatter(&tick_label)
+        .y_label_formatter(&tick_label)
+        .label_style((FONT_FAMILY, 12))
+        .axis_desc_style((FONT_FAMILY, 13))
+        .draw()?;
+    Ok(chart)
+}
+
 #[allow(clippy::too_many_arguments)]
 fn map_svg(
     title: &str,
@@ -98,24 +132,7 @@ fn map_svg(
         let root = SVGBackend::with_string(&mut buf, (plot_w + 110, plot_h)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let (main, bar) = root.split_horizontally(plot_w);
-        let mut chart = ChartBuilder::on(&main)
-            .caption(title, (FONT_FAMILY, 20))
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(-half_w..half_w, 0.0..depth)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("lateral [mm] (occupant's right at the left)")
-            .y_desc("fore-aft from the back [mm]")
-            .x_label_formatter(&tick_label)
-            .y_label_formatter(&tick_label)
-            .label_style((FONT_FAMILY, 12))
-            .axis_desc_style((FONT_FAMILY, 13))
-            .draw()
-            .map_err(err)?;
+        let mut chart = seat_pan_chart(&main, title, 20, half_w, depth).map_err(err)?;
         let (px, py) = (g.lateral_pitch_m * 1e3, g.fore_aft_pitch_m * 1e3);
         let cell_box = |k: usize| {
             let (r, c) = g.row_column(k);

@@ -4,7 +4,7 @@
 //! black, and a legend. Axes as on the pressure maps: lateral from the
 //! centre line (the occupant's right at the left), fore-aft from the back.
 
-use crate::report::contact_plots::tick_label;
+use crate::report::pressure_map::seat_pan_chart;
 use crate::report::svg::{ensure_font, palette, PlotError, FONT_FAMILY};
 use crate::surface::pieces::{outline_loops, Piece, SeatLayout};
 use plotters::prelude::*;
@@ -44,24 +44,7 @@ pub fn layout_map_svg(
         let root = SVGBackend::with_string(&mut buf, (plot_w + 120, plot_h)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let (main, legend) = root.split_horizontally(plot_w);
-        let mut chart = ChartBuilder::on(&main)
-            .caption(&title, (FONT_FAMILY, 18))
-            .margin(14)
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(-half_w..half_w, 0.0..depth)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("lateral [mm] (occupant's right at the left)")
-            .y_desc("fore-aft from the back [mm]")
-            .x_label_formatter(&tick_label)
-            .y_label_formatter(&tick_label)
-            .label_style((FONT_FAMILY, 12))
-            .axis_desc_style((FONT_FAMILY, 13))
-            .draw()
-            .map_err(err)?;
+        let mut chart = seat_pan_chart(&main, &title, 18, half_w, depth).map_err(err)?;
         let cells = &layout.layers[layer].materials;
         chart
             .draw_series((0..g.n_cells()).map(|k| {
