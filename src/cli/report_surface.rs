@@ -175,9 +175,10 @@ fn run_design(
     let layout = SeatLayout::new(&d, &surf)
         .with_context(|| format!("{input}: design '{}'", d.design.name))?;
     let pieces = layout.pieces();
+    // The cutting list serves both the CSV and the page.
+    let cutting = surface_cutting_list(&layout, &pieces, &lib, &meta)?;
     if let Some(p) = &args.cutting_list {
-        let list = surface_cutting_list(&layout, &pieces, &lib, &meta)?;
-        let text = surface_cutting_csv(&list)
+        let text = surface_cutting_csv(&cutting)
             .with_context(|| format!("{}: cannot format CSV", p.display()))?;
         cushion::report::finite::check_csv(&text).context("the cutting list")?;
         write_out(p, &text)?;
@@ -192,7 +193,6 @@ fn run_design(
         write_stl_dir(dir.dir("--stl")?, &files)?;
     }
     if let Some(out) = &args.out {
-        let cutting = surface_cutting_list(&layout, &pieces, &lib, &meta)?;
         // The linearised band of `cushion simulate`: 0.25–20 Hz by 0.25 Hz.
         let band = Some(Band {
             f_min_hz: 0.25,

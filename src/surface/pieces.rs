@@ -165,15 +165,9 @@ impl SeatLayout {
     /// side they lie on.
     pub fn neighbours(&self, k: usize) -> impl Iterator<Item = (Side, usize)> + '_ {
         let (r, c) = self.grid.row_column(k);
-        Side::ALL.into_iter().filter_map(move |s| {
-            let (dc, dr) = s.step();
-            let (c2, r2) = (c as i64 + dc, r as i64 + dr);
-            let inside = c2 >= 0
-                && r2 >= 0
-                && (c2 as usize) < self.grid.columns
-                && (r2 as usize) < self.grid.rows;
-            inside.then(|| (s, self.grid.index(r2 as usize, c2 as usize)))
-        })
+        Side::ALL
+            .into_iter()
+            .filter_map(move |s| s.neighbour(&self.grid, r, c).map(|n| (s, n)))
     }
 
     /// The pieces of every layer (see the module docs), layer by layer,
@@ -260,6 +254,15 @@ impl Side {
         }
     }
 
+    /// The cell across this side of the cell at `(row, column)` of `grid`
+    /// (row-major index), or `None` at the grid's edge.
+    pub fn neighbour(self, grid: &SurfaceGrid, row: usize, column: usize) -> Option<usize> {
+        let (dc, dr) = self.step();
+        let c = column.checked_add_signed(dc as isize)?;
+        let r = row.checked_add_signed(dr as isize)?;
+        (c < grid.columns && r < grid.rows).then(|| grid.index(r, c))
+    }
+
     /// The side's end vertices `(from, to)` (grid vertex indices `(i, j)`)
     /// of the cell at `(row, column)`, directed counter-clockwise around
     /// the cell seen from above (the cell on the left of the direction).
@@ -284,20 +287,12 @@ pub fn outline_loops(grid: &SurfaceGrid, cells: &[usize]) -> Vec<Vec<(usize, usi
     for &k in cells {
         inside[k] = true;
     }
-    let is_in = |c: i64, r: i64| {
-        c >= 0
-            && r >= 0
-            && (c as usize) < grid.columns
-            && (r as usize) < grid.rows
-            && inside[grid.index(r as usize, c as usize)]
-    };
     // Boundary edges, the set on their left.
     let mut edges: Vec<((usize, usize), (usize, usize))> = Vec::new();
     for &k in cells {
         let (r, c) = grid.row_column(k);
         for s in Side::ALL {
-            let (dc, dr) = s.step();
-            if !is_in(c as i64 + dc, r as i64 + dr) {
+            if !s.neighbour(grid, r, c).is_some_and(|n| inside[n]) {
                 edges.push(s.vertices(r, c));
             }
         }

@@ -156,8 +156,7 @@ impl LayerHeights {
             out.push([p(a, z0), p(cc, z0), p(b, z0)]);
             out.push([p(a, z0), p(d, z0), p(cc, z0)]);
             for s in Side::ALL {
-                let (dc, dr) = s.step();
-                let other = cell_at(c as i64 + dc, r as i64 + dr).and_then(|n| span.get(&n));
+                let other = s.neighbour(g, r, c).and_then(|n| span.get(&n));
                 let mut spans = Vec::with_capacity(2);
                 match other {
                     None => spans.push((z0, t)),
