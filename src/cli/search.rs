@@ -584,6 +584,7 @@ pub(crate) fn load_inputs(
                 occupant: surface.occupant.clone(),
                 references,
                 population: None,
+                stencil: Some(cushion::smooth::surface::surface_stencil(&surface)),
             },
             Some(surface),
         ));
@@ -601,6 +602,7 @@ pub(crate) fn load_inputs(
             occupant,
             references: cushion::io::defaults::reference_designs(),
             population,
+            stencil: None,
         },
         None,
     ))

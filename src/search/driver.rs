@@ -14,9 +14,10 @@
 //! 5. **nonlinear** — the nonlinear sweep of the top-K, its resonance refined
 //!    below the grid (failures recorded, linear fidelity kept).
 //!
-//! A surface search (`space.surface`) runs stages 1–3 only: the QP stage
-//! smooths a strip's profile along its columns, and a surface's nonlinear
-//! sweep costs tens of seconds per design (docs/search.md, "The surface search").
+//! A surface search (`space.surface`) runs stages 1–4: its QP stage smooths
+//! the top layer over the grid's neighbours ([`SearchSetup::stencil`]), and a
+//! surface's nonlinear sweep costs tens of seconds per design
+//! (docs/search.md, "The surface search").
 //!
 //! The executor owns the loop: after every batch an [`SearchObserver`] sees
 //! progress (and may stop the run) and receives the state to checkpoint.
@@ -65,9 +66,6 @@ pub fn run_search(
             Stage::Exact => stages::exact(&mut r, state)?,
             Stage::Static => stages::statics(&mut r, state)?,
             Stage::Linear => stages::linear(&mut r, state)?,
-            // The QP stage smooths a strip's profile along its columns; a
-            // surface's cells are no such sequence (docs/search.md).
-            Stage::Smooth if setup.spec.space.is_surface() => StageStatus::Done,
             Stage::Smooth => stages::smooth(&mut r, state)?,
             // A surface design's time-integrated sweep costs tens of seconds
             // (every cell is a stack); surface rankings stay at linear fidelity.

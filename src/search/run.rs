@@ -15,6 +15,7 @@ use crate::cushion::Design;
 use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
 use crate::population::Population;
+use crate::smooth::Stencil;
 
 /// What a search runs on, loaded.
 #[derive(Debug, Clone)]
@@ -27,6 +28,10 @@ pub struct SearchInputs {
     pub references: Vec<Design>,
     /// The population of the spec's `[population]` (None: none).
     pub population: Option<Population>,
+    /// Which of the occupant's columns neighbour which, for the QP stage
+    /// (None: the strip's chain; a surface search gives its grid's,
+    /// [`crate::smooth::surface::surface_stencil`]).
+    pub stencil: Option<Stencil>,
 }
 
 /// How a search runs.
@@ -81,6 +86,9 @@ pub fn run_whole<E: From<SearchError>>(
         options.shard,
     )?;
     setup.screen_only = options.screen_only;
+    if let Some(st) = inputs.stencil {
+        setup.set_stencil(st)?;
+    }
     let mut state = initial(&setup)?;
     let outcome = super::run_search(&setup, &mut state, obs)?;
     let population = match (&outcome, &setup.spec.population, &inputs.population) {

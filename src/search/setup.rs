@@ -11,6 +11,7 @@ use super::state::{Fingerprint, SearchError, SearchState, Shard, Stage, STATE_VE
 use crate::cushion::Design;
 use crate::materials::MaterialLibrary;
 use crate::occupant::Occupant;
+use crate::smooth::Stencil;
 use std::time::Duration;
 
 /// Everything derived from spec, library and occupant (rebuilt on resume).
@@ -49,6 +50,9 @@ pub struct SearchSetup {
     /// Stop once the nonlinear targets are fixed, leaving the sweeps to
     /// sweep shards (the first merge of a two-phase sharded search).
     pub screen_only: bool,
+    /// Which columns neighbour which in the QP stage (the strip's chain
+    /// unless [`Self::set_stencil`] gives a surface's).
+    pub stencil: Stencil,
 }
 
 /// FNV-1a hash of `bytes`, as 16 hex digits (fingerprints, not security).
@@ -192,8 +196,24 @@ impl SearchSetup {
             fingerprint,
             checkpoint_interval: Duration::from_secs(2),
             screen_only: false,
+            stencil: Stencil::strip(n),
         };
         Ok(setup)
+    }
+
+    /// Takes `stencil` as the QP stage's neighbours (a surface's grid),
+    /// refusing one that names a column the occupant does not have.
+    pub fn set_stencil(&mut self, stencil: Stencil) -> Result<(), SearchError> {
+        let n = self.n();
+        let out = stencil.pairs.iter().any(|&(a, b)| a >= n || b >= n)
+            || stencil.rows.iter().flatten().any(|&(k, _)| k >= n);
+        if out {
+            return Err(SearchError::Stencil(format!(
+                "it names a column beyond the occupant's {n}"
+            )));
+        }
+        self.stencil = stencil;
+        Ok(())
     }
 
     /// A fresh state for this setup.

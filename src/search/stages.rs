@@ -14,7 +14,7 @@ use super::state::{
     Certificate, FamilyRecord, ParetoEntry, RankedDesign, SearchError, SearchResult, SearchState,
     SearchSummary, SmoothRecord, Stage,
 };
-use crate::smooth::{smooth_design, SmoothOptions};
+use crate::smooth::{smooth_with_stencil, SmoothOptions};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
@@ -860,7 +860,7 @@ pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus,
 fn smooth_one(setup: &SearchSetup, src: &Candidate, opts: &SmoothOptions) -> SmoothRecord {
     let ev = &setup.evaluator;
     let design = src.to_design("smooth", "", &ev.library);
-    match smooth_design(&ev.occupant, &design, &ev.library, opts) {
+    match smooth_with_stencil(&ev.occupant, &design, &ev.library, opts, &setup.stencil) {
         Err(e) => SmoothRecord {
             source: src.clone(),
             stop: None,

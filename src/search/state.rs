@@ -54,6 +54,9 @@ pub enum SearchError {
     /// `search::memory`).
     #[error("{0}")]
     Memory(String),
+    /// The QP stage's neighbours do not fit the occupant's columns.
+    #[error("the smoothing stencil does not fit the occupant: {0}")]
+    Stencil(String),
 }
 
 /// A stage of the search.

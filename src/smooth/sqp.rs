@@ -236,6 +236,26 @@ impl Stencil {
             .sqrt()
     }
 
+    /// The rows of `D` with repeated indices added up (in the order they
+    /// appear) and sorted by index: the nonzeros of [`Self::dense_rows`].
+    fn merged_rows(&self) -> Vec<Vec<(usize, f64)>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let mut v: Vec<(usize, f64)> = Vec::with_capacity(r.len());
+                let mut sorted = r.clone();
+                sorted.sort_by_key(|e| e.0);
+                for (k, c) in sorted {
+                    match v.last_mut() {
+                        Some(last) if last.0 == k => last.1 += c,
+                        _ => v.push((k, 0.0 + c)),
+                    }
+                }
+                v
+            })
+            .collect()
+    }
+
     /// The rows of `D` as dense vectors of length `n`.
     fn dense_rows(&self, n: usize) -> Vec<Vec<f64>> {
         self.rows
@@ -599,26 +619,39 @@ fn build_qp(
     let jm: Vec<f64> = (0..n)
         .map(|k| (0..n).map(|i| j[i][k]).sum::<f64>() / n as f64)
         .collect();
-    let jc: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|k| j[i][k] - jm[k]).collect())
+    // Jcᵀ, row a holding column a of Jc, so that the sums below run over
+    // contiguous memory (the same sums, in the same order, as over Jc).
+    let jct: Vec<Vec<f64>> = (0..n)
+        .map(|k| (0..n).map(|i| j[i][k] - jm[k]).collect())
         .collect();
-    // Roughness rows (D₂ on a strip).
+    // Roughness rows (D₂ on a strip), dense for the constraints below and
+    // as merged sparse rows for P and q: a zero coefficient adds nothing to
+    // a sum, so the sparse sums equal the dense ones.
     let d2: Vec<Vec<f64>> = stencil.dense_rows(n);
+    let sparse_d2: Vec<Vec<(usize, f64)>> = stencil.merged_rows();
     let lam = o.lambda_n2_per_mm2;
+    // DᵀD and Dᵀ(D t), accumulated row by row in the rows' order.
+    let mut dd = vec![vec![0.0; n]; n];
+    let mut ddt = vec![0.0; n];
+    for row in &sparse_d2 {
+        let dt: f64 = row.iter().map(|&(k, c)| c * t[k]).sum();
+        for &(a, ca) in row {
+            ddt[a] += ca * dt;
+            for &(b, cb) in row {
+                dd[a][b] += ca * cb;
+            }
+        }
+    }
     let mut p = vec![vec![0.0; n]; n];
     let mut q = vec![0.0; n];
     for a in 0..n {
-        for b in 0..n {
-            let jj: f64 = (0..n).map(|i| jc[i][a] * jc[i][b]).sum();
-            let dd: f64 = d2.iter().map(|row| row[a] * row[b]).sum();
-            p[a][b] = 2.0 * (jj + lam * dd);
+        for b in a..n {
+            let jj: f64 = jct[a].iter().zip(&jct[b]).map(|(x, y)| x * y).sum();
+            let v = 2.0 * (jj + lam * dd[a][b]);
+            p[a][b] = v;
+            p[b][a] = v;
         }
-        q[a] = 2.0
-            * ((0..n).map(|i| jc[i][a] * r[i]).sum::<f64>()
-                + lam
-                    * d2.iter()
-                        .map(|row| row[a] * row.iter().zip(t).map(|(x, y)| x * y).sum::<f64>())
-                        .sum::<f64>());
+        q[a] = 2.0 * (jct[a].iter().zip(&r).map(|(x, y)| x * y).sum::<f64>() + lam * ddt[a]);
     }
     let tr: f64 = (0..n).map(|a| p[a][a]).sum::<f64>() / n as f64;
     for (a, row) in p.iter_mut().enumerate() {
