@@ -8,6 +8,10 @@
 //! - `surface_exact/library8`: the embedded library of 8 materials
 //!   (target ≤ 60 s, 2 cores).
 //!
+//! - `surface_smooth/flat_homogeneous`: the QP stage on one design of the
+//!   reference surface (608 covered cells, `smooth::surface::smooth_surface`
+//!   with the search's default options): Jacobians, QPs and re-solves.
+//!
 //! Run: `cargo bench --bench surface_search` (each sample is a whole exact
 //! stage; ten samples of the 8-material one take several minutes).
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -60,5 +64,24 @@ fn exact(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, exact);
+fn smooth(c: &mut Criterion) {
+    let mut g = c.benchmark_group("surface_smooth");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(5));
+    let lib = embedded_library();
+    let surface = reference_surface();
+    let design = cushion::io::defaults::reference_surface_design("surface-flat-homogeneous")
+        .expect("a shipped surface design");
+    let opts = cushion::smooth::SmoothOptions::default();
+    g.bench_function("flat_homogeneous", |b| {
+        b.iter(|| {
+            let r =
+                cushion::smooth::surface::smooth_surface(&surface, &design, &lib, &opts).unwrap();
+            black_box(r.result.final_point.pmr)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, exact, smooth);
 criterion_main!(benches);

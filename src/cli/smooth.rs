@@ -7,8 +7,8 @@
 
 use crate::cli::common::{self, check_count, check_range, limits};
 use crate::cli::output::{Console, OutputTarget};
-use cushion::io::design_file::design_to_toml;
 use crate::cli::simulate_surface::{is_surface_design, occupant_surface, surface_design};
+use cushion::io::design_file::design_to_toml;
 use cushion::io::surface_search_file::surface_design_toml;
 use cushion::smooth::surface::smooth_surface;
 use cushion::smooth::{smooth_design, SmoothOptions, SmoothResult};
@@ -17,7 +17,7 @@ use std::path::PathBuf;
 /// Arguments of `cushion smooth`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Design file, or a reference design name (e.g. shaped-3mat).
+    /// Design file, or a reference design name (e.g. shaped-3mat); a surface design file (with a [grid]) is smoothed over its grid.
     pub design: String,
     /// Output design file (default out/smooth/NAME-smoothed.toml; - for standard output).
     #[arg(long, value_name = "FILE")]
@@ -25,7 +25,7 @@ pub struct Args {
     /// Material library directory (default: the embedded library).
     #[arg(long, value_name = "DIR")]
     pub materials: Option<PathBuf>,
-    /// Occupant file (default: the embedded reference occupant).
+    /// Occupant file (default: the embedded reference occupant); for a surface design, a body shape, occupant surface or strip occupant file, sampled on the design's grid.
     #[arg(long, value_name = "FILE")]
     pub occupant: Option<PathBuf>,
     /// Smoothing weight λ, in N²/mm² (0 … 1e6).

@@ -70,3 +70,54 @@ fn smooth_says_what_happened_in_words() {
     let design = String::from_utf8_lossy(&out.stdout);
     assert!(design.contains("[[layer]]"), "{design}");
 }
+
+/// `cushion smooth` on a surface design writes a surface design (`--out -`)
+/// whose top layer is the library's `smooth_surface` of it on the
+/// reference body sampled on the design's grid, the log on standard error.
+#[test]
+fn smooth_takes_a_surface_design() {
+    use cushion::io::surface_file::parse_surface_design;
+    let dir = tempfile::tempdir().unwrap();
+    let text = "name = \"flat48\"\ngeometry = \"flat\"\n[grid]\nlateral_pitch_mm = 48\nfore_aft_pitch_mm = 48\n\
+                width_mm = 480\ndepth_mm = 480\nsymmetry = \"half\"\n[[layer]]\nthickness_mm = 40\nmaterial = \"MAT2\"\n";
+    let p = crate::util::write(dir.path(), "flat48.toml", text);
+    let out = crate::util::cushion()
+        .arg("smooth")
+        .arg(&p)
+        .args(["--out", "-"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(log.contains("cells under the body"), "{log}");
+    let lib = embedded_library();
+    let written = parse_surface_design(
+        &String::from_utf8_lossy(&out.stdout),
+        "-",
+        None,
+        &reference_design,
+        Some(&lib),
+    )
+    .unwrap();
+    let input =
+        parse_surface_design(text, "flat48.toml", None, &reference_design, Some(&lib)).unwrap();
+    let (shape, _) = cushion::io::defaults::reference_surface_shape();
+    let surface = shape.on(input.grid).unwrap();
+    let direct =
+        cushion::smooth::surface::smooth_surface(&surface, &input, &lib, &SmoothOptions::default())
+            .unwrap();
+    assert!(
+        direct.result.steps.iter().any(|s| s.accepted),
+        "the QP changes the design"
+    );
+    for (a, b) in written.design.layers[0]
+        .thickness_m
+        .iter()
+        .zip(&direct.design.design.layers[0].thickness_m)
+    {
+        // The file holds thicknesses to the micrometre.
+        assert!((a - b).abs() <= 0.5e-6 + 1e-15, "{a} vs {b}");
+    }
+    assert_eq!(written.grid, input.grid);
+}

@@ -221,3 +221,125 @@ fn a_contoured_seat_is_smoothed_within_its_limits_in_both_directions() {
         }
     }
 }
+
+/// The surface search's QP stage (docs/search.md, "On the whole seat: the
+/// contour in two dimensions"): on 48 mm cells, every smoothed design the
+/// search keeps is the one `smooth_surface` makes of its source's design
+/// file (to the micrometre a candidate keeps), holds the slope limit between every pair of covered lateral and
+/// fore-aft neighbours (walked on the grid here, not through the stencil),
+/// the thickness bounds and the height limit, and re-simulated as a surface
+/// design has the static PMR the ranking reports, no higher than its source's.
+#[test]
+fn the_surface_search_smooths_over_the_grid() {
+    use cushion::io::search_spec_file::{parse_spec, validate_spec};
+    use cushion::search::surface::to_surface_design;
+    use cushion::search::{run_search, NoObserver, RunOutcome, SearchSetup};
+    use cushion::surface::simulate::run_surface;
+    let (shape, _) = reference_surface_shape();
+    let surface = shape
+        .on(SurfaceGrid {
+            lateral_pitch_m: 0.048,
+            fore_aft_pitch_m: 0.048,
+            columns: 5,
+            rows: 10,
+            symmetry: cushion::surface::Symmetry::Half,
+        })
+        .unwrap();
+    let lib = embedded_library();
+    let text = "name = \"s\"\ntop_k = 1\nranking_size = 8\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\n\
+                materials = [\"MAT1\", \"MAT2\", \"MAT3\"]\nset_sizes = [2]\nupper_thickness_mm = [40]\nlower_thickness_mm = [40]\n\
+                [fidelity]\ncandidates = 4\n[smooth]\ntop = 2\n";
+    let spec = validate_spec(parse_spec(text, "s.toml").unwrap(), "s.toml", &lib).unwrap();
+    let mut setup = SearchSetup::new(spec, lib.clone(), surface.occupant.clone(), vec![]).unwrap();
+    setup.set_stencil(surface_stencil(&surface)).unwrap();
+    let mut state = setup.initial_state();
+    let result = match run_search(&setup, &mut state, &mut NoObserver).unwrap() {
+        RunOutcome::Finished(r) => *r,
+        other => panic!("expected the end, got {other:?}"),
+    };
+    let sm = &setup.spec.smooth;
+    let opts = SmoothOptions {
+        lambda_n2_per_mm2: sm.lambda_n2_per_mm2,
+        min_thickness_mm: sm.min_thickness_mm,
+        max_thickness_mm: sm.max_thickness_mm,
+        slope_limit_mm: Some(sm.slope_limit_mm),
+        max_total_height_mm: setup.spec.constraints.max_total_height_mm,
+        max_iterations: sm.max_iterations,
+        densification_strain: setup.spec.constraints.max_foam_strain,
+        ..SmoothOptions::default()
+    };
+    let g = surface.grid;
+    let mut smoothed = 0;
+    assert_eq!(
+        state.smooth.len(),
+        3,
+        "the two best by score and the best by PMR"
+    );
+    for rec in &state.smooth {
+        let Some(c) = &rec.result else { continue };
+        smoothed += 1;
+        let source = to_surface_design(&rec.source, &surface, &lib, "source", "");
+        let direct = smooth_surface(&surface, &source, &lib, &opts).unwrap();
+        let design = to_surface_design(c, &surface, &lib, "smoothed", "");
+        let height = |k: usize| -> f64 {
+            design
+                .design
+                .layers
+                .iter()
+                .map(|l| l.thickness_m[k])
+                .sum::<f64>()
+                * 1e3
+        };
+        let mut pairs = 0;
+        for r in 0..g.rows {
+            for col in 0..g.columns {
+                let k = g.index(r, col);
+                if surface.column_of_cell(k).is_none() {
+                    continue;
+                }
+                let top = design.design.layers[0].thickness_m[k];
+                // Candidates hold thicknesses to the micrometre.
+                let want = direct.design.design.layers[0].thickness_m[k];
+                assert!(
+                    (top - want).abs() <= 0.5e-6 + 1e-15,
+                    "cell ({r}, {col}): {top} vs {want}"
+                );
+                assert!(
+                    (0.020 - 1e-9..=0.080 + 1e-9).contains(&top),
+                    "cell ({r}, {col}): {top}"
+                );
+                assert!(height(k) <= 120.0 + 1e-9);
+                for (r2, c2) in [(r, col + 1), (r + 1, col)] {
+                    if r2 < g.rows
+                        && c2 < g.columns
+                        && surface.column_of_cell(g.index(r2, c2)).is_some()
+                    {
+                        pairs += 1;
+                        let dh = (height(g.index(r2, c2)) - height(k)).abs();
+                        assert!(
+                            dh <= sm.slope_limit_mm + 1e-6,
+                            "({r}, {col})–({r2}, {c2}): {dh} mm"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(pairs > 20, "{pairs} neighbour pairs");
+        let pmr = |d: &cushion::surface::SurfaceDesign| {
+            run_surface(&surface, d, &lib, 0.95, None)
+                .unwrap()
+                .statics
+                .uniformity()
+                .pmr
+        };
+        let row = result
+            .ranking
+            .iter()
+            .find(|r| &r.evaluation.candidate == c)
+            .expect("the smoothed design is ranked");
+        let (after, before) = (pmr(&design), pmr(&source));
+        assert!((after - row.evaluation.objectives.statics.static_pmr).abs() < 1e-9 * after);
+        assert!(after <= before, "{after} > {before}");
+    }
+    assert!(smoothed >= 1, "the QP improved at least one design");
+}
