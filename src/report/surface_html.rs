@@ -2,18 +2,28 @@
 //! --out FILE`): one self-contained page with the layout of every layer
 //! seen from above, the static pressure map of the design beside the
 //! stiff seat's and a homogeneous cushion's on one colour scale, their
-//! measures, and the cutting list of its pieces. Sections, in order:
+//! measures, the dynamic pressure map at the seat resonance beside the
+//! cross-section through the tuberosities, and the cutting list of its
+//! pieces. Sections, in order:
 //! [`SURFACE_SECTION_IDS`].
 
+use super::contact_plots::layout_svg;
 use super::html::{figure, html_page, kv_table, na_because, num, sortable};
-use super::pressure_map::{static_map_svg, DEFAULT_SCALE_MMHG};
+use super::pressure_map::{dynamic_map_svg, static_map_svg, DEFAULT_SCALE_MMHG};
 use super::workshop::cutting::SurfaceCuttingList;
 use super::workshop::layout_map::layout_map_svg;
 use crate::surface::pieces::{Piece, SeatLayout};
+use crate::surface::section::tuberosity_section;
 use crate::surface::simulate::SurfaceRun;
 
 /// Section ids of the surface page, in order.
-pub const SURFACE_SECTION_IDS: [&str; 4] = ["layout", "pressure", "cutting-list", "buildability"];
+pub const SURFACE_SECTION_IDS: [&str; 5] = [
+    "layout",
+    "pressure",
+    "section",
+    "cutting-list",
+    "buildability",
+];
 
 /// What the surface page shows.
 #[derive(Debug, Clone, Copy)]
@@ -120,6 +130,52 @@ fn pressure_section(r: &SurfaceReport) -> String {
     s
 }
 
+/// The design's dynamic pressure map at the seat resonance and its
+/// cross-section through the tuberosities with the static force per cell.
+fn tuberosity_section_html(r: &SurfaceReport) -> String {
+    let Some(run) = r.runs.first() else {
+        return na_because("no design was simulated");
+    };
+    let mut s = String::new();
+    match dynamic_map_svg(run) {
+        Some(svg) => s += &figure(svg),
+        None => s += &na_because("the linearised response was not computed"),
+    }
+    match tuberosity_section(&run.surface, &run.design) {
+        Ok(Some(sec)) => {
+            let forces: Vec<f64> = sec
+                .columns
+                .iter()
+                .map(|&i| run.statics.column_forces_n[i])
+                .collect();
+            let g = &run.surface.grid;
+            s += &format!(
+                "<p>Cross-section through the tuberosities: row {} ({:.0} mm from the back of the seat), {} cells of {:.0} mm from the centre line outward, static force per cell below.</p>\n",
+                sec.row + 1,
+                g.fore_aft_centre_m(sec.row) * 1e3,
+                sec.columns.len(),
+                g.lateral_pitch_m * 1e3
+            );
+            s += &figure(layout_svg(
+                &format!(
+                    "{}: section through the tuberosities",
+                    run.design.design.name
+                ),
+                &sec.occupant,
+                &sec.design,
+                Some(&forces),
+            ));
+        }
+        Ok(None) => {
+            s += &na_because(
+                "the body covers no cell at the centre of the row through the tuberosities",
+            )
+        }
+        Err(e) => s += &na_because(&e.to_string()),
+    }
+    s
+}
+
 fn cutting_section(r: &SurfaceReport) -> String {
     let c = r.cutting;
     let head = [
@@ -217,12 +273,14 @@ pub fn surface_report_html(r: &SurfaceReport) -> String {
     let titles = [
         "Layout per layer",
         "Pressure maps",
+        "Dynamics and the section through the tuberosities",
         "Cutting list",
         "Cost of buildability",
     ];
     let bodies = [
         layout_section(r),
         pressure_section(r),
+        tuberosity_section_html(r),
         cutting_section(r),
         buildability_section(r),
     ];

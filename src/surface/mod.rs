@@ -19,13 +19,15 @@
 //! - [`fit_map`]: the occupant surface fitted to recorded pressure maps;
 //! - [`simulate`]: a design solved on a surface: static map and measures, linearised response;
 //! - [`pieces`]: the design on the whole-seat grid ([`pieces::SeatLayout`]) and its foam pieces;
-//! - [`solid`]: the closed triangle mesh of a piece or of the whole cushion.
+//! - [`solid`]: the closed triangle mesh of a piece or of the whole cushion;
+//! - [`section`]: the design's cross-section through the tuberosities, as a strip.
 
 pub mod design;
 pub mod fit_map;
 pub mod grid;
 pub mod occupant;
 pub mod pieces;
+pub mod section;
 pub mod shape;
 pub mod simulate;
 pub mod solid;

@@ -261,8 +261,9 @@ fn harmonic_balance_runs_on_a_surface() {
 /// `cushion report` on a surface design: the cutting list to stdout (the
 /// inserts counted by hand: 4 × 8 cells of 1.44 cm², a mirrored pair), the
 /// STL files into a locked directory that a second report replaces rather
-/// than mixes with, the DXF, and the page with its four sections and the
-/// three pressure maps; `--stl -` and `--stl` on a strip design refused.
+/// than mixes with, the DXF, and the page with its five sections, the
+/// three pressure maps, the dynamic map and the section through the
+/// tuberosities; `--stl -` and `--stl` on a strip design refused.
 #[test]
 fn report_writes_a_surface_designs_workshop_files_and_page() {
     let dir = tempfile::tempdir().unwrap();
@@ -315,9 +316,18 @@ fn report_writes_a_surface_designs_workshop_files_and_page() {
     );
     assert!(std::fs::read_to_string(&dxf).unwrap().contains("MAT2"));
     let page = std::fs::read_to_string(&html).unwrap();
-    for id in ["layout", "pressure", "cutting-list", "buildability"] {
+    for id in [
+        "layout",
+        "pressure",
+        "section",
+        "cutting-list",
+        "buildability",
+    ] {
         assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
     }
+    // The dynamic map and the cross-section through the tuberosities.
+    assert!(page.contains("surface-tuberosity-insert: dynamic pressure at"));
+    assert!(page.contains("surface-tuberosity-insert: section through the tuberosities"));
     for name in [
         "surface-tuberosity-insert",
         "surface-stiff",

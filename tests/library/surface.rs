@@ -176,6 +176,44 @@ fn the_band_through_the_tuberosities_is_the_strip() {
     assert_eq!(rows_seen, 4);
 }
 
+/// The cross-section through the tuberosities of a design extruded from the
+/// paper's shaped-3mat is the paper's strip: the reference occupant's `T⁰`
+/// and `D⁰` and shaped-3mat's materials and thicknesses over its 13 columns,
+/// bit for bit, from a row inside the 48 mm band.
+#[test]
+fn the_section_through_the_tuberosities_is_the_strip() {
+    let occ = reference_occupant();
+    let s = reference_surface();
+    let d = reference_surface_design("surface-shaped-3mat").unwrap();
+    let strip = reference_design("shaped-3mat").unwrap();
+    let sec = cushion::surface::section::tuberosity_section(&s, &d)
+        .unwrap()
+        .unwrap();
+    let y = s.grid.fore_aft_centre_m(sec.row);
+    assert!((y - s.tuberosity_from_back_m).abs() < 0.5 * STRIP_DEPTH_M);
+    assert!(sec.columns.len() >= 13, "{} cells", sec.columns.len());
+    let want = strip.thicknesses_m(&occ);
+    let got = sec.design.thicknesses_m(&sec.occupant);
+    for c in 0..13 {
+        let (cell, col) = (sec.occupant.columns[c], occ.columns[c]);
+        assert_eq!(cell.thickness_m, col.thickness_m, "column {}", c + 1);
+        assert_eq!(cell.clearance_m, col.clearance_m, "column {}", c + 1);
+        for (l, layer) in strip.layers.iter().enumerate() {
+            assert_eq!(
+                sec.design.layers[l].materials[c],
+                layer.materials[c],
+                "layer {} column {}",
+                l + 1,
+                c + 1
+            );
+            assert_eq!(got[l][c], want[l][c], "layer {} column {}", l + 1, c + 1);
+        }
+    }
+    // The section is drawn as the strip's cross-section is.
+    cushion::report::contact_plots::layout_svg("section", &sec.occupant, &sec.design, None)
+        .unwrap();
+}
+
 /// On the stiff seat, the 48 mm band through the tuberosities carries the
 /// paper's 60 % of the load (±5 %), and the shipped thigh clearance is the
 /// calibration's root (to 0.05 mm).
