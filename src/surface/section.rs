@@ -55,7 +55,7 @@ pub fn tuberosity_section(
     let mut occupant = surface.occupant.clone();
     occupant.columns = columns
         .iter()
-        .map(|&i| surface.occupant.columns[i].clone())
+        .map(|&i| surface.occupant.columns[i])
         .collect();
     let layers = strip
         .layers
