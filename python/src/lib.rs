@@ -498,6 +498,7 @@ fn occupant(
         hip_breadth_mm: hip_breadth_mm.unwrap_or(r.hip_breadth_mm),
         sex: None,
         stature_mm: None,
+        buttock_popliteal_length_mm: None,
     };
     // The ranges of a population file's members (docs/occupants.md).
     let file = "cushion.occupant()";

@@ -133,6 +133,7 @@ fn from_pressure_map(args: FromMapArgs) -> anyhow::Result<()> {
         hip_breadth_mm: hip,
         sex: None,
         stature_mm: None,
+        buttock_popliteal_length_mm: None,
     };
     let mut prior = prior_shape(&reference, &person);
     prior.name = "fitted-from-pressure-map".into();

@@ -37,7 +37,7 @@ pub enum SexArg {
 /// Raw arguments of `cushion population`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Anthropometric survey CSV (columns sex, body_mass_kg, hip_breadth_sitting_mm, optional stature_mm).
+    /// Anthropometric survey CSV (columns sex, body_mass_kg, hip_breadth_sitting_mm, optional stature_mm and buttock_popliteal_length_mm).
     #[arg(long, value_name = "FILE.csv")]
     pub from: PathBuf,
     /// Which people to use.
@@ -170,7 +170,7 @@ pub fn build(
             let list: Vec<String> = p.iter().map(|v| v.to_string()).collect();
             (
                 format!(
-                    "percentiles {} (matched marginal percentiles of body mass and hip breadth)",
+                    "percentiles {} (matched marginal percentiles of body mass, hip breadth, stature and buttock-popliteal length)",
                     list.join(", ")
                 ),
                 "percentiles".to_string(),
@@ -204,18 +204,20 @@ pub fn summary(p: &Population) -> String {
         p.source
     );
     s += &format!(
-        "  {:<28} {:>7} {:>10} {:>11} {:>11} {:>11}\n",
-        "label", "sex", "mass_kg", "hip_mm", "stature_mm", "seated_kg"
+        "  {:<28} {:>7} {:>10} {:>11} {:>11} {:>11} {:>11}\n",
+        "label", "sex", "mass_kg", "hip_mm", "stature_mm", "bpl_mm", "seated_kg"
     );
     for m in &p.members {
         let a = &m.anthropometry;
         s += &format!(
-            "  {:<28} {:>7} {:>10.1} {:>11.1} {:>11} {:>11.2}\n",
+            "  {:<28} {:>7} {:>10.1} {:>11.1} {:>11} {:>11} {:>11.2}\n",
             m.label,
             a.sex.map_or("-", |x| x.as_str()),
             a.body_mass_kg,
             a.hip_breadth_mm,
             a.stature_mm.map_or("-".to_string(), |v| format!("{v:.0}")),
+            a.buttock_popliteal_length_mm
+                .map_or("-".to_string(), |v| format!("{v:.0}")),
             m.occupant.seated_mass_kg
         );
     }

@@ -1,22 +1,25 @@
 //! Anthropometric survey tables (CSV), such as the ANSUR II seated measures
 //! `designs/occupants/ansur2-seated.csv`. A header names the columns; the
 //! reader uses `sex` (`male`/`female`), `body_mass_kg`,
-//! `hip_breadth_sitting_mm` and, when present, `stature_mm`, and ignores any
+//! `hip_breadth_sitting_mm` and, when present, `stature_mm` and
+//! `buttock_popliteal_length_mm`, and ignores any
 //! other column. Lines starting with `#` are comments. Every error names the
 //! file, the line, the column, the value and the reason.
 
 use super::numeric_csv::LineCounter;
-use super::population_file::{BODY_MASS_KG, HIP_BREADTH_MM, STATURE_MM};
+use super::population_file::{BODY_MASS_KG, BUTTOCK_POPLITEAL_MM, HIP_BREADTH_MM, STATURE_MM};
 use super::{read_text, InputError};
 use crate::population::{Anthropometry, Sex, Survey};
 use std::path::Path;
 
-/// The column names the reader needs (`stature_mm` is optional).
-pub const COLUMNS: [&str; 4] = [
+/// The column names the reader needs (`stature_mm` and
+/// `buttock_popliteal_length_mm` are optional).
+pub const COLUMNS: [&str; 5] = [
     "sex",
     "body_mass_kg",
     "hip_breadth_sitting_mm",
     "stature_mm",
+    "buttock_popliteal_length_mm",
 ];
 
 /// Most rows a survey may have.
@@ -52,6 +55,7 @@ pub fn parse_anthropometry_csv(text: &str, file: &str) -> Result<Survey, InputEr
         })?;
     }
     let stature = col(COLUMNS[3]);
+    let bpl = col(COLUMNS[4]);
     let mut people = Vec::new();
     let mut lines = LineCounter::new(text);
     for rec in rdr.records() {
@@ -93,11 +97,18 @@ pub fn parse_anthropometry_csv(text: &str, file: &str) -> Result<Survey, InputEr
             Some(j) if !rec[j].is_empty() => Some(STATURE_MM.check(file, &field(j), number(j)?)?),
             _ => None,
         };
+        let buttock_popliteal_length_mm = match bpl {
+            Some(j) if !rec[j].is_empty() => {
+                Some(BUTTOCK_POPLITEAL_MM.check(file, &field(j), number(j)?)?)
+            }
+            _ => None,
+        };
         people.push(Anthropometry {
             body_mass_kg,
             hip_breadth_mm,
             sex: Some(sex),
             stature_mm,
+            buttock_popliteal_length_mm,
         });
     }
     if people.is_empty() {
@@ -130,7 +141,8 @@ mod tests {
                 body_mass_kg: 81.5,
                 hip_breadth_mm: 366.0,
                 sex: Some(Sex::Male),
-                stature_mm: Some(1776.0)
+                stature_mm: Some(1776.0),
+                buttock_popliteal_length_mm: None,
             }
         );
         assert_eq!(s.people[1].sex, Some(Sex::Female));

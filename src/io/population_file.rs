@@ -13,10 +13,11 @@
 //! body_mass_kg = 110.7
 //! hip_breadth_mm = 431      # hip breadth, sitting
 //! stature_mm = 1891         # optional
+//! buttock_popliteal_length_mm = 536   # optional: scales an occupant surface fore and aft
 //! ```
 //!
 //! Every number is checked against its range ([`BODY_MASS_KG`],
-//! [`HIP_BREADTH_MM`], [`STATURE_MM`]); an error names the file, the field
+//! [`HIP_BREADTH_MM`], [`STATURE_MM`], [`BUTTOCK_POPLITEAL_MM`]); an error names the file, the field
 //! path (`member[3].body_mass_kg`, 1-based), the value and the reason.
 
 use super::range::{check_count, Range};
@@ -51,6 +52,14 @@ pub const STATURE_MM: Range = Range::closed(
     "adult statures lie within 1.0–2.5 m (ANSUR II: 1409–1993 mm)",
     "stature in mm: 1750 means 1.75 m",
 );
+/// Buttock–popliteal length of a member \[mm\].
+pub const BUTTOCK_POPLITEAL_MM: Range = Range::closed(
+    300.0,
+    700.0,
+    "mm",
+    "adult buttock–popliteal lengths span 367–605 mm in ANSUR II; outside 300–700 mm the body's fore-aft length leaves the seat pans modelled",
+    "buttock–popliteal length in mm: 490 means 49 cm",
+);
 /// Fewest and most members of a population.
 pub const MEMBERS: (usize, usize) = (1, 10_000);
 
@@ -59,6 +68,7 @@ pub const TABLE: &[(&str, Range)] = &[
     ("member[k].body_mass_kg", BODY_MASS_KG),
     ("member[k].hip_breadth_mm", HIP_BREADTH_MM),
     ("member[k].stature_mm", STATURE_MM),
+    ("member[k].buttock_popliteal_length_mm", BUTTOCK_POPLITEAL_MM),
 ];
 
 #[derive(Serialize, Deserialize)]
@@ -80,15 +90,17 @@ struct RawMember {
     hip_breadth_mm: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     stature_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    buttock_popliteal_length_mm: Option<f64>,
 }
 
 /// Checks one person's measures; `prefix` is the field path of the member
 /// (`member[3]`) or of a CSV row (`line 12`), `fields` the names of the
-/// mass, breadth and stature fields there.
+/// mass, breadth, stature and buttock–popliteal length fields there.
 pub fn check_anthropometry(
     file: &str,
     prefix: &str,
-    fields: [&str; 3],
+    fields: [&str; 4],
     a: &Anthropometry,
 ) -> Result<(), InputError> {
     let path = |f: &str| {
@@ -102,6 +114,9 @@ pub fn check_anthropometry(
     HIP_BREADTH_MM.check(file, &path(fields[1]), a.hip_breadth_mm)?;
     if let Some(s) = a.stature_mm {
         STATURE_MM.check(file, &path(fields[2]), s)?;
+    }
+    if let Some(l) = a.buttock_popliteal_length_mm {
+        BUTTOCK_POPLITEAL_MM.check(file, &path(fields[3]), l)?;
     }
     Ok(())
 }
@@ -151,11 +166,17 @@ pub fn parse_population(
             hip_breadth_mm: m.hip_breadth_mm,
             sex: m.sex,
             stature_mm: m.stature_mm,
+            buttock_popliteal_length_mm: m.buttock_popliteal_length_mm,
         };
         check_anthropometry(
             file,
             &prefix,
-            ["body_mass_kg", "hip_breadth_mm", "stature_mm"],
+            [
+                "body_mass_kg",
+                "hip_breadth_mm",
+                "stature_mm",
+                "buttock_popliteal_length_mm",
+            ],
             &a,
         )?;
         people.push((m.label, a));
@@ -186,6 +207,7 @@ pub fn population_to_toml(p: &Population) -> String {
                 body_mass_kg: m.anthropometry.body_mass_kg,
                 hip_breadth_mm: m.anthropometry.hip_breadth_mm,
                 stature_mm: m.anthropometry.stature_mm,
+                buttock_popliteal_length_mm: m.anthropometry.buttock_popliteal_length_mm,
             })
             .collect(),
     };
@@ -193,7 +215,8 @@ pub fn population_to_toml(p: &Population) -> String {
     format!(
         "# A population of occupants (cushion population file). Each member's occupant is\n\
          # scaled from the reference occupant by its body mass and sitting hip breadth\n\
-         # (docs/occupants.md). Masses in kg, lengths in mm.\n\n{body}"
+         # (docs/occupants.md), an occupant surface also by its buttock-popliteal length\n\
+         # (docs/surface.md §3). Masses in kg, lengths in mm.\n\n{body}"
     )
 }
 

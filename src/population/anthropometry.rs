@@ -27,6 +27,12 @@ pub const REFERENCE_SEATED_MASS_KG: f64 = 51.6;
 /// a test recomputes it from the shipped data).
 pub const REFERENCE_HIP_BREADTH_MM: f64 = 374.0;
 
+/// Buttock–popliteal length of the reference occupant \[mm\]: the median
+/// buttock–popliteal length of the same 729 ANSUR II adults (a test
+/// recomputes it from the shipped data). It is the fore-aft length `l` of
+/// the reference body shape (docs/surface.md §3).
+pub const REFERENCE_BUTTOCK_POPLITEAL_MM: f64 = 486.0;
+
 /// Sex of a person (TOML and CSV: `male`, `female`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -63,8 +69,10 @@ impl std::fmt::Display for Sex {
 }
 
 /// A person's measures: body mass and sitting hip breadth drive the
-/// scaling; sex and stature are carried along (for labels, filters and
-/// reports) and change nothing in the scaled occupant.
+/// scaling of the strip occupant; the buttock–popliteal length, where known,
+/// the fore-aft dimensions of an occupant surface (docs/surface.md §3); sex
+/// and stature are carried along (for labels, filters and reports) and
+/// change nothing in the scaled occupant.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Anthropometry {
     /// Body mass `m_body` \[kg\] (ANSUR II `weightkg`/10).
@@ -76,18 +84,26 @@ pub struct Anthropometry {
     pub sex: Option<Sex>,
     /// Stature \[mm\], where known.
     pub stature_mm: Option<f64>,
+    /// Buttock–popliteal length \[mm\] (ANSUR II `buttockpopliteallength`:
+    /// seated, from the rearmost point of the buttocks to the back of the
+    /// knee), where known; unknown keeps the fore-aft dimensions of a body
+    /// shape.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buttock_popliteal_length_mm: Option<f64>,
 }
 
 impl Anthropometry {
     /// The reference occupant of docs/model.md §2.1 as anthropometry: body mass
-    /// `51.6 kg / 0.75 = 68.8 kg`, hip breadth 374 mm, no sex, no stature.
-    /// Scaling the reference occupant to it reproduces it bit for bit.
+    /// `51.6 kg / 0.75 = 68.8 kg`, hip breadth 374 mm, buttock–popliteal
+    /// length 486 mm, no sex, no stature. Scaling the reference occupant (or
+    /// the reference body shape) to it reproduces it bit for bit.
     pub fn reference() -> Anthropometry {
         Anthropometry {
             body_mass_kg: REFERENCE_SEATED_MASS_KG / SEATED_MASS_FRACTION,
             hip_breadth_mm: REFERENCE_HIP_BREADTH_MM,
             sex: None,
             stature_mm: None,
+            buttock_popliteal_length_mm: Some(REFERENCE_BUTTOCK_POPLITEAL_MM),
         }
     }
 

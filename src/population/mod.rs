@@ -22,7 +22,7 @@
 //! // The reference person (68.8 kg, 374 mm) reproduces the reference exactly.
 //! assert_eq!(scale_occupant(&reference, &Anthropometry::reference()), reference);
 //! // The 95th-percentile man of ANSUR II: 0.75 · 110.7 kg on the seat pan.
-//! let man = Anthropometry { body_mass_kg: 110.7, hip_breadth_mm: 431.0, sex: Some(Sex::Male), stature_mm: None };
+//! let man = Anthropometry { body_mass_kg: 110.7, hip_breadth_mm: 431.0, sex: Some(Sex::Male), stature_mm: None, buttock_popliteal_length_mm: None };
 //! let o = scale_occupant(&reference, &man);
 //! assert!((o.seated_mass_kg - 0.75 * 110.7).abs() < 1e-9);
 //! assert_eq!(o.upper_body_fn_hz, 5.0); // K_Isb scales with the mass: f_n is kept
@@ -35,7 +35,7 @@ pub mod scaling;
 pub mod survey;
 
 pub use anthropometry::{
-    Anthropometry, Sex, REFERENCE_HIP_BREADTH_MM, REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION,
+    Anthropometry, Sex, REFERENCE_BUTTOCK_POPLITEAL_MM, REFERENCE_HIP_BREADTH_MM, REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION,
 };
 pub use scaling::{scale_occupant, scale_occupant_with, ScaleFactors, TissueRule};
 pub use survey::Survey;
@@ -124,6 +124,7 @@ mod tests {
             hip_breadth_mm: 420.0,
             sex: Some(Sex::Male),
             stature_mm: None,
+            buttock_popliteal_length_mm: None,
         };
         let p = Population::from_anthropometry(
             "p",

@@ -54,6 +54,10 @@ pub fn percentile_people(
     let mass: Vec<f64> = people.iter().map(|p| p.body_mass_kg).collect();
     let breadth: Vec<f64> = people.iter().map(|p| p.hip_breadth_mm).collect();
     let stature: Option<Vec<f64>> = people.iter().map(|p| p.stature_mm).collect();
+    let bpl: Option<Vec<f64>> = people
+        .iter()
+        .map(|p| p.buttock_popliteal_length_mm)
+        .collect();
     percentiles
         .iter()
         .map(|&p| {
@@ -63,6 +67,10 @@ pub fn percentile_people(
                 sex,
                 stature_mm: match &stature {
                     Some(s) => Some(percentile(s, p)?),
+                    None => None,
+                },
+                buttock_popliteal_length_mm: match &bpl {
+                    Some(l) => Some(percentile(l, p)?),
                     None => None,
                 },
             };

@@ -48,6 +48,7 @@ mod tests {
             hip_breadth_mm: b,
             sex: Some(s),
             stature_mm: None,
+            buttock_popliteal_length_mm: None,
         };
         Survey {
             source: "t".into(),

@@ -69,7 +69,6 @@ use crate::contact::ContactError;
 use crate::cushion::design::Geometry;
 use crate::materials::MaterialLibrary;
 use crate::occupant::{Occupant, TissueColumn, TissueLaw, GRAVITY};
-use crate::population::scaling::{scale_occupant, ScaleFactors, TissueRule};
 use crate::population::Anthropometry;
 use crate::pressure::map::{PressureMap, CONTACT_THRESHOLD_MMHG};
 use nalgebra::{DMatrix, DVector};
@@ -217,23 +216,12 @@ fn prior_cells(prior: &SurfaceShape, grid: &SurfaceGrid) -> Vec<(TissueColumn, b
 }
 
 /// The prior of the fit: the body shape `reference` scaled to the person
-/// `a` by the rules of [`crate::population::scaling`] (the strip section by
-/// [`scale_occupant`], the seated mass `0.75 m_body`); the lateral
-/// dimensions (hip breadth, thigh axis and width) scale with `s`, the
-/// thighs' tissue thickness, clearance and rise with `τ`, the fore-aft ones
-/// stay.
+/// `a` by [`super::scaling::scale_shape`] (the strip section by the rules of
+/// [`crate::population::scaling`], the lateral dimensions with the hip
+/// breadth, the thighs' tissue with `τ`, the body's length with the
+/// buttock–popliteal length where known).
 pub fn prior_shape(reference: &SurfaceShape, a: &Anthropometry) -> SurfaceShape {
-    let f = ScaleFactors::of(&reference.strip, a, TissueRule::default());
-    SurfaceShape {
-        strip: scale_occupant(&reference.strip, a),
-        half_breadth_m: reference.half_breadth_m * f.lateral,
-        thigh_axis_m: reference.thigh_axis_m * f.lateral,
-        thigh_half_width_m: reference.thigh_half_width_m * f.lateral,
-        thigh_thickness_m: reference.thigh_thickness_m * f.tissue,
-        thigh_clearance_m: reference.thigh_clearance_m * f.tissue,
-        thigh_rise_m: reference.thigh_rise_m * f.tissue,
-        ..reference.clone()
-    }
+    super::scaling::scale_shape(reference, a)
 }
 
 /// Fits the occupant surface to `recordings` over the prior `prior` (see

@@ -14,6 +14,8 @@
 //! - [`occupant`]: [`OccupantSurface`], the covered cells and their tissue;
 //! - [`shape`]: [`SurfaceShape`], the body underside from a few dimensions
 //!   (the reference surface and scaled ones);
+//! - [`scaling`]: [`scale_shape`], a body shape scaled to a person (mass,
+//!   hip breadth, buttock–popliteal length);
 //! - [`design`]: [`SurfaceDesign`], a cushion over the grid;
 //! - [`system`]: the contact system of a surface design on an occupant surface;
 //! - [`fit_map`]: the occupant surface fitted to recorded pressure maps;
@@ -26,6 +28,7 @@ pub mod fit_map;
 pub mod grid;
 pub mod occupant;
 pub mod pieces;
+pub mod scaling;
 pub mod shape;
 pub mod simulate;
 pub mod solid;
@@ -34,4 +37,5 @@ pub mod system;
 pub use design::SurfaceDesign;
 pub use grid::{SurfaceGrid, Symmetry};
 pub use occupant::{OccupantSurface, SurfaceError};
+pub use scaling::scale_shape;
 pub use shape::SurfaceShape;

@@ -24,6 +24,7 @@ mod search;
 mod set_pruning;
 mod shard;
 mod surface;
+mod surface_population;
 mod surface_search;
 mod surface_smooth;
 mod vibration_record;

@@ -8,7 +8,9 @@ use crate::util::cushion;
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::anthropometry_csv::load_anthropometry_csv;
-use cushion::io::defaults::{embedded_library, reference_design, reference_occupant};
+use cushion::io::defaults::{
+    embedded_library, reference_design, reference_occupant, reference_surface_shape,
+};
 use cushion::io::population_file::{load_population, parse_population, population_to_toml};
 use cushion::population::percentiles::percentile_people;
 use cushion::population::sampling::sample_people;
@@ -161,6 +163,28 @@ fn reference_hip_breadth_comes_from_the_data() {
     );
 }
 
+/// The reference buttock–popliteal length (486 mm, the reference body
+/// shape's length) is the median of the same 729 adults.
+#[test]
+fn reference_buttock_popliteal_length_comes_from_the_data() {
+    let mut l: Vec<f64> = survey()
+        .people
+        .iter()
+        .filter(|p| (p.body_mass_kg - 68.8).abs() <= 2.5)
+        .map(|p| p.buttock_popliteal_length_mm.unwrap())
+        .collect();
+    l.sort_by(f64::total_cmp);
+    assert_eq!(l.len(), 729);
+    assert_eq!(
+        l[l.len() / 2],
+        cushion::population::REFERENCE_BUTTOCK_POPLITEAL_MM
+    );
+    assert_eq!(
+        reference_surface_shape().0.length_m,
+        cushion::population::REFERENCE_BUTTOCK_POPLITEAL_MM / 1e3
+    );
+}
+
 /// Resampling whole people keeps the mass–breadth correlation of the data
 /// (about 0.85 within each sex); treating the two as independent would not.
 #[test]
@@ -210,6 +234,7 @@ fn tissue_rule_sensitivity() {
         hip_breadth_mm: 431.0,
         sex: Some(Sex::Male),
         stature_mm: None,
+        buttock_popliteal_length_mm: None,
     };
     let rules = [
         TissueRule::Fixed,

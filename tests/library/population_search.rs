@@ -49,6 +49,7 @@ fn population(masses: &[(f64, f64)]) -> Population {
                     hip_breadth_mm: b,
                     sex: None,
                     stature_mm: None,
+                    buttock_popliteal_length_mm: None,
                 },
             )
         })

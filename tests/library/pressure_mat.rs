@@ -32,6 +32,7 @@ fn person() -> (SurfaceShape, Anthropometry) {
         hip_breadth_mm: 390.0,
         sex: None,
         stature_mm: None,
+        buttock_popliteal_length_mm: None,
     };
     let reference = defaults::reference_surface_shape().0;
     let prior = prior_shape(&reference, &a);
