@@ -30,16 +30,14 @@ pub fn design(arg: &str, library: &MaterialLibrary) -> anyhow::Result<Design> {
 
 pub use super::output::write_file;
 
-/// The population of `--population FILE`, scaled from the occupant of
-/// `--occupant` (or the reference).
+/// The population of `--population FILE|percentiles`, scaled from the
+/// occupant of `--occupant` (or the reference).
 pub fn load_population_for(
     path: &Path,
     occupant_file: Option<&PathBuf>,
 ) -> anyhow::Result<cushion::population::Population> {
     let reference = occupant(occupant_file)?;
-    Ok(cushion::io::population_file::load_population(
-        path, &reference,
-    )?)
+    Ok(cushion::io::population_file::load_population_or_percentiles(path, &reference)?)
 }
 
 /// The terminal lines of a pressure map's measures (simulated or recorded):

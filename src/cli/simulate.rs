@@ -84,8 +84,10 @@ pub struct Args {
     /// Write SVG plots into the directory DIR.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<OutputTarget>,
-    /// Population file: solve every design for each member (static and linearised),
-    /// with per-member results, the worst case and population.svg (docs/occupants.md).
+    /// Population file, or `percentiles` (the shipped ANSUR II percentiles): solve every
+    /// design for each member (static and linearised), with per-member results, the
+    /// worst case and population.svg (docs/occupants.md); on a surface design each
+    /// member's occupant surface is the body shape scaled to them (docs/surface.md §3).
     #[arg(long, value_name = "FILE", conflicts_with = "nonlinear")]
     pub population: Option<PathBuf>,
 }

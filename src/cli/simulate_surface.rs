@@ -22,7 +22,12 @@ use anyhow::Context;
 use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus, StabilityMode};
 use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
-use cushion::io::{defaults, occupant_file, read_text, surface_file};
+use super::common::opt_cell;
+use cushion::io::{defaults, occupant_file, population_file, read_text, surface_file};
+use cushion::population_eval::contact::Band as PopBand;
+use cushion::population_eval::surface::{evaluate_surface_population, SurfacePopulationEvaluation};
+use cushion::report::population_export::surface_population_csv;
+use cushion::report::population_plots::population_svg;
 use cushion::materials::MaterialLibrary;
 use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::pressure_map::{
@@ -30,7 +35,7 @@ use cushion::report::pressure_map::{
     DEFAULT_SCALE_MMHG,
 };
 use cushion::surface::simulate::{run_surface, Band, SurfaceRun};
-use cushion::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid};
+use cushion::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid, SurfaceShape};
 use serde::Serialize;
 use std::path::Path;
 
@@ -59,10 +64,17 @@ pub fn surface_design(arg: &str, lib: &MaterialLibrary) -> anyhow::Result<Surfac
     )?)
 }
 
-/// The occupant surface for a design on `grid`, from `--occupant` (see the module docs).
-pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Result<OccupantSurface> {
-    let shape = match file {
-        None => defaults::reference_surface_shape().0,
+/// What `--occupant` gives: a body shape (sampled on any grid), or an
+/// occupant surface given cell by cell.
+enum OccupantArg {
+    Shape(SurfaceShape),
+    Cells(OccupantSurface),
+}
+
+/// The body shape or cell-by-cell surface of `--occupant` (see the module docs).
+fn occupant_arg(file: Option<&Path>) -> anyhow::Result<OccupantArg> {
+    Ok(match file {
+        None => OccupantArg::Shape(defaults::reference_surface_shape().0),
         Some(p) => {
             let text = read_text(p)?;
             let name = p.display().to_string();
@@ -70,22 +82,41 @@ pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Resul
             let has = |k: &str| table.as_ref().is_some_and(|t| t.contains_key(k));
             if has("thigh") {
                 let strip = defaults::reference_occupant();
-                surface_file::parse_surface_shape(&text, &name, &strip)?.0
+                OccupantArg::Shape(surface_file::parse_surface_shape(&text, &name, &strip)?.0)
             } else if has("grid") {
-                return Ok(surface_file::parse_occupant_surface(
+                OccupantArg::Cells(surface_file::parse_occupant_surface(
                     &text,
                     &name,
                     p.parent(),
-                )?);
+                )?)
             } else {
                 let strip = occupant_file::parse_occupant(&text, &name)?;
-                defaults::surface_shape_over(&strip).0
+                OccupantArg::Shape(defaults::surface_shape_over(&strip).0)
             }
         }
-    };
-    shape
-        .on(grid)
-        .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name))
+    })
+}
+
+/// The occupant surface for a design on `grid`, from `--occupant` (see the module docs).
+pub fn occupant_surface(file: Option<&Path>, grid: SurfaceGrid) -> anyhow::Result<OccupantSurface> {
+    match occupant_arg(file)? {
+        OccupantArg::Cells(s) => Ok(s),
+        OccupantArg::Shape(shape) => shape
+            .on(grid)
+            .map_err(|e| anyhow::anyhow!("occupant surface '{}': {e}", shape.name)),
+    }
+}
+
+/// The body shape of `--occupant` that a population's members are scaled
+/// from; an occupant surface given cell by cell cannot be scaled.
+pub fn occupant_shape(file: Option<&Path>) -> anyhow::Result<SurfaceShape> {
+    match occupant_arg(file)? {
+        OccupantArg::Shape(s) => Ok(s),
+        OccupantArg::Cells(_) => anyhow::bail!(
+            "--occupant {}: an occupant surface given cell by cell cannot be scaled to the members of --population; give a body shape (a file with [thigh]) or a strip occupant",
+            file.map_or(String::new(), |p| p.display().to_string())
+        ),
+    }
 }
 
 /// The JSON of one surface run with its nonlinear sweep or curve.
@@ -257,8 +288,8 @@ fn summary(run: &SurfaceRun, nl: Option<&NonlinearSweep>) -> String {
 
 /// Runs `cushion simulate` on surface designs.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    if args.population.is_some() {
-        anyhow::bail!("--population: populations of occupant surfaces are not available; simulate a surface design for one occupant surface");
+    if let Some(p) = &args.population {
+        return run_population(args, p);
     }
     let cfg = Config::from_args(args)?;
     let console = Console::new(&[
@@ -381,6 +412,124 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         }
         eprintln!("wrote {n} files into {}", dir.display());
+    }
+    Ok(())
+}
+
+/// The console table of one surface design over a population.
+fn population_summary(e: &SurfacePopulationEvaluation) -> String {
+    let mut s = format!(
+        "surface design {} over population '{}' ({} members, scaled from '{}'):\n",
+        e.design,
+        e.population,
+        e.members.len(),
+        e.shape
+    );
+    s += &format!(
+        "  {:<20} {:>8} {:>7} {:>7} {:>6} {:>8} {:>7} {:>10} {:>8} {:>13}  flags\n",
+        "member", "mass_kg", "hip_mm", "bpl_mm", "cells", "sink_mm", "pmr", "peak_mmHg", "load_n", "resonance_hz"
+    );
+    for m in &e.members {
+        s += &format!(
+            "  {:<20} {:>8.1} {:>7.0} {:>7} {:>6} {:>8.2} {:>7.3} {:>10.1} {:>8.1} {:>13}  {}\n",
+            m.label,
+            m.body_mass_kg,
+            m.hip_breadth_mm,
+            opt_cell(m.buttock_popliteal_length_mm, 0),
+            m.covered_cells,
+            m.sink_mm,
+            m.pmr,
+            m.peak_pressure_mmhg,
+            m.load_n,
+            opt_cell(m.resonance_hz, 2),
+            if m.flags.is_empty() {
+                "-".to_string()
+            } else {
+                m.flags.len().to_string() + " raised"
+            }
+        );
+    }
+    let w = &e.worst;
+    s += &format!(
+        "  worst PMR {:.3} ({}), worst sink {:.2} mm ({}), worst peak dynamic force {:.2} N per m/s² ({})\n",
+        w.pmr.value,
+        w.pmr.label,
+        w.sink_mm.value,
+        w.sink_mm.label,
+        w.peak_dynamic_force_n_per_ms2.value,
+        w.peak_dynamic_force_n_per_ms2.label
+    );
+    if let (Some(hi), Some(lo)) = (&w.resonance_hz, &w.lowest_resonance_hz) {
+        s += &format!(
+            "  seat resonance {:.2} Hz ({}) to {:.2} Hz ({})\n",
+            lo.value, lo.label, hi.value, hi.label
+        );
+    }
+    if !w.resonance_outside_band.is_empty() {
+        s += &format!(
+            "  warning: resonance outside the swept band for {}\n",
+            w.resonance_outside_band.join(", ")
+        );
+    }
+    if !w.flagged.is_empty() {
+        s += &format!("  warning: flags raised for {}\n", w.flagged.join(", "));
+    }
+    s
+}
+
+/// `cushion simulate SURFACE_DESIGN... --population FILE|percentiles`: each
+/// member's occupant surface (the body shape of `--occupant` scaled to
+/// them) on each design, per-member results, the worst case, JSON/CSV and
+/// `population.svg`.
+fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
+    let cfg = Config::from_args(args)?;
+    let console = Console::new(&[
+        ("--json", args.json.as_ref()),
+        ("--csv", args.csv.as_ref()),
+        ("--plot", args.plot.as_ref()),
+    ])?;
+    let plot_dir = args
+        .plot
+        .as_ref()
+        .map(|p: &OutputTarget| p.dir("--plot"))
+        .transpose()?;
+    let lib = super::common::library(args.materials.as_ref())?;
+    let shape = occupant_shape(args.occupant.as_deref())?;
+    let pop = population_file::load_population_or_percentiles(path, &shape.strip)?;
+    let mut designs = Vec::with_capacity(args.designs.len());
+    for arg in &args.designs {
+        if !is_surface_design(arg) {
+            anyhow::bail!("{arg}: a strip design cannot be simulated together with surface designs; run them separately");
+        }
+        designs.push((arg, surface_design(arg, &lib)?));
+    }
+    let band = PopBand {
+        f_min_hz: cfg.f_min_hz,
+        f_max_hz: cfg.f_max_hz,
+        f_step_hz: cfg.f_step_hz,
+    };
+    let mut evals = Vec::with_capacity(designs.len());
+    for (arg, d) in &designs {
+        let e = evaluate_surface_population(&pop, &shape, d, &lib, band, cfg.densification_strain)
+            .with_context(|| {
+                format!(
+                    "{arg}: design '{}' over the population {}",
+                    d.design.name,
+                    path.display()
+                )
+            })?;
+        cushion::report::finite::check_finite(&e)
+            .with_context(|| format!("design '{}' over the population", d.design.name))?;
+        evals.push(e);
+    }
+    let csv_text =
+        surface_population_csv(&evals).context("cannot format the per-member CSV table")?;
+    let summary: String = evals.iter().map(population_summary).collect();
+    console.print(&summary)?;
+    super::output::write_json_csv(args.json.as_ref(), &evals, args.csv.as_ref(), &csv_text)?;
+    if let Some(dir) = plot_dir {
+        let strip: Vec<_> = evals.iter().map(|e| e.as_strip()).collect();
+        super::output::write_svgs_noted(dir, [population_svg(&strip)?])?;
     }
     Ok(())
 }

@@ -191,6 +191,30 @@ pub fn load_population(path: &Path, reference: &Occupant) -> Result<Population, 
     parse_population(&read_text(path)?, &path.display().to_string(), reference)
 }
 
+/// The shipped population `designs/occupants/ansur2-percentiles.toml`
+/// (5th, 50th and 95th percentile men and women of ANSUR II), embedded.
+pub const PERCENTILES_TOML: &str =
+    include_str!("../../designs/occupants/ansur2-percentiles.toml");
+
+/// The word that names [`PERCENTILES_TOML`] where a population file is asked for.
+pub const PERCENTILES: &str = "percentiles";
+
+/// Loads the population file `path`, or the embedded ANSUR II percentiles
+/// when `path` is the word `percentiles` and no such file exists.
+pub fn load_population_or_percentiles(
+    path: &Path,
+    reference: &Occupant,
+) -> Result<Population, InputError> {
+    if path.as_os_str() == PERCENTILES && !path.exists() {
+        return parse_population(
+            PERCENTILES_TOML,
+            "designs/occupants/ansur2-percentiles.toml (embedded)",
+            reference,
+        );
+    }
+    load_population(path, reference)
+}
+
 /// The population file of `p`: its name, source and members' anthropometry
 /// (the occupants are rebuilt from them on loading). Numbers are written in
 /// their shortest exact form, so the text parses back to `p`.

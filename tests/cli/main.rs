@@ -17,6 +17,7 @@ mod cli_pressure_mat;
 mod cli_search;
 mod cli_simulate;
 mod cli_surface;
+mod cli_surface_population;
 mod cli_surface_search;
 mod docs;
 mod junit_schema;
