@@ -10,7 +10,9 @@
 #            the nonlinear sweeps (`cushion merge --screen`: merge 1 of the
 #            two-phase job; sweep.sbatch reads WORKDIR/screen);
 # --sweeps   merges the sweep shards WORKDIR/sweep-0 … WORKDIR/sweep-(N-1)
-#            into WORKDIR/result (merge 2 of the two-phase job).
+#            into WORKDIR/result (merge 2 of the two-phase job); when the
+#            screen merge finished the search (no nonlinear sweeps, as in a
+#            surface search), WORKDIR/screen is copied to WORKDIR/result.
 # WORKDIR/result then holds the same files as a one-machine
 # `cushion search SPEC --out`. Start and end times go to
 # WORKDIR/timings/merge.tsv (kind `merge`), or WORKDIR/timings/screen.tsv
@@ -56,7 +58,15 @@ done
 mkdir -p "$work/timings"
 start=$(date +%s.%N)
 echo "merging $what of $work on $(hostname) (job ${SLURM_JOB_ID:-?}, $threads threads) into $out"
-"$cushion" merge "${shards[@]}" "${flags[@]}" --out "$out" --threads "$threads" --quiet
+if [[ $mode == sweeps && -f "$work/screen/ranking.json" ]]; then
+    # The screen merge finished the search (no nonlinear sweeps, e.g. a
+    # surface search): its folder is the result, copied byte for byte.
+    echo "$work/screen is a finished search (no nonlinear sweeps): copying it to $out"
+    mkdir -p "$out"
+    cp -a "$work/screen/." "$out/"
+else
+    "$cushion" merge "${shards[@]}" "${flags[@]}" --out "$out" --threads "$threads" --quiet
+fi
 end=$(date +%s.%N)
 printf '%s\t-\t%s\t%s\t%s\n' "$kind" "$start" "$end" "$(hostname)" >"$work/timings/$kind.tsv"
 echo "$kind done in $(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }') s"

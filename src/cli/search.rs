@@ -199,9 +199,6 @@ fn configure(a: Args) -> anyhow::Result<Config> {
     let lib = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
     let spec = validate_spec(spec, &file, &lib)?;
     if spec.space.is_surface() {
-        if a.shard.is_some() {
-            anyhow::bail!("--shard: sharded surface searches are not available yet ({file}: space.surface); run the surface search on one machine");
-        }
         // The occupant surface and the grid are checked before any work starts.
         cushion::io::surface_search_file::load_search_surface(&spec, &file)?;
     }

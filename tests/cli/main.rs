@@ -19,6 +19,7 @@ mod cli_simulate;
 mod cli_surface;
 mod cli_surface_population;
 mod cli_surface_search;
+mod cli_surface_shards;
 mod docs;
 mod junit_schema;
 mod smooth;
