@@ -128,6 +128,7 @@ fn load_inputs(spec: &SearchSpec) -> Result<SearchInputs, InputError> {
         occupant,
         references: defaults::reference_designs(),
         population,
+        member_cells: None,
     })
 }
 

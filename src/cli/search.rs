@@ -492,6 +492,7 @@ pub(crate) fn execute(
                         surface,
                         &lib,
                         regions.as_ref(),
+                        population.as_ref(),
                     )?;
                 }
                 None => cushion::report::search_export::write_search_folder(
@@ -575,12 +576,20 @@ pub(crate) fn load_inputs(
             &surface,
             &cushion::io::defaults::reference_designs(),
         );
+        let (population, member_cells) = match &spec.population {
+            None => (None, None),
+            Some(ps) => {
+                let (pop, cells) = surface_population(spec, &ps.file, &surface)?;
+                (Some(pop), Some(cells))
+            }
+        };
         return Ok((
             SearchInputs {
                 library,
                 occupant: surface.occupant.clone(),
                 references,
-                population: None,
+                population,
+                member_cells,
             },
             Some(surface),
         ));
@@ -598,9 +607,41 @@ pub(crate) fn load_inputs(
             occupant,
             references: cushion::io::defaults::reference_designs(),
             population,
+            member_cells: None,
         },
         None,
     ))
+}
+
+/// The population of a surface search: each member's occupant is the
+/// search's body shape scaled to them on the search's grid
+/// (`population_eval::surface::member_surface`), and each of its covered
+/// cells takes the stack the search's surface design file gives that cell
+/// (`search::surface::nearest_columns`, docs/search.md).
+fn surface_population(
+    spec: &ValidSpec,
+    file: &Path,
+    surface: &cushion::surface::OccupantSurface,
+) -> anyhow::Result<(cushion::population::Population, Vec<Vec<usize>>)> {
+    let what = format!("spec '{}'", spec.name);
+    let shape = cushion::io::surface_search_file::search_shape(spec, &what)?;
+    let mut pop =
+        cushion::io::population_file::load_population_or_percentiles(file, &shape.strip)?;
+    let near = cushion::search::surface::nearest_columns(surface);
+    let mut cells = Vec::with_capacity(pop.len());
+    for m in &mut pop.members {
+        let s = cushion::population_eval::surface::member_surface(&shape, m, surface.grid)
+            .map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: member '{}': {e} on the search's grid",
+                    file.display(),
+                    m.label
+                )
+            })?;
+        cells.push(s.cell_of_column.iter().map(|&k| near[k]).collect());
+        m.occupant = s.occupant;
+    }
+    Ok((pop, cells))
 }
 
 /// [`count_text`] of `x`, or `10^L` from its `log10` when `x` is beyond a float.

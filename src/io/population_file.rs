@@ -200,12 +200,12 @@ pub const PERCENTILES_TOML: &str =
 pub const PERCENTILES: &str = "percentiles";
 
 /// Loads the population file `path`, or the embedded ANSUR II percentiles
-/// when `path` is the word `percentiles` and no such file exists.
+/// when `path` is named `percentiles` and no such file exists.
 pub fn load_population_or_percentiles(
     path: &Path,
     reference: &Occupant,
 ) -> Result<Population, InputError> {
-    if path.as_os_str() == PERCENTILES && !path.exists() {
+    if path.file_name().is_some_and(|n| n == PERCENTILES) && !path.exists() {
         return parse_population(
             PERCENTILES_TOML,
             "designs/occupants/ansur2-percentiles.toml (embedded)",

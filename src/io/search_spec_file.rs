@@ -243,11 +243,11 @@ fn check_surface(spec: &SearchSpec, file: &str) -> Result<(), InputError> {
                 "\"zones\" are runs of the strip's columns from the centre line outward; a surface search takes \"per-column\" (a material per cell) or \"regions\" (pieces)",
             ));
         }
-        if spec.population.is_some() {
+        if spec.population.is_some() && s.geometry.contains(&crate::cushion::Geometry::Shaped) {
             return Err(err(
                 file,
-                "population",
-                "population searches over occupant surfaces are not available yet: remove [population], or search the strip (space.surface = false)",
+                "space.geometry",
+                "\"shaped\" with [population] on a surface: a shaped top follows one occupant's clearance, and the members' bodies differ; search geometry = [\"flat\"] for a population of occupant surfaces",
             ));
         }
         if let Some(g) = &s.grid {

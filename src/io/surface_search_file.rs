@@ -126,6 +126,33 @@ pub fn load_search_surface(
     Ok(surface)
 }
 
+/// The body shape a surface search's population is scaled from: the
+/// reference shape, or the spec's `occupant` when it is a body shape (a file
+/// with `[thigh]`). An occupant surface given cell by cell cannot be scaled
+/// to the members: refused naming the spec's `occupant` field.
+pub fn search_shape(
+    spec: &SearchSpec,
+    spec_file: &str,
+) -> Result<crate::surface::SurfaceShape, InputError> {
+    let Some(path) = &spec.occupant else {
+        return Ok(super::defaults::reference_surface_shape().0);
+    };
+    let p = Path::new(path);
+    let text = read_text(p)?;
+    let table: Option<toml::Table> = text.parse().ok();
+    if table.as_ref().is_some_and(|t| t.contains_key("thigh")) {
+        let strip = super::defaults::reference_occupant();
+        return Ok(parse_surface_shape(&text, &p.display().to_string(), &strip)?.0);
+    }
+    Err(field_err(
+        spec_file,
+        "occupant",
+        format!(
+            "'{path}' is not a body shape: [population] scales the body shape of the search's occupant to each member (docs/surface.md §3), and an occupant surface given cell by cell cannot be scaled; give a body shape like designs/occupants/reference-surface.toml, or remove [population]"
+        ),
+    ))
+}
+
 /// A rectangular piece of one layer of a regions design: cells of rows
 /// `rows.0..=rows.1` and columns `columns.0..=columns.1` (0-based), one material.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]

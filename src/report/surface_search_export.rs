@@ -44,6 +44,7 @@ pub fn write_surface_search_folder(
     surface: &OccupantSurface,
     lib: &MaterialLibrary,
     regions: Option<&RegionsOutcome>,
+    population: Option<&crate::search::robust::PopulationOutcome>,
 ) -> anyhow::Result<()> {
     let k = spec.top_k;
     write_search_exports(dir, result, &surface.occupant, lib, k)?;
@@ -104,6 +105,21 @@ pub fn write_surface_search_folder(
             write(
                 &dir.join("designs/regions.toml"),
                 &surface_design_toml(&d, Some(&pieces), &desc),
+            )?;
+        }
+    }
+    if let Some(p) = population {
+        super::search_export::write_population_exports(dir, p)?;
+        if let Some(b) = p.ranking.first() {
+            let name = format!("{}-population", result.name);
+            let desc = format!(
+                "surface search '{}' over population '{}': robust rank 1, {}, aggregate ({}) {:.4}",
+                result.name, p.population, b.family, p.certificate.objective, b.aggregate_static_pmr
+            );
+            let d = to_surface_design(&b.candidate, surface, lib, &name, &desc);
+            write(
+                &dir.join("designs/population-01.toml"),
+                &surface_design_toml(&d, None, &desc),
             )?;
         }
     }

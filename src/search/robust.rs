@@ -24,6 +24,18 @@
 //! optimality, and reported as such.
 //!
 //! Constraints (strain, bottoming, sink) must hold for every member.
+//!
+//! **Over occupant surfaces** ([`search_population_on_cells`]): a candidate
+//! names one stack per cell the search's occupant covers; the design built
+//! is its surface design file, whose other cells take the stack of the
+//! nearest covered cell ([`super::surface::to_surface_design`]). Member `k`
+//! sits on that design: its own covered cells take the file's stacks (the
+//! map `cells[k]`), and its PMR is over its own covered cells. The design
+//! member `k` sees uses a subset `S'` of the family's set `S`, so its bound
+//! is `b_k(f) = min_{∅ ≠ S' ⊆ S} LB_k(f')` over the families `f'` of the
+//! same context and set `S'` (1 when one of them is not in the space); the
+//! bounding members' own optima lie on their cells, not the search's, so
+//! the candidates are the reference occupant's optima and the ranking.
 
 use super::evaluate::{Evaluation, Evaluator, Origin};
 use super::setup::SearchSetup;
@@ -160,6 +172,20 @@ fn family_records(
     }
 }
 
+/// The candidate member `k` sees: column `j` of the member takes the stack
+/// of the search occupant's column `map[j]`.
+fn remapped(c: &Candidate, map: &[usize]) -> Candidate {
+    Candidate {
+        shaped: c.shaped,
+        upper_materials: map.iter().map(|&i| c.upper_materials[i]).collect(),
+        upper_thickness_um: map.iter().map(|&i| c.upper_thickness_um[i]).collect(),
+        lower: c.lower.as_ref().map(|l| super::space::LowerLayer {
+            materials: map.iter().map(|&i| l.materials[i]).collect(),
+            thickness_um: l.thickness_um,
+        }),
+    }
+}
+
 fn evaluate_over(
     objective: PopulationObjective,
     evs: &[Evaluator],
@@ -167,10 +193,20 @@ fn evaluate_over(
     c: &Candidate,
     linear: bool,
     family: String,
+    cells: Option<&[Vec<usize>]>,
 ) -> RobustDesign {
     let per: Vec<Evaluation> = evs
         .iter()
-        .map(|e| {
+        .enumerate()
+        .map(|(k, e)| {
+            let own;
+            let c = match cells {
+                Some(maps) => {
+                    own = remapped(c, &maps[k]);
+                    &own
+                }
+                None => c,
+            };
             if linear {
                 e.evaluate_linear(c, Origin::Exact)
             } else {
@@ -238,6 +274,21 @@ pub fn search_population(
     pop: &Population,
     objective: PopulationObjective,
 ) -> Result<PopulationOutcome, SearchError> {
+    search_population_on_cells(setup, state, result, pop, objective, None)
+}
+
+/// [`search_population`] over occupant surfaces (module docs): `cells[k][j]`
+/// is the search occupant's column whose stack column `j` of member `k`'s
+/// occupant (`pop.members[k].occupant`, one column per covered cell) takes;
+/// `None` is the strip's population search.
+pub fn search_population_on_cells(
+    setup: &SearchSetup,
+    state: &SearchState,
+    result: &SearchResult,
+    pop: &Population,
+    objective: PopulationObjective,
+    cells: Option<&[Vec<usize>]>,
+) -> Result<PopulationOutcome, SearchError> {
     if pop.members.is_empty() {
         return Err(SearchError::EmptySpace(
             "the population has no members".into(),
@@ -265,13 +316,37 @@ pub fn search_population(
         .collect::<Result<_, _>>()?;
     let nf = setup.families.len();
     let k = m.len();
+    let lb_of = |j: usize, f: usize| -> f64 {
+        records[j].families[f]
+            .as_ref()
+            .and_then(|r| r.lower_bound_pmr)
+            .unwrap_or(f64::INFINITY)
+    };
+    // On cells, a member's design uses a subset of the family's set: the
+    // least bound over the families of its subsets (1 if one is missing).
+    let fam = &setup.families;
+    let subset_bound = |j: usize, f: usize| -> f64 {
+        let set = &fam[f].set;
+        let mut b = f64::INFINITY;
+        for mask in 1..(1usize << set.len()) {
+            let sub: Vec<u16> = (0..set.len())
+                .filter(|&t| mask & (1 << t) != 0)
+                .map(|t| set[t])
+                .collect();
+            match (0..nf).find(|&g| fam[g].context == fam[f].context && fam[g].set == sub) {
+                Some(g) => b = b.min(lb_of(j, g)),
+                None => return 1.0,
+            }
+        }
+        b
+    };
     let bound_of = |f: usize| -> f64 {
         let mut b = vec![1.0; k];
         for (j, &i) in bounding.iter().enumerate() {
-            let lb = records[j].families[f]
-                .as_ref()
-                .and_then(|r| r.lower_bound_pmr)
-                .unwrap_or(f64::INFINITY);
+            let lb = match cells {
+                Some(_) => subset_bound(j, f),
+                None => lb_of(j, f),
+            };
             b[i] = lb.max(1.0);
         }
         aggregate(objective, &b)
@@ -291,8 +366,11 @@ pub fn search_population(
     for r in &result.ranking {
         push(&r.evaluation.candidate);
     }
+    // On cells the bounding members' optima name the members' cells, not
+    // the search's: only the reference occupant's are candidates.
+    let own_records: &[SearchState] = if cells.is_some() { &[] } else { &records };
     for &f in order.iter().take(spec.fidelity.candidates) {
-        for st in records.iter().chain(std::iter::once(state)) {
+        for st in own_records.iter().chain(std::iter::once(state)) {
             if let Some(d) = st.families[f].as_ref().and_then(|r| r.designs.first()) {
                 push(&d.1);
             }
@@ -301,7 +379,7 @@ pub fn search_population(
     let evs = evaluators(spec, lib, pop)?;
     let mut statics: Vec<RobustDesign> = cands
         .par_iter()
-        .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)))
+        .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib), cells))
         .collect();
     statics.sort_by(|a, b| {
         (!a.feasible)
@@ -323,7 +401,7 @@ pub fn search_population(
         .collect();
     let mut ranking: Vec<RobustDesign> = top
         .par_iter()
-        .map(|c| evaluate_over(objective, &evs, pop, c, true, c.family_label(lib)))
+        .map(|c| evaluate_over(objective, &evs, pop, c, true, c.family_label(lib), cells))
         .collect();
     ranking.sort_by(|a, b| {
         let sa = a.aggregate_score.unwrap_or(f64::MAX);
@@ -334,7 +412,7 @@ pub fn search_population(
     });
     let nominal = result.ranking.first().map(|r| {
         let c = &r.evaluation.candidate;
-        evaluate_over(objective, &evs, pop, c, true, c.family_label(lib))
+        evaluate_over(objective, &evs, pop, c, true, c.family_label(lib), cells)
     });
     Ok(PopulationOutcome {
         population: pop.name.clone(),

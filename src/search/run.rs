@@ -7,7 +7,7 @@
 
 use super::memory::{check, estimate, MemoryEstimate};
 use super::observer::SearchObserver;
-use super::robust::{search_population, PopulationOutcome};
+use super::robust::{search_population_on_cells, PopulationOutcome};
 use super::setup::SearchSetup;
 use super::state::{RunOutcome, SearchError, SearchState, Shard, Stage};
 use super::ValidSpec;
@@ -27,6 +27,11 @@ pub struct SearchInputs {
     pub references: Vec<Design>,
     /// The population of the spec's `[population]` (None: none).
     pub population: Option<Population>,
+    /// For a surface search over a population: per member, the search
+    /// occupant's column whose stack each of the member's columns (covered
+    /// cells) takes ([`super::robust::search_population_on_cells`]); None
+    /// for a strip search.
+    pub member_cells: Option<Vec<Vec<usize>>>,
 }
 
 /// How a search runs.
@@ -92,12 +97,13 @@ pub fn run_whole<E: From<SearchError>>(
                 pop.members.len(),
                 ps.objective
             ));
-            Some(search_population(
+            Some(search_population_on_cells(
                 &setup,
                 &state,
                 result,
                 pop,
                 ps.objective,
+                inputs.member_cells.as_deref(),
             )?)
         }
         _ => None,

@@ -224,3 +224,39 @@ fn bad_surface_specs_are_refused_before_any_work() {
         &["spec.toml", "space.assignment", "zones", "surface search"],
     );
 }
+
+/// A `[population]` on a surface spec: refused before any work when the
+/// geometry may be shaped, when the occupant is given cell by cell (it
+/// cannot be scaled to the members), when the population file is missing or
+/// a member's buttock–popliteal length is out of range.
+#[test]
+fn bad_surface_population_specs_are_refused_before_any_work() {
+    let flat = format!("{SPEC}{GRID24}[population]\nfile = \"pop.toml\"\n");
+    let pop_ok = "name = \"p\"\n[[member]]\nlabel = \"a\"\nbody_mass_kg = 70\nhip_breadth_mm = 380\n";
+    refused(
+        &flat.replace("geometry = [\"flat\"]", "geometry = [\"flat\", \"shaped\"]"),
+        &[("pop.toml", pop_ok)],
+        &["spec.toml", "space.geometry", "shaped", "flat"],
+    );
+    refused(&flat, &[], &["pop.toml"]);
+    refused(
+        &flat,
+        &[("pop.toml", &format!("{pop_ok}buttock_popliteal_length_mm = 48.6\n"))],
+        &["pop.toml", "member[1].buttock_popliteal_length_mm", "48.6", "300 ≤ x ≤ 700 mm"],
+    );
+    let (shape, _) = cushion::io::defaults::reference_surface_shape();
+    let g = cushion::surface::SurfaceGrid {
+        lateral_pitch_m: 0.024,
+        fore_aft_pitch_m: 0.024,
+        columns: 6,
+        rows: 19,
+        symmetry: cushion::surface::Symmetry::Half,
+    };
+    let cells = cushion::io::surface_file::occupant_surface_toml(&shape.on(g).unwrap(), "cells")
+        .unwrap();
+    refused(
+        &format!("occupant = \"cells.toml\"\n{SPEC}[population]\nfile = \"pop.toml\"\n"),
+        &[("pop.toml", pop_ok), ("cells.toml", &cells)],
+        &["occupant", "cells.toml", "not a body shape", "cell by cell"],
+    );
+}
