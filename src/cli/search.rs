@@ -625,8 +625,7 @@ fn surface_population(
 ) -> anyhow::Result<(cushion::population::Population, Vec<Vec<usize>>)> {
     let what = format!("spec '{}'", spec.name);
     let shape = cushion::io::surface_search_file::search_shape(spec, &what)?;
-    let mut pop =
-        cushion::io::population_file::load_population_or_percentiles(file, &shape.strip)?;
+    let mut pop = cushion::io::population_file::load_population_or_percentiles(file, &shape.strip)?;
     let near = cushion::search::surface::nearest_columns(surface);
     let mut cells = Vec::with_capacity(pop.len());
     for m in &mut pop.members {

@@ -16,20 +16,20 @@
 //! `designs/occupants/reference-surface.toml`), or a strip occupant, whose
 //! section then lies under the tuberosities of the reference shape.
 
+use super::common::opt_cell;
 use super::output::{Console, OutputTarget};
 use super::simulate::{hb_summary, Args, Config, NonlinearMethod};
 use anyhow::Context;
 use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus, StabilityMode};
 use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
-use super::common::opt_cell;
 use cushion::io::{defaults, occupant_file, population_file, read_text, surface_file};
+use cushion::materials::MaterialLibrary;
 use cushion::population_eval::contact::Band as PopBand;
 use cushion::population_eval::surface::{evaluate_surface_population, SurfacePopulationEvaluation};
+use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::population_export::surface_population_csv;
 use cushion::report::population_plots::population_svg;
-use cushion::materials::MaterialLibrary;
-use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::pressure_map::{
     cell_rows, cell_rows_csv, dynamic_map_svg, map_csv, static_map_svg, surface_json,
     DEFAULT_SCALE_MMHG,
@@ -427,7 +427,16 @@ fn population_summary(e: &SurfacePopulationEvaluation) -> String {
     );
     s += &format!(
         "  {:<20} {:>8} {:>7} {:>7} {:>6} {:>8} {:>7} {:>10} {:>8} {:>13}  flags\n",
-        "member", "mass_kg", "hip_mm", "bpl_mm", "cells", "sink_mm", "pmr", "peak_mmHg", "load_n", "resonance_hz"
+        "member",
+        "mass_kg",
+        "hip_mm",
+        "bpl_mm",
+        "cells",
+        "sink_mm",
+        "pmr",
+        "peak_mmHg",
+        "load_n",
+        "resonance_hz"
     );
     for m in &e.members {
         s += &format!(

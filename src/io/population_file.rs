@@ -68,7 +68,10 @@ pub const TABLE: &[(&str, Range)] = &[
     ("member[k].body_mass_kg", BODY_MASS_KG),
     ("member[k].hip_breadth_mm", HIP_BREADTH_MM),
     ("member[k].stature_mm", STATURE_MM),
-    ("member[k].buttock_popliteal_length_mm", BUTTOCK_POPLITEAL_MM),
+    (
+        "member[k].buttock_popliteal_length_mm",
+        BUTTOCK_POPLITEAL_MM,
+    ),
 ];
 
 #[derive(Serialize, Deserialize)]
@@ -193,8 +196,7 @@ pub fn load_population(path: &Path, reference: &Occupant) -> Result<Population, 
 
 /// The shipped population `designs/occupants/ansur2-percentiles.toml`
 /// (5th, 50th and 95th percentile men and women of ANSUR II), embedded.
-pub const PERCENTILES_TOML: &str =
-    include_str!("../../designs/occupants/ansur2-percentiles.toml");
+pub const PERCENTILES_TOML: &str = include_str!("../../designs/occupants/ansur2-percentiles.toml");
 
 /// The word that names [`PERCENTILES_TOML`] where a population file is asked for.
 pub const PERCENTILES: &str = "percentiles";

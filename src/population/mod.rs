@@ -35,7 +35,8 @@ pub mod scaling;
 pub mod survey;
 
 pub use anthropometry::{
-    Anthropometry, Sex, REFERENCE_BUTTOCK_POPLITEAL_MM, REFERENCE_HIP_BREADTH_MM, REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION,
+    Anthropometry, Sex, REFERENCE_BUTTOCK_POPLITEAL_MM, REFERENCE_HIP_BREADTH_MM,
+    REFERENCE_SEATED_MASS_KG, SEATED_MASS_FRACTION,
 };
 pub use scaling::{scale_occupant, scale_occupant_with, ScaleFactors, TissueRule};
 pub use survey::Survey;

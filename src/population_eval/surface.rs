@@ -184,13 +184,12 @@ pub fn evaluate_surface_population(
     let mut members = Vec::with_capacity(population.len());
     let mut strip_like = Vec::with_capacity(population.len());
     for m in &population.members {
-        let surface =
-            member_surface(reference, m, design.grid).map_err(|source| {
-                SurfacePopulationError::Surface {
-                    label: m.label.clone(),
-                    source,
-                }
-            })?;
+        let surface = member_surface(reference, m, design.grid).map_err(|source| {
+            SurfacePopulationError::Surface {
+                label: m.label.clone(),
+                source,
+            }
+        })?;
         let b = SurfaceBand {
             f_min_hz: band.f_min_hz,
             f_max_hz: band.f_max_hz,
@@ -204,12 +203,9 @@ pub fn evaluate_surface_population(
         )?;
         let lin = run.linear.as_ref().expect("a band was given");
         let mirror = surface.grid.symmetry.mirror_factor();
-        let (load_n, peak_mmhg, area_cm2) = run
-            .measures
-            .as_ref()
-            .map_or((0.0, 0.0, 0.0), |x| {
-                (x.load_n, x.peak_pressure_mmhg, x.contact_area_cm2)
-            });
+        let (load_n, peak_mmhg, area_cm2) = run.measures.as_ref().map_or((0.0, 0.0, 0.0), |x| {
+            (x.load_n, x.peak_pressure_mmhg, x.contact_area_cm2)
+        });
         let a = &m.anthropometry;
         let r = SurfaceMemberResult {
             label: m.label.clone(),

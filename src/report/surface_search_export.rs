@@ -112,7 +112,8 @@ pub fn write_surface_search_folder(
         super::search_export::write_population_exports(dir, p)?;
         if let Some(b) = p.ranking.first() {
             let name = format!("{}-population", result.name);
-            let desc = format!(
+            let desc =
+                format!(
                 "surface search '{}' over population '{}': robust rank 1, {}, aggregate ({}) {:.4}",
                 result.name, p.population, b.family, p.certificate.objective, b.aggregate_static_pmr
             );

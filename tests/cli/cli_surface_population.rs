@@ -45,7 +45,14 @@ fn population_rows_equal_members_simulated_one_by_one() {
     let dir = tempfile::tempdir().unwrap();
     let design_file = write(dir.path(), "coarse.toml", DESIGN);
     let design = design_file.to_str().unwrap();
-    let pop_json = json_of(&["simulate", design, "--population", "percentiles", "--json", "-"]);
+    let pop_json = json_of(&[
+        "simulate",
+        design,
+        "--population",
+        "percentiles",
+        "--json",
+        "-",
+    ]);
     let rows = pop_json["members"].as_array().unwrap();
     let pop = parse_population(PERCENTILES_TOML, "p.toml", &reference_occupant()).unwrap();
     assert_eq!(rows.len(), 6);
@@ -59,7 +66,14 @@ fn population_rows_equal_members_simulated_one_by_one() {
             &format!("{}.toml", m.label),
             &occupant_surface_toml(&s, "scaled member").unwrap(),
         );
-        let one = json_of(&["simulate", design, "--occupant", file.to_str().unwrap(), "--json", "-"]);
+        let one = json_of(&[
+            "simulate",
+            design,
+            "--occupant",
+            file.to_str().unwrap(),
+            "--json",
+            "-",
+        ]);
         let f = |v: &Value| v.as_f64().unwrap();
         let forces: Vec<f64> = one["cells"]
             .as_array()
@@ -67,28 +81,52 @@ fn population_rows_equal_members_simulated_one_by_one() {
             .iter()
             .map(|c| f(&c["force_n"]))
             .collect();
-        assert_eq!(row["covered_cells"].as_u64().unwrap() as usize, forces.len());
+        assert_eq!(
+            row["covered_cells"].as_u64().unwrap() as usize,
+            forces.len()
+        );
         let mean = forces.iter().sum::<f64>() / forces.len() as f64;
         let pmr = forces.iter().copied().fold(0.0, f64::max) / mean;
         let w = 0.5 * 0.75 * m.anthropometry.body_mass_kg * 9.81;
         let label = &m.label;
         assert!(rel(f(&row["pmr"]), pmr) < 1e-6, "{label}: pmr");
-        assert!(rel(f(&row["sink_mm"]), f(&one["sink_mm"])) < 1e-6, "{label}: sink");
         assert!(
-            rel(f(&row["peak_pressure_mmhg"]), f(&one["pressure_map"]["peak_pressure_mmhg"])) < 1e-6,
+            rel(f(&row["sink_mm"]), f(&one["sink_mm"])) < 1e-6,
+            "{label}: sink"
+        );
+        assert!(
+            rel(
+                f(&row["peak_pressure_mmhg"]),
+                f(&one["pressure_map"]["peak_pressure_mmhg"])
+            ) < 1e-6,
             "{label}: peak"
         );
-        assert!(rel(f(&row["load_n"]), f(&one["pressure_map"]["load_n"])) < 1e-6, "{label}: load");
-        assert!(rel(f(&row["load_n"]), 2.0 * w) < 1e-9, "{label}: load is the seated weight");
-        assert!(rel(f(&row["total_force_n"]), w) < 1e-9, "{label}: half-seat weight");
-        assert!(rel(forces.iter().sum::<f64>(), w) < 1e-6, "{label}: cells' forces");
+        assert!(
+            rel(f(&row["load_n"]), f(&one["pressure_map"]["load_n"])) < 1e-6,
+            "{label}: load"
+        );
+        assert!(
+            rel(f(&row["load_n"]), 2.0 * w) < 1e-9,
+            "{label}: load is the seated weight"
+        );
+        assert!(
+            rel(f(&row["total_force_n"]), w) < 1e-9,
+            "{label}: half-seat weight"
+        );
+        assert!(
+            rel(forces.iter().sum::<f64>(), w) < 1e-6,
+            "{label}: cells' forces"
+        );
         assert!(
             (f(&row["resonance_hz"]) - f(&one["linear"]["seat_resonance_hz"])).abs() < 1e-9,
             "{label}: resonance"
         );
     }
     // The worst PMR is the largest row.
-    let worst = rows.iter().map(|r| r["pmr"].as_f64().unwrap()).fold(0.0, f64::max);
+    let worst = rows
+        .iter()
+        .map(|r| r["pmr"].as_f64().unwrap())
+        .fold(0.0, f64::max);
     assert_eq!(pop_json["worst"]["pmr"]["value"].as_f64().unwrap(), worst);
 }
 
@@ -104,15 +142,29 @@ fn surface_population_bad_input() {
         &occupant_surface_toml(&shape.on(GRID).unwrap(), "cells").unwrap(),
     );
     let out = cushion()
-        .args(["simulate", "surface-stiff", "--population", "percentiles", "--occupant"])
+        .args([
+            "simulate",
+            "surface-stiff",
+            "--population",
+            "percentiles",
+            "--occupant",
+        ])
         .arg(&cells)
         .output()
         .unwrap();
     let e = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{e}");
-    assert!(e.contains("cells.toml") && e.contains("cell by cell"), "{e}");
+    assert!(
+        e.contains("cells.toml") && e.contains("cell by cell"),
+        "{e}"
+    );
     let out = cushion()
-        .args(["simulate", "surface-stiff", "--population", "no-such-pop.toml"])
+        .args([
+            "simulate",
+            "surface-stiff",
+            "--population",
+            "no-such-pop.toml",
+        ])
         .output()
         .unwrap();
     let e = String::from_utf8_lossy(&out.stderr);

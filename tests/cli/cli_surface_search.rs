@@ -232,7 +232,8 @@ fn bad_surface_specs_are_refused_before_any_work() {
 #[test]
 fn bad_surface_population_specs_are_refused_before_any_work() {
     let flat = format!("{SPEC}{GRID24}[population]\nfile = \"pop.toml\"\n");
-    let pop_ok = "name = \"p\"\n[[member]]\nlabel = \"a\"\nbody_mass_kg = 70\nhip_breadth_mm = 380\n";
+    let pop_ok =
+        "name = \"p\"\n[[member]]\nlabel = \"a\"\nbody_mass_kg = 70\nhip_breadth_mm = 380\n";
     refused(
         &flat.replace("geometry = [\"flat\"]", "geometry = [\"flat\", \"shaped\"]"),
         &[("pop.toml", pop_ok)],
@@ -241,8 +242,16 @@ fn bad_surface_population_specs_are_refused_before_any_work() {
     refused(&flat, &[], &["pop.toml"]);
     refused(
         &flat,
-        &[("pop.toml", &format!("{pop_ok}buttock_popliteal_length_mm = 48.6\n"))],
-        &["pop.toml", "member[1].buttock_popliteal_length_mm", "48.6", "300 ≤ x ≤ 700 mm"],
+        &[(
+            "pop.toml",
+            &format!("{pop_ok}buttock_popliteal_length_mm = 48.6\n"),
+        )],
+        &[
+            "pop.toml",
+            "member[1].buttock_popliteal_length_mm",
+            "48.6",
+            "300 ≤ x ≤ 700 mm",
+        ],
     );
     let (shape, _) = cushion::io::defaults::reference_surface_shape();
     let g = cushion::surface::SurfaceGrid {
@@ -252,8 +261,8 @@ fn bad_surface_population_specs_are_refused_before_any_work() {
         rows: 19,
         symmetry: cushion::surface::Symmetry::Half,
     };
-    let cells = cushion::io::surface_file::occupant_surface_toml(&shape.on(g).unwrap(), "cells")
-        .unwrap();
+    let cells =
+        cushion::io::surface_file::occupant_surface_toml(&shape.on(g).unwrap(), "cells").unwrap();
     refused(
         &format!("occupant = \"cells.toml\"\n{SPEC}[population]\nfile = \"pop.toml\"\n"),
         &[("pop.toml", pop_ok), ("cells.toml", &cells)],

@@ -73,7 +73,10 @@ fn surface_shards_merge_into_the_one_machine_folder() {
         "designs/regions.toml",
         "plots/pressure-map-rank-01.svg",
     ] {
-        assert!(whole_files.contains(&PathBuf::from(f)), "{f}: {whole_files:?}");
+        assert!(
+            whole_files.contains(&PathBuf::from(f)),
+            "{f}: {whole_files:?}"
+        );
     }
     // Family shards under the layout of deploy/slurm (WORKDIR/shard-I).
     let work = p("work");
@@ -126,7 +129,11 @@ fn surface_shards_merge_into_the_one_machine_folder() {
         );
     }
     script("merge.sbatch", &["--sweeps", "2", w], &[]);
-    assert_same_folder(&p("whole"), &work.join("result"), "the Slurm two-phase path");
+    assert_same_folder(
+        &p("whole"),
+        &work.join("result"),
+        "the Slurm two-phase path",
+    );
 }
 
 #[test]
@@ -156,7 +163,11 @@ fn sigterm_during_a_surface_search_and_resume_give_the_uninterrupted_result() {
     assert!(ok.success());
     let got = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&got.stderr);
-    assert_eq!(got.status.code(), Some(1), "a terminated search exits 1: {stderr}");
+    assert_eq!(
+        got.status.code(),
+        Some(1),
+        "a terminated search exits 1: {stderr}"
+    );
     assert!(
         stderr.contains("interrupted") && stderr.contains("--resume"),
         "{stderr}"
@@ -164,7 +175,13 @@ fn sigterm_during_a_surface_search_and_resume_give_the_uninterrupted_result() {
     assert!(!out.join("ranking.json").exists());
     search(&["--resume".as_ref(), out.as_os_str()]);
     let straight = dir.path().join("straight");
-    search(&[spec.as_os_str(), "--threads".as_ref(), "1".as_ref(), "--out".as_ref(), straight.as_os_str()]);
+    search(&[
+        spec.as_os_str(),
+        "--threads".as_ref(),
+        "1".as_ref(),
+        "--out".as_ref(),
+        straight.as_os_str(),
+    ]);
     for f in [
         "ranking.json",
         "ranking.csv",

@@ -165,12 +165,17 @@ fn surface_population_search_against_every_design() {
                 (s.on(grid).unwrap(), m.anthropometry.body_mass_kg)
             })
             .collect();
-        let covered: Vec<usize> = members.iter().map(|(s, _)| s.occupant.n_columns()).collect();
+        let covered: Vec<usize> = members
+            .iter()
+            .map(|(s, _)| s.occupant.n_columns())
+            .collect();
         assert_eq!(covered, vec![10, 10, 12], "the long member covers row 6");
         let mut enumerated = f64::INFINITY;
         for mask in 0u32..1 << 10 {
             let mut c = top.clone();
-            c.upper_materials = (0..10).map(|j| if mask & (1 << j) != 0 { b } else { a }).collect();
+            c.upper_materials = (0..10)
+                .map(|j| if mask & (1 << j) != 0 { b } else { a })
+                .collect();
             let d = to_surface_design(&c, &search_surface, &lib, "b", "");
             let pmr: Vec<f64> = members
                 .iter()
@@ -188,16 +193,30 @@ fn surface_population_search_against_every_design() {
             };
             enumerated = enumerated.min(agg);
         }
-        assert!(lower <= enumerated + 1e-9, "{objective}: bound {lower} > enumerated {enumerated}");
-        assert!(best >= enumerated - 1e-9, "{objective}: best {best} < enumerated {enumerated}");
+        assert!(
+            lower <= enumerated + 1e-9,
+            "{objective}: bound {lower} > enumerated {enumerated}"
+        );
+        assert!(
+            best >= enumerated - 1e-9,
+            "{objective}: best {best} < enumerated {enumerated}"
+        );
         if gap == 0.0 {
-            assert!(rel(best, enumerated) < 1e-9, "{objective}: {best} vs {enumerated}");
+            assert!(
+                rel(best, enumerated) < 1e-9,
+                "{objective}: {best} vs {enumerated}"
+            );
         }
         // On this space the candidates (the reference occupant's family
         // optima and ranking) hold the enumerated optimum (worst 3.84603,
         // mean 3.33394), though the certificate's gap is not 0 (2.1e-4 and
         // 0.78: the short member's bound is not its PMR on these designs).
-        assert!(rel(best, enumerated) < 1e-9, "{objective}: {best} vs {enumerated}");
-        eprintln!("{objective}: enumerated {enumerated}, best {best}, lower bound {lower}, gap {gap}");
+        assert!(
+            rel(best, enumerated) < 1e-9,
+            "{objective}: {best} vs {enumerated}"
+        );
+        eprintln!(
+            "{objective}: enumerated {enumerated}, best {best}, lower bound {lower}, gap {gap}"
+        );
     }
 }
