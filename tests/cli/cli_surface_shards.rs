@@ -196,3 +196,57 @@ fn sigterm_during_a_surface_search_and_resume_give_the_uninterrupted_result() {
         );
     }
 }
+
+/// A surface search over a population (docs/search.md, "A population over
+/// occupant surfaces") as 2 merged shards: the merge runs the population
+/// stage as the one machine does, and every file (with `population.json`,
+/// `population.csv`, `designs/population-01.toml`) is the same.
+#[test]
+fn surface_population_shards_merge_into_the_one_machine_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s);
+    let spec = util::write(
+        dir.path(),
+        "spec.toml",
+        &(SPEC
+            .replace(
+                "assignment = \"regions\"\nmax_pieces = 3\nmin_piece_mm = 48\n",
+                "",
+            )
+            .replace("set_sizes = [2]", "set_sizes = [1, 2]")
+            .replace(
+                "materials = [\"MAT1\", \"MAT2\", \"MAT3\"]",
+                "materials = [\"MAT1\", \"MAT3\"]",
+            )
+            + "[population]\nfile = \"percentiles\"\nobjective = \"worst\"\n"),
+    );
+    search(&[spec.as_os_str(), "--out".as_ref(), p("whole").as_os_str()]);
+    for f in [
+        "population.json",
+        "population.csv",
+        "designs/population-01.toml",
+    ] {
+        assert!(p("whole").join(f).is_file(), "{f}");
+    }
+    for i in 0..2 {
+        search(&[
+            spec.as_os_str(),
+            "--shard".as_ref(),
+            format!("{i}/2").as_ref(),
+            "--out".as_ref(),
+            p(&format!("shard-{i}")).as_os_str(),
+        ]);
+    }
+    util::cushion()
+        .args(["merge", "--quiet", "--out"])
+        .arg(p("merged"))
+        .arg(p("shard-1"))
+        .arg(p("shard-0"))
+        .assert()
+        .success();
+    assert_same_folder(
+        &p("whole"),
+        &p("merged"),
+        "merge of 2 surface population shards",
+    );
+}
