@@ -129,6 +129,7 @@ fn load_inputs(spec: &SearchSpec) -> Result<SearchInputs, InputError> {
         references: defaults::reference_designs(),
         population,
         stencil: None,
+        member_cells: None,
     })
 }
 
