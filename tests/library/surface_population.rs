@@ -102,7 +102,8 @@ const POPULATION: &str = "name = \"three\"\nsource = \"test\"\n\n\
 /// cells with the surface's static solver; the aggregate is the worst PMR.
 /// The certified lower bound is at most the enumerated best, the best found
 /// is at least it, and equals it when the gap is zero; every member's
-/// forces sum to its half-seat weight.
+/// forces sum to its half-seat weight. The QP stage is off (`[smooth] top =
+/// 0`): its contoured designs lie outside the enumerated space.
 #[test]
 fn surface_population_search_against_every_design() {
     use cushion::contact::statics::solve_static;
@@ -118,7 +119,7 @@ fn surface_population_search_against_every_design() {
             format!(
                 "name = \"sp\"\ntop_k = 2\nranking_size = 6\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1]\n\
                  materials = [\"MAT1\", \"MAT3\"]\nset_sizes = [1, 2]\n[space.grid]\nlateral_pitch_mm = 72\nfore_aft_pitch_mm = 96\n\
-                 width_mm = 288\ndepth_mm = 576\n[constraints]\nmax_foam_strain = 0.99\nno_tissue_bottoming = false\nmax_sink_mm = 500\n\
+                 width_mm = 288\ndepth_mm = 576\n[constraints]\nmax_foam_strain = 0.99\nno_tissue_bottoming = false\nmax_sink_mm = 500\n[smooth]\ntop = 0\n\
                  [population]\nfile = \"three.toml\"\nobjective = \"{objective}\"\n"
             ),
         )
