@@ -109,28 +109,10 @@ enum Ended {
     Interrupted(Box<SearchState>),
 }
 
-/// The spec's inputs, loaded: library, occupant, the reference designs
-/// and the population of its `[population]` (as `cushion search` loads them).
+/// The spec's inputs, loaded as `cushion search` loads them (strip and
+/// surface specs alike).
 fn load_inputs(spec: &SearchSpec) -> Result<SearchInputs, InputError> {
-    let library = defaults::library_or_embedded(spec.materials_dir.as_deref().map(Path::new))?;
-    let occupant = match &spec.occupant {
-        Some(p) => cushion::io::occupant_file::load_occupant(Path::new(p))?,
-        None => defaults::reference_occupant(),
-    };
-    let population = match &spec.population {
-        Some(ps) => Some(cushion::io::population_file::load_population(
-            &ps.file, &occupant,
-        )?),
-        None => None,
-    };
-    Ok(SearchInputs {
-        library,
-        occupant,
-        references: defaults::reference_designs(),
-        population,
-        stencil: None,
-        member_cells: None,
-    })
+    Ok(cushion::io::search_inputs::load_search_inputs(spec)?.0)
 }
 
 /// The spec of a `spec` argument: None (the embedded default), a path to a
@@ -375,7 +357,24 @@ fn search_json(
     let lib = defaults::library_or_embedded(spec.materials_dir.as_deref().map(Path::new))
         .map_err(|e| input_error(py, &e))?;
     let spec = validate_spec(spec, &file, &lib).map_err(|e| input_error(py, &e))?;
+    strip_only(py, &spec, &file)?;
     run(py, spec, None, out, progress, threads)
+}
+
+/// Refuses a surface spec: its folder (surface designs, regions, pieces)
+/// is written by `cushion search`, not by this package.
+fn strip_only(py: Python<'_>, spec: &SearchSpec, file: &str) -> PyResult<()> {
+    if spec.space.is_surface() {
+        return Err(input_error(
+            py,
+            &InputError::Field {
+                file: file.to_string(),
+                field: "space.surface".into(),
+                reason: "a surface search runs from the command line (`cushion search SPEC`), which writes its surface designs; the Python package searches strips".into(),
+            },
+        ));
+    }
+    Ok(())
 }
 
 /// Resumes the interrupted search whose out folder (or checkpoint folder)
@@ -418,6 +417,7 @@ fn resume_json(
         &lib,
     )
     .map_err(|e| input_error(py, &e))?;
+    strip_only(py, &spec, &format!("{} (spec)", path.display()))?;
     run(py, spec, Some(state), Some(out), progress, threads)
 }
 

@@ -110,3 +110,12 @@ def test_simulate_of_a_missing_file_says_so(tmp_path):
     with pytest.raises(cushion.InputError, match="no such design file, and not a reference design name") as e:
         cushion.simulate(p)
     assert e.value.file == str(p)
+
+
+def test_a_surface_spec_is_refused_naming_the_field(root):
+    # The surface search's folder is written by `cushion search`; the package
+    # refuses the spec before any work rather than writing a strip folder.
+    spec = str(root / "designs" / "search-surface.toml")
+    with pytest.raises(cushion.InputError, match="cushion search") as e:
+        cushion.search(spec)
+    assert e.value.field == "space.surface" and e.value.file.endswith("search-surface.toml")

@@ -559,90 +559,11 @@ fn print_regions(r: &cushion::search::surface::RegionsOutcome, out: &Path) {
     }
 }
 
-/// The spec's inputs, loaded: library, occupant, the reference designs
-/// and the population of its `[population]`; for a surface search, the
-/// occupant surface too (its contact occupant is the search's occupant,
-/// and the reference designs are the strip's extruded on its grid).
+/// The spec's inputs, loaded ([`cushion::io::search_inputs::load_search_inputs`]).
 pub(crate) fn load_inputs(
     spec: &ValidSpec,
 ) -> anyhow::Result<(SearchInputs, Option<cushion::surface::OccupantSurface>)> {
-    let library = common::library(spec.materials_dir.as_ref().map(PathBuf::from).as_ref())?;
-    if spec.space.is_surface() {
-        let surface = cushion::io::surface_search_file::load_search_surface(
-            spec,
-            &format!("spec '{}'", spec.name),
-        )?;
-        let references = cushion::search::surface::reference_designs(
-            &surface,
-            &cushion::io::defaults::reference_designs(),
-        );
-        let (population, member_cells) = match &spec.population {
-            None => (None, None),
-            Some(ps) => {
-                let (pop, cells) = surface_population(spec, &ps.file, &surface)?;
-                (Some(pop), Some(cells))
-            }
-        };
-        return Ok((
-            SearchInputs {
-                library,
-                occupant: surface.occupant.clone(),
-                references,
-                population,
-                member_cells,
-                stencil: Some(cushion::smooth::surface::surface_stencil(&surface)),
-            },
-            Some(surface),
-        ));
-    }
-    let occupant = common::occupant(spec.occupant.as_ref().map(PathBuf::from).as_ref())?;
-    let population = match &spec.population {
-        Some(ps) => Some(cushion::io::population_file::load_population(
-            &ps.file, &occupant,
-        )?),
-        None => None,
-    };
-    Ok((
-        SearchInputs {
-            library,
-            occupant,
-            references: cushion::io::defaults::reference_designs(),
-            population,
-            stencil: None,
-            member_cells: None,
-        },
-        None,
-    ))
-}
-
-/// The population of a surface search: each member's occupant is the
-/// search's body shape scaled to them on the search's grid
-/// (`population_eval::surface::member_surface`), and each of its covered
-/// cells takes the stack the search's surface design file gives that cell
-/// (`search::surface::nearest_columns`, docs/search.md).
-fn surface_population(
-    spec: &ValidSpec,
-    file: &Path,
-    surface: &cushion::surface::OccupantSurface,
-) -> anyhow::Result<(cushion::population::Population, Vec<Vec<usize>>)> {
-    let what = format!("spec '{}'", spec.name);
-    let shape = cushion::io::surface_search_file::search_shape(spec, &what)?;
-    let mut pop = cushion::io::population_file::load_population_or_percentiles(file, &shape.strip)?;
-    let near = cushion::search::surface::nearest_columns(surface);
-    let mut cells = Vec::with_capacity(pop.len());
-    for m in &mut pop.members {
-        let s = cushion::population_eval::surface::member_surface(&shape, m, surface.grid)
-            .map_err(|e| {
-                anyhow::anyhow!(
-                    "{}: member '{}': {e} on the search's grid",
-                    file.display(),
-                    m.label
-                )
-            })?;
-        cells.push(s.cell_of_column.iter().map(|&k| near[k]).collect());
-        m.occupant = s.occupant;
-    }
-    Ok((pop, cells))
+    Ok(cushion::io::search_inputs::load_search_inputs(spec)?)
 }
 
 /// [`count_text`] of `x`, or `10^L` from its `log10` when `x` is beyond a float.

@@ -17,6 +17,7 @@
 //! | anthropometric survey (CSV) | [`anthropometry_csv::parse_anthropometry_csv`] | [`crate::population::Survey`] |
 //! | surface design, occupant surface, body shape (TOML with `[grid]`, CSV grids) | [`surface_file`] | [`crate::surface::SurfaceDesign`], [`crate::surface::OccupantSurface`], [`crate::surface::SurfaceShape`] |
 //! | search spec (TOML) | [`search_spec_file::parse_spec`] | [`crate::search::SearchSpec`] (then [`search_spec_file::validate_spec`] → [`crate::search::ValidSpec`]) |
+//! | a spec's inputs (library, occupant or occupant surface, population) | [`search_inputs::load_search_inputs`] | [`crate::search::run::SearchInputs`] |
 //! | material catalogue (TOML or CSV) | [`catalogue::parse_toml_catalogue`], [`catalogue::parse_csv_catalogue`] | [`crate::materials::Material`]s |
 //! | material metadata (prices, suppliers) | [`material_meta::parse_material_meta`] | [`material_meta::MaterialMeta`] |
 //! | compression test (CSV) | [`compression_csv::parse_compression_csv`] | [`compression_csv::CompressionRecord`] |
@@ -69,6 +70,7 @@ pub mod range;
 pub mod record_csv;
 pub mod recording;
 pub mod search_folder;
+pub mod search_inputs;
 pub mod search_spec_file;
 pub mod surface_file;
 pub mod surface_search_file;
