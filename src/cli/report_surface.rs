@@ -19,6 +19,7 @@ use cushion::report::surface_html::{surface_report_html, Buildability, SurfaceRe
 use cushion::report::workshop::cutting::{surface_cutting_csv, surface_cutting_list};
 use cushion::report::workshop::drawing::surface_drawing;
 use cushion::report::workshop::stl::surface_stl_files;
+use cushion::search::robust::PopulationOutcome;
 use cushion::surface::pieces::SeatLayout;
 use cushion::surface::simulate::{run_surface, Band};
 use cushion::surface::SurfaceDesign;
@@ -133,7 +134,22 @@ pub fn run_folder(args: &Args) -> anyhow::Result<()> {
         &design.display().to_string(),
         occupant.as_deref(),
         buildability(dir)?,
+        population(dir)?,
     )
+}
+
+/// The population outcome of a surface population search's folder
+/// (`population.json`), when it has one.
+fn population(dir: &Path) -> anyhow::Result<Option<PopulationOutcome>> {
+    let p = dir.join("population.json");
+    if !p.is_file() {
+        return Ok(None);
+    }
+    let text =
+        std::fs::read_to_string(&p).with_context(|| format!("{}: cannot read", p.display()))?;
+    let outcome = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a population search's outcome", p.display()))?;
+    Ok(Some(outcome))
 }
 
 /// Runs `cushion report` on a surface design.
@@ -142,6 +158,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args,
         &args.input,
         args.occupant.first().map(|p| p.as_path()),
+        None,
         None,
     )
 }
@@ -152,6 +169,7 @@ fn run_design(
     input: &str,
     occupant: Option<&Path>,
     build: Option<Buildability>,
+    population: Option<PopulationOutcome>,
 ) -> anyhow::Result<()> {
     if args.out.is_none() && args.cutting_list.is_none() && args.dxf.is_none() && args.stl.is_none()
     {
@@ -233,6 +251,7 @@ fn run_design(
             runs: &runs,
             occupant: &surf.occupant.name,
             buildability: build.as_ref(),
+            population: population.as_ref(),
         });
         write_out(out, &html)?;
     }

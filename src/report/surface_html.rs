@@ -3,26 +3,30 @@
 //! seen from above, the static pressure map of the design beside the
 //! stiff seat's and a homogeneous cushion's on one colour scale, their
 //! measures, the dynamic pressure map at the seat resonance beside the
-//! cross-section through the tuberosities, and the cutting list of its
-//! pieces. Sections, in order:
+//! cross-section through the tuberosities, the cutting list of its
+//! pieces, and, for a surface search's folder, the cost of buildability
+//! and the population search's best design per member. Sections, in order:
 //! [`SURFACE_SECTION_IDS`].
 
 use super::contact_plots::layout_svg;
-use super::html::{figure, html_page, kv_table, na_because, num, sortable};
+use super::html::{esc, figure, html_page, kv_table, na_because, num, sortable};
 use super::pressure_map::{dynamic_map_svg, static_map_svg, DEFAULT_SCALE_MMHG};
+use super::search_export::population_build_advice;
 use super::workshop::cutting::SurfaceCuttingList;
 use super::workshop::layout_map::layout_map_svg;
+use crate::search::robust::PopulationOutcome;
 use crate::surface::pieces::{Piece, SeatLayout};
 use crate::surface::section::tuberosity_section;
 use crate::surface::simulate::SurfaceRun;
 
 /// Section ids of the surface page, in order.
-pub const SURFACE_SECTION_IDS: [&str; 5] = [
+pub const SURFACE_SECTION_IDS: [&str; 6] = [
     "layout",
     "pressure",
     "section",
     "cutting-list",
     "buildability",
+    "population",
 ];
 
 /// What the surface page shows.
@@ -41,6 +45,8 @@ pub struct SurfaceReport<'a> {
     pub occupant: &'a str,
     /// The cost of buildability, from a surface search with regions.
     pub buildability: Option<&'a Buildability>,
+    /// A surface population search's outcome (`population.json`).
+    pub population: Option<&'a PopulationOutcome>,
 }
 
 /// The cost of buildability of a surface search's regions design
@@ -268,6 +274,64 @@ fn buildability_section(r: &SurfaceReport) -> String {
     s
 }
 
+/// The population search's best design for every member (its own scaled
+/// occupant surface), and which design to build.
+fn population_section(r: &SurfaceReport) -> String {
+    let Some(p) = r.population else {
+        return na_because("the folder holds no population search (one occupant surface)");
+    };
+    let mut s = format!(
+        "<p class=\"build\"><b>Which design to build.</b> {}</p>\n",
+        esc(&population_build_advice(p))
+    );
+    if let Some(best) = p.ranking.first() {
+        s += &format!(
+            "<p>The population's best design ({}, <code>designs/population-01.toml</code>) for each member on the member's own occupant surface: aggregate ({}) static PMR {}.</p>\n",
+            esc(&best.family),
+            esc(&p.certificate.objective),
+            num(best.aggregate_static_pmr, 4)
+        );
+        let cell = |v: Option<f64>, d: usize| match v {
+            Some(v) => (num(v, d), Some(v)),
+            None => ("—".to_string(), None),
+        };
+        let rows: Vec<Vec<(String, Option<f64>)>> = best
+            .members
+            .iter()
+            .map(|m| {
+                vec![
+                    (m.label.clone(), None),
+                    cell(Some(m.body_mass_kg), 1),
+                    cell(m.static_pmr, 3),
+                    cell(m.sink_mm, 2),
+                    cell(m.resonance_hz, 2),
+                    (
+                        if m.flags.is_empty() {
+                            "—".into()
+                        } else {
+                            m.flags.join(", ")
+                        },
+                        None,
+                    ),
+                ]
+            })
+            .collect();
+        s += &sortable(
+            "surface-population",
+            &[
+                "member",
+                "body mass kg",
+                "static PMR",
+                "sink mm",
+                "resonance Hz",
+                "constraints violated",
+            ],
+            &rows,
+        );
+    }
+    s
+}
+
 /// The page (see the module docs).
 pub fn surface_report_html(r: &SurfaceReport) -> String {
     let titles = [
@@ -276,6 +340,7 @@ pub fn surface_report_html(r: &SurfaceReport) -> String {
         "Dynamics and the section through the tuberosities",
         "Cutting list",
         "Cost of buildability",
+        "Population",
     ];
     let bodies = [
         layout_section(r),
@@ -283,6 +348,7 @@ pub fn surface_report_html(r: &SurfaceReport) -> String {
         tuberosity_section_html(r),
         cutting_section(r),
         buildability_section(r),
+        population_section(r),
     ];
     let sections: Vec<(&str, &str, String)> = SURFACE_SECTION_IDS
         .iter()

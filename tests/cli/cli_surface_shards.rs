@@ -200,7 +200,8 @@ fn sigterm_during_a_surface_search_and_resume_give_the_uninterrupted_result() {
 /// A surface search over a population (docs/search.md, "A population over
 /// occupant surfaces") as 2 merged shards: the merge runs the population
 /// stage as the one machine does, and every file (with `population.json`,
-/// `population.csv`, `designs/population-01.toml`) is the same.
+/// `population.csv`, `designs/population-01.toml`) is the same; `cushion
+/// report` on the folder shows the population's best design per member.
 #[test]
 fn surface_population_shards_merge_into_the_one_machine_folder() {
     let dir = tempfile::tempdir().unwrap();
@@ -227,6 +228,32 @@ fn surface_population_shards_merge_into_the_one_machine_folder() {
         "designs/population-01.toml",
     ] {
         assert!(p("whole").join(f).is_file(), "{f}");
+    }
+    // The folder's page shows the population's best design per member, as
+    // population.json has it.
+    util::cushion()
+        .arg("report")
+        .arg(p("whole"))
+        .arg("--out")
+        .arg(p("page.html"))
+        .assert()
+        .success();
+    let page = std::fs::read_to_string(p("page.html")).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p("whole/population.json")).unwrap())
+            .unwrap();
+    let best = &v["ranking"][0];
+    let section = &page[page
+        .find("<section id=\"population\">")
+        .expect("a population section")..];
+    assert!(section.contains(&format!(
+        "{:.4}",
+        best["aggregate_static_pmr"].as_f64().unwrap()
+    )));
+    let members = best["members"].as_array().unwrap();
+    assert_eq!(members.len(), 6);
+    for m in members {
+        assert!(section.contains(m["label"].as_str().unwrap()), "{m}");
     }
     for i in 0..2 {
         search(&[
