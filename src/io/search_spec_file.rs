@@ -518,6 +518,8 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
                     "empty: give the population file's path",
                 ));
             }
+            in_range(file, "population.gap", p.gap, 1e-6, 1.0, "")?;
+            count_in(file, "population.max_nodes", p.max_nodes, 1, 100_000_000)?;
             if let PopulationObjective::Percentile(v) = p.objective {
                 let (lo, hi) = PERCENTILE_RANGE;
                 if !(v.is_finite() && v >= lo && v <= hi) {
@@ -673,6 +675,8 @@ mod tests {
         spec.population = Some(PopulationSpec {
             file: PathBuf::new(),
             objective: PopulationObjective::Mean,
+            gap: 1e-3,
+            max_nodes: 1000,
         });
         let e = validate_spec(spec.clone(), "s.toml", &lib)
             .unwrap_err()
@@ -684,6 +688,8 @@ mod tests {
         spec.population = Some(PopulationSpec {
             file: "p.toml".into(),
             objective: PopulationObjective::Percentile(150.0),
+            gap: 1e-3,
+            max_nodes: 1000,
         });
         let e = validate_spec(spec.clone(), "s.toml", &lib).unwrap_err();
         assert_eq!(e.field(), Some("population.objective"));
@@ -691,8 +697,23 @@ mod tests {
         spec.population = Some(PopulationSpec {
             file: "p.toml".into(),
             objective: PopulationObjective::Percentile(90.0),
+            gap: 1e-3,
+            max_nodes: 1000,
         });
-        assert!(validate_spec(spec, "s.toml", &lib).is_ok());
+        assert!(validate_spec(spec.clone(), "s.toml", &lib).is_ok());
+        for (gap, nodes, field) in [
+            (0.0, 1000, "population.gap"),
+            (2.0, 1000, "population.gap"),
+            (1e-3, 0, "population.max_nodes"),
+        ] {
+            let mut s = spec.clone();
+            let p = s.population.as_mut().unwrap();
+            p.gap = gap;
+            p.max_nodes = nodes;
+            let e = validate_spec(s, "s.toml", &lib).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{e}");
+            assert!(e.to_string().contains("s.toml"), "{e}");
+        }
     }
 
     #[test]

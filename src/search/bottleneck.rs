@@ -427,6 +427,9 @@ pub struct FamilyProblem<'a> {
     /// The largest threshold \[N\] the relaxed test answers (∞; a problem
     /// [`Self::for_ordering`] has head tables only).
     limit_n: f64,
+    /// Per (column, option), `i·no + o`: whether the option may be chosen
+    /// (empty: every option; [`Self::with_prefix`] fixes columns).
+    allowed: Vec<bool>,
 }
 
 /// Scratch of [`FamilyProblem::may_be_feasible`], one per thread, so that
@@ -458,6 +461,8 @@ thread_local! {
 pub struct FoundDesign {
     /// The design that attains the family's optimum.
     pub candidate: Candidate,
+    /// Its rule option per column (indices of the family's [`RuleMachine`]).
+    pub options: Vec<usize>,
     /// Its equilibrium drop (sink) \[m\].
     pub sink_m: f64,
     /// Its column forces at equilibrium \[N\].
@@ -570,7 +575,31 @@ impl<'a> FamilyProblem<'a> {
             drop0,
             machine,
             limit_n,
+            allowed: Vec::new(),
         }
+    }
+
+    /// The same problem over the designs that complete `prefix`: column
+    /// `i < prefix.len()` may take rule option `prefix[i]` only, the other
+    /// columns any option of the family. Every test then answers for those
+    /// designs only (a column with one option is a column whose other
+    /// options are never admissible), so the relaxed test's `false` proves
+    /// that no design completing the prefix has every force `≤ t_n`, and
+    /// the exact test finds one if there is one (the rule is honoured by
+    /// the programme as before).
+    pub fn with_prefix(mut self, prefix: &[usize]) -> FamilyProblem<'a> {
+        let (n, no) = (self.chains.n_columns, self.machine.n_options());
+        assert!(prefix.len() <= n, "a prefix longer than the columns");
+        self.allowed = (0..n * no)
+            .map(|k| prefix.get(k / no).is_none_or(|&o| o == k % no))
+            .collect();
+        self
+    }
+
+    /// Whether option `k = i·no + o` may be chosen.
+    #[inline]
+    fn allows(&self, k: usize) -> bool {
+        self.allowed.is_empty() || self.allowed[k]
     }
 
     /// The stack options of `chains` (indices for [`ContextChains::option`])
@@ -684,7 +713,7 @@ impl<'a> FamilyProblem<'a> {
                 let k = i * no + o;
                 let t = self.tau(t_n, o, i);
                 tau[k] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(k) {
                     // Chain::drop_upper_bound(t, grid), from the index.
                     let kk = kt.min(self.cap_index[k]);
                     ktau[k] = kk;
@@ -817,7 +846,7 @@ impl<'a> FamilyProblem<'a> {
             for o in 0..no {
                 let t = self.tau(t_n, o, i);
                 tau[i * no + o] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(i * no + o) {
                     let y = self.chain(o, i).drop_upper_bound(t, grid);
                     yhi[i * no + o] = y;
                     if y < ymax {
@@ -887,7 +916,7 @@ impl<'a> FamilyProblem<'a> {
             for o in 0..no {
                 let t = self.tau(t_n, o, i);
                 tau[i * no + o] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(i * no + o) {
                     let y = self.chain(o, i).drop_at(t);
                     yev[i * no + o] = y;
                     if y < ymax {
@@ -1025,6 +1054,21 @@ impl<'a> FamilyProblem<'a> {
         Some((best, options))
     }
 
+    /// The design of rule options `options` (one per column) and its
+    /// equilibrium on the chains, `Σ_i F_io_i(Y*) = W`, constraints aside:
+    /// its largest column force is `T = max_i F_i(Y*)`, so its static PMR
+    /// is `n T / W` ([`ContextChains::pmr_of`]). The sum reaches `W` at
+    /// `Y = max_i d_io_i(W)`, where the column of that drop alone carries `W`.
+    pub fn equilibrium_of(&self, options: &[usize]) -> FoundDesign {
+        let w = self.chains.weight_n;
+        let y_above = options
+            .iter()
+            .enumerate()
+            .map(|(i, &o)| self.chain(o, i).drop_at(w))
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.equilibrium(options, y_above)
+    }
+
     /// The design of `options` and its exact equilibrium `Σ F_i(d) = W`,
     /// which lies at or below `y_above` (where the sum is at least `W`).
     fn equilibrium(&self, options: &[usize], y_above: f64) -> FoundDesign {
@@ -1087,6 +1131,7 @@ impl<'a> FamilyProblem<'a> {
         let max_force_n = forces.iter().cloned().fold(0.0, f64::max);
         FoundDesign {
             candidate: Candidate::new(&self.chains.context, &upper, &lower),
+            options: options.to_vec(),
             sink_m: hi,
             forces_n: forces,
             max_force_n,

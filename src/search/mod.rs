@@ -53,6 +53,7 @@ pub mod observer;
 pub(crate) mod pareto;
 pub(crate) mod rank;
 pub mod robust;
+pub mod robust_bnb;
 pub mod run;
 pub mod setup;
 pub mod shard;

@@ -96,12 +96,29 @@ pub struct PopulationCertificate {
     pub best: Option<f64>,
     /// Proven lower bound of the aggregate over the whole space (None: no family is feasible).
     pub lower_bound: Option<f64>,
-    /// `best − lower_bound`: the certified gap (a bound, not zero by proof).
+    /// `best − lower_bound`: the certified gap reached.
     pub gap: Option<f64>,
     /// The members whose single-occupant bounds enter the lower bound.
     pub bounding_members: Vec<String>,
     /// Candidates solved for every member.
     pub candidates: usize,
+    /// How `lower_bound` is proven (the branch and bound of
+    /// [`super::robust_bnb`]).
+    #[serde(default)]
+    pub bound_method: String,
+    /// The gap the branch and bound aimed at (`population.gap`).
+    #[serde(default)]
+    pub gap_target: f64,
+    /// Nodes of the branch and bound bounded (families and column prefixes).
+    #[serde(default)]
+    pub nodes: usize,
+    /// Designs the branch and bound solved for every member.
+    #[serde(default)]
+    pub designs_solved: usize,
+    /// Whether the branch and bound settled every node (false: it stopped
+    /// at `population.max_nodes` with the gap reached).
+    #[serde(default)]
+    pub complete: bool,
 }
 
 /// The population search's result.
@@ -229,6 +246,46 @@ fn evaluate_over(
     }
 }
 
+/// The branch and bound over every member ([`super::robust_bnb`]), from the
+/// family bounds `bounds` and the best feasible design of `statics`.
+fn prove(
+    setup: &SearchSetup,
+    pop: &Population,
+    objective: PopulationObjective,
+    bounds: &[f64],
+    statics: &[RobustDesign],
+    evaluate: &(dyn Fn(&Candidate) -> Option<f64> + Sync),
+) -> Result<super::robust_bnb::BnbOutcome, SearchError> {
+    use super::robust_bnb::{branch_and_bound, BnbProblem, DEFAULT_GAP, DEFAULT_MAX_NODES};
+    let (gap, max_nodes) = setup
+        .spec
+        .population
+        .as_ref()
+        .map_or((DEFAULT_GAP, DEFAULT_MAX_NODES), |p| (p.gap, p.max_nodes));
+    let occupants: Vec<_> = pop.members.iter().map(|m| m.occupant.clone()).collect();
+    let incumbent = statics
+        .iter()
+        .filter(|d| d.feasible)
+        .min_by(|a, b| {
+            a.aggregate_static_pmr
+                .total_cmp(&b.aggregate_static_pmr)
+                .then_with(|| a.candidate.cmp(&b.candidate))
+        })
+        .map(|d| (d.candidate.clone(), d.aggregate_static_pmr));
+    branch_and_bound(&BnbProblem {
+        spec: &setup.spec,
+        library: &setup.evaluator.library,
+        occupants: &occupants,
+        families: &setup.families,
+        root_bounds: bounds,
+        aggregate: &|v: &[f64]| aggregate(objective, v),
+        evaluate,
+        incumbent,
+        gap,
+        max_nodes,
+    })
+}
+
 /// Runs the population search on top of a finished reference-occupant
 /// search (`setup`, its final `state` and `result`).
 pub fn search_population(
@@ -277,7 +334,6 @@ pub fn search_population(
         aggregate(objective, &b)
     };
     let bounds: Vec<f64> = (0..nf).map(bound_of).collect();
-    let lower = bounds.iter().copied().fold(f64::INFINITY, f64::min);
     // Candidates: the optima of the families of least bound, for every
     // bounding member and the reference occupant, and the nominal ranking.
     let mut order: Vec<usize> = (0..nf).collect();
@@ -303,6 +359,16 @@ pub fn search_population(
         .par_iter()
         .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)))
         .collect();
+    let bnb = prove(setup, pop, objective, &bounds, &statics, &|c: &Candidate| {
+        let d = evaluate_over(objective, &evs, pop, c, false, String::new());
+        d.feasible.then_some(d.aggregate_static_pmr)
+    })?;
+    if let Some((c, _)) = &bnb.best {
+        if !statics.iter().any(|d| &d.candidate == c) {
+            statics.push(evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)));
+        }
+    }
+    let lower = bnb.lower_bound;
     statics.sort_by(|a, b| {
         (!a.feasible)
             .cmp(&!b.feasible)
@@ -343,8 +409,13 @@ pub fn search_population(
             best: best.is_finite().then_some(best),
             lower_bound: lower.is_finite().then_some(lower),
             gap: (best.is_finite() && lower.is_finite()).then(|| (best - lower).max(0.0)),
-            bounding_members: bounding.iter().map(|&i| m[i].label.clone()).collect(),
+            bounding_members: m.iter().map(|x| x.label.clone()).collect(),
             candidates: cands.len(),
+            bound_method: super::robust_bnb::METHOD.into(),
+            gap_target: bnb.gap_target,
+            nodes: bnb.nodes,
+            designs_solved: bnb.designs_solved,
+            complete: bnb.complete,
         },
         ranking,
         nominal,

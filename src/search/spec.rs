@@ -361,6 +361,23 @@ pub struct PopulationSpec {
     /// How the occupants' objectives combine (default `worst`).
     #[serde(default = "default_population_objective")]
     pub objective: PopulationObjective,
+    /// Target of the certified gap, absolute in the aggregate static PMR
+    /// (default 1e-3, range 1e-6–1): the branch and bound stops once the
+    /// best found is within it of the proven lower bound.
+    #[serde(default = "default_population_gap")]
+    pub gap: f64,
+    /// Most nodes the branch and bound bounds (default 200,000, range
+    /// 1–100,000,000): reaching it stops with the gap reached.
+    #[serde(default = "default_population_max_nodes")]
+    pub max_nodes: usize,
+}
+
+fn default_population_gap() -> f64 {
+    super::robust_bnb::DEFAULT_GAP
+}
+
+fn default_population_max_nodes() -> usize {
+    super::robust_bnb::DEFAULT_MAX_NODES
 }
 
 /// A complete search specification.

@@ -17,6 +17,7 @@ mod harmonic_balance;
 mod material_fit;
 mod nonlinear_peak;
 mod population;
+mod population_bnb;
 mod population_search;
 mod pressure_mat;
 mod properties;

@@ -1,0 +1,583 @@
+//! The population search's branch and bound (docs/search.md, "Searching for
+//! a population"): the least aggregate static PMR over every member of a
+//! population, proven to a gap.
+//!
+//! **Nodes.** A node is a family `f` and a prefix `(o_0, …, o_{j−1})` of
+//! rule options (stacks) of its first `j` columns; it stands for the
+//! designs of `f` that complete the prefix under the family's assignment
+//! rule. The families are the roots (prefix empty); a node's children fix
+//! column `j` to each option the rule admits after the prefix and from
+//! which a rule-respecting completion exists. A node of `n` fixed columns
+//! is one design.
+//!
+//! **Bound.** For member `k`, the single-occupant exact stage's tests run
+//! on the node's designs only ([`FamilyProblem::with_prefix`]: a fixed
+//! column has one option, a free one all its family's options) prove
+//! `PMR_k(d) > lo_k` for every design `d` of the node that meets the
+//! constraints for `k` (a bisection on the largest column force, the
+//! relaxed test first and the exact one after, to `gap/4`). Every
+//! aggregate `A` (worst, mean, percentile) is nondecreasing in each PMR,
+//! so
+//!
+//! ```text
+//! A(PMR_1(d), …, PMR_K(d)) ≥ A(lo_1, …, lo_K) =: B(node)   for every design d of the node.
+//! ```
+//!
+//! A child's designs are some of its parent's, so each `lo_k` and `B` of
+//! the parent bound the child too (they are inherited and only raised);
+//! a member whose best design of the parent completes the child's prefix
+//! has the same optimum in the child, and is not solved again. The roots
+//! start from the family bounds of the population search before it
+//! (`root_bounds`).
+//!
+//! **Incumbent and pruning.** The incumbent `I` is the least aggregate of
+//! the designs solved with the full static solver for every member and
+//! feasible for all: first the population search's own best, then each
+//! member's best design of every bounded node whose aggregate on the chains
+//! is below `I` (and every design of `n` fixed columns). A node is pruned
+//! when `B ≥ I − gap`: it holds no design better than `I − gap`. A member's
+//! bisection stops as soon as its bound alone makes `B` reach `I − gap`.
+//!
+//! **Certificate.** Every design of the space lies in exactly one leaf of
+//! the explored tree: a pruned node (bound `B`), a node still open when the
+//! node budget ran out (bound `B`), or a design solved for every member
+//! (value `≥ I`). So `lower_bound = min(I, least pruned or open B)` is a
+//! proven lower bound of the aggregate over the space and
+//! `gap = I − lower_bound`; with nothing left open, `gap ≤` the target.
+//!
+//! **Determinism.** Nodes are expanded best first (least bound, then family,
+//! then prefix) in fixed batches of [`BATCH`]; each batch's bounds use the
+//! incumbent of its start, and the incumbent is updated in the batch's
+//! order: the result does not depend on the thread count.
+//!
+//! **Strips and surfaces.** Nothing here is specific to the strip: columns
+//! are the occupant's columns (a surface's covered cells), stacks are the
+//! family's rule options, and the members' chains are built on their own
+//! occupants. It assumes that design column `i` is column `i` of every
+//! member's occupant (true of strip populations).
+
+use super::bottleneck::{ContextChains, FamilyProblem, FoundDesign, StaticLimits};
+use super::space::{allowed_materials, Candidate, Context, Family, RuleMachine};
+use super::spec::SearchSpec;
+use super::state::SearchError;
+use crate::materials::MaterialLibrary;
+use crate::occupant::Occupant;
+use rayon::prelude::*;
+use std::cmp::{Ordering, Reverse};
+use std::collections::{BTreeMap, BTreeSet, BinaryHeap};
+use std::sync::Arc;
+
+/// Default target of the certified gap (absolute, in aggregate static PMR).
+pub const DEFAULT_GAP: f64 = 1e-3;
+/// Default budget of bounded nodes: reaching it stops the branch and bound
+/// with the gap reached.
+pub const DEFAULT_MAX_NODES: usize = 200_000;
+/// The bound method, as the certificate names it.
+pub const METHOD: &str = "branch and bound: families, then column stacks fixed one by one; each node bounded by the aggregate of every member's single-occupant bound over its designs";
+
+/// Nodes expanded per batch (fixed, so that results do not depend on the
+/// thread count).
+const BATCH: usize = 32;
+/// A design whose aggregate on the chains exceeds the incumbent by more
+/// than this is not solved with the full static solver (the chains agree
+/// with it to about 1e-9 in PMR).
+const SCREEN_MARGIN: f64 = 1e-6;
+/// Relaxed bisection steps before the exact ones, per member and node.
+const RELAXED_STEPS: usize = 8;
+
+/// What the branch and bound runs on.
+pub struct BnbProblem<'a> {
+    /// The validated spec (space, constraints).
+    pub spec: &'a SearchSpec,
+    /// The material library.
+    pub library: &'a MaterialLibrary,
+    /// Every member's occupant.
+    pub occupants: &'a [Occupant],
+    /// The families, in the space's canonical order.
+    pub families: &'a [Family],
+    /// A proven lower bound of the aggregate over each family (1 if none).
+    pub root_bounds: &'a [f64],
+    /// The aggregate `A` of per-member PMRs (nondecreasing in each).
+    pub aggregate: &'a (dyn Fn(&[f64]) -> f64 + Sync),
+    /// A design's aggregate static PMR with the full static solver, None
+    /// unless it meets every constraint for every member.
+    pub evaluate: &'a (dyn Fn(&Candidate) -> Option<f64> + Sync),
+    /// The best design known and its aggregate (feasible for every member).
+    pub incumbent: Option<(Candidate, f64)>,
+    /// Target of the certified gap `I − lower_bound` (aggregate PMR).
+    pub gap: f64,
+    /// Budget of bounded nodes.
+    pub max_nodes: usize,
+}
+
+/// What the branch and bound proved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BnbOutcome {
+    /// The incumbent: the least aggregate found and its design.
+    pub best: Option<(Candidate, f64)>,
+    /// Proven lower bound of the aggregate over the space (∞: no design
+    /// is feasible for every member).
+    pub lower_bound: f64,
+    /// Nodes bounded (families and prefixes).
+    pub nodes: usize,
+    /// Designs solved for every member with the full static solver.
+    pub designs_solved: usize,
+    /// Whether every node was settled (false: the node budget ran out).
+    pub complete: bool,
+    /// The gap aimed at.
+    pub gap_target: f64,
+}
+
+/// One member's bound at a node.
+#[derive(Debug, Clone)]
+struct MemberBound {
+    /// Proven: every design of the node that meets the member's
+    /// constraints has static PMR above `lo` (∞: none does).
+    lo: f64,
+    /// The member's best design of the node found by the bisection.
+    found: Option<Arc<FoundDesign>>,
+}
+
+#[derive(Debug, Clone)]
+struct Node {
+    family: usize,
+    prefix: Vec<usize>,
+    /// None: not bounded member by member yet (a root).
+    members: Option<Vec<MemberBound>>,
+    bound: f64,
+}
+
+impl Node {
+    fn key_cmp(&self, o: &Node) -> Ordering {
+        self.bound
+            .total_cmp(&o.bound)
+            .then(self.family.cmp(&o.family))
+            .then_with(|| self.prefix.cmp(&o.prefix))
+    }
+}
+
+impl PartialEq for Node {
+    fn eq(&self, o: &Node) -> bool {
+        self.key_cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Node) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Node {
+    fn cmp(&self, o: &Node) -> Ordering {
+        self.key_cmp(o)
+    }
+}
+
+/// A family's rule machine, context and completion table.
+struct FamilyData {
+    machine: RuleMachine,
+    context: usize,
+    /// `reach[r][s]`: from state `s`, `r` more columns can complete a
+    /// design (every material of the set used).
+    reach: Vec<Vec<bool>>,
+}
+
+fn reach_table(m: &RuleMachine, n: usize) -> Vec<Vec<bool>> {
+    let ns = m.n_states();
+    let mut reach = vec![(0..ns).map(|s| m.mask_of(s) == m.full_mask()).collect::<Vec<_>>()];
+    for r in 1..n {
+        let prev = &reach[r - 1];
+        let next = (0..ns)
+            .map(|s| (0..m.n_options()).any(|o| m.step(s, o).is_some_and(|t| prev[t])))
+            .collect();
+        reach.push(next);
+    }
+    reach
+}
+
+struct Tree<'a> {
+    p: &'a BnbProblem<'a>,
+    /// `chains[k][c]`: member `k`'s chains of context `c`.
+    chains: Vec<Vec<ContextChains>>,
+    fams: Vec<FamilyData>,
+    n: usize,
+    /// Bisection tolerance of a member's bound (PMR).
+    tol: f64,
+}
+
+impl Tree<'_> {
+    fn problem(&self, k: usize, f: usize) -> FamilyProblem<'_> {
+        let fd = &self.fams[f];
+        FamilyProblem::new(
+            &self.chains[k][fd.context],
+            &self.p.families[f],
+            fd.machine,
+        )
+    }
+
+    /// The prefixes of the children of `(f, prefix)`.
+    fn children(&self, f: usize, prefix: &[usize]) -> Vec<Vec<usize>> {
+        let fd = &self.fams[f];
+        let m = &fd.machine;
+        let j = prefix.len();
+        if j >= self.n {
+            return vec![];
+        }
+        let mut state = None;
+        for (i, &o) in prefix.iter().enumerate() {
+            state = if i == 0 {
+                Some(m.start(o))
+            } else {
+                state.and_then(|s| m.step(s, o))
+            };
+        }
+        (0..m.n_options())
+            .filter_map(|o| {
+                let t = match state {
+                    None => Some(m.start(o)),
+                    Some(s) => m.step(s, o),
+                }?;
+                fd.reach[self.n - j - 1][t].then(|| {
+                    let mut c = prefix.to_vec();
+                    c.push(o);
+                    c
+                })
+            })
+            .collect()
+    }
+
+    /// Bounds the node `(f, prefix)` member by member, from its parent's
+    /// bounds (None: a root), until its bound reaches `target`.
+    fn bound(
+        &self,
+        f: usize,
+        prefix: &[usize],
+        parent: Option<&[MemberBound]>,
+        parent_bound: f64,
+        target: f64,
+    ) -> Node {
+        let km = self.p.occupants.len();
+        let agg = self.p.aggregate;
+        let mut mb: Vec<MemberBound> = match parent {
+            Some(p) => p.to_vec(),
+            None => vec![
+                MemberBound {
+                    lo: 1.0,
+                    found: None
+                };
+                km
+            ],
+        };
+        let mut todo: Vec<usize> = (0..km)
+            .filter(|&k| {
+                !mb[k]
+                    .found
+                    .as_ref()
+                    .is_some_and(|d| d.options.starts_with(prefix))
+            })
+            .collect();
+        // The most binding members first.
+        todo.sort_by(|&a, &b| mb[b].lo.total_cmp(&mb[a].lo).then(a.cmp(&b)));
+        for &k in &todo {
+            mb[k].found = None;
+        }
+        let top = self.n as f64;
+        for &k in &todo {
+            let lo: Vec<f64> = mb.iter().map(|m| m.lo).collect();
+            if agg(&lo) >= target {
+                break;
+            }
+            let cap = cap_for(agg, &lo, k, target, top);
+            let ch = &self.chains[k][self.fams[f].context];
+            let problem = self.problem(k, f).with_prefix(prefix);
+            let (lo_n, found) = bracket(
+                &problem,
+                ch.weight_n,
+                ch.force_of(mb[k].lo),
+                ch.force_of(cap),
+                ch.force_of(self.tol),
+            );
+            mb[k].lo = mb[k].lo.max(ch.pmr_of(lo_n));
+            mb[k].found = found.map(Arc::new);
+        }
+        let lo: Vec<f64> = mb.iter().map(|m| m.lo).collect();
+        Node {
+            family: f,
+            prefix: prefix.to_vec(),
+            bound: agg(&lo).max(parent_bound),
+            members: Some(mb),
+        }
+    }
+
+    /// The aggregate of `options` of family `f` on the members' chains
+    /// (constraints aside): the screen before a full solve.
+    fn chain_aggregate(&self, f: usize, options: &[usize]) -> f64 {
+        let pmr: Vec<f64> = (0..self.p.occupants.len())
+            .map(|k| {
+                let ch = &self.chains[k][self.fams[f].context];
+                ch.pmr_of(self.problem(k, f).equilibrium_of(options).max_force_n)
+            })
+            .collect();
+        (self.p.aggregate)(&pmr)
+    }
+}
+
+/// The least `b ≥ lo[k]` with `A(lo with lo_k = b) ≥ target` (to 1e-12),
+/// or ∞ if no PMR up to `top` reaches it.
+fn cap_for(agg: &(dyn Fn(&[f64]) -> f64 + Sync), lo: &[f64], k: usize, target: f64, top: f64) -> f64 {
+    if !target.is_finite() {
+        return f64::INFINITY;
+    }
+    let mut v = lo.to_vec();
+    v[k] = top;
+    if agg(&v) < target {
+        return f64::INFINITY;
+    }
+    let (mut a, mut b) = (lo[k], top);
+    for _ in 0..80 {
+        if b - a <= 1e-12 {
+            break;
+        }
+        let m = 0.5 * (a + b);
+        v[k] = m;
+        if agg(&v) >= target {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    b
+}
+
+/// A member's bound on a node's problem `p`: from the proven `lo_n` \[N\]
+/// (no design has every force `≤ lo_n`), bisected to `tol_n`, given up at
+/// `cap_n`. Returns the new proven bound and the best design found.
+fn bracket(
+    p: &FamilyProblem,
+    w: f64,
+    lo_n: f64,
+    cap_n: f64,
+    tol_n: f64,
+) -> (f64, Option<FoundDesign>) {
+    let top = cap_n.min(w);
+    if top <= lo_n {
+        return (lo_n, None);
+    }
+    // No design within the weight is no design at all.
+    let none = if cap_n >= w { f64::INFINITY } else { top };
+    if !p.may_be_feasible(top) {
+        return (none, None);
+    }
+    let Some(first) = p.feasible_design(top) else {
+        return (none, None);
+    };
+    let mut lo = lo_n;
+    let mut best = first;
+    let mut ohi = best.max_force_n;
+    for _ in 0..RELAXED_STEPS {
+        if ohi - lo <= tol_n {
+            break;
+        }
+        let mid = 0.5 * (lo + ohi);
+        if p.may_be_feasible(mid) {
+            ohi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let mut hi = best.max_force_n;
+    while hi - lo > tol_n {
+        let mid = 0.5 * (lo + hi);
+        match p.feasible_design(mid) {
+            Some(d) => {
+                hi = d.max_force_n.min(mid);
+                if d.max_force_n < best.max_force_n {
+                    best = d;
+                }
+            }
+            None => lo = mid,
+        }
+    }
+    (lo, Some(best))
+}
+
+/// Runs the branch and bound.
+pub fn branch_and_bound(p: &BnbProblem) -> Result<BnbOutcome, SearchError> {
+    let spec = p.spec;
+    let n = p.occupants.first().map_or(0, |o| o.n_columns());
+    let mats = allowed_materials(&spec.space, p.library);
+    let c = &spec.constraints;
+    let limits = StaticLimits {
+        max_foam_strain: c.max_foam_strain,
+        no_tissue_bottoming: c.no_tissue_bottoming,
+        max_sink_mm: c.max_sink_mm,
+    };
+    let mut contexts: Vec<Context> = Vec::new();
+    let fams: Vec<FamilyData> = p
+        .families
+        .iter()
+        .map(|fam| {
+            let context = match contexts.iter().position(|c| *c == fam.context) {
+                Some(i) => i,
+                None => {
+                    contexts.push(fam.context);
+                    contexts.len() - 1
+                }
+            };
+            let machine = RuleMachine::new(
+                spec.space.assignment,
+                spec.space.max_zones,
+                fam.set.len(),
+                fam.context.n_layers(),
+            );
+            FamilyData {
+                machine,
+                context,
+                reach: reach_table(&machine, n),
+            }
+        })
+        .collect();
+    let pairs: Vec<(usize, usize)> = (0..p.occupants.len())
+        .flat_map(|k| (0..contexts.len()).map(move |c| (k, c)))
+        .collect();
+    let built: Vec<ContextChains> = pairs
+        .par_iter()
+        .map(|&(k, ci)| {
+            ContextChains::build(&p.occupants[k], p.library, &contexts[ci], &mats, &limits)
+        })
+        .collect::<Result<_, _>>()?;
+    let mut chains: Vec<Vec<ContextChains>> = (0..p.occupants.len()).map(|_| vec![]).collect();
+    for ((k, _), ch) in pairs.iter().zip(built) {
+        chains[*k].push(ch);
+    }
+    let tree = Tree {
+        p,
+        chains,
+        fams,
+        n,
+        tol: p.gap / 4.0,
+    };
+    let mut heap: BinaryHeap<Reverse<Node>> = (0..p.families.len())
+        .map(|f| {
+            Reverse(Node {
+                family: f,
+                prefix: vec![],
+                members: None,
+                bound: p.root_bounds.get(f).copied().unwrap_or(1.0),
+            })
+        })
+        .collect();
+    let mut best = p.incumbent.clone();
+    let inc = |b: &Option<(Candidate, f64)>| b.as_ref().map_or(f64::INFINITY, |x| x.1);
+    let mut least_pruned = f64::INFINITY;
+    let mut nodes = 0usize;
+    let mut solved = 0usize;
+    let mut evaluated: BTreeSet<(usize, Vec<usize>)> = BTreeSet::new();
+    let mut screened: BTreeSet<(usize, Vec<usize>)> = BTreeSet::new();
+    loop {
+        let target = inc(&best) - p.gap;
+        let mut batch: Vec<Node> = Vec::new();
+        while batch.len() < BATCH {
+            match heap.peek() {
+                Some(Reverse(node)) if node.bound < target => {
+                    batch.push(heap.pop().expect("peeked").0)
+                }
+                _ => break,
+            }
+        }
+        if batch.is_empty() {
+            break;
+        }
+        if nodes >= p.max_nodes {
+            heap.extend(batch.into_iter().map(Reverse));
+            break;
+        }
+        let mut tasks: Vec<(usize, Vec<usize>, Option<Vec<MemberBound>>, f64)> = Vec::new();
+        for node in batch {
+            match node.members {
+                None => tasks.push((node.family, node.prefix, None, node.bound)),
+                Some(m) => {
+                    for child in tree.children(node.family, &node.prefix) {
+                        tasks.push((node.family, child, Some(m.clone()), node.bound));
+                    }
+                }
+            }
+        }
+        let results: Vec<Node> = tasks
+            .par_iter()
+            .map(|(f, prefix, parent, pb)| tree.bound(*f, prefix, parent.as_deref(), *pb, target))
+            .collect();
+        nodes += results.len();
+        // The members' designs of the new nodes, each once; a node of n
+        // fixed columns is one design, always solved.
+        let mut designs: Vec<(usize, Arc<FoundDesign>, bool)> = Vec::new();
+        let mut index: BTreeMap<(usize, Vec<usize>), usize> = BTreeMap::new();
+        for r in &results {
+            let leaf = r.prefix.len() == n;
+            for d in r.members.iter().flatten().filter_map(|m| m.found.as_ref()) {
+                let key = (r.family, d.options.clone());
+                if evaluated.contains(&key) {
+                    continue;
+                }
+                if let Some(&i) = index.get(&key) {
+                    designs[i].2 |= leaf;
+                    continue;
+                }
+                if screened.contains(&key) && !leaf {
+                    continue;
+                }
+                index.insert(key, designs.len());
+                designs.push((r.family, d.clone(), leaf));
+            }
+        }
+        let incumbent = inc(&best);
+        let values: Vec<Option<Option<f64>>> = designs
+            .par_iter()
+            .map(|(f, d, leaf)| {
+                let promising =
+                    *leaf || tree.chain_aggregate(*f, &d.options) < incumbent + SCREEN_MARGIN;
+                promising.then(|| (p.evaluate)(&d.candidate))
+            })
+            .collect();
+        for ((f, d, _), v) in designs.iter().zip(&values) {
+            let key = (*f, d.options.clone());
+            match v {
+                None => {
+                    screened.insert(key);
+                }
+                Some(v) => {
+                    solved += 1;
+                    evaluated.insert(key);
+                    if let Some(v) = *v {
+                        if v < inc(&best) {
+                            best = Some((d.candidate.clone(), v));
+                        }
+                    }
+                }
+            }
+        }
+        let target = inc(&best) - p.gap;
+        for r in results {
+            if r.bound >= target {
+                least_pruned = least_pruned.min(r.bound);
+            } else if r.prefix.len() < n {
+                heap.push(Reverse(r));
+            } else if !evaluated.contains(&(r.family, r.prefix.clone())) {
+                // Not solved (cannot happen while the bisection tolerance
+                // is below the gap); its bound stands.
+                least_pruned = least_pruned.min(r.bound);
+            }
+        }
+    }
+    let open = heap.peek().map_or(f64::INFINITY, |Reverse(x)| x.bound);
+    let complete = heap.iter().all(|Reverse(x)| x.bound >= inc(&best) - p.gap);
+    let lower_bound = inc(&best).min(least_pruned).min(open);
+    Ok(BnbOutcome {
+        best,
+        lower_bound,
+        nodes,
+        designs_solved: solved,
+        complete,
+        gap_target: p.gap,
+    })
+}
