@@ -702,13 +702,20 @@ fn print_population(p: &cushion::search::robust::PopulationOutcome, out: &Path) 
     let c = &p.certificate;
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.5}"));
     println!(
-        "population '{}' ({}): best {}, lower bound {}, certified gap {} (bounds from {})",
+        "population '{}' ({}): best {}, lower bound {}, certified gap {} (target {:.0e}; branch and bound over every member, {} nodes, {} designs solved for every member{})",
         p.population,
         c.objective,
         f(c.best),
         f(c.lower_bound),
         c.gap.map_or("-".into(), |g| format!("{g:.2e}")),
-        c.bounding_members.join(", ")
+        c.gap_target,
+        c.nodes,
+        c.designs_solved,
+        if c.complete {
+            ""
+        } else {
+            "; stopped at population.max_nodes before the target"
+        }
     );
     println!("  {}", build_advice(p));
     println!(

@@ -205,6 +205,10 @@ fn enumerated_best(solved: &[Option<Vec<f64>>], objective: PopulationObjective) 
 fn check(out: &PopulationOutcome, truth: f64, what: &str) {
     let c = &out.certificate;
     let (best, lower) = (c.best.unwrap(), c.lower_bound.unwrap());
+    eprintln!(
+        "{what}: best {best}, lower bound {lower}, gap {:?}, {} nodes, {} designs solved (enumerated {truth})",
+        c.gap, c.nodes, c.designs_solved
+    );
     assert!(
         (best - truth).abs() <= 1e-12,
         "{what}: certified best {best}, enumerated best {truth}"
@@ -274,6 +278,63 @@ fn ansur_percentiles_two_zones_worst_matches_enumeration() {
     let truth = enumerated_best(&solved, PopulationObjective::Worst);
     let out = searched(&setup, &pop, PopulationObjective::Worst);
     check(&out, truth, "ansur worst");
+    // The family bounds alone leave a gap (1.6973 against 1.5807 before the
+    // branch and bound): the tree is explored.
+    assert!(out.certificate.nodes > 0);
     // The enumerated optimum is the one the issue quotes.
     assert!((truth - 1.6789).abs() < 5e-5, "enumerated best {truth}");
+}
+
+/// The setup with the branch and bound's `gap` and `max_nodes` set.
+fn with_targets(mut setup: SearchSetup, objective: PopulationObjective, gap: f64, max_nodes: usize) -> SearchSetup {
+    setup.spec.population = Some(cushion::search::spec::PopulationSpec {
+        file: "unused.toml".into(),
+        objective,
+        gap,
+        max_nodes,
+    });
+    setup
+}
+
+const TWO_LAYERS: &str =
+    "geometry = [\"shaped\"]\nlayers = [2]\nmaterials = [\"MAT1\", \"MAT3\"]\nset_sizes = [2]";
+
+/// A tighter target is reached too, and the certificate's numbers do not
+/// depend on the thread count.
+#[test]
+fn a_gap_of_1e_6_is_reached_and_threads_do_not_matter() {
+    let pop = three_members();
+    let objective = PopulationObjective::Mean;
+    let setup = with_targets(setup_of(TWO_LAYERS), objective, 1e-6, 200_000);
+    let solved = solve_all(&setup, &pop, &every_design(&setup));
+    let truth = enumerated_best(&solved, objective);
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| searched(&setup, &pop, objective))
+    };
+    let one = run(1);
+    check(&one, truth, "mean, gap 1e-6");
+    assert!(one.certificate.gap.unwrap() <= 1e-6, "{:?}", one.certificate.gap);
+    assert_eq!(one, run(2));
+}
+
+/// Stopped by the node budget, the bound is still a bound and the best is
+/// still a design's aggregate.
+#[test]
+fn a_node_budget_stops_with_a_valid_bound() {
+    let pop = ansur_percentiles();
+    let objective = PopulationObjective::Worst;
+    let space = "geometry = [\"shaped\"]\nlayers = [2]\nmaterials = [\"MAT1\", \"MAT2\", \"MAT3\"]\nset_sizes = [2, 3]";
+    let setup = with_targets(setup_of(space), objective, 1e-6, 1);
+    let solved = solve_all(&setup, &pop, &every_design(&setup));
+    let truth = enumerated_best(&solved, objective);
+    let out = searched(&setup, &pop, objective);
+    let c = &out.certificate;
+    assert!(!c.complete, "one node does not settle this space");
+    assert!(c.lower_bound.unwrap() <= truth + 1e-12, "{:?} vs {truth}", c.lower_bound);
+    assert!(c.best.unwrap() >= truth - 1e-12, "{:?} vs {truth}", c.best);
+    assert!(c.gap.unwrap() > 1e-6, "{:?}", c.gap);
 }
