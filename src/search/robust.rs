@@ -359,13 +359,27 @@ pub fn search_population(
         .par_iter()
         .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)))
         .collect();
-    let bnb = prove(setup, pop, objective, &bounds, &statics, &|c: &Candidate| {
-        let d = evaluate_over(objective, &evs, pop, c, false, String::new());
-        d.feasible.then_some(d.aggregate_static_pmr)
-    })?;
+    let bnb = prove(
+        setup,
+        pop,
+        objective,
+        &bounds,
+        &statics,
+        &|c: &Candidate| {
+            let d = evaluate_over(objective, &evs, pop, c, false, String::new());
+            d.feasible.then_some(d.aggregate_static_pmr)
+        },
+    )?;
     if let Some((c, _)) = &bnb.best {
         if !statics.iter().any(|d| &d.candidate == c) {
-            statics.push(evaluate_over(objective, &evs, pop, c, false, c.family_label(lib)));
+            statics.push(evaluate_over(
+                objective,
+                &evs,
+                pop,
+                c,
+                false,
+                c.family_label(lib),
+            ));
         }
     }
     let lower = bnb.lower_bound;

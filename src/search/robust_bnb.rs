@@ -173,6 +173,10 @@ impl Ord for Node {
     }
 }
 
+/// A node to bound: family, prefix, the parent's member bounds (None: a
+/// root) and the parent's bound.
+type Task = (usize, Vec<usize>, Option<Vec<MemberBound>>, f64);
+
 /// A family's rule machine, context and completion table.
 struct FamilyData {
     machine: RuleMachine,
@@ -184,7 +188,9 @@ struct FamilyData {
 
 fn reach_table(m: &RuleMachine, n: usize) -> Vec<Vec<bool>> {
     let ns = m.n_states();
-    let mut reach = vec![(0..ns).map(|s| m.mask_of(s) == m.full_mask()).collect::<Vec<_>>()];
+    let mut reach = vec![(0..ns)
+        .map(|s| m.mask_of(s) == m.full_mask())
+        .collect::<Vec<_>>()];
     for r in 1..n {
         let prev = &reach[r - 1];
         let next = (0..ns)
@@ -208,11 +214,7 @@ struct Tree<'a> {
 impl Tree<'_> {
     fn problem(&self, k: usize, f: usize) -> FamilyProblem<'_> {
         let fd = &self.fams[f];
-        FamilyProblem::new(
-            &self.chains[k][fd.context],
-            &self.p.families[f],
-            fd.machine,
-        )
+        FamilyProblem::new(&self.chains[k][fd.context], &self.p.families[f], fd.machine)
     }
 
     /// The prefixes of the children of `(f, prefix)`.
@@ -324,7 +326,13 @@ impl Tree<'_> {
 
 /// The least `b ≥ lo[k]` with `A(lo with lo_k = b) ≥ target` (to 1e-12),
 /// or ∞ if no PMR up to `top` reaches it.
-fn cap_for(agg: &(dyn Fn(&[f64]) -> f64 + Sync), lo: &[f64], k: usize, target: f64, top: f64) -> f64 {
+fn cap_for(
+    agg: &(dyn Fn(&[f64]) -> f64 + Sync),
+    lo: &[f64],
+    k: usize,
+    target: f64,
+    top: f64,
+) -> f64 {
     if !target.is_finite() {
         return f64::INFINITY;
     }
@@ -492,7 +500,7 @@ pub fn branch_and_bound(p: &BnbProblem) -> Result<BnbOutcome, SearchError> {
             heap.extend(batch.into_iter().map(Reverse));
             break;
         }
-        let mut tasks: Vec<(usize, Vec<usize>, Option<Vec<MemberBound>>, f64)> = Vec::new();
+        let mut tasks: Vec<Task> = Vec::new();
         for node in batch {
             match node.members {
                 None => tasks.push((node.family, node.prefix, None, node.bound)),

@@ -63,7 +63,8 @@ fn three_members() -> Population {
 }
 
 fn ansur_percentiles() -> Population {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/occupants/ansur2-percentiles.toml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("designs/occupants/ansur2-percentiles.toml");
     load_population(&path, &reference_occupant()).unwrap()
 }
 
@@ -75,7 +76,11 @@ fn setup_of(space: &str) -> SearchSetup {
 }
 
 /// The population search on top of the reference search of `setup`.
-fn searched(setup: &SearchSetup, pop: &Population, objective: PopulationObjective) -> PopulationOutcome {
+fn searched(
+    setup: &SearchSetup,
+    pop: &Population,
+    objective: PopulationObjective,
+) -> PopulationOutcome {
     let mut st = setup.initial_state();
     let RunOutcome::Finished(r) = run_search(setup, &mut st, &mut NoObserver).unwrap() else {
         panic!("finished")
@@ -161,7 +166,11 @@ fn every_design(setup: &SearchSetup) -> Vec<Candidate> {
 }
 
 /// Per design, each member's static PMR and whether it is feasible for all.
-fn solve_all(setup: &SearchSetup, pop: &Population, designs: &[Candidate]) -> Vec<Option<Vec<f64>>> {
+fn solve_all(
+    setup: &SearchSetup,
+    pop: &Population,
+    designs: &[Candidate],
+) -> Vec<Option<Vec<f64>>> {
     use rayon::prelude::*;
     let s = &setup.spec;
     let evs: Vec<Evaluator> = pop
@@ -213,9 +222,16 @@ fn check(out: &PopulationOutcome, truth: f64, what: &str) {
         (best - truth).abs() <= 1e-12,
         "{what}: certified best {best}, enumerated best {truth}"
     );
-    assert!(lower <= truth + 1e-12, "{what}: bound {lower} above {truth}");
+    assert!(
+        lower <= truth + 1e-12,
+        "{what}: bound {lower} above {truth}"
+    );
     assert!(c.complete, "{what}: the branch and bound stopped early");
-    assert!(c.gap.unwrap() <= c.gap_target + 1e-15, "{what}: gap {:?}", c.gap);
+    assert!(
+        c.gap.unwrap() <= c.gap_target + 1e-15,
+        "{what}: gap {:?}",
+        c.gap
+    );
     assert!(c.bound_method.starts_with("branch and bound"), "{what}");
 }
 
@@ -236,7 +252,11 @@ fn one_layer_three_foams_two_zones_every_objective_matches_enumeration() {
         PopulationObjective::Percentile(75.0),
     ] {
         let out = searched(&setup, &pop, objective);
-        check(&out, enumerated_best(&solved, objective), &format!("{objective}"));
+        check(
+            &out,
+            enumerated_best(&solved, objective),
+            &format!("{objective}"),
+        );
     }
 }
 
@@ -258,7 +278,11 @@ fn two_layers_shaped_two_foams_every_objective_matches_enumeration() {
         PopulationObjective::Percentile(90.0),
     ] {
         let out = searched(&setup, &pop, objective);
-        check(&out, enumerated_best(&solved, objective), &format!("{objective}"));
+        check(
+            &out,
+            enumerated_best(&solved, objective),
+            &format!("{objective}"),
+        );
     }
 }
 
@@ -286,7 +310,12 @@ fn ansur_percentiles_two_zones_worst_matches_enumeration() {
 }
 
 /// The setup with the branch and bound's `gap` and `max_nodes` set.
-fn with_targets(mut setup: SearchSetup, objective: PopulationObjective, gap: f64, max_nodes: usize) -> SearchSetup {
+fn with_targets(
+    mut setup: SearchSetup,
+    objective: PopulationObjective,
+    gap: f64,
+    max_nodes: usize,
+) -> SearchSetup {
     setup.spec.population = Some(cushion::search::spec::PopulationSpec {
         file: "unused.toml".into(),
         objective,
@@ -317,7 +346,11 @@ fn a_gap_of_1e_6_is_reached_and_threads_do_not_matter() {
     };
     let one = run(1);
     check(&one, truth, "mean, gap 1e-6");
-    assert!(one.certificate.gap.unwrap() <= 1e-6, "{:?}", one.certificate.gap);
+    assert!(
+        one.certificate.gap.unwrap() <= 1e-6,
+        "{:?}",
+        one.certificate.gap
+    );
     assert_eq!(one, run(2));
 }
 
@@ -334,7 +367,11 @@ fn a_node_budget_stops_with_a_valid_bound() {
     let out = searched(&setup, &pop, objective);
     let c = &out.certificate;
     assert!(!c.complete, "one node does not settle this space");
-    assert!(c.lower_bound.unwrap() <= truth + 1e-12, "{:?} vs {truth}", c.lower_bound);
+    assert!(
+        c.lower_bound.unwrap() <= truth + 1e-12,
+        "{:?} vs {truth}",
+        c.lower_bound
+    );
     assert!(c.best.unwrap() >= truth - 1e-12, "{:?} vs {truth}", c.best);
     assert!(c.gap.unwrap() > 1e-6, "{:?}", c.gap);
 }
