@@ -1655,4 +1655,118 @@ mod tests {
             &lib,
         );
     }
+
+    /// The problem restricted to a prefix ([`FamilyProblem::with_prefix`])
+    /// against brute force over the designs that complete it, and the
+    /// chain equilibrium of a design ([`FamilyProblem::equilibrium_of`])
+    /// against the full static solver.
+    #[test]
+    fn prefix_problems_match_brute_force_over_their_completions() {
+        let (lib, ix) = lib3();
+        let occ = crate::io::defaults::reference_occupant();
+        let spec = ConstraintSpec::default();
+        let limits = StaticLimits {
+            max_foam_strain: spec.max_foam_strain,
+            no_tissue_bottoming: spec.no_tissue_bottoming,
+            max_sink_mm: spec.max_sink_mm,
+        };
+        let ctx = Context {
+            shaped: true,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(40_000),
+        };
+        let set = vec![ix[0], ix[2]];
+        let chains = ContextChains::build(&occ, &lib, &ctx, &set, &limits).unwrap();
+        let fam = Family {
+            context: ctx,
+            set: set.clone(),
+        };
+        let machine = RuleMachine::new(AssignmentRule::Zones, 2, 2, 2);
+        let n = occ.n_columns();
+        fn every(
+            m: &RuleMachine,
+            n: usize,
+            state: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
+            if cur.len() == n {
+                if m.mask_of(state) == m.full_mask() {
+                    out.push(cur.clone());
+                }
+                return;
+            }
+            for o in 0..m.n_options() {
+                let next = if cur.is_empty() {
+                    Some(m.start(o))
+                } else {
+                    m.step(state, o)
+                };
+                if let Some(t) = next {
+                    cur.push(o);
+                    every(m, n, t, cur, out);
+                    cur.pop();
+                }
+            }
+        }
+        let mut all = Vec::new();
+        every(&machine, n, 0, &mut Vec::new(), &mut all);
+        let cand = |opts: &[usize]| {
+            let up: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).0]).collect();
+            let lo: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).1]).collect();
+            Candidate::new(&ctx, &up, &lo)
+        };
+        let pmr: Vec<Option<f64>> = all
+            .par_iter()
+            .map(|o| exact_pmr(&occ, &lib, &cand(o), &spec))
+            .collect();
+        let tol = chains.force_of(1e-7);
+        // Prefixes of two feasible designs (the first and one from the middle), short to whole.
+        let feasible: Vec<&Vec<usize>> = all
+            .iter()
+            .zip(&pmr)
+            .filter(|(_, p)| p.is_some())
+            .map(|(o, _)| o)
+            .collect();
+        for d in [feasible[0], feasible[feasible.len() / 2]] {
+            for j in [1, 3, 7, 12, 13] {
+                let prefix = &d[..j];
+                let brute = all
+                    .iter()
+                    .zip(&pmr)
+                    .filter(|(o, _)| o.starts_with(prefix))
+                    .filter_map(|(_, p)| *p)
+                    .fold(f64::INFINITY, f64::min);
+                let p = FamilyProblem::new(&chains, &fam, machine).with_prefix(prefix);
+                match p.solve(f64::INFINITY, tol) {
+                    FamilyOutcome::Solved {
+                        lower_bound_n,
+                        found,
+                    } => {
+                        let lb = chains.pmr_of(lower_bound_n);
+                        assert!(
+                            lb <= brute + 1e-9,
+                            "prefix {prefix:?}: bound {lb} above {brute}"
+                        );
+                        assert!(found[0].options.starts_with(prefix), "{prefix:?}");
+                        let got = exact_pmr(&occ, &lib, &found[0].candidate, &spec).unwrap();
+                        assert!(
+                            (got - brute).abs() < 1e-6,
+                            "prefix {prefix:?}: {got} vs {brute}"
+                        );
+                    }
+                    FamilyOutcome::Pruned { lower_bound_n } => {
+                        assert!(
+                            brute.is_infinite() && lower_bound_n.is_infinite(),
+                            "{prefix:?}"
+                        );
+                    }
+                }
+            }
+            let e = FamilyProblem::new(&chains, &fam, machine).equilibrium_of(d);
+            let want = exact_pmr(&occ, &lib, &cand(d), &spec).unwrap();
+            assert!((chains.pmr_of(e.max_force_n) - want).abs() < 1e-6);
+            assert_eq!(&e.options, d);
+        }
+    }
 }

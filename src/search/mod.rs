@@ -28,6 +28,8 @@
 //!   nonlinear) and the final ranking;
 //! - `driver`: [`run_search`], which runs the stages in order;
 //! - [`shard`]: shards of the exact stage and of the sweeps, and their exact merge;
+//! - [`robust_bnb`]: the population search's branch and bound over
+//!   families and column prefixes, every member's bound at each node;
 //! - [`robust`]: the robust search, for a population of occupants: the
 //!   design whose aggregate PMR over the members is least, with its bound;
 //! - [`run`]: [`run::run_whole`], a whole search from a validated spec
