@@ -20,9 +20,8 @@
 //! least aggregate among the candidates (the families of least bound, each
 //! bounding member's and the reference occupant's optima, and the nominal
 //! ranking), each solved for every member with the full static solver.
-//! These bounds are the roots of a branch and bound over every member
-//! ([`super::robust_bnb`]), which raises the incumbent and the bound until
-//! their difference, the certified gap, is within `population.gap`.
+//! The certified gap is their difference: a bound, not a proof of
+//! optimality, and reported as such.
 //!
 //! Constraints (strain, bottoming, sink) must hold for every member.
 
@@ -280,8 +279,6 @@ fn prove(
         families: &setup.families,
         root_bounds: bounds,
         aggregate: &|v: &[f64]| aggregate(objective, v),
-        aggregate_is_max: matches!(objective, PopulationObjective::Worst)
-            || objective == PopulationObjective::Percentile(100.0),
         evaluate,
         incumbent,
         gap,

@@ -99,10 +99,6 @@ pub struct BnbProblem<'a> {
     pub root_bounds: &'a [f64],
     /// The aggregate `A` of per-member PMRs (nondecreasing in each).
     pub aggregate: &'a (dyn Fn(&[f64]) -> f64 + Sync),
-    /// `A` is the maximum (`worst`): a node is pruned only by a member
-    /// whose bound alone reaches the threshold, so a member whose best
-    /// design lies below it is not narrowed further.
-    pub aggregate_is_max: bool,
     /// A design's aggregate static PMR with the full static solver, None
     /// unless it meets every constraint for every member.
     pub evaluate: &'a (dyn Fn(&Candidate) -> Option<f64> + Sync),
@@ -296,24 +292,12 @@ impl Tree<'_> {
             let cap = cap_for(agg, &lo, k, target, top);
             let ch = &self.chains[k][self.fams[f].context];
             let problem = self.problem(k, f).with_prefix(prefix);
-            // Under the maximum, once the member's best design is known to
-            // lie below the level at which `A(lo; lo_k = b)` would reach
-            // the target, its bound cannot prune the node: it is not
-            // narrowed further. (Under a mean or a percentile the members'
-            // bounds add up, and every member is narrowed to the tolerance.)
-            let mut v = lo.clone();
-            let max = self.p.aggregate_is_max;
-            let useless = |hi_n: f64| {
-                v[k] = ch.pmr_of(hi_n);
-                max && agg(&v) < target
-            };
             let (lo_n, found) = bracket(
                 &problem,
                 ch.weight_n,
                 ch.force_of(mb[k].lo),
                 ch.force_of(cap),
                 ch.force_of(self.tol),
-                useless,
             );
             mb[k].lo = mb[k].lo.max(ch.pmr_of(lo_n));
             mb[k].found = found.map(Arc::new);
@@ -375,16 +359,13 @@ fn cap_for(
 
 /// A member's bound on a node's problem `p`: from the proven `lo_n` \[N\]
 /// (no design has every force `≤ lo_n`), bisected to `tol_n`, given up at
-/// `cap_n`, and not narrowed once `useless(hi_n)` says that a bound up to
-/// the best design found, `hi_n` \[N\], could not prune the node. Returns
-/// the new proven bound and the best design found.
+/// `cap_n`. Returns the new proven bound and the best design found.
 fn bracket(
     p: &FamilyProblem,
     w: f64,
     lo_n: f64,
     cap_n: f64,
     tol_n: f64,
-    mut useless: impl FnMut(f64) -> bool,
 ) -> (f64, Option<FoundDesign>) {
     let top = cap_n.min(w);
     if top <= lo_n {
@@ -400,9 +381,6 @@ fn bracket(
     };
     let mut lo = lo_n;
     let mut best = first;
-    if useless(best.max_force_n) {
-        return (lo, Some(best));
-    }
     let mut ohi = best.max_force_n;
     for _ in 0..RELAXED_STEPS {
         if ohi - lo <= tol_n {
