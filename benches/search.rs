@@ -20,7 +20,7 @@
 //! - `population/reference` and `population/ansur-10`: the small spec
 //!   (`designs/search-small.toml`) searched for the reference occupant, and
 //!   for a 10-member ANSUR II sample (reference search plus the population
-//!   stage): the population target is at most 5× the reference.
+//!   stage, with its branch and bound to a gap of 1e-3; docs/performance.md).
 //!
 //! The scaling of the whole default search with the library size is measured
 //! by `examples/scale.rs` (docs/performance.md).
