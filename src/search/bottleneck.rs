@@ -427,6 +427,9 @@ pub struct FamilyProblem<'a> {
     /// The largest threshold \[N\] the relaxed test answers (∞; a problem
     /// [`Self::for_ordering`] has head tables only).
     limit_n: f64,
+    /// Per (column, option), `i·no + o`: whether the option may be chosen
+    /// (empty: every option; [`Self::with_prefix`] fixes columns).
+    allowed: Vec<bool>,
 }
 
 /// Scratch of [`FamilyProblem::may_be_feasible`], one per thread, so that
@@ -458,6 +461,8 @@ thread_local! {
 pub struct FoundDesign {
     /// The design that attains the family's optimum.
     pub candidate: Candidate,
+    /// Its rule option per column (indices of the family's [`RuleMachine`]).
+    pub options: Vec<usize>,
     /// Its equilibrium drop (sink) \[m\].
     pub sink_m: f64,
     /// Its column forces at equilibrium \[N\].
@@ -570,7 +575,31 @@ impl<'a> FamilyProblem<'a> {
             drop0,
             machine,
             limit_n,
+            allowed: Vec::new(),
         }
+    }
+
+    /// The same problem over the designs that complete `prefix`: column
+    /// `i < prefix.len()` may take rule option `prefix[i]` only, the other
+    /// columns any option of the family. Every test then answers for those
+    /// designs only (a column with one option is a column whose other
+    /// options are never admissible), so the relaxed test's `false` proves
+    /// that no design completing the prefix has every force `≤ t_n`, and
+    /// the exact test finds one if there is one (the rule is honoured by
+    /// the programme as before).
+    pub fn with_prefix(mut self, prefix: &[usize]) -> FamilyProblem<'a> {
+        let (n, no) = (self.chains.n_columns, self.machine.n_options());
+        assert!(prefix.len() <= n, "a prefix longer than the columns");
+        self.allowed = (0..n * no)
+            .map(|k| prefix.get(k / no).is_none_or(|&o| o == k % no))
+            .collect();
+        self
+    }
+
+    /// Whether option `k = i·no + o` may be chosen.
+    #[inline]
+    fn allows(&self, k: usize) -> bool {
+        self.allowed.is_empty() || self.allowed[k]
     }
 
     /// The stack options of `chains` (indices for [`ContextChains::option`])
@@ -684,7 +713,7 @@ impl<'a> FamilyProblem<'a> {
                 let k = i * no + o;
                 let t = self.tau(t_n, o, i);
                 tau[k] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(k) {
                     // Chain::drop_upper_bound(t, grid), from the index.
                     let kk = kt.min(self.cap_index[k]);
                     ktau[k] = kk;
@@ -817,7 +846,7 @@ impl<'a> FamilyProblem<'a> {
             for o in 0..no {
                 let t = self.tau(t_n, o, i);
                 tau[i * no + o] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(i * no + o) {
                     let y = self.chain(o, i).drop_upper_bound(t, grid);
                     yhi[i * no + o] = y;
                     if y < ymax {
@@ -887,7 +916,7 @@ impl<'a> FamilyProblem<'a> {
             for o in 0..no {
                 let t = self.tau(t_n, o, i);
                 tau[i * no + o] = t;
-                if t >= 0.0 {
+                if t >= 0.0 && self.allows(i * no + o) {
                     let y = self.chain(o, i).drop_at(t);
                     yev[i * no + o] = y;
                     if y < ymax {
@@ -1025,6 +1054,21 @@ impl<'a> FamilyProblem<'a> {
         Some((best, options))
     }
 
+    /// The design of rule options `options` (one per column) and its
+    /// equilibrium on the chains, `Σ_i F_io_i(Y*) = W`, constraints aside:
+    /// its largest column force is `T = max_i F_i(Y*)`, so its static PMR
+    /// is `n T / W` ([`ContextChains::pmr_of`]). The sum reaches `W` at
+    /// `Y = max_i d_io_i(W)`, where the column of that drop alone carries `W`.
+    pub fn equilibrium_of(&self, options: &[usize]) -> FoundDesign {
+        let w = self.chains.weight_n;
+        let y_above = options
+            .iter()
+            .enumerate()
+            .map(|(i, &o)| self.chain(o, i).drop_at(w))
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.equilibrium(options, y_above)
+    }
+
     /// The design of `options` and its exact equilibrium `Σ F_i(d) = W`,
     /// which lies at or below `y_above` (where the sum is at least `W`).
     fn equilibrium(&self, options: &[usize], y_above: f64) -> FoundDesign {
@@ -1087,6 +1131,7 @@ impl<'a> FamilyProblem<'a> {
         let max_force_n = forces.iter().cloned().fold(0.0, f64::max);
         FoundDesign {
             candidate: Candidate::new(&self.chains.context, &upper, &lower),
+            options: options.to_vec(),
             sink_m: hi,
             forces_n: forces,
             max_force_n,
@@ -1609,5 +1654,119 @@ mod tests {
             },
             &lib,
         );
+    }
+
+    /// The problem restricted to a prefix ([`FamilyProblem::with_prefix`])
+    /// against brute force over the designs that complete it, and the
+    /// chain equilibrium of a design ([`FamilyProblem::equilibrium_of`])
+    /// against the full static solver.
+    #[test]
+    fn prefix_problems_match_brute_force_over_their_completions() {
+        let (lib, ix) = lib3();
+        let occ = crate::io::defaults::reference_occupant();
+        let spec = ConstraintSpec::default();
+        let limits = StaticLimits {
+            max_foam_strain: spec.max_foam_strain,
+            no_tissue_bottoming: spec.no_tissue_bottoming,
+            max_sink_mm: spec.max_sink_mm,
+        };
+        let ctx = Context {
+            shaped: true,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(40_000),
+        };
+        let set = vec![ix[0], ix[2]];
+        let chains = ContextChains::build(&occ, &lib, &ctx, &set, &limits).unwrap();
+        let fam = Family {
+            context: ctx,
+            set: set.clone(),
+        };
+        let machine = RuleMachine::new(AssignmentRule::Zones, 2, 2, 2);
+        let n = occ.n_columns();
+        fn every(
+            m: &RuleMachine,
+            n: usize,
+            state: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
+            if cur.len() == n {
+                if m.mask_of(state) == m.full_mask() {
+                    out.push(cur.clone());
+                }
+                return;
+            }
+            for o in 0..m.n_options() {
+                let next = if cur.is_empty() {
+                    Some(m.start(o))
+                } else {
+                    m.step(state, o)
+                };
+                if let Some(t) = next {
+                    cur.push(o);
+                    every(m, n, t, cur, out);
+                    cur.pop();
+                }
+            }
+        }
+        let mut all = Vec::new();
+        every(&machine, n, 0, &mut Vec::new(), &mut all);
+        let cand = |opts: &[usize]| {
+            let up: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).0]).collect();
+            let lo: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).1]).collect();
+            Candidate::new(&ctx, &up, &lo)
+        };
+        let pmr: Vec<Option<f64>> = all
+            .par_iter()
+            .map(|o| exact_pmr(&occ, &lib, &cand(o), &spec))
+            .collect();
+        let tol = chains.force_of(1e-7);
+        // Prefixes of two feasible designs (the first and one from the middle), short to whole.
+        let feasible: Vec<&Vec<usize>> = all
+            .iter()
+            .zip(&pmr)
+            .filter(|(_, p)| p.is_some())
+            .map(|(o, _)| o)
+            .collect();
+        for d in [feasible[0], feasible[feasible.len() / 2]] {
+            for j in [1, 3, 7, 12, 13] {
+                let prefix = &d[..j];
+                let brute = all
+                    .iter()
+                    .zip(&pmr)
+                    .filter(|(o, _)| o.starts_with(prefix))
+                    .filter_map(|(_, p)| *p)
+                    .fold(f64::INFINITY, f64::min);
+                let p = FamilyProblem::new(&chains, &fam, machine).with_prefix(prefix);
+                match p.solve(f64::INFINITY, tol) {
+                    FamilyOutcome::Solved {
+                        lower_bound_n,
+                        found,
+                    } => {
+                        let lb = chains.pmr_of(lower_bound_n);
+                        assert!(
+                            lb <= brute + 1e-9,
+                            "prefix {prefix:?}: bound {lb} above {brute}"
+                        );
+                        assert!(found[0].options.starts_with(prefix), "{prefix:?}");
+                        let got = exact_pmr(&occ, &lib, &found[0].candidate, &spec).unwrap();
+                        assert!(
+                            (got - brute).abs() < 1e-6,
+                            "prefix {prefix:?}: {got} vs {brute}"
+                        );
+                    }
+                    FamilyOutcome::Pruned { lower_bound_n } => {
+                        assert!(
+                            brute.is_infinite() && lower_bound_n.is_infinite(),
+                            "{prefix:?}"
+                        );
+                    }
+                }
+            }
+            let e = FamilyProblem::new(&chains, &fam, machine).equilibrium_of(d);
+            let want = exact_pmr(&occ, &lib, &cand(d), &spec).unwrap();
+            assert!((chains.pmr_of(e.max_force_n) - want).abs() < 1e-6);
+            assert_eq!(&e.options, d);
+        }
     }
 }

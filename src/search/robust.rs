@@ -38,11 +38,12 @@
 //! the candidates are the reference occupant's optima and the ranking.
 
 use super::evaluate::{Evaluation, Evaluator, Origin};
+use super::observer::{NoObserver, Progress, SearchObserver};
 use super::setup::SearchSetup;
 use super::shard::Shard;
 use super::space::Candidate;
 use super::spec::{PopulationObjective, SearchSpec, ValidSpec};
-use super::state::{RunOutcome, SearchError, SearchResult, SearchState};
+use super::state::{RunOutcome, SearchError, SearchResult, SearchState, Stage};
 use crate::materials::MaterialLibrary;
 use crate::population::Population;
 use rayon::prelude::*;
@@ -108,12 +109,29 @@ pub struct PopulationCertificate {
     pub best: Option<f64>,
     /// Proven lower bound of the aggregate over the whole space (None: no family is feasible).
     pub lower_bound: Option<f64>,
-    /// `best − lower_bound`: the certified gap (a bound, not zero by proof).
+    /// `best − lower_bound`: the certified gap reached.
     pub gap: Option<f64>,
     /// The members whose single-occupant bounds enter the lower bound.
     pub bounding_members: Vec<String>,
     /// Candidates solved for every member.
     pub candidates: usize,
+    /// How `lower_bound` is proven (the branch and bound of
+    /// [`super::robust_bnb`]).
+    #[serde(default)]
+    pub bound_method: String,
+    /// The gap the branch and bound aimed at (`population.gap`).
+    #[serde(default)]
+    pub gap_target: f64,
+    /// Nodes of the branch and bound bounded (families and column prefixes).
+    #[serde(default)]
+    pub nodes: usize,
+    /// Designs the branch and bound solved for every member.
+    #[serde(default)]
+    pub designs_solved: usize,
+    /// Whether the branch and bound settled every node (false: it stopped
+    /// at `population.max_nodes` with the gap reached).
+    #[serde(default)]
+    pub complete: bool,
 }
 
 /// The population search's result.
@@ -265,6 +283,63 @@ fn evaluate_over(
     }
 }
 
+/// The branch and bound over every member ([`super::robust_bnb`]), from the
+/// family bounds `bounds` and the best feasible design of `statics`.
+fn prove(
+    setup: &SearchSetup,
+    pop: &Population,
+    objective: PopulationObjective,
+    bounds: &[f64],
+    statics: &[RobustDesign],
+    evaluate: &(dyn Fn(&Candidate) -> Option<f64> + Sync),
+    obs: &mut dyn SearchObserver,
+) -> Result<super::robust_bnb::BnbOutcome, SearchError> {
+    use super::robust_bnb::{branch_and_bound, BnbProblem, DEFAULT_GAP, DEFAULT_MAX_NODES};
+    let (gap, max_nodes) = setup
+        .spec
+        .population
+        .as_ref()
+        .map_or((DEFAULT_GAP, DEFAULT_MAX_NODES), |p| (p.gap, p.max_nodes));
+    let occupants: Vec<_> = pop.members.iter().map(|m| m.occupant.clone()).collect();
+    let incumbent = statics
+        .iter()
+        .filter(|d| d.feasible)
+        .min_by(|a, b| {
+            a.aggregate_static_pmr
+                .total_cmp(&b.aggregate_static_pmr)
+                .then_with(|| a.candidate.cmp(&b.candidate))
+        })
+        .map(|d| (d.candidate.clone(), d.aggregate_static_pmr));
+    obs.stage_started(Stage::Done, max_nodes as u64);
+    let mut on_batch = |nodes: usize, solved: usize| {
+        obs.progress(&Progress {
+            stage: Stage::Done,
+            done: nodes.min(max_nodes) as u64,
+            total: max_nodes as u64,
+            evaluations: solved as u64,
+        });
+    };
+    branch_and_bound(
+        &BnbProblem {
+            spec: &setup.spec,
+            library: &setup.evaluator.library,
+            occupants: &occupants,
+            families: &setup.families,
+            root_bounds: bounds,
+            aggregate: &|v: &[f64]| aggregate(objective, v),
+            evaluate,
+            incumbent,
+            gap,
+            max_nodes,
+        },
+        &mut on_batch,
+    )
+}
+
+/// The bound method of a population search over occupant surfaces, as the
+/// certificate names it.
+pub const FAMILY_BOUNDS_METHOD: &str = "family bounds: per family, the lightest and heaviest members' single-occupant bounds over the subsets of its set (members on occupant surfaces; no branch and bound)";
+
 /// Runs the population search on top of a finished reference-occupant
 /// search (`setup`, its final `state` and `result`).
 pub fn search_population(
@@ -274,13 +349,14 @@ pub fn search_population(
     pop: &Population,
     objective: PopulationObjective,
 ) -> Result<PopulationOutcome, SearchError> {
-    search_population_on_cells(setup, state, result, pop, objective, None)
+    search_population_on_cells(setup, state, result, pop, objective, None, &mut NoObserver)
 }
 
 /// [`search_population`] over occupant surfaces (module docs): `cells[k][j]`
 /// is the search occupant's column whose stack column `j` of member `k`'s
 /// occupant (`pop.members[k].occupant`, one column per covered cell) takes;
-/// `None` is the strip's population search.
+/// `None` is the strip's population search. `obs` sees the branch and
+/// bound's progress (nodes bounded of the node budget) as stage `done`.
 pub fn search_population_on_cells(
     setup: &SearchSetup,
     state: &SearchState,
@@ -288,6 +364,7 @@ pub fn search_population_on_cells(
     pop: &Population,
     objective: PopulationObjective,
     cells: Option<&[Vec<usize>]>,
+    obs: &mut dyn SearchObserver,
 ) -> Result<PopulationOutcome, SearchError> {
     if pop.members.is_empty() {
         return Err(SearchError::EmptySpace(
@@ -352,7 +429,6 @@ pub fn search_population_on_cells(
         aggregate(objective, &b)
     };
     let bounds: Vec<f64> = (0..nf).map(bound_of).collect();
-    let lower = bounds.iter().copied().fold(f64::INFINITY, f64::min);
     // Candidates: the optima of the families of least bound, for every
     // bounding member and the reference occupant, and the nominal ranking.
     let mut order: Vec<usize> = (0..nf).collect();
@@ -381,6 +457,41 @@ pub fn search_population_on_cells(
         .par_iter()
         .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib), cells))
         .collect();
+    // The branch and bound fixes column j of the design as column j of
+    // every member's occupant; on occupant surfaces a member's columns are
+    // its own covered cells, so there the bound stays the family bounds'.
+    let bnb = match cells {
+        Some(_) => None,
+        None => Some(prove(
+            setup,
+            pop,
+            objective,
+            &bounds,
+            &statics,
+            &|c: &Candidate| {
+                let d = evaluate_over(objective, &evs, pop, c, false, String::new(), None);
+                d.feasible.then_some(d.aggregate_static_pmr)
+            },
+            obs,
+        )?),
+    };
+    if let Some((c, _)) = bnb.as_ref().and_then(|b| b.best.as_ref()) {
+        if !statics.iter().any(|d| &d.candidate == c) {
+            statics.push(evaluate_over(
+                objective,
+                &evs,
+                pop,
+                c,
+                false,
+                c.family_label(lib),
+                cells,
+            ));
+        }
+    }
+    let lower = match &bnb {
+        Some(b) => b.lower_bound,
+        None => bounds.iter().copied().fold(f64::INFINITY, f64::min),
+    };
     statics.sort_by(|a, b| {
         (!a.feasible)
             .cmp(&!b.feasible)
@@ -421,8 +532,19 @@ pub fn search_population_on_cells(
             best: best.is_finite().then_some(best),
             lower_bound: lower.is_finite().then_some(lower),
             gap: (best.is_finite() && lower.is_finite()).then(|| (best - lower).max(0.0)),
-            bounding_members: bounding.iter().map(|&i| m[i].label.clone()).collect(),
+            bounding_members: match &bnb {
+                Some(_) => m.iter().map(|x| x.label.clone()).collect(),
+                None => bounding.iter().map(|&i| m[i].label.clone()).collect(),
+            },
             candidates: cands.len(),
+            bound_method: match &bnb {
+                Some(_) => super::robust_bnb::METHOD.into(),
+                None => FAMILY_BOUNDS_METHOD.into(),
+            },
+            gap_target: bnb.as_ref().map_or(0.0, |b| b.gap_target),
+            nodes: bnb.as_ref().map_or(0, |b| b.nodes),
+            designs_solved: bnb.as_ref().map_or(cands.len(), |b| b.designs_solved),
+            complete: bnb.as_ref().is_some_and(|b| b.complete),
         },
         ranking,
         nominal,

@@ -112,6 +112,7 @@ pub fn run_whole<E: From<SearchError>>(
                 pop,
                 ps.objective,
                 inputs.member_cells.as_deref(),
+                obs,
             )?)
         }
         _ => None,
