@@ -71,7 +71,7 @@ use std::sync::Arc;
 pub const DEFAULT_GAP: f64 = 1e-3;
 /// Default budget of bounded nodes: reaching it stops the branch and bound
 /// with the gap reached.
-pub const DEFAULT_MAX_NODES: usize = 5_000;
+pub const DEFAULT_MAX_NODES: usize = 1_000;
 /// The bound method, as the certificate names it.
 pub const METHOD: &str = "branch and bound: families, then column stacks fixed one by one; each node bounded by the aggregate of every member's single-occupant bound over its designs";
 

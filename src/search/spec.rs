@@ -366,7 +366,7 @@ pub struct PopulationSpec {
     /// best found is within it of the proven lower bound.
     #[serde(default = "default_population_gap")]
     pub gap: f64,
-    /// Most nodes the branch and bound bounds (default 5,000, range
+    /// Most nodes the branch and bound bounds (default 1,000, range
     /// 1–100,000,000): reaching it stops with the gap reached.
     #[serde(default = "default_population_max_nodes")]
     pub max_nodes: usize,
