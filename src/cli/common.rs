@@ -67,6 +67,40 @@ pub fn map_measure_lines(
     s
 }
 
+/// The worst-case lines under a population table: worst PMR, sink and
+/// peak dynamic force with whom, the span of `resonance` ("contact
+/// resonance" on strips, "seat resonance" on surfaces) and the warnings.
+pub fn worst_case_lines(
+    w: &cushion::population_eval::contact::WorstCase,
+    resonance: &str,
+) -> String {
+    let mut s = format!(
+        "  worst PMR {:.3} ({}), worst sink {:.2} mm ({}), worst peak dynamic force {:.2} N per m/s² ({})\n",
+        w.pmr.value,
+        w.pmr.label,
+        w.sink_mm.value,
+        w.sink_mm.label,
+        w.peak_dynamic_force_n_per_ms2.value,
+        w.peak_dynamic_force_n_per_ms2.label
+    );
+    if let (Some(hi), Some(lo)) = (&w.resonance_hz, &w.lowest_resonance_hz) {
+        s += &format!(
+            "  {resonance} {:.2} Hz ({}) to {:.2} Hz ({})\n",
+            lo.value, lo.label, hi.value, hi.label
+        );
+    }
+    if !w.resonance_outside_band.is_empty() {
+        s += &format!(
+            "  warning: resonance outside the swept band for {}\n",
+            w.resonance_outside_band.join(", ")
+        );
+    }
+    if !w.flagged.is_empty() {
+        s += &format!("  warning: flags raised for {}\n", w.flagged.join(", "));
+    }
+    s
+}
+
 /// `v` with `prec` decimals, or `–` when absent (a console table cell).
 pub fn opt_cell(v: Option<f64>, prec: usize) -> String {
     v.map_or("–".to_string(), |x| format!("{x:.prec$}"))

@@ -458,31 +458,7 @@ fn population_summary(e: &SurfacePopulationEvaluation) -> String {
             }
         );
     }
-    let w = &e.worst;
-    s += &format!(
-        "  worst PMR {:.3} ({}), worst sink {:.2} mm ({}), worst peak dynamic force {:.2} N per m/s² ({})\n",
-        w.pmr.value,
-        w.pmr.label,
-        w.sink_mm.value,
-        w.sink_mm.label,
-        w.peak_dynamic_force_n_per_ms2.value,
-        w.peak_dynamic_force_n_per_ms2.label
-    );
-    if let (Some(hi), Some(lo)) = (&w.resonance_hz, &w.lowest_resonance_hz) {
-        s += &format!(
-            "  seat resonance {:.2} Hz ({}) to {:.2} Hz ({})\n",
-            lo.value, lo.label, hi.value, hi.label
-        );
-    }
-    if !w.resonance_outside_band.is_empty() {
-        s += &format!(
-            "  warning: resonance outside the swept band for {}\n",
-            w.resonance_outside_band.join(", ")
-        );
-    }
-    if !w.flagged.is_empty() {
-        s += &format!("  warning: flags raised for {}\n", w.flagged.join(", "));
-    }
+    s += &super::common::worst_case_lines(&e.worst, "seat resonance");
     s
 }
 
