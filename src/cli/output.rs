@@ -93,6 +93,11 @@ fn temp_prefix(path: &Path) -> String {
 /// A failed or interrupted write leaves the previous `path` as it was; the
 /// temporary files such a write left behind are removed by the next write
 /// of the same file. Every failure names the file (exit code 1).
+///
+/// A `path` that exists and is neither a regular file nor a directory (a
+/// device such as `/dev/null`, a FIFO, a process substitution's pipe) is
+/// written in place: renaming a file over it would replace the device or
+/// pipe with a regular file.
 pub fn write_atomic_with<E: std::fmt::Display>(
     path: &Path,
     fill: impl FnOnce(&Path) -> Result<(), E>,
@@ -101,6 +106,9 @@ pub fn write_atomic_with<E: std::fmt::Display>(
         |what: &str, e: &dyn std::fmt::Display| anyhow::anyhow!("{}: {what}: {e}", path.display());
     if path.is_dir() {
         return Err(fail("cannot write", &"it is a directory; give a file name"));
+    }
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return fill(path).map_err(|e| fail("cannot write", &e));
     }
     let dir = match path.parent().filter(|d| !d.as_os_str().is_empty()) {
         Some(parent) => {
@@ -415,6 +423,32 @@ mod tests {
         // A directory in the way is an error naming it, not a panic.
         let e = write_file(d.path(), "x").unwrap_err().to_string();
         assert!(e.contains("is a directory"), "{e}");
+    }
+
+    /// A pipe or device in the way is written in place, not replaced by a
+    /// renamed regular file (which, as root, `-o /dev/null` would do).
+    #[cfg(unix)]
+    #[test]
+    fn pipes_and_devices_are_written_in_place() {
+        use std::os::unix::fs::FileTypeExt;
+        let d = tempfile::tempdir().unwrap();
+        let fifo = d.path().join("pipe");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        write_file(&fifo, "{\"new\": 2}").unwrap();
+        // Checked before joining: a replaced pipe would leave the reader waiting.
+        let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+        assert!(kind.is_fifo(), "{kind:?}");
+        assert_eq!(reader.join().unwrap(), "{\"new\": 2}");
+        // No temporary file was left beside it.
+        assert_eq!(std::fs::read_dir(d.path()).unwrap().count(), 1);
     }
 
     #[test]

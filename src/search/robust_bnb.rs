@@ -36,7 +36,10 @@
 //! member's best design of every bounded node whose aggregate on the chains
 //! is below `I` (and every design of `n` fixed columns). A node is pruned
 //! when `B ≥ I − gap`: it holds no design better than `I − gap`. A member's
-//! bisection stops as soon as its bound alone makes `B` reach `I − gap`.
+//! bisection stops as soon as its bound alone makes `B` reach `I − gap`,
+//! or once it has a design with every force `≤ b`, the least `lo_k` that
+//! would raise `B` by `tol/K` (it then keeps its proven `lo_k`): under
+//! `worst`, only the binding member is narrowed to the tolerance.
 //!
 //! **Certificate.** Every design of the space lies in exactly one leaf of
 //! the explored tree: a pruned node (bound `B`), a node still open when the
@@ -290,6 +293,10 @@ impl Tree<'_> {
                 break;
             }
             let cap = cap_for(agg, &lo, k, target, top);
+            // Below this the member cannot raise the aggregate by a
+            // `1/K` share of the tolerance (so that all together stay
+            // within it).
+            let enough = cap_for(agg, &lo, k, agg(&lo) + self.tol / km as f64, top);
             let ch = &self.chains[k][self.fams[f].context];
             let problem = self.problem(k, f).with_prefix(prefix);
             let (lo_n, found) = bracket(
@@ -297,6 +304,7 @@ impl Tree<'_> {
                 ch.weight_n,
                 ch.force_of(mb[k].lo),
                 ch.force_of(cap),
+                ch.force_of(enough.min(cap)),
                 ch.force_of(self.tol),
             );
             mb[k].lo = mb[k].lo.max(ch.pmr_of(lo_n));
@@ -359,12 +367,16 @@ fn cap_for(
 
 /// A member's bound on a node's problem `p`: from the proven `lo_n` \[N\]
 /// (no design has every force `≤ lo_n`), bisected to `tol_n`, given up at
-/// `cap_n`. Returns the new proven bound and the best design found.
+/// `cap_n`, and settled at once by a design with every force
+/// `≤ enough_n` (the member then cannot raise the node's aggregate by the
+/// tolerance, so its bound is left as proven). Returns the new proven
+/// bound and the best design found.
 fn bracket(
     p: &FamilyProblem,
     w: f64,
     lo_n: f64,
     cap_n: f64,
+    enough_n: f64,
     tol_n: f64,
 ) -> (f64, Option<FoundDesign>) {
     let top = cap_n.min(w);
@@ -376,10 +388,19 @@ fn bracket(
     if !p.may_be_feasible(top) {
         return (none, None);
     }
+    let mut lo = lo_n;
+    if enough_n < top && enough_n > lo_n + tol_n {
+        if p.may_be_feasible(enough_n) {
+            if let Some(d) = p.feasible_design(enough_n) {
+                return (lo_n, Some(d));
+            }
+        }
+        // Proven: no design has every force `≤ enough_n`.
+        lo = enough_n;
+    }
     let Some(first) = p.feasible_design(top) else {
         return (none, None);
     };
-    let mut lo = lo_n;
     let mut best = first;
     let mut ohi = best.max_force_n;
     for _ in 0..RELAXED_STEPS {
