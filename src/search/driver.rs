@@ -71,7 +71,7 @@ pub fn run_search(
             // (every cell is a stack); surface rankings stay at linear fidelity.
             Stage::Nonlinear if setup.spec.space.is_surface() => StageStatus::Done,
             Stage::Nonlinear => stages::nonlinear(&mut r, state)?,
-            Stage::Done => StageStatus::Done,
+            Stage::Done | Stage::Population | Stage::PopulationBound => StageStatus::Done,
         };
         match status {
             StageStatus::Interrupted => return Ok(RunOutcome::Interrupted),

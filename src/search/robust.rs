@@ -310,10 +310,10 @@ fn prove(
                 .then_with(|| a.candidate.cmp(&b.candidate))
         })
         .map(|d| (d.candidate.clone(), d.aggregate_static_pmr));
-    obs.stage_started(Stage::Done, max_nodes as u64);
+    obs.stage_started(Stage::PopulationBound, max_nodes as u64);
     let mut on_batch = |nodes: usize, solved: usize| {
         obs.progress(&Progress {
-            stage: Stage::Done,
+            stage: Stage::PopulationBound,
             done: nodes.min(max_nodes) as u64,
             total: max_nodes as u64,
             evaluations: solved as u64,

@@ -98,7 +98,7 @@ pub fn run_whole<E: From<SearchError>>(
     let outcome = super::run_search(&setup, &mut state, obs)?;
     let population = match (&outcome, &setup.spec.population, &inputs.population) {
         (RunOutcome::Finished(result), Some(ps), Some(pop)) => {
-            obs.stage_started(Stage::Done, 1);
+            obs.stage_started(Stage::Population, 1);
             obs.note(&format!(
                 "population '{}': {} members, objective {}",
                 pop.name,

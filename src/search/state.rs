@@ -75,6 +75,12 @@ pub enum Stage {
     Nonlinear,
     /// Every stage has run; the result is final.
     Done,
+    /// After a finished search whose spec names a population: the members'
+    /// family bounds and the candidates' evaluation for every member
+    /// (reported to observers only; a checkpoint never holds it).
+    Population,
+    /// The population's branch and bound (reported to observers only).
+    PopulationBound,
 }
 
 impl Stage {
@@ -87,6 +93,8 @@ impl Stage {
             Stage::Smooth => "smooth",
             Stage::Nonlinear => "nonlinear",
             Stage::Done => "done",
+            Stage::Population => "population",
+            Stage::PopulationBound => "branch-and-bound",
         }
     }
 }

@@ -836,3 +836,29 @@ fn the_process_memory_limit_refuses_a_search_before_it_starts() {
     assert!(stderr.contains("the search needs about"), "{stderr}");
     assert!(!t.path().join("out/ranking.json").exists());
 }
+
+/// A population search names its last two parts in the stage timings
+/// (members' bounds and candidates, then the branch and bound), not as two
+/// "done" stages.
+#[test]
+fn population_search_names_its_stages() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/designs/search-population.toml"
+    );
+    let out = cushion()
+        .args(["search", spec, "--threads", "2", "--out"])
+        .arg(dir.path().join("run"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("(population stage: "), "{text}");
+    assert!(text.contains("(branch-and-bound stage: "), "{text}");
+    assert!(!text.contains("(done stage: "), "{text}");
+}
