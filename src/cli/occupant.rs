@@ -12,7 +12,7 @@ use super::output::OutputTarget;
 use super::recording_input::{check_load, read_recording, recorded_map, RecordingArgs};
 use anyhow::Context;
 use cushion::io::defaults;
-use cushion::io::population_file::{BODY_MASS_KG, HIP_BREADTH_MM};
+use cushion::io::population_file::{BODY_MASS_KG, BUTTOCK_POPLITEAL_MM, HIP_BREADTH_MM};
 use cushion::io::surface_file::occupant_surface_toml;
 use cushion::occupant::GRAVITY;
 use cushion::population::{Anthropometry, REFERENCE_HIP_BREADTH_MM, SEATED_MASS_FRACTION};
@@ -52,6 +52,9 @@ pub struct FromMapArgs {
     /// The person's sitting hip breadth in mm, for the prior (default: the reference 374 mm).
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub hip_breadth_mm: Option<f64>,
+    /// The person's buttock–popliteal length in mm, for the prior's fore-aft length (300–700 mm; default: the reference 486 mm, the reference surface's length).
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub buttock_popliteal_length_mm: Option<f64>,
     /// How to read the recordings.
     #[command(flatten)]
     pub input: RecordingArgs,
@@ -94,6 +97,10 @@ fn from_pressure_map(args: FromMapArgs) -> anyhow::Result<()> {
         .map(|h| HIP_BREADTH_MM.check("command line", "--hip-breadth-mm", h))
         .transpose()?
         .unwrap_or(REFERENCE_HIP_BREADTH_MM);
+    let bpl = args
+        .buttock_popliteal_length_mm
+        .map(|b| BUTTOCK_POPLITEAL_MM.check("command line", "--buttock-popliteal-length-mm", b))
+        .transpose()?;
     let lib = super::common::library(args.materials.as_ref())?;
     let designs: Vec<SurfaceDesign> = args
         .cushions
@@ -133,7 +140,7 @@ fn from_pressure_map(args: FromMapArgs) -> anyhow::Result<()> {
         hip_breadth_mm: hip,
         sex: None,
         stature_mm: None,
-        buttock_popliteal_length_mm: None,
+        buttock_popliteal_length_mm: bpl,
     };
     let mut prior = prior_shape(&reference, &person);
     prior.name = "fitted-from-pressure-map".into();
@@ -151,10 +158,12 @@ fn from_pressure_map(args: FromMapArgs) -> anyhow::Result<()> {
     )
     .context("the fit")?;
     let mut text = format!(
-        "occupant surface fitted to {} recording{} (body mass {body_mass:.1} kg, seated mass {:.1} kg, hip breadth {hip} mm):\n",
+        "occupant surface fitted to {} recording{} (body mass {body_mass:.1} kg, seated mass {:.1} kg, hip breadth {hip} mm{}):\n",
         recs.len(),
         if recs.len() == 1 { "" } else { "s" },
-        fit.seated_mass_kg
+        fit.seated_mass_kg,
+        bpl.map(|b| format!(", buttock–popliteal length {b} mm"))
+            .unwrap_or_default()
     );
     for (i, (path, d)) in args.recordings.iter().zip(&designs).enumerate() {
         text += &format!(

@@ -236,6 +236,83 @@ fn occupant_from_a_pressure_map_simulates_back() {
     assert!(!dir.path().join("x.toml").exists());
 }
 
+/// `--buttock-popliteal-length-mm` sets the prior's fore-aft length
+/// (docs/surface.md §3): the reference length (486 mm) writes the file
+/// written without the flag, byte for byte; a 400 mm person's prior
+/// differs exactly on the rows beyond 400 mm; a length outside 300–700 mm
+/// is refused naming the flag.
+#[test]
+fn occupant_from_a_pressure_map_takes_the_buttock_popliteal_length() {
+    let dir = tempfile::tempdir().unwrap();
+    let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
+    let fit = |extra: &[&str], name: &str| -> String {
+        let person = dir.path().join(name);
+        let out = util::cushion()
+            .args([
+                "occupant",
+                "from-pressure-map",
+                rec.to_str().unwrap(),
+                "--cushion",
+                "surface-flat-homogeneous",
+                "--mass",
+                "68.8",
+                "--out",
+                person.to_str().unwrap(),
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(&person).unwrap()
+    };
+    let plain = fit(&[], "a.toml");
+    assert_eq!(
+        fit(&["--buttock-popliteal-length-mm", "486"], "b.toml"),
+        plain
+    );
+    let short = fit(&["--buttock-popliteal-length-mm", "400"], "c.toml");
+    // The prior changes only where the shorter body does not reach: the
+    // rows whose centres lie beyond 400 mm from the back (12r + 6 > 400,
+    // rows 33–37 of 38); every row within it is fitted as before.
+    let (a, b): (toml::Value, toml::Value) = (
+        toml::from_str(&plain).unwrap(),
+        toml::from_str(&short).unwrap(),
+    );
+    let differing: Vec<usize> = (0..38)
+        .filter(|&r| {
+            ["clearance_mm", "f0_kpa", "thickness_mm"]
+                .iter()
+                .any(|k| a[*k].as_array().unwrap()[r] != b[*k].as_array().unwrap()[r])
+        })
+        .collect();
+    assert_eq!(differing, (33..38).collect::<Vec<_>>());
+    let out = util::cushion()
+        .args([
+            "occupant",
+            "from-pressure-map",
+            rec.to_str().unwrap(),
+            "--cushion",
+            "surface-flat-homogeneous",
+            "--buttock-popliteal-length-mm",
+            "900",
+            "--out",
+            dir.path().join("d.toml").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("--buttock-popliteal-length-mm") && e.contains("900"),
+        "{e}"
+    );
+    assert!(!dir.path().join("d.toml").exists());
+}
+
 /// Bad recordings: exit 1, the error names the file, the frame, the row and
 /// the column, and --out is not written.
 #[test]
