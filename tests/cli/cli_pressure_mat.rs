@@ -177,6 +177,19 @@ fn compare_with_the_model_that_made_the_map() {
     }
 }
 
+/// `cushion occupant from-pressure-map REC --cushion DESIGN ARGS… --out OUT`.
+fn fit_map(rec: &Path, design: &str, args: &[&str], out: &Path) -> std::process::Output {
+    util::cushion()
+        .args(["occupant", "from-pressure-map"])
+        .arg(rec)
+        .args(["--cushion", design])
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
 /// The fit through the command line: the person fitted to the reference
 /// surface's map simulates back to the same map on that cushion, and the
 /// file loads with `simulate --occupant`.
@@ -185,20 +198,12 @@ fn occupant_from_a_pressure_map_simulates_back() {
     let dir = tempfile::tempdir().unwrap();
     let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
     let person = dir.path().join("person.toml");
-    let out = util::cushion()
-        .args([
-            "occupant",
-            "from-pressure-map",
-            rec.to_str().unwrap(),
-            "--cushion",
-            "surface-flat-homogeneous",
-            "--mass",
-            "68.8",
-            "--out",
-            person.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let out = fit_map(
+        &rec,
+        "surface-flat-homogeneous",
+        &["--mass", "68.8"],
+        &person,
+    );
     assert!(
         out.status.success(),
         "{}",
@@ -219,18 +224,7 @@ fn occupant_from_a_pressure_map_simulates_back() {
         assert!((a - b).abs() <= 0.01 * a, "{k}: {b} vs {a}");
     }
     // A contoured cushion cannot be fitted on.
-    let out = util::cushion()
-        .args([
-            "occupant",
-            "from-pressure-map",
-            rec.to_str().unwrap(),
-            "--cushion",
-            "surface-shaped-3mat",
-            "--out",
-            dir.path().join("x.toml").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let out = fit_map(&rec, "surface-shaped-3mat", &[], &dir.path().join("x.toml"));
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("contoured"));
     assert!(!dir.path().join("x.toml").exists());
@@ -247,21 +241,8 @@ fn occupant_from_a_pressure_map_takes_the_buttock_popliteal_length() {
     let rec = simulated_recording(dir.path(), "surface-flat-homogeneous");
     let fit = |extra: &[&str], name: &str| -> String {
         let person = dir.path().join(name);
-        let out = util::cushion()
-            .args([
-                "occupant",
-                "from-pressure-map",
-                rec.to_str().unwrap(),
-                "--cushion",
-                "surface-flat-homogeneous",
-                "--mass",
-                "68.8",
-                "--out",
-                person.to_str().unwrap(),
-            ])
-            .args(extra)
-            .output()
-            .unwrap();
+        let args = [&["--mass", "68.8"], extra].concat();
+        let out = fit_map(&rec, "surface-flat-homogeneous", &args, &person);
         assert!(
             out.status.success(),
             "{}",
@@ -290,20 +271,12 @@ fn occupant_from_a_pressure_map_takes_the_buttock_popliteal_length() {
         })
         .collect();
     assert_eq!(differing, (33..38).collect::<Vec<_>>());
-    let out = util::cushion()
-        .args([
-            "occupant",
-            "from-pressure-map",
-            rec.to_str().unwrap(),
-            "--cushion",
-            "surface-flat-homogeneous",
-            "--buttock-popliteal-length-mm",
-            "900",
-            "--out",
-            dir.path().join("d.toml").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let out = fit_map(
+        &rec,
+        "surface-flat-homogeneous",
+        &["--buttock-popliteal-length-mm", "900"],
+        &dir.path().join("d.toml"),
+    );
     assert_eq!(out.status.code(), Some(1));
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(
