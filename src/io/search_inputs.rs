@@ -41,6 +41,7 @@ pub fn load_search_inputs(
                 population,
                 member_cells,
                 stencil: Some(crate::smooth::surface::surface_stencil(&surface)),
+                seat_mirror: Some(surface.grid.symmetry.mirror_factor()),
             },
             Some(surface),
         ));
@@ -63,6 +64,7 @@ pub fn load_search_inputs(
             population,
             stencil: None,
             member_cells: None,
+            seat_mirror: None,
         },
         None,
     ))

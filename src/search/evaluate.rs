@@ -78,6 +78,56 @@ impl Evaluation {
     }
 }
 
+/// Which response's peak is the resonance of the score's dynamic terms
+/// (resonance, peak force and dynamic PMR at that frequency).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ResonanceMeasure {
+    /// The largest single-column amplitude `max_i |F̂_i(f)|` \[N per m/s²\]
+    /// (docs/model.md §2.4): the strip's contact resonance.
+    LargestColumn,
+    /// The total contact force `mirror · |Σ_i F̂_i(f)|` \[N per m/s²\]: the
+    /// seat resonance of a surface (docs/surface.md §5), `mirror` = 2 on a
+    /// half-seat grid (its cells stand for both halves), 1 on a full one.
+    TotalForce {
+        /// The grid's mirror factor.
+        mirror: f64,
+    },
+}
+
+impl ResonanceMeasure {
+    /// The measure of a search of `spec` on its occupant: the seat
+    /// resonance on a surface (mirror factor 1 until [`Evaluator::new`]'s
+    /// caller knows the grid), the strip's contact resonance otherwise.
+    pub fn of_space(space: &super::spec::SpaceSpec) -> ResonanceMeasure {
+        if space.is_surface() {
+            ResonanceMeasure::TotalForce { mirror: 1.0 }
+        } else {
+            ResonanceMeasure::LargestColumn
+        }
+    }
+
+    /// The resonance of `lin` on `[f_min, f_max]` by `f_step` \[Hz\], and
+    /// its peak in this measure \[N per m/s²\].
+    fn locate(
+        &self,
+        lin: &LinearModel,
+        f_min: f64,
+        f_max: f64,
+        f_step: f64,
+    ) -> Result<(f64, f64), ContactError> {
+        Ok(match self {
+            ResonanceMeasure::LargestColumn => {
+                let r = lin.contact_resonance(f_min, f_max, f_step)?;
+                (r.peak_frequency_hz(), r.peak())
+            }
+            ResonanceMeasure::TotalForce { mirror } => {
+                let r = lin.total_force_resonance(f_min, f_max, f_step)?;
+                (r.peak_frequency_hz(), mirror * r.peak())
+            }
+        })
+    }
+}
+
 /// Evaluates candidates for one occupant, library and spec.
 #[derive(Debug, Clone)]
 pub struct Evaluator {
@@ -93,6 +143,8 @@ pub struct Evaluator {
     pub weights: ObjectiveWeights,
     /// Frequency grids.
     pub fidelity: FidelitySpec,
+    /// The resonance of the linear objectives.
+    pub resonance: ResonanceMeasure,
     /// The stiff seat's linear values.
     pub stiff: StiffReference,
 }
@@ -105,6 +157,7 @@ impl Evaluator {
         constraints: ConstraintSpec,
         weights: ObjectiveWeights,
         fidelity: FidelitySpec,
+        resonance: ResonanceMeasure,
     ) -> Result<Evaluator, ContactError> {
         let materials = library
             .materials()
@@ -114,12 +167,12 @@ impl Evaluator {
         let sys = ContactSystem::new(&occupant, &Design::stiff(), &library)?;
         let st = solve_static(&sys)?;
         let lin = LinearModel::new(&sys, &st);
-        let r = lin.contact_resonance(
+        let (fr, pk) = resonance.locate(
+            &lin,
             fidelity.linear_f_min_hz,
             fidelity.linear_f_max_hz,
             fidelity.linear_f_step_hz,
         )?;
-        let (fr, pk) = (r.peak_frequency_hz(), r.peak());
         let stiff = StiffReference {
             resonance_hz: fr,
             peak_force_n_per_ms2: pk,
@@ -132,6 +185,7 @@ impl Evaluator {
             constraints,
             weights,
             fidelity,
+            resonance,
             stiff,
         })
     }
@@ -277,14 +331,17 @@ impl Evaluator {
         let f = &self.fidelity;
         let lin = LinearModel::new(sys, st);
         // A non-finite linearised response leaves the linear objectives unset.
-        let Ok(r) = lin.contact_resonance(f.linear_f_min_hz, f.linear_f_max_hz, f.linear_f_step_hz)
-        else {
+        let Ok((fr, pk)) = self.resonance.locate(
+            &lin,
+            f.linear_f_min_hz,
+            f.linear_f_max_hz,
+            f.linear_f_step_hz,
+        ) else {
             ev.notes.push(
                 "linear: the linearised response is not finite; linear objectives unset".into(),
             );
             return;
         };
-        let (fr, pk) = (r.peak_frequency_hz(), r.peak());
         let mut amps = vec![0.0; sys.n_columns()];
         lin.amplitudes_into(fr, &mut amps);
         let mut seat_percent = None;

@@ -11,7 +11,9 @@
 //!   [`BYTES_PER_FAMILY`];
 //! - per context: its chain tables, tabulated for the material options
 //!   the exact stage tries (`M` for one layer, `M²` for two), one chain per
-//!   column, [`BYTES_PER_CHAIN`] each;
+//!   column, [`BYTES_PER_CHAIN`] each, twice that on a surface (its
+//!   families' optima lie above the heads' PMR, so the ordering completes
+//!   the tables of most options while their heads stay: both are held);
 //! - a fixed part for the program, the library, the occupant and the
 //!   evaluations of the later stages, [`BASE_BYTES`].
 //!
@@ -112,9 +114,14 @@ pub fn estimate(
         chains = chains.saturating_add(options.saturating_mul(n));
     }
     let families = n_contexts.saturating_mul(sets);
+    let per_chain = if spec.space.is_surface() {
+        2 * BYTES_PER_CHAIN
+    } else {
+        BYTES_PER_CHAIN
+    };
     let bytes = BASE_BYTES
         .saturating_add(families.saturating_mul(BYTES_PER_FAMILY))
-        .saturating_add(chains.saturating_mul(BYTES_PER_CHAIN));
+        .saturating_add(chains.saturating_mul(per_chain));
     MemoryEstimate {
         families,
         contexts: n_contexts,
@@ -177,6 +184,33 @@ mod tests {
             bytes_text(e.bytes),
             bytes_text(measured)
         );
+    }
+
+    /// A surface search holds head and whole tables: measured peaks of the
+    /// exact stage on the reference surface (608 cells, flat, one and two
+    /// layers, sets of 2 and 3): the whole 8-material search 380,156 KiB
+    /// (`/usr/bin/time`), the 64-material exact stage 16,731,376 KiB
+    /// (`VmHWM`; docs/performance.md). The estimate must lie above each.
+    #[test]
+    fn the_estimate_of_a_surface_search_lies_above_its_measured_peaks() {
+        let text = "name = \"s\"\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\nmaterials = []\nset_sizes = [2, 3]\n";
+        let occupant = crate::io::defaults::reference_surface().occupant;
+        for (n, measured_kib) in [(8usize, 380_156u64), (64, 16_731_376)] {
+            let lib = crate::materials::variants::with_stiffer_variants(
+                &crate::io::defaults::embedded_library(),
+                n,
+            );
+            let spec = crate::io::search_spec_file::parse_spec(text, "s.toml").unwrap();
+            let e = estimate(&spec, &lib, &occupant);
+            assert_eq!(e.chains, (n * n + n) as u64 * 608);
+            let measured = measured_kib * 1024;
+            assert!(
+                e.bytes >= measured && e.bytes <= 2 * measured,
+                "{n} materials: estimate {} against the measured {}",
+                bytes_text(e.bytes),
+                bytes_text(measured)
+            );
+        }
     }
 
     #[test]

@@ -147,11 +147,13 @@ pub struct PopulationOutcome {
     pub nominal: Option<RobustDesign>,
 }
 
-/// Every member's evaluator (its own stiff-seat reference).
+/// Every member's evaluator (its own stiff-seat reference), with the
+/// search's resonance measure.
 fn evaluators(
     spec: &SearchSpec,
     library: &MaterialLibrary,
     pop: &Population,
+    resonance: super::evaluate::ResonanceMeasure,
 ) -> Result<Vec<Evaluator>, SearchError> {
     pop.members
         .par_iter()
@@ -162,6 +164,7 @@ fn evaluators(
                 spec.constraints.clone(),
                 spec.objectives.clone(),
                 spec.fidelity.clone(),
+                resonance,
             )
             .map_err(SearchError::from)
         })
@@ -452,7 +455,7 @@ pub fn search_population_on_cells(
             }
         }
     }
-    let evs = evaluators(spec, lib, pop)?;
+    let evs = evaluators(spec, lib, pop, setup.evaluator.resonance)?;
     let mut statics: Vec<RobustDesign> = cands
         .par_iter()
         .map(|c| evaluate_over(objective, &evs, pop, c, false, c.family_label(lib), cells))

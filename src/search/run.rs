@@ -37,6 +37,10 @@ pub struct SearchInputs {
     /// cells) takes ([`super::robust::search_population_on_cells`]); None
     /// for a strip search.
     pub member_cells: Option<Vec<Vec<usize>>>,
+    /// A surface grid's mirror factor (2 on a half seat, 1 on a full one),
+    /// for the seat resonance's peak force
+    /// ([`super::evaluate::ResonanceMeasure::TotalForce`]); None for a strip.
+    pub seat_mirror: Option<f64>,
 }
 
 /// How a search runs.
@@ -93,6 +97,9 @@ pub fn run_whole<E: From<SearchError>>(
     setup.screen_only = options.screen_only;
     if let Some(st) = inputs.stencil {
         setup.set_stencil(st)?;
+    }
+    if let Some(m) = inputs.seat_mirror {
+        setup.set_seat_mirror(m)?;
     }
     let mut state = initial(&setup)?;
     let outcome = super::run_search(&setup, &mut state, obs)?;

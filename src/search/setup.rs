@@ -4,7 +4,7 @@
 //! ([`SearchSetup`]; rebuilt on resume and merge).
 
 use super::bottleneck::{ContextChains, StaticLimits};
-use super::evaluate::Evaluator;
+use super::evaluate::{Evaluator, ResonanceMeasure};
 use super::space::{allowed_materials, contexts, subsets, Candidate, Context, Family, RuleMachine};
 use super::spec::{SearchSpec, ValidSpec};
 use super::state::{Fingerprint, SearchError, SearchState, Shard, Stage, STATE_VERSION};
@@ -94,6 +94,7 @@ impl SearchSetup {
             spec.constraints.clone(),
             spec.objectives.clone(),
             spec.fidelity.clone(),
+            ResonanceMeasure::of_space(&spec.space),
         )?;
         if spec.objectives.seat > 0.0 {
             let sys = crate::contact::ContactSystem::new(&occupant, &Design::stiff(), &library)?;
@@ -213,6 +214,25 @@ impl SearchSetup {
             )));
         }
         self.stencil = stencil;
+        Ok(())
+    }
+
+    /// Takes `mirror` (a surface grid's mirror factor: 2 on a half seat)
+    /// for the seat resonance's peak force, and solves the stiff seat's
+    /// reference again with it. Only a surface search's evaluator
+    /// ([`ResonanceMeasure::TotalForce`]) has one; a strip's is left as it is.
+    pub fn set_seat_mirror(&mut self, mirror: f64) -> Result<(), SearchError> {
+        if let ResonanceMeasure::TotalForce { .. } = self.evaluator.resonance {
+            let e = &self.evaluator;
+            self.evaluator = Evaluator::new(
+                e.occupant.clone(),
+                e.library.clone(),
+                e.constraints.clone(),
+                e.weights.clone(),
+                e.fidelity.clone(),
+                ResonanceMeasure::TotalForce { mirror },
+            )?;
+        }
         Ok(())
     }
 

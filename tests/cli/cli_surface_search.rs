@@ -269,3 +269,73 @@ fn bad_surface_population_specs_are_refused_before_any_work() {
         &["occupant", "cells.toml", "not a body shape", "cell by cell"],
     );
 }
+
+/// On a surface the score's resonance is the seat resonance (the peak of
+/// the total contact force, both halves of a half seat): the ranking's
+/// resonance and peak force of its best design, and of the stiff seat,
+/// are what `cushion simulate` reports for the same design file and for
+/// `surface-stiff` on the same grid, computed by the surface simulator.
+#[test]
+fn a_surface_ranking_scores_the_seat_resonance() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = util::write(dir.path(), "spec.toml", &format!("{SPEC}{GRID24}"));
+    let out = dir.path().join("out");
+    util::cushion()
+        .arg("search")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
+    let simulated = |design: &std::path::Path| -> serde_json::Value {
+        let o = util::cushion()
+            .arg("simulate")
+            .arg(design)
+            .args(["--json", "-"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["linear"].clone()
+    };
+    let close = |a: f64, b: f64, what: &str| {
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "{what}: {a} vs {b}"
+        );
+    };
+    let best = &v["ranking"][0];
+    assert_eq!(best["fidelity"], "linear");
+    let sim = simulated(&out.join("designs/rank-01.toml"));
+    let o = &best["objectives"];
+    close(
+        o["resonance_hz"].as_f64().unwrap(),
+        sim["seat_resonance_hz"].as_f64().unwrap(),
+        "resonance",
+    );
+    close(
+        o["peak_force_n_per_ms2"].as_f64().unwrap(),
+        sim["seat_peak_total_force_n_per_ms2"].as_f64().unwrap(),
+        "peak force",
+    );
+    // The stiff seat on the same 24 mm grid.
+    let stiff = util::write(
+        dir.path(),
+        "stiff.toml",
+        "name = \"stiff-24\"\nstiff_seat = true\n[grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\nsymmetry = \"half\"\n",
+    );
+    let s = simulated(&stiff);
+    let st = &v["stiff_seat"]["linear"];
+    close(
+        st["resonance_hz"].as_f64().unwrap(),
+        s["seat_resonance_hz"].as_f64().unwrap(),
+        "stiff resonance",
+    );
+    close(
+        st["peak_force_n_per_ms2"].as_f64().unwrap(),
+        s["seat_peak_total_force_n_per_ms2"].as_f64().unwrap(),
+        "stiff peak force",
+    );
+}

@@ -184,6 +184,7 @@ fn solve_all(
                 s.constraints.clone(),
                 s.objectives.clone(),
                 s.fidelity.clone(),
+                setup.evaluator.resonance,
             )
             .unwrap()
         })

@@ -101,6 +101,7 @@ fn brute(setup: &SearchSetup, pop: &Population, objective: PopulationObjective) 
                 s.constraints.clone(),
                 s.objectives.clone(),
                 s.fidelity.clone(),
+                setup.evaluator.resonance,
             )
             .unwrap()
         })

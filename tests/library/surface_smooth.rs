@@ -8,6 +8,7 @@ use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::defaults::{embedded_library, reference_design, reference_surface_shape};
 use cushion::io::surface_file::{parse_occupant_surface, parse_surface_design};
+use cushion::search::space::Candidate;
 use cushion::smooth::surface::{smooth_surface, surface_stencil};
 use cushion::smooth::SmoothOptions;
 use cushion::surface::{SurfaceDesign, SurfaceGrid};
@@ -270,11 +271,26 @@ fn the_surface_search_smooths_over_the_grid() {
     };
     let g = surface.grid;
     let mut smoothed = 0;
-    assert_eq!(
-        state.smooth.len(),
-        3,
-        "the two best by score and the best by PMR"
-    );
+    // The two best by score and the best by static PMR, each once (the best
+    // by PMR may be one of the two).
+    let sources: Vec<&Candidate> = state.smooth.iter().map(|r| &r.source).collect();
+    assert!((2..=3).contains(&sources.len()), "{}", sources.len());
+    assert!(sources
+        .iter()
+        .enumerate()
+        .all(|(i, a)| sources[..i].iter().all(|b| b != a)));
+    let best_pmr = state
+        .linear
+        .iter()
+        .filter(|e| e.feasible() && e.origin == cushion::search::evaluate::Origin::Exact)
+        .min_by(|a, b| {
+            a.objectives
+                .statics
+                .static_pmr
+                .total_cmp(&b.objectives.statics.static_pmr)
+        })
+        .unwrap();
+    assert!(sources.contains(&&best_pmr.candidate));
     for rec in &state.smooth {
         let Some(c) = &rec.result else { continue };
         smoothed += 1;
