@@ -8,7 +8,9 @@
 //! ```
 //!
 //! which rewrites those blocks in place (and adds a section at the end of the
-//! page for a new command), leaving the rest of the page alone.
+//! page for a new command), leaving the rest of the page alone. A command's
+//! own subcommands (`cushion occupant from-pressure-map`, …) have their
+//! blocks under `### \`cushion COMMAND SUB\`` headings, checked the same way.
 
 use crate::util;
 use std::path::Path;
@@ -28,6 +30,33 @@ fn helps() -> Vec<(String, String)> {
     out
 }
 
+/// `(heading, help)` of every subcommand of a subcommand (`cushion
+/// COMMAND SUB --help`), from the `Commands:` section of each command's help.
+fn nested_helps() -> Vec<(String, String)> {
+    let run = |args: &[&str]| {
+        let out = util::cushion().args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let mut out = Vec::new();
+    for n in util::subcommands() {
+        let help = run(&[&n, "--help"]);
+        let subs: Vec<String> = help
+            .lines()
+            .skip_while(|l| l.trim_end() != "Commands:")
+            .skip(1)
+            .take_while(|l| l.starts_with("  "))
+            .filter_map(|l| l.split_whitespace().next())
+            .filter(|s| *s != "help")
+            .map(str::to_string)
+            .collect();
+        for sub in subs {
+            out.push((format!("cushion {n} {sub}"), run(&[&n, &sub, "--help"])));
+        }
+    }
+    out
+}
+
 fn normalise(help: &str) -> String {
     help.lines()
         .map(str::trim_end)
@@ -39,7 +68,12 @@ fn normalise(help: &str) -> String {
 
 /// The byte range of the fenced block after `## \`heading\``, if any.
 fn block_range(doc: &str, heading: &str) -> Option<(usize, usize)> {
-    let h = format!("\n## `{heading}`\n");
+    block_range_at(doc, "##", heading)
+}
+
+/// The byte range of the fenced block after `LEVEL \`heading\``, if any.
+fn block_range_at(doc: &str, level: &str, heading: &str) -> Option<(usize, usize)> {
+    let h = format!("\n{level} `{heading}`\n");
     let at = doc.find(&h)? + h.len();
     let fence = "```text\n";
     let start = at + doc[at..].find(fence)? + fence.len();
@@ -69,6 +103,40 @@ fn docs_cli_md_matches_help() {
                 continue;
             }
             panic!("docs/cli.md has no '## `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
+        };
+        if normalise(&doc[a..b]) != help {
+            if update {
+                doc.replace_range(a..b, &help);
+            } else {
+                stale.push(heading);
+            }
+        }
+    }
+    if update {
+        std::fs::write(&path, doc).unwrap();
+    }
+    assert!(stale.is_empty(), "docs/cli.md differs from --help for {stale:?}; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
+}
+
+/// The nested subcommands' blocks (`### \`cushion COMMAND SUB\``) match
+/// their `--help`; `CUSHION_UPDATE_DOCS=1` rewrites them in place.
+#[test]
+fn docs_cli_md_matches_nested_help() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md");
+    let mut doc = std::fs::read_to_string(&path).unwrap();
+    let update = std::env::var_os("CUSHION_UPDATE_DOCS").is_some();
+    let mut stale = Vec::new();
+    let nested = nested_helps();
+    assert!(
+        nested
+            .iter()
+            .any(|(h, _)| h == "cushion occupant from-pressure-map"),
+        "the nested commands are found"
+    );
+    for (heading, help) in nested {
+        let help = normalise(&help);
+        let Some((a, b)) = block_range_at(&doc, "###", &heading) else {
+            panic!("docs/cli.md has no '### `{heading}`' section with a ```text block");
         };
         if normalise(&doc[a..b]) != help {
             if update {
