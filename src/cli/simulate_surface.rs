@@ -287,10 +287,18 @@ fn summary(run: &SurfaceRun, nl: Option<&NonlinearSweep>) -> String {
 }
 
 /// Runs `cushion simulate` on surface designs.
-pub fn run(args: &Args) -> anyhow::Result<()> {
-    if let Some(p) = &args.population {
-        return run_population(args, p);
-    }
+/// What both forms of the command start from: the options, the console,
+/// the plot folder, the library and every design named, each a surface
+/// design (loaded before any work).
+struct Prepared<'a> {
+    cfg: Config,
+    console: Console,
+    plot_dir: Option<&'a Path>,
+    lib: MaterialLibrary,
+    designs: Vec<(&'a String, SurfaceDesign)>,
+}
+
+fn prepare(args: &Args) -> anyhow::Result<Prepared<'_>> {
     let cfg = Config::from_args(args)?;
     let console = Console::new(&[
         ("--json", args.json.as_ref()),
@@ -303,20 +311,43 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(|p: &OutputTarget| p.dir("--plot"))
         .transpose()?;
     let lib = super::common::library(args.materials.as_ref())?;
+    let mut designs = Vec::with_capacity(args.designs.len());
+    for arg in &args.designs {
+        if !is_surface_design(arg) {
+            anyhow::bail!("{arg}: a strip design cannot be simulated together with surface designs; run them separately");
+        }
+        designs.push((arg, surface_design(arg, &lib)?));
+    }
+    Ok(Prepared {
+        cfg,
+        console,
+        plot_dir,
+        lib,
+        designs,
+    })
+}
+
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    if let Some(p) = &args.population {
+        return run_population(args, p);
+    }
+    let Prepared {
+        cfg,
+        console,
+        plot_dir,
+        lib,
+        designs,
+    } = prepare(args)?;
     let band = cfg.modes.linear.then_some(Band {
         f_min_hz: cfg.f_min_hz,
         f_max_hz: cfg.f_max_hz,
         f_step_hz: cfg.f_step_hz,
     });
     let mut runs = Vec::new();
-    for arg in &args.designs {
-        if !is_surface_design(arg) {
-            anyhow::bail!("{arg}: a strip design cannot be simulated together with surface designs; run them separately");
-        }
-        let d = surface_design(arg, &lib)?;
+    for (arg, d) in &designs {
         let surf = occupant_surface(args.occupant.as_deref(), d.grid)
             .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
-        let run = run_surface(&surf, &d, &lib, cfg.densification_strain, band)
+        let run = run_surface(&surf, d, &lib, cfg.densification_strain, band)
             .with_context(|| format!("{arg}: design '{}'", d.design.name))?;
         let hb = cfg.modes.nonlinear && cfg.nonlinear_method == NonlinearMethod::Hb;
         let curve = if hb {
@@ -467,42 +498,25 @@ fn population_summary(e: &SurfacePopulationEvaluation) -> String {
 /// them) on each design, per-member results, the worst case, JSON/CSV and
 /// `population.svg`.
 fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
-    let cfg = Config::from_args(args)?;
-    let console = Console::new(&[
-        ("--json", args.json.as_ref()),
-        ("--csv", args.csv.as_ref()),
-        ("--plot", args.plot.as_ref()),
-    ])?;
-    let plot_dir = args
-        .plot
-        .as_ref()
-        .map(|p: &OutputTarget| p.dir("--plot"))
-        .transpose()?;
-    let lib = super::common::library(args.materials.as_ref())?;
+    let p = prepare(args)?;
+    let (cfg, lib) = (&p.cfg, &p.lib);
     let shape = occupant_shape(args.occupant.as_deref())?;
     let pop = population_file::load_population_or_percentiles(path, &shape.strip)?;
-    let mut designs = Vec::with_capacity(args.designs.len());
-    for arg in &args.designs {
-        if !is_surface_design(arg) {
-            anyhow::bail!("{arg}: a strip design cannot be simulated together with surface designs; run them separately");
-        }
-        designs.push((arg, surface_design(arg, &lib)?));
-    }
     let band = PopBand {
         f_min_hz: cfg.f_min_hz,
         f_max_hz: cfg.f_max_hz,
         f_step_hz: cfg.f_step_hz,
     };
-    let mut evals = Vec::with_capacity(designs.len());
-    for (arg, d) in &designs {
-        let e = evaluate_surface_population(&pop, &shape, d, &lib, band, cfg.densification_strain)
+    let mut evals = Vec::with_capacity(p.designs.len());
+    for (arg, d) in &p.designs {
+        let e = evaluate_surface_population(&pop, &shape, d, lib, band, cfg.densification_strain)
             .with_context(|| {
-                format!(
-                    "{arg}: design '{}' over the population {}",
-                    d.design.name,
-                    path.display()
-                )
-            })?;
+            format!(
+                "{arg}: design '{}' over the population {}",
+                d.design.name,
+                path.display()
+            )
+        })?;
         cushion::report::finite::check_finite(&e)
             .with_context(|| format!("design '{}' over the population", d.design.name))?;
         evals.push(e);
@@ -510,9 +524,9 @@ fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
     let csv_text =
         surface_population_csv(&evals).context("cannot format the per-member CSV table")?;
     let summary: String = evals.iter().map(population_summary).collect();
-    console.print(&summary)?;
+    p.console.print(&summary)?;
     super::output::write_json_csv(args.json.as_ref(), &evals, args.csv.as_ref(), &csv_text)?;
-    if let Some(dir) = plot_dir {
+    if let Some(dir) = p.plot_dir {
         let strip: Vec<_> = evals.iter().map(|e| e.as_strip()).collect();
         super::output::write_svgs_noted(dir, [population_svg(&strip)?])?;
     }

@@ -41,16 +41,7 @@ fn nested_helps() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for n in util::subcommands() {
         let help = run(&[&n, "--help"]);
-        let subs: Vec<String> = help
-            .lines()
-            .skip_while(|l| l.trim_end() != "Commands:")
-            .skip(1)
-            .take_while(|l| l.starts_with("  "))
-            .filter_map(|l| l.split_whitespace().next())
-            .filter(|s| *s != "help")
-            .map(str::to_string)
-            .collect();
-        for sub in subs {
+        for sub in util::commands_in(&help) {
             out.push((format!("cushion {n} {sub}"), run(&[&n, &sub, "--help"])));
         }
     }
@@ -66,11 +57,6 @@ fn normalise(help: &str) -> String {
         .to_string()
 }
 
-/// The byte range of the fenced block after `## \`heading\``, if any.
-fn block_range(doc: &str, heading: &str) -> Option<(usize, usize)> {
-    block_range_at(doc, "##", heading)
-}
-
 /// The byte range of the fenced block after `LEVEL \`heading\``, if any.
 fn block_range_at(doc: &str, level: &str, heading: &str) -> Option<(usize, usize)> {
     let h = format!("\n{level} `{heading}`\n");
@@ -78,50 +64,19 @@ fn block_range_at(doc: &str, level: &str, heading: &str) -> Option<(usize, usize
     let fence = "```text\n";
     let start = at + doc[at..].find(fence)? + fence.len();
     // The block must belong to this heading, not a later one.
-    if doc[at..start].contains("\n## ") {
+    if doc[at..start].contains("\n## ") || doc[at..start].contains("\n### ") {
         return None;
     }
     let end = start + doc[start..].find("\n```")?;
     Some((start, end))
 }
 
+/// Every command's block (`## \`cushion COMMAND\``) and every nested
+/// command's (`### \`cushion COMMAND SUB\``) matches its `--help`;
+/// `CUSHION_UPDATE_DOCS=1` rewrites them in place (one test, so that no two
+/// write the page at once).
 #[test]
 fn docs_cli_md_matches_help() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md");
-    let mut doc = std::fs::read_to_string(&path).unwrap();
-    let update = std::env::var_os("CUSHION_UPDATE_DOCS").is_some();
-    let mut stale = Vec::new();
-    for (heading, help) in helps() {
-        let help = normalise(&help);
-        let Some((a, b)) = block_range(&doc, &heading) else {
-            if update {
-                // A new command: its section goes at the end of the page.
-                doc = format!(
-                    "{}\n\n## `{heading}`\n\n```text\n{help}\n```\n",
-                    doc.trim_end()
-                );
-                continue;
-            }
-            panic!("docs/cli.md has no '## `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
-        };
-        if normalise(&doc[a..b]) != help {
-            if update {
-                doc.replace_range(a..b, &help);
-            } else {
-                stale.push(heading);
-            }
-        }
-    }
-    if update {
-        std::fs::write(&path, doc).unwrap();
-    }
-    assert!(stale.is_empty(), "docs/cli.md differs from --help for {stale:?}; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
-}
-
-/// The nested subcommands' blocks (`### \`cushion COMMAND SUB\``) match
-/// their `--help`; `CUSHION_UPDATE_DOCS=1` rewrites them in place.
-#[test]
-fn docs_cli_md_matches_nested_help() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md");
     let mut doc = std::fs::read_to_string(&path).unwrap();
     let update = std::env::var_os("CUSHION_UPDATE_DOCS").is_some();
@@ -133,10 +88,22 @@ fn docs_cli_md_matches_nested_help() {
             .any(|(h, _)| h == "cushion occupant from-pressure-map"),
         "the nested commands are found"
     );
-    for (heading, help) in nested {
+    let blocks = helps()
+        .into_iter()
+        .map(|(h, t)| ("##", h, t))
+        .chain(nested.into_iter().map(|(h, t)| ("###", h, t)));
+    for (level, heading, help) in blocks {
         let help = normalise(&help);
-        let Some((a, b)) = block_range_at(&doc, "###", &heading) else {
-            panic!("docs/cli.md has no '### `{heading}`' section with a ```text block");
+        let Some((a, b)) = block_range_at(&doc, level, &heading) else {
+            if update && level == "##" {
+                // A new command: its section goes at the end of the page.
+                doc = format!(
+                    "{}\n\n## `{heading}`\n\n```text\n{help}\n```\n",
+                    doc.trim_end()
+                );
+                continue;
+            }
+            panic!("docs/cli.md has no '{level} `{heading}`' section with a ```text block; run CUSHION_UPDATE_DOCS=1 cargo test --test cli cli_help::");
         };
         if normalise(&doc[a..b]) != help {
             if update {

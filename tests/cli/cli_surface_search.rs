@@ -38,20 +38,26 @@ fn refused(spec: &str, extra: &[(&str, &str)], parts: &[&str]) {
     assert!(!out.join("ranking.json").exists(), "nothing is written");
 }
 
-#[test]
-fn a_surface_search_writes_surface_designs_that_simulate() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = util::write(dir.path(), "spec.toml", &format!("{SPEC}{GRID24}"));
-    let out = dir.path().join("out");
-    util::cushion()
+/// Runs the search of [`SPEC`] on 24 mm cells into `dir/out`, which it returns.
+fn search_grid24(dir: &std::path::Path) -> (std::path::PathBuf, assert_cmd::assert::Assert) {
+    let p = util::write(dir, "spec.toml", &format!("{SPEC}{GRID24}"));
+    let out = dir.join("out");
+    let a = util::cushion()
         .arg("search")
         .arg(&p)
         .arg("--out")
         .arg(&out)
         .arg("--quiet")
         .assert()
-        .success()
-        .stdout(predicate::str::contains("cells under the body"));
+        .success();
+    (out, a)
+}
+
+#[test]
+fn a_surface_search_writes_surface_designs_that_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, a) = search_grid24(dir.path());
+    a.stdout(predicate::str::contains("cells under the body"));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
     let c = &v["certificate"];
@@ -278,16 +284,7 @@ fn bad_surface_population_specs_are_refused_before_any_work() {
 #[test]
 fn a_surface_ranking_scores_the_seat_resonance() {
     let dir = tempfile::tempdir().unwrap();
-    let p = util::write(dir.path(), "spec.toml", &format!("{SPEC}{GRID24}"));
-    let out = dir.path().join("out");
-    util::cushion()
-        .arg("search")
-        .arg(&p)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
+    let (out, _) = search_grid24(dir.path());
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
     let simulated = |design: &std::path::Path| -> serde_json::Value {

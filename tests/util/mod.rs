@@ -32,20 +32,25 @@ pub fn subcommands() -> Vec<String> {
     let out = cushion().arg("--help").output().unwrap();
     assert!(out.status.success(), "cushion --help");
     let help = String::from_utf8(out.stdout).unwrap();
-    let names: Vec<String> = help
-        .lines()
+    let names = commands_in(&help);
+    assert!(
+        !names.is_empty(),
+        "cushion --help lists no commands:\n{help}"
+    );
+    names
+}
+
+/// The command names of a `--help` text's `Commands:` section, without
+/// clap's own `help` (empty when it has none).
+pub fn commands_in(help: &str) -> Vec<String> {
+    help.lines()
         .skip_while(|l| l.trim_end() != "Commands:")
         .skip(1)
         .take_while(|l| l.starts_with("  "))
         .filter_map(|l| l.split_whitespace().next())
         .filter(|n| *n != "help")
         .map(str::to_string)
-        .collect();
-    assert!(
-        !names.is_empty(),
-        "cushion --help lists no commands:\n{help}"
-    );
-    names
+        .collect()
 }
 
 /// Writes `text` to `dir/name` and returns the file's path.
