@@ -212,11 +212,7 @@ fn run_design(
     }
     if let Some(out) = &args.out {
         // The linearised band of `cushion simulate`: 0.25–20 Hz by 0.25 Hz.
-        let band = Some(Band {
-            f_min_hz: 0.25,
-            f_max_hz: 20.0,
-            f_step_hz: 0.25,
-        });
+        let band = Some(Band::default());
         let stiff = defaults::reference_surface_design("surface-stiff").expect("embedded");
         let homogeneous = SurfaceDesign::extruded(
             &defaults::reference_design("flat-homogeneous").expect("embedded"),

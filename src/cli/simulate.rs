@@ -133,6 +133,15 @@ pub struct Config {
 }
 
 impl Config {
+    /// The frequency band of the sweep and its resonance search.
+    pub fn band(&self) -> Band {
+        Band {
+            f_min_hz: self.f_min_hz,
+            f_max_hz: self.f_max_hz,
+            f_step_hz: self.f_step_hz,
+        }
+    }
+
     /// Validates the raw arguments: amplitude in (0, [`limits::MAX_AMPLITUDE_MS2`]],
     /// a frequency grid of [`super::common::FrequencyArgs::grid`] (at most
     /// [`limits::MAX_NONLINEAR_FREQUENCIES`] for a nonlinear sweep) and a
@@ -719,11 +728,7 @@ pub fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
     let plot_dir = args.plot.as_ref().map(|p| p.dir("--plot")).transpose()?;
     let lib = library(args.materials.as_ref())?;
     let pop = load_population_for(path, args.occupant.as_ref())?;
-    let band = Band {
-        f_min_hz: cfg.f_min_hz,
-        f_max_hz: cfg.f_max_hz,
-        f_step_hz: cfg.f_step_hz,
-    };
+    let band = cfg.band();
     let mut evals = Vec::with_capacity(args.designs.len());
     for arg in &args.designs {
         let d = design(arg, &lib)?;

@@ -25,7 +25,6 @@ use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
 use cushion::io::{defaults, occupant_file, population_file, read_text, surface_file};
 use cushion::materials::MaterialLibrary;
-use cushion::population_eval::contact::Band as PopBand;
 use cushion::population_eval::surface::{evaluate_surface_population, SurfacePopulationEvaluation};
 use cushion::report::hb_plots::hb_curve_svg;
 use cushion::report::population_export::surface_population_csv;
@@ -34,7 +33,7 @@ use cushion::report::pressure_map::{
     cell_rows, cell_rows_csv, dynamic_map_svg, map_csv, static_map_svg, surface_json,
     DEFAULT_SCALE_MMHG,
 };
-use cushion::surface::simulate::{run_surface, Band, SurfaceRun};
+use cushion::surface::simulate::{run_surface, SurfaceRun};
 use cushion::surface::{OccupantSurface, SurfaceDesign, SurfaceGrid, SurfaceShape};
 use serde::Serialize;
 use std::path::Path;
@@ -338,11 +337,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         lib,
         designs,
     } = prepare(args)?;
-    let band = cfg.modes.linear.then_some(Band {
-        f_min_hz: cfg.f_min_hz,
-        f_max_hz: cfg.f_max_hz,
-        f_step_hz: cfg.f_step_hz,
-    });
+    let band = cfg.modes.linear.then(|| cfg.band());
     let mut runs = Vec::new();
     for (arg, d) in &designs {
         let surf = occupant_surface(args.occupant.as_deref(), d.grid)
@@ -502,11 +497,7 @@ fn run_population(args: &Args, path: &Path) -> anyhow::Result<()> {
     let (cfg, lib) = (&p.cfg, &p.lib);
     let shape = occupant_shape(args.occupant.as_deref())?;
     let pop = population_file::load_population_or_percentiles(path, &shape.strip)?;
-    let band = PopBand {
-        f_min_hz: cfg.f_min_hz,
-        f_max_hz: cfg.f_max_hz,
-        f_step_hz: cfg.f_step_hz,
-    };
+    let band = cfg.band();
     let mut evals = Vec::with_capacity(p.designs.len());
     for (arg, d) in &p.designs {
         let e = evaluate_surface_population(&pop, &shape, d, lib, band, cfg.densification_strain)

@@ -66,6 +66,29 @@ impl FrequencyPoint {
     }
 }
 
+/// The frequency band of a linearised sweep and its resonance search \[Hz\]
+/// (the resonance is then located to 0.01 Hz, docs/model.md §2.4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Lowest frequency \[Hz\].
+    pub f_min_hz: f64,
+    /// Highest frequency \[Hz\].
+    pub f_max_hz: f64,
+    /// Grid step \[Hz\].
+    pub f_step_hz: f64,
+}
+
+impl Default for Band {
+    /// the default sweep of docs/model.md §2.4, 0.25–20 Hz by 0.25 Hz.
+    fn default() -> Self {
+        Band {
+            f_min_hz: 0.25,
+            f_max_hz: 20.0,
+            f_step_hz: 0.25,
+        }
+    }
+}
+
 /// A linearised sweep (docs/model.md §2.4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearSweep {

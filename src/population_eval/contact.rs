@@ -16,27 +16,7 @@ use crate::population::Sex;
 use crate::population::{Member, Population};
 use serde::{Deserialize, Serialize};
 
-/// The frequency band of the linearised resonance search \[Hz\].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Band {
-    /// Lowest frequency \[Hz\].
-    pub f_min_hz: f64,
-    /// Highest frequency \[Hz\].
-    pub f_max_hz: f64,
-    /// Grid step \[Hz\] (the resonance is then located to 0.01 Hz).
-    pub f_step_hz: f64,
-}
-
-impl Default for Band {
-    /// the default sweep of docs/model.md §2.4, 0.25–20 Hz by 0.25 Hz.
-    fn default() -> Self {
-        Band {
-            f_min_hz: 0.25,
-            f_max_hz: 20.0,
-            f_step_hz: 0.25,
-        }
-    }
-}
+pub use crate::contact::linear::Band;
 
 /// The results of one design for one member.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

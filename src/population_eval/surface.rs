@@ -21,7 +21,7 @@ use super::contact::{Band, WorstCase};
 use crate::contact::statics::PA_PER_MMHG;
 use crate::materials::MaterialLibrary;
 use crate::population::{Member, Population, Sex};
-use crate::surface::simulate::{run_surface, Band as SurfaceBand, SurfaceRunError};
+use crate::surface::simulate::{run_surface, SurfaceRunError};
 use crate::surface::{scale_shape, OccupantSurface, SurfaceDesign, SurfaceError, SurfaceShape};
 use serde::{Deserialize, Serialize};
 
@@ -190,17 +190,11 @@ pub fn evaluate_surface_population(
                 source,
             }
         })?;
-        let b = SurfaceBand {
-            f_min_hz: band.f_min_hz,
-            f_max_hz: band.f_max_hz,
-            f_step_hz: band.f_step_hz,
-        };
-        let run = run_surface(&surface, design, library, densification_strain, Some(b)).map_err(
-            |source| SurfacePopulationError::Member {
+        let run = run_surface(&surface, design, library, densification_strain, Some(band))
+            .map_err(|source| SurfacePopulationError::Member {
                 label: m.label.clone(),
                 source,
-            },
-        )?;
+            })?;
         let lin = run.linear.as_ref().expect("a band was given");
         let mirror = surface.grid.symmetry.mirror_factor();
         let (load_n, peak_mmhg, area_cm2) = run.measures.as_ref().map_or((0.0, 0.0, 0.0), |x| {

@@ -24,16 +24,7 @@ use crate::contact::{
 use crate::materials::MaterialLibrary;
 use crate::pressure::map::{MapError, MapMeasures, PressureMap};
 
-/// The frequency band of the linearised response \[Hz\].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Band {
-    /// Start \[Hz\].
-    pub f_min_hz: f64,
-    /// End \[Hz\].
-    pub f_max_hz: f64,
-    /// Step \[Hz\].
-    pub f_step_hz: f64,
-}
+pub use crate::contact::linear::Band;
 
 /// The linearised results of a surface run.
 #[derive(Debug, Clone, PartialEq)]
