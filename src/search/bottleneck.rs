@@ -199,6 +199,17 @@ pub struct StaticLimits {
     pub max_sink_mm: f64,
 }
 
+impl StaticLimits {
+    /// The static part of a spec's constraints.
+    pub fn of(c: &super::spec::ConstraintSpec) -> StaticLimits {
+        StaticLimits {
+            max_foam_strain: c.max_foam_strain,
+            no_tissue_bottoming: c.no_tissue_bottoming,
+            max_sink_mm: c.max_sink_mm,
+        }
+    }
+}
+
 impl ContextChains {
     /// The chains of `context` for the `materials` (library indices):
     /// the shared part now, each option's chains on first use.
@@ -1332,11 +1343,7 @@ mod tests {
         lib: &MaterialLibrary,
     ) {
         let occ = crate::io::defaults::reference_occupant();
-        let limits = StaticLimits {
-            max_foam_strain: spec.max_foam_strain,
-            no_tissue_bottoming: spec.no_tissue_bottoming,
-            max_sink_mm: spec.max_sink_mm,
-        };
+        let limits = StaticLimits::of(&spec);
         let chains = ContextChains::build(&occ, lib, &ctx, &set, &limits).unwrap();
         let fam = Family {
             context: ctx,
@@ -1348,34 +1355,7 @@ mod tests {
         let out = prob.solve(f64::INFINITY, tol);
         // Enumerate: every option sequence the machine accepts (depth first).
         let n = occ.n_columns();
-        let mut all: Vec<Vec<usize>> = Vec::new();
-        fn dfs(
-            m: &RuleMachine,
-            n: usize,
-            state: usize,
-            cur: &mut Vec<usize>,
-            out: &mut Vec<Vec<usize>>,
-        ) {
-            if cur.len() == n {
-                if m.mask_of(state) == m.full_mask() {
-                    out.push(cur.clone());
-                }
-                return;
-            }
-            for o in 0..m.n_options() {
-                let next = if cur.is_empty() {
-                    Some(m.start(o))
-                } else {
-                    m.step(state, o)
-                };
-                if let Some(t) = next {
-                    cur.push(o);
-                    dfs(m, n, t, cur, out);
-                    cur.pop();
-                }
-            }
-        }
-        dfs(&machine, n, 0, &mut Vec::new(), &mut all);
+        let all = every_sequence(&machine, n);
         assert_eq!(all.len() as f64, machine.count(n));
         let best = all
             .par_iter()
@@ -1665,11 +1645,7 @@ mod tests {
         let (lib, ix) = lib3();
         let occ = crate::io::defaults::reference_occupant();
         let spec = ConstraintSpec::default();
-        let limits = StaticLimits {
-            max_foam_strain: spec.max_foam_strain,
-            no_tissue_bottoming: spec.no_tissue_bottoming,
-            max_sink_mm: spec.max_sink_mm,
-        };
+        let limits = StaticLimits::of(&spec);
         let ctx = Context {
             shaped: true,
             upper_thickness_um: 40_000,
@@ -1683,34 +1659,7 @@ mod tests {
         };
         let machine = RuleMachine::new(AssignmentRule::Zones, 2, 2, 2);
         let n = occ.n_columns();
-        fn every(
-            m: &RuleMachine,
-            n: usize,
-            state: usize,
-            cur: &mut Vec<usize>,
-            out: &mut Vec<Vec<usize>>,
-        ) {
-            if cur.len() == n {
-                if m.mask_of(state) == m.full_mask() {
-                    out.push(cur.clone());
-                }
-                return;
-            }
-            for o in 0..m.n_options() {
-                let next = if cur.is_empty() {
-                    Some(m.start(o))
-                } else {
-                    m.step(state, o)
-                };
-                if let Some(t) = next {
-                    cur.push(o);
-                    every(m, n, t, cur, out);
-                    cur.pop();
-                }
-            }
-        }
-        let mut all = Vec::new();
-        every(&machine, n, 0, &mut Vec::new(), &mut all);
+        let all = every_sequence(&machine, n);
         let cand = |opts: &[usize]| {
             let up: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).0]).collect();
             let lo: Vec<u16> = opts.iter().map(|&o| set[machine.option(o).1]).collect();
@@ -1768,5 +1717,39 @@ mod tests {
             assert!((chains.pmr_of(e.max_force_n) - want).abs() < 1e-6);
             assert_eq!(&e.options, d);
         }
+    }
+
+    /// Every option sequence of `n` columns that `m` accepts and that uses
+    /// every material of its set (depth first, in option order).
+    fn every_sequence(m: &RuleMachine, n: usize) -> Vec<Vec<usize>> {
+        fn walk(
+            m: &RuleMachine,
+            n: usize,
+            state: usize,
+            cur: &mut Vec<usize>,
+            out: &mut Vec<Vec<usize>>,
+        ) {
+            if cur.len() == n {
+                if m.mask_of(state) == m.full_mask() {
+                    out.push(cur.clone());
+                }
+                return;
+            }
+            for o in 0..m.n_options() {
+                let next = if cur.is_empty() {
+                    Some(m.start(o))
+                } else {
+                    m.step(state, o)
+                };
+                if let Some(t) = next {
+                    cur.push(o);
+                    walk(m, n, t, cur, out);
+                    cur.pop();
+                }
+            }
+        }
+        let mut all = Vec::new();
+        walk(m, n, 0, &mut Vec::new(), &mut all);
+        all
     }
 }

@@ -439,12 +439,7 @@ pub fn branch_and_bound(
     let spec = p.spec;
     let n = p.occupants.first().map_or(0, |o| o.n_columns());
     let mats = allowed_materials(&spec.space, p.library);
-    let c = &spec.constraints;
-    let limits = StaticLimits {
-        max_foam_strain: c.max_foam_strain,
-        no_tissue_bottoming: c.no_tissue_bottoming,
-        max_sink_mm: c.max_sink_mm,
-    };
+    let limits = StaticLimits::of(&spec.constraints);
     let mut contexts: Vec<Context> = Vec::new();
     let fams: Vec<FamilyData> = p
         .families

@@ -117,11 +117,7 @@ impl SearchSetup {
             * 1e3;
         let mats = allowed_materials(&spec.space, &library);
         let c = &spec.constraints;
-        let limits = StaticLimits {
-            max_foam_strain: c.max_foam_strain,
-            no_tissue_bottoming: c.no_tissue_bottoming,
-            max_sink_mm: c.max_sink_mm,
-        };
+        let limits = StaticLimits::of(c);
         let mut kept: Vec<Context> = Vec::new();
         let mut designs = 0.0;
         let mut pruned = 0.0;
