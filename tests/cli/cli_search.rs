@@ -529,37 +529,7 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
 fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let bin = util::cushion_bin();
-    let child = std::process::Command::new(bin)
-        .args(["search", "--quiet", "--threads", "1", "--out"])
-        .arg(&out)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The first checkpoint is written as the run starts.
-    let t0 = std::time::Instant::now();
-    while !out.join("checkpoint.json").exists() {
-        assert!(t0.elapsed().as_secs() < 60, "no checkpoint after 60 s");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    let ok = std::process::Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(ok.success());
-    let got = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&got.stderr);
-    assert_eq!(
-        got.status.code(),
-        Some(1),
-        "a terminated search exits 1: {stderr}"
-    );
-    assert!(
-        stderr.contains("interrupted") && stderr.contains("--resume"),
-        "{stderr}"
-    );
-    assert!(!out.join("ranking.json").exists());
+    util::terminate_search(&[], &out, 300);
     cushion()
         .args(["search", "--quiet", "--resume"])
         .arg(&out)

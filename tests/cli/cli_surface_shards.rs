@@ -141,38 +141,7 @@ fn sigterm_during_a_surface_search_and_resume_give_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
     let spec = util::write(dir.path(), "spec.toml", LONG_SPEC);
     let out = dir.path().join("run");
-    let child = std::process::Command::new(util::cushion_bin())
-        .arg("search")
-        .arg(&spec)
-        .args(["--quiet", "--threads", "1", "--out"])
-        .arg(&out)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The first checkpoint is written as the run starts.
-    let t0 = std::time::Instant::now();
-    while !out.join("checkpoint.json").exists() {
-        assert!(t0.elapsed().as_secs() < 60, "no checkpoint after 60 s");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(600));
-    let ok = std::process::Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(ok.success());
-    let got = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&got.stderr);
-    assert_eq!(
-        got.status.code(),
-        Some(1),
-        "a terminated search exits 1: {stderr}"
-    );
-    assert!(
-        stderr.contains("interrupted") && stderr.contains("--resume"),
-        "{stderr}"
-    );
-    assert!(!out.join("ranking.json").exists());
+    util::terminate_search(&[spec.as_os_str()], &out, 600);
     search(&["--resume".as_ref(), out.as_os_str()]);
     let straight = dir.path().join("straight");
     search(&[

@@ -53,6 +53,45 @@ pub fn commands_in(help: &str) -> Vec<String> {
         .collect()
 }
 
+/// Starts `cushion search ARGS… --quiet --threads 1 --out OUT`, sends it
+/// SIGTERM `after_ms` after its first checkpoint, and checks that it
+/// stopped as an interrupted search should: exit 1, a message that says so
+/// and names `--resume`, and no ranking written.
+pub fn terminate_search(args: &[&std::ffi::OsStr], out: &Path, after_ms: u64) {
+    let child = std::process::Command::new(cushion_bin())
+        .arg("search")
+        .args(args)
+        .args(["--quiet", "--threads", "1", "--out"])
+        .arg(out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The first checkpoint is written as the run starts.
+    let t0 = std::time::Instant::now();
+    while !out.join("checkpoint.json").exists() {
+        assert!(t0.elapsed().as_secs() < 60, "no checkpoint after 60 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(after_ms));
+    let ok = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let got = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&got.stderr);
+    assert_eq!(
+        got.status.code(),
+        Some(1),
+        "a terminated search exits 1: {stderr}"
+    );
+    assert!(
+        stderr.contains("interrupted") && stderr.contains("--resume"),
+        "{stderr}"
+    );
+    assert!(!out.join("ranking.json").exists());
+}
+
 /// Writes `text` to `dir/name` and returns the file's path.
 pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
