@@ -335,6 +335,21 @@ impl ContextChains {
         self.heads[o].get_or_init(|| self.tabulate_option(o, self.head_rows))
     }
 
+    /// The head chains of option `o` without keeping them: the stored ones
+    /// if the option is tabulated (whole or its head), else tabulated now
+    /// and dropped by the caller. A screen over every option of a large
+    /// library ([`super::set_screen`]) reads each once, and keeping them
+    /// all would hold `M²` tables.
+    pub fn head_chains(&self, o: usize) -> std::borrow::Cow<'_, [Chain]> {
+        if let Some(full) = self.options[o].get() {
+            return std::borrow::Cow::Borrowed(full);
+        }
+        match self.heads[o].get() {
+            Some(h) => std::borrow::Cow::Borrowed(h),
+            None => std::borrow::Cow::Owned(self.tabulate_option(o, self.head_rows)),
+        }
+    }
+
     /// The largest threshold \[N\] the heads answer: the grid force of
     /// their last entry (at least [`HEAD_PMR`] in PMR).
     pub fn head_force_n(&self) -> f64 {

@@ -59,6 +59,7 @@ pub mod robust_bnb;
 pub mod run;
 pub mod setup;
 pub mod shard;
+pub mod set_screen;
 pub mod space;
 pub mod spec;
 pub(crate) mod stages;

@@ -323,6 +323,65 @@ fn interleaved(setup: &SearchSetup, todo: &[usize]) -> Vec<usize> {
     keyed.into_iter().map(|x| x.2).collect()
 }
 
+/// Thresholds (PMR) of the set screen's ladder, falling: the midpoints a
+/// bisection of [`ORDER_BRACKET`] visits when every test fails.
+const SCREEN_LADDER: [f64; 5] = [1.5, 1.25, 1.125, 1.0625, 1.03125];
+
+/// Every family of `todo`'s ordering bracket `[lo, hi]` from the set screen
+/// ([`super::set_screen`]): per context, the screen at each threshold of
+/// [`SCREEN_LADDER`], falling, over the families every higher one passed.
+/// `lo` is the threshold of the screen the family failed (a proven bound:
+/// no design of it has every force within it), 1 if it passed them all;
+/// `hi` the one above (2 above the first), where the bisection starts.
+fn screen_ladder(setup: &SearchSetup, todo: &[usize]) -> Vec<(f64, f64)> {
+    let mut out = vec![(ORDER_BRACKET.0, *SCREEN_LADDER.last().expect("a ladder")); todo.len()];
+    let mut by_context: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for (j, &f) in todo.iter().enumerate() {
+        by_context.entry(setup.family_context[f]).or_default().push(j);
+    }
+    for members in by_context.values() {
+        let c = chains(setup, todo[members[0]]);
+        let positions: Vec<Vec<usize>> = members
+            .iter()
+            .map(|&j| {
+                setup.families[todo[j]]
+                    .set
+                    .iter()
+                    .map(|m| {
+                        c.materials
+                            .iter()
+                            .position(|x| x == m)
+                            .expect("set member is allowed")
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut alive: Vec<usize> = (0..members.len()).collect();
+        let mut above = ORDER_BRACKET.1;
+        for &level in &SCREEN_LADDER {
+            if alive.is_empty() {
+                break;
+            }
+            let screen = super::set_screen::SetScreen::build(c, c.force_of(level));
+            let pass: Vec<bool> = alive
+                .par_iter()
+                .map(|&a| screen.may_be_feasible(&positions[a]))
+                .collect();
+            let mut next = Vec::with_capacity(alive.len());
+            for (&a, ok) in alive.iter().zip(pass) {
+                if ok {
+                    next.push(a);
+                } else {
+                    out[members[a]] = (level, above);
+                }
+            }
+            alive = next;
+            above = level;
+        }
+    }
+    out
+}
+
 /// Stage 1: the exact static stage.
 ///
 /// Best first: the unsettled families wait in a queue ordered by their
@@ -352,7 +411,16 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .filter(|&f| state.families[f].is_none())
         .collect();
     setup.build_chains(&todo)?;
-    tabulate_options(setup, &todo, true);
+    let ladder = screen_ladder(setup, &todo);
+    // The families every screen passed are tested first: their heads are
+    // tabulated in parallel now; the others' on first use, if ever.
+    let likely: Vec<usize> = todo
+        .iter()
+        .zip(&ladder)
+        .filter(|(_, b)| b.0 <= ORDER_BRACKET.0)
+        .map(|(&f, _)| f)
+        .collect();
+    tabulate_options(setup, &likely, true);
     // A shard of `N` holds about `1/N` of the families, so its `K`-th best
     // optimum would be the space's `K·N`-th: it prunes with its `⌈K/N⌉`-th
     // best instead. That may prune a family the whole search needs; the
@@ -372,21 +440,27 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     }
     let mut queue: std::collections::BTreeSet<(u64, u64, usize)> =
         std::collections::BTreeSet::new();
-    for &f in &todo {
-        open[f] = Some(Open {
-            hi: ORDER_BRACKET.1,
-            steps: 0,
-        });
+    // Families wait `parked` (least bound last) until the queue reaches
+    // their bound: a family the screen bounded above the final threshold
+    // never enters the queue and costs no test.
+    let mut parked: Vec<(u64, u64, usize)> = Vec::with_capacity(todo.len());
+    for (&f, &(lo, hi)) in todo.iter().zip(&ladder) {
+        open[f] = Some(Open { hi, steps: 0 });
         // Bounds are positive, so their bits order like the values.
-        queue.insert((
-            ORDER_BRACKET.0.to_bits(),
-            ORDER_BRACKET.1.to_bits(),
-            rank[f],
-        ));
+        parked.push((lo.to_bits(), hi.to_bits(), rank[f]));
     }
+    parked.sort_unstable_by(|a, b| b.cmp(a));
     let mut done = total - todo.len() as u64;
     loop {
         let t = optima.threshold(k, fi.candidate_tolerance_pmr);
+        // Unpark what the queue has reached (and the threshold admits).
+        while let Some(&e) = parked.last() {
+            if f64::from_bits(e.0) > t || queue.first().is_some_and(|q| q.0 < e.0) {
+                break;
+            }
+            parked.pop();
+            queue.insert(e);
+        }
         // Settle what the threshold prunes.
         while let Some(&(lo, _, r)) = queue.last() {
             if f64::from_bits(lo) <= t {
@@ -423,6 +497,13 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             batch.push((f, f64::from_bits(lo), o));
         }
         if batch.is_empty() {
+            // Whatever is still parked lies above the threshold.
+            for (lo, _, r) in parked.drain(..) {
+                state.families[turn[r]] = Some(FamilyRecord {
+                    lower_bound_pmr: Some(f64::from_bits(lo)),
+                    designs: vec![],
+                });
+            }
             break;
         }
         enum Step {

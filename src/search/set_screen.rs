@@ -1,0 +1,217 @@
+//! Bounds over groups of material sets: one context's screen of every
+//! 1-, 2- and 3-material set at a threshold, from tables over material
+//! pairs (docs/search.md, "Bounds over groups of material sets", gives the
+//! proof).
+//!
+//! The relaxed test of a family costs tens of microseconds (13 columns,
+//! up to 9 options each, their events); a library of 256 materials has
+//! 2.8·10⁶ three-material sets per context. The screen answers each set
+//! from `O(M²)` tables built once per threshold, in about a tenth of a
+//! microsecond, by bounding the threshold test's best sum on `B` bins of
+//! the pelvis drop:
+//!
+//! - per column `i`, option `o` and bin `[e_k, e_{k+1}]`: an upper bound
+//!   `u_io[k]` of the option's admissible force anywhere in the bin, and a
+//!   lower bound `l_io[k]` (0 unless it stays admissible through the bin);
+//! - per pair `{x, y}`: `P_xy[k] = Σ_i max_{o ∈ {x,y}²} u_io[k]`, the bound
+//!   of the pair's own best sum; per ordered pair `x → y`, the gains of the
+//!   options that involve `y` over `l` of `x`'s own option:
+//!   `A_xy[k] = Σ_i (max(u_xy, u_yx, u_yy) − l_xx)⁺` and
+//!   `B_xy[k] = Σ_i (max(u_xy, u_yx) − l_xx)⁺` (one layer: `A_xy = Σ_i (u_y − l_x)⁺`, `B = 0`);
+//! - a set `{a, b, c}` may be feasible only if some bin has
+//!   `P_ab + A_ac + B_bc ≥ W` (and so for every base pair and both ways of
+//!   counting the option `cc`; the least of the six bounds is used).
+//!
+//! A failed screen proves, like a failed relaxed test, that no design of
+//! the set's families has every column force `≤ T` under the constraints.
+//! Hand-written: it is the exact stage's hot path at large libraries, and
+//! no crate bounds sums of maxima over set families.
+
+use super::bottleneck::ContextChains;
+use super::chain::Chain;
+use rayon::prelude::*;
+
+/// Bins of the pelvis drop per screen.
+pub const SCREEN_BINS: usize = 128;
+
+/// Relative margin below the weight a bound must fall to fail: it covers
+/// the rounding of the bound's sums (13 terms, each within an ulp), so a
+/// failed screen is a proof in floating point as well.
+const SUM_MARGIN: f64 = 1e-12;
+
+/// One context's pair tables at one threshold.
+#[derive(Debug, Clone)]
+pub struct SetScreen {
+    /// Materials (positions in the context's list).
+    m: usize,
+    /// Columns.
+    n: usize,
+    /// Bins `B` (0: no drop can carry the weight, every set fails).
+    bins: usize,
+    /// `W (1 − margin)` \[N\].
+    weight_n: f64,
+    /// `P[pair(x, y)][i][k]` \[N\], `x ≤ y`: the upper bound of column
+    /// `i`'s best admissible force in bin `k` over the options of `{x, y}²`,
+    /// rounded up to `f32`.
+    pair: Vec<f32>,
+}
+
+/// The least `f32` at or above `v` (∞ stays ∞).
+fn round_up(v: f64) -> f32 {
+    let r = v as f32;
+    if (r as f64) < v {
+        r.next_up()
+    } else {
+        r
+    }
+}
+
+/// Index of the unordered pair `x ≤ y` among `M` materials.
+fn pair_index(m: usize, x: usize, y: usize) -> usize {
+    debug_assert!(x <= y && y < m);
+    x * m - x * (x + 1) / 2 + y
+}
+
+impl SetScreen {
+    /// The screen of `chains`' context at the largest column force `t_n`
+    /// \[N\] (at most the head tables' [`ContextChains::head_force_n`]), on
+    /// [`SCREEN_BINS`] bins of `[min_i D_i, Y_max]`. Each option's head
+    /// chains are read once (tabulated for the screen and dropped if the
+    /// option is not tabulated yet), so the screen holds `O(M²)` numbers
+    /// per column and bin, never `M²` tables.
+    pub fn build(chains: &ContextChains, t_n: f64) -> SetScreen {
+        let bins = SCREEN_BINS;
+        let m = chains.materials.len();
+        let n = chains.n_columns;
+        let w = chains.weight_n;
+        let two = chains.context.n_layers() == 2;
+        let forces = chains.grid.forces_n.as_slice();
+        let kt = forces.partition_point(|&f| f < t_n.min(w));
+        let ymax = chains.max_sink_m;
+        let first = chains.head_chains(0);
+        let y0 = first
+            .iter()
+            .map(|c| c.drop_m[0])
+            .fold(f64::INFINITY, f64::min);
+        drop(first);
+        let n_pairs = m * (m + 1) / 2;
+        let empty = SetScreen {
+            m,
+            n,
+            bins: 0,
+            weight_n: w * (1.0 - SUM_MARGIN),
+            pair: Vec::new(),
+        };
+        if y0 >= ymax {
+            return empty;
+        }
+        let edges: Vec<f64> = (0..=bins)
+            .map(|k| {
+                if k == bins {
+                    ymax
+                } else {
+                    y0 + (ymax - y0) * k as f64 / bins as f64
+                }
+            })
+            .collect();
+        // Column i's bound in each bin, `[i][k]`, for one option's chains:
+        // admissible somewhere in bin k only if e_k ≤ Ŷ (the table's bound
+        // of d(τ)); there its force is at most min(F⁺(e_{k+1}), τ).
+        let bounds = |ch: &[Chain]| -> Vec<f64> {
+            let mut ub = vec![0.0f64; n * bins];
+            for (i, c) in ch.iter().enumerate() {
+                let t = t_n.min(c.cap_n).min(w);
+                if t < 0.0 {
+                    continue;
+                }
+                let yhat = c
+                    .drop_m
+                    .get(kt.min(c.cap_index))
+                    .copied()
+                    .unwrap_or(f64::INFINITY);
+                for k in 0..bins {
+                    if edges[k] > yhat {
+                        break;
+                    }
+                    ub[i * bins + k] = c.force_upper_bound(edges[k + 1], &chains.grid).min(t);
+                }
+            }
+            ub
+        };
+        let opt = |x: usize, y: usize| if two { x * m + y } else { x };
+        let diag: Vec<Vec<f64>> = (0..m)
+            .into_par_iter()
+            .map(|x| bounds(&chains.head_chains(opt(x, x))))
+            .collect();
+        // Row x: the pairs {x, y}, y ≥ x, in `pair_index` order; each mixed
+        // option (x, y), (y, x) is read in the row of the smaller material.
+        let rows: Vec<Vec<f32>> = (0..m)
+            .into_par_iter()
+            .map(|x| {
+                let mut row = Vec::with_capacity((m - x) * n * bins);
+                for y in x..m {
+                    let mixed = (two && y != x).then(|| {
+                        let a = bounds(&chains.head_chains(opt(x, y)));
+                        let b = bounds(&chains.head_chains(opt(y, x)));
+                        (a, b)
+                    });
+                    for j in 0..n * bins {
+                        let mut v = diag[x][j].max(diag[y][j]);
+                        if let Some((a, b)) = &mixed {
+                            v = v.max(a[j]).max(b[j]);
+                        }
+                        row.push(round_up(v));
+                    }
+                }
+                row
+            })
+            .collect();
+        let mut pair = Vec::with_capacity(n_pairs * n * bins);
+        for r in rows {
+            pair.extend(r);
+        }
+        SetScreen {
+            m,
+            n,
+            bins,
+            weight_n: w * (1.0 - SUM_MARGIN),
+            pair,
+        }
+    }
+
+    /// Whether the set (positions in the context's materials, ascending,
+    /// 1 to 3 of them) may hold a design with every column force `≤ T`:
+    /// false proves it holds none.
+    pub fn may_be_feasible(&self, set: &[usize]) -> bool {
+        let (m, n, nb) = (self.m, self.n, self.bins);
+        if nb == 0 {
+            return false;
+        }
+        let p = |x: usize, y: usize| {
+            let i = pair_index(m, x.min(y), x.max(y)) * n * nb;
+            &self.pair[i..i + n * nb]
+        };
+        let rows: [&[f32]; 3] = match *set {
+            [a] => [p(a, a); 3],
+            [a, b] => [p(a, b); 3],
+            [a, b, c] => [p(a, b), p(a, c), p(b, c)],
+            _ => return true,
+        };
+        let mut sum = [0.0f64; 256];
+        let sum = &mut sum[..nb.min(256)];
+        if nb > 256 {
+            return true;
+        }
+        for i in 0..n {
+            let (r0, r1, r2) = (
+                &rows[0][i * nb..(i + 1) * nb],
+                &rows[1][i * nb..(i + 1) * nb],
+                &rows[2][i * nb..(i + 1) * nb],
+            );
+            for k in 0..nb {
+                sum[k] += r0[k].max(r1[k]).max(r2[k]) as f64;
+            }
+        }
+        sum.iter().any(|&s| s >= self.weight_n)
+    }
+}
