@@ -29,7 +29,7 @@ use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::defaults::reference_design;
 use cushion::search::bottleneck::{ContextChains, FamilyProblem, StaticLimits};
-use cushion::search::space::{Context, Family, RuleMachine};
+use cushion::search::space::{Context, Family, MaterialSet, RuleMachine};
 use cushion::search::spec::AssignmentRule;
 use cushion::smooth::{smooth_design, SmoothOptions};
 use rayon::prelude::*;
@@ -71,7 +71,7 @@ fn bench(c: &mut Criterion) {
     let mats64: Vec<u16> = (0..64).collect();
     let fam64 = Family {
         context: ctx,
-        set: vec![0, 1, 2],
+        set: MaterialSet::new(&[0, 1, 2]),
     };
     g.bench_function("context-64-one-family", |b| {
         b.iter(|| {
@@ -89,7 +89,7 @@ fn bench(c: &mut Criterion) {
     let chains = ContextChains::build(&occ, &lib, &ctx, &mats, &limits).unwrap();
     let fam = Family {
         context: ctx,
-        set: mats.clone(),
+        set: MaterialSet::new(&mats),
     };
     let p = FamilyProblem::new(
         &chains,
@@ -120,7 +120,7 @@ fn bench(c: &mut Criterion) {
                 &chains8,
                 &Family {
                     context: ctx,
-                    set: set.clone(),
+                    set: MaterialSet::new(set),
                 },
                 RuleMachine::new(AssignmentRule::PerColumn, 1, set.len(), 2),
             )

@@ -1303,6 +1303,7 @@ mod tests {
     use super::*;
     use crate::contact::statics::solve_static;
     use crate::search::constraints::{self, StaticMeasures};
+    use crate::search::space::MaterialSet;
     use crate::search::spec::{AssignmentRule, ConstraintSpec};
     use rayon::prelude::*;
 
@@ -1362,7 +1363,7 @@ mod tests {
         let chains = ContextChains::build(&occ, lib, &ctx, &set, &limits).unwrap();
         let fam = Family {
             context: ctx,
-            set: set.clone(),
+            set: MaterialSet::new(&set),
         };
         let machine = RuleMachine::new(rule, zones, set.len(), ctx.n_layers());
         let prob = FamilyProblem::new(&chains, &fam, machine);
@@ -1460,7 +1461,7 @@ mod tests {
                 for (rule, zones) in [(AssignmentRule::PerColumn, 1), (AssignmentRule::Zones, 2)] {
                     let fam = Family {
                         context: ctx,
-                        set: set.clone(),
+                        set: MaterialSet::new(&set),
                     };
                     let p = FamilyProblem::new(
                         &chains,
@@ -1523,7 +1524,7 @@ mod tests {
         assert!((0..m * m).all(|o| !chains.is_tabulated(o)));
         let fam = Family {
             context: ctx,
-            set: vec![1, 5],
+            set: MaterialSet::new(&[1, 5]),
         };
         let _p = FamilyProblem::new(
             &chains,
@@ -1670,7 +1671,7 @@ mod tests {
         let chains = ContextChains::build(&occ, &lib, &ctx, &set, &limits).unwrap();
         let fam = Family {
             context: ctx,
-            set: set.clone(),
+            set: MaterialSet::new(&set),
         };
         let machine = RuleMachine::new(AssignmentRule::Zones, 2, 2, 2);
         let n = occ.n_columns();

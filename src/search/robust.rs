@@ -413,7 +413,7 @@ pub fn search_population_on_cells(
                 .filter(|&t| mask & (1 << t) != 0)
                 .map(|t| set[t])
                 .collect();
-            match (0..nf).find(|&g| fam[g].context == fam[f].context && fam[g].set == sub) {
+            match (0..nf).find(|&g| fam[g].context == fam[f].context && *fam[g].set == sub[..]) {
                 Some(g) => b = b.min(lb_of(j, g)),
                 None => return 1.0,
             }

@@ -48,6 +48,9 @@ pub struct SetScreen {
     n: usize,
     /// Bins `B` (0: no drop can carry the weight, every set fails).
     bins: usize,
+    /// The bins any set can pass in (outside, the best option of every
+    /// column sums below the weight).
+    live: std::ops::Range<usize>,
     /// `W (1 − margin)` \[N\].
     weight_n: f64,
     /// `P[pair(x, y)][i][k]` \[N\], `x ≤ y`: the upper bound of column
@@ -99,6 +102,7 @@ impl SetScreen {
             m,
             n,
             bins: 0,
+            live: 0..0,
             weight_n: w * (1.0 - SUM_MARGIN),
             pair: Vec::new(),
         };
@@ -170,10 +174,29 @@ impl SetScreen {
         for r in rows {
             pair.extend(r);
         }
+        // Bins where even the best option of every column cannot reach W
+        // fail for every set: only the range between the first and last
+        // bin where Σ_i max over all pairs ≥ W is read by the test.
+        let mut envelope = vec![0.0f32; n * bins];
+        for block in pair.chunks_exact(n * bins) {
+            envelope
+                .iter_mut()
+                .zip(block)
+                .for_each(|(e, &v)| *e = e.max(v));
+        }
+        let reach = |k: usize| {
+            (0..n).map(|i| envelope[i * bins + k] as f64).sum::<f64>() >= w * (1.0 - SUM_MARGIN)
+        };
+        let live_from = (0..bins).find(|&k| reach(k)).unwrap_or(bins);
+        let live_to = (0..bins)
+            .rev()
+            .find(|&k| reach(k))
+            .map_or(live_from, |k| k + 1);
         SetScreen {
             m,
             n,
             bins,
+            live: live_from..live_to.max(live_from),
             weight_n: w * (1.0 - SUM_MARGIN),
             pair,
         }
@@ -197,21 +220,90 @@ impl SetScreen {
             [a, b, c] => [p(a, b), p(a, c), p(b, c)],
             _ => return true,
         };
-        let mut sum = [0.0f64; 256];
-        let sum = &mut sum[..nb.min(256)];
-        if nb > 256 {
-            return true;
-        }
+        let live = self.live.clone();
+        let mut sum = [0.0f64; SCREEN_BINS];
+        let sum = &mut sum[..live.len()];
         for i in 0..n {
-            let (r0, r1, r2) = (
-                &rows[0][i * nb..(i + 1) * nb],
-                &rows[1][i * nb..(i + 1) * nb],
-                &rows[2][i * nb..(i + 1) * nb],
-            );
-            for k in 0..nb {
-                sum[k] += r0[k].max(r1[k]).max(r2[k]) as f64;
+            let at = i * nb + live.start..i * nb + live.end;
+            let (r0, r1, r2) = (&rows[0][at.clone()], &rows[1][at.clone()], &rows[2][at]);
+            for (k, s) in sum.iter_mut().enumerate() {
+                *s += r0[k].max(r1[k]).max(r2[k]) as f64;
             }
         }
         sum.iter().any(|&s| s >= self.weight_n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::search::bottleneck::{FamilyOutcome, FamilyProblem, StaticLimits};
+    use crate::search::space::{subsets, Context, Family, MaterialSet, RuleMachine};
+    use crate::search::spec::AssignmentRule;
+
+    /// Against each family's exact optimum `T*` (the exact stage's
+    /// bisection, itself checked against brute force in `bottleneck`): the
+    /// screen passes at `T*` in every context and set size, as its proof
+    /// says it must (a design with every force `≤ T*` exists), and it fails
+    /// (proves a bound) for most families 0.05 (PMR) below their optimum.
+    #[test]
+    fn the_screen_never_fails_at_a_family_optimum_and_prunes_below_it() {
+        let lib = crate::io::defaults::embedded_library();
+        let occupant = crate::io::defaults::reference_occupant();
+        let limits = StaticLimits {
+            max_foam_strain: 0.8,
+            no_tissue_bottoming: true,
+            max_sink_mm: 80.0,
+        };
+        let materials: Vec<u16> = (0..5).collect();
+        let mut below_failed = 0;
+        let mut checked = 0;
+        for (shaped, lower) in [(false, None), (true, Some(40_000)), (false, Some(40_000))] {
+            let context = Context {
+                shaped,
+                upper_thickness_um: 40_000,
+                lower_thickness_um: lower,
+            };
+            let chains = ContextChains::build(&occupant, &lib, &context, &materials, &limits)
+                .expect("chains");
+            for k in 1..=3 {
+                for set in subsets(&materials, k) {
+                    let family = Family {
+                        context,
+                        set: MaterialSet::new(&set),
+                    };
+                    let machine =
+                        RuleMachine::new(AssignmentRule::PerColumn, 1, k, context.n_layers());
+                    let p = FamilyProblem::new(&chains, &family, machine);
+                    let FamilyOutcome::Solved { found, .. } =
+                        p.solve(f64::INFINITY, chains.force_of(1e-6))
+                    else {
+                        continue;
+                    };
+                    let t = found[0].max_force_n;
+                    if t > chains.head_force_n() {
+                        continue;
+                    }
+                    checked += 1;
+                    let pos: Vec<usize> = set.iter().map(|&m| m as usize).collect();
+                    assert!(
+                        SetScreen::build(&chains, t).may_be_feasible(&pos),
+                        "{context:?} {set:?}: the screen fails at the optimum {} (PMR)",
+                        chains.pmr_of(t)
+                    );
+                    let lower = chains.force_of(chains.pmr_of(t) - 0.05);
+                    if !SetScreen::build(&chains, lower).may_be_feasible(&pos) {
+                        below_failed += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked >= 40, "only {checked} families checked");
+        // Regression value of this screen (not an independent number):
+        // most families are pruned 0.05 below their optimum.
+        assert!(
+            below_failed * 2 > checked,
+            "{below_failed} of {checked} pruned 0.05 below their optimum"
+        );
     }
 }

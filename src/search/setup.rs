@@ -156,7 +156,7 @@ impl SearchSetup {
                             family_context.push(i);
                             families.push(Family {
                                 context: ctx,
-                                set: set.clone(),
+                                set: super::space::MaterialSet::new(set),
                             });
                         }
                         _ => pruned += count,

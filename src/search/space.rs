@@ -244,7 +244,59 @@ pub struct Family {
     /// Shared geometry and thicknesses.
     pub context: Context,
     /// The material set `S`, library indices ascending.
-    pub set: Vec<u16>,
+    pub set: MaterialSet,
+}
+
+/// A family's material set: 1 to 3 library indices, ascending, held inline
+/// (a 256-material library has 1.1·10⁷ families, and a heap list each
+/// would double their memory). Reads as a slice; serialises as a list.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(into = "Vec<u16>", try_from = "Vec<u16>")]
+pub struct MaterialSet {
+    len: u8,
+    items: [u16; 3],
+}
+
+impl MaterialSet {
+    /// The set of `items` (at most 3; ascending, as the space makes them).
+    pub fn new(items: &[u16]) -> MaterialSet {
+        assert!(items.len() <= 3, "a material set has at most 3 members");
+        let mut a = [0u16; 3];
+        a[..items.len()].copy_from_slice(items);
+        MaterialSet {
+            len: items.len() as u8,
+            items: a,
+        }
+    }
+}
+
+impl std::ops::Deref for MaterialSet {
+    type Target = [u16];
+    fn deref(&self) -> &[u16] {
+        &self.items[..self.len as usize]
+    }
+}
+
+impl std::fmt::Debug for MaterialSet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
+impl From<MaterialSet> for Vec<u16> {
+    fn from(s: MaterialSet) -> Vec<u16> {
+        s.to_vec()
+    }
+}
+
+impl TryFrom<Vec<u16>> for MaterialSet {
+    type Error = String;
+    fn try_from(v: Vec<u16>) -> Result<MaterialSet, String> {
+        if v.len() > 3 {
+            return Err(format!("a material set of {} members (at most 3)", v.len()));
+        }
+        Ok(MaterialSet::new(&v))
+    }
 }
 
 /// The k-subsets of `items` in lexicographic order.

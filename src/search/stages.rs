@@ -309,74 +309,58 @@ fn refine_near_misses(
 /// this order, so that every context's families are solved early and the
 /// threshold falls early, whichever context holds the best designs.
 fn interleaved(setup: &SearchSetup, todo: &[usize]) -> Vec<usize> {
-    let mut seen: BTreeMap<usize, usize> = BTreeMap::new();
-    let mut keyed: Vec<(usize, usize, usize)> = todo
+    // (turn, context, family) as u32 triples: 1.1·10⁷ of them at 256 materials.
+    let mut seen: BTreeMap<usize, u32> = BTreeMap::new();
+    let mut keyed: Vec<(u32, u32, u32)> = todo
         .iter()
         .map(|&f| {
             let c = setup.family_context[f];
             let i = seen.entry(c).or_insert(0);
             *i += 1;
-            (*i, c, f)
+            (*i, c as u32, f as u32)
         })
         .collect();
     keyed.sort_unstable();
-    keyed.into_iter().map(|x| x.2).collect()
+    keyed.into_iter().map(|x| x.2 as usize).collect()
 }
 
-/// Thresholds (PMR) of the set screen's ladder, falling: the midpoints a
-/// bisection of [`ORDER_BRACKET`] visits when every test fails.
-const SCREEN_LADDER: [f64; 5] = [1.5, 1.25, 1.125, 1.0625, 1.03125];
+/// Thresholds (PMR) of the set screen's ladder, rising from the finest
+/// step of the ordering bisection of [`ORDER_BRACKET`].
+const SCREEN_LADDER: [f64; 5] = [1.03125, 1.0625, 1.125, 1.25, 1.5];
 
-/// Every family of `todo`'s ordering bracket `[lo, hi]` from the set screen
-/// ([`super::set_screen`]): per context, the screen at each threshold of
-/// [`SCREEN_LADDER`], falling, over the families every higher one passed.
-/// `lo` is the threshold of the screen the family failed (a proven bound:
-/// no design of it has every force within it), 1 if it passed them all;
-/// `hi` the one above (2 above the first), where the bisection starts.
-fn screen_ladder(setup: &SearchSetup, todo: &[usize]) -> Vec<(f64, f64)> {
-    let mut out = vec![(ORDER_BRACKET.0, *SCREEN_LADDER.last().expect("a ladder")); todo.len()];
+/// Whether each family of `families` passes the set screen
+/// ([`super::set_screen`]) at PMR `level`: false proves that no design of
+/// it has every column force within `level`.
+fn screen_level(setup: &SearchSetup, families: &[usize], level: f64) -> Vec<bool> {
+    let mut out = vec![true; families.len()];
     let mut by_context: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-    for (j, &f) in todo.iter().enumerate() {
-        by_context.entry(setup.family_context[f]).or_default().push(j);
+    for (j, &f) in families.iter().enumerate() {
+        by_context
+            .entry(setup.family_context[f])
+            .or_default()
+            .push(j);
     }
     for members in by_context.values() {
-        let c = chains(setup, todo[members[0]]);
-        let positions: Vec<Vec<usize>> = members
-            .iter()
+        let c = chains(setup, families[members[0]]);
+        let screen = super::set_screen::SetScreen::build(c, c.force_of(level));
+        let mut position =
+            vec![usize::MAX; 1 + c.materials.iter().map(|&m| m as usize).max().unwrap_or(0)];
+        for (p, &m) in c.materials.iter().enumerate() {
+            position[m as usize] = p;
+        }
+        let pass: Vec<bool> = members
+            .par_iter()
             .map(|&j| {
-                setup.families[todo[j]]
-                    .set
-                    .iter()
-                    .map(|m| {
-                        c.materials
-                            .iter()
-                            .position(|x| x == m)
-                            .expect("set member is allowed")
-                    })
-                    .collect()
+                let set = &setup.families[families[j]].set;
+                let mut pos = [0usize; 3];
+                for (p, &m) in pos.iter_mut().zip(set.iter()) {
+                    *p = position[m as usize];
+                }
+                screen.may_be_feasible(&pos[..set.len().min(3)])
             })
             .collect();
-        let mut alive: Vec<usize> = (0..members.len()).collect();
-        let mut above = ORDER_BRACKET.1;
-        for &level in &SCREEN_LADDER {
-            if alive.is_empty() {
-                break;
-            }
-            let screen = super::set_screen::SetScreen::build(c, c.force_of(level));
-            let pass: Vec<bool> = alive
-                .par_iter()
-                .map(|&a| screen.may_be_feasible(&positions[a]))
-                .collect();
-            let mut next = Vec::with_capacity(alive.len());
-            for (&a, ok) in alive.iter().zip(pass) {
-                if ok {
-                    next.push(a);
-                } else {
-                    out[members[a]] = (level, above);
-                }
-            }
-            alive = next;
-            above = level;
+        for (&j, ok) in members.iter().zip(pass) {
+            out[j] = ok;
         }
     }
     out
@@ -411,13 +395,16 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .filter(|&f| state.families[f].is_none())
         .collect();
     setup.build_chains(&todo)?;
-    let ladder = screen_ladder(setup, &todo);
-    // The families every screen passed are tested first: their heads are
-    // tabulated in parallel now; the others' on first use, if ever.
+    // The set screen at the ladder's first threshold: the families it
+    // passes are queued (their heads tabulated now, in parallel); the
+    // others wait `parked`, with the screen's bound, for a higher rung
+    // the threshold may never need.
+    let mut rung = 0;
+    let first = screen_level(setup, &todo, SCREEN_LADDER[0]);
     let likely: Vec<usize> = todo
         .iter()
-        .zip(&ladder)
-        .filter(|(_, b)| b.0 <= ORDER_BRACKET.0)
+        .zip(&first)
+        .filter(|(_, &ok)| ok)
         .map(|(&f, _)| f)
         .collect();
     tabulate_options(setup, &likely, true);
@@ -434,33 +421,29 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     let mut open: Vec<Option<Open>> = vec![None; setup.families.len()];
     // Ties of the queue: the families' places in `turn` (`rank[f]`).
     let turn = interleaved(setup, &todo);
-    let mut rank = vec![usize::MAX; setup.families.len()];
+    let mut rank = vec![u32::MAX; setup.families.len()];
     for (r, &f) in turn.iter().enumerate() {
-        rank[f] = r;
+        rank[f] = r as u32;
     }
     let mut queue: std::collections::BTreeSet<(u64, u64, usize)> =
         std::collections::BTreeSet::new();
-    // Families wait `parked` (least bound last) until the queue reaches
-    // their bound: a family the screen bounded above the final threshold
-    // never enters the queue and costs no test.
-    let mut parked: Vec<(u64, u64, usize)> = Vec::with_capacity(todo.len());
-    for (&f, &(lo, hi)) in todo.iter().zip(&ladder) {
+    let mut parked: Vec<usize> = Vec::new();
+    for (&f, &ok) in todo.iter().zip(&first) {
+        let (lo, hi) = if ok {
+            (ORDER_BRACKET.0, SCREEN_LADDER[0])
+        } else {
+            parked.push(f);
+            (SCREEN_LADDER[0], ORDER_BRACKET.1)
+        };
         open[f] = Some(Open { hi, steps: 0 });
-        // Bounds are positive, so their bits order like the values.
-        parked.push((lo.to_bits(), hi.to_bits(), rank[f]));
+        if ok {
+            // Bounds are positive, so their bits order like the values.
+            queue.insert((lo.to_bits(), hi.to_bits(), rank[f] as usize));
+        }
     }
-    parked.sort_unstable_by(|a, b| b.cmp(a));
     let mut done = total - todo.len() as u64;
     loop {
         let t = optima.threshold(k, fi.candidate_tolerance_pmr);
-        // Unpark what the queue has reached (and the threshold admits).
-        while let Some(&e) = parked.last() {
-            if f64::from_bits(e.0) > t || queue.first().is_some_and(|q| q.0 < e.0) {
-                break;
-            }
-            parked.pop();
-            queue.insert(e);
-        }
         // Settle what the threshold prunes.
         while let Some(&(lo, _, r)) = queue.last() {
             if f64::from_bits(lo) <= t {
@@ -497,10 +480,36 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             batch.push((f, f64::from_bits(lo), o));
         }
         if batch.is_empty() {
+            let lo = SCREEN_LADDER[rung];
+            if !parked.is_empty() && lo <= t {
+                // The threshold reaches the parked families: the next rung
+                // queues those it passes, bracket [lo, rung]; above the
+                // last rung, all of them, bracket [lo, 2].
+                let next = SCREEN_LADDER.get(rung + 1).copied();
+                let pass = match next {
+                    Some(level) => screen_level(setup, &parked, level),
+                    None => vec![true; parked.len()],
+                };
+                let hi = next.unwrap_or(ORDER_BRACKET.1);
+                let mut still = Vec::new();
+                for (&f, ok) in parked.iter().zip(pass) {
+                    if ok {
+                        open[f] = Some(Open { hi, steps: 0 });
+                        queue.insert((lo.to_bits(), hi.to_bits(), rank[f] as usize));
+                    } else {
+                        still.push(f);
+                    }
+                }
+                parked = still;
+                if next.is_some() {
+                    rung += 1;
+                }
+                continue;
+            }
             // Whatever is still parked lies above the threshold.
-            for (lo, _, r) in parked.drain(..) {
-                state.families[turn[r]] = Some(FamilyRecord {
-                    lower_bound_pmr: Some(f64::from_bits(lo)),
+            for f in parked.drain(..) {
+                state.families[f] = Some(FamilyRecord {
+                    lower_bound_pmr: Some(lo),
                     designs: vec![],
                 });
             }
@@ -546,7 +555,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             match step {
                 Step::Test(lo, o) => {
                     open[f] = Some(o);
-                    queue.insert((lo.to_bits(), o.hi.to_bits(), rank[f]));
+                    queue.insert((lo.to_bits(), o.hi.to_bits(), rank[f] as usize));
                 }
                 Step::Pruned(lo) => {
                     // `open[f]` keeps the bracket, for a shard's refinement below.

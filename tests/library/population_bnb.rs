@@ -157,7 +157,7 @@ fn every_design(setup: &SearchSetup) -> Vec<Candidate> {
         for u in &ls {
             for l in &lowers {
                 let c = Candidate::new(&fam.context, u, l);
-                if c.material_set() == fam.set {
+                if *c.material_set() == *fam.set {
                     all.push(c);
                 }
             }
