@@ -7,6 +7,11 @@
 //!   and its stiffer variants, 4096 stacks) built, and only one 3-set
 //!   family's 9 stacks tabulated and tested once: the chains are lazy, so
 //!   this is what a process touching a single family pays;
+//! - `exact/set-screen-build-64`: the 64-material context built and its
+//!   set screen's pair tables made at the ladder's first rung (PMR
+//!   1.03125): every one of the 4096 stacks read once;
+//! - `exact/set-screen-3sets-64`: that screen's test of all 41,664
+//!   3-material sets;
 //! - `exact/relaxed-test`: one rigorous relaxed threshold test of the
 //!   3-set family of that context (per-column rule);
 //! - `exact/relaxed-order-8mat`: the exact stage's ordering pass, where
@@ -29,6 +34,7 @@ use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::io::defaults::reference_design;
 use cushion::search::bottleneck::{ContextChains, FamilyProblem, StaticLimits};
+use cushion::search::set_screen::SetScreen;
 use cushion::search::space::{Context, Family, MaterialSet, RuleMachine};
 use cushion::search::spec::AssignmentRule;
 use cushion::smooth::{smooth_design, SmoothOptions};
@@ -83,6 +89,30 @@ fn bench(c: &mut Criterion) {
                     RuleMachine::new(AssignmentRule::PerColumn, 1, 3, 2),
                 )
                 .may_be_feasible(c.force_of(1.2)),
+            )
+        })
+    });
+    // The set screen on the 64-material context: its pair tables at the
+    // ladder's first rung (every option read once, tabulated for it), and
+    // the test of every 3-set against them.
+    g.bench_function("set-screen-build-64", |b| {
+        b.iter(|| {
+            let c = ContextChains::build(&occ, &lib64, &ctx, &mats64, &limits).unwrap();
+            black_box(SetScreen::build(&c, c.force_of(1.03125)))
+        })
+    });
+    let c64 = ContextChains::build(&occ, &lib64, &ctx, &mats64, &limits).unwrap();
+    let screen = SetScreen::build(&c64, c64.force_of(1.03125));
+    let triples: Vec<[usize; 3]> = (0..64)
+        .flat_map(|a| (a + 1..64).flat_map(move |b| (b + 1..64).map(move |c| [a, b, c])))
+        .collect();
+    g.bench_function("set-screen-3sets-64", |b| {
+        b.iter(|| {
+            black_box(
+                triples
+                    .iter()
+                    .filter(|s| screen.may_be_feasible(&s[..]))
+                    .count(),
             )
         })
     });

@@ -3,10 +3,12 @@
 //! stage) on the embedded library extended to `N` materials with stiffened
 //! variants (`materials::variants`), for N = 64, 128 and 256, on all cores.
 //! Before timing, the 64-material run's certificate is checked against the
-//! regression values of `tests/library/set_pruning.rs`.
+//! regression values of `tests/library/set_pruning.rs`; after the
+//! 256-material samples, the process's peak resident memory is checked
+//! against issue 26's target of 2 GiB (run that size alone, so that the
+//! peak is its own: `cargo bench --bench search_scale -- default-256`).
 //!
-//! One sample of the 256-material search takes minutes: select a size, e.g.
-//! `cargo bench --bench search_scale -- default-64`.
+//! Select a size, e.g. `cargo bench --bench search_scale -- default-64`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::io::search_spec_file::{default_spec, validate_spec};
 use cushion::materials::variants::with_stiffer_variants;
@@ -31,6 +33,18 @@ fn search(n: usize) -> Certificate {
     }
 }
 
+/// The process's peak resident memory \[KiB\] (`VmHWM`; None off Linux).
+fn peak_kib() -> Option<u64> {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()?
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("search-scale");
     g.sample_size(10);
@@ -46,6 +60,15 @@ fn bench(c: &mut Criterion) {
             }
             b.iter(|| black_box(search(n).best))
         });
+        if n == 256 {
+            if let Some(kib) = peak_kib() {
+                eprintln!("search-scale/default-256: peak resident memory {kib} KiB");
+                assert!(
+                    kib <= 2 << 20,
+                    "the 256-material search peaked at {kib} KiB, above the 2 GiB target"
+                );
+            }
+        }
     }
     g.finish();
 }

@@ -44,6 +44,11 @@ impl SearchObserver for Clock {
         );
         self.stage = Some((stage, Instant::now()));
     }
+    fn note(&mut self, text: &str) {
+        if std::env::var_os("SCALE_TRACE").is_some() {
+            eprintln!("    {text}");
+        }
+    }
     fn progress(&mut self, p: &Progress) -> cushion::search::Control {
         if std::env::var_os("SCALE_TRACE").is_some() {
             eprintln!("    {} {}/{}", p.stage.as_str(), p.done, p.total);

@@ -335,14 +335,17 @@ impl ContextChains {
         self.heads[o].get_or_init(|| self.tabulate_option(o, self.head_rows))
     }
 
-    /// The head chains of option `o` without keeping them: the stored ones
-    /// if the option is tabulated (whole or its head), else tabulated now
-    /// and dropped by the caller. A screen over every option of a large
-    /// library ([`super::set_screen`]) reads each once, and keeping them
-    /// all would hold `M²` tables.
-    pub fn head_chains(&self, o: usize) -> std::borrow::Cow<'_, [Chain]> {
+    /// The chains of option `o` without keeping them, their heads only
+    /// unless `whole`: the stored ones if the option is tabulated that far,
+    /// else tabulated now and dropped by the caller. A screen over every
+    /// option of a large library ([`super::set_screen`]) reads each once,
+    /// and keeping them all would hold `M²` tables.
+    pub fn transient_chains(&self, o: usize, whole: bool) -> std::borrow::Cow<'_, [Chain]> {
         if let Some(full) = self.options[o].get() {
             return std::borrow::Cow::Borrowed(full);
+        }
+        if whole {
+            return std::borrow::Cow::Owned(self.tabulate_option(o, self.grid.forces_n.len()));
         }
         match self.heads[o].get() {
             Some(h) => std::borrow::Cow::Borrowed(h),

@@ -77,11 +77,11 @@ fn pair_index(m: usize, x: usize, y: usize) -> usize {
 
 impl SetScreen {
     /// The screen of `chains`' context at the largest column force `t_n`
-    /// \[N\] (at most the head tables' [`ContextChains::head_force_n`]), on
-    /// [`SCREEN_BINS`] bins of `[min_i D_i, Y_max]`. Each option's head
-    /// chains are read once (tabulated for the screen and dropped if the
-    /// option is not tabulated yet), so the screen holds `O(M²)` numbers
-    /// per column and bin, never `M²` tables.
+    /// \[N\], on [`SCREEN_BINS`] bins of `[min_i D_i, Y_max]`. Each
+    /// option's chains are read once (tabulated for the screen and dropped
+    /// if the option is not tabulated yet; their heads only when `t_n` is
+    /// within [`ContextChains::head_force_n`]), so the screen holds `O(M²)`
+    /// numbers per column and bin, never `M²` tables.
     pub fn build(chains: &ContextChains, t_n: f64) -> SetScreen {
         let bins = SCREEN_BINS;
         let m = chains.materials.len();
@@ -91,7 +91,8 @@ impl SetScreen {
         let forces = chains.grid.forces_n.as_slice();
         let kt = forces.partition_point(|&f| f < t_n.min(w));
         let ymax = chains.max_sink_m;
-        let first = chains.head_chains(0);
+        let whole = t_n > chains.head_force_n();
+        let first = chains.transient_chains(0, whole);
         let y0 = first
             .iter()
             .map(|c| c.drop_m[0])
@@ -145,7 +146,7 @@ impl SetScreen {
         let opt = |x: usize, y: usize| if two { x * m + y } else { x };
         let diag: Vec<Vec<f64>> = (0..m)
             .into_par_iter()
-            .map(|x| bounds(&chains.head_chains(opt(x, x))))
+            .map(|x| bounds(&chains.transient_chains(opt(x, x), whole)))
             .collect();
         // Row x: the pairs {x, y}, y ≥ x, in `pair_index` order; each mixed
         // option (x, y), (y, x) is read in the row of the smaller material.
@@ -155,8 +156,8 @@ impl SetScreen {
                 let mut row = Vec::with_capacity((m - x) * n * bins);
                 for y in x..m {
                     let mixed = (two && y != x).then(|| {
-                        let a = bounds(&chains.head_chains(opt(x, y)));
-                        let b = bounds(&chains.head_chains(opt(y, x)));
+                        let a = bounds(&chains.transient_chains(opt(x, y), whole));
+                        let b = bounds(&chains.transient_chains(opt(y, x), whole));
                         (a, b)
                     });
                     for j in 0..n * bins {
@@ -281,9 +282,6 @@ mod tests {
                         continue;
                     };
                     let t = found[0].max_force_n;
-                    if t > chains.head_force_n() {
-                        continue;
-                    }
                     checked += 1;
                     let pos: Vec<usize> = set.iter().map(|&m| m as usize).collect();
                     assert!(

@@ -324,9 +324,15 @@ fn interleaved(setup: &SearchSetup, todo: &[usize]) -> Vec<usize> {
     keyed.into_iter().map(|x| x.2 as usize).collect()
 }
 
-/// Thresholds (PMR) of the set screen's ladder, rising from the finest
-/// step of the ordering bisection of [`ORDER_BRACKET`].
-const SCREEN_LADDER: [f64; 5] = [1.03125, 1.0625, 1.125, 1.25, 1.5];
+/// The set screen's first threshold (PMR): the finest step of the
+/// ordering bisection of [`ORDER_BRACKET`].
+const FIRST_RUNG: f64 = 1.03125;
+
+/// The rung after `pmr` on the set screen's ladder: twice as far above 1
+/// (1.03125, 1.0625, 1.125, 1.25, 1.5, 2, 3, 5, …).
+fn next_rung(pmr: f64) -> f64 {
+    1.0 + 2.0 * (pmr - 1.0)
+}
 
 /// Whether each family of `families` passes the set screen
 /// ([`super::set_screen`]) at PMR `level`: false proves that no design of
@@ -399,8 +405,18 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     // passes are queued (their heads tabulated now, in parallel); the
     // others wait `parked`, with the screen's bound, for a higher rung
     // the threshold may never need.
-    let mut rung = 0;
-    let first = screen_level(setup, &todo, SCREEN_LADDER[0]);
+    //
+    // A surface search queues every family instead (no screen): its optima
+    // lie near PMR 2, where the screen passes most families, and a screen
+    // of its 608-cell stacks costs tens of seconds at 64 materials
+    // (docs/search.md).
+    let screened = !setup.spec.space.is_surface();
+    let mut parked_bound = FIRST_RUNG;
+    let first = if screened {
+        screen_level(setup, &todo, FIRST_RUNG)
+    } else {
+        vec![true; todo.len()]
+    };
     let likely: Vec<usize> = todo
         .iter()
         .zip(&first)
@@ -408,6 +424,14 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         .map(|(&f, _)| f)
         .collect();
     tabulate_options(setup, &likely, true);
+    if screened {
+        r.obs.note(&format!(
+            "exact: the set screen at PMR {} queued {} of {} families; the others wait with that bound",
+            FIRST_RUNG,
+            likely.len(),
+            todo.len()
+        ));
+    }
     // A shard of `N` holds about `1/N` of the families, so its `K`-th best
     // optimum would be the space's `K·N`-th: it prunes with its `⌈K/N⌉`-th
     // best instead. That may prune a family the whole search needs; the
@@ -429,11 +453,13 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
         std::collections::BTreeSet::new();
     let mut parked: Vec<usize> = Vec::new();
     for (&f, &ok) in todo.iter().zip(&first) {
-        let (lo, hi) = if ok {
-            (ORDER_BRACKET.0, SCREEN_LADDER[0])
+        let (lo, hi) = if !screened {
+            ORDER_BRACKET
+        } else if ok {
+            (ORDER_BRACKET.0, FIRST_RUNG)
         } else {
             parked.push(f);
-            (SCREEN_LADDER[0], ORDER_BRACKET.1)
+            (FIRST_RUNG, ORDER_BRACKET.1)
         };
         open[f] = Some(Open { hi, steps: 0 });
         if ok {
@@ -480,32 +506,42 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
             batch.push((f, f64::from_bits(lo), o));
         }
         if batch.is_empty() {
-            let lo = SCREEN_LADDER[rung];
-            if !parked.is_empty() && lo <= t {
-                // The threshold reaches the parked families: the next rung
-                // queues those it passes, bracket [lo, rung]; above the
-                // last rung, all of them, bracket [lo, 2].
-                let next = SCREEN_LADDER.get(rung + 1).copied();
-                let pass = match next {
-                    Some(level) => screen_level(setup, &parked, level),
-                    None => vec![true; parked.len()],
+            if !parked.is_empty() && parked_bound < t {
+                // The threshold may reach the parked families: the screen at
+                // the next rung, or at the threshold itself if lower, queues
+                // those it passes, bracket [bound, level]; the others stay
+                // parked with the level as their bound. At a level where
+                // every force may reach W nothing more can be screened:
+                // all are queued.
+                let level = next_rung(parked_bound).min(t);
+                let top = chains(setup, parked[0]).n_columns as f64;
+                let pass = if level >= top {
+                    vec![true; parked.len()]
+                } else {
+                    screen_level(setup, &parked, level)
                 };
-                let hi = next.unwrap_or(ORDER_BRACKET.1);
                 let mut still = Vec::new();
                 for (&f, ok) in parked.iter().zip(pass) {
                     if ok {
-                        open[f] = Some(Open { hi, steps: 0 });
-                        queue.insert((lo.to_bits(), hi.to_bits(), rank[f] as usize));
+                        open[f] = Some(Open {
+                            hi: level,
+                            steps: 0,
+                        });
+                        queue.insert((parked_bound.to_bits(), level.to_bits(), rank[f] as usize));
                     } else {
                         still.push(f);
                     }
                 }
+                r.obs.note(&format!(
+                    "exact: the set screen at PMR {level:.6} queued {} of the {} families parked at PMR {parked_bound:.6}",
+                    parked.len() - still.len(),
+                    parked.len(),
+                ));
                 parked = still;
-                if next.is_some() {
-                    rung += 1;
-                }
+                parked_bound = level;
                 continue;
             }
+            let lo = parked_bound;
             // Whatever is still parked lies above the threshold.
             for f in parked.drain(..) {
                 state.families[f] = Some(FamilyRecord {
