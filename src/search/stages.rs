@@ -125,6 +125,12 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
             return Ok(solved);
         }
         setup.build_chains(&todo)?;
+        // The set screen at the threshold first: a family it fails holds no
+        // design within `t` (its bound becomes `t`); only the others are solved.
+        let todo = screened_at(setup, state, todo, t);
+        if todo.is_empty() {
+            continue;
+        }
         tabulate_options(setup, &todo, false);
         let out: Vec<FamilyRecord> = todo
             .par_iter()
@@ -135,6 +141,31 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
         }
         solved += todo.len();
     }
+}
+
+/// The pruned families `todo` (ascending) the set screen passes at PMR
+/// `level`; those it fails are given the bound `level` (a proven one:
+/// no design of theirs has every force within it). A surface search keeps
+/// them all (it has no screen, see [`exact`]).
+fn screened_at(
+    setup: &SearchSetup,
+    state: &mut SearchState,
+    todo: Vec<usize>,
+    level: f64,
+) -> Vec<usize> {
+    if setup.spec.space.is_surface() || todo.is_empty() {
+        return todo;
+    }
+    let pass = screen_level(setup, &todo, level);
+    let mut kept = Vec::new();
+    for (f, ok) in todo.into_iter().zip(pass) {
+        if ok {
+            kept.push(f);
+        } else if let Some(r) = state.families[f].as_mut() {
+            r.lower_bound_pmr = Some(r.lower_bound_pmr.map_or(level, |lo| lo.max(level)));
+        }
+    }
+    kept
 }
 
 /// The record of family `f` solved with threshold `t` (PMR).
@@ -157,8 +188,19 @@ fn solve_family(setup: &SearchSetup, f: usize, t: f64) -> FamilyRecord {
                 .map(|f| (c.pmr_of(f.max_force_n), f.candidate))
                 .collect(),
         },
+        // Pruned at the cap: its optimum lies above `t`, whose force
+        // `cap` may come back from PMR one rounding below `t`; the bound is
+        // kept at `t` so that no later pass (the merge's repair) takes the
+        // family for one below its threshold and solves it again.
         FamilyOutcome::Pruned { lower_bound_n } => FamilyRecord {
-            lower_bound_pmr: lower_bound_n.is_finite().then(|| c.pmr_of(lower_bound_n)),
+            lower_bound_pmr: lower_bound_n.is_finite().then(|| {
+                let lo = c.pmr_of(lower_bound_n);
+                if lower_bound_n >= cap {
+                    lo.max(t)
+                } else {
+                    lo
+                }
+            }),
             designs: vec![],
         },
     }
@@ -276,6 +318,12 @@ fn refine_near_misses(
             (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
         })
         .collect();
+    let near_ids: Vec<usize> = near.iter().map(|x| x.0).collect();
+    let kept: std::collections::HashSet<usize> =
+        screened_at(setup, state, near_ids, t + NEAR_MISS_PMR)
+            .into_iter()
+            .collect();
+    let near: Vec<(usize, f64, f64)> = near.into_iter().filter(|x| kept.contains(&x.0)).collect();
     let reach = t + NEAR_MISS_SOLVE_PMR;
     let refined: Vec<(FamilyRecord, bool)> = near
         .par_iter()

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Version of the checkpointed state.
-pub const STATE_VERSION: u32 = 4;
+pub const STATE_VERSION: u32 = 5;
 
 /// Errors of a search (bad setup; numerical outcomes are data).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -190,7 +190,9 @@ pub struct SearchState {
     pub stage: Stage,
     /// The shard this state belongs to (None: the whole search).
     pub shard: Option<Shard>,
-    /// Exact stage: one record per family, by canonical family index.
+    /// Exact stage: one record per family, by canonical family index
+    /// (None: not settled yet). Written as runs ([`family_runs`]).
+    #[serde(with = "family_runs")]
     pub families: Vec<Option<FamilyRecord>>,
     /// Candidates handed to the dynamic stages (fixed when the exact stage ends).
     pub candidates: Option<Vec<Candidate>>,
@@ -377,5 +379,159 @@ impl Shard {
 impl std::fmt::Display for Shard {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// The family records as JSON: a list whose entries are a record, `null`
+/// (not settled yet), or `{"repeat": n, "record": R}` for `n ≥ 2`
+/// consecutive families with the same entry `R` (a record without designs,
+/// or `null`). A 256-material space has 1.1·10⁷ families, nearly all
+/// pruned with one of a few bounds, in long runs: their checkpoint is
+/// kilobytes instead of half a gigabyte.
+pub mod family_runs {
+    use super::FamilyRecord;
+    use serde::de::{SeqAccess, Visitor};
+    use serde::ser::SerializeSeq;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// One entry of the list.
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    pub enum Entry {
+        /// `repeat` families with the same `record`.
+        Repeat {
+            /// How many (at least 2).
+            repeat: usize,
+            /// Their entry.
+            record: Option<FamilyRecord>,
+        },
+        /// One family's entry.
+        One(Option<FamilyRecord>),
+    }
+
+    impl Entry {
+        /// Families the entry stands for.
+        pub fn families(&self) -> usize {
+            match self {
+                Entry::Repeat { repeat, .. } => *repeat,
+                Entry::One(_) => 1,
+            }
+        }
+    }
+
+    /// Writes `records` as runs.
+    pub fn serialize<S: Serializer>(
+        records: &[Option<FamilyRecord>],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let mut runs: Vec<(usize, usize)> = Vec::new();
+        for (i, r) in records.iter().enumerate() {
+            let repeatable = r.as_ref().is_none_or(|r| r.designs.is_empty());
+            match runs.last_mut() {
+                Some((start, len)) if repeatable && records[*start] == *r => *len += 1,
+                _ => runs.push((i, 1)),
+            }
+        }
+        let mut seq = s.serialize_seq(Some(runs.len()))?;
+        for (start, len) in runs {
+            if len >= 2 {
+                seq.serialize_element(&Entry::Repeat {
+                    repeat: len,
+                    record: records[start].clone(),
+                })?;
+            } else {
+                seq.serialize_element(&records[start])?;
+            }
+        }
+        seq.end()
+    }
+
+    /// Reads runs back into one entry per family; a run of fewer than two
+    /// is refused.
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<Option<FamilyRecord>>, D::Error> {
+        struct Runs;
+        impl<'de> Visitor<'de> for Runs {
+            type Value = Vec<Option<FamilyRecord>>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a list of family records and runs")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+                let mut out = Vec::new();
+                while let Some(e) = seq.next_element::<Entry>()? {
+                    match e {
+                        Entry::Repeat { repeat, record } => {
+                            if repeat < 2 {
+                                return Err(serde::de::Error::custom(format!(
+                                    "a run of {repeat} family records (runs hold at least 2)"
+                                )));
+                            }
+                            out.extend(std::iter::repeat_n(record, repeat));
+                        }
+                        Entry::One(r) => out.push(r),
+                    }
+                }
+                Ok(out)
+            }
+        }
+        d.deserialize_seq(Runs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::search::space::Context;
+
+    #[derive(Serialize, Deserialize, PartialEq, Debug)]
+    struct Records(#[serde(with = "family_runs")] Vec<Option<FamilyRecord>>);
+
+    /// Runs are written for repeated entries without designs only, and
+    /// read back to the same records, one per family.
+    #[test]
+    fn family_records_round_trip_through_their_runs() {
+        let pruned = |b: f64| {
+            Some(FamilyRecord {
+                lower_bound_pmr: Some(b),
+                designs: vec![],
+            })
+        };
+        let ctx = Context {
+            shaped: false,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: None,
+        };
+        let solved = Some(FamilyRecord {
+            lower_bound_pmr: Some(1.1),
+            designs: vec![(1.2, Candidate::new(&ctx, &[0, 1], &[0, 1]))],
+        });
+        let mut records = vec![None; 5];
+        records.extend(vec![pruned(1.03125); 1000]);
+        records.push(solved.clone());
+        records.push(solved.clone());
+        records.push(pruned(1.0625));
+        records.extend(vec![
+            Some(FamilyRecord {
+                lower_bound_pmr: None,
+                designs: vec![]
+            });
+            3
+        ]);
+        records.push(None);
+        let text = serde_json::to_string(&Records(records.clone())).unwrap();
+        assert_eq!(
+            text.matches("repeat").count(),
+            3,
+            "runs of the nulls, the 1.03125 bounds and the infeasible: {text}"
+        );
+        assert!(text.len() < 600, "{} bytes", text.len());
+        let back: Records = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.0, records);
+        let bad = r#"[{"repeat": 1, "record": null}]"#;
+        let e = serde_json::from_str::<Records>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a run of 1 family records"), "{e}");
     }
 }

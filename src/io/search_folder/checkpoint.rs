@@ -27,10 +27,10 @@ pub struct CheckpointError {
 
 /// The state as the checkpoint file's text: its JSON, sealed.
 pub fn to_json(state: &SearchState) -> String {
-    // Room for the whole text at once (a large search's is megabytes, made
-    // again at every checkpoint): ~40 bytes per pruned family record, more
-    // for the few solved ones, and the candidates' evaluations.
-    let mut text = Vec::with_capacity(64 * state.families.len() + (1 << 20));
+    // Room for the whole text at once (made again at every checkpoint):
+    // the family records are written as runs, so what dominates is the
+    // solved families' designs and the candidates' evaluations.
+    let mut text = Vec::with_capacity(1 << 20);
     serde_json::to_writer(&mut text, state)
         .expect("the search state holds only finite numbers and strings");
     seal(std::str::from_utf8(&text).expect("serde_json writes UTF-8"))
@@ -181,8 +181,45 @@ impl<'de> serde::Deserialize<'de> for Skimmed {
     }
 }
 
-/// The length of a JSON array, its elements skipped.
+/// The families a list of family entries stands for
+/// ([`crate::search::state::family_runs`]), its records skipped.
 struct Count(usize);
+
+/// The families one entry stands for: its `repeat`, or 1.
+struct Families(usize);
+
+impl<'de> serde::Deserialize<'de> for Families {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Entry;
+        impl<'de> serde::de::Visitor<'de> for Entry {
+            type Value = Families;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a family record, null or a run")
+            }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<Families, E> {
+                Ok(Families(1))
+            }
+            fn visit_none<E: serde::de::Error>(self) -> Result<Families, E> {
+                Ok(Families(1))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Families, A::Error> {
+                let mut n = 1;
+                while let Some(key) = map.next_key::<String>()? {
+                    if key == "repeat" {
+                        n = map.next_value::<usize>()?;
+                    } else {
+                        map.next_value::<serde::de::IgnoredAny>()?;
+                    }
+                }
+                Ok(Families(n))
+            }
+        }
+        d.deserialize_any(Entry)
+    }
+}
 
 impl<'de> serde::Deserialize<'de> for Count {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -197,8 +234,8 @@ impl<'de> serde::Deserialize<'de> for Count {
                 mut seq: A,
             ) -> Result<Count, A::Error> {
                 let mut n = 0;
-                while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
-                    n += 1;
+                while let Some(Families(k)) = seq.next_element::<Families>()? {
+                    n += k;
                 }
                 Ok(Count(n))
             }
