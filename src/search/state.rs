@@ -419,6 +419,11 @@ pub mod family_runs {
         }
     }
 
+    /// The most family records a list may hold: 2²⁸, far above any space
+    /// a search can run (contexts × 3-sets of 512 materials is 8.9·10⁷),
+    /// so that a damaged run count is refused instead of allocated.
+    pub const MAX_FAMILIES: usize = 1 << 28;
+
     /// Writes `records` as runs.
     pub fn serialize<S: Serializer>(
         records: &[Option<FamilyRecord>],
@@ -465,6 +470,11 @@ pub mod family_runs {
                             if repeat < 2 {
                                 return Err(serde::de::Error::custom(format!(
                                     "a run of {repeat} family records (runs hold at least 2)"
+                                )));
+                            }
+                            if repeat > MAX_FAMILIES - out.len() {
+                                return Err(serde::de::Error::custom(format!(
+                                    "more than {MAX_FAMILIES} family records (a run of {repeat})"
                                 )));
                             }
                             out.extend(std::iter::repeat_n(record, repeat));
@@ -533,5 +543,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("a run of 1 family records"), "{e}");
+        let huge = r#"[null, {"repeat": 268435456, "record": null}]"#;
+        let e = serde_json::from_str::<Records>(huge)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("more than 268435456 family records"), "{e}");
     }
 }
