@@ -5,7 +5,7 @@
 //! Before timing, the 64-material run's certificate is checked against the
 //! regression values of `tests/library/set_pruning.rs`; after the
 //! 256-material samples, the process's peak resident memory is checked
-//! against issue 26's target of 2 GiB (run that size alone, so that the
+//! against the catalogue target of 2 GiB (run that size alone, so that the
 //! peak is its own: `cargo bench --bench search_scale -- default-256`).
 //!
 //! Select a size, e.g. `cargo bench --bench search_scale -- default-64`.
