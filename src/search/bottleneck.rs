@@ -56,6 +56,7 @@
 use super::chain::{
     piece_strains, piece_strains_completed, tissue_table, Chain, ForceGrid, StrainTable,
 };
+use super::drops::{is_valid_base, is_valid_term, DropView};
 use super::space::{Candidate, Context, Family, RuleMachine};
 use crate::contact::fast_law::{FastLaw, FastTissue};
 use crate::contact::{ContactError, ContactSystem};
@@ -68,6 +69,13 @@ use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 /// The largest PMR the head tables answer ([`FamilyProblem::for_ordering`]):
 /// the top of the exact stage's ordering bracket.
 pub const HEAD_PMR: f64 = 2.0;
+
+/// Columns from which a context with one thickness per layer sums its
+/// drop tables from shared parts ([`super::drops`]). A strip's 13 columns
+/// keep stored tables, whose heads save their time and memory; a
+/// surface's hundreds of cells would hold hundreds of copies of each
+/// option's terms.
+pub const SUMMED_FROM_COLUMNS: usize = 32;
 
 /// Fine intervals of the force grid, on `[0, 3 W/n]` (PMR ≤ 3).
 const FINE_INTERVALS: usize = 384;
@@ -127,6 +135,33 @@ struct OptionInputs {
     limits: StaticLimits,
     /// Piece strain tables by (law address, load bits), computed on first use.
     tables: PieceTables,
+    /// The parts of summed drop tables ([`super::drops::Drops::Sum`]), when
+    /// every column has the same piece thicknesses (a flat surface);
+    /// None: every table is stored.
+    summed: Option<SummedParts>,
+}
+
+/// The shared parts of a context's summed drop tables: each column's
+/// `D_i + δ_T(F_k)` and each piece's `L ε(F_k)` by (law address, load
+/// bits, thickness bits), computed on first use.
+#[derive(Debug)]
+struct SummedParts {
+    base: Vec<Arc<[f64]>>,
+    terms: Mutex<HashMap<(usize, u64, u64), Option<Arc<[f64]>>>>,
+}
+
+impl Clone for SummedParts {
+    fn clone(&self) -> SummedParts {
+        SummedParts {
+            base: self.base.clone(),
+            terms: Mutex::new(
+                self.terms
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .clone(),
+            ),
+        }
+    }
 }
 
 /// A piece's strain table `ε((F_k + W)/A)`, shared by every chain with that
@@ -262,9 +297,33 @@ impl ContextChains {
         let tissue_m: Vec<Vec<f64>> = (0..n)
             .map(|i| tissue_table(&FastTissue::new(&occupant.tissue_law(i)), &grid))
             .collect();
+        // Summed tables when each layer's thickness is one value over many
+        // columns: the pieces' terms are then one table per option for
+        // every column.
+        let uniform = thick
+            .iter()
+            .all(|layer| layer.iter().all(|t| t.to_bits() == layer[0].to_bits()));
+        let summed = if uniform && n >= SUMMED_FROM_COLUMNS {
+            let base: Vec<Arc<[f64]>> = (0..n)
+                .map(|i| Chain::column_base(clear[i], &tissue_m[i]).into())
+                .collect();
+            base.iter()
+                .all(|b| is_valid_base(b))
+                .then(|| SummedParts {
+                    base,
+                    terms: Mutex::new(HashMap::new()),
+                })
+        } else {
+            None
+        };
+        // Summed tables are whole from the start (a head would save no
+        // memory: their parts are per option, not per column).
         let head_top = HEAD_PMR * weight_n / n as f64;
-        let head_rows =
-            (grid.forces_n.partition_point(|&f| f < head_top) + 1).min(grid.forces_n.len());
+        let head_rows = if summed.is_some() {
+            grid.forces_n.len()
+        } else {
+            (grid.forces_n.partition_point(|&f| f < head_top) + 1).min(grid.forces_n.len())
+        };
         Ok(ContextChains {
             context: *context,
             materials: materials.to_vec(),
@@ -284,6 +343,7 @@ impl ContextChains {
                 tissue_m,
                 limits: *limits,
                 tables: PieceTables::default(),
+                summed,
             },
         })
     }
@@ -332,6 +392,9 @@ impl ContextChains {
         if let Some(full) = self.options[o].get() {
             return full;
         }
+        if self.inputs.summed.is_some() {
+            return self.option(o);
+        }
         self.heads[o].get_or_init(|| self.tabulate_option(o, self.head_rows))
     }
 
@@ -344,7 +407,7 @@ impl ContextChains {
         if let Some(full) = self.options[o].get() {
             return std::borrow::Cow::Borrowed(full);
         }
-        if whole {
+        if whole || self.inputs.summed.is_some() {
             return std::borrow::Cow::Owned(self.tabulate_option(o, self.grid.forces_n.len()));
         }
         match self.heads[o].get() {
@@ -403,6 +466,9 @@ impl ContextChains {
         .expect("ContextChains::build checked what from_parts can refuse (occupant, layer count)");
         let area = inp.occupant.column_area_m2();
         let lim = &inp.limits;
+        // The option's piece terms, found once and reused by the columns
+        // whose pieces have the same keys (all of them on a flat surface).
+        let mut local: Vec<((usize, u64, u64), Option<Arc<[f64]>>)> = Vec::new();
         sys.columns
             .iter()
             .enumerate()
@@ -414,12 +480,49 @@ impl ContextChains {
                     lim.max_foam_strain,
                     lim.no_tissue_bottoming,
                 );
-                let tables: Vec<StrainTable> = ch
-                    .piece_keys()
+                let keys = ch.piece_keys();
+                let tables: Vec<StrainTable> = keys
                     .iter()
                     .map(|(law, load)| inp.tables.get(law, *load, area, &self.grid, rows))
                     .collect();
-                ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows);
+                let terms = inp.summed.as_ref().and_then(|parts| {
+                    let thick = ch.piece_thicknesses_m();
+                    keys.iter()
+                        .zip(&tables)
+                        .zip(thick)
+                        .map(|(((law, load), e), l)| {
+                            let key = (Arc::as_ptr(law) as usize, load.to_bits(), l.to_bits());
+                            if let Some((_, t)) = local.iter().find(|(k, _)| *k == key) {
+                                return t.clone();
+                            }
+                            let t = parts
+                                .terms
+                                .lock()
+                                .unwrap_or_else(PoisonError::into_inner)
+                                .get(&key)
+                                .cloned();
+                            let t = t.unwrap_or_else(|| {
+                                let v: Vec<f64> = e.iter().map(|&e| l * e).collect();
+                                let t = is_valid_term(&v).then(|| Arc::from(v));
+                                parts
+                                    .terms
+                                    .lock()
+                                    .unwrap_or_else(PoisonError::into_inner)
+                                    .entry(key)
+                                    .or_insert(t)
+                                    .clone()
+                            });
+                            local.push((key, t.clone()));
+                            t
+                        })
+                        .collect::<Option<Vec<Arc<[f64]>>>>()
+                        .map(|terms| (parts.base[i].clone(), terms))
+                });
+                match terms {
+                    Some((base, terms)) if rows == self.grid.forces_n.len() => ch
+                        .tabulate_summed(base, terms, tables, &self.grid, self.weight_n, rows),
+                    _ => ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows),
+                }
                 ch
             })
             .collect()
@@ -450,7 +553,7 @@ pub struct FamilyProblem<'a> {
     cap_index: Vec<usize>,
     /// Per (column, option), `i·no + o`: the table of drops, and its first
     /// drop (the drop at zero force).
-    drops: Vec<&'a [f64]>,
+    drops: Vec<DropView<'a>>,
     drop0: Vec<f64>,
     machine: RuleMachine,
     /// The largest threshold \[N\] the relaxed test answers (∞; a problem
@@ -586,10 +689,10 @@ impl<'a> FamilyProblem<'a> {
         let cap_index = (0..n * no)
             .map(|k| option_chains[k % no][k / no].cap_index)
             .collect();
-        let drops: Vec<&'a [f64]> = (0..n * no)
-            .map(|k| option_chains[k % no][k / no].drop_m.as_slice())
+        let drops: Vec<DropView<'a>> = (0..n * no)
+            .map(|k| option_chains[k % no][k / no].drops.view())
             .collect();
-        let drop0 = drops.iter().map(|d| d[0]).collect();
+        let drop0 = drops.iter().map(|d| d.at(0)).collect();
         let limit_n = if head {
             chains.head_force_n()
         } else {
@@ -748,9 +851,9 @@ impl<'a> FamilyProblem<'a> {
                     ktau[k] = kk;
                     let d = self.drops[k];
                     if kk > 0 {
-                        ysat[k] = d[kk - 1];
+                        ysat[k] = d.at(kk - 1);
                     }
-                    let y = d.get(kk).copied().unwrap_or(f64::INFINITY);
+                    let y = d.get(kk).unwrap_or(f64::INFINITY);
                     yhi[k] = y;
                     if y < ymax {
                         ys.push(y);
@@ -792,7 +895,7 @@ impl<'a> FamilyProblem<'a> {
                         continue;
                     }
                     if y > self.drop0[k] && y < ysat[k] && tau[k] > best {
-                        let p = advance_partition(&self.drops[k][..ktau[k]], at[k], y);
+                        let p = self.drops[k].prefix(ktau[k]).advance_partition(at[k], y);
                         at[k] = p;
                         best = best.max(forces[p]);
                     }
@@ -932,10 +1035,26 @@ impl<'a> FamilyProblem<'a> {
 
     /// The exact test: a design with every column force `≤ t_n` under the
     /// constraints and the assignment rule, or None if there is none.
+    ///
+    /// The events are scanned upwards, and at each one the rule-free sum of
+    /// the tables' upper bounds over the options alive there,
+    /// `R(y) = Σ_i max_{y ≤ Y_io} min(F⁺_io(y), τ_io)`, must reach `W` before
+    /// anything finer is tried. Two monotone envelopes of `R` (as in
+    /// [`Self::may_be_feasible`]) cut the events to a window first, found by
+    /// bisection: `U(y) = Σ_i max_{alive} τ_io` (nonincreasing) and
+    /// `G(y) = Σ_i max_{all} min(F⁺_io(y), τ_io)` (nondecreasing); outside
+    /// the window `R < W`, so no event there passes, and the answer is the
+    /// same, bit for bit, as scanning every event. On a surface of 608
+    /// cells an exact test would otherwise read `(n·no)²` table brackets.
+    /// Inside the window the brackets are found by galloping from the
+    /// previous event's (the events ascend), the same indices as a fresh
+    /// search.
     pub fn feasible_design(&self, t_n: f64) -> Option<FoundDesign> {
         let n = self.chains.n_columns;
         let no = self.machine.n_options();
         let grid = &self.chains.grid;
+        let forces = grid.forces_n.as_slice();
+        let top = grid.top_n();
         let ymax = self.chains.max_sink_m;
         let w = self.chains.weight_n;
         let mut tau = vec![0.0; n * no];
@@ -957,9 +1076,62 @@ impl<'a> FamilyProblem<'a> {
         ys.push(ymax);
         ys.sort_by(|a, b| a.total_cmp(b));
         ys.dedup();
+        // The table bracket of F_io(y): [0, 0] out of contact, [top, ∞)
+        // beyond the table, else the grid segment at partition point `p`
+        // of the drops, galloped from `at` (at or below it).
+        let bracket = |j: usize, y: f64, at: &mut usize| -> (f64, f64) {
+            let d = self.drops[j];
+            if y <= d.at(0) {
+                (0.0, 0.0)
+            } else if y >= d.at(d.len() - 1) {
+                (top, f64::INFINITY)
+            } else {
+                let p = d.advance_partition(*at, y);
+                *at = p;
+                (forces[p - 1], forces[p])
+            }
+        };
+        // U(y) ≥ W (false if some column has no option alive).
+        let u_reaches = |y: f64| -> bool {
+            let mut sum = 0.0;
+            for i in 0..n {
+                let mut best = f64::NEG_INFINITY;
+                for j in i * no..(i + 1) * no {
+                    if y <= yev[j] {
+                        best = best.max(tau[j]);
+                    }
+                }
+                if best == f64::NEG_INFINITY {
+                    return false;
+                }
+                sum += best;
+            }
+            sum >= w
+        };
+        let end = ys.partition_point(|&y| u_reaches(y));
+        // G(y) < W (or a column without options). Its terms are each at
+        // least R's, summed in the same order, so G ≥ R in floating point.
+        let g_short = |y: f64| -> bool {
+            let mut sum = 0.0;
+            for i in 0..n {
+                let mut best = f64::NEG_INFINITY;
+                for j in i * no..(i + 1) * no {
+                    if yev[j] > f64::NEG_INFINITY {
+                        best = best.max(bracket(j, y, &mut 0).1.min(tau[j]));
+                    }
+                }
+                if best == f64::NEG_INFINITY {
+                    return true;
+                }
+                sum += best;
+            }
+            sum < w
+        };
+        let first = ys[..end].partition_point(|&y| g_short(y));
+        let mut at = vec![0usize; n * no];
         let mut val = vec![f64::NEG_INFINITY; n * no];
         let mut lo_val = vec![f64::NEG_INFINITY; n * no];
-        'y: for &y in &ys {
+        'y: for &y in &ys[first..end] {
             // Rigorous brackets of every admissible force from the tables.
             let mut relaxed = 0.0;
             for i in 0..n {
@@ -967,12 +1139,7 @@ impl<'a> FamilyProblem<'a> {
                 for o in 0..no {
                     let j = i * no + o;
                     if y <= yev[j] {
-                        let ch = self.chain(o, i);
-                        let (lo, hi) = match ch.segment(y) {
-                            Some(None) => (0.0, 0.0),
-                            Some(Some(k)) => (grid.forces_n[k], grid.forces_n[k + 1]),
-                            None => (grid.top_n(), f64::INFINITY),
-                        };
+                        let (lo, hi) = bracket(j, y, &mut at[j]);
                         val[j] = hi.min(tau[j]);
                         lo_val[j] = lo.min(tau[j]);
                         best = best.max(val[j]);
@@ -1111,7 +1278,7 @@ impl<'a> FamilyProblem<'a> {
         };
         let mut hi = y_above;
         let mut lo = (0..n)
-            .map(|i| self.chain(options[i], i).drop_m[0])
+            .map(|i| self.chain(options[i], i).drops.at(0))
             .fold(f64::INFINITY, f64::min);
         let (mut flo, mut fhi) = (total(lo) - w, total(hi) - w);
         // Illinois regula falsi, bracketed.
@@ -1266,30 +1433,6 @@ impl<'a> FamilyProblem<'a> {
             found,
         }
     }
-}
-
-/// The partition point `#{x ≤ y}` of the nondecreasing `d`, given one at or
-/// below it (`p`, the point of a smaller `y`): galloping from `p`, so a short
-/// advance costs a comparison or two and a long one a logarithmic search.
-#[inline]
-fn advance_partition(d: &[f64], p: usize, y: f64) -> usize {
-    if p >= d.len() || d[p] > y {
-        return p;
-    }
-    // d[..=p] ≤ y: gallop for an index above it.
-    let (mut lo, mut step) = (p + 1, 1);
-    let hi = loop {
-        let probe = lo + step - 1;
-        if probe >= d.len() {
-            break d.len();
-        }
-        if d[probe] > y {
-            break probe;
-        }
-        lo = probe + 1;
-        step *= 2;
-    };
-    lo + d[lo..hi].partition_point(|&x| x <= y)
 }
 
 fn cap_or_inf(cap: f64, weight: f64, asked: f64) -> f64 {
@@ -1554,7 +1697,7 @@ mod tests {
                 &chains.grid,
             );
             let lazy = &chains.option(5 * m + 1)[i];
-            assert_eq!(eager.drop_m, lazy.drop_m, "column {}", i + 1);
+            assert_eq!(eager.drops, lazy.drops, "column {}", i + 1);
             assert_eq!(eager.cap_n, lazy.cap_n);
         }
         // Head first, then completed (tables and piece tables continued):
@@ -1563,7 +1706,7 @@ mod tests {
         let heads: Vec<usize> = fresh
             .option_head(5 * m + 1)
             .iter()
-            .map(|c| c.drop_m.len())
+            .map(|c| c.drops.len())
             .collect();
         assert!(
             heads.iter().all(|&r| r < fresh.grid.forces_n.len()),
@@ -1581,12 +1724,68 @@ mod tests {
             );
             let done = &fresh.option(5 * m + 1)[i];
             assert_eq!(
-                eager.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
-                done.drop_m.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                eager.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                done.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
                 "column {}",
                 i + 1
             );
             assert_eq!(eager.cap_index, done.cap_index);
+        }
+    }
+
+    /// On a flat surface (608 cells) the drop tables are sums of shared
+    /// parts; every entry equals the stored table of the stack's own
+    /// eager chain, bit for bit, and so do the tests that read them.
+    #[test]
+    fn summed_surface_tables_equal_stored_ones_bit_for_bit() {
+        use crate::search::drops::Drops;
+        let (_, lib, all, limits) = embedded();
+        let occ = crate::io::defaults::reference_surface().occupant;
+        assert!(occ.n_columns() >= SUMMED_FROM_COLUMNS);
+        let ctx = Context {
+            shaped: false,
+            upper_thickness_um: 40_000,
+            lower_thickness_um: Some(40_000),
+        };
+        let chains = ContextChains::build(&occ, &lib, &ctx, &all, &limits).unwrap();
+        let m = all.len();
+        for (up, lo) in [(5, 1), (2, 2), (0, 7)] {
+            let o = up * m + lo;
+            let c = Candidate::new(&ctx, &vec![all[up]; occ.n_columns()], &vec![all[lo]; occ.n_columns()]);
+            let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
+            let laws: Vec<Arc<FastLaw>> = sys
+                .materials
+                .iter()
+                .map(|m| Arc::new(FastLaw::new(&m.law)))
+                .collect();
+            let summed = chains.option(o);
+            // The heads are the whole tables.
+            assert_eq!(chains.option_head(o).len(), summed.len());
+            for (i, col) in sys.columns.iter().enumerate() {
+                let eager = Chain::new(
+                    col,
+                    &laws,
+                    col.area_m2,
+                    limits.max_foam_strain,
+                    limits.no_tissue_bottoming,
+                    &chains.grid,
+                );
+                assert!(matches!(eager.drops, Drops::Stored(_)));
+                assert!(matches!(summed[i].drops, Drops::Sum { .. }), "cell {i}");
+                assert_eq!(
+                    eager.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    summed[i].drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    "option ({up}, {lo}), cell {i}"
+                );
+                assert_eq!(eager.cap_index, summed[i].cap_index);
+                for y in [0.0, 0.02, 0.05, 0.08] {
+                    assert_eq!(eager.segment(y), summed[i].segment(y));
+                    assert_eq!(
+                        eager.force_at(y, &chains.grid).to_bits(),
+                        summed[i].force_at(y, &chains.grid).to_bits()
+                    );
+                }
+            }
         }
     }
 

@@ -23,6 +23,7 @@
 //! `ε_j ≤ ε_max ⇔ F ≤ A σ_j(ε_max) − W_j`, and tissue bottoming
 //! `δ_T/T⁰ < 0.95 ⇔ F < F_k(0.95 T⁰)`, both monotone in `F`.
 
+pub use super::drops::Drops;
 use crate::contact::fast_law::{FastLaw, FastTissue};
 use crate::contact::Column;
 use crate::materials::law::inversion_settings;
@@ -87,8 +88,9 @@ pub struct Chain {
     area_m2: f64,
     /// Largest force the constraints allow \[N\] (∞ when unconstrained).
     pub cap_n: f64,
-    /// Exact drops `d(F_k)` \[m\] on the grid.
-    pub drop_m: Vec<f64>,
+    /// Exact drops `d(F_k)` \[m\] on the grid, stored or summed from
+    /// shared parts ([`Drops`]).
+    pub drops: Drops,
     /// The first grid index `k` with `F_k ≥ min(cap_n, W)` (set with the
     /// table, for the relaxed test).
     pub cap_index: usize,
@@ -158,7 +160,7 @@ impl Chain {
             pieces,
             area_m2,
             cap_n: cap,
-            drop_m: Vec::new(),
+            drops: Drops::default(),
             cap_index: 0,
             strains: Vec::new(),
         }
@@ -191,16 +193,50 @@ impl Chain {
         weight_n: f64,
         rows: usize,
     ) {
-        self.drop_m = self.drops(
+        self.drops = Drops::Stored(self.drops_of(
             tissue_m,
             &strains,
             0..rows.min(tissue_m.len()),
             f64::NEG_INFINITY,
-        );
+        ));
         self.strains = strains;
         self.cap_index = grid
             .forces_n
             .partition_point(|&x| x < self.cap_n.min(weight_n));
+    }
+
+    /// Completes the chain with a summed table ([`Drops::Sum`]) of `rows`
+    /// entries: `base` its column's `D_i + δ_T(F_k)`, `terms` its pieces'
+    /// `L_j ε_j(F_k)` (each the piece's thickness times its strain table
+    /// in `strains`), each
+    /// shared with other chains. Every entry equals the one
+    /// [`Self::tabulate`] would store, bit for bit (docs in [`Drops`]).
+    pub fn tabulate_summed(
+        &mut self,
+        base: Arc<[f64]>,
+        terms: Vec<Arc<[f64]>>,
+        strains: Vec<StrainTable>,
+        grid: &ForceGrid,
+        weight_n: f64,
+        rows: usize,
+    ) {
+        self.drops = Drops::sum(base, terms, rows);
+        self.strains = strains;
+        self.cap_index = grid
+            .forces_n
+            .partition_point(|&x| x < self.cap_n.min(weight_n));
+    }
+
+    /// The column part of a summed table, `D_i + δ_T(F_k)` \[m\] for
+    /// `tissue_m` the tissue compressions ([`tissue_table`]).
+    pub fn column_base(clearance_m: f64, tissue_m: &[f64]) -> Vec<f64> {
+        tissue_m.iter().map(|&t| clearance_m + t).collect()
+    }
+
+    /// Each piece's thickness `L_j` \[m\], top first: with its law and
+    /// load, what its term `L_j ε_j(F_k)` of a summed table depends on.
+    pub fn piece_thicknesses_m(&self) -> Vec<f64> {
+        self.pieces.iter().map(|p| p.thickness_m).collect()
     }
 
     /// This chain with its table filled to the whole grid (`tissue_m` as
@@ -209,16 +245,20 @@ impl Chain {
     /// in the same order, the running maximum carried on).
     pub fn completed(&self, tissue_m: &[f64], strains: Vec<StrainTable>) -> Chain {
         let mut c = self.clone();
-        let prev = c.drop_m.last().copied().unwrap_or(f64::NEG_INFINITY);
-        let rest = c.drops(tissue_m, &strains, c.drop_m.len()..tissue_m.len(), prev);
-        c.drop_m.extend(rest);
+        let Drops::Stored(mut d) = std::mem::take(&mut c.drops) else {
+            panic!("a summed table is made whole, never completed");
+        };
+        let prev = d.last().copied().unwrap_or(f64::NEG_INFINITY);
+        let rest = c.drops_of(tissue_m, &strains, d.len()..tissue_m.len(), prev);
+        d.extend(rest);
+        c.drops = Drops::Stored(d);
         c.strains = strains;
         c
     }
 
     /// The drops of grid entries `range`, `D_i + δ_T(F_k) + Σ_j L_j ε_j`,
     /// kept non-decreasing from `prev` (the drop before the range).
-    fn drops(
+    fn drops_of(
         &self,
         tissue_m: &[f64],
         strains: &[StrainTable],
@@ -291,14 +331,14 @@ impl Chain {
     /// `Some(None)` when the column is out of contact (`F(Y) = 0`).
     #[inline]
     pub fn segment(&self, y_m: f64) -> Option<Option<usize>> {
-        if y_m <= self.drop_m[0] {
+        let d = self.drops.view();
+        if y_m <= d.at(0) {
             return Some(None);
         }
-        let last = self.drop_m.len() - 1;
-        if y_m >= self.drop_m[last] {
+        if y_m >= d.at(d.len() - 1) {
             return None;
         }
-        let k = self.drop_m.partition_point(|&x| x <= y_m) - 1;
+        let k = d.partition_point(y_m) - 1;
         Some(Some(k))
     }
 
@@ -317,7 +357,7 @@ impl Chain {
     #[inline]
     pub fn drop_upper_bound(&self, force_n: f64, grid: &ForceGrid) -> f64 {
         let k = grid.forces_n.partition_point(|&f| f < force_n);
-        self.drop_m.get(k).copied().unwrap_or(f64::INFINITY)
+        self.drops.get(k).unwrap_or(f64::INFINITY)
     }
 
     /// The exact force `F(Y)` \[N\] at pelvis drop `y_m` \[m\]; ∞ when it
@@ -329,7 +369,7 @@ impl Chain {
             None => return f64::INFINITY,
         };
         let (mut lo, mut hi) = (grid.forces_n[k], grid.forces_n[k + 1]);
-        let (dlo, dhi) = (self.drop_m[k], self.drop_m[k + 1]);
+        let (dlo, dhi) = (self.drops.at(k), self.drops.at(k + 1));
         let mut f = if dhi > dlo {
             lo + (hi - lo) * (y_m - dlo) / (dhi - dlo)
         } else {

@@ -47,6 +47,7 @@
 pub mod bottleneck;
 pub(crate) mod chain;
 pub(crate) mod constraints;
+pub(crate) mod drops;
 pub(crate) mod driver;
 pub mod evaluate;
 pub(crate) mod memory;

@@ -95,7 +95,7 @@ impl SetScreen {
         let first = chains.transient_chains(0, whole);
         let y0 = first
             .iter()
-            .map(|c| c.drop_m[0])
+            .map(|c| c.drops.at(0))
             .fold(f64::INFINITY, f64::min);
         drop(first);
         let n_pairs = m * (m + 1) / 2;
@@ -129,11 +129,7 @@ impl SetScreen {
                 if t < 0.0 {
                     continue;
                 }
-                let yhat = c
-                    .drop_m
-                    .get(kt.min(c.cap_index))
-                    .copied()
-                    .unwrap_or(f64::INFINITY);
+                let yhat = c.drops.get(kt.min(c.cap_index)).unwrap_or(f64::INFINITY);
                 for k in 0..bins {
                     if edges[k] > yhat {
                         break;

@@ -53,6 +53,10 @@ const ORDER_STEPS: usize = 5;
 const EARLY_STEPS: usize = 3;
 /// Bracket of the ordering bisection: families beyond 2 come last.
 const ORDER_BRACKET: (f64, f64) = (1.0, super::bottleneck::HEAD_PMR);
+/// The same on a surface, whose optima lie above 2 (PMR 1.99–2.2 for the
+/// best 8-material families of the reference surface) and whose tables
+/// are whole from the start ([`super::drops`]): the first step tests PMR 2.
+const SURFACE_ORDER_BRACKET: (f64, f64) = (1.0, 3.0);
 
 /// The chains of family `f` (built by [`SearchSetup::build_chains`] before use).
 fn chains(setup: &SearchSetup, f: usize) -> &super::bottleneck::ContextChains {
@@ -502,7 +506,7 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     let mut parked: Vec<usize> = Vec::new();
     for (&f, &ok) in todo.iter().zip(&first) {
         let (lo, hi) = if !screened {
-            ORDER_BRACKET
+            SURFACE_ORDER_BRACKET
         } else if ok {
             (ORDER_BRACKET.0, FIRST_RUNG)
         } else {
@@ -612,8 +616,16 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
                     return Step::Solved(solve_family(setup, f, t));
                 }
                 // The threshold inside the bracket's lower half: the test at
-                // it prunes the family, or halves the bracket at least.
-                if lo < t && t < 0.5 * (lo + o.hi) {
+                // it prunes the family, or halves the bracket at least. On a
+                // surface anywhere inside the bracket: its families' optima
+                // lie close together, so once the threshold is known most
+                // lie above it, and one test at it prunes each of them.
+                let at_threshold = if screened {
+                    t < 0.5 * (lo + o.hi)
+                } else {
+                    t < o.hi
+                };
+                if lo < t && at_threshold {
                     if !relaxed_test(setup, f, chains(setup, f).force_of(t)) {
                         return Step::Pruned(t);
                     }
