@@ -6,7 +6,14 @@
 //!
 //! - `surface_exact/mat123`: the paper's three foams (target ≤ 10 s, 2 cores);
 //! - `surface_exact/library8`: the embedded library of 8 materials
-//!   (target ≤ 60 s, 2 cores).
+//!   (target ≤ 60 s, 2 cores);
+//! - `surface_exact/library64`: the embedded library extended to 64
+//!   materials with stiffened variants (`materials::variants`, 87,360
+//!   families; target ≤ 10 min and ≤ 4 GiB, 2 cores). After its samples
+//!   the process's peak resident memory is checked against 4 GiB (run it
+//!   alone, so that the peak is its own:
+//!   `cargo bench --bench surface_search -- library64`; ten samples take
+//!   about a quarter of an hour).
 //!
 //! - `surface_smooth/flat_homogeneous`: the QP stage on one design of the
 //!   reference surface (608 covered cells, `smooth::surface::smooth_surface`
@@ -33,33 +40,55 @@ impl SearchObserver for ExactOnly {
     }
 }
 
-fn setup(materials: &str) -> SearchSetup {
+fn setup(materials: &str, library_size: usize) -> SearchSetup {
     let text = format!(
         "name = \"bench\"\ntop_k = 1\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\n\
          materials = {materials}\nset_sizes = [2, 3]\n[fidelity]\ncandidates = 16\n"
     );
-    let lib = embedded_library();
+    let lib = cushion::materials::variants::with_stiffer_variants(&embedded_library(), library_size);
     let spec = validate_spec(parse_spec(&text, "bench.toml").unwrap(), "bench.toml", &lib).unwrap();
     SearchSetup::new(spec, lib, reference_surface().occupant, vec![]).unwrap()
+}
+
+/// The process's peak resident memory \[KiB\] (`VmHWM`; None off Linux).
+fn peak_kib() -> Option<u64> {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()?
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
 }
 
 fn exact(c: &mut Criterion) {
     let mut g = c.benchmark_group("surface_exact");
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(5));
-    for (name, mats) in [
-        ("mat123", "[\"MAT1\", \"MAT2\", \"MAT3\"]"),
-        ("library8", "[]"),
+    for (name, mats, size) in [
+        ("mat123", "[\"MAT1\", \"MAT2\", \"MAT3\"]", 8),
+        ("library8", "[]", 8),
+        ("library64", "[]", 64),
     ] {
         g.bench_function(name, |b| {
             b.iter(|| {
                 // A fresh setup each time: the chain tables are part of the work.
-                let s = setup(mats);
+                let s = setup(mats, size);
                 let mut st = s.initial_state();
                 cushion::search::run_search(&s, &mut st, &mut ExactOnly).unwrap();
-                black_box(st.certificate.map(|c| c.best))
+                black_box(st.candidates.map(|c| c.len()))
             })
         });
+        if size == 64 {
+            if let Some(kib) = peak_kib() {
+                eprintln!("surface_exact/library64: peak resident memory {kib} KiB");
+                assert!(
+                    kib <= 4 << 20,
+                    "the 64-material surface exact stage peaked at {kib} KiB, above the 4 GiB target"
+                );
+            }
+        }
     }
     g.finish();
 }

@@ -48,6 +48,16 @@
 //! caller's task (never a nested rayon job under a `OnceLock`, which could
 //! block on itself); the parallelism is across families.
 //!
+//! **Surfaces: tables summed from shared parts.** A context of at least
+//! [`SUMMED_FROM_COLUMNS`] columns with one thickness per layer (a flat
+//! surface) stores no drop table per chain: each is the sum of its
+//! column's `D_i + δ_T(F_k)` and its pieces' `L_j ε_j(F_k)`, the latter one
+//! table per option for every column ([`super::drops`]; the same entries,
+//! bit for bit). At 64 materials on the reference surface that is
+//! `608 + 2·4,160` tables instead of 2.5 million, so memory grows with the
+//! library as `M²` options rather than `M² × 608` tables; such tables are
+//! whole from the start (a head would save nothing).
+//!
 //! **Hot path.** [`FamilyProblem::may_be_feasible`] is most of an exact
 //! stage's time (hundreds of thousands of calls at `M = 64`); it is
 //! written for speed, with the reasons in its documentation, and checked

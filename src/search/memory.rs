@@ -11,11 +11,15 @@
 //!   [`BYTES_PER_FAMILY`];
 //! - per context: its chain tables, tabulated for the material options
 //!   the exact stage tries (`M` for one layer, `M²` for two), one chain per
-//!   column, [`BYTES_PER_CHAIN`] each, twice that on a surface (its
+//!   column, [`BYTES_PER_CHAIN`] each, twice that on a shaped surface (its
 //!   families' optima lie above the heads' PMR, so the ordering completes
-//!   the tables of most options while their heads stay: both are held);
+//!   the tables of most options while their heads stay: both are held).
+//!   A flat context of a surface sums its tables from shared parts
+//!   (`search::drops`): [`BYTES_PER_SUMMED_CHAIN`] per chain and
+//!   [`BYTES_PER_SUMMED_OPTION`] per option;
 //! - a fixed part for the program, the library, the occupant and the
-//!   evaluations of the later stages, [`BASE_BYTES`].
+//!   evaluations of the later stages, [`BASE_BYTES`] ([`SURFACE_BASE_BYTES`]
+//!   on a surface).
 //!
 //! The constants are set from measured peaks (maximum resident set) of
 //! the default search (29 MB) and of the default spec on a 64-material
@@ -23,6 +27,7 @@
 //! the peak, the chain part being an upper bound (the exact stage
 //! tabulates only the options its families reach).
 
+use super::bottleneck::SUMMED_FROM_COLUMNS;
 use super::space::{allowed_materials, contexts};
 use super::spec::SearchSpec;
 use crate::materials::MaterialLibrary;
@@ -30,10 +35,19 @@ use crate::occupant::Occupant;
 
 /// Fixed part of a search's memory \[bytes\].
 pub const BASE_BYTES: u64 = 48 << 20;
+/// Fixed part of a surface search's memory \[bytes\]: the later stages
+/// hold 608-cell systems (the QP stage's dense block, its Jacobians).
+pub const SURFACE_BASE_BYTES: u64 = 96 << 20;
 /// Memory per family of the space \[bytes\].
 pub const BYTES_PER_FAMILY: u64 = 320;
 /// Memory per tabulated column chain \[bytes\].
 pub const BYTES_PER_CHAIN: u64 = 4 << 10;
+/// Memory per column chain whose table is summed from shared parts
+/// (the chain without a table of its own) \[bytes\].
+pub const BYTES_PER_SUMMED_CHAIN: u64 = 512;
+/// Memory per stack option of a context with summed tables: its pieces'
+/// strain tables and terms on the whole grid \[bytes\].
+pub const BYTES_PER_SUMMED_OPTION: u64 = 16 << 10;
 
 /// A search's estimated memory and what it is made of.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +58,8 @@ pub struct MemoryEstimate {
     pub contexts: u64,
     /// Column chains the chain tables may hold.
     pub chains: u64,
+    /// The chain tables' part of the estimate \[bytes\].
+    pub chain_bytes: u64,
     /// The estimate \[bytes\].
     pub bytes: u64,
 }
@@ -52,9 +68,7 @@ impl MemoryEstimate {
     /// The spec field that most reduces the estimate: the one behind its
     /// largest part.
     pub fn field_to_change(&self) -> &'static str {
-        if self.families.saturating_mul(BYTES_PER_FAMILY)
-            >= self.chains.saturating_mul(BYTES_PER_CHAIN)
-        {
+        if self.families.saturating_mul(BYTES_PER_FAMILY) >= self.chain_bytes {
             "space.materials or space.set_sizes (the families: contexts × material sets)"
         } else {
             "space.materials, space.layers or the thickness lists (the chain tables: contexts × material options × columns)"
@@ -101,6 +115,7 @@ pub fn estimate(
         .fold(0, u64::saturating_add);
     let mut n_contexts = 0u64;
     let mut chains = 0u64;
+    let mut chain_bytes = 0u64;
     for (ctx, height_mm) in contexts(&spec.space, dmax_mm) {
         if height_mm > spec.constraints.max_total_height_mm + 1e-9 {
             continue;
@@ -111,21 +126,35 @@ pub fn estimate(
         } else {
             m
         };
-        chains = chains.saturating_add(options.saturating_mul(n));
+        let here = options.saturating_mul(n);
+        chains = chains.saturating_add(here);
+        // A flat context of many columns has one thickness per layer, so
+        // its tables are summed (`bottleneck::SUMMED_FROM_COLUMNS`).
+        let summed = !ctx.shaped && n >= SUMMED_FROM_COLUMNS as u64;
+        let bytes = if summed {
+            here.saturating_mul(BYTES_PER_SUMMED_CHAIN)
+                .saturating_add(options.saturating_mul(BYTES_PER_SUMMED_OPTION))
+        } else if spec.space.is_surface() {
+            here.saturating_mul(2 * BYTES_PER_CHAIN)
+        } else {
+            here.saturating_mul(BYTES_PER_CHAIN)
+        };
+        chain_bytes = chain_bytes.saturating_add(bytes);
     }
     let families = n_contexts.saturating_mul(sets);
-    let per_chain = if spec.space.is_surface() {
-        2 * BYTES_PER_CHAIN
+    let base = if spec.space.is_surface() {
+        SURFACE_BASE_BYTES
     } else {
-        BYTES_PER_CHAIN
+        BASE_BYTES
     };
-    let bytes = BASE_BYTES
+    let bytes = base
         .saturating_add(families.saturating_mul(BYTES_PER_FAMILY))
-        .saturating_add(chains.saturating_mul(per_chain));
+        .saturating_add(chain_bytes);
     MemoryEstimate {
         families,
         contexts: n_contexts,
         chains,
+        chain_bytes,
         bytes,
     }
 }
@@ -186,16 +215,17 @@ mod tests {
         );
     }
 
-    /// A surface search holds head and whole tables: measured peaks of the
-    /// exact stage on the reference surface (608 cells, flat, one and two
-    /// layers, sets of 2 and 3): the whole 8-material search 380,156 KiB
-    /// (`/usr/bin/time`), the 64-material exact stage 16,731,376 KiB
-    /// (`VmHWM`; docs/performance.md). The estimate must lie above each.
+    /// A flat surface sums its tables from shared parts: measured peaks on
+    /// the reference surface (608 cells, flat, one and two layers, sets of
+    /// 2 and 3): the whole 8-material search 110,220 KiB (`/usr/bin/time`,
+    /// `--threads 2`), the 64-material exact stage 999,812 KiB (`VmHWM`;
+    /// docs/performance.md). The estimate must lie above each and within
+    /// 2× of it.
     #[test]
     fn the_estimate_of_a_surface_search_lies_above_its_measured_peaks() {
         let text = "name = \"s\"\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\nmaterials = []\nset_sizes = [2, 3]\n";
         let occupant = crate::io::defaults::reference_surface().occupant;
-        for (n, measured_kib) in [(8usize, 380_156u64), (64, 16_731_376)] {
+        for (n, measured_kib) in [(8usize, 110_220u64), (64, 999_812)] {
             let lib = crate::materials::variants::with_stiffer_variants(
                 &crate::io::defaults::embedded_library(),
                 n,
@@ -227,6 +257,7 @@ mod tests {
             families: 3_000_000,
             contexts: 72,
             chains: 1000,
+            chain_bytes: 1000 * BYTES_PER_CHAIN,
             bytes: 5 << 30,
         };
         let msg = check(&e, 4 << 30, "--max-memory").unwrap_err();
