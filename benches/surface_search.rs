@@ -71,7 +71,9 @@ fn exact(c: &mut Criterion) {
         ("library8", "[]", 8),
         ("library64", "[]", 64),
     ] {
+        let ran = std::cell::Cell::new(false);
         g.bench_function(name, |b| {
+            ran.set(true);
             b.iter(|| {
                 // A fresh setup each time: the chain tables are part of the work.
                 let s = setup(mats, size);
@@ -80,7 +82,7 @@ fn exact(c: &mut Criterion) {
                 black_box(st.candidates.map(|c| c.len()))
             })
         });
-        if size == 64 {
+        if size == 64 && ran.get() {
             if let Some(kib) = peak_kib() {
                 eprintln!("surface_exact/library64: peak resident memory {kib} KiB");
                 assert!(

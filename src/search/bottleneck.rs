@@ -916,23 +916,7 @@ impl<'a> FamilyProblem<'a> {
         // U(y) = Σ_i max over options alive at y of τ ≥ S(y), nonincreasing
         // in y (options only die), so events above the last y with U ≥ W
         // cannot pass. U ≥ W (false if some column has no option alive):
-        let u_reaches = |y: f64| -> bool {
-            let mut sum = 0.0;
-            for i in 0..n {
-                let mut best = f64::NEG_INFINITY;
-                for k in i * no..(i + 1) * no {
-                    if yhi[k] != f64::NEG_INFINITY && y <= yhi[k] {
-                        best = best.max(tau[k]);
-                    }
-                }
-                if best == f64::NEG_INFINITY {
-                    return false;
-                }
-                sum += best;
-            }
-            sum >= w
-        };
-        let end = ys.partition_point(|&y| u_reaches(y));
+        let end = ys.partition_point(|&y| thresholds_reach(yhi, tau, no, y, w));
         // G(y) = Σ_i max over every option of min(F⁺(y), τ) ≥ S(y),
         // nondecreasing in y (F⁺ is), so events below the first y with
         // G ≥ W cannot pass. G < W (or a column without options):
@@ -1102,23 +1086,7 @@ impl<'a> FamilyProblem<'a> {
             }
         };
         // U(y) ≥ W (false if some column has no option alive).
-        let u_reaches = |y: f64| -> bool {
-            let mut sum = 0.0;
-            for i in 0..n {
-                let mut best = f64::NEG_INFINITY;
-                for j in i * no..(i + 1) * no {
-                    if y <= yev[j] {
-                        best = best.max(tau[j]);
-                    }
-                }
-                if best == f64::NEG_INFINITY {
-                    return false;
-                }
-                sum += best;
-            }
-            sum >= w
-        };
-        let end = ys.partition_point(|&y| u_reaches(y));
+        let end = ys.partition_point(|&y| thresholds_reach(&yev, &tau, no, y, w));
         // G(y) < W (or a column without options). Its terms are each at
         // least R's, summed in the same order, so G ≥ R in floating point.
         let g_short = |y: f64| -> bool {
@@ -1443,6 +1411,29 @@ impl<'a> FamilyProblem<'a> {
             found,
         }
     }
+}
+
+/// The envelope `U(y) = Σ_i max_{o: y ≤ last_io} τ_io` reaches `w`: false
+/// when it does not, or when some column has no option with `y ≤ last_io`
+/// (`last` and `tau` per (column, option), `i·no + o`; `last_io` is the
+/// last position at which the option is admissible, −∞ if none, and `y`
+/// is finite). Non-increasing in `y`, since options only stop being
+/// admissible; it bounds the relaxed sums of both tests term by term.
+fn thresholds_reach(last: &[f64], tau: &[f64], no: usize, y: f64, w: f64) -> bool {
+    let mut sum = 0.0;
+    for (last, tau) in last.chunks_exact(no).zip(tau.chunks_exact(no)) {
+        let mut best = f64::NEG_INFINITY;
+        for (&l, &t) in last.iter().zip(tau) {
+            if y <= l {
+                best = best.max(t);
+            }
+        }
+        if best == f64::NEG_INFINITY {
+            return false;
+        }
+        sum += best;
+    }
+    sum >= w
 }
 
 fn cap_or_inf(cap: f64, weight: f64, asked: f64) -> f64 {

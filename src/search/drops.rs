@@ -190,16 +190,7 @@ impl<'a> DropView<'a> {
     /// `#{k : d_k ≤ y}` (the table is non-decreasing).
     #[inline]
     pub fn partition_point(&self, y: f64) -> usize {
-        let (mut lo, mut hi) = (0, self.len());
-        while lo < hi {
-            let mid = lo + (hi - lo) / 2;
-            if self.at(mid) <= y {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        self.partition_point_from(0, y)
     }
 
     /// The partition point `#{k : d_k ≤ y}`, given one at or below it
@@ -224,10 +215,11 @@ impl<'a> DropView<'a> {
             lo = probe + 1;
             step *= 2;
         };
-        lo + self.prefix(hi).partition_point_from(lo, y)
+        self.prefix(hi).partition_point_from(lo, y)
     }
 
-    /// `#{k ≥ from : d_k ≤ y}` for a `from` with `d[..from] ≤ y`.
+    /// `#{k : d_k ≤ y}` for a `from` with `d[..from] ≤ y`: a binary search
+    /// of the entries from `from` on.
     #[inline]
     fn partition_point_from(&self, from: usize, y: f64) -> usize {
         let (mut lo, mut hi) = (from, self.len());
@@ -239,7 +231,7 @@ impl<'a> DropView<'a> {
                 hi = mid;
             }
         }
-        lo - from
+        lo
     }
 }
 
