@@ -79,6 +79,17 @@ fn exact(c: &mut Criterion) {
                 let s = setup(mats, size);
                 let mut st = s.initial_state();
                 cushion::search::run_search(&s, &mut st, &mut ExactOnly).unwrap();
+                if size == 64 {
+                    // The least family optimum: a regression value, the
+                    // same under the strip's ordering (docs/performance.md).
+                    let best = st
+                        .families
+                        .iter()
+                        .flatten()
+                        .filter_map(|r| r.designs.first().map(|d| d.0))
+                        .fold(f64::INFINITY, f64::min);
+                    assert_eq!(format!("{best:.12}"), "1.989102935269", "the 64-material best");
+                }
                 black_box(st.candidates.map(|c| c.len()))
             })
         });
