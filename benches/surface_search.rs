@@ -45,7 +45,8 @@ fn setup(materials: &str, library_size: usize) -> SearchSetup {
         "name = \"bench\"\ntop_k = 1\n[space]\nsurface = true\ngeometry = [\"flat\"]\nlayers = [1, 2]\n\
          materials = {materials}\nset_sizes = [2, 3]\n[fidelity]\ncandidates = 16\n"
     );
-    let lib = cushion::materials::variants::with_stiffer_variants(&embedded_library(), library_size);
+    let lib =
+        cushion::materials::variants::with_stiffer_variants(&embedded_library(), library_size);
     let spec = validate_spec(parse_spec(&text, "bench.toml").unwrap(), "bench.toml", &lib).unwrap();
     SearchSetup::new(spec, lib, reference_surface().occupant, vec![]).unwrap()
 }
@@ -88,7 +89,11 @@ fn exact(c: &mut Criterion) {
                         .flatten()
                         .filter_map(|r| r.designs.first().map(|d| d.0))
                         .fold(f64::INFINITY, f64::min);
-                    assert_eq!(format!("{best:.12}"), "1.989102935269", "the 64-material best");
+                    assert_eq!(
+                        format!("{best:.12}"),
+                        "1.989102935269",
+                        "the 64-material best"
+                    );
                 }
                 black_box(st.candidates.map(|c| c.len()))
             })

@@ -151,13 +151,20 @@ struct OptionInputs {
     summed: Option<SummedParts>,
 }
 
+/// What a piece's term `L ε(F_k)` depends on: (law address, load bits,
+/// thickness bits).
+type TermKey = (usize, u64, u64);
+/// A piece's term, or None when it may not be summed (a NaN or negative
+/// entry: the chain's table is then stored).
+type Term = Option<Arc<[f64]>>;
+
 /// The shared parts of a context's summed drop tables: each column's
 /// `D_i + δ_T(F_k)` and each piece's `L ε(F_k)` by (law address, load
 /// bits, thickness bits), computed on first use.
 #[derive(Debug)]
 struct SummedParts {
     base: Vec<Arc<[f64]>>,
-    terms: Mutex<HashMap<(usize, u64, u64), Option<Arc<[f64]>>>>,
+    terms: Mutex<HashMap<TermKey, Term>>,
 }
 
 impl Clone for SummedParts {
@@ -317,12 +324,10 @@ impl ContextChains {
             let base: Vec<Arc<[f64]>> = (0..n)
                 .map(|i| Chain::column_base(clear[i], &tissue_m[i]).into())
                 .collect();
-            base.iter()
-                .all(|b| is_valid_base(b))
-                .then(|| SummedParts {
-                    base,
-                    terms: Mutex::new(HashMap::new()),
-                })
+            base.iter().all(|b| is_valid_base(b)).then(|| SummedParts {
+                base,
+                terms: Mutex::new(HashMap::new()),
+            })
         } else {
             None
         };
@@ -478,7 +483,7 @@ impl ContextChains {
         let lim = &inp.limits;
         // The option's piece terms, found once and reused by the columns
         // whose pieces have the same keys (all of them on a flat surface).
-        let mut local: Vec<((usize, u64, u64), Option<Arc<[f64]>>)> = Vec::new();
+        let mut local: Vec<(TermKey, Term)> = Vec::new();
         sys.columns
             .iter()
             .enumerate()
@@ -529,8 +534,9 @@ impl ContextChains {
                         .map(|terms| (parts.base[i].clone(), terms))
                 });
                 match terms {
-                    Some((base, terms)) if rows == self.grid.forces_n.len() => ch
-                        .tabulate_summed(base, terms, tables, &self.grid, self.weight_n, rows),
+                    Some((base, terms)) if rows == self.grid.forces_n.len() => {
+                        ch.tabulate_summed(base, terms, tables, &self.grid, self.weight_n, rows)
+                    }
                     _ => ch.tabulate(&inp.tissue_m[i], tables, &self.grid, self.weight_n, rows),
                 }
                 ch
@@ -1725,8 +1731,17 @@ mod tests {
             );
             let done = &fresh.option(5 * m + 1)[i];
             assert_eq!(
-                eager.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
-                done.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                eager
+                    .drops
+                    .to_vec()
+                    .iter()
+                    .map(|d| d.to_bits())
+                    .collect::<Vec<_>>(),
+                done.drops
+                    .to_vec()
+                    .iter()
+                    .map(|d| d.to_bits())
+                    .collect::<Vec<_>>(),
                 "column {}",
                 i + 1
             );
@@ -1752,7 +1767,11 @@ mod tests {
         let m = all.len();
         for (up, lo) in [(5, 1), (2, 2), (0, 7)] {
             let o = up * m + lo;
-            let c = Candidate::new(&ctx, &vec![all[up]; occ.n_columns()], &vec![all[lo]; occ.n_columns()]);
+            let c = Candidate::new(
+                &ctx,
+                &vec![all[up]; occ.n_columns()],
+                &vec![all[lo]; occ.n_columns()],
+            );
             let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
             let laws: Vec<Arc<FastLaw>> = sys
                 .materials
@@ -1774,8 +1793,18 @@ mod tests {
                 assert!(matches!(eager.drops, Drops::Stored(_)));
                 assert!(matches!(summed[i].drops, Drops::Sum { .. }), "cell {i}");
                 assert_eq!(
-                    eager.drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
-                    summed[i].drops.to_vec().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                    eager
+                        .drops
+                        .to_vec()
+                        .iter()
+                        .map(|d| d.to_bits())
+                        .collect::<Vec<_>>(),
+                    summed[i]
+                        .drops
+                        .to_vec()
+                        .iter()
+                        .map(|d| d.to_bits())
+                        .collect::<Vec<_>>(),
                     "option ({up}, {lo}), cell {i}"
                 );
                 assert_eq!(eager.cap_index, summed[i].cap_index);

@@ -74,7 +74,10 @@ impl Drops {
             base.len(),
             terms.len()
         );
-        assert!(terms.iter().all(|t| t.len() >= len), "a term shorter than the table");
+        assert!(
+            terms.iter().all(|t| t.len() >= len),
+            "a term shorter than the table"
+        );
         debug_assert!(is_valid_base(&base[..len]) && terms.iter().all(|t| is_valid_term(t)));
         Drops::Sum { base, terms, len }
     }
@@ -246,12 +249,14 @@ mod tests {
         let lo: Arc<[f64]> = (0..50).map(|k| 1.1e-4 * k as f64).collect();
         assert!(is_valid_base(&base) && is_valid_term(&up) && is_valid_term(&lo));
         let s = Drops::sum(base.clone(), vec![up.clone(), lo.clone()], 50);
-        let stored: Vec<f64> = (0..50).map(|k| {
-            let mut d = base[k];
-            d += up[k];
-            d += lo[k];
-            d
-        }).collect();
+        let stored: Vec<f64> = (0..50)
+            .map(|k| {
+                let mut d = base[k];
+                d += up[k];
+                d += lo[k];
+                d
+            })
+            .collect();
         assert_eq!(s.to_vec(), stored);
         let st = Drops::Stored(stored.clone());
         for y in [0.0, 0.01, 0.0305, 0.04, 0.2] {
@@ -264,7 +269,9 @@ mod tests {
         }
         // A NaN or negative piece term, or a decreasing base, is refused;
         // an infinite one (a stress the law cannot reach) is not.
-        let nan: Vec<f64> = (0..50).map(|k| if k == 7 { f64::NAN } else { 0.0 }).collect();
+        let nan: Vec<f64> = (0..50)
+            .map(|k| if k == 7 { f64::NAN } else { 0.0 })
+            .collect();
         assert!(!is_valid_term(&nan));
         assert!(!is_valid_term(&[0.0, -1e-9]));
         assert!(is_valid_term(&[0.0, 1.0, f64::INFINITY]));

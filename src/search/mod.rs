@@ -47,8 +47,8 @@
 pub mod bottleneck;
 pub(crate) mod chain;
 pub(crate) mod constraints;
-pub(crate) mod drops;
 pub(crate) mod driver;
+pub(crate) mod drops;
 pub mod evaluate;
 pub(crate) mod memory;
 pub mod objectives;

@@ -147,17 +147,25 @@ fn repair(setup: &SearchSetup, state: &mut SearchState) -> Result<usize, SearchE
     }
 }
 
+/// Whether the exact stage screens material sets ([`super::set_screen`]):
+/// a strip search does; a surface search does not (its optima lie near
+/// PMR 2, where the screen passes most families, and the incumbent test
+/// prunes them instead; docs/search.md, "Not on surfaces").
+fn uses_set_screen(setup: &SearchSetup) -> bool {
+    !setup.spec.space.is_surface()
+}
+
 /// The pruned families `todo` (ascending) the set screen passes at PMR
 /// `level`; those it fails are given the bound `level` (a proven one:
-/// no design of theirs has every force within it). A surface search keeps
-/// them all (it has no screen, see [`exact`]).
+/// no design of theirs has every force within it). A search without the
+/// screen ([`uses_set_screen`]) keeps them all.
 fn screened_at(
     setup: &SearchSetup,
     state: &mut SearchState,
     todo: Vec<usize>,
     level: f64,
 ) -> Vec<usize> {
-    if setup.spec.space.is_surface() || todo.is_empty() {
+    if !uses_set_screen(setup) || todo.is_empty() {
         return todo;
     }
     let pass = screen_level(setup, &todo, level);
@@ -322,12 +330,15 @@ fn refine_near_misses(
             (lo < t + NEAR_MISS_PMR).then_some((f, lo, o.hi))
         })
         .collect();
-    let near_ids: Vec<usize> = near.iter().map(|x| x.0).collect();
-    let kept: std::collections::HashSet<usize> =
-        screened_at(setup, state, near_ids, t + NEAR_MISS_PMR)
-            .into_iter()
-            .collect();
-    let near: Vec<(usize, f64, f64)> = near.into_iter().filter(|x| kept.contains(&x.0)).collect();
+    // Both lists ascend by family: the screened ones are a subsequence.
+    let kept = screened_at(
+        setup,
+        state,
+        near.iter().map(|x| x.0).collect(),
+        t + NEAR_MISS_PMR,
+    );
+    let mut near = near;
+    near.retain(|x| kept.binary_search(&x.0).is_ok());
     let reach = t + NEAR_MISS_SOLVE_PMR;
     let refined: Vec<(FamilyRecord, bool)> = near
         .par_iter()
@@ -458,11 +469,8 @@ pub fn exact(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Sea
     // others wait `parked`, with the screen's bound, for a higher rung
     // the threshold may never need.
     //
-    // A surface search queues every family instead (no screen): its optima
-    // lie near PMR 2, where the screen passes most families, and a screen
-    // of its 608-cell stacks costs tens of seconds at 64 materials
-    // (docs/search.md).
-    let screened = !setup.spec.space.is_surface();
+    // A surface search queues every family instead ([`uses_set_screen`]).
+    let screened = uses_set_screen(setup);
     let mut parked_bound = FIRST_RUNG;
     let first = if screened {
         screen_level(setup, &todo, FIRST_RUNG)
