@@ -15,6 +15,10 @@ use cushion::materials::variants::with_stiffer_variants;
 use cushion::search::{run_search, Certificate, NoObserver, RunOutcome, SearchSetup};
 use std::hint::black_box;
 
+#[path = "common/peak.rs"]
+mod peak;
+use peak::peak_kib;
+
 /// The certificate of the default search on the `n`-material library.
 fn search(n: usize) -> Certificate {
     let lib = with_stiffer_variants(&cushion::io::defaults::embedded_library(), n);
@@ -31,18 +35,6 @@ fn search(n: usize) -> Certificate {
         RunOutcome::Finished(r) => r.certificate,
         other => panic!("the search did not finish: {other:?}"),
     }
-}
-
-/// The process's peak resident memory \[KiB\] (`VmHWM`; None off Linux).
-fn peak_kib() -> Option<u64> {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()?
-        .lines()
-        .find(|l| l.starts_with("VmHWM:"))?
-        .split_whitespace()
-        .nth(1)?
-        .parse()
-        .ok()
 }
 
 fn bench(c: &mut Criterion) {

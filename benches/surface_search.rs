@@ -28,6 +28,10 @@ use cushion::search::{Control, Progress, SearchObserver, SearchSetup, Stage};
 use std::hint::black_box;
 use std::time::Duration;
 
+#[path = "common/peak.rs"]
+mod peak;
+use peak::peak_kib;
+
 /// Stops the run when the exact stage is done.
 struct ExactOnly;
 impl SearchObserver for ExactOnly {
@@ -49,18 +53,6 @@ fn setup(materials: &str, library_size: usize) -> SearchSetup {
         cushion::materials::variants::with_stiffer_variants(&embedded_library(), library_size);
     let spec = validate_spec(parse_spec(&text, "bench.toml").unwrap(), "bench.toml", &lib).unwrap();
     SearchSetup::new(spec, lib, reference_surface().occupant, vec![]).unwrap()
-}
-
-/// The process's peak resident memory \[KiB\] (`VmHWM`; None off Linux).
-fn peak_kib() -> Option<u64> {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()?
-        .lines()
-        .find(|l| l.starts_with("VmHWM:"))?
-        .split_whitespace()
-        .nth(1)?
-        .parse()
-        .ok()
 }
 
 fn exact(c: &mut Criterion) {

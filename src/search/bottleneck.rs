@@ -1663,6 +1663,40 @@ mod tests {
     /// A lazily tabulated option equals the chain built eagerly on its own
     /// ([`Chain::new`], its own piece tables), and touching a family
     /// tabulates only its options.
+    /// The chains of the stack `(upper, lower)` (library indices) in
+    /// every column of `ctx`, built eagerly from the stack's own contact
+    /// system and tables: what lazy and summed tables are checked against.
+    fn eager_chains(
+        occ: &Occupant,
+        lib: &MaterialLibrary,
+        ctx: &Context,
+        (upper, lower): (u16, u16),
+        limits: &StaticLimits,
+        grid: &ForceGrid,
+    ) -> Vec<Chain> {
+        let n = occ.n_columns();
+        let c = Candidate::new(ctx, &vec![upper; n], &vec![lower; n]);
+        let sys = ContactSystem::new(occ, &c.to_design("eager", "", lib), lib).unwrap();
+        let laws: Vec<Arc<FastLaw>> = sys
+            .materials
+            .iter()
+            .map(|m| Arc::new(FastLaw::new(&m.law)))
+            .collect();
+        sys.columns
+            .iter()
+            .map(|col| {
+                Chain::new(
+                    col,
+                    &laws,
+                    col.area_m2,
+                    limits.max_foam_strain,
+                    limits.no_tissue_bottoming,
+                    grid,
+                )
+            })
+            .collect()
+    }
+
     #[test]
     fn lazy_chains_equal_eager_ones_and_only_touched_options_are_built() {
         let (occ, lib, all, limits) = embedded();
@@ -1687,22 +1721,8 @@ mod tests {
         let touched: Vec<usize> = (0..m * m).filter(|&o| chains.is_tabulated(o)).collect();
         assert_eq!(touched, vec![m + 1, m + 5, 5 * m + 1, 5 * m + 5]);
         // Option (5, 1) eagerly: the stack's own system and tables.
-        let c = Candidate::new(&ctx, &vec![5; occ.n_columns()], &vec![1; occ.n_columns()]);
-        let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
-        let laws: Vec<Arc<FastLaw>> = sys
-            .materials
-            .iter()
-            .map(|m| Arc::new(FastLaw::new(&m.law)))
-            .collect();
-        for (i, col) in sys.columns.iter().enumerate() {
-            let eager = Chain::new(
-                col,
-                &laws,
-                col.area_m2,
-                limits.max_foam_strain,
-                limits.no_tissue_bottoming,
-                &chains.grid,
-            );
+        let eager_51 = eager_chains(&occ, &lib, &ctx, (5, 1), &limits, &chains.grid);
+        for (i, eager) in eager_51.iter().enumerate() {
             let lazy = &chains.option(5 * m + 1)[i];
             assert_eq!(eager.drops, lazy.drops, "column {}", i + 1);
             assert_eq!(eager.cap_n, lazy.cap_n);
@@ -1720,15 +1740,7 @@ mod tests {
             "{heads:?}"
         );
         assert!(!fresh.is_tabulated(5 * m + 1));
-        for (i, col) in sys.columns.iter().enumerate() {
-            let eager = Chain::new(
-                col,
-                &laws,
-                col.area_m2,
-                limits.max_foam_strain,
-                limits.no_tissue_bottoming,
-                &chains.grid,
-            );
+        for (i, eager) in eager_51.iter().enumerate() {
             let done = &fresh.option(5 * m + 1)[i];
             assert_eq!(
                 eager
@@ -1767,29 +1779,12 @@ mod tests {
         let m = all.len();
         for (up, lo) in [(5, 1), (2, 2), (0, 7)] {
             let o = up * m + lo;
-            let c = Candidate::new(
-                &ctx,
-                &vec![all[up]; occ.n_columns()],
-                &vec![all[lo]; occ.n_columns()],
-            );
-            let sys = ContactSystem::new(&occ, &c.to_design("eager", "", &lib), &lib).unwrap();
-            let laws: Vec<Arc<FastLaw>> = sys
-                .materials
-                .iter()
-                .map(|m| Arc::new(FastLaw::new(&m.law)))
-                .collect();
+            let eager_all =
+                eager_chains(&occ, &lib, &ctx, (all[up], all[lo]), &limits, &chains.grid);
             let summed = chains.option(o);
             // The heads are the whole tables.
             assert_eq!(chains.option_head(o).len(), summed.len());
-            for (i, col) in sys.columns.iter().enumerate() {
-                let eager = Chain::new(
-                    col,
-                    &laws,
-                    col.area_m2,
-                    limits.max_foam_strain,
-                    limits.no_tissue_bottoming,
-                    &chains.grid,
-                );
+            for (i, eager) in eager_all.iter().enumerate() {
                 assert!(matches!(eager.drops, Drops::Stored(_)));
                 assert!(matches!(summed[i].drops, Drops::Sum { .. }), "cell {i}");
                 assert_eq!(
