@@ -161,23 +161,67 @@ type Term = Option<Arc<[f64]>>;
 /// The shared parts of a context's summed drop tables: each column's
 /// `D_i + δ_T(F_k)` and each piece's `L ε(F_k)` by (law address, load
 /// bits, thickness bits), computed on first use.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct SummedParts {
     base: Vec<Arc<[f64]>>,
-    terms: Mutex<HashMap<TermKey, Term>>,
+    terms: LockedMap<TermKey, Term>,
 }
 
-impl Clone for SummedParts {
-    fn clone(&self) -> SummedParts {
-        SummedParts {
-            base: self.base.clone(),
-            terms: Mutex::new(
-                self.terms
-                    .lock()
-                    .unwrap_or_else(PoisonError::into_inner)
-                    .clone(),
-            ),
+impl SummedParts {
+    /// The term `L ε(F_k)` of a piece of thickness `l_m` \[m\] and strain
+    /// table `strains`, keyed `key`: from `local` (the option's terms found
+    /// so far), else shared, else made now. None: it may not be summed.
+    fn term(
+        &self,
+        key: TermKey,
+        strains: &[f64],
+        l_m: f64,
+        local: &mut Vec<(TermKey, Term)>,
+    ) -> Term {
+        if let Some((_, t)) = local.iter().find(|(k, _)| *k == key) {
+            return t.clone();
         }
+        let t = self.terms.get_or_insert_with(key, || {
+            let v: Vec<f64> = strains.iter().map(|&e| l_m * e).collect();
+            is_valid_term(&v).then(|| Arc::from(v))
+        });
+        local.push((key, t.clone()));
+        t
+    }
+}
+
+/// A map shared by the threads that tabulate options. The lock is held
+/// only to find or insert an entry, never while one is computed.
+#[derive(Debug)]
+struct LockedMap<K, V>(Mutex<HashMap<K, V>>);
+
+impl<K, V> Default for LockedMap<K, V> {
+    fn default() -> Self {
+        LockedMap(Mutex::new(HashMap::new()))
+    }
+}
+
+impl<K: Clone, V: Clone> Clone for LockedMap<K, V> {
+    fn clone(&self) -> Self {
+        LockedMap(Mutex::new(
+            self.0
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .clone(),
+        ))
+    }
+}
+
+impl<K: std::hash::Hash + Eq, V: Clone> LockedMap<K, V> {
+    /// The entry of `key`, computed by `make` (outside the lock) if there
+    /// is none yet; if another thread inserted one meanwhile, that one.
+    fn get_or_insert_with(&self, key: K, make: impl FnOnce() -> V) -> V {
+        let lock = || self.0.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(v) = lock().get(&key) {
+            return v.clone();
+        }
+        let v = make();
+        lock().entry(key).or_insert(v).clone()
     }
 }
 
@@ -186,21 +230,9 @@ impl Clone for SummedParts {
 /// chains) and the whole table (continued from the head if there is one).
 type PieceTable = Arc<(OnceLock<StrainTable>, OnceLock<StrainTable>)>;
 
-/// The piece strain tables computed so far. The lock is held only to find
-/// or insert a table's cell, never while it is computed.
-#[derive(Debug, Default)]
-struct PieceTables(Mutex<HashMap<(usize, u64), PieceTable>>);
-
-impl Clone for PieceTables {
-    fn clone(&self) -> PieceTables {
-        PieceTables(Mutex::new(
-            self.0
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .clone(),
-        ))
-    }
-}
+/// The piece strain tables computed so far, by (law address, load bits).
+#[derive(Debug, Default, Clone)]
+struct PieceTables(LockedMap<(usize, u64), PieceTable>);
 
 impl PieceTables {
     /// The table of a piece of `law` carrying `load_n` \[N\] above it.
@@ -215,13 +247,7 @@ impl PieceTables {
         rows: usize,
     ) -> StrainTable {
         let key = (Arc::as_ptr(law) as usize, load_n.to_bits());
-        let cell = self
-            .0
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .entry(key)
-            .or_default()
-            .clone();
+        let cell = self.0.get_or_insert_with(key, PieceTable::default);
         let (head, whole) = &*cell;
         if rows < grid.forces_n.len() {
             if let Some(w) = whole.get() {
@@ -326,7 +352,7 @@ impl ContextChains {
                 .collect();
             base.iter().all(|b| is_valid_base(b)).then(|| SummedParts {
                 base,
-                terms: Mutex::new(HashMap::new()),
+                terms: LockedMap::default(),
             })
         } else {
             None
@@ -501,37 +527,16 @@ impl ContextChains {
                     .map(|(law, load)| inp.tables.get(law, *load, area, &self.grid, rows))
                     .collect();
                 let terms = inp.summed.as_ref().and_then(|parts| {
-                    let thick = ch.piece_thicknesses_m();
-                    keys.iter()
+                    let terms = keys
+                        .iter()
                         .zip(&tables)
-                        .zip(thick)
+                        .zip(ch.piece_thicknesses_m())
                         .map(|(((law, load), e), l)| {
                             let key = (Arc::as_ptr(law) as usize, load.to_bits(), l.to_bits());
-                            if let Some((_, t)) = local.iter().find(|(k, _)| *k == key) {
-                                return t.clone();
-                            }
-                            let t = parts
-                                .terms
-                                .lock()
-                                .unwrap_or_else(PoisonError::into_inner)
-                                .get(&key)
-                                .cloned();
-                            let t = t.unwrap_or_else(|| {
-                                let v: Vec<f64> = e.iter().map(|&e| l * e).collect();
-                                let t = is_valid_term(&v).then(|| Arc::from(v));
-                                parts
-                                    .terms
-                                    .lock()
-                                    .unwrap_or_else(PoisonError::into_inner)
-                                    .entry(key)
-                                    .or_insert(t)
-                                    .clone()
-                            });
-                            local.push((key, t.clone()));
-                            t
+                            parts.term(key, e, l, &mut local)
                         })
-                        .collect::<Option<Vec<Arc<[f64]>>>>()
-                        .map(|terms| (parts.base[i].clone(), terms))
+                        .collect::<Option<Vec<Arc<[f64]>>>>()?;
+                    Some((parts.base[i].clone(), terms))
                 });
                 match terms {
                     Some((base, terms)) if rows == self.grid.forces_n.len() => {

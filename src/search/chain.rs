@@ -193,24 +193,21 @@ impl Chain {
         weight_n: f64,
         rows: usize,
     ) {
-        self.drops = Drops::Stored(self.drops_of(
+        let d = self.drops_of(
             tissue_m,
             &strains,
             0..rows.min(tissue_m.len()),
             f64::NEG_INFINITY,
-        ));
-        self.strains = strains;
-        self.cap_index = grid
-            .forces_n
-            .partition_point(|&x| x < self.cap_n.min(weight_n));
+        );
+        self.set_table(Drops::Stored(d), strains, grid, weight_n);
     }
 
     /// Completes the chain with a summed table ([`Drops::Sum`]) of `rows`
     /// entries: `base` its column's `D_i + δ_T(F_k)`, `terms` its pieces'
     /// `L_j ε_j(F_k)` (each the piece's thickness times its strain table
-    /// in `strains`), each
-    /// shared with other chains. Every entry equals the one
-    /// [`Self::tabulate`] would store, bit for bit (docs in [`Drops`]).
+    /// in `strains`), each shared with other chains. Every entry equals
+    /// the one [`Self::tabulate`] would store, bit for bit (docs in
+    /// [`Drops`]).
     pub fn tabulate_summed(
         &mut self,
         base: Arc<[f64]>,
@@ -220,7 +217,19 @@ impl Chain {
         weight_n: f64,
         rows: usize,
     ) {
-        self.drops = Drops::sum(base, terms, rows);
+        self.set_table(Drops::sum(base, terms, rows), strains, grid, weight_n);
+    }
+
+    /// Sets the table, its pieces' strain tables and the cap's grid index
+    /// for the weight `weight_n` \[N\].
+    fn set_table(
+        &mut self,
+        drops: Drops,
+        strains: Vec<StrainTable>,
+        grid: &ForceGrid,
+        weight_n: f64,
+    ) {
+        self.drops = drops;
         self.strains = strains;
         self.cap_index = grid
             .forces_n
