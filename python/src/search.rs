@@ -7,7 +7,8 @@
 
 use crate::errors::{input_error, raise, raise_with, Failure};
 use cushion::io::search_folder::checkpoint;
-use cushion::io::search_folder::out_dir::{write_atomic, OutDir};
+use cushion::io::atomic::write_atomic;
+use cushion::io::search_folder::out_dir::OutDir;
 use cushion::io::search_folder::CHECKPOINT_FILE;
 use cushion::io::search_spec_file::{
     parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,

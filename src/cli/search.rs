@@ -18,9 +18,10 @@
 
 use crate::cli::common;
 use anyhow::Context;
+use cushion::io::atomic::write_atomic;
 use cushion::io::search_folder::checkpoint;
 use cushion::io::search_folder::manifest::{manifest_text, ScreenManifest, ShardManifest};
-use cushion::io::search_folder::out_dir::{write_atomic, OutDir};
+use cushion::io::search_folder::out_dir::OutDir;
 pub use cushion::io::search_folder::{CHECKPOINT_FILE, SCREEN_FILE, SHARD_FILE};
 use cushion::io::search_spec_file::{
     parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,
@@ -532,8 +533,7 @@ fn publish_manifest(
 ) -> anyhow::Result<()> {
     let staging = out.staging()?;
     let text = manifest_text(manifest);
-    write_atomic(&staging.join(file), &text)
-        .with_context(|| format!("{}: cannot write", staging.join(file).display()))?;
+    write_atomic(&staging.join(file), &text)?;
     out.publish(&staging)
 }
 

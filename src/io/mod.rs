@@ -26,7 +26,7 @@
 //! | guidelines (TOML) | [`guideline_file::parse_guidelines`] | [`crate::guidelines::Guidelines`] |
 //! | the search output folder (`checkpoint.json`, `ranking.json`, …) | [`search_folder`] | its schema types, written and read back typed |
 //!
-//! Writers: [`material_writer::material_toml`] (a material file),
+//! Writers: [`atomic::write_atomic_with`] (every file the project writes, atomically), [`material_writer::material_toml`] (a material file),
 //! [`design_file::design_to_toml`] (a design file) and [`search_folder`].
 //!
 //! [`defaults`] assembles the embedded defaults (reference occupant, material
@@ -50,6 +50,7 @@
 //! line itself is 2).
 
 pub mod anthropometry_csv;
+pub mod atomic;
 pub mod catalogue;
 pub mod comfort_csv;
 pub mod compression_csv;

@@ -9,7 +9,7 @@
 //! Reading checks the checksum, the version and the JSON; the contents
 //! (every array length and index) are checked against the search's setup
 //! before anything uses them ([`crate::search::SearchSetup::validate_state`]).
-//! The file is written atomically ([`super::out_dir::write_atomic`]).
+//! The file is written atomically ([`crate::io::atomic::write_atomic`]).
 
 use super::sealed::{seal, unseal};
 pub use super::CHECKPOINT_FILE;
