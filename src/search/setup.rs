@@ -214,20 +214,16 @@ impl SearchSetup {
     }
 
     /// Takes `mirror` (a surface grid's mirror factor: 2 on a half seat)
-    /// for the seat resonance's peak force, and solves the stiff seat's
-    /// reference again with it. Only a surface search's evaluator
+    /// for the seat resonance's peak force. The stiff seat's reference peak
+    /// `mirror · |Σ_k F̂_k|` [N per m/s²] is rescaled from the old factor's
+    /// (its frequency does not depend on it), so the stiff seat is not
+    /// solved again. Only a surface search's evaluator
     /// ([`ResonanceMeasure::TotalForce`]) has one; a strip's is left as it is.
     pub fn set_seat_mirror(&mut self, mirror: f64) -> Result<(), SearchError> {
-        if let ResonanceMeasure::TotalForce { .. } = self.evaluator.resonance {
-            let e = &self.evaluator;
-            self.evaluator = Evaluator::new(
-                e.occupant.clone(),
-                e.library.clone(),
-                e.constraints.clone(),
-                e.weights.clone(),
-                e.fidelity.clone(),
-                ResonanceMeasure::TotalForce { mirror },
-            )?;
+        if let ResonanceMeasure::TotalForce { mirror: old } = self.evaluator.resonance {
+            let e = &mut self.evaluator;
+            e.stiff.peak_force_n_per_ms2 = e.stiff.peak_force_n_per_ms2 / old * mirror;
+            e.resonance = ResonanceMeasure::TotalForce { mirror };
         }
         Ok(())
     }
