@@ -545,7 +545,15 @@ pub fn hb_summary(c: &HbCurve) -> String {
             }
         ));
     }
-    if c.turning_points.is_empty() {
+    let stopped = matches!(c.status, HbStatus::Stopped { .. });
+    if stopped {
+        s.push_str(
+            "    the curve is incomplete: `--nonlinear-method time` integrates every frequency in time (docs/harmonic-balance.md)\n",
+        );
+    }
+    if c.turning_points.is_empty() && stopped {
+        s.push_str("    turning points: none before it stopped\n");
+    } else if c.turning_points.is_empty() {
         s.push_str("    turning points: none (no fold, no hysteresis)\n");
     } else {
         let t: Vec<String> = c

@@ -258,6 +258,41 @@ fn harmonic_balance_runs_on_a_surface() {
     assert!(svg.contains("<svg") && svg.contains("surface-stiff"));
 }
 
+/// A curve that stops says where and why, points to the time integration,
+/// and claims no "no fold" it could not have seen. On
+/// surface-flat-homogeneous the curve stops at its first frequency
+/// (docs/harmonic-balance.md, "On the whole seat": a cell whose tissue
+/// grazes the cushion); the command still succeeds with the static and
+/// linear results.
+#[test]
+fn a_stopped_surface_curve_says_so_and_points_to_the_time_integration() {
+    let out = util::cushion()
+        .args([
+            "simulate",
+            "surface-flat-homogeneous",
+            "--nonlinear",
+            "--nonlinear-method",
+            "hb",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stopped at 0.250 Hz"), "{text}");
+    assert!(text.contains("`--nonlinear-method time`"), "{text}");
+    assert!(
+        text.contains("turning points: none before it stopped"),
+        "{text}"
+    );
+    assert!(!text.contains("no fold"), "{text}");
+    assert!(text.contains("peak ") && text.contains("mmHg"), "{text}");
+}
+
 /// `cushion report` on a surface design: the cutting list to stdout (the
 /// inserts counted by hand: 4 × 8 cells of 1.44 cm², a mirrored pair), the
 /// STL files into a locked directory that a second report replaces rather
