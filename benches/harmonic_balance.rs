@@ -54,6 +54,7 @@ fn curves(c: &mut Criterion) {
 fn search_stage(c: &mut Criterion) {
     use cushion::contact::nonlinear::HarmonicStart;
     use cushion::contact::nonlinear_peak::{refined_peak, PeakGrid, PeakMethod};
+    use cushion::contact::resonance::ResonanceMeasure;
     use rayon::prelude::*;
     let occ = cushion::io::defaults::reference_occupant();
     let lib = cushion::io::defaults::embedded_library();
@@ -92,7 +93,7 @@ fn search_stage(c: &mut Criterion) {
                 units
                     .par_iter()
                     .map(|(sys, st)| {
-                        refined_peak(sys, st, &grid, &o, m)
+                        refined_peak(sys, st, &grid, &o, m, ResonanceMeasure::LargestColumn)
                             .unwrap()
                             .peak
                             .peak_n_per_ms2

@@ -23,6 +23,7 @@ use anyhow::Context;
 use cushion::contact::harmonic_balance::{hb_curve, HbCurve, HbOptions, HbStatus, StabilityMode};
 use cushion::contact::linear::frequency_grid;
 use cushion::contact::nonlinear::{nonlinear_sweep, HarmonicOptions, NonlinearSweep};
+use cushion::contact::resonance::ResonanceMeasure;
 use cushion::io::{defaults, occupant_file, population_file, read_text, surface_file};
 use cushion::materials::MaterialLibrary;
 use cushion::population_eval::surface::{evaluate_surface_population, SurfacePopulationEvaluation};
@@ -215,9 +216,25 @@ struct NonlinearJson {
     frequencies_hz: Vec<f64>,
     max_cell_first_harmonic_n: Vec<f64>,
     max_cell_force_n: Vec<f64>,
+    /// `mirror · |Σ_k F̂_k,1|` per frequency, the whole seat \[N\].
+    seat_first_harmonic_n: Vec<f64>,
+    /// The frequency of its largest value; `None` at the first or last frequency.
+    seat_resonance_hz: Option<f64>,
+    seat_peak_frequency_hz: f64,
+    seat_peak_first_harmonic_n: f64,
 }
 
-fn nonlinear_json(s: &NonlinearSweep, a: f64) -> NonlinearJson {
+/// The seat's nonlinear response: `mirror · |Σ_k F̂_k,1|` per frequency of
+/// the sweep \[N\], and the index of its first largest value.
+fn seat_response(s: &NonlinearSweep, mirror: f64) -> (Vec<f64>, usize) {
+    let m = ResonanceMeasure::TotalForce { mirror };
+    let v: Vec<f64> = s.points.iter().map(|p| m.of_harmonic(p)).collect();
+    let k = (0..v.len()).fold(0, |k, j| if v[j] > v[k] { j } else { k });
+    (v, k)
+}
+
+fn nonlinear_json(s: &NonlinearSweep, a: f64, mirror: f64) -> NonlinearJson {
+    let (seat, k) = seat_response(s, mirror);
     let mx = |rows: &[Vec<f64>]| {
         rows.iter()
             .map(|r| r.iter().cloned().fold(0.0, f64::max))
@@ -231,6 +248,10 @@ fn nonlinear_json(s: &NonlinearSweep, a: f64) -> NonlinearJson {
         frequencies_hz: s.frequencies_hz.clone(),
         max_cell_first_harmonic_n: mx(&s.column_first_harmonic_n),
         max_cell_force_n: mx(&s.column_max_n),
+        seat_resonance_hz: (k > 0 && k + 1 < seat.len()).then(|| s.frequencies_hz[k]),
+        seat_peak_frequency_hz: s.frequencies_hz[k],
+        seat_peak_first_harmonic_n: seat[k],
+        seat_first_harmonic_n: seat,
     }
 }
 
@@ -272,11 +293,18 @@ fn summary(run: &SurfaceRun, nl: Option<&NonlinearSweep>) -> String {
         );
     }
     if let Some(n) = nl {
+        let (seat, k) = seat_response(n, g.symmetry.mirror_factor());
+        let inside = k > 0 && k + 1 < seat.len();
         s += &format!(
-            "  nonlinear resonance {}, peak first harmonic {:.3} N\n",
-            n.resonance_hz
-                .map_or("outside the band".to_string(), |f| format!("{f:.2} Hz")),
-            n.peak_first_harmonic_n
+            "  nonlinear seat resonance (total contact force) {}, its first harmonic {:.3} N; largest cell first harmonic {:.3} N at {:.2} Hz\n",
+            if inside {
+                format!("{:.2} Hz", n.frequencies_hz[k])
+            } else {
+                "outside the band".to_string()
+            },
+            seat[k],
+            n.peak_first_harmonic_n,
+            n.peak_frequency_hz
         );
     }
     if !run.report.flags.is_clear() {
@@ -395,7 +423,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .iter()
         .map(|(r, nl, c)| RunJson {
             run: surface_json(r),
-            nonlinear: nl.as_ref().map(|n| nonlinear_json(n, cfg.amplitude_ms2)),
+            nonlinear: nl.as_ref().map(|n| {
+                nonlinear_json(
+                    n,
+                    cfg.amplitude_ms2,
+                    r.surface.grid.symmetry.mirror_factor(),
+                )
+            }),
             harmonic_balance: c.as_ref().map(|c| hb_json(r, c)),
         })
         .collect();

@@ -109,6 +109,11 @@ pub struct HarmonicResult {
     pub column_first_harmonic_n: Vec<f64>,
     /// Per column, mean contact force over the steady cycle \[N\].
     pub column_mean_n: Vec<f64>,
+    /// First-harmonic amplitude of the total contact force
+    /// `|(2/T)∫ Σ_i F_i e^{−jωt} dt|` \[N\]: the phasors of the columns summed,
+    /// at most the sum of `column_first_harmonic_n` (the seat's resonance
+    /// measure on a surface, docs/surface.md §5).
+    pub total_first_harmonic_n: f64,
     /// Mean of the total contact force over the steady cycle \[N\] (equals the weight).
     pub total_mean_n: f64,
     /// Whether steady state was detected (false: the result is from the last cycle run).
@@ -215,7 +220,8 @@ impl CycleStats {
             .max(s1.max_tissue_ratio);
     }
 
-    /// `(max, min, first harmonic, mean)` per column over a cycle of length `period`.
+    /// `(max, min, first harmonic, mean)` per column over a cycle of length
+    /// `period`, and the total force's first harmonic.
     fn finish(&self, period: f64) -> CycleSummary {
         CycleSummary {
             max: self.max.clone(),
@@ -227,6 +233,12 @@ impl CycleStats {
                 .map(|(r, i)| 2.0 / period * r.hypot(*i))
                 .collect(),
             mean: self.sum.iter().map(|s| s / period).collect(),
+            total_first: 2.0 / period
+                * self
+                    .re
+                    .iter()
+                    .sum::<f64>()
+                    .hypot(self.im.iter().sum::<f64>()),
             bottoming: self.max_ratio >= BOTTOMING_RATIO,
         }
     }
@@ -238,6 +250,7 @@ struct CycleSummary {
     min: Vec<f64>,
     first: Vec<f64>,
     mean: Vec<f64>,
+    total_first: f64,
     bottoming: bool,
 }
 
@@ -505,10 +518,13 @@ pub(crate) fn run_harmonic_from(
             });
         }
     }
-    if !total_mean_n.is_finite() {
+    if !(total_mean_n.is_finite() && s.total_first.is_finite()) {
         return Err(DynamicsError::NonFinite {
             f_hz: Some(f_hz),
-            detail: format!("mean total force is {total_mean_n}"),
+            detail: format!(
+                "mean total force is {total_mean_n}, its first harmonic {}",
+                s.total_first
+            ),
         });
     }
     Ok((
@@ -518,6 +534,7 @@ pub(crate) fn run_harmonic_from(
             column_min_n: s.min,
             column_first_harmonic_n: s.first,
             column_mean_n: s.mean,
+            total_first_harmonic_n: s.total_first,
             total_mean_n,
             steady,
             periods,

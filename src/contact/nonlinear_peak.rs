@@ -24,6 +24,13 @@
 //!
 //! Both report the time integration's values; the harmonic balance only
 //! chooses where to integrate and from which state.
+//!
+//! The measure `A(f)` is a [`ResonanceMeasure`]: the largest column first
+//! harmonic above (the strip's, docs/model.md §2.4), or on a seat pan the
+//! total contact force's first harmonic `mirror · |Σ_i F̂_i,1(f)|`
+//! (docs/surface.md §5). The harmonic-balance curve follows the largest
+//! column, so the total force is always swept (the guided method falls back,
+//! saying so).
 
 use super::harmonic::{run_harmonic_from, HarmonicOptions, HarmonicResult};
 use super::harmonic_balance::continuation::State;
@@ -32,6 +39,7 @@ use super::harmonic_balance::{hb_curve_states, HbCurve, HbOptions, HbStatus, Sta
 use super::integrator::BOTTOMING_RATIO;
 use super::linear::frequency_grid;
 use super::nonlinear::nonlinear_sweep;
+use super::resonance::ResonanceMeasure;
 use super::statics::StaticSolution;
 use super::system::{ContactError, ContactSystem};
 use serde::{Deserialize, Serialize};
@@ -77,7 +85,8 @@ pub enum PeakMethod {
 pub struct NonlinearPeak {
     /// Resonance \[Hz\].
     pub resonance_hz: f64,
-    /// Peak first harmonic over the columns [N per m/s²].
+    /// Peak of the measure ([`ResonanceMeasure::of_harmonic`]: the largest
+    /// column first harmonic, or the seat's total force's) [N per m/s²].
     pub peak_n_per_ms2: f64,
     /// First harmonic per column at the resonance [N per m/s²].
     pub amplitudes_n_per_ms2: Vec<f64>,
@@ -106,18 +115,25 @@ pub fn refined_peak(
     grid: &PeakGrid,
     opts: &HarmonicOptions,
     method: PeakMethod,
+    measure: ResonanceMeasure,
 ) -> Result<PeakRun, ContactError> {
     if method == PeakMethod::Guided {
-        match guided(sys, st, grid, opts)? {
+        let guide = match measure {
+            ResonanceMeasure::LargestColumn => guided(sys, st, grid, opts)?,
+            ResonanceMeasure::TotalForce { .. } => Err(
+                "the harmonic-balance guide follows the largest column, not the total force".into(),
+            ),
+        };
+        match guide {
             Ok(run) => return Ok(run),
             Err(why) => {
-                let mut run = sweep(sys, st, grid, opts)?;
+                let mut run = sweep(sys, st, grid, opts, measure)?;
                 run.fallback = Some(why);
                 return Ok(run);
             }
         }
     }
-    sweep(sys, st, grid, opts)
+    sweep(sys, st, grid, opts, measure)
 }
 
 fn peak_of(p: &HarmonicResult) -> f64 {
@@ -149,24 +165,26 @@ fn sweep(
     st: &StaticSolution,
     grid: &PeakGrid,
     opts: &HarmonicOptions,
+    measure: ResonanceMeasure,
 ) -> Result<PeakRun, ContactError> {
     let a = opts.amplitude_ms2;
     let band = frequency_grid(grid.f_min_hz, grid.f_max_hz, grid.step_hz);
     let sw = nonlinear_sweep(sys, st, &band, opts)?;
     let mut runs = band.len();
+    // The first point with the largest measure, its value per unit input
+    // and its columns' first harmonics.
     let pick = |sw: &super::nonlinear::NonlinearSweep| -> (f64, f64, Vec<f64>) {
-        let k = sw
-            .frequencies_hz
-            .iter()
-            .position(|&x| x == sw.peak_frequency_hz)
-            .unwrap_or(0);
+        let mut k = 0;
+        for (j, p) in sw.points.iter().enumerate() {
+            if measure.of_harmonic(p) > measure.of_harmonic(&sw.points[k]) {
+                k = j;
+            }
+        }
+        let p = &sw.points[k];
         (
-            sw.peak_frequency_hz,
-            sw.peak_first_harmonic_n / a,
-            sw.column_first_harmonic_n[k]
-                .iter()
-                .map(|v| v / a)
-                .collect(),
+            p.f_hz,
+            measure.of_harmonic(p) / a,
+            p.column_first_harmonic_n.iter().map(|v| v / a).collect(),
         )
     };
     let (mut fr, mut pk, mut amps) = pick(&sw);
@@ -180,8 +198,9 @@ fn sweep(
         let s2 = nonlinear_sweep(sys, st, &fs, opts)?;
         runs += fs.len();
         bottomed |= s2.points.iter().any(|p| p.tissue_bottoming_out);
-        if s2.peak_first_harmonic_n / a > pk {
-            (fr, pk, amps) = pick(&s2);
+        let level_best = pick(&s2);
+        if level_best.1 > pk {
+            (fr, pk, amps) = level_best;
         }
         h = h2;
     }

@@ -7,6 +7,8 @@
 //! and no resonance value is given (docs/model.md §2.4 defines the resonance as a
 //! maximum, which a band edge is not).
 
+use super::linear::LinearModel;
+use super::system::ContactError;
 use serde::{Deserialize, Serialize};
 
 /// Which edge of a swept band holds the largest value.
@@ -99,6 +101,58 @@ impl Resonance {
         match self {
             Resonance::Interior { .. } => None,
             Resonance::AtBandEdge { edge, .. } => Some(*edge),
+        }
+    }
+}
+
+/// Which response's peak is the resonance of the score's dynamic terms
+/// (resonance, peak force and dynamic PMR at that frequency).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ResonanceMeasure {
+    /// The largest single-column amplitude `max_i |F̂_i(f)|` \[N per m/s²\]
+    /// (docs/model.md §2.4): the strip's contact resonance.
+    LargestColumn,
+    /// The total contact force `mirror · |Σ_i F̂_i(f)|` \[N per m/s²\]: the
+    /// seat resonance of a surface (docs/surface.md §5), `mirror` = 2 on a
+    /// half-seat grid (its cells stand for both halves), 1 on a full one.
+    TotalForce {
+        /// The grid's mirror factor.
+        mirror: f64,
+    },
+}
+
+impl ResonanceMeasure {
+    /// The resonance of `lin` on `[f_min, f_max]` by `f_step` \[Hz\], and
+    /// its peak in this measure \[N per m/s²\].
+    pub fn locate(
+        &self,
+        lin: &LinearModel,
+        f_min: f64,
+        f_max: f64,
+        f_step: f64,
+    ) -> Result<(f64, f64), ContactError> {
+        Ok(match self {
+            ResonanceMeasure::LargestColumn => {
+                let r = lin.contact_resonance(f_min, f_max, f_step)?;
+                (r.peak_frequency_hz(), r.peak())
+            }
+            ResonanceMeasure::TotalForce { mirror } => {
+                let r = lin.total_force_resonance(f_min, f_max, f_step)?;
+                (r.peak_frequency_hz(), mirror * r.peak())
+            }
+        })
+    }
+
+    /// The measure of one steady cycle of the time integration \[N\]: the
+    /// largest column first harmonic, or `mirror` times the total force's.
+    pub fn of_harmonic(&self, r: &crate::contact::harmonic::HarmonicResult) -> f64 {
+        match self {
+            ResonanceMeasure::LargestColumn => r
+                .column_first_harmonic_n
+                .iter()
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max),
+            ResonanceMeasure::TotalForce { mirror } => mirror * r.total_first_harmonic_n,
         }
     }
 }

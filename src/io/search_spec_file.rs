@@ -509,6 +509,9 @@ fn check(spec: &SearchSpec, file: &str, library: &MaterialLibrary) -> Result<(),
             ));
         }
         count_in(file, "top_k", spec.top_k, 1, 1000)?;
+        if let Some(k) = spec.fidelity.nonlinear_top_k {
+            count_in(file, "fidelity.nonlinear_top_k", k, 0, spec.top_k)?;
+        }
         count_in(file, "ranking_size", spec.ranking_size, spec.top_k, 100_000)?;
         if let Some(p) = &spec.population {
             if p.file.as_os_str().is_empty() {

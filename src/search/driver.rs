@@ -67,9 +67,9 @@ pub fn run_search(
             Stage::Static => stages::statics(&mut r, state)?,
             Stage::Linear => stages::linear(&mut r, state)?,
             Stage::Smooth => stages::smooth(&mut r, state)?,
-            // A surface design's time-integrated sweep costs tens of seconds
-            // (every cell is a stack); surface rankings stay at linear fidelity.
-            Stage::Nonlinear if setup.spec.space.is_surface() => StageStatus::Done,
+            // No design to sweep (by default on a surface, where one
+            // time-integrated sweep costs tens of seconds): linear fidelity.
+            Stage::Nonlinear if setup.spec.nonlinear_top_k() == 0 => StageStatus::Done,
             Stage::Nonlinear => stages::nonlinear(&mut r, state)?,
             Stage::Done | Stage::Population | Stage::PopulationBound => StageStatus::Done,
         };

@@ -78,53 +78,17 @@ impl Evaluation {
     }
 }
 
-/// Which response's peak is the resonance of the score's dynamic terms
-/// (resonance, peak force and dynamic PMR at that frequency).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ResonanceMeasure {
-    /// The largest single-column amplitude `max_i |F̂_i(f)|` \[N per m/s²\]
-    /// (docs/model.md §2.4): the strip's contact resonance.
-    LargestColumn,
-    /// The total contact force `mirror · |Σ_i F̂_i(f)|` \[N per m/s²\]: the
-    /// seat resonance of a surface (docs/surface.md §5), `mirror` = 2 on a
-    /// half-seat grid (its cells stand for both halves), 1 on a full one.
-    TotalForce {
-        /// The grid's mirror factor.
-        mirror: f64,
-    },
-}
+pub use crate::contact::resonance::ResonanceMeasure;
 
-impl ResonanceMeasure {
-    /// The measure of a search of `spec` on its occupant: the seat
-    /// resonance on a surface (mirror factor 1 until [`Evaluator::new`]'s
-    /// caller knows the grid), the strip's contact resonance otherwise.
-    pub fn of_space(space: &super::spec::SpaceSpec) -> ResonanceMeasure {
-        if space.is_surface() {
-            ResonanceMeasure::TotalForce { mirror: 1.0 }
-        } else {
-            ResonanceMeasure::LargestColumn
-        }
-    }
-
-    /// The resonance of `lin` on `[f_min, f_max]` by `f_step` \[Hz\], and
-    /// its peak in this measure \[N per m/s²\].
-    fn locate(
-        &self,
-        lin: &LinearModel,
-        f_min: f64,
-        f_max: f64,
-        f_step: f64,
-    ) -> Result<(f64, f64), ContactError> {
-        Ok(match self {
-            ResonanceMeasure::LargestColumn => {
-                let r = lin.contact_resonance(f_min, f_max, f_step)?;
-                (r.peak_frequency_hz(), r.peak())
-            }
-            ResonanceMeasure::TotalForce { mirror } => {
-                let r = lin.total_force_resonance(f_min, f_max, f_step)?;
-                (r.peak_frequency_hz(), mirror * r.peak())
-            }
-        })
+/// The measure of a search of `space` on its occupant: the seat resonance
+/// on a surface (mirror factor 1 until the caller knows the grid,
+/// [`super::setup::SearchSetup::set_seat_mirror`]), the strip's contact
+/// resonance otherwise.
+pub fn measure_of_space(space: &super::spec::SpaceSpec) -> ResonanceMeasure {
+    if space.is_surface() {
+        ResonanceMeasure::TotalForce { mirror: 1.0 }
+    } else {
+        ResonanceMeasure::LargestColumn
     }
 }
 
@@ -388,6 +352,7 @@ impl Evaluator {
             &grid,
             &search_harmonic_options(),
             f.nonlinear_method,
+            self.resonance,
         )?
         .peak)
     }

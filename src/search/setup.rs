@@ -94,7 +94,7 @@ impl SearchSetup {
             spec.constraints.clone(),
             spec.objectives.clone(),
             spec.fidelity.clone(),
-            ResonanceMeasure::of_space(&spec.space),
+            super::evaluate::measure_of_space(&spec.space),
         )?;
         if spec.objectives.seat > 0.0 {
             let sys = crate::contact::ContactSystem::new(&occupant, &Design::stiff(), &library)?;

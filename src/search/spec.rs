@@ -224,6 +224,12 @@ pub struct FidelitySpec {
     /// chooses the frequencies integrated in time) or `sweep` (every
     /// frequency integrated); see [`crate::contact::nonlinear_peak`].
     pub nonlinear_method: PeakMethod,
+    /// Designs swept nonlinearly, from the top of the linear ranking
+    /// (0 to `top_k`; `None`: `top_k` on a strip, 0 on a surface, where one
+    /// sweep of a 608-cell design takes tens of seconds; see
+    /// [`SearchSpec::nonlinear_top_k`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nonlinear_top_k: Option<usize>,
 }
 
 impl Default for FidelitySpec {
@@ -239,6 +245,7 @@ impl Default for FidelitySpec {
             nonlinear_f_step_hz: 0.25,
             nonlinear_refine_hz: 0.01,
             nonlinear_method: PeakMethod::Guided,
+            nonlinear_top_k: None,
         }
     }
 }
@@ -410,6 +417,22 @@ pub struct SearchSpec {
     /// The occupant population (None: the one occupant).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub population: Option<PopulationSpec>,
+}
+
+impl SearchSpec {
+    /// How many of the best designs by linear score the nonlinear stage
+    /// sweeps: `fidelity.nonlinear_top_k`, by default `top_k` on a strip and
+    /// 0 on a surface (docs/search.md, "The surface search"). With 0 the
+    /// stage does not run, not even the stiff seat's sweep.
+    pub fn nonlinear_top_k(&self) -> usize {
+        self.fidelity
+            .nonlinear_top_k
+            .unwrap_or(if self.space.is_surface() {
+                0
+            } else {
+                self.top_k
+            })
+    }
 }
 
 impl Default for SearchSpec {

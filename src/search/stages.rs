@@ -954,7 +954,7 @@ pub fn smooth(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus, Se
     Ok(StageStatus::Done)
 }
 
-/// Stage 5: the nonlinear sweep of the top-K by linear score.
+/// Stage 5: the nonlinear sweep of the best [`super::SearchSpec::nonlinear_top_k`] by linear score.
 ///
 /// Its units are the stiff seat's sweep (unit 0, the ratios' denominators)
 /// and one sweep per target (unit `j + 1`); each is independent of the
@@ -967,7 +967,7 @@ pub fn nonlinear(r: &mut Runner, state: &mut SearchState) -> Result<StageStatus,
     if state.nonlinear_targets.is_none() {
         let targets: Vec<Candidate> = ranked(&state.linear)
             .iter()
-            .take(setup.spec.top_k)
+            .take(setup.spec.nonlinear_top_k())
             .map(|e| e.candidate.clone())
             .collect();
         state.sweeps = vec![None; targets.len() + 1];

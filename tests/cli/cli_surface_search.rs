@@ -336,3 +336,73 @@ fn a_surface_ranking_scores_the_seat_resonance() {
         "stiff peak force",
     );
 }
+
+/// `fidelity.nonlinear_top_k` sweeps a surface search's best designs in
+/// time: the best design is ranked at nonlinear fidelity, and its seat
+/// resonance and the peak of the seat's total force first harmonic (both
+/// halves), and the stiff seat's, are what `cushion simulate --nonlinear`
+/// reports for the same design file and for the stiff seat on the same
+/// grid (a different start of the time integration, so to 1e-6). The
+/// other designs stay at linear fidelity; beyond `top_k` it is refused.
+#[test]
+fn a_surface_search_sweeps_its_best_design_nonlinearly_when_asked() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = util::write(
+        dir.path(),
+        "spec.toml",
+        &format!("{SPEC}nonlinear_top_k = 1\nnonlinear_refine_hz = 0\n{GRID24}"),
+    );
+    let out = dir.path().join("out");
+    util::cushion()
+        .arg("search")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
+    let simulated = |design: &std::path::Path| -> serde_json::Value {
+        let o = util::cushion()
+            .arg("simulate")
+            .arg(design)
+            .args(["--nonlinear", "--json", "-"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["nonlinear"].clone()
+    };
+    let close = |a: f64, b: f64, what: &str| {
+        assert!((a - b).abs() <= 1e-6 * b.abs(), "{what}: {a} vs {b}");
+    };
+    let ranking = v["ranking"].as_array().unwrap();
+    assert_eq!(ranking[0]["fidelity"], "nonlinear");
+    assert!(ranking[1..].iter().all(|r| r["fidelity"] == "linear"));
+    let sim = simulated(&out.join("designs/rank-01.toml"));
+    let o = &ranking[0]["objectives"];
+    assert_eq!(o["resonance_hz"], sim["seat_resonance_hz"], "{sim}");
+    close(
+        o["peak_force_n_per_ms2"].as_f64().unwrap(),
+        sim["seat_peak_first_harmonic_n"].as_f64().unwrap(),
+        "peak force",
+    );
+    let stiff = util::write(
+        dir.path(),
+        "stiff.toml",
+        "name = \"stiff-24\"\nstiff_seat = true\n[grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\nsymmetry = \"half\"\n",
+    );
+    let s = simulated(&stiff);
+    let st = &v["stiff_seat"]["nonlinear"];
+    assert_eq!(st["resonance_hz"], s["seat_resonance_hz"], "{s}");
+    close(
+        st["peak_force_n_per_ms2"].as_f64().unwrap(),
+        s["seat_peak_first_harmonic_n"].as_f64().unwrap(),
+        "stiff peak force",
+    );
+    refused(
+        &format!("{SPEC}nonlinear_top_k = 3\n{GRID24}"),
+        &[],
+        &["fidelity.nonlinear_top_k", "3", "0–2"],
+    );
+}

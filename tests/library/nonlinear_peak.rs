@@ -4,6 +4,7 @@
 
 use cushion::contact::nonlinear::{HarmonicOptions, HarmonicStart};
 use cushion::contact::nonlinear_peak::{refined_peak, PeakGrid, PeakMethod, PeakRun};
+use cushion::contact::resonance::ResonanceMeasure;
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;
 use cushion::cushion::Design;
@@ -32,8 +33,24 @@ fn both(d: &Design, a: f64) -> (PeakRun, PeakRun) {
     let sys = ContactSystem::new(&occ, d, &lib).unwrap();
     let st = solve_static(&sys).unwrap();
     let o = opts(a);
-    let sweep = refined_peak(&sys, &st, &GRID, &o, PeakMethod::Sweep).unwrap();
-    let guided = refined_peak(&sys, &st, &GRID, &o, PeakMethod::Guided).unwrap();
+    let sweep = refined_peak(
+        &sys,
+        &st,
+        &GRID,
+        &o,
+        PeakMethod::Sweep,
+        ResonanceMeasure::LargestColumn,
+    )
+    .unwrap();
+    let guided = refined_peak(
+        &sys,
+        &st,
+        &GRID,
+        &o,
+        PeakMethod::Guided,
+        ResonanceMeasure::LargestColumn,
+    )
+    .unwrap();
     (sweep, guided)
 }
 

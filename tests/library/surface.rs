@@ -399,3 +399,53 @@ fn harmonic_balance_on_a_surface_agrees_with_time_integration() {
     }
     assert!(compared >= 5, "{compared} points compared");
 }
+
+/// The total contact force's first harmonic of the time integration
+/// (`HarmonicResult::total_first_harmonic_n`, the seat's nonlinear
+/// resonance measure) is the linearised model's `|Σ_k F̂_k|` in the limit of
+/// a tiny input: on the reference surface at 24 mm (152 cells) with
+/// flat-3mat extruded and on the stiff seat, at a = 0.01 m/s² and 2, 4 and
+/// 8 Hz, per unit input within 0.2 %. The phasors are summed, not the
+/// magnitudes: the sum of the cells' first harmonics is larger by more
+/// than that wherever the cells move out of phase, and is checked to be
+/// no smaller.
+#[test]
+fn the_seat_first_harmonic_is_the_linear_total_force_at_small_amplitude() {
+    use cushion::contact::nonlinear::HarmonicStart;
+    let (shape, base) = reference_surface_shape();
+    let grid = SurfaceGrid {
+        lateral_pitch_m: 0.024,
+        fore_aft_pitch_m: 0.024,
+        columns: 10,
+        rows: 19,
+        ..base
+    };
+    let s = shape.on(grid).unwrap();
+    let lib = embedded_library();
+    let a = 0.01;
+    let ti = HarmonicOptions {
+        amplitude_ms2: a,
+        start: HarmonicStart::LinearSteadyState,
+        ..Default::default()
+    };
+    for design in [
+        SurfaceDesign::extruded(&reference_design("flat-3mat").unwrap(), grid, 0.012),
+        SurfaceDesign::extruded(&reference_design("stiff").unwrap(), grid, 0.012),
+    ] {
+        let sys = surface_system(&s, &design, &lib).unwrap();
+        let st = solve_static(&sys).unwrap();
+        let lm = LinearModel::new(&sys, &st);
+        for f in [2.0, 4.0, 8.0] {
+            let t = harmonic_response(&sys, &st, f, &ti).unwrap();
+            let linear = lm.total_force_amplitude(f);
+            let nonlinear = t.total_first_harmonic_n / a;
+            assert!(
+                rel(nonlinear, linear) <= 2e-3,
+                "{} at {f} Hz: {nonlinear} (time integration) vs {linear} (linear)",
+                design.design.name
+            );
+            let summed: f64 = t.column_first_harmonic_n.iter().sum();
+            assert!(summed >= t.total_first_harmonic_n * (1.0 - 1e-12));
+        }
+    }
+}
