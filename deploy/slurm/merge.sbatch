@@ -12,7 +12,8 @@
 # --sweeps   merges the sweep shards WORKDIR/sweep-0 … WORKDIR/sweep-(N-1)
 #            into WORKDIR/result (merge 2 of the two-phase job); when the
 #            screen merge finished the search (no nonlinear sweeps, as in a
-#            surface search), WORKDIR/screen is copied to WORKDIR/result.
+#            surface search with the default fidelity.nonlinear_top_k = 0),
+#            WORKDIR/screen is copied to WORKDIR/result.
 # WORKDIR/result then holds the same files as a one-machine
 # `cushion search SPEC --out`. Start and end times go to
 # WORKDIR/timings/merge.tsv (kind `merge`), or WORKDIR/timings/screen.tsv
@@ -60,7 +61,8 @@ start=$(date +%s.%N)
 echo "merging $what of $work on $(hostname) (job ${SLURM_JOB_ID:-?}, $threads threads) into $out"
 if [[ $mode == sweeps && -f "$work/screen/ranking.json" ]]; then
     # The screen merge finished the search (no nonlinear sweeps, e.g. a
-    # surface search): its folder is the result, copied byte for byte.
+    # surface search with nonlinear_top_k = 0): its folder is the result,
+    # copied byte for byte.
     echo "$work/screen is a finished search (no nonlinear sweeps): copying it to $out"
     mkdir -p "$out"
     cp -a "$work/screen/." "$out/"

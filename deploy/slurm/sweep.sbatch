@@ -15,8 +15,9 @@
 # Environment: CUSHION_BIN, the cushion binary (default: `cushion` on PATH);
 # CUSHION_THREADS, worker threads (default: SLURM_CPUS_PER_TASK, else 1).
 # submit.sh submits this script after the screen merge and before the final
-# merge. A search without nonlinear sweeps (a surface search) is finished by
-# the screen merge; the task then does nothing.
+# merge. A search without nonlinear sweeps (a surface search with the default
+# fidelity.nonlinear_top_k = 0) is finished by the screen merge; the task then
+# does nothing.
 #
 #SBATCH --job-name=cushion-sweep
 #SBATCH --ntasks=1
@@ -53,7 +54,7 @@ start=$(date +%s.%N)
 echo "sweep shard $id/$count on $(hostname) (job ${SLURM_JOB_ID:-?}, $threads threads): $screen -> $out"
 if [[ -f "$screen/ranking.json" ]]; then
     # The screen merge finished the search: it had no nonlinear sweep (a
-    # surface search sweeps nothing), so there is nothing to do here and
+    # surface search sweeps nothing by default), so there is nothing to do here and
     # merge.sbatch --sweeps takes WORKDIR/screen as the result.
     echo "$screen is a finished search (no nonlinear sweeps): nothing to sweep"
 elif [[ -f "$out/checkpoint.json" ]]; then

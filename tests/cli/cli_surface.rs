@@ -274,15 +274,9 @@ fn a_stopped_surface_curve_says_so_and_points_to_the_time_integration() {
             "--nonlinear-method",
             "hb",
         ])
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&out.get_output().stdout);
     assert!(text.contains("stopped at 0.250 Hz"), "{text}");
     assert!(text.contains("`--nonlinear-method time`"), "{text}");
     assert!(

@@ -276,6 +276,36 @@ fn bad_surface_population_specs_are_refused_before_any_work() {
     );
 }
 
+/// `cushion simulate DESIGN ARGS --json -`'s value under `key`.
+fn simulated(design: &std::path::Path, args: &[&str], key: &str) -> serde_json::Value {
+    let o = util::cushion()
+        .arg("simulate")
+        .arg(design)
+        .args(args)
+        .args(["--json", "-"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()[key].clone()
+}
+
+/// `a` equals `b` to `rel` relative (absolute below 1).
+fn close(a: f64, b: f64, rel: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= rel * b.abs().max(1.0),
+        "{what}: {a} vs {b}"
+    );
+}
+
+/// The stiff seat on the 24 mm grid of [`GRID24`], as a surface design file in `dir`.
+fn stiff24(dir: &std::path::Path) -> std::path::PathBuf {
+    util::write(
+        dir,
+        "stiff.toml",
+        "name = \"stiff-24\"\nstiff_seat = true\n[grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\nsymmetry = \"half\"\n",
+    )
+}
+
 /// On a surface the score's resonance is the seat resonance (the peak of
 /// the total contact force, both halves of a half seat): the ranking's
 /// resonance and peak force of its best design, and of the stiff seat,
@@ -287,52 +317,35 @@ fn a_surface_ranking_scores_the_seat_resonance() {
     let (out, _) = search_grid24(dir.path());
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
-    let simulated = |design: &std::path::Path| -> serde_json::Value {
-        let o = util::cushion()
-            .arg("simulate")
-            .arg(design)
-            .args(["--json", "-"])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["linear"].clone()
-    };
-    let close = |a: f64, b: f64, what: &str| {
-        assert!(
-            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
-            "{what}: {a} vs {b}"
-        );
-    };
     let best = &v["ranking"][0];
     assert_eq!(best["fidelity"], "linear");
-    let sim = simulated(&out.join("designs/rank-01.toml"));
+    let sim = simulated(&out.join("designs/rank-01.toml"), &[], "linear");
     let o = &best["objectives"];
     close(
         o["resonance_hz"].as_f64().unwrap(),
         sim["seat_resonance_hz"].as_f64().unwrap(),
+        1e-9,
         "resonance",
     );
     close(
         o["peak_force_n_per_ms2"].as_f64().unwrap(),
         sim["seat_peak_total_force_n_per_ms2"].as_f64().unwrap(),
+        1e-9,
         "peak force",
     );
     // The stiff seat on the same 24 mm grid.
-    let stiff = util::write(
-        dir.path(),
-        "stiff.toml",
-        "name = \"stiff-24\"\nstiff_seat = true\n[grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\nsymmetry = \"half\"\n",
-    );
-    let s = simulated(&stiff);
+    let s = simulated(&stiff24(dir.path()), &[], "linear");
     let st = &v["stiff_seat"]["linear"];
     close(
         st["resonance_hz"].as_f64().unwrap(),
         s["seat_resonance_hz"].as_f64().unwrap(),
+        1e-9,
         "stiff resonance",
     );
     close(
         st["peak_force_n_per_ms2"].as_f64().unwrap(),
         s["seat_peak_total_force_n_per_ms2"].as_f64().unwrap(),
+        1e-9,
         "stiff peak force",
     );
 }
@@ -363,41 +376,26 @@ fn a_surface_search_sweeps_its_best_design_nonlinearly_when_asked() {
         .success();
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
-    let simulated = |design: &std::path::Path| -> serde_json::Value {
-        let o = util::cushion()
-            .arg("simulate")
-            .arg(design)
-            .args(["--nonlinear", "--json", "-"])
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["nonlinear"].clone()
-    };
-    let close = |a: f64, b: f64, what: &str| {
-        assert!((a - b).abs() <= 1e-6 * b.abs(), "{what}: {a} vs {b}");
-    };
     let ranking = v["ranking"].as_array().unwrap();
     assert_eq!(ranking[0]["fidelity"], "nonlinear");
     assert!(ranking[1..].iter().all(|r| r["fidelity"] == "linear"));
-    let sim = simulated(&out.join("designs/rank-01.toml"));
+    let nonlinear = ["--nonlinear"];
+    let sim = simulated(&out.join("designs/rank-01.toml"), &nonlinear, "nonlinear");
     let o = &ranking[0]["objectives"];
     assert_eq!(o["resonance_hz"], sim["seat_resonance_hz"], "{sim}");
     close(
         o["peak_force_n_per_ms2"].as_f64().unwrap(),
         sim["seat_peak_first_harmonic_n"].as_f64().unwrap(),
+        1e-6,
         "peak force",
     );
-    let stiff = util::write(
-        dir.path(),
-        "stiff.toml",
-        "name = \"stiff-24\"\nstiff_seat = true\n[grid]\nlateral_pitch_mm = 24\nfore_aft_pitch_mm = 24\nwidth_mm = 480\ndepth_mm = 456\nsymmetry = \"half\"\n",
-    );
-    let s = simulated(&stiff);
+    let s = simulated(&stiff24(dir.path()), &nonlinear, "nonlinear");
     let st = &v["stiff_seat"]["nonlinear"];
     assert_eq!(st["resonance_hz"], s["seat_resonance_hz"], "{s}");
     close(
         st["peak_force_n_per_ms2"].as_f64().unwrap(),
         s["seat_peak_first_harmonic_n"].as_f64().unwrap(),
+        1e-6,
         "stiff peak force",
     );
     refused(

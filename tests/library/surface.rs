@@ -336,6 +336,19 @@ fn measures_converge_as_the_pitch_is_halved() {
     }
 }
 
+/// The reference surface at 24 mm (152 cells under the body) and its grid.
+fn reference_surface_24mm() -> (OccupantSurface, SurfaceGrid) {
+    let (shape, base) = reference_surface_shape();
+    let grid = SurfaceGrid {
+        lateral_pitch_m: 0.024,
+        fore_aft_pitch_m: 0.024,
+        columns: 10,
+        rows: 19,
+        ..base
+    };
+    (shape.on(grid).unwrap(), grid)
+}
+
 /// The harmonic-balance curve on the whole seat (docs/harmonic-balance.md):
 /// on the reference surface at 24 mm (152 cells) with shaped-3mat extruded,
 /// the curve is complete, passes its harmonic test, and at every fourth point
@@ -345,15 +358,7 @@ fn measures_converge_as_the_pitch_is_halved() {
 fn harmonic_balance_on_a_surface_agrees_with_time_integration() {
     use cushion::contact::harmonic_balance::{hb_curve, HbOptions, HbStatus, StabilityMode};
     use cushion::contact::nonlinear::HarmonicStart;
-    let (shape, base) = reference_surface_shape();
-    let grid = SurfaceGrid {
-        lateral_pitch_m: 0.024,
-        fore_aft_pitch_m: 0.024,
-        columns: 10,
-        rows: 19,
-        ..base
-    };
-    let s = shape.on(grid).unwrap();
+    let (s, grid) = reference_surface_24mm();
     let lib = embedded_library();
     let d = SurfaceDesign::extruded(&reference_design("shaped-3mat").unwrap(), grid, 0.012);
     let sys = surface_system(&s, &d, &lib).unwrap();
@@ -412,15 +417,7 @@ fn harmonic_balance_on_a_surface_agrees_with_time_integration() {
 #[test]
 fn the_seat_first_harmonic_is_the_linear_total_force_at_small_amplitude() {
     use cushion::contact::nonlinear::HarmonicStart;
-    let (shape, base) = reference_surface_shape();
-    let grid = SurfaceGrid {
-        lateral_pitch_m: 0.024,
-        fore_aft_pitch_m: 0.024,
-        columns: 10,
-        rows: 19,
-        ..base
-    };
-    let s = shape.on(grid).unwrap();
+    let (s, grid) = reference_surface_24mm();
     let lib = embedded_library();
     let a = 0.01;
     let ti = HarmonicOptions {
