@@ -40,7 +40,15 @@ fn refused(spec: &str, extra: &[(&str, &str)], parts: &[&str]) {
 
 /// Runs the search of [`SPEC`] on 24 mm cells into `dir/out`, which it returns.
 fn search_grid24(dir: &std::path::Path) -> (std::path::PathBuf, assert_cmd::assert::Assert) {
-    let p = util::write(dir, "spec.toml", &format!("{SPEC}{GRID24}"));
+    search_spec(dir, &format!("{SPEC}{GRID24}"))
+}
+
+/// `cushion search` of the spec `text` (written to `dir/spec.toml`) into `dir/out`.
+fn search_spec(
+    dir: &std::path::Path,
+    text: &str,
+) -> (std::path::PathBuf, assert_cmd::assert::Assert) {
+    let p = util::write(dir, "spec.toml", text);
     let out = dir.join("out");
     let a = util::cushion()
         .arg("search")
@@ -360,20 +368,10 @@ fn a_surface_ranking_scores_the_seat_resonance() {
 #[test]
 fn a_surface_search_sweeps_its_best_design_nonlinearly_when_asked() {
     let dir = tempfile::tempdir().unwrap();
-    let p = util::write(
+    let (out, _) = search_spec(
         dir.path(),
-        "spec.toml",
         &format!("{SPEC}nonlinear_top_k = 1\nnonlinear_refine_hz = 0\n{GRID24}"),
     );
-    let out = dir.path().join("out");
-    util::cushion()
-        .arg("search")
-        .arg(&p)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("ranking.json")).unwrap()).unwrap();
     let ranking = v["ranking"].as_array().unwrap();
