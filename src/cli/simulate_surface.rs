@@ -229,8 +229,7 @@ struct NonlinearJson {
 fn seat_response(s: &NonlinearSweep, mirror: f64) -> (Vec<f64>, usize) {
     let m = ResonanceMeasure::TotalForce { mirror };
     let v: Vec<f64> = s.points.iter().map(|p| m.of_harmonic(p)).collect();
-    let k = (0..v.len()).fold(0, |k, j| if v[j] > v[k] { j } else { k });
-    (v, k)
+    (v, m.first_peak(&s.points).0)
 }
 
 fn nonlinear_json(s: &NonlinearSweep, a: f64, mirror: f64) -> NonlinearJson {

@@ -174,16 +174,11 @@ fn sweep(
     // The first point with the largest measure, its value per unit input
     // and its columns' first harmonics.
     let pick = |sw: &super::nonlinear::NonlinearSweep| -> (f64, f64, Vec<f64>) {
-        let mut k = 0;
-        for (j, p) in sw.points.iter().enumerate() {
-            if measure.of_harmonic(p) > measure.of_harmonic(&sw.points[k]) {
-                k = j;
-            }
-        }
+        let (k, value) = measure.first_peak(&sw.points);
         let p = &sw.points[k];
         (
             p.f_hz,
-            measure.of_harmonic(p) / a,
+            value / a,
             p.column_first_harmonic_n.iter().map(|v| v / a).collect(),
         )
     };

@@ -155,6 +155,19 @@ impl ResonanceMeasure {
             ResonanceMeasure::TotalForce { mirror } => mirror * r.total_first_harmonic_n,
         }
     }
+
+    /// The index of the first steady cycle of `points` with the largest
+    /// measure, and that measure \[N\] (`(0, −∞)` when there are none).
+    pub fn first_peak(&self, points: &[crate::contact::harmonic::HarmonicResult]) -> (usize, f64) {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (j, p) in points.iter().enumerate() {
+            let v = self.of_harmonic(p);
+            if v > best.1 {
+                best = (j, v);
+            }
+        }
+        best
+    }
 }
 
 #[cfg(test)]

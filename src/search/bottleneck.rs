@@ -1665,9 +1665,11 @@ mod tests {
         assert!(passed > 0 && passed < tested, "{passed} of {tested} passed");
     }
 
-    /// A lazily tabulated option equals the chain built eagerly on its own
-    /// ([`Chain::new`], its own piece tables), and touching a family
-    /// tabulates only its options.
+    /// A chain's drop table as bits, for bit-for-bit comparisons.
+    fn drop_bits(c: &Chain) -> Vec<u64> {
+        c.drops.to_vec().iter().map(|d| d.to_bits()).collect()
+    }
+
     /// The chains of the stack `(upper, lower)` (library indices) in
     /// every column of `ctx`, built eagerly from the stack's own contact
     /// system and tables: what lazy and summed tables are checked against.
@@ -1702,6 +1704,9 @@ mod tests {
             .collect()
     }
 
+    /// A lazily tabulated option equals the chain built eagerly on its own
+    /// ([`Chain::new`], its own piece tables), and touching a family
+    /// tabulates only its options.
     #[test]
     fn lazy_chains_equal_eager_ones_and_only_touched_options_are_built() {
         let (occ, lib, all, limits) = embedded();
@@ -1747,21 +1752,7 @@ mod tests {
         assert!(!fresh.is_tabulated(5 * m + 1));
         for (i, eager) in eager_51.iter().enumerate() {
             let done = &fresh.option(5 * m + 1)[i];
-            assert_eq!(
-                eager
-                    .drops
-                    .to_vec()
-                    .iter()
-                    .map(|d| d.to_bits())
-                    .collect::<Vec<_>>(),
-                done.drops
-                    .to_vec()
-                    .iter()
-                    .map(|d| d.to_bits())
-                    .collect::<Vec<_>>(),
-                "column {}",
-                i + 1
-            );
+            assert_eq!(drop_bits(eager), drop_bits(done), "column {}", i + 1);
             assert_eq!(eager.cap_index, done.cap_index);
         }
     }
@@ -1793,18 +1784,8 @@ mod tests {
                 assert!(matches!(eager.drops, Drops::Stored(_)));
                 assert!(matches!(summed[i].drops, Drops::Sum { .. }), "cell {i}");
                 assert_eq!(
-                    eager
-                        .drops
-                        .to_vec()
-                        .iter()
-                        .map(|d| d.to_bits())
-                        .collect::<Vec<_>>(),
-                    summed[i]
-                        .drops
-                        .to_vec()
-                        .iter()
-                        .map(|d| d.to_bits())
-                        .collect::<Vec<_>>(),
+                    drop_bits(eager),
+                    drop_bits(&summed[i]),
                     "option ({up}, {lo}), cell {i}"
                 );
                 assert_eq!(eager.cap_index, summed[i].cap_index);
