@@ -4,9 +4,10 @@
 //! (docs/harmonic-balance.md), with and without its stability analysis.
 //! The search's nonlinear stage side by side with both methods of
 //! `contact::nonlinear_peak` (`sweep`: every frequency integrated; `guided`:
-//! harmonic balance first), on the units of the default search's stage (the
-//! stiff seat and its five best designs, `tests/data/search-top/`) in
-//! parallel as the stage runs them, and the whole default search with each.
+//! harmonic balance first), on the units of the strip search's stage
+//! (`designs/search-strip.toml`: the stiff seat and its five best designs,
+//! `tests/data/search-top/`) in parallel as the stage runs them, and the
+//! whole strip search with each.
 //! Run: `cargo bench --bench harmonic_balance`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::harmonic_balance::{hb_curve, HbOptions, StabilityMode};
@@ -103,12 +104,12 @@ fn search_stage(c: &mut Criterion) {
         });
     }
     for (label, m) in [("sweep", PeakMethod::Sweep), ("guided", PeakMethod::Guided)] {
-        let mut spec = cushion::io::search_spec_file::default_spec();
+        let mut spec = cushion::io::search_spec_file::strip_spec();
         spec.fidelity.nonlinear_method = m;
-        let spec = cushion::io::search_spec_file::validate_spec(spec, "default", &lib).unwrap();
+        let spec = cushion::io::search_spec_file::validate_spec(spec, "strip", &lib).unwrap();
         let setup =
             cushion::search::SearchSetup::new(spec, lib.clone(), occ.clone(), vec![]).unwrap();
-        g.bench_function(format!("default_search/{label}"), |b| {
+        g.bench_function(format!("strip_search/{label}"), |b| {
             b.iter(|| {
                 let mut st = setup.initial_state();
                 let out =

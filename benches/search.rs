@@ -27,8 +27,8 @@
 //!   for a 10-member ANSUR II sample (reference search plus the population
 //!   stage, with its branch and bound to a gap of 1e-3; docs/performance.md).
 //!
-//! The scaling of the whole default search with the library size is measured
-//! by `examples/scale.rs` (docs/performance.md).
+//! The scaling of the whole strip search (`designs/search-strip.toml`) with
+//! the library size is measured by `examples/scale.rs` (docs/performance.md).
 use criterion::{criterion_group, criterion_main, Criterion};
 use cushion::contact::statics::solve_static;
 use cushion::contact::ContactSystem;

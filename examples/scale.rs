@@ -1,8 +1,9 @@
-//! How the default search scales with the size of the material library.
+//! How the strip search (`designs/search-strip.toml`) scales with the size
+//! of the material library.
 //!
 //! Builds the embedded library extended with stiffened variants
 //! ([`cushion::materials::variants`]) to 8, 16, 32 and 64 materials, runs
-//! the default search on each (every stage, on all cores) and prints the
+//! the strip search on each (every stage, on all cores) and prints the
 //! wall time of each stage, the total and the peak resident memory, as a
 //! Markdown table. `--plot FILE` also draws the cost-growth SVG.
 //!
@@ -24,7 +25,7 @@
 //! shared machine single runs vary by ±10 %).
 
 use cushion::io::defaults::reference_designs;
-use cushion::io::search_spec_file::{default_spec, validate_spec};
+use cushion::io::search_spec_file::{strip_spec, validate_spec, STRIP_SPEC_TOML};
 use cushion::materials::variants::with_stiffer_variants;
 use cushion::search::{run_search, Progress, RunOutcome, SearchObserver, SearchSetup, Stage};
 use std::time::Instant;
@@ -77,8 +78,8 @@ fn peak_rss_mib() -> f64 {
 
 fn one(n: usize) {
     let lib = with_stiffer_variants(&cushion::io::defaults::embedded_library(), n);
-    let spec = validate_spec(default_spec(), "designs/search-default.toml", &lib)
-        .expect("the default spec is valid");
+    let spec = validate_spec(strip_spec(), "designs/search-strip.toml", &lib)
+        .expect("the strip spec is valid");
     let t0 = Instant::now();
     let setup = SearchSetup::new(
         spec,
@@ -175,11 +176,21 @@ fn sharded(m: usize, n: usize, threads: Option<usize>, repeat: usize) {
         std::fs::write(root.join("lib").join(format!("{}.toml", mat.name)), text)
             .expect("write material");
     }
+    // The strip spec, written out: `cushion search` with no spec runs the whole seat.
+    std::fs::write(w("strip.toml"), STRIP_SPEC_TOML).expect("write the strip spec");
     let search = |extra: &[&str], out: &str| -> Vec<String> {
-        let mut a: Vec<String> = ["search", "--quiet", "--materials", &w("lib"), "--out", out]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut a: Vec<String> = [
+            "search",
+            &w("strip.toml"),
+            "--quiet",
+            "--materials",
+            &w("lib"),
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
@@ -349,7 +360,7 @@ fn main() {
         ];
         cushion::report::svg::line_chart(
             std::path::Path::new(&p),
-            "Default search: wall time against library size (2 cores)",
+            "Strip search: wall time against library size (2 cores)",
             "materials in the library",
             "wall time [s]",
             &series,

@@ -5,7 +5,7 @@
 # A pod that finds a checkpoint in its folder (a retried index) resumes.
 #
 # The two-phase run, in this order (each Job reads what the one before wrote):
-#   kubectl create configmap cushion-spec --from-file=spec.toml=designs/search-default.toml
+#   kubectl create configmap cushion-spec --from-file=spec.toml=designs/search-strip.toml
 #   kubectl apply -f deploy/k8s/volume.yaml -f deploy/k8s/shards.yaml
 #   kubectl wait --for=condition=complete job/cushion-shards --timeout=24h
 #   kubectl apply -f deploy/k8s/screen.yaml

@@ -197,7 +197,8 @@ def search(
 
     ``spec`` is a spec file (TOML, its paths relative to its folder), a dict of
     the same fields (paths relative to the working directory), or None for the
-    embedded default spec. With ``out`` the search writes the folder
+    embedded strip search, ``designs/search-strip.toml`` (the package searches
+    strips; ``cushion search`` with no spec runs the whole seat). With ``out`` the search writes the folder
     ``cushion search --out`` writes (checkpoints while it runs, then
     ``ranking.json``, ``ranking.csv``, plots and design files). ``progress``:
     True shows the stages on standard error, False shows nothing, a callable

@@ -11,7 +11,7 @@ use cushion::io::atomic::write_atomic;
 use cushion::io::search_folder::out_dir::OutDir;
 use cushion::io::search_folder::CHECKPOINT_FILE;
 use cushion::io::search_spec_file::{
-    parse_spec, resolve_paths, validate_spec, DEFAULT_SPEC_NAME, DEFAULT_SPEC_TOML,
+    parse_spec, resolve_paths, validate_spec, STRIP_SPEC_NAME, STRIP_SPEC_TOML,
 };
 use cushion::io::{defaults, InputError};
 use cushion::search::run::{run_whole, RunOptions, SearchInputs};
@@ -116,9 +116,11 @@ fn load_inputs(spec: &SearchSpec) -> Result<SearchInputs, InputError> {
     Ok(cushion::io::search_inputs::load_search_inputs(spec)?.0)
 }
 
-/// The spec of a `spec` argument: None (the embedded default), a path to a
-/// spec file (its paths relative to its folder), or TOML text made from a
-/// dict by the Python side (`kind == "toml"`).
+/// The spec of a `spec` argument: None (the embedded strip spec,
+/// `designs/search-strip.toml`: the package searches strips, and
+/// `cushion search`'s default is the whole seat), a path to a spec file (its
+/// paths relative to its folder), or TOML text made from a dict by the
+/// Python side (`kind == "toml"`).
 fn spec_from(py: Python<'_>, spec: Option<&Bound<'_, PyAny>>) -> PyResult<(SearchSpec, String)> {
     let parse = |text: &str, file: &str| {
         parse_spec(text, file)
@@ -126,7 +128,7 @@ fn spec_from(py: Python<'_>, spec: Option<&Bound<'_, PyAny>>) -> PyResult<(Searc
             .map_err(|e| input_error(py, &e))
     };
     let Some(s) = spec.filter(|s| !s.is_none()) else {
-        return parse(DEFAULT_SPEC_TOML, DEFAULT_SPEC_NAME);
+        return parse(STRIP_SPEC_TOML, STRIP_SPEC_NAME);
     };
     if let Ok((kind, text)) = s.extract::<(String, String)>() {
         if kind == "toml" {
@@ -341,7 +343,7 @@ fn run(
     }
 }
 
-/// Runs the design search of `spec` (None: the embedded default spec; a
+/// Runs the design search of `spec` (None: the embedded strip spec; a
 /// path to a spec file; or `("toml", text)`), writing the out folder of
 /// `cushion search` into `out` when given. Returns the JSON of
 /// `ranking.json` and of the population outcome (None: no population).

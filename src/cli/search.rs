@@ -39,7 +39,7 @@ use std::sync::Arc;
 /// Arguments of `cushion search`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Search spec (TOML); default: the embedded designs/search-default.toml.
+    /// Search spec (TOML); default: the embedded designs/search-default.toml, the whole seat on every library material (the strip search: designs/search-strip.toml).
     pub spec: Option<PathBuf>,
     /// Material library directory (overrides the spec's materials_dir).
     #[arg(long)]
@@ -47,7 +47,7 @@ pub struct Args {
     /// Occupant file (overrides the spec's occupant): a strip occupant, or for a surface spec an occupant surface such as `occupant from-pressure-map` writes.
     #[arg(long, value_name = "FILE")]
     pub occupant: Option<PathBuf>,
-    /// Top designs written as design files, drawn and swept nonlinearly (overrides top_k).
+    /// Top designs written as design files and drawn (overrides top_k); a strip search also sweeps them nonlinearly, unless fidelity.nonlinear_top_k says otherwise.
     #[arg(long)]
     pub top: Option<usize>,
     /// Seed of the random streams (overrides seed).

@@ -1,5 +1,6 @@
-//! The search spec file (TOML; `designs/search-default.toml` is the
-//! embedded default): text into a [`SearchSpec`] ([`parse_spec`]), which
+//! The search spec file (TOML; `designs/search-default.toml`, the whole
+//! seat, is the embedded default and `designs/search-strip.toml` the
+//! embedded strip search): text into a [`SearchSpec`] ([`parse_spec`]), which
 //! [`validate_spec`] checks value by value and turns into a [`ValidSpec`].
 //!
 //! Keys of earlier spec versions are refused with how to migrate; every
@@ -15,14 +16,24 @@ use crate::search::spec::{
 };
 use std::path::Path;
 
-/// The embedded default spec (`designs/search-default.toml`).
+/// The embedded default spec (`designs/search-default.toml`): what
+/// `cushion search` runs with no spec, the whole seat (a surface search on
+/// every material of the library).
 pub const DEFAULT_SPEC_TOML: &str = include_str!("../../designs/search-default.toml");
+
+/// The embedded strip spec (`designs/search-strip.toml`): the paper's
+/// 48 mm strip, flat and shaped, every material of the library, a material
+/// per column, its five best designs swept nonlinearly.
+pub const STRIP_SPEC_TOML: &str = include_str!("../../designs/search-strip.toml");
 
 /// A small spec (MAT1–MAT3, shaped, two layers) used by the tests and as a template.
 pub const SMALL_SPEC_TOML: &str = include_str!("../../designs/search-small.toml");
 
 /// How the embedded default spec is named in messages.
 pub const DEFAULT_SPEC_NAME: &str = "designs/search-default.toml (embedded)";
+
+/// How the embedded strip spec is named in messages.
+pub const STRIP_SPEC_NAME: &str = "designs/search-strip.toml (embedded)";
 
 /// Keys of earlier spec versions, with what to do instead.
 const MIGRATIONS: &[(&str, &str)] = &[
@@ -72,9 +83,14 @@ pub fn load_spec(path: &Path) -> Result<SearchSpec, InputError> {
     parse_spec(&read_text(path)?, &path.display().to_string())
 }
 
-/// The embedded default spec (not yet validated).
+/// The embedded default spec, the whole seat (not yet validated).
 pub fn default_spec() -> SearchSpec {
     parse_spec(DEFAULT_SPEC_TOML, DEFAULT_SPEC_NAME).expect("embedded spec parses")
+}
+
+/// The embedded strip spec (not yet validated).
+pub fn strip_spec() -> SearchSpec {
+    parse_spec(STRIP_SPEC_TOML, STRIP_SPEC_NAME).expect("embedded spec parses")
 }
 
 /// Makes the relative paths of `spec` (`materials_dir`, `occupant`,
@@ -555,10 +571,79 @@ mod tests {
     #[test]
     fn embedded_specs_validate() {
         let lib = crate::io::defaults::embedded_library();
-        let v = validate_spec(default_spec(), "default", &lib).unwrap();
-        assert_eq!(v.space.depth_mm, 450.0);
-        assert_eq!(v.into_inner(), default_spec());
+        for spec in [default_spec(), strip_spec()] {
+            let v = validate_spec(spec.clone(), "embedded", &lib).unwrap();
+            assert_eq!(v.space.depth_mm, 450.0);
+            assert_eq!(v.into_inner(), spec);
+        }
         validate_spec(parse_spec(SMALL_SPEC_TOML, "small").unwrap(), "small", &lib).unwrap();
+    }
+
+    /// `cushion search` with no spec runs the whole seat: a per-cell
+    /// surface search on the reference occupant surface over every material
+    /// of the library, which is `designs/search-surface.toml` with
+    /// `materials = []`; it validates against the embedded library.
+    #[test]
+    fn the_default_spec_is_the_whole_seat_on_every_library_material() {
+        use crate::search::spec::AssignmentRule;
+        let lib = crate::io::defaults::embedded_library();
+        let spec = default_spec();
+        assert!(spec.space.is_surface(), "the default is a surface search");
+        assert!(spec.space.grid.is_none(), "on the occupant's own grid");
+        assert!(spec.occupant.is_none() && spec.materials_dir.is_none());
+        assert!(spec.space.materials.is_empty(), "every library material");
+        assert_eq!(
+            crate::search::space::allowed_materials(&spec.space, &lib).len(),
+            lib.len()
+        );
+        assert_eq!(spec.space.geometry, vec![crate::cushion::Geometry::Flat]);
+        assert_eq!(spec.space.layers, vec![1, 2]);
+        assert_eq!(spec.space.assignment, AssignmentRule::PerColumn);
+        assert_eq!(spec.nonlinear_top_k(), 0, "linear fidelity by default");
+        let v = validate_spec(spec.clone(), DEFAULT_SPEC_NAME, &lib).unwrap();
+        assert!(v.space.is_surface());
+        let mut surface = parse_spec(
+            include_str!("../../designs/search-surface.toml"),
+            "search-surface.toml",
+        )
+        .unwrap();
+        assert_eq!(surface.space.materials, ["MAT1", "MAT2", "MAT3"]);
+        surface.name = spec.name.clone();
+        surface.space.materials.clear();
+        assert_eq!(
+            surface, spec,
+            "the default is search-surface.toml on the whole library"
+        );
+    }
+
+    /// `designs/search-strip.toml` is the strip search of the paper's
+    /// strip: not a surface, flat and shaped, one and two layers of 40 mm, a
+    /// material per column, sets of 2 and 3 of every library material, its
+    /// five best designs swept nonlinearly.
+    #[test]
+    fn the_strip_spec_is_the_strip_search() {
+        use crate::search::spec::AssignmentRule;
+        let spec = strip_spec();
+        assert_eq!(spec.name, "strip");
+        assert!(!spec.space.is_surface());
+        assert_eq!(
+            spec.space.geometry,
+            vec![
+                crate::cushion::Geometry::Flat,
+                crate::cushion::Geometry::Shaped
+            ]
+        );
+        assert_eq!(spec.space.layers, vec![1, 2]);
+        assert!(spec.space.materials.is_empty());
+        assert_eq!(spec.space.set_sizes, vec![2, 3]);
+        assert_eq!(spec.space.upper_thickness_mm, vec![40.0]);
+        assert_eq!(spec.space.lower_thickness_mm, vec![40.0]);
+        assert_eq!(spec.space.assignment, AssignmentRule::PerColumn);
+        assert_eq!((spec.top_k, spec.nonlinear_top_k()), (5, 5));
+        assert_ne!(spec, default_spec());
+        // Its every value is the built-in default (docs/inputs.md): a spec
+        // that names only what it changes changes it from the strip search.
+        assert_eq!(parse_spec("name = \"strip\"\n", "s.toml").unwrap(), spec);
     }
 
     #[test]
@@ -673,7 +758,7 @@ mod tests {
     fn population_is_validated() {
         use crate::search::spec::PopulationSpec;
         let lib = crate::io::defaults::embedded_library();
-        let mut spec = default_spec();
+        let mut spec = strip_spec();
         assert!(spec.population.is_none());
         spec.population = Some(PopulationSpec {
             file: PathBuf::new(),
@@ -721,8 +806,10 @@ mod tests {
 
     #[test]
     fn embedded_specs_parse() {
-        assert_eq!(default_spec().space.depth_mm, 450.0);
-        assert!(default_spec().population.is_none());
+        for spec in [default_spec(), strip_spec()] {
+            assert_eq!(spec.space.depth_mm, 450.0);
+            assert!(spec.population.is_none());
+        }
         parse_spec(SMALL_SPEC_TOML, "small").unwrap();
     }
 

@@ -453,7 +453,7 @@ mod tests {
     fn search_folder(dir: &Path) {
         std::fs::create_dir_all(dir.join("designs")).unwrap();
         // A ranking.json with every field and no rows (values from a run of
-        // the default search; only its shape matters here).
+        // the strip search; only its shape matters here).
         std::fs::write(
             dir.join("ranking.json"),
             serde_json::json!({
@@ -478,7 +478,7 @@ mod tests {
             .unwrap()
             .1;
         std::fs::write(dir.join("designs/rank-01.toml"), design).unwrap();
-        let spec = serde_json::to_value(crate::io::search_spec_file::default_spec()).unwrap();
+        let spec = serde_json::to_value(crate::io::search_spec_file::strip_spec()).unwrap();
         assert_eq!(spec["space"]["depth_mm"], 450.0);
         std::fs::write(
             dir.join("checkpoint.json"),

@@ -22,8 +22,9 @@
 //!   on a surface).
 //!
 //! The constants are set from measured peaks (maximum resident set) of
-//! the default search (29 MB) and of the default spec on a 64-material
-//! library (docs/search.md, "Memory"); the estimate is meant to lie above
+//! the strip search (`designs/search-strip.toml`, 29 MB), of the strip spec
+//! on a 64-material library and of the whole-seat search on 8 and 64
+//! materials (docs/search.md, "Memory"); the estimate is meant to lie above
 //! the peak, the chain part being an upper bound (the exact stage
 //! tabulates only the options its families reach).
 
@@ -194,12 +195,13 @@ mod tests {
     use super::*;
 
     /// Measured peaks (maximum resident set, `/usr/bin/time -v`, this
-    /// program's optimised build): the default search 29,280 KiB; the
-    /// default spec on the 64-material library of docs/scale-out.md
-    /// 439,444 KiB. The estimate must lie above each peak and within 2× of it.
+    /// program's optimised build): the strip search
+    /// (`designs/search-strip.toml`) 29,280 KiB; the strip spec on the
+    /// 64-material library of docs/scale-out.md 439,444 KiB. The estimate
+    /// must lie above each peak and within 2× of it.
     #[test]
-    fn the_estimate_of_the_default_search_lies_above_its_measured_peak() {
-        let spec = crate::io::search_spec_file::default_spec();
+    fn the_estimate_of_the_strip_search_lies_above_its_measured_peak() {
+        let spec = crate::io::search_spec_file::strip_spec();
         let e = estimate(
             &spec,
             &crate::io::defaults::embedded_library(),

@@ -1,6 +1,7 @@
 //! The search specification: what to search, under which constraints, with
 //! which objective weights and budget (the embedded default is
-//! `designs/search-default.toml`).
+//! `designs/search-default.toml`, the whole seat; the embedded strip
+//! search `designs/search-strip.toml`).
 //!
 //! Every field has a default, so a spec file only names what it changes.
 //! The file is read, and every value checked, by

@@ -27,6 +27,51 @@ fn small_spec() -> &'static str {
     concat!(env!("CARGO_MANIFEST_DIR"), "/designs/search-small.toml")
 }
 
+fn strip_spec() -> &'static str {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/designs/search-strip.toml")
+}
+
+/// `cushion search` with no spec is the whole-seat search of the embedded
+/// library; `designs/search-strip.toml` is the strip search. Told apart,
+/// without running either, by the memory estimate each is refused with:
+/// the whole seat's 168 families (2 flat contexts × the 84 2- and 3-sets of
+/// 8 materials) on 608 cells, the strip's 336 in 4 contexts on 13 columns.
+#[test]
+fn the_default_search_is_the_whole_seat_and_the_strip_search_is_a_spec_away() {
+    let dir = tempfile::tempdir().unwrap();
+    let refused = |spec: Option<&str>, out: &str| {
+        let mut c = cushion();
+        c.arg("search");
+        if let Some(s) = spec {
+            c.arg(s);
+        }
+        let o = c
+            .args(["--quiet", "--max-memory", "1M", "--out"])
+            .arg(dir.path().join(out))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let default = refused(None, "default");
+    assert!(
+        default.contains("(168 families in 2 contexts, up to 43776 column chains)"),
+        "{default}"
+    );
+    let strip = refused(Some(strip_spec()), "strip");
+    assert!(
+        strip.contains("(336 families in 4 contexts, up to 1872 column chains)"),
+        "{strip}"
+    );
+    cushion()
+        .args(["search", "--help"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "default: the embedded designs/search-default.toml, the whole seat",
+        ));
+}
+
 #[test]
 fn search_writes_ranking_pareto_designs_plots_and_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
@@ -529,7 +574,7 @@ fn two_phase_shards_screen_sweep_and_merge_into_the_one_machine_result() {
 fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    util::terminate_search(&[], &out, 300);
+    util::terminate_search(&[strip_spec().as_ref()], &out, 300);
     cushion()
         .args(["search", "--quiet", "--resume"])
         .arg(&out)
@@ -537,7 +582,7 @@ fn sigterm_checkpoints_and_the_resumed_search_gives_the_uninterrupted_result() {
         .success();
     let straight = dir.path().join("straight");
     cushion()
-        .args(["search", "--quiet", "--out"])
+        .args(["search", strip_spec(), "--quiet", "--out"])
         .arg(&straight)
         .assert()
         .success();
@@ -791,8 +836,9 @@ fn the_terminal_counts_agree_and_read_as_numbers() {
 }
 
 /// Without `--max-memory`, the process's own limit (`ulimit -v`) bounds the
-/// search too: the estimate (55 MiB for the default search) above a 39 MiB
-/// limit is refused before anything is built, naming the limit, exit 1.
+/// search too: the estimate (119 MiB for the default, whole-seat search)
+/// above a 39 MiB limit is refused before anything is built, naming the
+/// limit, exit 1.
 #[test]
 fn the_process_memory_limit_refuses_a_search_before_it_starts() {
     let t = tempfile::tempdir().unwrap();

@@ -103,7 +103,7 @@ fn failed_continuation_is_a_status() {
     }
 }
 
-/// Every reference cushion at 1 m/s², and the default search's three best
+/// Every reference cushion at 1 m/s², and the strip search's three best
 /// designs (`tests/data/search-top/`): every third point of the curve on a
 /// stable branch (Floquet multipliers per branch) agrees with the steady
 /// cycle integrated from rest, first harmonic, max and min of every column

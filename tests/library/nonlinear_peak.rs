@@ -105,9 +105,10 @@ fn guided_peak_equals_the_sweep_on_the_reference_cushions() {
     }
 }
 
-/// The default search's three best designs (from `tests/data/search-top/`).
+/// The strip search's three best designs (`designs/search-strip.toml`, from
+/// `tests/data/search-top/`).
 #[test]
-fn guided_peak_equals_the_sweep_on_the_default_searchs_top_designs() {
+fn guided_peak_equals_the_sweep_on_the_strip_searchs_top_designs() {
     let lib = embedded_library();
     for k in 1..=3 {
         let path = format!(

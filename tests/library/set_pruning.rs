@@ -1,19 +1,20 @@
 //! The exact stage's incumbent tests change no answer: the certificate and
-//! the certified best design of the default search on the 8- and
-//! 16-material variant libraries equal the regression values recorded
-//! from the exact stage before them (every relaxed step at its bracket's
+//! the certified best design of the strip search
+//! (`designs/search-strip.toml`) on the 8- and 16-material variant
+//! libraries equal the regression values recorded from the exact stage
+//! before them (every relaxed step at its bracket's
 //! midpoint). The 64-material values are checked by the ignored test
 //! below and by the `search_scale` benchmark (too slow for the suite).
 
-use cushion::io::search_spec_file::{default_spec, validate_spec};
+use cushion::io::search_spec_file::{strip_spec, validate_spec};
 use cushion::materials::variants::with_stiffer_variants;
 use cushion::search::{run_search, NoObserver, RunOutcome, SearchSetup};
 
-/// The certificate and the certified best design(s) of the default search
+/// The certificate and the certified best design(s) of the strip search
 /// on the `n`-material variant library, as text (floats to 17 digits).
 pub fn certified(n: usize) -> String {
     let lib = with_stiffer_variants(&cushion::io::defaults::embedded_library(), n);
-    let spec = validate_spec(default_spec(), "default", &lib).unwrap();
+    let spec = validate_spec(strip_spec(), "strip", &lib).unwrap();
     let setup = SearchSetup::new(
         spec,
         lib,
@@ -41,7 +42,7 @@ pub fn certified(n: usize) -> String {
     out
 }
 
-/// Regression values of the 8-material default search, recorded from
+/// Regression values of the 8-material strip search, recorded from
 /// the exact stage before incumbent tests (every relaxed step at the
 /// bracket's midpoint).
 pub const REFERENCE_8: &str = "\
@@ -51,7 +52,7 @@ gap 6.58431553723914931e-8\n\
 families 336 solved 64 pruned 272\n\
 design Candidate { shaped: true, upper_materials: [0, 5, 5, 5, 6, 6, 6, 5, 5, 0, 0, 0, 0], upper_thickness_um: [40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000], lower: Some(LowerLayer { materials: [5, 5, 5, 6, 5, 6, 6, 6, 6, 6, 5, 5, 0], thickness_um: 40000 }) }\n";
 
-/// Regression values of the 16-material default search, recorded from
+/// Regression values of the 16-material strip search, recorded from
 /// the exact stage before incumbent tests (every relaxed step at the
 /// bracket's midpoint).
 pub const REFERENCE_16: &str = "\
@@ -61,7 +62,7 @@ gap 5.67786326843844336e-8\n\
 families 2720 solved 64 pruned 2656\n\
 design Candidate { shaped: true, upper_materials: [10, 10, 10, 10, 10, 6, 6, 10, 10, 10, 8, 8, 8], upper_thickness_um: [40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000, 40000], lower: Some(LowerLayer { materials: [8, 10, 10, 6, 6, 6, 6, 6, 10, 10, 10, 10, 8], thickness_um: 40000 }) }\n";
 
-/// Regression values of the 64-material default search, recorded from
+/// Regression values of the 64-material strip search, recorded from
 /// the exact stage before incumbent tests (every relaxed step at the
 /// bracket's midpoint).
 pub const REFERENCE_64: &str = "\
