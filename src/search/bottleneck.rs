@@ -968,6 +968,104 @@ impl<'a> FamilyProblem<'a> {
         found
     }
 
+    /// One member's side of a joint test ([`super::joint`]) at the largest
+    /// column force `t_n` \[N\]: the events `y` of [`Self::may_be_feasible`]
+    /// (table upper bounds `Y⁺_io` of the drops `d_io(τ_io)` below the sink
+    /// limit, and the limit) at which the member alone may pass, each with
+    /// its terms `min(F_io(y), τ_io)` \[N\] of the options alive there
+    /// (`y ≤ Y⁺_io`; −∞ for the others), with the tables' upper bounds
+    /// `F⁺_io(y) ≥ F_io(y)` of the forces (the grid force just above).
+    ///
+    /// For a design and a drop `y* ≤ d_io(τ_io)` of its options, the least
+    /// event `y ≥ y*` keeps them all alive (each `Y⁺_io ≥ d_io ≥ y*` is an
+    /// event or beyond the limit) and `min(F_io(y), τ_io) ≥ F_io(y*)`, so
+    /// every design with every force `≤ τ` at an equilibrium `y*` is
+    /// dominated, term by term, at one of these events (`F⁺ ≥ F` and the
+    /// forces increase with the drop). An event is kept
+    /// only if the sum of its columns' best terms reaches `W (1 − 10⁻⁹)`.
+    pub(crate) fn member_events(&self, t_n: f64) -> super::joint::MemberEvents {
+        let n = self.chains.n_columns;
+        let no = self.machine.n_options();
+        let grid = &self.chains.grid;
+        let ymax = self.chains.max_sink_m;
+        let w = self.chains.weight_n;
+        let mut tau = vec![0.0; n * no];
+        let mut yhi = vec![f64::NEG_INFINITY; n * no];
+        let mut ys = Vec::with_capacity(n * no + 1);
+        for i in 0..n {
+            for o in 0..no {
+                let k = i * no + o;
+                let t = self.tau(t_n, o, i);
+                tau[k] = t;
+                if t >= 0.0 && self.allows(k) {
+                    let y = self.chain(o, i).drop_upper_bound(t, grid);
+                    yhi[k] = y;
+                    if y < ymax {
+                        ys.push(y);
+                    }
+                }
+            }
+        }
+        ys.push(ymax);
+        ys.sort_by(|a, b| a.total_cmp(b));
+        ys.dedup();
+        let mut events = Vec::new();
+        let mut at = vec![0usize; n * no];
+        'y: for &y in &ys {
+            // U(y) = Σ_i max_{alive} τ bounds the sum from above.
+            let mut u = 0.0;
+            for i in 0..n {
+                let best = (0..no)
+                    .filter(|&o| yhi[i * no + o] >= y)
+                    .map(|o| tau[i * no + o])
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if best == f64::NEG_INFINITY {
+                    continue 'y;
+                }
+                u += best;
+            }
+            if u < w * (1.0 - super::joint::MARGIN) {
+                continue;
+            }
+            let mut terms = vec![f64::NEG_INFINITY; n * no];
+            let mut sum = 0.0;
+            for i in 0..n {
+                let mut best = f64::NEG_INFINITY;
+                for o in 0..no {
+                    let k = i * no + o;
+                    if yhi[k] >= y {
+                        let f = if y <= self.drop0[k] {
+                            0.0
+                        } else {
+                            // Chain::force_upper_bound, galloping from the
+                            // previous event's partition point (the events
+                            // ascend): the grid force just above `y`.
+                            at[k] = self.drops[k].advance_partition(at[k], y);
+                            if at[k] < self.drops[k].len() {
+                                grid.forces_n[at[k]]
+                            } else {
+                                f64::INFINITY
+                            }
+                        };
+                        let f = f.min(tau[k]);
+                        terms[k] = f;
+                        best = best.max(f);
+                    }
+                }
+                sum += best;
+            }
+            if sum >= w * (1.0 - super::joint::MARGIN) {
+                events.push(terms);
+            }
+        }
+        super::joint::MemberEvents {
+            n,
+            no,
+            weight_n: w,
+            events,
+        }
+    }
+
     /// [`Self::may_be_feasible`] as defined, event by event with fresh
     /// table searches: the oracle of its test.
     #[cfg(test)]
@@ -1254,6 +1352,52 @@ impl<'a> FamilyProblem<'a> {
         self.equilibrium(options, y_above)
     }
 
+    /// Whether a design on the chains meets the static limits: its sink
+    /// within the limit and every column force within its option's cap.
+    #[cfg(test)]
+    pub(crate) fn meets_limits(&self, d: &FoundDesign) -> bool {
+        d.sink_m <= self.chains.max_sink_m
+            && d.options
+                .iter()
+                .zip(&d.forces_n)
+                .enumerate()
+                .all(|(i, (&o, &f))| f <= self.chain(o, i).cap_n)
+    }
+
+    /// Whether the design of rule options `options` has every column force
+    /// `≤ t_n` \[N\] at its equilibrium on the chains (constraints aside):
+    /// at the least drop `y_T = min_i d_io_i(t_n)` at which a column carries
+    /// `t_n` the forces are all `≤ t_n`, and the equilibrium lies at or
+    /// below it iff `Σ_i F_io_i(y_T) ≥ W`. One force per column instead of
+    /// an equilibrium's tens.
+    pub fn max_force_within(&self, options: &[usize], t_n: f64) -> bool {
+        let grid = &self.chains.grid;
+        let y = options
+            .iter()
+            .enumerate()
+            .map(|(i, &o)| self.chain(o, i).drop_at(t_n))
+            .fold(f64::INFINITY, f64::min);
+        let sum: f64 = options
+            .iter()
+            .enumerate()
+            .map(|(i, &o)| self.chain(o, i).force_at(y, grid).min(t_n))
+            .sum();
+        sum >= self.chains.weight_n
+    }
+
+    /// The design of rule options `options` (one per column).
+    pub fn candidate_of(&self, options: &[usize]) -> Candidate {
+        let upper: Vec<u16> = options
+            .iter()
+            .map(|&o| self.option_materials[o].0)
+            .collect();
+        let lower: Vec<u16> = options
+            .iter()
+            .map(|&o| self.option_materials[o].1)
+            .collect();
+        Candidate::new(&self.chains.context, &upper, &lower)
+    }
+
     /// The design of `options` and its exact equilibrium `Σ F_i(d) = W`,
     /// which lies at or below `y_above` (where the sum is at least `W`).
     fn equilibrium(&self, options: &[usize], y_above: f64) -> FoundDesign {
@@ -1305,17 +1449,9 @@ impl<'a> FamilyProblem<'a> {
         let forces: Vec<f64> = (0..n)
             .map(|i| self.chain(options[i], i).force_at(hi, grid))
             .collect();
-        let upper: Vec<u16> = options
-            .iter()
-            .map(|&o| self.option_materials[o].0)
-            .collect();
-        let lower: Vec<u16> = options
-            .iter()
-            .map(|&o| self.option_materials[o].1)
-            .collect();
         let max_force_n = forces.iter().cloned().fold(0.0, f64::max);
         FoundDesign {
-            candidate: Candidate::new(&self.chains.context, &upper, &lower),
+            candidate: self.candidate_of(options),
             options: options.to_vec(),
             sink_m: hi,
             forces_n: forces,

@@ -50,6 +50,7 @@ pub(crate) mod constraints;
 pub(crate) mod driver;
 pub(crate) mod drops;
 pub mod evaluate;
+pub(crate) mod joint;
 pub(crate) mod memory;
 pub mod objectives;
 pub mod observer;

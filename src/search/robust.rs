@@ -334,6 +334,11 @@ fn prove(
             incumbent,
             gap,
             max_nodes,
+            joint: match objective {
+                PopulationObjective::Worst => true,
+                PopulationObjective::Percentile(p) => p >= 100.0,
+                PopulationObjective::Mean => false,
+            },
         },
         &mut on_batch,
     )

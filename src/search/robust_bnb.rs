@@ -60,6 +60,7 @@
 //! member's occupant (true of strip populations).
 
 use super::bottleneck::{ContextChains, FamilyProblem, FoundDesign, StaticLimits};
+use super::joint::{pair_witness, MemberEvents};
 use super::space::{allowed_materials, Candidate, Context, Family, RuleMachine};
 use super::spec::SearchSpec;
 use super::state::SearchError;
@@ -76,7 +77,7 @@ pub const DEFAULT_GAP: f64 = 1e-3;
 /// with the gap reached.
 pub const DEFAULT_MAX_NODES: usize = 1_000;
 /// The bound method, as the certificate names it.
-pub const METHOD: &str = "branch and bound: families, then column stacks fixed one by one; each node bounded by the aggregate of every member's single-occupant bound over its designs";
+pub const METHOD: &str = "branch and bound: families, then column stacks fixed one by one; each node bounded by the aggregate of every member's single-occupant bound over its designs and, under worst, by a test of every pair of members on one design";
 
 /// Nodes expanded per batch (fixed, so that results do not depend on the
 /// thread count).
@@ -87,6 +88,9 @@ const BATCH: usize = 32;
 const SCREEN_MARGIN: f64 = 1e-6;
 /// Relaxed bisection steps before the exact ones, per member and node.
 const RELAXED_STEPS: usize = 8;
+/// Bisection steps of a node's pair bound ([`Tree::joint_bound`]) below
+/// the pruning threshold, for the order of the nodes and the certificate.
+const JOINT_STEPS: usize = 6;
 
 /// What the branch and bound runs on.
 pub struct BnbProblem<'a> {
@@ -111,6 +115,9 @@ pub struct BnbProblem<'a> {
     pub gap: f64,
     /// Budget of bounded nodes.
     pub max_nodes: usize,
+    /// Whether the aggregate is the worst member's PMR: the pair tests
+    /// ([`super::joint`]) then bound the nodes too.
+    pub joint: bool,
 }
 
 /// What the branch and bound proved.
@@ -148,6 +155,9 @@ struct Node {
     /// None: not bounded member by member yet (a root).
     members: Option<Vec<MemberBound>>,
     bound: f64,
+    /// Designs (rule options per column) the pair tests favoured
+    /// ([`Tree::joint_bound`]), for the incumbent.
+    hints: Vec<Vec<usize>>,
 }
 
 impl Node {
@@ -212,6 +222,8 @@ struct Tree<'a> {
     n: usize,
     /// Bisection tolerance of a member's bound (PMR).
     tol: f64,
+    /// The members by weight, heaviest first (the screen's order).
+    heaviest_first: Vec<usize>,
 }
 
 impl Tree<'_> {
@@ -311,25 +323,124 @@ impl Tree<'_> {
             mb[k].found = found.map(Arc::new);
         }
         let lo: Vec<f64> = mb.iter().map(|m| m.lo).collect();
+        let mut bound = agg(&lo).max(parent_bound);
+        let mut hints = Vec::new();
+        if self.p.joint && bound < target {
+            (bound, hints) = self.joint_bound(f, prefix, bound, target);
+        }
         Node {
             family: f,
             prefix: prefix.to_vec(),
-            bound: agg(&lo).max(parent_bound),
+            bound,
             members: Some(mb),
+            hints,
         }
     }
 
-    /// The aggregate of `options` of family `f` on the members' chains
-    /// (constraints aside): the screen before a full solve.
-    fn chain_aggregate(&self, f: usize, options: &[usize]) -> f64 {
-        let pmr: Vec<f64> = (0..self.p.occupants.len())
-            .map(|k| {
-                let ch = &self.chains[k][self.fams[f].context];
-                ch.pmr_of(self.problem(k, f).equilibrium_of(options).max_force_n)
-            })
+    /// The pair tests' bound of the node `(f, prefix)` under `worst`
+    /// ([`super::joint`]): the largest PMR `P ≤ target` found, by
+    /// [`JOINT_STEPS`] bisection steps up from the members' bound `lo`, at
+    /// which some pair of members is refuted (no design of the node has
+    /// both members' PMR `≤ P`, so every design has worst PMR `> P`), or
+    /// `target` when the pairs refute it. With the bound, the witnesses of
+    /// the least PMR that no pair refuted that complete the rule: designs
+    /// for the incumbent.
+    fn joint_bound(
+        &self,
+        f: usize,
+        prefix: &[usize],
+        lo: f64,
+        target: f64,
+    ) -> (f64, Vec<Vec<usize>>) {
+        let km = self.p.occupants.len();
+        let ctx = self.fams[f].context;
+        let probs: Vec<FamilyProblem> = (0..km)
+            .map(|k| self.problem(k, f).with_prefix(prefix))
             .collect();
-        (self.p.aggregate)(&pmr)
+        // Every pair's witness at `pmr`, or None when some pair (or one
+        // member alone: no event) is refuted.
+        let test = |pmr: f64| -> Option<Vec<Vec<usize>>> {
+            let ev: Vec<MemberEvents> = probs
+                .iter()
+                .enumerate()
+                .map(|(k, p)| p.member_events(self.chains[k][ctx].force_of(pmr)))
+                .collect();
+            if ev.iter().any(|e| e.events.is_empty()) {
+                return None;
+            }
+            let mut seen = Vec::new();
+            for a in 0..km {
+                for b in a + 1..km {
+                    seen.push(pair_witness(&ev[a], &ev[b])?);
+                }
+            }
+            Some(seen)
+        };
+        let Some(mut seen) = test(target) else {
+            return (target, Vec::new());
+        };
+        let (mut lo, mut hi) = (lo, target);
+        for _ in 0..JOINT_STEPS {
+            let mid = 0.5 * (lo + hi);
+            match test(mid) {
+                None => lo = mid,
+                Some(w) => {
+                    hi = mid;
+                    seen = w;
+                }
+            }
+        }
+        let machine = &self.fams[f].machine;
+        let distinct: BTreeSet<Vec<usize>> = seen
+            .into_iter()
+            .filter(|o| completes_rule(machine, o))
+            .collect();
+        (lo, distinct.into_iter().collect())
     }
+
+    /// Whether the design `options` of family `f` may beat `stop` on the
+    /// members' chains (constraints aside): the screen before a full
+    /// solve. Members are tried heaviest first, and the screen ends as soon
+    /// as the aggregate with the members not yet tried at PMR 1 (the least
+    /// a PMR can be) reaches `stop`. Under `worst` a member's test is
+    /// whether every force is below its share of `stop`
+    /// ([`FamilyProblem::max_force_within`]), otherwise its PMR at the
+    /// equilibrium.
+    fn promising(&self, f: usize, options: &[usize], stop: f64) -> bool {
+        let ctx = self.fams[f].context;
+        let mut pmr = vec![1.0; self.p.occupants.len()];
+        for &k in &self.heaviest_first {
+            let ch = &self.chains[k][ctx];
+            let problem = self.problem(k, f);
+            if self.p.joint {
+                if !problem.max_force_within(options, ch.force_of(stop)) {
+                    return false;
+                }
+                continue;
+            }
+            pmr[k] = ch.pmr_of(problem.equilibrium_of(options).max_force_n);
+            if (self.p.aggregate)(&pmr) >= stop {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// Whether the option sequence `options` is a design of the rule
+/// `machine`: every step allowed and every material of the set used.
+fn completes_rule(machine: &RuleMachine, options: &[usize]) -> bool {
+    let Some((&first, rest)) = options.split_first() else {
+        return false;
+    };
+    let mut state = machine.start(first);
+    for &o in rest {
+        match machine.step(state, o) {
+            Some(t) => state = t,
+            None => return false,
+        }
+    }
+    machine.mask_of(state) == machine.full_mask()
 }
 
 /// The least `b ≥ lo[k]` with `A(lo with lo_k = b) ≥ target` (to 1e-12),
@@ -478,12 +589,18 @@ pub fn branch_and_bound(
     for ((k, _), ch) in pairs.iter().zip(built) {
         chains[*k].push(ch);
     }
+    let mut heaviest_first: Vec<usize> = (0..p.occupants.len()).collect();
+    heaviest_first.sort_by(|&a, &b| {
+        let w = |k: usize| chains[k].first().map_or(0.0, |c| c.weight_n);
+        w(b).total_cmp(&w(a)).then(a.cmp(&b))
+    });
     let tree = Tree {
         p,
         chains,
         fams,
         n,
         tol: p.gap / 4.0,
+        heaviest_first,
     };
     let mut heap: BinaryHeap<Reverse<Node>> = (0..p.families.len())
         .map(|f| {
@@ -492,6 +609,7 @@ pub fn branch_and_bound(
                 prefix: vec![],
                 members: None,
                 bound: p.root_bounds.get(f).copied().unwrap_or(1.0),
+                hints: Vec::new(),
             })
         })
         .collect();
@@ -539,37 +657,41 @@ pub fn branch_and_bound(
         nodes += results.len();
         // The members' designs of the new nodes, each once; a node of n
         // fixed columns is one design, always solved.
-        let mut designs: Vec<(usize, Arc<FoundDesign>, bool)> = Vec::new();
+        let mut designs: Vec<(usize, Vec<usize>, Candidate, bool)> = Vec::new();
         let mut index: BTreeMap<(usize, Vec<usize>), usize> = BTreeMap::new();
         for r in &results {
             let leaf = r.prefix.len() == n;
-            for d in r.members.iter().flatten().filter_map(|m| m.found.as_ref()) {
-                let key = (r.family, d.options.clone());
+            let found = r.members.iter().flatten().filter_map(|m| m.found.as_ref());
+            let found = found.map(|d| (d.options.clone(), Some(d.candidate.clone())));
+            for (options, candidate) in found.chain(r.hints.iter().map(|o| (o.clone(), None))) {
+                let key = (r.family, options);
                 if evaluated.contains(&key) {
                     continue;
                 }
                 if let Some(&i) = index.get(&key) {
-                    designs[i].2 |= leaf;
+                    designs[i].3 |= leaf;
                     continue;
                 }
                 if screened.contains(&key) && !leaf {
                     continue;
                 }
-                index.insert(key, designs.len());
-                designs.push((r.family, d.clone(), leaf));
+                let candidate =
+                    candidate.unwrap_or_else(|| tree.problem(0, r.family).candidate_of(&key.1));
+                index.insert(key.clone(), designs.len());
+                designs.push((key.0, key.1, candidate, leaf));
             }
         }
         let incumbent = inc(&best);
+        let stop = incumbent + SCREEN_MARGIN;
         let values: Vec<Option<Option<f64>>> = designs
             .par_iter()
-            .map(|(f, d, leaf)| {
-                let promising =
-                    *leaf || tree.chain_aggregate(*f, &d.options) < incumbent + SCREEN_MARGIN;
-                promising.then(|| (p.evaluate)(&d.candidate))
+            .map(|(f, options, candidate, leaf)| {
+                let promising = *leaf || tree.promising(*f, options, stop);
+                promising.then(|| (p.evaluate)(candidate))
             })
             .collect();
-        for ((f, d, _), v) in designs.iter().zip(&values) {
-            let key = (*f, d.options.clone());
+        for ((f, options, candidate, _), v) in designs.iter().zip(&values) {
+            let key = (*f, options.clone());
             match v {
                 None => {
                     screened.insert(key);
@@ -579,7 +701,7 @@ pub fn branch_and_bound(
                     evaluated.insert(key);
                     if let Some(v) = *v {
                         if v < inc(&best) {
-                            best = Some((d.candidate.clone(), v));
+                            best = Some((candidate.clone(), v));
                         }
                     }
                 }

@@ -16,7 +16,7 @@ use cushion::population::{Anthropometry, Population};
 use cushion::search::evaluate::{Evaluator, Origin};
 use cushion::search::robust::{aggregate, search_population, PopulationOutcome};
 use cushion::search::space::Candidate;
-use cushion::search::spec::PopulationObjective;
+use cushion::search::spec::{AssignmentRule, PopulationObjective};
 use cushion::search::{run_search, NoObserver};
 use cushion::search::{RunOutcome, SearchSetup};
 use std::path::Path;
@@ -70,9 +70,19 @@ fn ansur_percentiles() -> Population {
 }
 
 fn setup_of(space: &str) -> SearchSetup {
+    setup_of_text(&spec_text(space))
+}
+
+/// The setup of `space` under a material per column.
+fn per_column_setup_of(space: &str) -> SearchSetup {
+    setup_of_text(
+        &spec_text(space).replace("assignment = \"zones\"", "assignment = \"per-column\""),
+    )
+}
+
+fn setup_of_text(text: &str) -> SearchSetup {
     let lib = embedded_library();
-    let text = spec_text(space);
-    let spec = validate_spec(parse_spec(&text, "bnb.toml").unwrap(), "bnb.toml", &lib).unwrap();
+    let spec = validate_spec(parse_spec(text, "bnb.toml").unwrap(), "bnb.toml", &lib).unwrap();
     SearchSetup::new(spec, lib, reference_occupant(), reference_designs()).unwrap()
 }
 
@@ -145,7 +155,11 @@ fn layouts(n: usize, zones: usize, materials: &[u16]) -> Vec<Vec<u16>> {
 /// Every design of the setup's space, family by family.
 fn every_design(setup: &SearchSetup) -> Vec<Candidate> {
     let n = setup.evaluator.occupant.n_columns();
-    let z = setup.spec.space.max_zones;
+    // A material per column is every layout, whatever its runs.
+    let z = match setup.spec.space.assignment {
+        AssignmentRule::PerColumn => n,
+        _ => setup.spec.space.max_zones,
+    };
     let mut all = Vec::new();
     for fam in &setup.families {
         let ls = layouts(n, z, &fam.set);
@@ -309,6 +323,34 @@ fn ansur_percentiles_two_zones_worst_matches_enumeration() {
     assert!(out.certificate.nodes > 0);
     // The enumerated optimum is the one the issue quotes.
     assert!((truth - 1.6789).abs() < 5e-5, "enumerated best {truth}");
+}
+
+/// A material per column (every one of the 2¹³ − 2 layouts of two foams
+/// in one flat layer), the six ANSUR II percentile members, worst: the
+/// pair tests bound the nodes, and the certified best is the enumerated
+/// one, with the same certificate on one thread and on two.
+#[test]
+fn per_column_worst_matches_enumeration_and_threads_do_not_matter() {
+    let setup = per_column_setup_of(
+        "geometry = [\"flat\"]\nlayers = [1]\nmaterials = [\"MAT1\", \"MAT3\"]\nset_sizes = [2]",
+    );
+    let designs = every_design(&setup);
+    assert_eq!(designs.len(), (1 << 13) - 2);
+    assert_eq!(designs.len() as f64, setup.designs_in_space.0);
+    let pop = ansur_percentiles();
+    let solved = solve_all(&setup, &pop, &designs);
+    let truth = enumerated_best(&solved, PopulationObjective::Worst);
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| searched(&setup, &pop, PopulationObjective::Worst))
+    };
+    let one = run(1);
+    check(&one, truth, "per-column worst");
+    assert!(one.certificate.bound_method.contains("pair of members"));
+    assert_eq!(one, run(2));
 }
 
 /// The setup with the branch and bound's `gap` and `max_nodes` set.
