@@ -30,11 +30,20 @@
 //! start from the family bounds of the population search before it
 //! (`root_bounds`).
 //!
+//! **Pairs (under `worst`).** The members' bounds let each member choose
+//! its own design. Under `worst` a node is also tested pair by pair
+//! ([`super::joint`]): a refuted pair `(a, b)` at PMR `P` proves that no
+//! design of the node has both `PMR_a ≤ P` and `PMR_b ≤ P`, so every one
+//! has worst PMR above `P`. At the pruning threshold a refutation prunes
+//! the node; otherwise [`JOINT_STEPS`] bisection steps between `B` and it
+//! raise `B` to the largest `P` refuted.
+//!
 //! **Incumbent and pruning.** The incumbent `I` is the least aggregate of
 //! the designs solved with the full static solver for every member and
 //! feasible for all: first the population search's own best, then each
-//! member's best design of every bounded node whose aggregate on the chains
-//! is below `I` (and every design of `n` fixed columns). A node is pruned
+//! member's best design of every bounded node, and the designs the pair
+//! tests favoured at the least `P` no pair refuted, whose aggregate on the
+//! chains may be below `I` (and every design of `n` fixed columns). A node is pruned
 //! when `B ≥ I − gap`: it holds no design better than `I − gap`. A member's
 //! bisection stops as soon as its bound alone makes `B` reach `I − gap`,
 //! or once it has a design with every force `≤ b`, the least `lo_k` that
