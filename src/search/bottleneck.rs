@@ -585,6 +585,17 @@ pub struct FamilyProblem<'a> {
     allowed: Vec<bool>,
 }
 
+/// The events of one threshold ([`FamilyProblem::events`]).
+struct Events {
+    /// Per (column, option) `i·no + o`: `τ_io` \[N\].
+    tau: Vec<f64>,
+    /// Per (column, option): the drop at which it reaches `τ_io` \[m\]
+    /// (−∞: not allowed).
+    yhi: Vec<f64>,
+    /// The distinct drops below the sink limit, and the limit, ascending \[m\].
+    ys: Vec<f64>,
+}
+
 /// Scratch of [`FamilyProblem::may_be_feasible`], one per thread, so that
 /// the test allocates nothing once warm.
 #[derive(Default)]
@@ -795,6 +806,38 @@ impl<'a> FamilyProblem<'a> {
         t_n.min(self.chain(o, i).cap_n).min(self.chains.weight_n)
     }
 
+    /// The events of the threshold `t_n` \[N\]: per (column, option)
+    /// `i·no + o`, `τ_io = min(t_n, cap_io, W)` and the drop `drop(chain,
+    /// τ_io)` at which the option reaches it (−∞ for an option not allowed
+    /// or with `τ < 0`), and the distinct drops below the sink limit with
+    /// the limit, ascending.
+    fn events(&self, t_n: f64, drop: impl Fn(&Chain, f64) -> f64) -> Events {
+        let n = self.chains.n_columns;
+        let no = self.machine.n_options();
+        let ymax = self.chains.max_sink_m;
+        let mut tau = vec![0.0; n * no];
+        let mut yhi = vec![f64::NEG_INFINITY; n * no];
+        let mut ys = Vec::with_capacity(n * no + 1);
+        for i in 0..n {
+            for o in 0..no {
+                let k = i * no + o;
+                let t = self.tau(t_n, o, i);
+                tau[k] = t;
+                if t >= 0.0 && self.allows(k) {
+                    let y = drop(self.chain(o, i), t);
+                    yhi[k] = y;
+                    if y < ymax {
+                        ys.push(y);
+                    }
+                }
+            }
+        }
+        ys.push(ymax);
+        ys.sort_by(|a, b| a.total_cmp(b));
+        ys.dedup();
+        Events { tau, yhi, ys }
+    }
+
     /// The rigorous relaxed test: false proves that no design of the family
     /// has every column force `≤ t_n` under the constraints.
     ///
@@ -987,28 +1030,8 @@ impl<'a> FamilyProblem<'a> {
         let n = self.chains.n_columns;
         let no = self.machine.n_options();
         let grid = &self.chains.grid;
-        let ymax = self.chains.max_sink_m;
         let w = self.chains.weight_n;
-        let mut tau = vec![0.0; n * no];
-        let mut yhi = vec![f64::NEG_INFINITY; n * no];
-        let mut ys = Vec::with_capacity(n * no + 1);
-        for i in 0..n {
-            for o in 0..no {
-                let k = i * no + o;
-                let t = self.tau(t_n, o, i);
-                tau[k] = t;
-                if t >= 0.0 && self.allows(k) {
-                    let y = self.chain(o, i).drop_upper_bound(t, grid);
-                    yhi[k] = y;
-                    if y < ymax {
-                        ys.push(y);
-                    }
-                }
-            }
-        }
-        ys.push(ymax);
-        ys.sort_by(|a, b| a.total_cmp(b));
-        ys.dedup();
+        let Events { tau, yhi, ys } = self.events(t_n, |c, t| c.drop_upper_bound(t, grid));
         let mut events = Vec::new();
         let mut at = vec![0usize; n * no];
         'y: for &y in &ys {
@@ -1073,26 +1096,7 @@ impl<'a> FamilyProblem<'a> {
         let n = self.chains.n_columns;
         let no = self.machine.n_options();
         let grid = &self.chains.grid;
-        let ymax = self.chains.max_sink_m;
-        let mut tau = vec![0.0; n * no];
-        let mut yhi = vec![f64::NEG_INFINITY; n * no];
-        let mut ys = Vec::with_capacity(n * no + 1);
-        for i in 0..n {
-            for o in 0..no {
-                let t = self.tau(t_n, o, i);
-                tau[i * no + o] = t;
-                if t >= 0.0 && self.allows(i * no + o) {
-                    let y = self.chain(o, i).drop_upper_bound(t, grid);
-                    yhi[i * no + o] = y;
-                    if y < ymax {
-                        ys.push(y);
-                    }
-                }
-            }
-        }
-        ys.push(ymax);
-        ys.sort_by(|a, b| a.total_cmp(b));
-        ys.dedup();
+        let Events { tau, yhi, ys } = self.events(t_n, |c, t| c.drop_upper_bound(t, grid));
         let w = self.chains.weight_n;
         // S(y) = Σ_i max over options alive at y (y ≤ yhi) of min(F⁺(y), τ)
         // is what must reach W at some event y. Two monotone envelopes
@@ -1158,27 +1162,8 @@ impl<'a> FamilyProblem<'a> {
         let grid = &self.chains.grid;
         let forces = grid.forces_n.as_slice();
         let top = grid.top_n();
-        let ymax = self.chains.max_sink_m;
         let w = self.chains.weight_n;
-        let mut tau = vec![0.0; n * no];
-        let mut yev = vec![f64::NEG_INFINITY; n * no];
-        let mut ys = Vec::with_capacity(n * no + 1);
-        for i in 0..n {
-            for o in 0..no {
-                let t = self.tau(t_n, o, i);
-                tau[i * no + o] = t;
-                if t >= 0.0 && self.allows(i * no + o) {
-                    let y = self.chain(o, i).drop_at(t);
-                    yev[i * no + o] = y;
-                    if y < ymax {
-                        ys.push(y);
-                    }
-                }
-            }
-        }
-        ys.push(ymax);
-        ys.sort_by(|a, b| a.total_cmp(b));
-        ys.dedup();
+        let Events { tau, yhi: yev, ys } = self.events(t_n, |c, t| c.drop_at(t));
         // The table bracket of F_io(y): [0, 0] out of contact, [top, ∞)
         // beyond the table, else the grid segment at partition point `p`
         // of the drops, galloped from `at` (at or below it).
