@@ -1034,20 +1034,10 @@ impl<'a> FamilyProblem<'a> {
         let Events { tau, yhi, ys } = self.events(t_n, |c, t| c.drop_upper_bound(t, grid));
         let mut events = Vec::new();
         let mut at = vec![0usize; n * no];
-        'y: for &y in &ys {
+        let short = w * (1.0 - super::joint::MARGIN);
+        for &y in &ys {
             // U(y) = Σ_i max_{alive} τ bounds the sum from above.
-            let mut u = 0.0;
-            for i in 0..n {
-                let best = (0..no)
-                    .filter(|&o| yhi[i * no + o] >= y)
-                    .map(|o| tau[i * no + o])
-                    .fold(f64::NEG_INFINITY, f64::max);
-                if best == f64::NEG_INFINITY {
-                    continue 'y;
-                }
-                u += best;
-            }
-            if u < w * (1.0 - super::joint::MARGIN) {
+            if !thresholds_reach(&yhi, &tau, no, y, short) {
                 continue;
             }
             let mut terms = vec![f64::NEG_INFINITY; n * no];
@@ -1077,7 +1067,7 @@ impl<'a> FamilyProblem<'a> {
                 }
                 sum += best;
             }
-            if sum >= w * (1.0 - super::joint::MARGIN) {
+            if sum >= short {
                 events.push(terms);
             }
         }

@@ -164,9 +164,9 @@ struct Node {
     /// None: not bounded member by member yet (a root).
     members: Option<Vec<MemberBound>>,
     bound: f64,
-    /// Designs (rule options per column) the pair tests favoured
-    /// ([`Tree::joint_bound`]), for the incumbent.
-    hints: Vec<Vec<usize>>,
+    /// Designs the pair tests favoured ([`Tree::joint_bound`]), for the
+    /// incumbent.
+    hints: Vec<Hint>,
 }
 
 impl Node {
@@ -194,6 +194,10 @@ impl Ord for Node {
         self.key_cmp(o)
     }
 }
+
+/// A design the pair tests favoured: its rule options per column and the
+/// design they make.
+type Hint = (Vec<usize>, Candidate);
 
 /// A node to bound: family, prefix, the parent's member bounds (None: a
 /// root) and the parent's bound.
@@ -308,6 +312,9 @@ impl Tree<'_> {
             mb[k].found = None;
         }
         let top = self.n as f64;
+        let problems: Vec<FamilyProblem> = (0..km)
+            .map(|k| self.problem(k, f).with_prefix(prefix))
+            .collect();
         for &k in &todo {
             let lo: Vec<f64> = mb.iter().map(|m| m.lo).collect();
             if agg(&lo) >= target {
@@ -319,9 +326,8 @@ impl Tree<'_> {
             // within it).
             let enough = cap_for(agg, &lo, k, agg(&lo) + self.tol / km as f64, top);
             let ch = &self.chains[k][self.fams[f].context];
-            let problem = self.problem(k, f).with_prefix(prefix);
             let (lo_n, found) = bracket(
-                &problem,
+                &problems[k],
                 ch.weight_n,
                 ch.force_of(mb[k].lo),
                 ch.force_of(cap),
@@ -335,7 +341,7 @@ impl Tree<'_> {
         let mut bound = agg(&lo).max(parent_bound);
         let mut hints = Vec::new();
         if self.p.joint && bound < target {
-            (bound, hints) = self.joint_bound(f, prefix, bound, target);
+            (bound, hints) = self.joint_bound(f, &problems, bound, target);
         }
         Node {
             family: f,
@@ -346,7 +352,8 @@ impl Tree<'_> {
         }
     }
 
-    /// The pair tests' bound of the node `(f, prefix)` under `worst`
+    /// The pair tests' bound under `worst` of the node of family `f` whose
+    /// members' problems (prefix fixed) are `probs`
     /// ([`super::joint`]): the largest PMR `P ≤ target` found, by
     /// [`JOINT_STEPS`] bisection steps up from the members' bound `lo`, at
     /// which some pair of members is refuted (no design of the node has
@@ -357,15 +364,12 @@ impl Tree<'_> {
     fn joint_bound(
         &self,
         f: usize,
-        prefix: &[usize],
+        probs: &[FamilyProblem],
         lo: f64,
         target: f64,
-    ) -> (f64, Vec<Vec<usize>>) {
+    ) -> (f64, Vec<Hint>) {
         let km = self.p.occupants.len();
         let ctx = self.fams[f].context;
-        let probs: Vec<FamilyProblem> = (0..km)
-            .map(|k| self.problem(k, f).with_prefix(prefix))
-            .collect();
         // Every pair's witness at `pmr`, or None when some pair (or one
         // member alone: no event) is refuted.
         let test = |pmr: f64| -> Option<Vec<Vec<usize>>> {
@@ -404,7 +408,14 @@ impl Tree<'_> {
             .into_iter()
             .filter(|o| completes_rule(machine, o))
             .collect();
-        (lo, distinct.into_iter().collect())
+        let hints = distinct
+            .into_iter()
+            .map(|o| {
+                let candidate = probs[0].candidate_of(&o);
+                (o, candidate)
+            })
+            .collect();
+        (lo, hints)
     }
 
     /// Whether the design `options` of family `f` may beat `stop` on the
@@ -671,8 +682,8 @@ pub fn branch_and_bound(
         for r in &results {
             let leaf = r.prefix.len() == n;
             let found = r.members.iter().flatten().filter_map(|m| m.found.as_ref());
-            let found = found.map(|d| (d.options.clone(), Some(d.candidate.clone())));
-            for (options, candidate) in found.chain(r.hints.iter().map(|o| (o.clone(), None))) {
+            let found = found.map(|d| (d.options.clone(), d.candidate.clone()));
+            for (options, candidate) in found.chain(r.hints.iter().cloned()) {
                 let key = (r.family, options);
                 if evaluated.contains(&key) {
                     continue;
@@ -684,8 +695,6 @@ pub fn branch_and_bound(
                 if screened.contains(&key) && !leaf {
                     continue;
                 }
-                let candidate =
-                    candidate.unwrap_or_else(|| tree.problem(0, r.family).candidate_of(&key.1));
                 index.insert(key.clone(), designs.len());
                 designs.push((key.0, key.1, candidate, leaf));
             }
